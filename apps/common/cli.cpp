@@ -1,0 +1,186 @@
+#include "common/cli.hpp"
+
+#include "torrt/core/error.hpp"
+#include "torrt/io/files.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace torrt::cli {
+
+namespace {
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+std::string shown(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s.substr(0, 60)) out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+  return s.size() > 60 ? out + "..." : out;
+}
+}  // namespace
+
+double parseNumber(const std::string& flag, const std::string& text) {
+  const std::string t = trim(text);
+  double v = 0;
+  const char* b = t.data();
+  if (!t.empty() && t[0] == '+') ++b;
+  auto r = std::from_chars(b, t.data() + t.size(), v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
+    throw UsageError("--" + flag + ": '" + shown(text) + "' is not a finite number");
+  return v;
+}
+
+Vec3 parseVec3(const std::string& flag, const std::string& text) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : text) {
+    if (c == ',') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  if (parts.size() != 3) throw UsageError("--" + flag + ": '" + shown(text) + "' is not X,Y,Z (three comma-separated numbers)");
+  return Vec3(parseNumber(flag, parts[0]), parseNumber(flag, parts[1]), parseNumber(flag, parts[2]));
+}
+
+Args::Args(std::string program, std::vector<FlagSpec> specs) : program_(std::move(program)), specs_(std::move(specs)) {}
+
+const FlagSpec* Args::find(const std::string& name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+void Args::parse(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + shown(a) + "' (flags start with --; see --help)");
+    a = a.substr(2);
+    std::string value;
+    bool inline_value = false;
+    if (auto eq = a.find('='); eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      inline_value = true;
+    }
+    const FlagSpec* spec = find(a);
+    if (!spec) throw UsageError("unknown flag '--" + shown(a) + "' (see --help)");
+    if (values_.count(a)) throw UsageError("--" + a + " given twice");
+    if (spec->value_name.empty()) {
+      if (inline_value) throw UsageError("--" + a + " takes no value");
+      values_[a] = "true";
+    } else {
+      if (!inline_value) {
+        if (i + 1 >= argc) throw UsageError("--" + a + " needs a value " + spec->value_name);
+        value = argv[++i];
+      }
+      values_[a] = value;
+    }
+  }
+}
+
+void Args::mergeConfigFile(const std::string& path) {
+  std::string text;
+  try {
+    text = readTextFile(path, "config");
+  } catch (const IoError& e) {
+    throw;  // mapped to the file exit code by main
+  }
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::map<std::string, std::string> from_file;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find('\0') != std::string::npos) throw IoError(path + ": line " + std::to_string(line_no) + ": binary data");
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.empty() || line == "---") continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos)
+      throw IoError(path + ": line " + std::to_string(line_no) + ": expected 'key: value', got '" + shown(line) + "'");
+    std::string key = trim(line.substr(0, colon));
+    std::string value = trim(line.substr(colon + 1));
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') && value.back() == value.front())
+      value = value.substr(1, value.size() - 2);
+    for (auto& c : key)
+      if (c == '_') c = '-';
+    const FlagSpec* spec = find(key);
+    if (!spec || key == "config" || key == "help")
+      throw IoError(path + ": line " + std::to_string(line_no) + ": unknown key '" + shown(key) + "'");
+    if (from_file.count(key)) throw IoError(path + ": line " + std::to_string(line_no) + ": key '" + key + "' repeated");
+    if (spec->value_name.empty()) {
+      if (value != "true" && value != "false")
+        throw IoError(path + ": line " + std::to_string(line_no) + ": " + key + ": '" + shown(value) + "' is not true/false");
+      if (value == "false") {
+        from_file[key] = "";
+        continue;
+      }
+      value = "true";
+    }
+    from_file[key] = value;
+  }
+  for (const auto& [k, v] : from_file)
+    if (!values_.count(k) && !v.empty()) values_[k] = v;  // the command line wins
+}
+
+bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string Args::str(const std::string& name, const std::string& def) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? def : it->second;
+}
+
+double Args::num(const std::string& name, double def) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? def : parseNumber(name, it->second);
+}
+
+std::optional<double> Args::optNum(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return parseNumber(name, it->second);
+}
+
+std::uint64_t Args::u64(const std::string& name, std::uint64_t def) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return def;
+  const std::string t = trim(it->second);
+  std::uint64_t v = 0;
+  auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
+    throw UsageError("--" + name + ": '" + shown(it->second) + "' is not a non-negative integer");
+  return v;
+}
+
+Vec3 Args::vec3(const std::string& name) const { return parseVec3(name, str(name)); }
+
+std::string Args::help() const {
+  std::string out;
+  for (const auto& s : specs_) {
+    std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
+    if (left.size() < 28) left.resize(28, ' ');
+    else left += "\n" + std::string(28, ' ');
+    out += left + s.help + "\n";
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> Args::given() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& s : specs_) {
+    auto it = values_.find(s.name);
+    if (it != values_.end()) out.emplace_back(s.name, it->second);
+  }
+  return out;
+}
+
+}  // namespace torrt::cli

@@ -1,0 +1,67 @@
+#pragma once
+// Shared command-line plumbing for the torrt apps: a small declarative flag parser, typed value
+// parsing with one-line errors that name the flag and the value, a flat YAML-subset config file
+// reader (`key: value` lines, '#' comments; keys are the long flag names), and the exit codes.
+#include "torrt/core/types.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace torrt::cli {
+
+/// Documented exit codes shared by all apps (README "Exit codes").
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,   ///< a bug: an unexpected exception
+  kExitUsage = 2,      ///< bad arguments / options / start or goal (message names the flag)
+  kExitFile = 3,       ///< map or other file unreadable or malformed
+  kExitNoResult = 4,   ///< no path within the budget / flight failed
+  kExitMapUnusable = 5 ///< map analysis FAIL (too sparse) or a C-space that leaves no room
+};
+
+/// Thrown for usage errors; main() prints "torrt_x: error: <what>" and exits with kExitUsage.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct FlagSpec {
+  std::string name;       ///< without the leading "--"
+  std::string value_name; ///< empty for a boolean switch
+  std::string help;
+};
+
+class Args {
+ public:
+  Args(std::string program, std::vector<FlagSpec> specs);
+  /// Parses argv; throws UsageError on unknown flags, missing values, repeated flags.
+  void parse(int argc, char** argv);
+  /// Adds values from a config file for flags not given on the command line.
+  void mergeConfigFile(const std::string& path);
+
+  bool has(const std::string& name) const;
+  std::string str(const std::string& name, const std::string& def = "") const;
+  double num(const std::string& name, double def) const;
+  std::optional<double> optNum(const std::string& name) const;
+  std::uint64_t u64(const std::string& name, std::uint64_t def) const;
+  Vec3 vec3(const std::string& name) const;
+  std::string help() const;
+  const std::string& program() const { return program_; }
+  /// Every value given (command line or config), in flag order, for echoing into outputs.
+  std::vector<std::pair<std::string, std::string>> given() const;
+
+ private:
+  const FlagSpec* find(const std::string& name) const;
+  std::string program_;
+  std::vector<FlagSpec> specs_;
+  std::map<std::string, std::string> values_;
+};
+
+/// Parses a finite double; throws UsageError "--flag: 'text' is not a number".
+double parseNumber(const std::string& flag, const std::string& text);
+/// Parses "x,y,z".
+Vec3 parseVec3(const std::string& flag, const std::string& text);
+
+}  // namespace torrt::cli

@@ -1,0 +1,294 @@
+// torrt_plan: map -> analysis -> certified target-oriented RRT -> path files.
+// Thin: parse, call the library, write. See README "torrt_plan" for flags, outputs, exit codes.
+#include "common/cli.hpp"
+#include "common/report.hpp"
+
+#include "torrt/torrt.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <cstdio>
+#include <iostream>
+
+using namespace torrt;
+using namespace torrt::cli;
+
+namespace {
+
+const char* kUsage =
+    "usage: torrt_plan [--map FILE] --start X,Y,Z --goal X,Y,Z [options]\n"
+    "       torrt_plan --preset 1|2|3 [options]          (the embedded campus map)\n"
+    "       torrt_plan [--map FILE] --analyze-only [options]\n"
+    "Plans a collision-free path on a point-cloud map (PLY, PCD, XYZ/TXT/CSV, .3dmap).\n"
+    "Without --map the embedded campus map is used. Coordinates are in the map file's frame.\n\n"
+    "options:\n";
+
+std::vector<FlagSpec> flags() {
+  return {
+      {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap); default: embedded campus"},
+      {"start", "X,Y,Z", "start position [m]"},
+      {"goal", "X,Y,Z", "goal position [m]"},
+      {"preset", "N", "the paper's test case N = 1, 2, 3 on the embedded map"},
+      {"goal-bias", "P", "p_g, probability of sampling the goal, in [0, 1] (default 0.1)"},
+      {"step-size", "M", "RRT StepSize [m] (default: from the map analysis)"},
+      {"safe-dist", "M", "safe distance S [m] (default: 0.6 x StepSize)"},
+      {"safe-ratio", "R", "S = R x StepSize when --safe-dist is not given, R in [0.5, 0.8] (default 0.6)"},
+      {"seed", "N", "seed of the planner and the analysis subsample (default 1)"},
+      {"max-time", "S", "planning time budget [s] (default 5)"},
+      {"max-iterations", "N", "planning iteration budget (default 1000000)"},
+      {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
+      {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
+      {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
+      {"remove-outliers", "", "statistical outlier removal (opt-in)"},
+      {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
+      {"keep-duplicates", "", "do not drop exact duplicate points"},
+      {"out", "DIR", "output directory (default torrt_out)"},
+      {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
+      {"analyze-only", "", "print the map analysis, write DIR/analysis.json, stop"},
+      {"export-map", "FILE", "also write the (cleaned) map as .ply or .xyz (e.g. the embedded one)"},
+      {"quiet", "", "no summary on stdout"},
+      {"help", "", "this text"},
+  };
+}
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string pathCsv(const Path& path, const Vec3& offset) {
+  std::string out = "x_m,y_m,z_m\n";
+  char buf[128];
+  for (const auto& p : path) {
+    const Vec3 q = p + offset;
+    std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f\n", q.x(), q.y(), q.z());
+    out += buf;
+  }
+  return out;
+}
+
+int run(int argc, char** argv) {
+  Args args("torrt_plan", flags());
+  args.parse(argc, argv);
+  if (args.has("help")) {
+    std::cout << kUsage << args.help();
+    return kExitOk;
+  }
+  if (args.has("config")) args.mergeConfigFile(args.str("config"));
+  const bool quiet = args.has("quiet");
+  const auto t_all = std::chrono::steady_clock::now();
+
+  // ---- options (all validated before any work)
+  const MapKind kind = parseMapKind(args.str("map-kind", "airborne"), "--map-kind");
+  CleaningOptions cleaning;
+  cleaning.drop_duplicates = !args.has("keep-duplicates");
+  cleaning.remove_outliers = args.has("remove-outliers");
+  cleaning.voxel_size_m = args.num("voxel-size", 0.0);
+  if (cleaning.voxel_size_m < 0) throw UsageError("--voxel-size: must be >= 0");
+  AnalysisOptions aopt;
+  aopt.map_kind = kind;
+  aopt.seed = args.u64("seed", 1);
+  aopt.step_size_m = args.optNum("step-size");
+  aopt.safe_distance_m = args.optNum("safe-dist");
+  aopt.safe_ratio = args.num("safe-ratio", 0.6);
+  aopt.ceiling_m = args.optNum("ceiling");
+  aopt.min_density_ptsm2 = args.num("min-density", 0.25);
+  try {
+    aopt.validate();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+  RrtOptions ropt;
+  ropt.goal_bias = args.num("goal-bias", 0.1);
+  ropt.seed = aopt.seed;
+  ropt.max_time_s = args.num("max-time", 5.0);
+  ropt.max_iterations = args.u64("max-iterations", 1000000);
+  ropt.step_size_m = aopt.step_size_m.value_or(1.0);
+  try {
+    ropt.validate();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+  const std::string out_dir = args.str("out", "torrt_out");
+  const bool analyze_only = args.has("analyze-only");
+  const bool embedded = !args.has("map");
+  std::optional<PresetQuery> preset;
+  if (args.has("preset")) {
+    const auto id = args.u64("preset", 0);
+    for (const auto& q : campusPresets())
+      if (static_cast<std::uint64_t>(q.id) == id) preset = q;
+    if (!preset) throw UsageError("--preset: '" + args.str("preset") + "' is not 1, 2 or 3");
+    if (!embedded) throw UsageError("--preset: the presets are for the embedded campus map; drop --map or give --start/--goal");
+  }
+  if (!analyze_only && !preset && (!args.has("start") || !args.has("goal")))
+    throw UsageError("--start and --goal are required (or --preset N, or --analyze-only)");
+  Vec3 start_file = preset ? preset->start : Vec3::Zero(), goal_file = preset ? preset->goal : Vec3::Zero();
+  if (args.has("start")) start_file = args.vec3("start");
+  if (args.has("goal")) goal_file = args.vec3("goal");
+  if (!analyze_only && (start_file - goal_file).norm() < 1e-9)
+    throw UsageError("--start and --goal are the same point " + formatVec(start_file));
+
+  // ---- map
+  auto t0 = std::chrono::steady_clock::now();
+  MapPtr map;
+  std::string format;
+  if (embedded) {
+    map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
+    format = "generated";
+  } else {
+    RawCloud raw = readPointCloudFile(args.str("map"));
+    format = raw.format;
+    if (raw.points.empty())
+      throw MapError(args.str("map") + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
+    map = PointCloudMap::fromPoints(std::move(raw.points), cleaning, args.str("map"), raw.non_finite_dropped);
+  }
+  const double load_s = seconds(t0);
+
+  // ---- analysis (Algorithm 3)
+  t0 = std::chrono::steady_clock::now();
+  const MapAnalysis an = analyzeMap(*map, aopt);
+  const double analysis_s = seconds(t0);
+  const Vec3 off = map->offset();
+
+  Json plan = Json::object();
+  plan.set("torrt_version", "0.1.0");
+  plan.set("map", mapJson(*map, kind, format));
+  plan.set("analysis", analysisJson(an, off));
+  OutputSet outputs(out_dir);
+  if (!quiet) std::cout << analysisText(an, *map);
+  if (args.has("export-map")) {
+    const std::string f = args.str("export-map");
+    const std::string name = std::filesystem::path(f).filename().string();
+    if (f.size() > 4 && f.substr(f.size() - 4) == ".ply") outputs.add(name, pointsPly(map->points(), "generated by torrt_plan"));
+    else outputs.add(name, xyzText(map->points(), off));
+  }
+  if (!an.ok) {
+    std::cerr << "torrt_plan: error: map " << map->source() << " is unusable: " << an.failure << "\n";
+    return kExitMapUnusable;
+  }
+  if (analyze_only) {
+    plan.set("status", "analyzed");
+    outputs.add("analysis.json", plan.dump());
+    outputs.commit();
+    if (!quiet) std::cout << "wrote " << out_dir << "/analysis.json\n";
+    return kExitOk;
+  }
+
+  // ---- plan (Algorithms 1, 2, 4)
+  CheckerOptions copt;
+  copt.safe_distance_m = an.safe_distance_m;
+  copt.map_kind = kind;
+  copt.cspace = an.cspace;
+  auto checker = makeKdTreeChecker(map, copt);
+  ropt.step_size_m = an.step_size_m;
+  TargetRrt planner(checker, ropt);
+  const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
+  const PlanResult res = planner.solve(start, goal);
+  if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
+    // Report in file coordinates.
+    std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
+                                              res.status == PlanStatus::InvalidStart ? "--start" : "--goal");
+    if (!off.isZero()) msg += " (local frame; map offset " + formatVec(off) + ")";
+    throw UsageError(msg);
+  }
+  if (!res.solved()) {
+    std::cerr << "torrt_plan: no path: " << res.message << " (" << res.iterations << " iterations, tree " << res.tree_size
+              << " nodes, seed " << res.seed << ")\n";
+    return kExitNoResult;
+  }
+
+  // ---- verify: every edge re-certified, and the clearance measured densely
+  t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i + 1 < res.path.size(); ++i) {
+    const SegmentCheck sc = checker->checkSegment(res.path[i], res.path[i + 1]);
+    if (!sc.free) {
+      std::cerr << "torrt_plan: internal error: edge " << i << " failed re-certification (" << toString(sc.reason) << ")\n";
+      return kExitInternal;
+    }
+  }
+  const double min_clearance = pathMinClearance(*checker, res.path, 0.05);
+  const double verify_s = seconds(t0);
+
+  Json params = Json::object();
+  params.set("start_m", vecJson(start_file));
+  params.set("goal_m", vecJson(goal_file));
+  if (preset) params.set("preset", preset->id);
+  params.set("map_kind", toString(kind));
+  params.set("step_size_m", an.step_size_m);
+  params.set("safe_distance_m", an.safe_distance_m);
+  params.set("goal_bias", ropt.goal_bias);
+  params.set("seed", ropt.seed);
+  params.set("max_time_s", ropt.max_time_s);
+  params.set("max_iterations", ropt.max_iterations);
+  params.set("ceiling_m", aopt.ceiling_m ? Json(*aopt.ceiling_m) : Json());
+  params.set("min_density_ptsm2", aopt.min_density_ptsm2);
+  params.set("cleaning", Json::object()
+                             .set("drop_duplicates", cleaning.drop_duplicates)
+                             .set("remove_outliers", cleaning.remove_outliers)
+                             .set("voxel_size_m", cleaning.voxel_size_m));
+  Json given = Json::object();
+  for (const auto& [k, v] : args.given()) given.set(k, v);
+  params.set("command_line", given);
+  plan.set("parameters", params);
+  plan.set("status", toString(res.status));
+  Json result = Json::object();
+  result.set("planner", planner.name());
+  result.set("iterations", res.iterations);
+  result.set("tree_size", res.tree_size);
+  result.set("collision_queries", res.collision_queries);
+  result.set("waypoints", res.path.size());
+  result.set("path_length_m", res.length_m);
+  result.set("straight_line_m", (goal - start).norm());
+  result.set("min_clearance_m", min_clearance);
+  plan.set("result", result);
+
+  outputs.add("path.csv", pathCsv(res.path, off));
+  outputs.add("scene.ply", scenePly(*map, {ColoredPath{res.path, 255, 40, 40}}));
+  // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
+  // outputs are byte-identical for the same inputs and seed.
+  Json timing = Json::object();
+  timing.set("load_s", load_s);
+  timing.set("analysis_s", analysis_s);
+  timing.set("planning_time_s", res.planning_time_s);
+  timing.set("verify_s", verify_s);
+  timing.set("total_s", seconds(t_all));
+  plan.set("timing", timing);
+  outputs.add("plan.json", plan.dump());
+  outputs.commit();
+
+  if (!quiet) {
+    std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",
+                res.planning_time_s * 1e3, res.path.size(), res.length_m, (goal - start).norm(), min_clearance,
+                an.safe_distance_m);
+    std::printf("  %zu iterations, tree %zu nodes, %llu collision queries, seed %llu\n", res.iterations, res.tree_size,
+                static_cast<unsigned long long>(res.collision_queries), static_cast<unsigned long long>(res.seed));
+    std::printf("wrote %s/path.csv, %s/plan.json, %s/scene.ply\n", out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "torrt_plan: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const InvalidArgument& e) {
+    std::cerr << "torrt_plan: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const IoError& e) {
+    std::cerr << "torrt_plan: error: " << e.what() << "\n";
+    return kExitFile;
+  } catch (const MapError& e) {
+    std::cerr << "torrt_plan: error: " << e.what() << "\n";
+    return kExitFile;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "torrt_plan: error: out of memory\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "torrt_plan: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}

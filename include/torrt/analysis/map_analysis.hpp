@@ -1,0 +1,60 @@
+#pragma once
+// Point-cloud analysis, the paper's Algorithm 3: surface density, density class, spacing
+// statistics, and the planning parameters derived from them (StepSize = SA(spacing), the C-space
+// = CSA(map)). The definitions of SA and CSA are ours: see docs/analysis.md.
+#include "torrt/core/types.hpp"
+#include "torrt/map/point_cloud_map.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace torrt {
+
+/// The paper's density classes [pts/m^2].
+enum class DensityClass { TooSparse, Sparse, Low, Medium, High, ExtremelyDense };
+std::string toString(DensityClass c);
+DensityClass classifyDensity(double density_ptsm2, double lower_bound_ptsm2);
+
+struct AnalysisOptions {
+  double sample_fraction = 0.01;     ///< the paper's 1 % subsample
+  std::size_t min_samples = 2000;    ///< at least this many (or all points, if fewer)
+  int k_neighbours = 8;              ///< FINDNN: k
+  double density_radius_m = 2.0;     ///< FINDNR: r; density = mean count / (pi r^2)
+  double min_density_ptsm2 = 0.25;   ///< FAIL below this (documented lower bound)
+  double safe_ratio = 0.6;           ///< S = ratio * StepSize (eq. 1 allows 0.5 .. 0.8)
+  std::optional<double> step_size_m; ///< override SA
+  std::optional<double> safe_distance_m;  ///< override S (metres)
+  std::optional<double> ceiling_m;   ///< override the C-space top (absolute altitude, file frame)
+  MapKind map_kind = MapKind::Airborne;
+  std::uint64_t seed = 1;            ///< subsample seed
+  void validate() const;             ///< throws InvalidArgument naming the bad field
+};
+
+struct SpacingStats {  ///< nearest-neighbour distances of the samples [m]
+  double min_m = 0, median_m = 0, mean_m = 0, p90_m = 0, p99_m = 0, max_m = 0;
+};
+
+struct MapAnalysis {
+  bool ok = false;                  ///< false: density below the lower bound (FAIL)
+  std::string failure;              ///< why, when !ok
+  std::size_t points = 0;
+  std::size_t samples = 0;
+  double density_ptsm2 = 0.0;       ///< mean surface density
+  double density_std_ptsm2 = 0.0;
+  double bbox_density_ptsm2 = 0.0;  ///< points / footprint area, for comparison
+  DensityClass density_class = DensityClass::TooSparse;
+  SpacingStats spacing;
+  double step_size_m = 0.0;         ///< SA(spacing) or the override
+  double safe_distance_m = 0.0;     ///< S
+  double ground_z_m = 0.0;          ///< robust lowest surface (local frame)
+  double top_z_m = 0.0;             ///< robust highest structure (local frame)
+  Aabb cspace;                      ///< CSA(map), local frame
+  double analysis_time_s = 0.0;
+  std::uint64_t seed = 0;
+};
+
+/// Runs Algorithm 3. Never throws for a sparse map: returns ok = false with the reason.
+MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& options);
+
+}  // namespace torrt

@@ -1,0 +1,106 @@
+#pragma once
+// The collision interface: the planner and the smoothers ask "is this point / segment free, and
+// with how much clearance"; they never see a kd-tree.
+//
+// The guarantee (docs/collision.md). Let O be the obstacle set: the map points (Full3d), or the
+// map points together with the vertical column below each of them (Airborne: the space under a
+// sampled roof or ground is solid). Then
+//   * clearance(p) <= dist(p, O)                 -- a certified lower bound, never an overestimate;
+//   * dist(., O) is 1-Lipschitz, so every x with |x - p| <= clearance(p) - S is also >= S from O;
+//   * checkSegment(a, b).free implies every point of [a, b] is in the C-space and >= S from O.
+// All queries are const and thread-safe; counters are atomic.
+#include "torrt/core/types.hpp"
+#include "torrt/map/point_cloud_map.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace torrt {
+
+enum class PointStatus {
+  Free,          ///< in the C-space and clearance >= S
+  OutOfRange,    ///< outside the C-space box (Algorithm 4, OUTOFRANGE)
+  TooClose,      ///< clearance < S (Algorithm 4, CHECKPOINT HIT)
+  BelowSurface,  ///< airborne maps: under a sampled surface (inside a building, under ground)
+  Uncertified,   ///< segments only: clearance barely above S, too thin a margin to certify
+};
+std::string toString(PointStatus s);
+
+struct PointCheck {
+  PointStatus status = PointStatus::Free;
+  double clearance_m = 0.0;  ///< certified lower bound on the distance to the obstacle set
+  bool free() const { return status == PointStatus::Free; }
+};
+
+struct SegmentCheck {
+  bool free = false;
+  PointStatus reason = PointStatus::Free;  ///< why it is not free
+  Vec3 blocked_at{Vec3::Zero()};           ///< first query point found blocked (when !free)
+  double min_clearance_m = 0.0;            ///< smallest clearance among the query points made
+  std::uint64_t queries = 0;               ///< clearance queries this check made
+};
+
+struct QueryCounters {
+  std::uint64_t point_checks = 0;
+  std::uint64_t segment_checks = 0;
+  std::uint64_t clearance_queries = 0;  ///< every clearance evaluation, including those inside segments
+};
+
+struct CheckerOptions {
+  double safe_distance_m = 3.0;            ///< S (paper eq. 1)
+  MapKind map_kind = MapKind::Airborne;
+  Aabb cspace;                             ///< the C-space box, local frame; empty = the map bounds
+  double min_advance_ratio = 0.01;         ///< segment stepping gives up (Uncertified) when a step < ratio * S
+  double height_cell_m = 0.0;              ///< airborne surface grid cell; 0 = auto (S / 8, >= 0.05 m)
+  void validate() const;                   ///< throws InvalidArgument naming the bad field
+};
+
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+
+  virtual double safeDistance() const = 0;
+  virtual const Aabb& cspace() const = 0;
+  virtual MapKind mapKind() const = 0;
+
+  /// Certified lower bound on the distance from p to the obstacle set [m]. May be capped at a
+  /// large value (still a valid lower bound). Counts one clearance query.
+  virtual double clearance(const Vec3& p) const = 0;
+  /// True if p lies under the sampled surface (airborne maps; always false for Full3d).
+  virtual bool belowSurface(const Vec3& p) const = 0;
+
+  /// OUTOFRANGE, then CHECKPOINT with the safe distance (Algorithm 4).
+  PointCheck checkPoint(const Vec3& p) const;
+  bool isFree(const Vec3& p) const { return checkPoint(p).free(); }
+
+  /// Certified segment check: steps along [a, b] by clearance - S (each free query point
+  /// certifies a ball), so clearance >= S holds on the whole segment when it returns free.
+  SegmentCheck checkSegment(const Vec3& a, const Vec3& b) const;
+  /// The same, with a known clearance at a (e.g. stored with a tree node) to save a query.
+  SegmentCheck checkSegment(const Vec3& a, double clearance_a, const Vec3& b) const;
+
+  QueryCounters counters() const;
+  void resetCounters() const;
+
+ protected:
+  void countClearance() const { clearance_queries_.fetch_add(1, std::memory_order_relaxed); }
+  double min_advance_m_ = 0.0;
+
+ private:
+  mutable std::atomic<std::uint64_t> point_checks_{0};
+  mutable std::atomic<std::uint64_t> segment_checks_{0};
+  mutable std::atomic<std::uint64_t> clearance_queries_{0};
+};
+
+using CheckerPtr = std::shared_ptr<const CollisionChecker>;
+
+/// The PCL kd-tree backend on the raw cloud (plus the airborne below-surface rule).
+CheckerPtr makeKdTreeChecker(MapPtr map, const CheckerOptions& options);
+
+/// Path clearance: the minimum of clearance() along the polyline, sampled every `spacing_m` and
+/// at every vertex (for reports; certification uses checkSegment).
+double pathMinClearance(const CollisionChecker& checker, const Path& path, double spacing_m = 0.1);
+
+}  // namespace torrt

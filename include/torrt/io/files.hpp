@@ -1,0 +1,28 @@
+#pragma once
+// Filesystem helpers shared by every writer: outputs are staged and only appear when complete.
+#include <string>
+#include <vector>
+
+namespace torrt {
+
+/// Collects output files in memory and publishes them all at once with commit(): each file is
+/// written to a temporary name in the target directory, then renamed into place. If anything
+/// throws before commit(), no output file is created or changed.
+class OutputSet {
+ public:
+  explicit OutputSet(std::string directory);
+  void add(const std::string& filename, std::string content);
+  /// Creates the directory if needed, writes every file, renames them into place.
+  /// Throws IoError naming the file on failure (and removes the temporaries).
+  void commit();
+  const std::string& directory() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::vector<std::pair<std::string, std::string>> files_;
+};
+
+/// Reads a whole file; throws IoError naming the file if missing, a directory or unreadable.
+std::string readTextFile(const std::string& path, const std::string& what = "file");
+
+}  // namespace torrt

@@ -1,0 +1,46 @@
+#pragma once
+// Map files. Formats, chosen by extension (case-insensitive):
+//   .ply  ASCII / binary little- and big-endian (read through PCL)
+//   .pcd  ascii / binary / binary_compressed (read through PCL)
+//   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
+//                   '#' comments and one non-numeric header line allowed)
+//   .3dmap  Warframe voxel maps (Brewer & Sturtevant 2018): blocked voxel centres
+// Headers are validated before anything is allocated: a header that claims more points than the
+// file can hold is rejected, so memory stays bounded by the real size of the file.
+// Every failure throws IoError with a one-line message naming the file, the field and the value.
+#include "torrt/core/types.hpp"
+#include "torrt/map/point_cloud_map.hpp"
+
+#include <string>
+#include <vector>
+
+namespace torrt {
+
+struct RawCloud {
+  std::vector<Vec3> points;          ///< finite points, file frame
+  std::size_t non_finite_dropped = 0;
+  std::string format;                ///< "ply-binary_little_endian", "pcd-binary_compressed", "xyz", ...
+};
+
+/// Reads the points of a map file. Throws IoError.
+RawCloud readPointCloudFile(const std::string& path);
+
+/// Reads and cleans a map file: readPointCloudFile + PointCloudMap::fromPoints.
+/// Throws IoError (file problems) or MapError (no usable points).
+MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {});
+
+/// Binary little-endian PLY with float x,y,z and uchar red,green,blue: the map in grey and each
+/// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
+/// points are written in file coordinates (+ map offset).
+struct ColoredPath {
+  Path points;                       ///< local frame
+  std::uint8_t r = 255, g = 0, b = 0;
+};
+std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1);
+
+/// Writes an ASCII XYZ file of the points (file coordinates): used to export generated maps.
+std::string xyzText(const std::vector<Vec3f>& points, const Vec3& offset = Vec3::Zero());
+/// Binary little-endian PLY (float x, y, z) of the points, for exporting generated maps.
+std::string pointsPly(const std::vector<Vec3f>& points, const std::string& comment = "");
+
+}  // namespace torrt

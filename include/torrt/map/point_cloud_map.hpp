@@ -1,0 +1,93 @@
+#pragma once
+// PointCloudMap: the cleaned points of a scan, their bounds, and a kd-tree over them.
+//
+// Coordinates. Scans in absolute projected coordinates (UTM: ~5e6 m) lose precision in float, so a
+// map whose coordinates exceed 1e5 m in magnitude is shifted by a round offset on construction:
+// every point, bound and query of the library is then in the map's *local* frame,
+// p_local = p_file - offset(). toLocal()/toFile() convert; maps with smaller coordinates have a zero
+// offset, and both frames coincide.
+//
+// Thread safety: a constructed map is immutable; all queries are const and may run concurrently.
+#include "torrt/core/types.hpp"
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace torrt {
+
+/// How the scan samples space (see docs/collision.md).
+enum class MapKind {
+  Airborne,  ///< 2.5D scan from above: everything below a sampled point is solid (the default)
+  Full3d,    ///< only the points themselves are obstacles (indoor scans, voxel maps, overhangs)
+};
+std::string toString(MapKind kind);
+/// Parses "airborne" / "full3d"; throws InvalidArgument naming `field` otherwise.
+MapKind parseMapKind(const std::string& text, const std::string& field = "map-kind");
+
+/// Map cleaning. On by default: non-finite points (always) and exact duplicates only. Nothing
+/// that may be a real obstacle (isolated points above ground can be wires or poles) is dropped
+/// unless asked for.
+struct CleaningOptions {
+  bool drop_duplicates = true;         ///< remove exact (bitwise equal after float conversion) duplicates
+  bool remove_outliers = false;        ///< statistical outlier removal (opt-in)
+  int outlier_neighbours = 8;          ///< k for the outlier statistics
+  double outlier_std_ratio = 3.0;      ///< drop points whose mean k-NN distance > mean + ratio * std
+  double voxel_size_m = 0.0;           ///< > 0: voxel-grid downsampling (centroid per voxel), opt-in
+  void validate() const;               ///< throws InvalidArgument naming the bad field
+};
+
+/// What cleaning did, in counts.
+struct CleaningReport {
+  std::size_t points_read = 0;          ///< points handed to the map (after the loader dropped non-finite)
+  std::size_t non_finite_dropped = 0;   ///< NaN / Inf points (counted by the loader)
+  std::size_t duplicates_dropped = 0;
+  std::size_t outliers_dropped = 0;
+  std::size_t voxel_merged = 0;
+  std::size_t points_kept = 0;
+};
+
+class PointCloudMap {
+ public:
+  /// Builds a map from points in file coordinates. `non_finite_dropped` is what the loader
+  /// dropped already (reported, not re-done); non-finite points still in `points_file` are dropped
+  /// and counted here. Throws MapError if no usable point remains.
+  static std::shared_ptr<const PointCloudMap> fromPoints(std::vector<Vec3> points_file,
+                                                         const CleaningOptions& options,
+                                                         std::string source_name,
+                                                         std::size_t non_finite_dropped = 0);
+  /// Same, from float points (convenience for generators and tests).
+  static std::shared_ptr<const PointCloudMap> fromPoints(const std::vector<Vec3f>& points_file,
+                                                         const CleaningOptions& options,
+                                                         std::string source_name);
+
+  ~PointCloudMap();
+  PointCloudMap(const PointCloudMap&) = delete;
+  PointCloudMap& operator=(const PointCloudMap&) = delete;
+
+  std::size_t size() const;
+  const std::vector<Vec3f>& points() const;  ///< cleaned points, local frame
+  const Aabb& bounds() const;                 ///< tight bounds of the cleaned points, local frame
+  const Vec3& offset() const;                 ///< file frame minus local frame
+  Vec3 toLocal(const Vec3& p_file) const { return p_file - offset(); }
+  Vec3 toFile(const Vec3& p_local) const { return p_local + offset(); }
+  const CleaningReport& cleaning() const;
+  const std::string& source() const;
+
+  /// Distance to the nearest map point [m] (exact, kd-tree). `index` receives its index if given.
+  double nearestDistance(const Vec3& p, std::size_t* index = nullptr) const;
+  /// The k nearest points: indices and *squared* distances, nearest first.
+  void knn(const Vec3& p, int k, std::vector<int>& indices, std::vector<float>& sq_dists) const;
+  /// Number of points within radius r of p (p itself counts if it is a map point).
+  std::size_t radiusCount(const Vec3& p, double radius_m) const;
+
+ private:
+  struct Impl;
+  explicit PointCloudMap(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+using MapPtr = std::shared_ptr<const PointCloudMap>;
+
+}  // namespace torrt

@@ -1,0 +1,30 @@
+#pragma once
+// The target-oriented (goal-biased) 3D RRT of the paper, Algorithms 1-2.
+#include "torrt/core/rng.hpp"
+#include "torrt/planner/planner.hpp"
+
+namespace torrt {
+
+struct RrtOptions {
+  double step_size_m = 5.0;             ///< STEER distance (paper: StepSize)
+  double goal_bias = 0.1;               ///< p_g: probability that the sample is the target itself
+  bool direct_connect = true;           ///< when the target is sampled, try the whole way to it if free
+  std::size_t max_iterations = 1000000; ///< iteration budget
+  double max_time_s = 5.0;              ///< wall-time budget [s]
+  std::uint64_t seed = 1;               ///< RNG seed (the planner owns its RNG)
+  void validate() const;                ///< throws InvalidArgument naming the bad field
+};
+
+class TargetRrt final : public Planner {
+ public:
+  TargetRrt(CheckerPtr checker, RrtOptions options);
+  PlanResult solve(const Vec3& start, const Vec3& goal, const StopCondition& stop = {}) override;
+  std::string name() const override { return "torrt_rrt"; }
+  const RrtOptions& options() const { return options_; }
+
+ private:
+  CheckerPtr checker_;
+  RrtOptions options_;
+};
+
+}  // namespace torrt

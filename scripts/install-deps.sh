@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages torrt needs to build and test. Idempotent: packages that are
+# already installed are skipped, and nothing is downloaded when all are present.
+# Usage: scripts/install-deps.sh [--with-bench]   (run as root, or with sudo available)
+set -euo pipefail
+
+pkgs=(build-essential cmake pkg-config libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
+      libsundials-dev libgtest-dev libgmock-dev)
+if [[ "${1:-}" == "--with-bench" ]]; then
+  pkgs+=(libbenchmark-dev libompl-dev)
+fi
+
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#pkgs[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

@@ -1,0 +1,168 @@
+// Algorithm 3 of the paper, with our definitions of SA and CSA (docs/analysis.md).
+#include "torrt/analysis/map_analysis.hpp"
+
+#include "torrt/core/error.hpp"
+#include "torrt/core/rng.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace torrt {
+
+std::string toString(DensityClass c) {
+  switch (c) {
+    case DensityClass::TooSparse: return "too_sparse";
+    case DensityClass::Sparse: return "sparse";
+    case DensityClass::Low: return "low";
+    case DensityClass::Medium: return "medium";
+    case DensityClass::High: return "high";
+    case DensityClass::ExtremelyDense: return "extremely_dense";
+  }
+  return "unknown";
+}
+
+DensityClass classifyDensity(double d, double lower_bound) {
+  if (!(d > lower_bound)) return DensityClass::TooSparse;  // the paper: delta <= bound -> FAIL
+  if (d < 1.0) return DensityClass::Sparse;  // also (bound, 0.5): sparser than the paper's table
+  if (d < 2.0) return DensityClass::Low;
+  if (d < 5.0) return DensityClass::Medium;
+  if (d < 10.0) return DensityClass::High;
+  return DensityClass::ExtremelyDense;
+}
+
+namespace {
+[[noreturn]] void bad(const std::string& field, double v, const std::string& why) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  throw InvalidArgument(field + ": " + buf + " " + why);
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+}  // namespace
+
+void AnalysisOptions::validate() const {
+  if (!(sample_fraction > 0.0 && sample_fraction <= 1.0)) bad("sample_fraction", sample_fraction, "must be in (0, 1]");
+  if (k_neighbours < 1 || k_neighbours > 256) bad("k_neighbours", k_neighbours, "must be in [1, 256]");
+  if (!std::isfinite(density_radius_m) || !(density_radius_m > 0.0)) bad("density_radius_m", density_radius_m, "must be > 0");
+  if (!std::isfinite(min_density_ptsm2) || min_density_ptsm2 < 0.0) bad("min_density_ptsm2", min_density_ptsm2, "must be >= 0");
+  if (!(safe_ratio >= 0.5 && safe_ratio <= 0.8)) bad("safe_ratio", safe_ratio, "must be in [0.5, 0.8] (paper eq. 1)");
+  if (step_size_m && (!std::isfinite(*step_size_m) || !(*step_size_m > 0.0))) bad("step_size_m", *step_size_m, "must be > 0");
+  if (safe_distance_m && (!std::isfinite(*safe_distance_m) || !(*safe_distance_m > 0.0)))
+    bad("safe_distance_m", *safe_distance_m, "must be > 0");
+  if (ceiling_m && !std::isfinite(*ceiling_m)) bad("ceiling_m", *ceiling_m, "must be finite");
+}
+
+MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
+  opt.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  MapAnalysis a;
+  a.seed = opt.seed;
+  a.points = map.size();
+  const auto& pts = map.points();
+  const std::size_t n = pts.size();
+
+  // Seeded 1 % subsample (partial Fisher-Yates), at least min_samples.
+  std::size_t m = static_cast<std::size_t>(std::ceil(opt.sample_fraction * double(n)));
+  m = std::min(n, std::max(m, opt.min_samples));
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  Rng rng(opt.seed);
+  for (std::size_t i = 0; i < m; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
+  idx.resize(m);
+  a.samples = m;
+
+  // FINDNN -> the smallest distance to another point; FINDNR -> count within r.
+  std::vector<double> nn_d, dens;
+  nn_d.reserve(m);
+  dens.reserve(m);
+  std::vector<int> ki;
+  std::vector<float> kd;
+  const double area = M_PI * opt.density_radius_m * opt.density_radius_m;
+  for (std::size_t s : idx) {
+    const Vec3 p = pts[s].cast<double>();
+    map.knn(p, std::min<int>(opt.k_neighbours + 1, static_cast<int>(n)), ki, kd);
+    double dmin = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < ki.size(); ++j)
+      if (static_cast<std::size_t>(ki[j]) != s) dmin = std::min(dmin, std::sqrt(double(kd[j])));
+    if (std::isfinite(dmin)) nn_d.push_back(dmin);
+    // The sample itself is in the count; (count - 1) / (pi r^2) is unbiased for a surface.
+    const std::size_t c = map.radiusCount(p, opt.density_radius_m);
+    dens.push_back(double(c > 0 ? c - 1 : 0) / area);
+  }
+  double mean = 0, var = 0;
+  for (double d : dens) mean += d;
+  mean /= double(dens.size());
+  for (double d : dens) var += (d - mean) * (d - mean);
+  a.density_ptsm2 = mean;
+  a.density_std_ptsm2 = dens.size() > 1 ? std::sqrt(var / double(dens.size() - 1)) : 0.0;
+  const Vec3 ext = map.bounds().size();
+  a.bbox_density_ptsm2 = ext.x() * ext.y() > 0 ? double(n) / (ext.x() * ext.y()) : 0.0;
+  a.density_class = classifyDensity(a.density_ptsm2, opt.min_density_ptsm2);
+
+  if (!nn_d.empty()) {
+    a.spacing.min_m = *std::min_element(nn_d.begin(), nn_d.end());
+    a.spacing.max_m = *std::max_element(nn_d.begin(), nn_d.end());
+    a.spacing.mean_m = std::accumulate(nn_d.begin(), nn_d.end(), 0.0) / double(nn_d.size());
+    a.spacing.median_m = quantile(nn_d, 0.5);
+    a.spacing.p90_m = quantile(nn_d, 0.9);
+    a.spacing.p99_m = quantile(nn_d, 0.99);
+  }
+
+  // SA: StepSize from the spacing. The safe distance S must exceed the gaps of a sampled surface
+  // (or a path could slip through a roof between its points): S >= 2 x p99 spacing, and at least
+  // kMinSafeM for a real vehicle (arm span + tracking error). StepSize = S / ratio (eq. 1).
+  constexpr double kMinSafeM = 1.5;
+  constexpr double kMaxSafeM = 30.0;
+  const double s_from_spacing = std::clamp(2.0 * a.spacing.p99_m, kMinSafeM, kMaxSafeM);
+  if (opt.step_size_m) {
+    a.step_size_m = *opt.step_size_m;
+    a.safe_distance_m = opt.safe_distance_m ? *opt.safe_distance_m : opt.safe_ratio * a.step_size_m;
+  } else if (opt.safe_distance_m) {
+    a.safe_distance_m = *opt.safe_distance_m;
+    a.step_size_m = a.safe_distance_m / opt.safe_ratio;
+  } else {
+    a.safe_distance_m = s_from_spacing;
+    a.step_size_m = s_from_spacing / opt.safe_ratio;
+  }
+
+  // CSA: the C-space. x, y: the map's footprint. z: from the robust ground (0.1 % quantile of z,
+  // ignoring gross low outliers) to, on airborne maps, a ceiling over the tallest structure (the
+  // 99.99 % quantile, ignoring isolated high outliers) plus S and one StepSize of room;
+  // on full-3D maps, the map's own z extent.
+  std::vector<double> zs;
+  zs.reserve(n);
+  for (const auto& p : pts) zs.push_back(p.z());
+  a.ground_z_m = quantile(zs, 0.001);
+  a.top_z_m = quantile(zs, 0.9999);
+  const Aabb& b = map.bounds();
+  a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(), opt.map_kind == MapKind::Airborne ? a.ground_z_m : b.min_m.z());
+  a.cspace.max_m = Vec3(b.max_m.x(), b.max_m.y(),
+                        opt.map_kind == MapKind::Airborne ? a.top_z_m + a.safe_distance_m + a.step_size_m : b.max_m.z());
+  if (opt.ceiling_m) a.cspace.max_m.z() = *opt.ceiling_m - map.offset().z();
+
+  a.ok = a.density_class != DensityClass::TooSparse;
+  if (!a.ok) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "surface density %.3f pts/m^2 is at or below the lower bound %.3f pts/m^2",
+                  a.density_ptsm2, opt.min_density_ptsm2);
+    a.failure = buf;
+  } else if (a.cspace.max_m.z() <= a.cspace.min_m.z()) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "ceiling %.3f m is not above the C-space floor %.3f m",
+                  a.cspace.max_m.z() + map.offset().z(), a.cspace.min_m.z() + map.offset().z());
+    a.ok = false;
+    a.failure = buf;
+  }
+  a.analysis_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return a;
+}
+
+}  // namespace torrt

@@ -1,0 +1,143 @@
+// Algorithm 4 (OUTOFRANGE, INTERP, CHECKPOINT), made certifiable: see docs/collision.md.
+#include "torrt/collision/collision_checker.hpp"
+
+#include "torrt/core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace torrt {
+
+std::string toString(PointStatus s) {
+  switch (s) {
+    case PointStatus::Free: return "free";
+    case PointStatus::OutOfRange: return "out_of_range";
+    case PointStatus::TooClose: return "too_close";
+    case PointStatus::BelowSurface: return "below_surface";
+    case PointStatus::Uncertified: return "uncertified";
+  }
+  return "unknown";
+}
+
+void CheckerOptions::validate() const {
+  if (!std::isfinite(safe_distance_m) || !(safe_distance_m > 0.0))
+    throw InvalidArgument("safe_distance_m: " + std::to_string(safe_distance_m) + " must be > 0");
+  if (!std::isfinite(min_advance_ratio) || !(min_advance_ratio > 0.0) || min_advance_ratio > 1.0)
+    throw InvalidArgument("min_advance_ratio: " + std::to_string(min_advance_ratio) + " must be in (0, 1]");
+  if (!std::isfinite(height_cell_m) || height_cell_m < 0.0)
+    throw InvalidArgument("height_cell_m: " + std::to_string(height_cell_m) + " must be >= 0");
+  if (!cspace.empty() && !(cspace.min_m.allFinite() && cspace.max_m.allFinite()))
+    throw InvalidArgument("cspace: bounds must be finite");
+}
+
+PointCheck CollisionChecker::checkPoint(const Vec3& p) const {
+  point_checks_.fetch_add(1, std::memory_order_relaxed);
+  PointCheck r;
+  if (!p.allFinite() || !cspace().contains(p)) {
+    r.status = PointStatus::OutOfRange;
+    return r;
+  }
+  r.clearance_m = clearance(p);
+  if (r.clearance_m < safeDistance()) r.status = belowSurface(p) ? PointStatus::BelowSurface : PointStatus::TooClose;
+  return r;
+}
+
+SegmentCheck CollisionChecker::checkSegment(const Vec3& a, const Vec3& b) const {
+  return checkSegment(a, -1.0, b);
+}
+
+SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b) const {
+  segment_checks_.fetch_add(1, std::memory_order_relaxed);
+  SegmentCheck r;
+  r.min_clearance_m = std::numeric_limits<double>::infinity();
+  const double s = safeDistance();
+  auto blocked = [&](const Vec3& p, double c) {
+    r.free = false;
+    r.blocked_at = p;
+    r.reason = c < s ? (belowSurface(p) ? PointStatus::BelowSurface : PointStatus::TooClose) : PointStatus::Uncertified;
+    return r;
+  };
+  // OUTOFRANGE: the C-space is a box, hence convex: both ends inside => the whole segment is.
+  for (const Vec3* p : {&a, &b}) {
+    if (!p->allFinite() || !cspace().contains(*p)) {
+      r.reason = PointStatus::OutOfRange;
+      r.blocked_at = *p;
+      return r;
+    }
+  }
+  auto query = [&](const Vec3& p) {
+    ++r.queries;
+    const double c = clearance(p);
+    r.min_clearance_m = std::min(r.min_clearance_m, c);
+    return c;
+  };
+  // Cheap rejection first: the far end is where a new edge most often hits.
+  const double cb = query(b);
+  if (cb < s) return blocked(b, cb);
+  double ca = clearance_a;
+  if (ca < 0.0) {
+    ca = query(a);
+    if (ca < s) return blocked(a, ca);
+  } else {
+    r.min_clearance_m = std::min(r.min_clearance_m, ca);
+  }
+  const Vec3 d = b - a;
+  const double len = d.norm();
+  if (len == 0.0) {
+    r.free = true;
+    return r;
+  }
+  const Vec3 u = d / len;
+  // A free point with clearance c certifies the ball of radius c - S around it (the distance to
+  // the obstacle set is 1-Lipschitz). March from both ends until the certified intervals meet.
+  double t_lo = 0.0, t_hi = len;  // query positions
+  double c_lo = ca, c_hi = cb;
+  bool from_lo = true;
+  while (t_lo + (c_lo - s) < t_hi - (c_hi - s)) {
+    if (from_lo) {
+      const double adv = c_lo - s;
+      if (adv < min_advance_m_) return blocked(a + u * t_lo, c_lo);
+      t_lo += adv;
+      c_lo = query(a + u * t_lo);
+      if (c_lo < s) return blocked(a + u * t_lo, c_lo);
+    } else {
+      const double adv = c_hi - s;
+      if (adv < min_advance_m_) return blocked(a + u * t_hi, c_hi);
+      t_hi -= adv;
+      c_hi = query(a + u * t_hi);
+      if (c_hi < s) return blocked(a + u * t_hi, c_hi);
+    }
+    from_lo = !from_lo;
+  }
+  r.free = true;
+  return r;
+}
+
+QueryCounters CollisionChecker::counters() const {
+  QueryCounters c;
+  c.point_checks = point_checks_.load(std::memory_order_relaxed);
+  c.segment_checks = segment_checks_.load(std::memory_order_relaxed);
+  c.clearance_queries = clearance_queries_.load(std::memory_order_relaxed);
+  return c;
+}
+
+void CollisionChecker::resetCounters() const {
+  point_checks_ = 0;
+  segment_checks_ = 0;
+  clearance_queries_ = 0;
+}
+
+double pathMinClearance(const CollisionChecker& checker, const Path& path, double spacing_m) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    best = std::min(best, checker.clearance(path[i]));
+    if (i + 1 == path.size()) break;
+    const double len = (path[i + 1] - path[i]).norm();
+    const int n = static_cast<int>(std::ceil(len / spacing_m));
+    for (int k = 1; k < n; ++k) best = std::min(best, checker.clearance(path[i] + (path[i + 1] - path[i]) * (double(k) / n)));
+  }
+  return best;
+}
+
+}  // namespace torrt

@@ -1,0 +1,222 @@
+#include "torrt/map/point_cloud_map.hpp"
+
+#include "torrt/core/error.hpp"
+
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+namespace torrt {
+
+std::string toString(MapKind kind) { return kind == MapKind::Airborne ? "airborne" : "full3d"; }
+
+MapKind parseMapKind(const std::string& text, const std::string& field) {
+  if (text == "airborne") return MapKind::Airborne;
+  if (text == "full3d") return MapKind::Full3d;
+  throw InvalidArgument(field + ": '" + text + "' is not a map kind (expected airborne or full3d)");
+}
+
+void CleaningOptions::validate() const {
+  if (outlier_neighbours < 1 || outlier_neighbours > 1000)
+    throw InvalidArgument("outlier_neighbours: " + std::to_string(outlier_neighbours) + " is outside [1, 1000]");
+  if (!(outlier_std_ratio > 0.0) || !std::isfinite(outlier_std_ratio))
+    throw InvalidArgument("outlier_std_ratio: " + std::to_string(outlier_std_ratio) + " must be > 0");
+  if (!(voxel_size_m >= 0.0) || !std::isfinite(voxel_size_m))
+    throw InvalidArgument("voxel_size_m: " + std::to_string(voxel_size_m) + " must be >= 0");
+}
+
+struct PointCloudMap::Impl {
+  std::vector<Vec3f> points;
+  Aabb bounds;
+  Vec3 offset{Vec3::Zero()};
+  CleaningReport report;
+  std::string source;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree{false};  // unsorted results are enough for k=1 and counts
+};
+
+namespace {
+
+// A round offset for clouds in absolute projected coordinates: float keeps ~7 digits, so
+// coordinates beyond 1e5 m would lose centimetres (UTM northings: half a metre).
+Vec3 chooseOffset(const std::vector<Vec3>& pts) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  Vec3 off = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    if (std::max(std::abs(lo[a]), std::abs(hi[a])) > 1e5) off[a] = std::floor(lo[a] / 1000.0) * 1000.0;
+  }
+  return off;
+}
+
+struct FloatKeyHash {
+  std::size_t operator()(const Vec3f& p) const {
+    std::uint32_t b[3];
+    std::memcpy(b, p.data(), sizeof b);
+    std::uint64_t h = b[0] * 0x9E3779B97F4A7C15ULL;
+    h ^= b[1] + 0x7F4A7C159E3779B9ULL + (h << 6) + (h >> 2);
+    h ^= b[2] + 0x94D049BB133111EBULL + (h << 6) + (h >> 2);
+    return static_cast<std::size_t>(h);
+  }
+};
+
+std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) {
+  struct Acc { Eigen::Vector3d sum{Eigen::Vector3d::Zero()}; std::size_t n = 0; std::size_t order = 0; };
+  std::unordered_map<std::uint64_t, Acc> cells;
+  cells.reserve(pts.size());
+  for (const auto& p : pts) {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x() / voxel)) & 0x1FFFFF;
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y() / voxel)) & 0x1FFFFF;
+    const auto iz = static_cast<std::int64_t>(std::floor(p.z() / voxel)) & 0x1FFFFF;
+    const std::uint64_t key = (static_cast<std::uint64_t>(ix) << 42) | (static_cast<std::uint64_t>(iy) << 21) |
+                              static_cast<std::uint64_t>(iz);
+    auto [it, inserted] = cells.try_emplace(key);
+    if (inserted) it->second.order = cells.size();
+    it->second.sum += p.cast<double>();
+    ++it->second.n;
+  }
+  // Deterministic output order: first appearance of each voxel.
+  std::vector<std::pair<std::size_t, Vec3f>> out;
+  out.reserve(cells.size());
+  for (const auto& [k, a] : cells) out.emplace_back(a.order, (a.sum / double(a.n)).cast<float>());
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Vec3f> res;
+  res.reserve(out.size());
+  for (const auto& o : out) res.push_back(o.second);
+  return res;
+}
+
+}  // namespace
+
+PointCloudMap::PointCloudMap(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PointCloudMap::~PointCloudMap() = default;
+
+MapPtr PointCloudMap::fromPoints(const std::vector<Vec3f>& points_file, const CleaningOptions& options,
+                                 std::string source_name) {
+  std::vector<Vec3> pts;
+  pts.reserve(points_file.size());
+  for (const auto& p : points_file) pts.push_back(p.cast<double>());
+  return fromPoints(std::move(pts), options, std::move(source_name), 0);
+}
+
+MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOptions& options,
+                                 std::string source_name, std::size_t non_finite_dropped) {
+  options.validate();
+  auto impl = std::make_unique<Impl>();
+  impl->source = std::move(source_name);
+  CleaningReport& rep = impl->report;
+  rep.non_finite_dropped = non_finite_dropped;
+  // Non-finite points never reach the index.
+  const auto finite_end = std::remove_if(points_file.begin(), points_file.end(),
+                                         [](const Vec3& p) { return !p.allFinite(); });
+  rep.non_finite_dropped += static_cast<std::size_t>(points_file.end() - finite_end);
+  points_file.erase(finite_end, points_file.end());
+  rep.points_read = points_file.size() + rep.non_finite_dropped;
+  if (points_file.empty())
+    throw MapError(impl->source + ": no usable points (" + std::to_string(rep.non_finite_dropped) +
+                   " non-finite dropped)");
+
+  impl->offset = chooseOffset(points_file);
+  std::vector<Vec3f> pts;
+  pts.reserve(points_file.size());
+  for (const auto& p : points_file) pts.push_back((p - impl->offset).cast<float>());
+  std::vector<Vec3>().swap(points_file);
+
+  if (options.drop_duplicates) {
+    // Keep the first of each exact duplicate, preserving the file order of the rest.
+    std::unordered_map<Vec3f, char, FloatKeyHash> seen;
+    seen.reserve(pts.size());
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (seen.emplace(pts[i], 0).second) pts[w++] = pts[i];
+    }
+    rep.duplicates_dropped = pts.size() - w;
+    pts.resize(w);
+  }
+  if (options.voxel_size_m > 0.0) {
+    const std::size_t before = pts.size();
+    pts = voxelDownsample(pts, options.voxel_size_m);
+    rep.voxel_merged = before - pts.size();
+  }
+
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) (*cloud)[i] = pcl::PointXYZ(pts[i].x(), pts[i].y(), pts[i].z());
+
+  if (options.remove_outliers && pts.size() > static_cast<std::size_t>(options.outlier_neighbours) + 1) {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(cloud);
+    sor.setMeanK(options.outlier_neighbours);
+    sor.setStddevMulThresh(options.outlier_std_ratio);
+    auto kept = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    sor.filter(*kept);
+    rep.outliers_dropped = cloud->size() - kept->size();
+    cloud = kept;
+    pts.resize(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) pts[i] = Vec3f((*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z);
+  }
+  if (pts.empty()) throw MapError(impl->source + ": no usable points left after cleaning");
+
+  rep.points_kept = pts.size();
+  for (const auto& p : pts) impl->bounds.extend(p.cast<double>());
+  impl->points = std::move(pts);
+  impl->cloud = cloud;
+  impl->tree.setInputCloud(cloud);
+  return MapPtr(new PointCloudMap(std::move(impl)));
+}
+
+std::size_t PointCloudMap::size() const { return impl_->points.size(); }
+const std::vector<Vec3f>& PointCloudMap::points() const { return impl_->points; }
+const Aabb& PointCloudMap::bounds() const { return impl_->bounds; }
+const Vec3& PointCloudMap::offset() const { return impl_->offset; }
+const CleaningReport& PointCloudMap::cleaning() const { return impl_->report; }
+const std::string& PointCloudMap::source() const { return impl_->source; }
+
+double PointCloudMap::nearestDistance(const Vec3& p, std::size_t* index) const {
+  pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  pcl::Indices idx(1);
+  std::vector<float> d2(1);
+  if (impl_->tree.nearestKSearch(q, 1, idx, d2) < 1) return std::numeric_limits<double>::infinity();
+  if (index) *index = static_cast<std::size_t>(idx[0]);
+  // Recompute in double: FLANN's float distance is only used to find the point.
+  return (impl_->points[static_cast<std::size_t>(idx[0])].cast<double>() - p).norm();
+}
+
+void PointCloudMap::knn(const Vec3& p, int k, std::vector<int>& indices, std::vector<float>& sq_dists) const {
+  pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  pcl::KdTreeFLANN<pcl::PointXYZ> const& tree = impl_->tree;
+  pcl::Indices idx;
+  tree.nearestKSearch(q, k, idx, sq_dists);
+  indices.assign(idx.begin(), idx.end());
+  // nearestKSearch on an unsorted tree may return unsorted results: sort nearest first.
+  std::vector<std::size_t> order(indices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sq_dists[a] < sq_dists[b]; });
+  std::vector<int> i2(indices.size());
+  std::vector<float> d2(indices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    i2[i] = indices[order[i]];
+    d2[i] = sq_dists[order[i]];
+  }
+  indices.swap(i2);
+  sq_dists.swap(d2);
+}
+
+std::size_t PointCloudMap::radiusCount(const Vec3& p, double radius_m) const {
+  pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  pcl::Indices idx;
+  std::vector<float> d2;
+  return static_cast<std::size_t>(impl_->tree.radiusSearch(q, radius_m, idx, d2));
+}
+
+}  // namespace torrt

@@ -1,0 +1,45 @@
+# One GoogleTest binary per module: every directory test/<module>/ with .cpp files becomes
+# test_<module>. test/support/ holds oracles and fixtures shared by all of them.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(TORRT_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/maps" CACHE PATH
+    "Real maps for the regression tests (overridden at run time by $TORRT_DATA_DIR)")
+
+file(GLOB TORRT_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(torrt_test_support STATIC ${TORRT_TEST_SUPPORT})
+target_link_libraries(torrt_test_support PUBLIC torrt::torrt GTest::gtest)
+target_include_directories(torrt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(torrt_test_support PUBLIC
+  TORRT_DATA_DIR_DEFAULT="${TORRT_DATA_DIR_DEFAULT}"
+  TORRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TORRT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+torrt_set_warnings(torrt_test_support)
+
+file(GLOB TORRT_TEST_MODULES LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${TORRT_TEST_MODULES})
+  get_filename_component(module ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR module STREQUAL "support" OR module STREQUAL "consumer")
+    continue()
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  add_executable(test_${module} ${srcs})
+  target_link_libraries(test_${module} PRIVATE torrt_test_support GTest::gtest_main)
+  torrt_set_warnings(test_${module})
+  if(TARGET torrt_plan)
+    add_dependencies(test_${module} torrt_plan)
+  endif()
+  if(TARGET torrt_fly)
+    add_dependencies(test_${module} torrt_fly)
+  endif()
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# A tiny consumer project built against the installed package (find_package(torrt CONFIG)).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${PROJECT_BINARY_DIR}/install_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
