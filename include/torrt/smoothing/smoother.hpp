@@ -1,0 +1,100 @@
+#pragma once
+// The smoothing stage of the pipeline (issue 3): RRT path in, certified time-parameterised
+// trajectory out. The one entry point the CLI calls is smoothPath(); see docs/smoothing.md.
+//
+//   kind      waypoints (path.csv)          trajectory (trajectory.csv)
+//   none      the RRT path as given         rest-to-rest trapezoid per segment
+//   shortcut  densified + shortcut path     rest-to-rest trapezoid per segment
+//   bspline   densified + shortcut path     cubic B-spline, repaired, certified, time-scaled
+//   minsnap   shortcut path (+ insertions)  degree-7 min-snap, Ceres times, repaired, certified
+//
+// Never unsafe: a trajectory is returned only if clearance >= S is certified along the whole
+// continuous curve (polyline: by checkSegment; curves: certifyTrajectory). If the repair loop
+// gives up, status is RepairFailed and the trajectory is the certified polyline fallback.
+#include "torrt/collision/collision_checker.hpp"
+#include "torrt/core/types.hpp"
+#include "torrt/io/json.hpp"
+#include "torrt/smoothing/certify.hpp"
+#include "torrt/smoothing/trajectory.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace torrt {
+
+enum class SmootherKind { None, Shortcut, BSpline, MinSnap };
+std::string toString(SmootherKind kind);
+/// Parses "none|shortcut|bspline|minsnap"; throws InvalidArgument naming `field` otherwise.
+SmootherKind parseSmootherKind(const std::string& text, const std::string& field = "smoother");
+
+enum class SmoothingStatus {
+  Ok,
+  RepairFailed,       ///< the curve could not be certified within max_repairs: polyline fallback returned
+  LimitsUnreachable,  ///< meeting the limits needs a duration above max_duration_s: no trajectory
+  InputUnsafe,        ///< a segment of the input path is not certified free: no trajectory
+};
+std::string toString(SmoothingStatus status);
+
+struct SmoothingOptions {
+  SmootherKind kind = SmootherKind::MinSnap;
+  double max_speed_mps = 5.0;                     ///< limit on |v|
+  double max_accel_mps2 = 3.0;                    ///< limit on |a|
+  std::optional<double> max_vertical_speed_mps;   ///< optional limit on |v_z|
+  std::optional<double> max_vertical_accel_mps2;  ///< optional limit on |a_z|
+  double sample_rate_hz = 100.0;                  ///< trajectory.csv rate (used by the writer, echoed)
+  YawMode yaw_mode = YawMode::FaceVelocity;
+  double fixed_yaw_rad = 0.0;                     ///< yaw for YawMode::Fixed (and purely vertical motion)
+  std::uint64_t seed = 1;                         ///< seed of the randomised shortcuts
+  int max_repairs = 64;                           ///< corner-cutting repairs before giving up
+  double densify_spacing_m = 0.0;                 ///< up-sampling step before shortcutting; 0 = S / 2
+  double shortcut_margin_m = -1.0;                ///< extra clearance a shortcut keeps beyond S; < 0 = 0.25 S
+  int shortcut_iterations = 200;                  ///< randomised shortcut attempts
+  double bspline_spacing_m = 0.0;                 ///< B-spline control point spacing; 0 = S
+  bool optimise_times = true;                     ///< min-snap: Ceres time allocation (else trapezoid times)
+  int max_time_iterations = 50;                   ///< min-snap: L-BFGS iteration budget per solve
+  double max_duration_s = 36000.0;                ///< above this the limits are called unreachable
+  void validate() const;                          ///< throws InvalidArgument naming the bad field and value
+  KinematicLimits limits() const;
+};
+
+struct SmoothingResult {
+  SmoothingStatus status = SmoothingStatus::InputUnsafe;
+  SmootherKind kind = SmootherKind::MinSnap;  ///< requested smoother
+  Path waypoints;                    ///< the (shortcut) waypoint path; path.csv is written from this
+  Trajectory trajectory;             ///< empty for LimitsUnreachable / InputUnsafe
+  bool fallback_used = false;        ///< trajectory is the polyline fallback (RepairFailed)
+  bool certified = false;            ///< clearance >= S certified along the whole trajectory
+  double length_before_m = 0.0;      ///< input (RRT) path
+  double length_after_m = 0.0;       ///< waypoint path after shortcutting / insertions
+  double duration_s = 0.0;
+  double trajectory_length_m = 0.0;  ///< arc length of the trajectory
+  double max_speed_mps = 0.0;        ///< certified bound (within 1e-4 relative) of the largest |v|
+  double max_accel_mps2 = 0.0;       ///< certified bound of the largest |a|
+  double max_vertical_speed_mps = 0.0;
+  double max_vertical_accel_mps2 = 0.0;
+  double min_clearance_m = 0.0;      ///< smallest certified clearance at the certification queries
+  int solver_iterations = 0;         ///< Ceres L-BFGS iterations (all solves)
+  bool solver_converged = true;      ///< every time allocation reported convergence
+  int repairs = 0;                   ///< waypoints inserted / control points tightened
+  std::size_t greedy_shortcuts = 0;
+  std::size_t random_shortcuts = 0;
+  std::uint64_t clearance_queries = 0;
+  double smoothing_time_s = 0.0;     ///< wall time of smoothPath (the only non-deterministic field)
+  std::uint64_t seed = 0;
+  std::string message;               ///< one line: what happened
+  bool ok() const { return status == SmoothingStatus::Ok; }
+};
+
+/// The pipeline: validates options (throws InvalidArgument), needs >= 2 waypoints (throws
+/// InvalidArgument otherwise), shortcuts (unless kind None), then builds, repairs and certifies
+/// the trajectory of the requested kind. Deterministic for a given input, checker and seed.
+SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker, const SmoothingOptions& options);
+
+/// For plan.json: the smoother and every option ("smoother": {...}).
+Json toJson(const SmoothingOptions& options);
+/// For plan.json: status, lengths, duration, largest speed/accel, clearance, solver numbers.
+Json toJson(const SmoothingResult& result);
+
+}  // namespace torrt
