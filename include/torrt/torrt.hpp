@@ -12,3 +12,4 @@
 #include "torrt/map/scene_generator.hpp"
 #include "torrt/planner/planner.hpp"
 #include "torrt/planner/target_rrt.hpp"
+#include "torrt/planner/grid_search.hpp"

@@ -116,12 +116,13 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
     a.spacing.p99_m = quantile(nn_d, 0.99);
   }
 
-  // SA: StepSize from the spacing. The safe distance S must exceed the gaps of a sampled surface
-  // (or a path could slip through a roof between its points): S >= 2 x p99 spacing, and at least
-  // kMinSafeM for a real vehicle (arm span + tracking error). StepSize = S / ratio (eq. 1).
-  constexpr double kMinSafeM = 1.5;
+  // SA: StepSize from the spacing. A ball of radius S can slip through a sampled surface whose
+  // gaps exceed ~sqrt(2) S, so S >= 1.5 x p99 spacing keeps roofs and walls closed. S is never
+  // below a floor: outdoors (airborne) the paper's 3 m (GNSS error + arm span + tracking error);
+  // indoors / voxel maps (full3d) 0.5 m. StepSize = S / ratio (eq. 1: S = 0.6 x StepSize).
+  const double floor_m = opt.map_kind == MapKind::Airborne ? 3.0 : 0.5;
   constexpr double kMaxSafeM = 30.0;
-  const double s_from_spacing = std::clamp(2.0 * a.spacing.p99_m, kMinSafeM, kMaxSafeM);
+  const double s_from_spacing = std::clamp(1.5 * a.spacing.p99_m, floor_m, kMaxSafeM);
   if (opt.step_size_m) {
     a.step_size_m = *opt.step_size_m;
     a.safe_distance_m = opt.safe_distance_m ? *opt.safe_distance_m : opt.safe_ratio * a.step_size_m;
@@ -143,7 +144,9 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   a.ground_z_m = quantile(zs, 0.001);
   a.top_z_m = quantile(zs, 0.9999);
   const Aabb& b = map.bounds();
-  a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(), opt.map_kind == MapKind::Airborne ? a.ground_z_m : b.min_m.z());
+  // On airborne maps nothing within S of the ground is free: the floor starts there.
+  a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(),
+                        opt.map_kind == MapKind::Airborne ? a.ground_z_m + a.safe_distance_m : b.min_m.z());
   a.cspace.max_m = Vec3(b.max_m.x(), b.max_m.y(),
                         opt.map_kind == MapKind::Airborne ? a.top_z_m + a.safe_distance_m + a.step_size_m : b.max_m.z());
   if (opt.ceiling_m) a.cspace.max_m.z() = *opt.ceiling_m - map.offset().z();

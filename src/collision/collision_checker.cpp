@@ -74,6 +74,7 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   };
   // Cheap rejection first: the far end is where a new edge most often hits.
   const double cb = query(b);
+  r.end_clearance_m = cb;
   if (cb < s) return blocked(b, cb);
   double ca = clearance_a;
   if (ca < 0.0) {

@@ -55,6 +55,7 @@ void RrtOptions::validate() const {
   if (!std::isfinite(goal_bias) || goal_bias < 0.0 || goal_bias > 1.0) bad("goal_bias", goal_bias, "must be in [0, 1]");
   if (!std::isfinite(max_time_s) || !(max_time_s > 0.0)) bad("max_time_s", max_time_s, "must be > 0");
   if (max_iterations == 0) bad("max_iterations", 0, "must be > 0");
+  if (greedy_steps < 1) bad("greedy_steps", greedy_steps, "must be >= 1");
 }
 
 TargetRrt::TargetRrt(CheckerPtr checker, RrtOptions options) : checker_(std::move(checker)), options_(options) {
@@ -145,21 +146,27 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
       extractPath(nearest);
       return finish(PlanStatus::Solved);
     }
-    // STEER: one StepSize toward the sample.
-    const Node& nn = tree[static_cast<std::size_t>(nearest)];
-    const Vec3 dir = x - nn.p;
-    const double dist = dir.norm();
-    if (dist < 1e-9) continue;
-    const Vec3 x_new = dist > step ? Vec3(nn.p + dir * (step / dist)) : x;
-    const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new);
-    res.collision_queries += sc.queries;
-    if (!sc.free) continue;
-    ++res.collision_queries;
-    tree.push_back({x_new, nearest, cc.clearance(x_new)});
-    // FLAG: within one StepSize of the target, then the exact final connection.
-    if ((x_new - goal).norm() < step && tryConnect(static_cast<int>(tree.size()) - 1)) {
-      extractPath(static_cast<int>(tree.size()) - 1);
-      return finish(PlanStatus::Solved);
+    // STEER: one StepSize toward the sample; toward the target, keep stepping while the way is
+    // free (the target-oriented greedy extension), so that open stretches cost one iteration.
+    int from = nearest;
+    const int max_steps = to_target ? options_.greedy_steps : 1;
+    for (int k = 0; k < max_steps; ++k) {
+      const Node nn = tree[static_cast<std::size_t>(from)];
+      const Vec3 dir = x - nn.p;
+      const double dist = dir.norm();
+      if (dist < 1e-9) break;
+      const Vec3 x_new = dist > step ? Vec3(nn.p + dir * (step / dist)) : x;
+      const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new);
+      res.collision_queries += sc.queries;
+      if (!sc.free) break;
+      tree.push_back({x_new, from, sc.end_clearance_m});
+      from = static_cast<int>(tree.size()) - 1;
+      // FLAG: within one StepSize of the target, then the exact final connection.
+      if ((x_new - goal).norm() < step && tryConnect(from)) {
+        extractPath(from);
+        return finish(PlanStatus::Solved);
+      }
+      if (dist <= step) break;
     }
   }
   res.tree_size = tree.size();

@@ -22,7 +22,18 @@ double bruteClearance(const std::vector<Vec3f>& points, MapKind kind, const Vec3
   return std::sqrt(best);
 }
 
-double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const Path& path, double spacing_m) {
+double bruteMinClearance(const std::vector<Vec3f>& all_points, MapKind kind, const Path& path, double spacing_m,
+                         double cap_m) {
+  Aabb box;
+  for (const auto& p : path) box.extend(p);
+  std::vector<Vec3f> points;
+  for (const auto& q : all_points) {
+    const bool near_xy = q.x() >= box.min_m.x() - cap_m && q.x() <= box.max_m.x() + cap_m &&
+                         q.y() >= box.min_m.y() - cap_m && q.y() <= box.max_m.y() + cap_m;
+    const bool near_z = q.z() <= box.max_m.z() + cap_m &&
+                        (kind == MapKind::Airborne || q.z() >= box.min_m.z() - cap_m);  // columns reach down
+    if (near_xy && near_z) points.push_back(q);
+  }
   std::vector<Vec3> samples;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const double len = (path[i + 1] - path[i]).norm();
@@ -41,7 +52,32 @@ double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const P
     });
   }
   for (auto& th : threads) th.join();
-  return *std::min_element(best.begin(), best.end());
+  return std::min(cap_m, *std::min_element(best.begin(), best.end()));
 }
 
+}  // namespace torrt::test
+
+#include "support/data.hpp"
+#include "torrt/io/map_io.hpp"
+#include "torrt/map/scene_generator.hpp"
+
+#include <map>
+#include <mutex>
+
+namespace torrt::test {
+MapPtr campusMap() {
+  static MapPtr m = PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName);
+  return m;
+}
+MapPtr realMap(const std::string& name) {
+  static std::mutex mu;
+  static std::map<std::string, MapPtr> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  const std::string f = dataFile(name);
+  MapPtr m = f.empty() ? nullptr : loadMap(f);
+  cache[name] = m;
+  return m;
+}
 }  // namespace torrt::test

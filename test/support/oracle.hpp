@@ -12,7 +12,16 @@ namespace torrt::test {
 double bruteClearance(const std::vector<Vec3f>& points, MapKind kind, const Vec3& p);
 
 /// Minimum brute-force clearance along a polyline, sampled every `spacing_m` (and at vertices).
-/// Multi-threaded over samples; only points within reach of the polyline's box are scanned.
-double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const Path& path, double spacing_m);
+/// Multi-threaded over samples. Only points that can come within `cap_m` of the polyline's box
+/// are scanned (a plain box filter), so the answer is exact when below cap_m and cap_m otherwise.
+double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const Path& path, double spacing_m,
+                         double cap_m = 1e9);
 
+}  // namespace torrt::test
+
+namespace torrt::test {
+/// The paper-adapted campus map (generated once per process, shared).
+MapPtr campusMap();
+/// A real map loaded once per process by file name in the data folder (nullptr if absent).
+MapPtr realMap(const std::string& name);
 }  // namespace torrt::test

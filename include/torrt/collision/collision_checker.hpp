@@ -39,6 +39,7 @@ struct SegmentCheck {
   PointStatus reason = PointStatus::Free;  ///< why it is not free
   Vec3 blocked_at{Vec3::Zero()};           ///< first query point found blocked (when !free)
   double min_clearance_m = 0.0;            ///< smallest clearance among the query points made
+  double end_clearance_m = 0.0;            ///< clearance at b (when the check got that far)
   std::uint64_t queries = 0;               ///< clearance queries this check made
 };
 

@@ -1,0 +1,180 @@
+// Loaders: every format, and every rejection with a message that names the file and the problem.
+#include "support/data.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/io/json.hpp"
+#include "torrt/io/map_io.hpp"
+#include "torrt/io/files.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+using namespace torrt;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string writeFile(const std::string& dir, const std::string& name, const std::string& content) {
+  const std::string p = (fs::path(dir) / name).string();
+  std::ofstream(p, std::ios::binary) << content;
+  return p;
+}
+
+std::string plyBinary(const std::vector<Vec3f>& pts, bool big_endian, long claimed = -1) {
+  std::string h = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\ncomment test\nelement vertex " + std::to_string(claimed >= 0 ? claimed : long(pts.size())) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar intensity\nend_header\n";
+  for (const auto& p : pts) {
+    for (int a = 0; a < 3; ++a) {
+      float f = p[a];
+      char b[4];
+      std::memcpy(b, &f, 4);
+      if (big_endian) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+      h.append(b, 4);
+    }
+    h.push_back(7);
+  }
+  return h;
+}
+
+std::vector<Vec3f> somePoints() { return {{0, 0, 0}, {1, 2, 3}, {-4.5f, 2.25f, 10}, {100, 200, 30}}; }
+
+void expectPoints(const RawCloud& c, const std::vector<Vec3f>& want) {
+  ASSERT_EQ(c.points.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_LT((c.points[i] - want[i].cast<double>()).norm(), 1e-5) << i;
+}
+
+// The message must name the file and contain `what`.
+void expectIoError(const std::string& path, const std::string& what) {
+  try {
+    readPointCloudFile(path);
+    FAIL() << "no error for " << path;
+  } catch (const IoError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+  }
+}
+
+class MapIo : public ::testing::Test {
+ protected:
+  std::string dir = test::tempDir("io");
+};
+
+}  // namespace
+
+TEST_F(MapIo, PlyBinaryLittleAndBigEndian) {
+  expectPoints(readPointCloudFile(writeFile(dir, "le.ply", plyBinary(somePoints(), false))), somePoints());
+  expectPoints(readPointCloudFile(writeFile(dir, "be.ply", plyBinary(somePoints(), true))), somePoints());
+}
+
+TEST_F(MapIo, PlyAscii) {
+  std::string s = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const auto& p : somePoints()) s += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  const RawCloud c = readPointCloudFile(writeFile(dir, "a.PLY", s));
+  expectPoints(c, somePoints());
+  EXPECT_EQ(c.format, "ply-ascii");
+}
+
+TEST_F(MapIo, PcdAsciiAndBinary) {
+  std::string head = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\n"
+                     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
+  std::string ascii = head + "DATA ascii\n";
+  for (const auto& p : somePoints()) ascii += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  expectPoints(readPointCloudFile(writeFile(dir, "a.pcd", ascii)), somePoints());
+  std::string bin = head + "DATA binary\n";
+  for (const auto& p : somePoints()) bin.append(reinterpret_cast<const char*>(p.data()), 12);
+  expectPoints(readPointCloudFile(writeFile(dir, "b.pcd", bin)), somePoints());
+}
+
+TEST_F(MapIo, PcdBinaryCompressedRealMap) {
+  TORRT_REQUIRE_REAL_MAPS();
+  const RawCloud c = readPointCloudFile(test::dataFile("CSite3_orig-utm.pcd"));
+  EXPECT_EQ(c.format, "pcd-binary_compressed");
+  EXPECT_EQ(c.points.size() + c.non_finite_dropped, 377028u);
+}
+
+TEST_F(MapIo, XyzVariants) {
+  expectPoints(readPointCloudFile(writeFile(dir, "w.xyz", "0 0 0\n1\t2 3\n-4.5 2.25 10 99\n100 200 30\n")), somePoints());
+  expectPoints(readPointCloudFile(writeFile(dir, "c.csv", "x,y,z\n0,0,0\n1,2,3\n# comment\n-4.5,2.25,10\n\n100,200,30\r\n")),
+               somePoints());
+}
+
+TEST_F(MapIo, NonFiniteDroppedAndCounted) {
+  const RawCloud c = readPointCloudFile(writeFile(dir, "n.xyz", "0 0 0\nnan 1 2\n1 2 3\ninf 0 0\n1e999 0 0\n"));
+  EXPECT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.non_finite_dropped, 3u);
+  std::vector<Vec3f> pts = somePoints();
+  pts[1].x() = std::nanf("");
+  const RawCloud p = readPointCloudFile(writeFile(dir, "n.ply", plyBinary(pts, false)));
+  EXPECT_EQ(p.points.size(), 3u);
+  EXPECT_EQ(p.non_finite_dropped, 1u);
+}
+
+TEST_F(MapIo, Rejections) {
+  expectIoError((fs::path(dir) / "missing.ply").string(), "no such file");
+  expectIoError(dir, "is a directory");
+  expectIoError(writeFile(dir, "m.obj", "v 1 2 3\n"), "unknown extension");
+  expectIoError(writeFile(dir, "e.ply", ""), "empty file");
+  const std::string full = plyBinary(somePoints(), false);
+  expectIoError(writeFile(dir, "t.ply", full.substr(0, full.size() - 5)), "truncated");
+  expectIoError(writeFile(dir, "huge.ply", plyBinary(somePoints(), false, 1000000000000L)), "vertex");
+  expectIoError(writeFile(dir, "nohdr.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"), "end_header");
+  expectIoError(writeFile(dir, "noz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"),
+                "'z'");
+  expectIoError(writeFile(dir, "garbage.ply", std::string("\x7f\x45LF\x01\x02\x03", 7)), "not a PLY file");
+  expectIoError(writeFile(dir, "bad.xyz", "1 2 3\n4 five 6\n"), "line 2");
+  expectIoError(writeFile(dir, "bad2.xyz", "1 2 3\n4 5 6 abc\n"), "non-numeric");
+  const std::string pcd_head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n";
+  expectIoError(writeFile(dir, "t.pcd", pcd_head + std::string(100, '\0')), "truncated");
+  expectIoError(writeFile(dir, "huge.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000000\n"
+                                           "HEIGHT 1\nPOINTS 1000000000000\nDATA ascii\n1 2 3\n"), "POINTS");
+  expectIoError(writeFile(dir, "nox.pcd", "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                                          "POINTS 1\nDATA ascii\n1 2 3\n"), "'x'");
+  expectIoError(writeFile(dir, "short.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                                            "POINTS 3\nDATA ascii\n1 2 3\n"), "truncated");
+}
+
+TEST_F(MapIo, OnlyNonFiniteIsAMapError) {
+  const std::string p = writeFile(dir, "nan.xyz", "nan nan nan\ninf 1 1\n");
+  EXPECT_THROW(loadMap(p), MapError);
+}
+
+TEST_F(MapIo, Warframe3dmap) {
+  const RawCloud c = readPointCloudFile(writeFile(dir, "w.3dmap", "voxel 10 10 10\n1 2 3\n4 5 6\n"));
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.points[1], Vec3(4, 5, 6));
+  expectIoError(writeFile(dir, "w2.3dmap", "voxel 10 10 10\n1 2 30\n"), "outside the grid");
+}
+
+TEST_F(MapIo, EveryRealMapLoads) {
+  TORRT_REQUIRE_REAL_MAPS();
+  for (const char* f : {"ahn3_delft_merged.ply", "TO_core_last_zoom.ply", "CSite3_orig-utm.pcd", "CSite1_red1-utm.pcd",
+                        "autzen_trim.ply", "warframe/A1.3dmap", "warframe/BC1.3dmap", "warframe/DA1.3dmap",
+                        "warframe/Complex.3dmap", "warframe/Simple.3dmap"}) {
+    const MapPtr m = loadMap(test::dataFile(f));
+    EXPECT_GT(m->size(), 500u) << f;
+  }
+}
+
+TEST_F(MapIo, OutputSetWritesAllOrNothing) {
+  OutputSet out((fs::path(dir) / "o").string());
+  out.add("a.txt", "hello");
+  out.add("b.txt", "world");
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "o" / "a.txt"));
+  out.commit();
+  EXPECT_EQ(readTextFile((fs::path(dir) / "o" / "b.txt").string()), "world");
+  OutputSet bad(writeFile(dir, "afile", "x"));  // a file where the directory should be
+  bad.add("c.txt", "x");
+  EXPECT_THROW(bad.commit(), IoError);
+}
+
+TEST(Json, OrderedDeterministicAndEscaped) {
+  Json j = Json::object();
+  j.set("b", 1).set("a", 0.1).set("s", "q\"\n").set("nan", std::nan("")).set("v", Json::array({1.5, 2.0}));
+  EXPECT_EQ(j.dump(), "{\n  \"b\": 1,\n  \"a\": 0.1,\n  \"s\": \"q\\\"\\n\",\n  \"nan\": null,\n  \"v\": [1.5, 2]\n}\n");
+}
