@@ -1,0 +1,349 @@
+// torrt_fly: trajectory.csv -> closed-loop quadrotor simulation (paper section 6) -> flight files.
+// Thin: parse, call the library, write. See docs/flight.md for the model, outputs and exit codes.
+#include "common/cli.hpp"
+
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/collision/collision_checker.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/io/files.hpp"
+#include "torrt/io/flight_log.hpp"
+#include "torrt/io/json.hpp"
+#include "torrt/io/map_io.hpp"
+#include "torrt/io/trajectory_reader.hpp"
+#include "torrt/sim/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+using namespace torrt;
+using namespace torrt::cli;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "usage: torrt_fly --trajectory FILE|DIR [options]\n"
+    "Flies a trajectory (trajectory.csv, or a torrt_plan output directory containing one) with a\n"
+    "simulated ~1 kg quadrotor: cascaded controller (paper eqs. 8-11) at --rate Hz, rigid-body\n"
+    "dynamics integrated by SUNDIALS CVODE. Writes flight.csv, flight.json and SVG plots.\n"
+    "Exit codes: 0 ok, 2 bad arguments, 3 file error, 4 flight failed (diverged, integrator\n"
+    "failure, or with --map: the flown path came closer than the safe distance).\n\n"
+    "options:\n";
+
+std::vector<FlagSpec> flags() {
+  return {
+      {"trajectory", "FILE", "trajectory.csv, or a directory containing it (required)"},
+      {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules"},
+      {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
+      {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
+      {"wind", "VX,VY,VZ", "constant wind [m/s], world ENU (default 0,0,0)"},
+      {"gust-intensity", "M/S", "gust standard deviation per axis [m/s] (default 0: no gusts)"},
+      {"gust-time-constant", "S", "gust correlation time L/V [s] (default 1)"},
+      {"seed", "N", "seed of gusts and sensor noise (default 1); also the map-analysis seed"},
+      {"out", "DIR", "output directory (default: the trajectory's directory)"},
+      {"rate", "HZ", "controller rate (zero-order hold between ticks) (default 500)"},
+      {"log-rate", "HZ", "rows per second in flight.csv (default 100; metrics use every tick)"},
+      {"settle-time", "S", "hover at the last point after the trajectory ends [s] (default 2)"},
+      {"integrator", "M", "adams (default) or bdf"},
+      {"rtol", "R", "CVODE relative tolerance (default 1e-6)"},
+      {"atol", "A", "CVODE absolute tolerance (default 1e-8)"},
+      {"motor-time-constant", "S", "first-order motor lag [s] (default 0: instantaneous)"},
+      {"mass-ratio", "R", "controller's mass / true mass (model mismatch, default 1)"},
+      {"inertia-ratio", "R", "controller's inertia / true inertia (default 1)"},
+      {"position-noise", "M", "sensor noise std on position [m] (default 0)"},
+      {"velocity-noise", "M/S", "sensor noise std on velocity [m/s] (default 0)"},
+      {"attitude-noise", "RAD", "sensor noise std on attitude [rad] (default 0)"},
+      {"rate-noise", "RAD/S", "sensor noise std on body rates [rad/s] (default 0)"},
+      {"paper-controller", "", "use eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z))"},
+      {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
+      {"quiet", "", "no summary on stdout"},
+      {"help", "", "this text"},
+  };
+}
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+/// Wraps a library InvalidArgument from option validation as a usage error.
+template <typename F>
+void asUsage(F&& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+int run(int argc, char** argv) {
+  Args args("torrt_fly", flags());
+  args.parse(argc, argv);
+  if (args.has("help")) {
+    std::cout << kUsage << args.help();
+    return kExitOk;
+  }
+  if (args.has("config")) args.mergeConfigFile(args.str("config"));
+  if (!args.has("trajectory")) throw UsageError("--trajectory is required (see --help)");
+  const bool quiet = args.has("quiet");
+
+  // ---- options
+  std::string traj_path = args.str("trajectory");
+  std::error_code ec;
+  const bool traj_is_dir = fs::is_directory(traj_path, ec);
+  if (traj_is_dir) traj_path = (fs::path(traj_path) / "trajectory.csv").string();
+  std::string out_dir = args.str("out");
+  if (out_dir.empty()) {
+    const fs::path parent = fs::path(traj_path).parent_path();
+    out_dir = parent.empty() ? "." : parent.string();
+  }
+
+  const std::uint64_t seed = args.u64("seed", 1);
+  SimOptions sim;
+  sim.controller_rate_hz = args.num("rate", 500.0);
+  const double log_rate_hz = args.num("log-rate", 100.0);
+  if (!(log_rate_hz > 0.0)) throw UsageError("--log-rate: must be positive, got " + args.str("log-rate"));
+  if (!(sim.controller_rate_hz > 0.0)) throw UsageError("--rate: must be positive, got " + args.str("rate"));
+  sim.log_every_n_ticks = std::max(1, static_cast<int>(std::lround(sim.controller_rate_hz / log_rate_hz)));
+  sim.settle_time_s = args.num("settle-time", 2.0);
+  asUsage([&] { sim.integrator.method = parseIntegratorMethod(args.str("integrator", "adams"), "--integrator"); });
+  sim.integrator.rel_tol = args.num("rtol", sim.integrator.rel_tol);
+  sim.integrator.abs_tol = args.num("atol", sim.integrator.abs_tol);
+  DisturbanceOptions& d = sim.disturbances;
+  if (args.has("wind")) d.wind_w_mps = args.vec3("wind");
+  d.gust_intensity_mps = args.num("gust-intensity", 0.0);
+  d.gust_time_constant_s = args.num("gust-time-constant", d.gust_time_constant_s);
+  d.controller_mass_ratio = args.num("mass-ratio", 1.0);
+  d.controller_inertia_ratio = args.num("inertia-ratio", 1.0);
+  d.position_noise_m = args.num("position-noise", 0.0);
+  d.velocity_noise_mps = args.num("velocity-noise", 0.0);
+  d.attitude_noise_rad = args.num("attitude-noise", 0.0);
+  d.rate_noise_radps = args.num("rate-noise", 0.0);
+  d.seed = seed;
+  QuadrotorParams plant;
+  plant.motor_time_constant_s = args.num("motor-time-constant", 0.0);
+  ControllerOptions ctl;
+  ctl.paper_exact = args.has("paper-controller");
+  MapKind kind = MapKind::Airborne;
+  asUsage([&] {
+    if (args.has("map-kind")) kind = parseMapKind(args.str("map-kind"), "--map-kind");
+    sim.validate();
+    plant.validate();
+    ctl.validate();
+  });
+  std::optional<double> safe_dist = args.optNum("safe-dist");
+  if (safe_dist && !(*safe_dist > 0.0)) throw UsageError("--safe-dist: must be positive, got " + args.str("safe-dist"));
+  if (!args.has("map") && (args.has("safe-dist") || args.has("map-kind")))
+    throw UsageError("--safe-dist and --map-kind need --map");
+
+  // ---- trajectory (IoError -> exit 3)
+  const auto t_all = std::chrono::steady_clock::now();
+  std::vector<ReferenceSample> samples = readTrajectoryCsv(traj_path);
+  const std::size_t rows = samples.size();
+  const SampledTrajectory reference(std::move(samples));
+
+  // ---- map (optional), loaded before flying so a bad map fails fast
+  MapPtr map;
+  CheckerPtr checker;
+  double load_s = 0.0;
+  std::optional<MapAnalysis> analysis;
+  if (args.has("map")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    map = loadMap(args.str("map"));
+    AnalysisOptions aopt;
+    aopt.map_kind = kind;
+    aopt.seed = seed;
+    if (safe_dist) aopt.safe_distance_m = *safe_dist;
+    analysis = analyzeMap(*map, aopt);
+    if (!analysis->ok) throw MapError(args.str("map") + ": unusable for the clearance report: " + analysis->failure);
+    CheckerOptions copt;
+    copt.safe_distance_m = analysis->safe_distance_m;
+    copt.map_kind = kind;
+    copt.cspace = analysis->cspace;
+    checker = makeKdTreeChecker(map, copt);
+    load_s = seconds(t0);
+  }
+
+  // ---- fly
+  const auto t_sim = std::chrono::steady_clock::now();
+  const SimResult res = simulateFlight(plant, ctl, reference, sim);
+  const double sim_wall_s = seconds(t_sim);
+  const double flight_time_s = res.time_reached_s - reference.startTime();
+
+  // ---- clearance of the flown path (local map frame), under the planner's rules
+  Json clearance;  // null without --map
+  bool collided = false;
+  double min_clearance_m = 0.0;
+  if (checker) {
+    Path flown, planned;
+    std::size_t out_of_cspace = 0;
+    for (const FlightSample& s : res.log) {
+      flown.push_back(map->toLocal(s.state.p_w_m));
+      planned.push_back(map->toLocal(s.desired.p_w_m));
+      if (!checker->cspace().contains(flown.back())) ++out_of_cspace;
+    }
+    const double min_c = pathMinClearance(*checker, flown, 0.05);
+    min_clearance_m = min_c;
+    const double min_planned = pathMinClearance(*checker, planned, 0.05);
+    collided = !(min_c >= checker->safeDistance());
+    clearance = Json::object();
+    clearance.set("map", args.str("map"));
+    clearance.set("map_kind", toString(kind));
+    clearance.set("safe_distance_m", checker->safeDistance());
+    clearance.set("min_clearance_m", min_c);
+    clearance.set("planned_min_clearance_m", min_planned);
+    clearance.set("collided", collided);
+    clearance.set("hit_obstacle", !(min_c > 0.0));
+    clearance.set("samples_outside_cspace", out_of_cspace);
+    clearance.set("sample_spacing_m", 0.05);
+  }
+  std::string status = toString(res.status);
+  if (res.ok() && collided) status = "collided";
+  const std::string message =
+      res.ok() && collided ? "the flown path came closer than the safe distance to the map" : res.message;
+
+  // ---- outputs
+  Json j = Json::object();
+  j.set("torrt_version", "0.1.0");
+  j.set("status", status);
+  j.set("message", message);
+  Json traj = Json::object();
+  traj.set("file", traj_path);
+  traj.set("rows", rows);
+  traj.set("start_time_s", reference.startTime());
+  traj.set("end_time_s", reference.endTime());
+  traj.set("duration_s", reference.endTime() - reference.startTime());
+  traj.set("start_m", vec(reference.evaluate(reference.startTime()).p_w_m));
+  traj.set("end_m", vec(reference.evaluate(reference.endTime()).p_w_m));
+  j.set("trajectory", traj);
+
+  Json p = Json::object();
+  p.set("seed", seed);
+  p.set("controller_rate_hz", sim.controller_rate_hz);
+  p.set("log_rate_hz", log_rate_hz);
+  p.set("log_every_n_ticks", sim.log_every_n_ticks);
+  p.set("settle_time_s", sim.settle_time_s);
+  p.set("max_position_error_m", sim.max_position_error_m);
+  p.set("max_tilt_rad", sim.max_tilt_rad);
+  p.set("integrator", Json::object()
+                          .set("method", toString(sim.integrator.method))
+                          .set("rel_tol", sim.integrator.rel_tol)
+                          .set("abs_tol", sim.integrator.abs_tol)
+                          .set("max_steps", sim.integrator.max_steps));
+  p.set("vehicle", Json::object()
+                       .set("mass_kg", plant.mass_kg)
+                       .set("inertia_kgm2", vec(plant.inertia_kgm2))
+                       .set("arm_length_m", plant.arm_length_m)
+                       .set("thrust_coeff_N_per_radps2", plant.thrust_coeff_N_per_radps2)
+                       .set("drag_coeff_Nm_per_radps2", plant.drag_coeff_Nm_per_radps2)
+                       .set("rotor_speed_min_radps", plant.rotor_speed_min_radps)
+                       .set("rotor_speed_max_radps", plant.rotor_speed_max_radps)
+                       .set("rotor_thrust_max_N", plant.rotorThrustMaxN())
+                       .set("gravity_mps2", plant.gravity_mps2)
+                       .set("linear_drag_Ns_per_m", vec(plant.linear_drag_Ns_per_m))
+                       .set("motor_time_constant_s", plant.motor_time_constant_s));
+  p.set("controller", Json::object()
+                          .set("paper_exact", ctl.paper_exact)
+                          .set("kp_pos_per_s2", vec(ctl.gains.kp_pos_per_s2))
+                          .set("kv_pos_per_s", vec(ctl.gains.kv_pos_per_s))
+                          .set("kp_att_per_s2", vec(ctl.gains.kp_att_per_s2))
+                          .set("kv_att_per_s", vec(ctl.gains.kv_att_per_s))
+                          .set("max_tilt_rad", ctl.max_tilt_rad)
+                          .set("max_acceleration_mps2", ctl.max_acceleration_mps2));
+  p.set("disturbances", Json::object()
+                            .set("wind_w_mps", vec(d.wind_w_mps))
+                            .set("gust_intensity_mps", d.gust_intensity_mps)
+                            .set("gust_time_constant_s", d.gust_time_constant_s)
+                            .set("controller_mass_ratio", d.controller_mass_ratio)
+                            .set("controller_inertia_ratio", d.controller_inertia_ratio)
+                            .set("position_noise_m", d.position_noise_m)
+                            .set("velocity_noise_mps", d.velocity_noise_mps)
+                            .set("attitude_noise_rad", d.attitude_noise_rad)
+                            .set("rate_noise_radps", d.rate_noise_radps)
+                            .set("seed", d.seed));
+  Json given = Json::object();
+  for (const auto& [k, v] : args.given()) given.set(k, v);
+  p.set("command_line", given);
+  j.set("parameters", p);
+
+  Json s = Json::object();
+  s.set("status", toString(res.status));
+  s.set("time_reached_s", res.time_reached_s);
+  s.set("flight_time_s", flight_time_s);
+  s.set("integrator_steps", res.integrator_steps);
+  s.set("rhs_evaluations", res.rhs_evaluations);
+  j.set("simulation", s);
+  j.set("metrics", flightMetricsJson(res.metrics));
+  j.set("clearance", clearance);
+  Json files = Json::array();
+  files.push("flight.csv");
+  files.push("flight.json");
+
+  OutputSet outputs(out_dir);
+  outputs.add("flight.csv", flightCsv(res));
+  for (auto& [name, content] : flightPlots(res)) {
+    files.push(name);
+    outputs.add(name, std::move(content));
+  }
+  j.set("outputs", files);
+  // Wall-clock numbers differ run to run: they live in this object only (last), so everything
+  // else is byte-identical for the same inputs and seed.
+  Json timing = Json::object();
+  timing.set("map_load_s", load_s);
+  timing.set("simulation_wall_s", sim_wall_s);
+  timing.set("real_time_factor", sim_wall_s > 0.0 ? flight_time_s / sim_wall_s : 0.0);
+  timing.set("total_wall_s", seconds(t_all));
+  j.set("timing", timing);
+  outputs.add("flight.json", j.dump());
+  outputs.commit();
+
+  if (!quiet) {
+    std::printf("%s: %s\n", status.c_str(), message.c_str());
+    std::printf("  tracking error rms %.3f m, max %.3f m, final %.3f m; max tilt %.1f deg, max thrust %.2f N\n",
+                res.metrics.rms_position_error_m, res.metrics.max_position_error_m,
+                res.metrics.final_position_error_m, res.metrics.max_tilt_rad * 180.0 / 3.14159265358979323846,
+                res.metrics.max_thrust_N);
+    std::printf("  flew %.2f s in %.3f s wall (%.0fx real time)\n", flight_time_s, sim_wall_s,
+                sim_wall_s > 0.0 ? flight_time_s / sim_wall_s : 0.0);
+    if (checker) {
+      std::printf("  flown min clearance %.3f m vs safe distance %.3f m%s\n", min_clearance_m,
+                  checker->safeDistance(), collided ? " -> COLLIDED" : "");
+    }
+    std::printf("wrote %s/{flight.csv,flight.json,top_view.svg,side_view.svg,tracking_error.svg}\n", out_dir.c_str());
+  }
+  if (!res.ok() || collided) {
+    std::cerr << "torrt_fly: flight failed: " << status << ": " << message << "\n";
+    return kExitNoResult;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "torrt_fly: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const InvalidArgument& e) {
+    std::cerr << "torrt_fly: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const IoError& e) {
+    std::cerr << "torrt_fly: error: " << e.what() << "\n";
+    return kExitFile;
+  } catch (const MapError& e) {
+    std::cerr << "torrt_fly: error: " << e.what() << "\n";
+    return kExitFile;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "torrt_fly: error: out of memory\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "torrt_fly: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,153 @@
+#include "torrt/io/svg.hpp"
+
+#include "torrt/core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace torrt {
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.2f", v);
+  return buf;
+}
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `target` ticks over `span`.
+double niceStep(double span, int target) {
+  if (!(span > 0.0)) return 1.0;
+  const double raw = span / target;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  const double r = raw / p;
+  return (r < 1.5 ? 1.0 : r < 3.5 ? 2.0 : r < 7.5 ? 5.0 : 10.0) * p;
+}
+
+std::string tickLabel(double v, double step) {
+  char buf[64];
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, std::abs(v) < step * 1e-9 ? 0.0 : v);
+  return buf;
+}
+
+}  // namespace
+
+std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptions& o) {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const auto& s : series) {
+    if (s.x.size() != s.y.size())
+      throw InvalidArgument("svgLinePlot: series '" + s.label + "' has " + std::to_string(s.x.size()) + " x and " +
+                            std::to_string(s.y.size()) + " y values");
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      x0 = std::min(x0, s.x[i]);
+      x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]);
+      y1 = std::max(y1, s.y[i]);
+    }
+  }
+  if (!(x1 >= x0)) x0 = 0.0, x1 = 1.0;
+  if (!(y1 >= y0)) y0 = 0.0, y1 = 1.0;
+  if (x1 - x0 < 1e-9) x0 -= 0.5, x1 += 0.5;
+  if (y1 - y0 < 1e-9) y0 -= 0.5, y1 += 0.5;
+  // 5 % margin.
+  const double mx = 0.05 * (x1 - x0), my = 0.05 * (y1 - y0);
+  x0 -= mx, x1 += mx, y0 -= my, y1 += my;
+
+  const double left = 70, right = 20, top = 40, bottom = 55;
+  const double pw = o.width_px - left - right, ph = o.height_px - top - bottom;
+  double sx = pw / (x1 - x0), sy = ph / (y1 - y0);
+  if (o.equal_aspect) {
+    const double s = std::min(sx, sy);
+    // Grow the smaller span so the data stay centred.
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    x0 = cx - 0.5 * pw / s, x1 = cx + 0.5 * pw / s;
+    y0 = cy - 0.5 * ph / s, y1 = cy + 0.5 * ph / s;
+    sx = sy = s;
+  }
+  const auto X = [&](double x) { return left + (x - x0) * sx; };
+  const auto Y = [&](double y) { return top + ph - (y - y0) * sy; };
+
+  std::string out;
+  out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(o.width_px) + "\" height=\"" +
+         std::to_string(o.height_px) + "\" viewBox=\"0 0 " + std::to_string(o.width_px) + " " +
+         std::to_string(o.height_px) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  out += "<text x=\"" + num(o.width_px / 2.0) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" +
+         escape(o.title) + "</text>\n";
+  // Grid and ticks.
+  const double xs = niceStep(x1 - x0, 8), ys = niceStep(y1 - y0, 6);
+  out += "<g stroke=\"#dddddd\" stroke-width=\"1\">\n";
+  std::string labels;
+  for (double v = std::ceil(x0 / xs) * xs; v <= x1 + 1e-9 * xs; v += xs) {
+    out += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(top) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(top + ph) + "\"/>\n";
+    labels += "<text x=\"" + num(X(v)) + "\" y=\"" + num(top + ph + 16) + "\" text-anchor=\"middle\">" +
+              tickLabel(v, xs) + "</text>\n";
+  }
+  for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-9 * ys; v += ys) {
+    out += "<line x1=\"" + num(left) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(left + pw) + "\" y2=\"" + num(Y(v)) + "\"/>\n";
+    labels += "<text x=\"" + num(left - 6) + "\" y=\"" + num(Y(v) + 4) + "\" text-anchor=\"end\">" + tickLabel(v, ys) +
+              "</text>\n";
+  }
+  out += "</g>\n" + labels;
+  out += "<rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(pw) + "\" height=\"" + num(ph) +
+         "\" fill=\"none\" stroke=\"black\"/>\n";
+  out += "<text x=\"" + num(left + pw / 2) + "\" y=\"" + num(o.height_px - 12.0) + "\" text-anchor=\"middle\">" +
+         escape(o.x_label) + "</text>\n";
+  out += "<text x=\"16\" y=\"" + num(top + ph / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 16 " +
+         num(top + ph / 2) + ")\">" + escape(o.y_label) + "</text>\n";
+  // Series, clipped to the plot area.
+  out += "<clipPath id=\"plot\"><rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(pw) +
+         "\" height=\"" + num(ph) + "\"/></clipPath>\n<g clip-path=\"url(#plot)\">\n";
+  for (const auto& s : series) {
+    std::string pts;
+    const auto flush = [&]() {
+      if (pts.empty()) return;
+      out += "<polyline fill=\"none\" stroke=\"" + escape(s.color) + "\" stroke-width=\"" + num(s.width_px) + "\"" +
+             (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + " points=\"" + pts + "\"/>\n";
+      pts.clear();
+    };
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+        flush();
+        continue;
+      }
+      if (!pts.empty()) pts += ' ';
+      pts += num(X(s.x[i])) + "," + num(Y(s.y[i]));
+    }
+    flush();
+  }
+  out += "</g>\n";
+  // Legend.
+  double ly = top + 14;
+  for (const auto& s : series) {
+    if (s.label.empty()) continue;
+    out += "<line x1=\"" + num(left + pw - 150) + "\" y1=\"" + num(ly - 4) + "\" x2=\"" + num(left + pw - 120) +
+           "\" y2=\"" + num(ly - 4) + "\" stroke=\"" + escape(s.color) + "\" stroke-width=\"2\"" +
+           (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
+    out += "<text x=\"" + num(left + pw - 114) + "\" y=\"" + num(ly) + "\">" + escape(s.label) + "</text>\n";
+    ly += 16;
+  }
+  out += "</svg>\n";
+  return out;
+}
+
+}  // namespace torrt

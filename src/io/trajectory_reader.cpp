@@ -1,0 +1,132 @@
+#include "torrt/io/trajectory_reader.hpp"
+
+#include "torrt/core/error.hpp"
+#include "torrt/io/files.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace torrt {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+/// Printable, bounded rendering of a user value for error messages.
+std::string shown(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+  return s.size() > 40 ? out + "..." : out;
+}
+
+std::vector<std::string> splitCommas(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  return out;
+}
+
+constexpr int kColumns = 12;
+constexpr int kRequired = 10;  // the first ten; the yaw columns are optional
+
+}  // namespace
+
+const std::vector<std::string>& trajectoryCsvColumns() {
+  static const std::vector<std::string> cols{"t_s",     "x_m",     "y_m",     "z_m",     "vx_mps",  "vy_mps",
+                                             "vz_mps",  "ax_mps2", "ay_mps2", "az_mps2", "yaw_rad", "yaw_rate_radps"};
+  return cols;
+}
+
+std::vector<ReferenceSample> parseTrajectoryCsv(const std::string& text, const std::string& source) {
+  const auto& names = trajectoryCsvColumns();
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  bool have_header = false;
+  std::size_t n_fields = 0;
+  std::array<int, kColumns> index{};
+  index.fill(-1);
+  std::vector<ReferenceSample> out;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find('\0') != std::string::npos)
+      throw IoError(source + ": line " + std::to_string(line_no) + ": binary data, not a CSV file");
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const std::vector<std::string> fields = splitCommas(t);
+    if (!have_header) {
+      have_header = true;
+      n_fields = fields.size();
+      for (std::size_t f = 0; f < fields.size(); ++f)
+        for (int c = 0; c < kColumns; ++c)
+          if (fields[f] == names[static_cast<std::size_t>(c)]) {
+            if (index[static_cast<std::size_t>(c)] >= 0)
+              throw IoError(source + ": line " + std::to_string(line_no) + ": column '" + fields[f] + "' appears twice");
+            index[static_cast<std::size_t>(c)] = static_cast<int>(f);
+          }
+      for (int c = 0; c < kRequired; ++c)
+        if (index[static_cast<std::size_t>(c)] < 0)
+          throw IoError(source + ": line " + std::to_string(line_no) + ": missing column '" +
+                        names[static_cast<std::size_t>(c)] + "' (header must name t_s,x_m,y_m,z_m,vx_mps,vy_mps,"
+                        "vz_mps,ax_mps2,ay_mps2,az_mps2[,yaw_rad,yaw_rate_radps])");
+      continue;
+    }
+    if (fields.size() != n_fields)
+      throw IoError(source + ": line " + std::to_string(line_no) + ": " + std::to_string(fields.size()) +
+                    " fields, the header has " + std::to_string(n_fields));
+    std::array<double, kColumns> v{};
+    for (int c = 0; c < kColumns; ++c) {
+      const int f = index[static_cast<std::size_t>(c)];
+      if (f < 0) continue;  // optional column absent: 0
+      const std::string& s = fields[static_cast<std::size_t>(f)];
+      const char* b = s.data();
+      const char* e = s.data() + s.size();
+      if (b != e && *b == '+') ++b;
+      double x = 0.0;
+      const auto r = std::from_chars(b, e, x);
+      if (s.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(x))
+        throw IoError(source + ": line " + std::to_string(line_no) + ", column " + names[static_cast<std::size_t>(c)] +
+                      ": '" + shown(s) + "' is not a finite number");
+      v[static_cast<std::size_t>(c)] = x;
+    }
+    ReferenceSample smp;
+    smp.t_s = v[0];
+    smp.state.p_w_m = Vec3(v[1], v[2], v[3]);
+    smp.state.v_w_mps = Vec3(v[4], v[5], v[6]);
+    smp.state.a_w_mps2 = Vec3(v[7], v[8], v[9]);
+    smp.state.yaw_rad = v[10];
+    smp.state.yaw_rate_radps = v[11];
+    if (!out.empty() && !(smp.t_s > out.back().t_s)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << source << ": line " << line_no << ", column t_s: time " << smp.t_s
+         << " is not greater than the previous time " << out.back().t_s;
+      throw IoError(os.str());
+    }
+    out.push_back(smp);
+  }
+  if (!have_header) throw IoError(source + ": empty file (no header line)");
+  if (out.empty()) throw IoError(source + ": no data rows after the header");
+  return out;
+}
+
+std::vector<ReferenceSample> readTrajectoryCsv(const std::string& path) {
+  return parseTrajectoryCsv(readTextFile(path, "trajectory"), path);
+}
+
+}  // namespace torrt
