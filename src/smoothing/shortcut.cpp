@@ -89,25 +89,27 @@ ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, c
   // Greedy farthest-visible: from vertex i, scan forward and keep the farthest vertex reachable by
   // a certified straight segment; give up after kMaxMisses blocked candidates in a row (visibility
   // along a path is not monotone, but long runs of misses mean the path turned away).
-  const Path dense = densifyPath(path, spacing);
   constexpr std::size_t kMaxMisses = 12;
-  Path greedy{dense.front()};
-  std::size_t i = 0;
-  while (i + 1 < dense.size()) {
-    std::size_t best = i + 1, misses = 0;
-    for (std::size_t j = i + 2; j < dense.size(); ++j) {
-      if (visible(dense[i], dense[j])) {
-        best = j;
-        misses = 0;
-      } else if (++misses > kMaxMisses) {
-        break;
+  auto greedyPass = [&](const Path& pts) {
+    Path out{pts.front()};
+    std::size_t i = 0;
+    while (i + 1 < pts.size()) {
+      std::size_t best = i + 1, misses = 0;
+      for (std::size_t j = i + 2; j < pts.size(); ++j) {
+        if (visible(pts[i], pts[j])) {
+          best = j;
+          misses = 0;
+        } else if (++misses > kMaxMisses) {
+          break;
+        }
       }
+      if (best > i + 1) ++res.greedy_shortcuts;
+      out.push_back(pts[best]);
+      i = best;
     }
-    if (best > i + 1) ++res.greedy_shortcuts;
-    greedy.push_back(dense[best]);
-    i = best;
-  }
-  Path cur = simplify(greedy);
+    return simplify(out);
+  };
+  Path cur = greedyPass(densifyPath(path, spacing));
 
   // Randomised shortcuts between two uniformly drawn points of the path (seeded, deterministic).
   Rng rng(options.seed);
@@ -130,6 +132,9 @@ ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, c
     cur = simplify(next);
     ++res.random_shortcuts;
   }
+  // The random pass leaves vertices a later shortcut made redundant: one more greedy pass over
+  // the vertices only (few, so cheap).
+  if (cur.size() >= 3) cur = greedyPass(cur);
   res.path = std::move(cur);
   res.length_after_m = pathLength(res.path);
   return res;
