@@ -1,0 +1,250 @@
+// End-to-end tests of the torrt_fly binary: exit codes, one-line errors, outputs, determinism.
+#include "support/data.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
+const char* kHeader = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps";
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+RunResult fly(const std::string& args, const std::string& dir) {
+  const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+  const std::string cmd = "'" + kFly + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+/// A smooth quintic from a to b over T seconds, sampled at `rate` Hz (the trajectory.csv format).
+std::string quinticCsv(double T, const double a[3], const double b[3], double rate = 50.0) {
+  std::string s = std::string(kHeader) + "\n";
+  const int n = static_cast<int>(std::lround(T * rate));
+  char buf[512];
+  for (int i = 0; i <= n; ++i) {
+    const double t = T * i / n, u = t / T;
+    const double S = 10 * std::pow(u, 3) - 15 * std::pow(u, 4) + 6 * std::pow(u, 5);
+    const double Sd = (30 * u * u - 60 * std::pow(u, 3) + 30 * std::pow(u, 4)) / T;
+    const double Sdd = (60 * u - 180 * u * u + 120 * std::pow(u, 3)) / (T * T);
+    double p[3], v[3], acc[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = a[k] + (b[k] - a[k]) * S;
+      v[k] = (b[k] - a[k]) * Sd;
+      acc[k] = (b[k] - a[k]) * Sdd;
+    }
+    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, p[0], p[1],
+                  p[2], v[0], v[1], v[2], acc[0], acc[1], acc[2], 0.3, 0.0);
+    s += buf;
+  }
+  return s;
+}
+
+std::string goodTrajectory(const std::string& dir) {
+  const double a[3] = {0, 0, 10}, b[3] = {30, 10, 12};
+  const std::string path = dir + "/trajectory.csv";
+  write(path, quinticCsv(8.0, a, b));
+  return path;
+}
+
+std::string withoutTiming(const std::string& json) {
+  const auto pos = json.find("\"timing\"");
+  return pos == std::string::npos ? json : json.substr(0, pos);
+}
+
+TEST(FlyCli, HelpExitsZero) {
+  const std::string dir = torrt::test::tempDir("fly_help");
+  const RunResult r = fly("--help", dir);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--trajectory"), std::string::npos);
+  EXPECT_NE(r.out.find("--gust-intensity"), std::string::npos);
+}
+
+TEST(FlyCli, BadArgumentsExitTwo) {
+  const std::string dir = torrt::test::tempDir("fly_args");
+  const std::string traj = goodTrajectory(dir);
+  EXPECT_EQ(fly("", dir).code, 2);
+  EXPECT_EQ(fly("--trajectory '" + traj + "' --bogus", dir).code, 2);
+  RunResult r = fly("--trajectory '" + traj + "' --wind 1,2", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--wind"), std::string::npos) << r.err;
+  r = fly("--trajectory '" + traj + "' --rate -5", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("rate"), std::string::npos) << r.err;
+  EXPECT_EQ(fly("--trajectory '" + traj + "' --gust-intensity -1", dir).code, 2);
+  EXPECT_EQ(fly("--trajectory '" + traj + "' --integrator euler", dir).code, 2);
+  EXPECT_EQ(fly("--trajectory '" + traj + "' --safe-dist 2", dir).code, 2);  // needs --map
+  EXPECT_FALSE(fs::exists(dir + "/flight.json"));
+}
+
+struct BadFile {
+  const char* name;
+  std::string content;
+  std::string expect1, expect2;  // substrings the one-line message must contain
+};
+
+TEST(FlyCli, MalformedTrajectoriesExitThreeWithOneLineErrorsAndNoOutput) {
+  const std::string h = kHeader;
+  const std::string row0 = "0,0,0,10,0,0,0,0,0,0,0,0\n";
+  const std::vector<BadFile> cases{
+      {"missing_column", "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2\n0,0,0,10,0,0,0,0,0\n", "line 1",
+       "az_mps2"},
+      {"nan_value", h + "\n" + row0 + "1,1,0,10,nan,0,0,0,0,0,0,0\n", "line 3, column vx_mps", "'nan'"},
+      {"text_value", h + "\n" + row0 + "1,1,0,abc,0,0,0,0,0,0,0,0\n", "line 3, column z_m", "'abc'"},
+      {"time_not_increasing", h + "\n" + row0 + "1,1,0,10,0,0,0,0,0,0,0,0\n1,2,0,10,0,0,0,0,0,0,0,0\n",
+       "line 4, column t_s", "not greater"},
+      {"short_row", h + "\n" + row0 + "1,1,0,10\n", "line 3", "fields"},
+      {"header_only", h + "\n", "no data rows", "header_only"},
+      {"empty", "", "empty", "empty"},
+  };
+  for (const auto& c : cases) {
+    const std::string dir = torrt::test::tempDir(std::string("fly_bad_") + c.name);
+    const std::string path = dir + "/" + c.name + ".csv";
+    write(path, c.content);
+    const RunResult r = fly("--trajectory '" + path + "' --out '" + dir + "/out'", dir);
+    EXPECT_EQ(r.code, 3) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << c.name << ": " << r.err;  // names the file
+    EXPECT_NE(r.err.find(c.expect1), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect2), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;  // one line
+    EXPECT_FALSE(fs::exists(dir + "/out")) << c.name;  // no partial output
+  }
+  const std::string dir = torrt::test::tempDir("fly_missing");
+  const RunResult r = fly("--trajectory '" + dir + "/nope.csv'", dir);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("nope.csv"), std::string::npos) << r.err;
+}
+
+TEST(FlyCli, FliesAndWritesEveryOutput) {
+  const std::string dir = torrt::test::tempDir("fly_ok");
+  goodTrajectory(dir);
+  // A torrt_plan-style directory as input: outputs go beside trajectory.csv by default.
+  const RunResult r = fly("--trajectory '" + dir + "' --quiet", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  const std::string csv = slurp(dir + "/flight.csv");
+  EXPECT_EQ(csv.rfind("t_s,x_m,y_m,z_m,xd_m,yd_m,zd_m,", 0), 0u);
+  EXPECT_NE(csv.find("F_N,Mx_Nm,My_Nm,Mz_Nm,f0_N"), std::string::npos);
+  const std::string json = slurp(dir + "/flight.json");
+  EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"rms_position_error_m\""), std::string::npos);
+  EXPECT_NE(json.find("\"real_time_factor\""), std::string::npos);
+  EXPECT_NE(json.find("\"seed\": 1"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/top_view.svg").find("<polyline"), std::string::npos);
+  // 10 s at 100 Hz logging: 1001 rows + header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1002);
+}
+
+TEST(FlyCli, SameSeedGivesByteIdenticalOutputs) {
+  const std::string dir = torrt::test::tempDir("fly_det");
+  const std::string traj = goodTrajectory(dir);
+  const std::string args = "--trajectory '" + traj + "' --out '" + dir + "/out' --wind 3,-2,0 --gust-intensity 1.5 "
+                           "--position-noise 0.01 --seed 9 --quiet";
+  ASSERT_EQ(fly(args, dir).code, 0);
+  const std::string csv1 = slurp(dir + "/out/flight.csv"), json1 = slurp(dir + "/out/flight.json");
+  const std::string svg1 = slurp(dir + "/out/top_view.svg");
+  ASSERT_EQ(fly(args, dir).code, 0);
+  EXPECT_EQ(csv1, slurp(dir + "/out/flight.csv"));
+  EXPECT_EQ(withoutTiming(json1), withoutTiming(slurp(dir + "/out/flight.json")));
+  EXPECT_EQ(svg1, slurp(dir + "/out/top_view.svg"));
+  EXPECT_NE(json1.find("\"timing\""), std::string::npos);
+  // Another seed: other gusts, another flight.
+  ASSERT_EQ(fly("--trajectory '" + traj + "' --out '" + dir + "/out2' --wind 3,-2,0 --gust-intensity 1.5 "
+                "--position-noise 0.01 --seed 10 --quiet",
+                dir)
+                .code,
+            0);
+  EXPECT_NE(csv1, slurp(dir + "/out2/flight.csv"));
+}
+
+TEST(FlyCli, WindAndGustsStillArrive) {
+  const std::string dir = torrt::test::tempDir("fly_wind");
+  const std::string traj = goodTrajectory(dir);
+  const RunResult r = fly("--trajectory '" + traj + "' --wind 5,0,0 --gust-intensity 2 --seed 4", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("completed"), std::string::npos) << r.out;
+}
+
+TEST(FlyCli, ImpossibleTrajectoryExitsFourWithAStatus) {
+  const std::string dir = torrt::test::tempDir("fly_div");
+  const double a[3] = {0, 0, 10}, b[3] = {400, 0, 10};  // 400 m in 4 s: ~190 m/s peak
+  write(dir + "/trajectory.csv", quinticCsv(4.0, a, b));
+  const RunResult r = fly("--trajectory '" + dir + "' --quiet", dir);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir + "/flight.json").find("\"status\": \"diverged\""), std::string::npos);
+}
+
+std::string groundMap(const std::string& dir) {
+  // A flat ground 80 m x 40 m sampled every metre, plus a 6 m tall block under the route.
+  std::string s;
+  char buf[128];
+  for (int x = -10; x <= 70; ++x)
+    for (int y = -15; y <= 25; ++y) {
+      const bool block = x >= 14 && x <= 18 && y >= 2 && y <= 8;
+      std::snprintf(buf, sizeof(buf), "%d %d %d\n", x, y, block ? 6 : 0);
+      s += buf;
+    }
+  const std::string path = dir + "/ground.xyz";
+  write(path, s);
+  return path;
+}
+
+TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
+  const std::string dir = torrt::test::tempDir("fly_map");
+  const std::string map = groundMap(dir);
+  const std::string traj = goodTrajectory(dir);  // z 10 -> 12: 4 m above the 6 m block
+  RunResult r = fly("--trajectory '" + traj + "' --map '" + map + "' --safe-dist 2 --out '" + dir + "/hi' --quiet", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string json = slurp(dir + "/hi/flight.json");
+  EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"min_clearance_m\""), std::string::npos);
+  EXPECT_NE(json.find("\"safe_distance_m\": 2"), std::string::npos);
+  // The same route 7 m lower flies through the block (airborne: solid below its top): collided, exit 4.
+  const double a[3] = {0, 0, 3}, b[3] = {30, 10, 5};
+  write(dir + "/low.csv", quinticCsv(8.0, a, b));
+  r = fly("--trajectory '" + dir + "/low.csv' --map '" + map + "' --safe-dist 2 --out '" + dir + "/lo' --quiet", dir);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("collided"), std::string::npos) << r.err;
+  json = slurp(dir + "/lo/flight.json");
+  EXPECT_NE(json.find("\"status\": \"collided\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"collided\": true"), std::string::npos);
+  // A broken map file is a file error.
+  write(dir + "/broken.xyz", "1 2\n");
+  r = fly("--trajectory '" + traj + "' --map '" + dir + "/broken.xyz' --out '" + dir + "/br'", dir);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/br"));
+}
+
+}  // namespace
