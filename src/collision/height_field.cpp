@@ -42,10 +42,9 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
 }
 
 bool HeightField::below(const Vec3& p) const {
-  const double fx = (p.x() - x0_) / cell_, fy = (p.y() - y0_) / cell_;
-  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  return levels_[0].top[static_cast<std::size_t>(j) * nx_ + i] >= p.z();
+  // Within two cells horizontally of a point at or above p: cells finer than the scan's spacing
+  // leave empty cells inside a sampled roof, and p is still under it.
+  return horizontalDistanceAbove(p, 2.0 * cell_) < 2.0 * cell_;
 }
 
 double HeightField::horizontalDistanceAbove(const Vec3& p, double cap) const {

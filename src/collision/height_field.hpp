@@ -18,7 +18,7 @@ class HeightField {
   /// Lower bound on the horizontal distance from p to any point with z >= p.z, or `cap` if there
   /// is none closer than cap.
   double horizontalDistanceAbove(const Vec3& p, double cap) const;
-  /// True if p's own cell holds a point at or above p.z (p is under the sampled surface).
+  /// True if a point at or above p.z lies within two cells horizontally (p is under the surface).
   bool below(const Vec3& p) const;
   double cellSize() const { return cell_; }
   std::size_t cells() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }

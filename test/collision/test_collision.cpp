@@ -1,0 +1,183 @@
+// The certified checker against the brute-force oracle (test/support/oracle.hpp): clearance is
+// a lower bound and close to exact; every free segment is >= S everywhere; below-surface rule.
+#include "support/data.hpp"
+#include "support/oracle.hpp"
+#include "torrt/collision/collision_checker.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/core/rng.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace torrt;
+
+namespace {
+
+MapPtr randomCloud(std::uint64_t seed, int n) {
+  Rng rng(seed);
+  std::vector<Vec3f> pts;
+  for (int i = 0; i < n; ++i)
+    pts.emplace_back(float(rng.uniform(0, 50)), float(rng.uniform(0, 50)), float(rng.uniform(0, 20)));
+  return PointCloudMap::fromPoints(pts, CleaningOptions{}, "random");
+}
+
+/// A box building (roof + ground only, no walls: as an airborne scan sees it).
+MapPtr roofAndGround() {
+  std::vector<Vec3f> pts;
+  for (float x = 0; x <= 60; x += 0.5f)
+    for (float y = 0; y <= 60; y += 0.5f) {
+      const bool roof = x >= 20 && x <= 40 && y >= 20 && y <= 40;
+      pts.emplace_back(x, y, roof ? 25.0f : 0.0f);
+    }
+  return PointCloudMap::fromPoints(pts, CleaningOptions{}, "roof");
+}
+
+void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t seed, int n_points, int n_segments,
+                        double max_gap) {
+  CheckerOptions o;
+  o.safe_distance_m = s;
+  o.map_kind = kind;
+  auto cc = makeKdTreeChecker(map, o);
+  const Aabb& b = cc->cspace();
+  Rng rng(seed);
+  auto sample = [&] {
+    return Vec3(rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
+                rng.uniform(b.min_m.z(), b.max_m.z()));
+  };
+  for (int i = 0; i < n_points; ++i) {
+    const Vec3 p = sample();
+    const double c = cc->clearance(p);
+    const double exact = test::bruteClearance(map->points(), kind, p);
+    ASSERT_LE(c, exact + 1e-9) << "clearance must never overestimate, at " << formatVec(p);
+    ASSERT_GE(c, exact - max_gap) << "clearance too conservative at " << formatVec(p);
+    EXPECT_EQ(cc->checkPoint(p).free(), c >= s);
+  }
+  int free_count = 0, blocked_count = 0;
+  for (int i = 0; i < n_segments; ++i) {
+    const Vec3 a = sample();
+    const Vec3 d = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.3, 0.3)).normalized() * rng.uniform(1, 15);
+    Vec3 e = a + d;
+    if (!b.contains(e)) continue;
+    const SegmentCheck sc = cc->checkSegment(a, e);
+    const double truth = test::bruteMinClearance(map->points(), kind, {a, e}, 0.02, s + 1.0);
+    if (sc.free) {
+      ++free_count;
+      // Sampled every 2 cm; certification says every point is >= S.
+      ASSERT_GE(truth, s - 1e-6) << "certified segment comes too close: " << formatVec(a) << " -> " << formatVec(e);
+    } else {
+      ++blocked_count;
+      if (sc.reason == PointStatus::TooClose || sc.reason == PointStatus::BelowSurface) {
+        // The blocked point's exact clearance is below S plus the checker's conservatism.
+        ASSERT_LT(test::bruteClearance(map->points(), kind, sc.blocked_at), s + max_gap);
+      }
+      if (truth < s) {
+        EXPECT_NE(sc.reason, PointStatus::Free);
+      }
+    }
+  }
+  EXPECT_GT(free_count, 0);
+  EXPECT_GT(blocked_count, 0);
+}
+
+}  // namespace
+
+TEST(Collision, Full3dMatchesOracleExactly) { checkAgainstOracle(randomCloud(1, 3000), MapKind::Full3d, 1.5, 11, 400, 300, 1e-4); }
+
+TEST(Collision, AirborneIsACertifiedLowerBound) {
+  // The surface grid cell is S/8: the bound is at most a cell diagonal below the exact value.
+  checkAgainstOracle(randomCloud(2, 150), MapKind::Airborne, 1.0, 12, 400, 300, 1.0 / 8 * std::sqrt(2.0) + 1e-4);
+}
+
+TEST(Collision, UnderARoofIsSolidOnAirborneMaps) {
+  auto map = roofAndGround();
+  CheckerOptions o;
+  o.safe_distance_m = 3.0;
+  o.map_kind = MapKind::Airborne;
+  auto cc = makeKdTreeChecker(map, o);
+  // Inside the building, 12 m from roof and ground: a pure nearest-neighbour check calls it free.
+  const Vec3 inside(30, 30, 12);
+  EXPECT_GT(map->nearestDistance(inside), 10.0);
+  const PointCheck pc = cc->checkPoint(inside);
+  EXPECT_EQ(pc.status, PointStatus::BelowSurface);
+  // Beside the unsampled wall: 2 m from the wall plane, far from every point.
+  EXPECT_FALSE(cc->isFree(Vec3(18, 30, 12)));
+  EXPECT_TRUE(cc->isFree(Vec3(10, 30, 12)));
+  // A segment through the building is rejected although both ends are free.
+  const SegmentCheck sc = cc->checkSegment(Vec3(10, 30, 12), Vec3(50, 30, 12));
+  EXPECT_FALSE(sc.free);
+  // The same map as full3d lets it through: only points count there.
+  o.map_kind = MapKind::Full3d;
+  EXPECT_TRUE(makeKdTreeChecker(map, o)->checkSegment(Vec3(10, 30, 12), Vec3(50, 30, 12)).free);
+}
+
+TEST(Collision, OutOfRangeAndCounters) {
+  auto map = roofAndGround();
+  CheckerOptions o;
+  o.safe_distance_m = 3.0;
+  o.cspace = Aabb(Vec3(0, 0, 0), Vec3(60, 60, 40));
+  auto cc = makeKdTreeChecker(map, o);
+  EXPECT_EQ(cc->checkPoint(Vec3(30, 30, 45)).status, PointStatus::OutOfRange);
+  EXPECT_EQ(cc->checkPoint(Vec3(std::nan(""), 1, 1)).status, PointStatus::OutOfRange);
+  EXPECT_EQ(cc->checkSegment(Vec3(5, 5, 30), Vec3(5, 5, 41)).reason, PointStatus::OutOfRange);
+  cc->resetCounters();
+  const SegmentCheck sc = cc->checkSegment(Vec3(5, 5, 30), Vec3(55, 5, 30));
+  EXPECT_TRUE(sc.free);
+  EXPECT_GE(sc.queries, 2u);
+  EXPECT_EQ(cc->counters().segment_checks, 1u);
+  EXPECT_EQ(cc->counters().clearance_queries, sc.queries);
+}
+
+TEST(Collision, StepsByClearanceNotFixedSpacing) {
+  // In open sky a long segment is certified by a handful of balls.
+  auto map = roofAndGround();
+  CheckerOptions o;
+  o.safe_distance_m = 3.0;
+  o.cspace = Aabb(Vec3(0, 0, 0), Vec3(60, 60, 200));
+  auto cc = makeKdTreeChecker(map, o);
+  const SegmentCheck sc = cc->checkSegment(Vec3(0, 0, 150), Vec3(60, 60, 150));
+  EXPECT_TRUE(sc.free);
+  EXPECT_LE(sc.queries, 4u);
+}
+
+TEST(Collision, BadOptionsNameTheField) {
+  CheckerOptions o;
+  o.safe_distance_m = -1;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("safe_distance_m"), std::string::npos);
+  }
+}
+
+TEST(Collision, RealMapsAgainstOracle) {
+  TORRT_REQUIRE_REAL_MAPS();
+  for (const char* f : {"TO_core_last_zoom.ply", "ahn3_delft_merged.ply"}) {
+    auto map = test::realMap(f);
+    ASSERT_TRUE(map);
+    checkAgainstOracle(map, MapKind::Airborne, 3.0, 5, 60, 40, 3.0 / 8 * std::sqrt(2.0) + 1e-4);
+  }
+}
+
+TEST(Collision, TorontoTowersAreSolid) {
+  TORRT_REQUIRE_REAL_MAPS();
+  // The maps README: 79 % of random points > 3 m below the top surface are > 3 m from every
+  // point. Under the airborne rule none of them may be free.
+  auto map = test::realMap("TO_core_last_zoom.ply");
+  CheckerOptions o;
+  o.safe_distance_m = 3.0;
+  auto cc = makeKdTreeChecker(map, o);
+  Rng rng(9);
+  int tested = 0;
+  const Aabb& b = map->bounds();
+  while (tested < 300) {
+    const Vec3 p(rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
+                 rng.uniform(b.min_m.z(), b.max_m.z()));
+    // top surface above p: highest point within 1 m horizontally
+    double top = -1e9;
+    for (const auto& q : map->points())
+      if (std::hypot(q.x() - p.x(), q.y() - p.y()) < 1.0) top = std::max(top, double(q.z()));
+    if (top < p.z() + 3.0) continue;
+    ++tested;
+    ASSERT_FALSE(cc->isFree(p)) << formatVec(p) << " is " << top - p.z() << " m under the surface";
+  }
+}

@@ -1,0 +1,199 @@
+// The target-oriented RRT: statistical success over fixed seeds, every path re-checked by brute
+// force, determinism, statuses; and the real-map regression (AHN3 Delft, Toronto).
+#include "support/data.hpp"
+#include "support/oracle.hpp"
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/map/scene_generator.hpp"
+#include "torrt/planner/grid_search.hpp"
+#include "torrt/planner/target_rrt.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace torrt;
+
+namespace {
+
+CheckerPtr campusChecker() {
+  static CheckerPtr cc = [] {
+    auto map = test::campusMap();
+    const MapAnalysis an = analyzeMap(*map, AnalysisOptions{});
+    CheckerOptions o;
+    o.safe_distance_m = an.safe_distance_m;
+    o.cspace = an.cspace;
+    return makeKdTreeChecker(map, o);
+  }();
+  return cc;
+}
+
+void expectSafe(const MapPtr& map, const CollisionChecker& cc, const PlanResult& r, const Vec3& s, const Vec3& g) {
+  ASSERT_TRUE(r.solved()) << toString(r.status) << ": " << r.message;
+  ASSERT_GE(r.path.size(), 2u);
+  EXPECT_EQ(r.path.front(), s);
+  EXPECT_EQ(r.path.back(), g);
+  for (const auto& p : r.path) EXPECT_TRUE(cc.cspace().contains(p));
+  const double brute = test::bruteMinClearance(map->points(), cc.mapKind(), r.path, 0.1, cc.safeDistance() + 1.0);
+  EXPECT_GE(brute, cc.safeDistance() - 1e-6) << "path comes too close to the map (brute force)";
+  EXPECT_NEAR(r.length_m, pathLength(r.path), 1e-9);
+}
+
+}  // namespace
+
+TEST(Planner, PresetsSolvedOverSeedsAndSafe) {
+  auto cc = campusChecker();
+  int solved = 0, total = 0;
+  for (const auto& q : campusPresets()) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      RrtOptions o;
+      o.step_size_m = 5.0;
+      o.seed = seed;
+      TargetRrt rrt(cc, o);
+      const PlanResult r = rrt.solve(q.start, q.goal);
+      ++total;
+      if (!r.solved()) continue;
+      ++solved;
+      EXPECT_EQ(r.seed, seed);
+      expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
+    }
+  }
+  EXPECT_EQ(solved, total) << "success rate over 30 fixed seeds";
+}
+
+TEST(Planner, GoalBiasComparisonAllSolve) {
+  // The paper's figures compare p_g = 0, 0.1, 0.5; all must solve preset 1.
+  auto cc = campusChecker();
+  const auto& q = campusPresets()[0];
+  for (double pg : {0.0, 0.1, 0.5}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      RrtOptions o;
+      o.goal_bias = pg;
+      o.seed = seed;
+      const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+      EXPECT_TRUE(r.solved()) << "p_g " << pg << " seed " << seed;
+    }
+  }
+}
+
+TEST(Planner, SameSeedSamePath) {
+  auto cc = campusChecker();
+  const auto& q = campusPresets()[1];
+  RrtOptions o;
+  o.seed = 77;
+  const PlanResult a = TargetRrt(cc, o).solve(q.start, q.goal);
+  const PlanResult b = TargetRrt(cc, o).solve(q.start, q.goal);
+  ASSERT_TRUE(a.solved());
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.iterations, b.iterations);
+  o.seed = 78;
+  const PlanResult c = TargetRrt(cc, o).solve(q.start, q.goal);
+  EXPECT_NE(a.path, c.path);
+}
+
+TEST(Planner, InvalidEndpointsAreStatusesThatSayWhy) {
+  auto cc = campusChecker();
+  const Vec3 free_p = campusPresets()[0].start;
+  RrtOptions o;
+  TargetRrt rrt(cc, o);
+  PlanResult r = rrt.solve(Vec3(-50, 0, 20), free_p);
+  EXPECT_EQ(r.status, PlanStatus::InvalidStart);
+  EXPECT_NE(r.message.find("outside the C-space"), std::string::npos) << r.message;
+  r = rrt.solve(free_p, Vec3(190, 80, 20));  // inside building 1
+  EXPECT_EQ(r.status, PlanStatus::InvalidGoal);
+  EXPECT_NE(r.message.find("under the sampled surface"), std::string::npos) << r.message;
+  r = rrt.solve(free_p, Vec3(175, 65, 41.5));  // just above its roof
+  EXPECT_EQ(r.status, PlanStatus::InvalidGoal);
+  EXPECT_NE(r.message.find("clearance"), std::string::npos) << r.message;
+}
+
+TEST(Planner, UnreachableGoalTimesOutWithinBudget) {
+  // A goal enclosed by a closed box of points (full3d): free, but unreachable.
+  std::vector<Vec3f> pts;
+  for (float a = -10; a <= 10; a += 0.5f)
+    for (float b = -10; b <= 10; b += 0.5f) {
+      for (float c : {-10.0f, 10.0f}) {
+        pts.emplace_back(a, b, c);
+        pts.emplace_back(a, c, b);
+        pts.emplace_back(c, a, b);
+      }
+    }
+  auto map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "box");
+  CheckerOptions co;
+  co.safe_distance_m = 1.0;
+  co.map_kind = MapKind::Full3d;
+  co.cspace = Aabb(Vec3(-30, -30, -30), Vec3(30, 30, 30));
+  auto cc = makeKdTreeChecker(map, co);
+  RrtOptions o;
+  o.step_size_m = 2.0;
+  o.max_time_s = 0.2;
+  const PlanResult r = TargetRrt(cc, o).solve(Vec3(-25, -25, -25), Vec3(0, 0, 0));
+  EXPECT_EQ(r.status, PlanStatus::Timeout);
+  EXPECT_LT(r.planning_time_s, 0.2 + 0.05);
+  o.max_iterations = 100;
+  EXPECT_EQ(TargetRrt(cc, o).solve(Vec3(-25, -25, -25), Vec3(0, 0, 0)).status, PlanStatus::IterationLimit);
+  int calls = 0;
+  o.max_iterations = 1000000;
+  EXPECT_EQ(TargetRrt(cc, o).solve(Vec3(-25, -25, -25), Vec3(0, 0, 0), [&] { return ++calls > 3; }).status,
+            PlanStatus::Stopped);
+}
+
+TEST(Planner, BadOptionsThrow) {
+  auto cc = campusChecker();
+  RrtOptions o;
+  o.goal_bias = 1.5;
+  EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
+  o = RrtOptions{};
+  o.step_size_m = 0;
+  EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
+}
+
+TEST(Planner, GridSearchProvesFeasibility) {
+  auto cc = campusChecker();
+  const auto& q = campusPresets()[2];
+  const GridSearchResult g = gridSearch(*cc, q.start, q.goal, 2.5);
+  ASSERT_TRUE(g.found);
+  for (std::size_t i = 0; i + 1 < g.path.size(); ++i) EXPECT_TRUE(cc->checkSegment(g.path[i], g.path[i + 1]).free);
+}
+
+// ---- real-map regression: >= 20 fixed pairs per map, open and low altitude, all solved, all
+// verified by brute force (never under the surface: the oracle uses the airborne column rule).
+namespace {
+void realMapRegression(const char* file) {
+  auto map = test::realMap(file);
+  ASSERT_TRUE(map);
+  AnalysisOptions ao;
+  ao.step_size_m = 5.0;
+  ao.safe_distance_m = 3.0;
+  const MapAnalysis an = analyzeMap(*map, ao);
+  ASSERT_TRUE(an.ok) << an.failure;
+  for (const bool low : {false, true}) {
+    CheckerOptions co;
+    co.safe_distance_m = 3.0;
+    co.cspace = an.cspace;
+    if (low) co.cspace.max_m.z() = map->bounds().min_m.z() + 14.0;  // a low ceiling: weave between buildings
+    auto cc = makeKdTreeChecker(map, co);
+    const auto queries = feasibleQueries(*cc, 12, 100.0, 2.5, low ? 1001 : 1000);
+    ASSERT_EQ(queries.size(), 12u);
+    int i = 0;
+    for (const auto& q : queries) {
+      RrtOptions o;
+      o.step_size_m = 5.0;
+      o.seed = static_cast<std::uint64_t>(++i);
+      o.max_time_s = 10.0;
+      const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+      SCOPED_TRACE(std::string(file) + (low ? " low" : " open") + " query " + std::to_string(i));
+      expectSafe(map, *cc, r, q.start, q.goal);
+      for (const auto& p : r.path) EXPECT_FALSE(cc->belowSurface(p));
+    }
+  }
+}
+}  // namespace
+
+TEST(PlannerRealMaps, Ahn3Delft24Pairs) {
+  TORRT_REQUIRE_REAL_MAPS();
+  realMapRegression("ahn3_delft_merged.ply");
+}
+
+TEST(PlannerRealMaps, Toronto24Pairs) {
+  TORRT_REQUIRE_REAL_MAPS();
+  realMapRegression("TO_core_last_zoom.ply");
+}
