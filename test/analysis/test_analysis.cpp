@@ -1,0 +1,101 @@
+// Algorithm 3 on synthetic clouds of known density, and on every real map.
+#include "support/data.hpp"
+#include "support/oracle.hpp"
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/core/rng.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace torrt;
+
+namespace {
+MapPtr plane(double spacing, double size, double jitter, std::uint64_t seed = 1) {
+  Rng rng(seed);
+  std::vector<Vec3f> pts;
+  for (double x = 0; x < size; x += spacing)
+    for (double y = 0; y < size; y += spacing)
+      pts.emplace_back(float(x + jitter * rng.uniform(-0.5, 0.5) * spacing), float(y + jitter * rng.uniform(-0.5, 0.5) * spacing),
+                       float(0.02 * rng.normal()));
+  return PointCloudMap::fromPoints(pts, CleaningOptions{}, "plane");
+}
+}  // namespace
+
+TEST(Analysis, DensityOfAKnownPlane) {
+  // 0.5 m grid: 4 pts/m^2 (medium); 0.25 m: 16 pts/m^2 (extremely dense).
+  for (const auto& [spacing, density, cls] : {std::tuple{0.5, 4.0, DensityClass::Medium},
+                                              std::tuple{0.25, 16.0, DensityClass::ExtremelyDense},
+                                              std::tuple{1.2, 1.0 / 1.44, DensityClass::Sparse}}) {
+    const MapAnalysis a = analyzeMap(*plane(spacing, 120, 0.3), AnalysisOptions{});
+    // r = 2 m holds only ~9 points at 1.2 m spacing: the estimate is then within ~12 % (edges, discreteness).
+    EXPECT_NEAR(a.density_ptsm2, density, 0.12 * density) << spacing;
+    EXPECT_EQ(a.density_class, cls) << spacing;
+    EXPECT_TRUE(a.ok);
+    EXPECT_NEAR(a.spacing.median_m, spacing, 0.35 * spacing);
+  }
+}
+
+TEST(Analysis, SubsampleIsOnePercentWithAMinimum) {
+  const MapAnalysis a = analyzeMap(*plane(0.25, 120, 0.3), AnalysisOptions{});
+  EXPECT_EQ(a.samples, std::max<std::size_t>(2000, (a.points + 99) / 100));
+  const MapAnalysis b = analyzeMap(*plane(2.0, 40, 0.3), AnalysisOptions{});
+  EXPECT_EQ(b.samples, b.points);  // fewer points than the minimum: all of them
+}
+
+TEST(Analysis, TooSparseFails) {
+  const MapAnalysis a = analyzeMap(*plane(3.0, 300, 0.3), AnalysisOptions{});  // 0.11 pts/m^2
+  EXPECT_FALSE(a.ok);
+  EXPECT_EQ(a.density_class, DensityClass::TooSparse);
+  EXPECT_NE(a.failure.find("lower bound"), std::string::npos);
+}
+
+TEST(Analysis, StepSizeAndCSpaceRules) {
+  const MapAnalysis a = analyzeMap(*test::campusMap(), AnalysisOptions{});
+  // Campus spacing is fine: the outdoor floor S = 3 m applies, StepSize = S / 0.6 = 5 m (the paper's values).
+  EXPECT_DOUBLE_EQ(a.safe_distance_m, 3.0);
+  EXPECT_DOUBLE_EQ(a.step_size_m, 5.0);
+  EXPECT_GT(a.cspace.max_m.z(), a.top_z_m + a.safe_distance_m);  // room to fly over the tallest block
+  EXPECT_NEAR(a.cspace.min_m.z(), a.ground_z_m + a.safe_distance_m, 1e-9);
+  AnalysisOptions o;
+  o.ceiling_m = 20.0;
+  o.safe_distance_m = 2.0;
+  const MapAnalysis b = analyzeMap(*test::campusMap(), o);
+  EXPECT_DOUBLE_EQ(b.cspace.max_m.z(), 20.0);
+  EXPECT_DOUBLE_EQ(b.step_size_m, 2.0 / 0.6);
+  o.ceiling_m = -5.0;
+  EXPECT_FALSE(analyzeMap(*test::campusMap(), o).ok);
+}
+
+TEST(Analysis, SeededAndReproducible) {
+  AnalysisOptions o;
+  o.seed = 3;
+  const MapAnalysis a = analyzeMap(*test::campusMap(), o), b = analyzeMap(*test::campusMap(), o);
+  EXPECT_EQ(a.density_ptsm2, b.density_ptsm2);
+  EXPECT_EQ(a.spacing.p99_m, b.spacing.p99_m);
+}
+
+TEST(Analysis, BadOptionsNameTheField) {
+  AnalysisOptions o;
+  o.safe_ratio = 0.9;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("safe_ratio"), std::string::npos);
+  }
+}
+
+TEST(Analysis, EveryRealMapAnalyses) {
+  TORRT_REQUIRE_REAL_MAPS();
+  for (const char* f : {"ahn3_delft_merged.ply", "TO_core_last_zoom.ply", "CSite3_orig-utm.pcd", "CSite1_red1-utm.pcd",
+                        "autzen_trim.ply"}) {
+    auto map = test::realMap(f);
+    ASSERT_TRUE(map);
+    const MapAnalysis a = analyzeMap(*map, AnalysisOptions{});
+    EXPECT_TRUE(a.ok) << f << ": " << a.failure;
+    EXPECT_GE(a.safe_distance_m, 3.0) << f;
+    EXPECT_LE(a.safe_distance_m, 10.0) << f;
+    EXPECT_NEAR(a.step_size_m * 0.6, a.safe_distance_m, 1e-9);
+    EXPECT_GT(a.cspace.max_m.z() - a.cspace.min_m.z(), 2 * a.safe_distance_m) << f;
+  }
+}
