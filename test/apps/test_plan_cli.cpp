@@ -1,0 +1,166 @@
+// torrt_plan end to end: outputs, determinism, and every documented exit code.
+#include "support/data.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun plan(const std::string& args) {
+  static int n = 0;
+  const std::string base = torrt::test::tempDir("cli_io") + "/r" + std::to_string(n++);
+  const std::string cmd = "'" + kPlan + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  return r;
+}
+
+std::string withoutTiming(const std::string& json) {
+  const auto p = json.find("\"timing\"");
+  return p == std::string::npos ? json : json.substr(0, p);
+}
+
+/// The last line of stderr that torrt wrote (PCL may print its own warnings first).
+std::string errorLine(const CliRun& r) {
+  std::istringstream in(r.err);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("torrt_plan:", 0) == 0) last = line;
+  return last;
+}
+
+}  // namespace
+
+TEST(PlanCli, PresetWritesAllOutputs) {
+  const std::string dir = torrt::test::tempDir("cli") + "/out";
+  const CliRun r = plan("--preset 1 --seed 3 --out '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(dir + "/path.csv");
+  EXPECT_EQ(csv.rfind("x_m,y_m,z_m\n230.0000,120.0000,45.0000\n", 0), 0u) << csv.substr(0, 80);
+  EXPECT_NE(csv.find("150.0000,30.0000,15.0000\n"), std::string::npos);
+  const std::string json = slurp(dir + "/plan.json");
+  for (const char* key : {"\"status\": \"solved\"", "\"seed\": 3", "\"planning_time_s\"", "\"path_length_m\"",
+                          "\"min_clearance_m\"", "\"collision_queries\"", "\"tree_size\"", "\"density_class\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_EQ(slurp(dir + "/scene.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(r.out.find("solved"), std::string::npos);
+}
+
+TEST(PlanCli, SameSeedSameBytes) {
+  const std::string a = torrt::test::tempDir("cli") + "/a", b = torrt::test::tempDir("cli") + "/b";
+  ASSERT_EQ(plan("--preset 2 --seed 9 --quiet --out '" + a + "'").code, 0);
+  fs::rename(a, b);  // the same --out both times: it is echoed into plan.json
+  ASSERT_EQ(plan("--preset 2 --seed 9 --quiet --out '" + a + "'").code, 0);
+  EXPECT_EQ(slurp(a + "/path.csv"), slurp(b + "/path.csv"));
+  EXPECT_EQ(slurp(a + "/scene.ply"), slurp(b + "/scene.ply"));
+  EXPECT_EQ(withoutTiming(slurp(a + "/plan.json")), withoutTiming(slurp(b + "/plan.json")));
+  EXPECT_NE(slurp(a + "/plan.json").find("\"timing\""), std::string::npos);
+}
+
+TEST(PlanCli, AnalyzeOnly) {
+  const std::string dir = torrt::test::tempDir("cli") + "/an";
+  const CliRun r = plan("--analyze-only --out '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir + "/analysis.json").find("\"surface_density_ptsm2\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/path.csv"));
+  EXPECT_NE(r.out.find("StepSize 5.000 m, safe distance 3.000 m"), std::string::npos) << r.out;
+}
+
+TEST(PlanCli, OwnXyzFileAndConfig) {
+  const std::string dir = torrt::test::tempDir("cli");
+  {
+    std::ofstream f(dir + "/ground.xyz");
+    f << "x,y,z\n";
+    for (int i = 0; i <= 100; ++i)
+      for (int j = 0; j <= 100; ++j) f << i * 0.5 << "," << j * 0.5 << "," << ((i > 40 && i < 60 && j < 80) ? 8 : 0) << "\n";
+  }
+  {
+    std::ofstream c(dir + "/cfg.yaml");
+    c << "# a config\nmap: " << dir << "/ground.xyz\nstart: 5,25,5\ngoal: 45,25,5\nsafe_dist: 2.0\nceiling: 12\nseed: 4\n";
+  }
+  const CliRun r = plan("--config '" + dir + "/cfg.yaml' --out '" + dir + "/o'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir + "/o/plan.json").find("\"safe_distance_m\": 2"), std::string::npos);
+  std::ofstream(dir + "/bad.yaml") << "stepsize: 3\n";
+  const CliRun bad = plan("--config '" + dir + "/bad.yaml'");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(errorLine(bad).find("unknown key 'stepsize'"), std::string::npos) << bad.err;
+}
+
+TEST(PlanCli, ExitCodesAndOneLineErrors) {
+  const std::string dir = torrt::test::tempDir("cli");
+  const std::string out = dir + "/never";
+  struct Case {
+    std::string args;
+    int code;
+    std::string says;
+  };
+  std::ofstream(dir + "/trunc.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+                                       "property float y\nproperty float z\nend_header\nabc";
+  {
+    std::ofstream sparse(dir + "/sparse.xyz");
+    for (int i = 0; i < 50; ++i)
+      for (int j = 0; j < 50; ++j) sparse << i * 4 << " " << j * 4 << " 0\n";  // 0.06 pts/m^2
+  }
+  const std::vector<Case> cases = {
+      {"--bogus", 2, "unknown flag '--bogus'"},
+      {"--preset 7", 2, "--preset"},
+      {"--start 1,2", 2, "--start"},
+      {"--start 230,120,45 --goal 150,30,nan", 2, "--goal"},
+      {"--preset 1 --goal-bias 1.5", 2, "goal_bias"},
+      {"--preset 1 --step-size -2", 2, "step_size_m"},
+      {"--preset 1 --safe-ratio 0.9", 2, "safe_ratio"},
+      {"--preset 1 --map-kind indoor", 2, "indoor"},
+      {"--start 230,120,45 --goal 230,120,45", 2, "same point"},
+      {"--start 190,80,20 --goal 150,30,15", 2, "--start (190.000, 80.000, 20.000) is under the sampled surface"},
+      {"--start 230,120,45 --goal 150,30,900", 2, "outside the C-space"},
+      {"--map '" + dir + "/missing.ply' --start 1,1,1 --goal 2,2,2", 3, "missing.ply: no such file"},
+      {"--map '" + dir + "/trunc.ply' --start 1,1,1 --goal 2,2,2", 3, "truncated"},
+      {"--map '" + dir + "' --start 1,1,1 --goal 2,2,2", 3, "is a directory"},
+      {"--map '" + dir + "/sparse.xyz' --start 1,1,5 --goal 100,100,5", 5, "lower bound"},
+      {"--preset 2 --max-iterations 3 --goal-bias 0", 4, "no path"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = plan(c.args + " --out '" + out + "'");
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    const std::string line = errorLine(r);
+    EXPECT_NE(line.find(c.says), std::string::npos) << c.args << " said: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "no output may be left behind: " << c.args;
+  }
+  EXPECT_EQ(plan("--help").code, 0);
+}
+
+TEST(PlanCli, RealMapInUtmCoordinates) {
+  TORRT_REQUIRE_REAL_MAPS();
+  // ISPRS Stuttgart: absolute UTM coordinates in, UTM coordinates out.
+  const std::string dir = torrt::test::tempDir("cli") + "/utm";
+  const CliRun r = plan("--map '" + torrt::test::dataFile("CSite3_orig-utm.pcd") +
+                     "' --start 512100,5403200,350 --goal 512450,5403400,350 --out '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(dir + "/path.csv");
+  EXPECT_EQ(csv.rfind("x_m,y_m,z_m\n512100.0000,5403200.0000,350.0000\n", 0), 0u) << csv.substr(0, 100);
+}
