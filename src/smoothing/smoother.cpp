@@ -122,6 +122,31 @@ void fillStats(SmoothingResult& r, const Trajectory& traj) {
   r.max_vertical_accel_mps2 = b.max_vertical_accel_mps2;
 }
 
+// Snap-optimal time ratios ignore the limits: after the uniform stretch only the fastest segment
+// touches a limit and the rest fly slower than allowed. A few damped local passes move every
+// segment toward using its limits: T_i *= r_i^0.7 with r_i = the segment's own stretch factor
+// (limitStretch of its certified bounds) relative to the global one. The final uniform stretch in
+// fitToLimits still guarantees the limits; this only improves the duration.
+void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimits& limits, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    const Trajectory traj = minSnapFixedTime(wp, t);
+    std::vector<double> r(t.size());
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      r[i] = limitStretch(pieceLimitBounds(traj.pieces()[i], 1e-2), limits);
+      r_max = std::max(r_max, r[i]);
+    }
+    if (!(r_max > 0.0)) return;
+    bool changed = false;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double f = std::pow(std::clamp(r[i] / r_max, 0.25, 1.0), 0.7);
+      if (f < 0.98) changed = true;
+      t[i] *= f;
+    }
+    if (!changed) return;
+  }
+}
+
 struct CurveOutcome {
   bool certified = false;
   bool too_long = false;
@@ -136,7 +161,17 @@ CurveOutcome minSnapLoop(const Path& waypoints, const CollisionChecker& checker,
                          SmoothingResult& res) {
   const KinematicLimits limits = opt.limits();
   CurveOutcome out;
-  Path wp = waypoints;
+  // A degree-7 segment has a bell-shaped speed profile (peak 35/16 of the mean for a rest-to-rest
+  // one), so long straight segments are split with collinear waypoints to let the curve cruise.
+  const double max_seg = opt.minsnap_max_segment_m > 0.0
+                             ? opt.minsnap_max_segment_m
+                             : 2.0 * limits.max_speed_mps * limits.max_speed_mps / limits.max_accel_mps2;
+  Path wp{waypoints.front()};
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const Vec3 d = waypoints[i + 1] - waypoints[i];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / max_seg - 1e-9)));
+    for (int k = 1; k <= n; ++k) wp.push_back(waypoints[i] + d * (static_cast<double>(k) / n));
+  }
   std::vector<double> t(wp.size() - 1);
   for (std::size_t i = 0; i + 1 < wp.size(); ++i) t[i] = trapezoidTime(wp[i + 1] - wp[i], limits);
   while (true) {
@@ -146,6 +181,7 @@ CurveOutcome minSnapLoop(const Path& waypoints, const CollisionChecker& checker,
       res.solver_converged = res.solver_converged && ta.converged;
       t = ta.durations_s;
     }
+    retimeToLimits(wp, t, limits, opt.retime_iterations);
     double alpha = 1.0;
     Trajectory traj = fitToLimits(minSnapFixedTime(wp, t), limits, &alpha);
     for (double& ti : t) ti *= alpha;
@@ -276,6 +312,9 @@ void SmoothingOptions::validate() const {
   requireNonNegative(bspline_spacing_m, "bspline_spacing_m");
   if (max_time_iterations < 0)
     throw InvalidArgument("max_time_iterations: must be >= 0, got " + std::to_string(max_time_iterations));
+  requireNonNegative(minsnap_max_segment_m, "minsnap_max_segment_m");
+  if (retime_iterations < 0)
+    throw InvalidArgument("retime_iterations: must be >= 0, got " + std::to_string(retime_iterations));
   requirePositive(max_duration_s, "max_duration_s");
 }
 
@@ -409,6 +448,8 @@ Json toJson(const SmoothingOptions& o) {
   j.set("bspline_spacing_m", o.bspline_spacing_m);
   j.set("optimise_times", o.optimise_times);
   j.set("max_time_iterations", o.max_time_iterations);
+  j.set("minsnap_max_segment_m", o.minsnap_max_segment_m);
+  j.set("retime_iterations", o.retime_iterations);
   j.set("max_duration_s", o.max_duration_s);
   return j;
 }

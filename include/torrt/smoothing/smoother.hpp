@@ -53,6 +53,9 @@ struct SmoothingOptions {
   int shortcut_iterations = 200;                  ///< randomised shortcut attempts
   double bspline_spacing_m = 0.0;                 ///< B-spline control point spacing; 0 = S
   bool optimise_times = true;                     ///< min-snap: Ceres time allocation (else trapezoid times)
+  double minsnap_max_segment_m = 0.0;             ///< min-snap: longer waypoint segments are split (a single
+                                                  ///< rest-free segment cannot cruise); 0 = auto, 2 vmax^2 / amax
+  int retime_iterations = 8;                      ///< min-snap: damped per-segment passes toward the limits
   int max_time_iterations = 50;                   ///< min-snap: L-BFGS iteration budget per solve
   double max_duration_s = 36000.0;                ///< above this the limits are called unreachable
   void validate() const;                          ///< throws InvalidArgument naming the bad field and value
