@@ -163,13 +163,16 @@ CurveOutcome minSnapLoop(const Path& waypoints, const CollisionChecker& checker,
   CurveOutcome out;
   // A degree-7 segment has a bell-shaped speed profile (peak 35/16 of the mean for a rest-to-rest
   // one), so long straight segments are split with collinear waypoints to let the curve cruise.
+  // (Never below S, and at most kMaxSplits pieces per segment: the gain is in the first few.)
+  constexpr double kMaxSplits = 32.0;
   const double max_seg = opt.minsnap_max_segment_m > 0.0
                              ? opt.minsnap_max_segment_m
-                             : 2.0 * limits.max_speed_mps * limits.max_speed_mps / limits.max_accel_mps2;
+                             : std::max(checker.safeDistance(),
+                                        2.0 * limits.max_speed_mps * limits.max_speed_mps / limits.max_accel_mps2);
   Path wp{waypoints.front()};
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
     const Vec3 d = waypoints[i + 1] - waypoints[i];
-    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / max_seg - 1e-9)));
+    const int n = static_cast<int>(std::clamp(std::ceil(d.norm() / max_seg - 1e-9), 1.0, kMaxSplits));
     for (int k = 1; k <= n; ++k) wp.push_back(waypoints[i] + d * (static_cast<double>(k) / n));
   }
   std::vector<double> t(wp.size() - 1);
@@ -370,6 +373,13 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
   res.length_after_m = pathLength(waypoints);
 
   const KinematicLimits limits = opt.limits();
+  // Any trajectory along the path needs at least length / vmax: reject hopeless limits up front.
+  if (res.length_after_m / opt.max_speed_mps > opt.max_duration_s) {
+    res.status = SmoothingStatus::LimitsUnreachable;
+    res.message = "meeting the limits needs >= " + num(res.length_after_m / opt.max_speed_mps) +
+                  " s > max_duration_s " + num(opt.max_duration_s);
+    return finish(res);
+  }
   auto usePolyline = [&](const Path& wp, double min_clearance) {
     res.trajectory = polylineTrajectory(wp, limits);
     res.certified = true;
