@@ -50,6 +50,7 @@ std::vector<FlagSpec> flags() {
       {"integrator", "M", "adams (default) or bdf"},
       {"rtol", "R", "CVODE relative tolerance (default 1e-6)"},
       {"atol", "A", "CVODE absolute tolerance (default 1e-8)"},
+      {"restart-each-tick", "", "re-initialise CVODE at every controller tick (slower; default: keep its history)"},
       {"motor-time-constant", "S", "first-order motor lag [s] (default 0: instantaneous)"},
       {"mass-ratio", "R", "controller's mass / true mass (model mismatch, default 1)"},
       {"inertia-ratio", "R", "controller's inertia / true inertia (default 1)"},
@@ -113,6 +114,7 @@ int run(int argc, char** argv) {
   asUsage([&] { sim.integrator.method = parseIntegratorMethod(args.str("integrator", "adams"), "--integrator"); });
   sim.integrator.rel_tol = args.num("rtol", sim.integrator.rel_tol);
   sim.integrator.abs_tol = args.num("atol", sim.integrator.abs_tol);
+  sim.restart_each_tick = args.has("restart-each-tick");
   DisturbanceOptions& d = sim.disturbances;
   if (args.has("wind")) d.wind_w_mps = args.vec3("wind");
   d.gust_intensity_mps = args.num("gust-intensity", 0.0);
@@ -233,7 +235,8 @@ int run(int argc, char** argv) {
                           .set("method", toString(sim.integrator.method))
                           .set("rel_tol", sim.integrator.rel_tol)
                           .set("abs_tol", sim.integrator.abs_tol)
-                          .set("max_steps", sim.integrator.max_steps));
+                          .set("max_steps", sim.integrator.max_steps)
+                          .set("restart_each_tick", sim.restart_each_tick));
   p.set("vehicle", Json::object()
                        .set("mass_kg", plant.mass_kg)
                        .set("inertia_kgm2", vec(plant.inertia_kgm2))

@@ -154,7 +154,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
     if (k == n_ticks) break;
 
     // Zero-order hold: restart CVODE at each tick, the input is constant until the next one.
-    integrator.reset(t, y);
+    if (k == 0 || options.restart_each_tick) integrator.reset(t, y);
     const double t_next = t0 + static_cast<double>(k + 1) * dt;
     if (!integrator.advance(t_next, y)) {
       result.status = SimStatus::IntegratorFailed;
@@ -162,9 +162,12 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
       result.message = integrator.lastError();
       break;
     }
-    // Projection: keep the quaternion on the unit sphere.
-    const double qn = y.segment<4>(6).norm();
-    if (qn > 0.0 && std::isfinite(qn)) y.segment<4>(6) /= qn;
+    // Projection: keep the quaternion on the unit sphere (only on a restart: without one the
+    // integrator's history must stay consistent with its state).
+    if (options.restart_each_tick) {
+      const double qn = y.segment<4>(6).norm();
+      if (qn > 0.0 && std::isfinite(qn)) y.segment<4>(6) /= qn;
+    }
   }
 
   m.rms_position_error_m = m.ticks > 0 ? std::sqrt(sum_sq / static_cast<double>(m.ticks)) : 0.0;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <tuple>
 
 namespace torrt {
 namespace {
@@ -145,14 +146,15 @@ std::vector<QuadState> rk4ClosedLoop(const QuadrotorParams& plant, const Control
   return out;
 }
 
-class CvodeVersusRk4 : public ::testing::TestWithParam<IntegratorMethod> {};
+class CvodeVersusRk4 : public ::testing::TestWithParam<std::tuple<IntegratorMethod, bool>> {};
 
 TEST_P(CvodeVersusRk4, AgreeOnAnAggressiveManoeuvre) {
   const QuadrotorParams plant;
   const auto ref = circle(4.0, 4.0, 5.0, 1.5);
   SimOptions opts;
   opts.settle_time_s = 0.0;
-  opts.integrator.method = GetParam();
+  opts.integrator.method = std::get<0>(GetParam());
+  opts.restart_each_tick = std::get<1>(GetParam());
   opts.integrator.rel_tol = 1e-9;
   opts.integrator.abs_tol = 1e-10;
   const SimResult r = simulateFlight(plant, ControllerOptions{}, ref, opts);
@@ -168,7 +170,24 @@ TEST_P(CvodeVersusRk4, AgreeOnAnAggressiveManoeuvre) {
   EXPECT_LT(max_dq, 1e-5);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, CvodeVersusRk4, ::testing::Values(IntegratorMethod::Adams, IntegratorMethod::Bdf));
+INSTANTIATE_TEST_SUITE_P(MethodsAndRestarts, CvodeVersusRk4,
+                         ::testing::Combine(::testing::Values(IntegratorMethod::Adams, IntegratorMethod::Bdf),
+                                            ::testing::Bool()));
+
+TEST(Simulator, DefaultTolerancesStayCloseToTheRk4Reference) {
+  // The defaults (rel_tol 1e-6, no restarts) on the same manoeuvre: millimetre agreement.
+  const QuadrotorParams plant;
+  const auto ref = circle(4.0, 4.0, 5.0, 1.5);
+  SimOptions opts;
+  opts.settle_time_s = 0.0;
+  const SimResult r = simulateFlight(plant, ControllerOptions{}, ref, opts);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto rk = rk4ClosedLoop(plant, ControllerOptions{}, ref, opts.controller_rate_hz, 5.0, 8);
+  ASSERT_EQ(rk.size(), r.log.size());
+  double max_dp = 0.0;
+  for (std::size_t i = 0; i < rk.size(); ++i) max_dp = std::max(max_dp, (rk[i].p_w_m - r.log[i].state.p_w_m).norm());
+  EXPECT_LT(max_dp, 1e-3);
+}
 
 // ---- tracking ------------------------------------------------------------------------------
 

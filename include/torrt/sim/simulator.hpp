@@ -31,6 +31,13 @@ struct SimOptions {
   double max_position_error_m = 20.0;  ///< |p - p_des| beyond this -> Diverged
   double max_tilt_rad = 1.4;           ///< tilt beyond this (~80 deg) -> Diverged
   IntegratorOptions integrator;        ///< CVODE method and tolerances
+  /// The zero-order-hold input jumps at every tick; CVODE always stops exactly there
+  /// (CVodeSetStopTime). true: also re-initialise it (CVodeReInit, restart at order 1, quaternion
+  /// renormalised). false (default): keep the multistep history across the jump and let CVODE's
+  /// error control absorb it. Measured (docs/benchmarks.md): false is ~3x faster and, on a 60 s
+  /// 5 m/s flight, closer to a tight-tolerance reference (3e-5 m vs 1e-3 m at rel_tol 1e-6),
+  /// because restarts force many low-order steps.
+  bool restart_each_tick = false;
   DisturbanceOptions disturbances;     ///< all off by default
   /// Log every n-th controller tick (the first and last ticks are always logged). Metrics are
   /// computed on every tick regardless.
