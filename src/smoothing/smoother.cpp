@@ -128,23 +128,37 @@ void fillStats(SmoothingResult& r, const Trajectory& traj) {
 // (limitStretch of its certified bounds) relative to the global one. The final uniform stretch in
 // fitToLimits still guarantees the limits; this only improves the duration.
 void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimits& limits, int iterations) {
-  for (int it = 0; it < iterations; ++it) {
+  // Duration after the uniform stretch is r_max * sum T; keep the best times seen, so retiming can
+  // only shorten the flight (a pass can make things worse on badly conditioned time ratios).
+  std::vector<double> best_t = t;
+  double best_duration = std::numeric_limits<double>::infinity();
+  for (int it = 0; it <= iterations; ++it) {
     const Trajectory traj = minSnapFixedTime(wp, t);
     std::vector<double> r(t.size());
-    double r_max = 0.0;
+    double r_max = 0.0, sum_t = 0.0;
     for (std::size_t i = 0; i < t.size(); ++i) {
       r[i] = limitStretch(pieceLimitBounds(traj.pieces()[i], 1e-2), limits);
       r_max = std::max(r_max, r[i]);
+      sum_t += t[i];
     }
-    if (!(r_max > 0.0)) return;
+    if (!(r_max > 0.0) || !std::isfinite(r_max)) break;
+    const double duration = r_max * sum_t;
+    if (duration < best_duration) {
+      best_duration = duration;
+      best_t = t;
+    } else {
+      break;
+    }
+    if (it == iterations) break;
     bool changed = false;
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double f = std::pow(std::clamp(r[i] / r_max, 0.25, 1.0), 0.7);
       if (f < 0.98) changed = true;
       t[i] *= f;
     }
-    if (!changed) return;
+    if (!changed) break;
   }
+  t = best_t;
 }
 
 struct CurveOutcome {
