@@ -49,7 +49,7 @@ std::vector<FlagSpec> flags() {
       {"settle-time", "S", "hover at the last point after the trajectory ends [s] (default 2)"},
       {"integrator", "M", "adams (default) or bdf"},
       {"rtol", "R", "CVODE relative tolerance (default 1e-6)"},
-      {"atol", "A", "CVODE absolute tolerance (default 1e-8)"},
+      {"atol", "A", "CVODE absolute tolerance (default 1e-6)"},
       {"restart-each-tick", "", "re-initialise CVODE at every controller tick (slower; default: keep its history)"},
       {"motor-time-constant", "S", "first-order motor lag [s] (default 0: instantaneous)"},
       {"mass-ratio", "R", "controller's mass / true mass (model mismatch, default 1)"},

@@ -33,6 +33,9 @@ void DisturbanceOptions::validate() const {
   if (!(gust_time_constant_s > 0.0) || !std::isfinite(gust_time_constant_s))
     throw InvalidArgument("DisturbanceOptions: gust_time_constant_s must be positive, got " +
                           std::to_string(gust_time_constant_s));
+  if (!(gust_sample_period_s > 0.0) || !std::isfinite(gust_sample_period_s))
+    throw InvalidArgument("DisturbanceOptions: gust_sample_period_s must be positive, got " +
+                          std::to_string(gust_sample_period_s));
   if (!(controller_mass_ratio > 0.0) || !std::isfinite(controller_mass_ratio))
     throw InvalidArgument("DisturbanceOptions: controller_mass_ratio must be positive, got " +
                           std::to_string(controller_mass_ratio));

@@ -54,9 +54,13 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
 
   // Zero-order-hold inputs, read by the right-hand side.
   Vec4 rotor_cmd = Vec4::Constant(plant.hoverThrustN() / 4.0);
-  Vec3 wind = Vec3::Zero();
+  // Wind is continuous: linear between its samples (every gust period, a whole number of ticks).
+  Vec3 wind_a = Vec3::Zero(), wind_b = Vec3::Zero();
+  double wind_t0 = t0, inv_dt_gust = 0.0;
   const double inv_tau = motors ? 1.0 / plant.motor_time_constant_s : 0.0;
-  auto rhs = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {
+  auto rhs = [&](double t_s, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {
+    const double s = std::clamp((t_s - wind_t0) * inv_dt_gust, 0.0, 1.0);
+    const Vec3 wind = wind_a + s * (wind_b - wind_a);
     const QuadState::Vector x = y.head<QuadState::kSize>();
     const Vec4 f = motors ? Vec4(y.tail<4>()) : rotor_cmd;
     const Vec4 u = A * f;
@@ -78,7 +82,11 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
   y.head<QuadState::kSize>() = x0.toVector();
   if (motors) y.tail<4>() = rotor_cmd;
 
-  GustModel gusts(options.disturbances, dt);
+  const long ticks_per_gust =
+      std::max(1L, static_cast<long>(std::lround(options.disturbances.gust_sample_period_s / dt)));
+  GustModel gusts(options.disturbances, static_cast<double>(ticks_per_gust) * dt);
+  wind_b = gusts.next();
+  inv_dt_gust = 1.0 / (static_cast<double>(ticks_per_gust) * dt);
   StateNoise noise(options.disturbances);
   const bool noisy = options.disturbances.position_noise_m > 0.0 || options.disturbances.velocity_noise_mps > 0.0 ||
                      options.disturbances.attitude_noise_rad > 0.0 || options.disturbances.rate_noise_radps > 0.0;
@@ -137,7 +145,12 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
     const Vec4 rotor_actual = motors ? Vec4(y.tail<4>()) : u.rotor_thrusts_N;
     m.max_rotor_thrust_N = std::max(m.max_rotor_thrust_N, rotor_actual.maxCoeff());
     rotor_cmd = u.rotor_thrusts_N;
-    wind = gusts.next();
+    if (k % ticks_per_gust == 0) {
+      wind_a = wind_b;        // the wind sample at t
+      wind_b = gusts.next();  // the one a gust period later
+      wind_t0 = t;
+    }
+    const Vec3 wind_now = wind_a + std::clamp((t - wind_t0) * inv_dt_gust, 0.0, 1.0) * (wind_b - wind_a);
 
     if (k % options.log_every_n_ticks == 0 || k == n_ticks) {
       FlightSample s;
@@ -148,7 +161,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
       s.wrench_cmd = u.wrench_cmd;
       s.rotor_cmd_N = u.rotor_thrusts_N;
       s.rotor_thrust_N = rotor_actual;
-      s.wind_w_mps = wind;
+      s.wind_w_mps = wind_now;
       result.log.push_back(s);
     }
     if (k == n_ticks) break;

@@ -12,10 +12,15 @@ namespace torrt {
 struct DisturbanceOptions {
   Vec3 wind_w_mps{Vec3::Zero()};   ///< constant wind (acts through the linear drag of the plant)
   /// Gusts: per world axis a first-order Gauss-Markov process with this standard deviation
-  /// (the first-order Dryden form, sigma sqrt(2 tau / pi) / (1 + tau s)), held over each
-  /// controller period. 0 = no gusts.
+  /// (the first-order Dryden form, sigma sqrt(2 tau / pi) / (1 + tau s)), sampled every
+  /// gust_sample_period_s and linear in between (the wind stays continuous). 0 = no gusts.
   double gust_intensity_mps = 0.0;
   double gust_time_constant_s = 1.0;  ///< tau = L / V of the Dryden filter (L ~ 5 m at 5 m/s)
+  /// Gust sample period, rounded to a whole number of controller periods (at least one). 20 Hz
+  /// resolves the filter (corner 1 / (2 pi tau) = 0.16 Hz at tau = 1 s) and keeps the wind's
+  /// slope changes rare enough for CVODE's multistep history (sampling at every 500 Hz tick
+  /// costs ~5 steps per tick instead of ~1).
+  double gust_sample_period_s = 0.05;
   /// Model mismatch: the controller believes mass and inertia are `ratio` times the plant's.
   double controller_mass_ratio = 1.0;
   double controller_inertia_ratio = 1.0;
