@@ -37,6 +37,7 @@ std::vector<FlagSpec> flags() {
       {"seed", "N", "seed of the planner and the analysis subsample (default 1)"},
       {"max-time", "S", "planning time budget [s] (default 5)"},
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
+      {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
       {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
@@ -103,6 +104,7 @@ int run(int argc, char** argv) {
   ropt.seed = aopt.seed;
   ropt.max_time_s = args.num("max-time", 5.0);
   ropt.max_iterations = args.u64("max-iterations", 1000000);
+  ropt.bidirectional = args.has("bidirectional");
   ropt.step_size_m = aopt.step_size_m.value_or(1.0);
   try {
     ropt.validate();
@@ -220,6 +222,8 @@ int run(int argc, char** argv) {
   params.set("seed", ropt.seed);
   params.set("max_time_s", ropt.max_time_s);
   params.set("max_iterations", ropt.max_iterations);
+  params.set("bidirectional", ropt.bidirectional);
+  params.set("greedy_steps", ropt.greedy_steps);
   params.set("ceiling_m", aopt.ceiling_m ? Json(*aopt.ceiling_m) : Json());
   params.set("min_density_ptsm2", aopt.min_density_ptsm2);
   params.set("cleaning", Json::object()

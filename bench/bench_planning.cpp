@@ -21,10 +21,11 @@ double pct(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size() - 1) + 0.5))];
 }
 
-void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double ceiling_local, int n_queries) {
+void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double ceiling_local, int n_queries, MapKind kind,
+            bool bidirectional) {
   CheckerOptions co;
   co.safe_distance_m = 3.0;
-  co.map_kind = MapKind::Airborne;
+  co.map_kind = kind;
   co.cspace = an.cspace;
   if (std::isfinite(ceiling_local)) co.cspace.max_m.z() = ceiling_local;
   auto checker = makeKdTreeChecker(map, co);
@@ -39,6 +40,7 @@ void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double c
       ro.step_size_m = 5.0;
       ro.seed = seed;
       ro.max_time_s = 2.0;
+      ro.bidirectional = bidirectional;
       TargetRrt rrt(checker, ro);
       const PlanResult r = rrt.solve(q.start, q.goal);
       ++total;
@@ -49,9 +51,9 @@ void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double c
       lengths.push_back(r.length_m / q.reference_length_m);
     }
   }
-  std::printf("  %-22s %3zu queries x 5 seeds (generated in %.1f s): solved %d/%d, time median %.2f ms p90 %.2f ms, "
+  std::printf("  %-22s %-8s %-4s %3zu queries x 5 seeds (generated in %.1f s): solved %d/%d, time median %.2f ms p90 %.2f ms, "
               "collision queries median %.0f p90 %.0f, length/grid-ref median %.2f\n",
-              name, queries.size(), qgen, solved, total, pct(times, 0.5), pct(times, 0.9), pct(queries_made, 0.5),
+              name, toString(kind).c_str(), bidirectional ? "bi" : "uni", queries.size(), qgen, solved, total, pct(times, 0.5), pct(times, 0.9), pct(queries_made, 0.5),
               pct(queries_made, 0.9), pct(lengths, 0.5));
 }
 }  // namespace
@@ -79,8 +81,11 @@ int main(int argc, char** argv) {
     const double ta = since(t0);
     std::printf("%s: %zu points, load+clean+index median %.3f s (3 runs), analysis %.3f s\n", file, map->size(),
                 pct(load, 0.5), ta);
-    runSet("open", map, an, std::numeric_limits<double>::infinity(), 20);
-    runSet("low altitude (+14 m)", map, an, map->bounds().min_m.z() + 14.0, 20);
+    for (const MapKind kind : {MapKind::Airborne, MapKind::Full3d})
+      for (const bool bi : {false, true}) {
+        runSet("open", map, an, std::numeric_limits<double>::infinity(), 20, kind, bi);
+        runSet("low altitude (+14 m)", map, an, map->bounds().min_m.z() + 14.0, 20, kind, bi);
+      }
   }
   return 0;
 }

@@ -4,6 +4,9 @@
 #include "torrt/collision/collision_checker.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
 #include <memory>
 #include <optional>
 
@@ -20,6 +23,7 @@ class KdTreeChecker final : public CollisionChecker {
       const double cell = opt_.height_cell_m > 0 ? opt_.height_cell_m : std::max(0.05, opt_.safe_distance_m / 8.0);
       heights_.emplace(map_->points(), map_->bounds(), cell);
     }
+    buildOccupancy();
   }
 
   double safeDistance() const override { return opt_.safe_distance_m; }
@@ -28,6 +32,59 @@ class KdTreeChecker final : public CollisionChecker {
 
   double clearance(const Vec3& p) const override {
     countClearance();
+    // Fast rejection: a point in an occupied voxel is within h*sqrt(3) < S of the obstacle set;
+    // 0 is then a valid lower bound and the kd-tree is not asked.
+    if (occupied(p)) return 0.0;
+    return exactClearance(p);
+  }
+
+  double clearanceExact(const Vec3& p) const override {
+    countClearance();
+    return exactClearance(p);
+  }
+
+ private:
+  bool occupied(const Vec3& p) const {
+    if (occ_.empty()) return false;
+    const double fx = (p.x() - occ_origin_.x()) / occ_h_, fy = (p.y() - occ_origin_.y()) / occ_h_,
+                 fz = (p.z() - occ_origin_.z()) / occ_h_;
+    if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < occ_n_[0] && fy < occ_n_[1] && fz < occ_n_[2])) return false;
+    const std::size_t i = static_cast<std::size_t>(fx), j = static_cast<std::size_t>(fy), k = static_cast<std::size_t>(fz);
+    return occ_[(k * static_cast<std::size_t>(occ_n_[1]) + j) * static_cast<std::size_t>(occ_n_[0]) + i] != 0;
+  }
+
+  void buildOccupancy() {
+    // Voxel edge h with h * sqrt(3) < S: any point of an occupied voxel is closer than S to the
+    // obstacle inside it. Airborne: a voxel is occupied if a column passes through it.
+    occ_h_ = opt_.safe_distance_m / std::sqrt(3.0) * 0.999;
+    const Aabb& b = map_->bounds();
+    occ_origin_ = b.min_m;
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      occ_n_[a] = static_cast<int>(std::floor(b.size()[a] / occ_h_)) + 1;
+      cells *= occ_n_[a];
+    }
+    if (cells > 64e6) return;  // too fine for the map: go without the fast path
+    occ_.assign(static_cast<std::size_t>(cells), 0);
+    const std::size_t nx = static_cast<std::size_t>(occ_n_[0]), ny = static_cast<std::size_t>(occ_n_[1]);
+    auto cell = [&](float v, int a) {
+      return static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((v - occ_origin_[a]) / occ_h_)), 0, occ_n_[a] - 1));
+    };
+    if (opt_.map_kind == MapKind::Full3d) {
+      for (const auto& q : map_->points()) occ_[(cell(q.z(), 2) * ny + cell(q.y(), 1)) * nx + cell(q.x(), 0)] = 1;
+      return;
+    }
+    std::vector<int> top(nx * ny, -1);  // highest voxel layer holding a point, per column
+    for (const auto& q : map_->points()) {
+      int& t = top[cell(q.y(), 1) * nx + cell(q.x(), 0)];
+      t = std::max(t, static_cast<int>(cell(q.z(), 2)));
+    }
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        for (int k = 0; k <= top[j * nx + i]; ++k) occ_[(static_cast<std::size_t>(k) * ny + j) * nx + i] = 1;
+  }
+
+  double exactClearance(const Vec3& p) const {
     // A hair below the float kd-tree answer, so rounding can never make it an overestimate.
     const double d3 = std::max(0.0, map_->nearestDistance(p) - 1e-5);
     if (!heights_) return d3;
@@ -36,11 +93,16 @@ class KdTreeChecker final : public CollisionChecker {
     return std::min(d3, heights_->horizontalDistanceAbove(p, d3));
   }
 
+ public:
   bool belowSurface(const Vec3& p) const override { return heights_ && heights_->below(p); }
 
  private:
   MapPtr map_;
   CheckerOptions opt_;
+  std::vector<std::uint8_t> occ_;
+  Vec3 occ_origin_{Vec3::Zero()};
+  double occ_h_ = 1.0;
+  int occ_n_[3] = {0, 0, 0};
   Aabb cspace_;
   std::optional<HeightField> heights_;
 };

@@ -40,7 +40,7 @@ std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3&
                   which.c_str(), p.x(), p.y(), p.z());
   } else {
     std::snprintf(buf, sizeof buf, "%s (%.3f, %.3f, %.3f) is in collision: clearance %.3f m < safe distance %.3f m",
-                  which.c_str(), p.x(), p.y(), p.z(), pc.clearance_m, checker.safeDistance());
+                  which.c_str(), p.x(), p.y(), p.z(), checker.clearanceExact(p), checker.safeDistance());
   }
   return buf;
 }
@@ -81,95 +81,147 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   if (!res.message.empty()) return finish(PlanStatus::InvalidGoal);
   res.collision_queries += 2;
 
+  // Trees of certified nodes; each stores its clearance so an edge check saves a query.
   struct Node {
     Vec3 p;
     int parent;
     double clearance;
   };
-  std::vector<Node> tree;
-  tree.push_back({start, -1, cc.clearance(start)});
-  ++res.collision_queries;
-  auto extractPath = [&](int last) {
-    Path rev;
-    for (int i = last; i >= 0; i = tree[static_cast<std::size_t>(i)].parent) rev.push_back(tree[static_cast<std::size_t>(i)].p);
-    res.path.assign(rev.rbegin(), rev.rend());
-    res.path.push_back(goal);
-    res.tree_size = tree.size();
+  struct Tree {
+    std::vector<Node> nodes;
+    int nearest(const Vec3& x) const {  // NEARESTNODE (linear: trees stay small)
+      int best_i = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const double d2 = (nodes[i].p - x).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          best_i = static_cast<int>(i);
+        }
+      }
+      return best_i;
+    }
+    Path branch(int i) const {  // root ... node i
+      Path rev;
+      for (; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) rev.push_back(nodes[static_cast<std::size_t>(i)].p);
+      return Path(rev.rbegin(), rev.rend());
+    }
   };
-  auto tryConnect = [&](int from) {  // the exact final connection to the target
-    const Node& n = tree[static_cast<std::size_t>(from)];
-    const SegmentCheck sc = cc.checkSegment(n.p, n.clearance, goal);
+  Tree from_start, from_goal;
+  from_start.nodes.push_back({start, -1, cc.clearance(start)});
+  from_goal.nodes.push_back({goal, -1, cc.clearance(goal)});
+  res.collision_queries += 2;
+  const double step = options_.step_size_m;
+  auto treeSize = [&] { return from_start.nodes.size() + (options_.bidirectional ? from_goal.nodes.size() : 0); };
+  // The exact final connection between a node of `t` and a point p of known clearance.
+  auto connects = [&](const Tree& t, int i, const Vec3& p) {
+    const Node& n = t.nodes[static_cast<std::size_t>(i)];
+    const SegmentCheck sc = cc.checkSegment(n.p, n.clearance, p);
     res.collision_queries += sc.queries;
     return sc.free;
   };
-  // Algorithm 2, line 1: if the way to the target is free, take it.
-  if (tryConnect(0)) {
-    extractPath(0);
-    return finish(PlanStatus::Solved);
-  }
-
-  Rng rng(options_.seed);
-  const Aabb& box = cc.cspace();
-  const double step = options_.step_size_m;
-  const double deadline = options_.max_time_s;
-  for (std::size_t it = 0; it < options_.max_iterations; ++it) {
-    res.iterations = it + 1;
-    if ((it & 31) == 0) {
-      if (std::chrono::duration<double>(Clock::now() - t0).count() > deadline) {
-        res.tree_size = tree.size();
-        res.message = "no path within the time budget of " + std::to_string(deadline) + " s";
-        return finish(PlanStatus::Timeout);
-      }
-      if (stop && stop()) {
-        res.tree_size = tree.size();
-        res.message = "stopped by the caller";
-        return finish(PlanStatus::Stopped);
-      }
-    }
-    // Target orientation: with probability p_g the sample is the target itself.
-    const bool to_target = rng.uniform() < options_.goal_bias;
-    Vec3 x = goal;
-    if (!to_target)
-      x = Vec3(rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-               rng.uniform(box.min_m.z(), box.max_m.z()));
-    // NEARESTNODE
-    int nearest = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < tree.size(); ++i) {
-      const double d2 = (tree[i].p - x).squaredNorm();
-      if (d2 < best) {
-        best = d2;
-        nearest = static_cast<int>(i);
-      }
-    }
-    if (to_target && options_.direct_connect && tryConnect(nearest)) {
-      extractPath(nearest);
-      return finish(PlanStatus::Solved);
-    }
-    // STEER: one StepSize toward the sample; toward the target, keep stepping while the way is
-    // free (the target-oriented greedy extension), so that open stretches cost one iteration.
-    int from = nearest;
-    const int max_steps = to_target ? options_.greedy_steps : 1;
+  // STEER from node i of t toward x, one StepSize at a time, up to max_steps; returns the last
+  // node added (or -1). `reached` is set when x itself was added.
+  auto extend = [&](Tree& t, int i, const Vec3& x, int max_steps, bool& reached) {
+    int last = -1;
+    reached = false;
     for (int k = 0; k < max_steps; ++k) {
-      const Node nn = tree[static_cast<std::size_t>(from)];
+      const Node nn = t.nodes[static_cast<std::size_t>(i)];
       const Vec3 dir = x - nn.p;
       const double dist = dir.norm();
-      if (dist < 1e-9) break;
+      if (dist < 1e-9) {
+        reached = true;
+        break;
+      }
       const Vec3 x_new = dist > step ? Vec3(nn.p + dir * (step / dist)) : x;
       const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new);
       res.collision_queries += sc.queries;
       if (!sc.free) break;
-      tree.push_back({x_new, from, sc.end_clearance_m});
-      from = static_cast<int>(tree.size()) - 1;
-      // FLAG: within one StepSize of the target, then the exact final connection.
-      if ((x_new - goal).norm() < step && tryConnect(from)) {
-        extractPath(from);
-        return finish(PlanStatus::Solved);
+      t.nodes.push_back({x_new, i, sc.end_clearance_m});
+      i = last = static_cast<int>(t.nodes.size()) - 1;
+      if (dist <= step) {
+        reached = true;
+        break;
       }
-      if (dist <= step) break;
     }
+    return last;
+  };
+  auto solvedWith = [&](Path p) {
+    res.path = std::move(p);
+    res.tree_size = treeSize();
+    return finish(PlanStatus::Solved);
+  };
+
+  // Algorithm 2, line 1: if the way to the target is free, take it.
+  if (connects(from_start, 0, goal)) return solvedWith({start, goal});
+
+  Rng rng(options_.seed);
+  const Aabb& box = cc.cspace();
+  const double deadline = options_.max_time_s;
+  Tree* a = &from_start;  // the tree grown this iteration
+  Tree* b = &from_goal;   // the other one (bidirectional only)
+  for (std::size_t it = 0; it < options_.max_iterations; ++it) {
+    res.iterations = it + 1;
+    if ((it & 31) == 0) {
+      if (std::chrono::duration<double>(Clock::now() - t0).count() > deadline) {
+        res.tree_size = treeSize();
+        res.message = "no path within the time budget of " + std::to_string(deadline) + " s";
+        return finish(PlanStatus::Timeout);
+      }
+      if (stop && stop()) {
+        res.tree_size = treeSize();
+        res.message = "stopped by the caller";
+        return finish(PlanStatus::Stopped);
+      }
+    }
+    // Target orientation: with probability p_g the sample is the target itself (the other
+    // tree's root when growing two trees).
+    const bool to_target = rng.uniform() < options_.goal_bias;
+    const Vec3 target = b->nodes.front().p;
+    Vec3 x = target;
+    if (!to_target)
+      x = Vec3(rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
+               rng.uniform(box.min_m.z(), box.max_m.z()));
+    const int nearest = a->nearest(x);
+    if (!options_.bidirectional) {
+      if (to_target && options_.direct_connect && connects(*a, nearest, goal)) {
+        Path p = a->branch(nearest);
+        p.push_back(goal);
+        return solvedWith(std::move(p));
+      }
+      // STEER one StepSize toward the sample; toward the target keep stepping while the way is
+      // free (the target-oriented greedy extension).
+      bool reached = false;
+      const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : 1, reached);
+      // FLAG: within one StepSize of the target, then the exact final connection.
+      if (last >= 0 && (a->nodes[static_cast<std::size_t>(last)].p - goal).norm() < step && connects(*a, last, goal)) {
+        Path p = a->branch(last);
+        p.push_back(goal);
+        return solvedWith(std::move(p));
+      }
+      continue;
+    }
+    // Bidirectional: extend one tree, then pull the other greedily toward the new node.
+    bool reached = false;
+    const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : 1, reached);
+    if (last >= 0) {
+      const Vec3 x_new = a->nodes[static_cast<std::size_t>(last)].p;
+      const int nb = b->nearest(x_new);
+      const int last_b = extend(*b, nb, x_new, options_.greedy_steps, reached);
+      const int tip = last_b >= 0 ? last_b : nb;
+      if (reached || ((b->nodes[static_cast<std::size_t>(tip)].p - x_new).norm() < step && connects(*b, tip, x_new))) {
+        // When reached, the tip *is* x_new (already certified): drop the duplicate.
+        Path pa = a->branch(last), pb = b->branch(tip);
+        if (reached) pb.pop_back();
+        Path p = a == &from_start ? pa : pb;
+        Path q = a == &from_start ? pb : pa;
+        p.insert(p.end(), q.rbegin(), q.rend());
+        return solvedWith(std::move(p));
+      }
+    }
+    std::swap(a, b);
   }
-  res.tree_size = tree.size();
+  res.tree_size = treeSize();
   res.message = "no path within " + std::to_string(options_.max_iterations) + " iterations";
   return finish(PlanStatus::IterationLimit);
 }

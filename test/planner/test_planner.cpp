@@ -59,6 +59,20 @@ TEST(Planner, PresetsSolvedOverSeedsAndSafe) {
   EXPECT_EQ(solved, total) << "success rate over 30 fixed seeds";
 }
 
+TEST(Planner, BidirectionalSolvesAndIsSafe) {
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      RrtOptions o;
+      o.bidirectional = true;
+      o.seed = seed;
+      const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+      expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
+      for (std::size_t i = 0; i + 1 < r.path.size(); ++i) EXPECT_GT((r.path[i + 1] - r.path[i]).norm(), 0.0);
+    }
+  }
+}
+
 TEST(Planner, GoalBiasComparisonAllSolve) {
   // The paper's figures compare p_g = 0, 0.1, 0.5; all must solve preset 1.
   auto cc = campusChecker();

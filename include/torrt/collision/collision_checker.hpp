@@ -69,6 +69,9 @@ class CollisionChecker {
   /// Certified lower bound on the distance from p to the obstacle set [m]. May be capped at a
   /// large value (still a valid lower bound). Counts one clearance query.
   virtual double clearance(const Vec3& p) const = 0;
+  /// Like clearance(), without fast rejections that answer 0 for points surely closer than S:
+  /// the tightest lower bound the backend has (for reports and error messages).
+  virtual double clearanceExact(const Vec3& p) const { return clearance(p); }
   /// True if p lies under the sampled surface (airborne maps; always false for Full3d).
   virtual bool belowSurface(const Vec3& p) const = 0;
 

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Newcomer command (README): installs the Debian 12 packages, builds torrt, and runs the main
+# job on the embedded default map: plan the paper's test case 1, then fly it in simulation.
+# Results go to ./torrt_out/ (path.csv, trajectory.csv, plan.json, scene.ply, flight.*).
+#   bash scripts/setup.sh
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$root/build
+jobs=$(nproc 2>/dev/null || echo 2)
+
+bash "$root/scripts/install-deps.sh"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTORRT_BUILD_TESTS=OFF
+cmake --build "$build" -j "$jobs"
+out=${TORRT_OUT:-$root/torrt_out}
+"$build/apps/torrt_plan" --preset 1 --out "$out"
+if [[ -x "$build/apps/torrt_fly" ]]; then
+  "$build/apps/torrt_fly" --trajectory "$out" --out "$out"
+fi
+echo "done: see $out/"
