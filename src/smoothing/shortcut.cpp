@@ -78,7 +78,7 @@ ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, c
     return res;
   }
   const double s = checker.safeDistance();
-  const double spacing = options.densify_spacing_m > 0.0 ? options.densify_spacing_m : 0.5 * s;
+  const double spacing = options.densify_spacing_m > 0.0 ? options.densify_spacing_m : s;
   const double margin = options.margin_m >= 0.0 ? options.margin_m : 0.25 * s;
   const detail::InflatedChecker strict(checker, margin);
   auto visible = [&](const Vec3& a, const Vec3& b) {
@@ -89,7 +89,7 @@ ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, c
   // Greedy farthest-visible: from vertex i, scan forward and keep the farthest vertex reachable by
   // a certified straight segment; give up after kMaxMisses blocked candidates in a row (visibility
   // along a path is not monotone, but long runs of misses mean the path turned away).
-  constexpr std::size_t kMaxMisses = 12;
+  constexpr std::size_t kMaxMisses = 6;
   auto greedyPass = [&](const Path& pts) {
     Path out{pts.front()};
     std::size_t i = 0;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -79,8 +80,21 @@ PolylineCertificate certifyPolyline(const Path& path, const CollisionChecker& ch
     if (!c.free) c.why = "waypoint 0 is " + toString(pc.status);
     return c;
   }
+  // clearance() is a lower bound that may be more conservative at some points than at others, so a
+  // segment certified by one marching (e.g. the inflated shortcut check) can fail another's query
+  // points. A segment whose two halves are certified is certified too: bisect a few levels first.
+  std::function<SegmentCheck(const Vec3&, const Vec3&, int)> check = [&](const Vec3& a, const Vec3& b, int depth) {
+    SegmentCheck sc = checker.checkSegment(a, b);
+    if (sc.free || depth == 0 || sc.reason == PointStatus::OutOfRange) return sc;
+    const Vec3 mid = 0.5 * (a + b);
+    const SegmentCheck lo = check(a, mid, depth - 1);
+    if (!lo.free) return lo;
+    SegmentCheck hi = check(mid, b, depth - 1);
+    hi.min_clearance_m = std::min(hi.min_clearance_m, lo.min_clearance_m);
+    return hi;
+  };
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const SegmentCheck sc = checker.checkSegment(path[i], path[i + 1]);
+    const SegmentCheck sc = check(path[i], path[i + 1], 6);
     c.min_clearance_m = std::min(c.min_clearance_m, sc.min_clearance_m);
     if (!sc.free) {
       c.free = false;
@@ -376,12 +390,13 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     res.greedy_shortcuts = sr.greedy_shortcuts;
     res.random_shortcuts = sr.random_shortcuts;
   }
-  const PolylineCertificate wp_cert = certifyPolyline(waypoints, checker);
-  if (!wp_cert.free) {  // cannot happen if checkSegment is consistent; never output it anyway
-    res.status = SmoothingStatus::InputUnsafe;
-    res.waypoints = waypoints;
-    res.message = "shortcut path not certified free: " + wp_cert.why;
-    return finish(res);
+  PolylineCertificate wp_cert = certifyPolyline(waypoints, checker);
+  if (!wp_cert.free) {
+    // Every shortcut was certified with S + margin, but the base checker's (different) query
+    // points may still fail to certify one: keep the certified input path instead.
+    waypoints = input;
+    wp_cert = input_cert;
+    res.greedy_shortcuts = res.random_shortcuts = 0;
   }
   res.waypoints = waypoints;
   res.length_after_m = pathLength(waypoints);

@@ -156,6 +156,8 @@ TEST(Smoother, MinSnapCornerNeedsRepairsAndWithoutThemFallsBackSafely) {
   SmoothingOptions opt;
   opt.kind = SmootherKind::MinSnap;
   opt.shortcut_margin_m = 0.05;  // hug the ball: the curve then cuts into the shell
+  opt.densify_spacing_m = 1.0;
+  opt.shortcut_iterations = 200;
   const SmoothingResult repaired = smoothPath(kCornerPath, world, opt);
   ASSERT_EQ(repaired.status, SmoothingStatus::Ok) << repaired.message;
   EXPECT_GT(repaired.repairs, 0);

@@ -50,7 +50,7 @@ struct SmoothingOptions {
   int max_repairs = 64;                           ///< corner-cutting repairs before giving up
   double densify_spacing_m = 0.0;                 ///< up-sampling step before shortcutting; 0 = S / 2
   double shortcut_margin_m = -1.0;                ///< extra clearance a shortcut keeps beyond S; < 0 = 0.25 S
-  int shortcut_iterations = 200;                  ///< randomised shortcut attempts
+  int shortcut_iterations = 100;                  ///< randomised shortcut attempts
   double bspline_spacing_m = 0.0;                 ///< B-spline control point spacing; 0 = S
   bool optimise_times = true;                     ///< min-snap: Ceres time allocation (else trapezoid times)
   double minsnap_max_segment_m = 0.0;             ///< min-snap: longer waypoint segments are split (a single
