@@ -119,7 +119,10 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
          "\" height=\"" + num(ph) + "\"/></clipPath>\n<g clip-path=\"url(#plot)\">\n";
   for (const auto& s : series) {
     std::string pts;
+    bool have_last = false;
+    double last_x = 0.0, last_y = 0.0;
     const auto flush = [&]() {
+      have_last = false;
       if (pts.empty()) return;
       out += "<polyline fill=\"none\" stroke=\"" + escape(s.color) + "\" stroke-width=\"" + num(s.width_px) + "\"" +
              (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + " points=\"" + pts + "\"/>\n";
@@ -130,8 +133,14 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
         flush();
         continue;
       }
+      // Points within 0.5 px of the last one drawn are dropped (invisible; keeps files small).
+      const double px = X(s.x[i]), py = Y(s.y[i]);
+      if (have_last && std::hypot(px - last_x, py - last_y) < 0.5 && i + 1 < s.x.size()) continue;
+      have_last = true;
+      last_x = px;
+      last_y = py;
       if (!pts.empty()) pts += ' ';
-      pts += num(X(s.x[i])) + "," + num(Y(s.y[i]));
+      pts += num(px) + "," + num(py);
     }
     flush();
   }
