@@ -1,6 +1,13 @@
 // End-to-end tests of the torrt_fly binary: exit codes, one-line errors, outputs, determinism.
 #include "support/data.hpp"
 
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/collision/collision_checker.hpp"
+#include "torrt/io/map_io.hpp"
+#include "torrt/io/trajectory_csv.hpp"
+#include "torrt/planner/target_rrt.hpp"
+#include "torrt/smoothing/smoother.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -245,6 +252,43 @@ TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
   r = fly("--trajectory '" + traj + "' --map '" + dir + "/broken.xyz' --out '" + dir + "/br'", dir);
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/br"));
+}
+
+TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
+  // The whole pipeline through the library (plan, min-snap) and the binary (fly) on a real scan
+  // in absolute UTM coordinates: the file-frame trajectory must line up with the map.
+  TORRT_REQUIRE_REAL_MAPS();
+  const std::string map_path = torrt::test::dataFile("CSite1_red1-utm.pcd");
+  if (!fs::exists(map_path)) GTEST_SKIP() << map_path << " not found";
+  using namespace torrt;
+  const MapPtr map = loadMap(map_path);
+  AnalysisOptions ao;
+  const MapAnalysis an = analyzeMap(*map, ao);
+  ASSERT_TRUE(an.ok) << an.failure;
+  CheckerOptions co;
+  co.safe_distance_m = an.safe_distance_m;
+  co.cspace = an.cspace;
+  const CheckerPtr checker = makeKdTreeChecker(map, co);
+  const Aabb& b = an.cspace;
+  const Vec3 range = b.max_m - b.min_m;
+  const Vec3 start = b.min_m + Vec3(0.15 * range.x(), 0.2 * range.y(), 0.7 * range.z());
+  const Vec3 goal = b.min_m + Vec3(0.45 * range.x(), 0.5 * range.y(), 0.85 * range.z());
+  ASSERT_TRUE(checker->isFree(start) && checker->isFree(goal));
+  RrtOptions ro;
+  ro.step_size_m = an.step_size_m;
+  TargetRrt planner(checker, ro);
+  const PlanResult plan = planner.solve(start, goal);
+  ASSERT_TRUE(plan.solved()) << plan.message;
+  const SmoothingResult sm = smoothPath(plan.path, *checker, SmoothingOptions{});
+  ASSERT_FALSE(sm.trajectory.empty()) << sm.message;
+  const std::string dir = torrt::test::tempDir("fly_utm");
+  write(dir + "/trajectory.csv", trajectoryCsv(sm.trajectory, 100.0, map->offset()));
+  const RunResult r = fly("--trajectory '" + dir + "' --map '" + map_path + "' --wind 3,2,0 --gust-intensity 1 --quiet", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = slurp(dir + "/flight.json");
+  EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"samples_outside_cspace\": 0"), std::string::npos) << json;
 }
 
 }  // namespace
