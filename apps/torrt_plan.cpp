@@ -3,6 +3,8 @@
 #include "common/cli.hpp"
 #include "common/report.hpp"
 
+#include "torrt/io/trajectory_csv.hpp"
+#include "torrt/smoothing/smoother.hpp"
 #include "torrt/torrt.hpp"
 
 #include <chrono>
@@ -38,6 +40,14 @@ std::vector<FlagSpec> flags() {
       {"max-time", "S", "planning time budget [s] (default 5)"},
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
       {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
+      {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
+      {"max-speed", "V", "trajectory speed limit |v| [m/s] (default 5)"},
+      {"max-accel", "A", "trajectory acceleration limit |a| [m/s^2] (default 3)"},
+      {"max-vertical-speed", "V", "optional limit on |v_z| [m/s]"},
+      {"max-vertical-accel", "A", "optional limit on |a_z| [m/s^2]"},
+      {"sample-rate", "HZ", "trajectory.csv rows per second (default 100)"},
+      {"yaw", "MODE", "velocity (face the direction of travel, default) or fixed"},
+      {"fixed-yaw", "RAD", "yaw for --yaw fixed [rad] (default 0)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
       {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
@@ -108,6 +118,21 @@ int run(int argc, char** argv) {
   ropt.step_size_m = aopt.step_size_m.value_or(1.0);
   try {
     ropt.validate();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+  SmoothingOptions sopt;
+  try {
+    sopt.kind = parseSmootherKind(args.str("smoother", "minsnap"), "--smoother");
+    sopt.max_speed_mps = args.num("max-speed", sopt.max_speed_mps);
+    sopt.max_accel_mps2 = args.num("max-accel", sopt.max_accel_mps2);
+    sopt.max_vertical_speed_mps = args.optNum("max-vertical-speed");
+    sopt.max_vertical_accel_mps2 = args.optNum("max-vertical-accel");
+    sopt.sample_rate_hz = args.num("sample-rate", sopt.sample_rate_hz);
+    sopt.yaw_mode = parseYawMode(args.str("yaw", "velocity"), "--yaw");
+    sopt.fixed_yaw_rad = args.num("fixed-yaw", 0.0);
+    sopt.seed = aopt.seed;
+    sopt.validate();
   } catch (const InvalidArgument& e) {
     throw UsageError(e.what());
   }
@@ -208,8 +233,27 @@ int run(int argc, char** argv) {
       return kExitInternal;
     }
   }
-  const double min_clearance = pathMinClearance(*checker, res.path, 0.05);
+  const double rrt_min_clearance = pathMinClearance(*checker, res.path, 0.05);
   const double verify_s = seconds(t0);
+
+  // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
+  const SmoothingResult sm = smoothPath(res.path, *checker, sopt);
+  if (sm.trajectory.empty()) {
+    std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
+    return kExitNoResult;
+  }
+  if (!sm.certified) {
+    std::cerr << "torrt_plan: internal error: the smoother returned an uncertified trajectory\n";
+    return kExitInternal;
+  }
+  const Path& waypoints = sm.waypoints;
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    if (!checker->checkSegment(waypoints[i], waypoints[i + 1]).free) {
+      std::cerr << "torrt_plan: internal error: smoothed waypoint edge " << i << " failed re-certification\n";
+      return kExitInternal;
+    }
+  }
+  const double min_clearance = pathMinClearance(*checker, waypoints, 0.05);
 
   Json params = Json::object();
   params.set("start_m", vecJson(start_file));
@@ -232,22 +276,34 @@ int run(int argc, char** argv) {
                              .set("voxel_size_m", cleaning.voxel_size_m));
   Json given = Json::object();
   for (const auto& [k, v] : args.given()) given.set(k, v);
+  params.set("smoothing", toJson(sopt));
   params.set("command_line", given);
   plan.set("parameters", params);
   plan.set("status", toString(res.status));
+  plan.set("smoothing_status", toString(sm.status));
   Json result = Json::object();
   result.set("planner", planner.name());
   result.set("iterations", res.iterations);
   result.set("tree_size", res.tree_size);
   result.set("collision_queries", res.collision_queries);
-  result.set("waypoints", res.path.size());
-  result.set("path_length_m", res.length_m);
+  result.set("rrt_waypoints", res.path.size());
+  result.set("rrt_path_length_m", res.length_m);
+  result.set("rrt_min_clearance_m", rrt_min_clearance);
+  result.set("waypoints", waypoints.size());
+  result.set("path_length_m", pathLength(waypoints));
   result.set("straight_line_m", (goal - start).norm());
   result.set("min_clearance_m", min_clearance);
   plan.set("result", result);
+  Json smoothing = toJson(sm);
+  smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
+  plan.set("smoothing", smoothing);
 
-  outputs.add("path.csv", pathCsv(res.path, off));
-  outputs.add("scene.ply", scenePly(*map, {ColoredPath{res.path, 255, 40, 40}}));
+  outputs.add("path.csv", pathCsv(waypoints, off));
+  outputs.add("trajectory.csv", trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
+  Path flown;
+  for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p);
+  outputs.add("scene.ply", scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
+                                           ColoredPath{flown, 40, 220, 40}}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();
@@ -255,6 +311,7 @@ int run(int argc, char** argv) {
   timing.set("analysis_s", analysis_s);
   timing.set("planning_time_s", res.planning_time_s);
   timing.set("verify_s", verify_s);
+  timing.set("smoothing_time_s", sm.smoothing_time_s);
   timing.set("total_s", seconds(t_all));
   plan.set("timing", timing);
   outputs.add("plan.json", plan.dump());
@@ -266,7 +323,11 @@ int run(int argc, char** argv) {
                 an.safe_distance_m);
     std::printf("  %zu iterations, tree %zu nodes, %llu collision queries, seed %llu\n", res.iterations, res.tree_size,
                 static_cast<unsigned long long>(res.collision_queries), static_cast<unsigned long long>(res.seed));
-    std::printf("wrote %s/path.csv, %s/plan.json, %s/scene.ply\n", out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
+    std::printf("%s: %s, %zu waypoints, %.1f m, trajectory %.1f s / %.1f m, max %.2f m/s %.2f m/s^2, min clearance %.2f m (%.1f ms)\n",
+                toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
+                sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, sm.min_clearance_m,
+                sm.smoothing_time_s * 1e3);
+    std::printf("wrote %s/{path.csv, trajectory.csv, plan.json, scene.ply}\n", out_dir.c_str());
   }
   return kExitOk;
 }

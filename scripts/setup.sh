@@ -12,8 +12,7 @@ bash "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTORRT_BUILD_TESTS=OFF
 cmake --build "$build" -j "$jobs"
 out=${TORRT_OUT:-$root/torrt_out}
-"$build/apps/torrt_plan" --preset 1 --out "$out"
-if [[ -x "$build/apps/torrt_fly" ]]; then
-  "$build/apps/torrt_fly" --trajectory "$out" --out "$out"
-fi
+# Plan (and export the embedded map, so the flight can report its clearance), then fly.
+"$build/apps/torrt_plan" --preset 1 --out "$out" --export-map campus.ply
+"$build/apps/torrt_fly" --trajectory "$out" --map "$out/campus.ply" --out "$out"
 echo "done: see $out/"

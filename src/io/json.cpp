@@ -31,6 +31,15 @@ Json& Json::push(Json value) {
   return *this;
 }
 
+bool Json::erase(const std::string& key) {
+  for (auto it = members_.begin(); it != members_.end(); ++it)
+    if (it->first == key) {
+      members_.erase(it);
+      return true;
+    }
+  return false;
+}
+
 bool Json::contains(const std::string& key) const {
   for (const auto& m : members_)
     if (m.first == key) return true;

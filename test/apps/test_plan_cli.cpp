@@ -67,6 +67,8 @@ TEST(PlanCli, PresetWritesAllOutputs) {
                           "\"min_clearance_m\"", "\"collision_queries\"", "\"tree_size\"", "\"density_class\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   EXPECT_EQ(slurp(dir + "/scene.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_EQ(slurp(dir + "/trajectory.csv").rfind("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps\n", 0), 0u);
+  EXPECT_NE(json.find("\"smoothing_status\": \"ok\""), std::string::npos);
   EXPECT_NE(r.out.find("solved"), std::string::npos);
 }
 
@@ -77,6 +79,7 @@ TEST(PlanCli, SameSeedSameBytes) {
   ASSERT_EQ(plan("--preset 2 --seed 9 --quiet --out '" + a + "'").code, 0);
   EXPECT_EQ(slurp(a + "/path.csv"), slurp(b + "/path.csv"));
   EXPECT_EQ(slurp(a + "/scene.ply"), slurp(b + "/scene.ply"));
+  EXPECT_EQ(slurp(a + "/trajectory.csv"), slurp(b + "/trajectory.csv"));
   EXPECT_EQ(withoutTiming(slurp(a + "/plan.json")), withoutTiming(slurp(b + "/plan.json")));
   EXPECT_NE(slurp(a + "/plan.json").find("\"timing\""), std::string::npos);
 }
@@ -143,6 +146,9 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
       {"--map '" + dir + "' --start 1,1,1 --goal 2,2,2", 3, "is a directory"},
       {"--map '" + dir + "/sparse.xyz' --start 1,1,5 --goal 100,100,5", 5, "lower bound"},
       {"--preset 2 --max-iterations 3 --goal-bias 0", 4, "no path"},
+      {"--preset 1 --max-speed 0", 2, "max_speed"},
+      {"--preset 1 --max-accel -1", 2, "max_accel"},
+      {"--preset 1 --smoother spline", 2, "spline"},
   };
   for (const auto& c : cases) {
     const CliRun r = plan(c.args + " --out '" + out + "'");

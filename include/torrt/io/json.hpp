@@ -35,6 +35,8 @@ class Json {
   Json& set(const std::string& key, Json value);
   /// Object: the value at key, inserted as null if absent.
   Json& operator[](const std::string& key);
+  /// Object: removes key if present; returns whether it was.
+  bool erase(const std::string& key);
   /// Array: appends.
   Json& push(Json value);
 
