@@ -291,4 +291,21 @@ TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   EXPECT_NE(json.find("\"samples_outside_cspace\": 0"), std::string::npos) << json;
 }
 
+TEST(FlyCli, ReadmePlanThenFlyChain) {
+  // README: torrt_plan writes DIR/trajectory.csv (and the embedded map on request); torrt_fly
+  // flies it and checks the flown path against the same map and safe distance.
+  const std::string plan = TORRT_BINARY_DIR "/apps/torrt_plan";
+  if (!fs::exists(plan)) GTEST_SKIP() << plan << " not built";
+  const std::string dir = torrt::test::tempDir("fly_chain");
+  const std::string cmd = "'" + plan + "' --preset 1 --export-map campus.ply --out '" + dir + "/run' --quiet >'" +
+                          dir + "/plan.txt' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir + "/plan.txt");
+  ASSERT_TRUE(fs::exists(dir + "/run/trajectory.csv"));
+  const RunResult r = fly("--trajectory '" + dir + "/run' --map '" + dir + "/run/campus.ply' --quiet", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = slurp(dir + "/run/flight.json");
+  EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
+}
+
 }  // namespace
