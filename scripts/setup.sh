@@ -13,6 +13,6 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTORRT_BUILD_TESTS=OFF
 cmake --build "$build" -j "$jobs"
 out=${TORRT_OUT:-$root/torrt_out}
 # Plan (and export the embedded map, so the flight can report its clearance), then fly.
-"$build/apps/torrt_plan" --preset 1 --out "$out" --export-map campus.ply
+"$build/apps/torrt_plan" --preset 1 --out "$out" --export-map "$out/campus.ply"
 "$build/apps/torrt_fly" --trajectory "$out" --map "$out/campus.ply" --out "$out"
 echo "done: see $out/"
