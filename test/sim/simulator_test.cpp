@@ -199,6 +199,11 @@ TEST(Simulator, TracksAFiveMetrePerSecondCircle) {
   EXPECT_LT(r.metrics.rms_position_error_m, 0.10);
   EXPECT_LT(r.metrics.max_position_error_m, 0.30);
   EXPECT_GT(r.metrics.max_speed_mps, 4.8);
+  // Without per-tick projection (the default keeps CVODE's history) the quaternion norm must
+  // still stay at 1 within the tolerances.
+  double worst = 0.0;
+  for (const auto& s : r.log) worst = std::max(worst, std::abs(s.state.q_wb.coeffs().norm() - 1.0));
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST(Simulator, PaperExactControllerStillTracksAGentleCircle) {

@@ -81,8 +81,9 @@ struct SimResult {
   bool ok() const { return status == SimStatus::Completed; }
 };
 
-/// Flies `reference` from its start (at rest at the first point, level, with the first yaw)
-/// with `plant` as the true vehicle and a controller that believes
+/// Flies `reference` from its start (at the first point with its velocity, attitude by flatness
+/// from its acceleration and yaw, zero body rates) with `plant` as the true vehicle and a
+/// controller that believes
 /// mismatchedModel(plant, options.disturbances). Throws InvalidArgument on bad options;
 /// numerical trouble is a status.
 SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& controller,
