@@ -175,6 +175,51 @@ void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimit
   t = best_t;
 }
 
+// The B-spline in time with non-uniform knots: knot interval = span duration, so the curve stays
+// C2 for any timing. Start uniform, then the same damped per-span passes as min-snap retiming
+// (slow down where a limit binds, relative to the rest), keep the best stretched duration, and
+// finally stretch uniformly to the limits.
+Trajectory timedBSpline(const Path& q, const KinematicLimits& limits, int iterations) {
+  const std::size_t spans = q.size() - 3;
+  auto intervals = [&](const std::vector<double>& d) {
+    // Knot intervals outside the domain [t_3, t_n] mirror the first / last span.
+    std::vector<double> iv;
+    iv.reserve(q.size() + 3);
+    for (int k = 0; k < 3; ++k) iv.push_back(d.front());
+    iv.insert(iv.end(), d.begin(), d.end());
+    for (int k = 0; k < 3; ++k) iv.push_back(d.back());
+    return iv;
+  };
+  std::vector<double> d(spans, 1.0), best_d = d;
+  double best_duration = std::numeric_limits<double>::infinity();
+  for (int it = 0; it <= iterations; ++it) {
+    const Trajectory traj = cubicBSpline(q, intervals(d));
+    std::vector<double> r(spans);
+    double r_max = 0.0, sum = 0.0;
+    for (std::size_t k = 0; k < spans; ++k) {
+      r[k] = limitStretch(pieceLimitBounds(traj.pieces()[k], 1e-2), limits);
+      r_max = std::max(r_max, r[k]);
+      sum += d[k];
+    }
+    if (!(r_max > 0.0) || !std::isfinite(r_max)) break;
+    if (r_max * sum < best_duration) {
+      best_duration = r_max * sum;
+      best_d = d;
+    } else {
+      break;
+    }
+    if (it == iterations) break;
+    bool changed = false;
+    for (std::size_t k = 0; k < spans; ++k) {
+      const double f = std::pow(std::clamp(r[k] / r_max, 0.25, 1.0), 0.7);
+      if (f < 0.98) changed = true;
+      d[k] *= f;
+    }
+    if (!changed) break;
+  }
+  return fitToLimits(cubicBSpline(q, intervals(best_d)), limits);
+}
+
 struct CurveOutcome {
   bool certified = false;
   bool too_long = false;
@@ -274,7 +319,7 @@ CurveOutcome bsplineLoop(const Path& waypoints, const CollisionChecker& checker,
         q.push_back(ctrl[i].p);
         base.push_back(i);
       }
-    Trajectory traj = fitToLimits(uniformCubicBSpline(q, 1.0), limits);
+    Trajectory traj = timedBSpline(q, limits, opt.retime_iterations);
     if (traj.duration() > opt.max_duration_s) {
       out.too_long = true;
       out.why = "meeting the limits needs " + num(traj.duration()) + " s > max_duration_s " + num(opt.max_duration_s);

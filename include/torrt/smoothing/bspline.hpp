@@ -5,6 +5,8 @@
 #include "torrt/smoothing/certify.hpp"
 #include "torrt/smoothing/trajectory.hpp"
 
+#include <vector>
+
 namespace torrt {
 
 /// Uniform cubic B-spline with the given control points (>= 4), one polynomial piece per span of
@@ -14,6 +16,14 @@ namespace torrt {
 /// acceleration; a point repeated three times inside is passed through at rest. Each span lies in
 /// the convex hull of its four control points.
 Trajectory uniformCubicBSpline(const Path& control_points, double span_duration_s);
+
+/// Non-uniform cubic B-spline in time: knot intervals are durations. `knot_intervals_s` has
+/// control_points.size() + 3 entries (> 0): knots t_0 = 0, t_{i+1} = t_i + knot_intervals_s[i].
+/// The curve is defined on [t_3, t_{n}] (n = number of control points), one piece per interval
+/// there, C2 at every knot for any spacing, and span k still lies in the convex hull of control
+/// points k..k+3. Equal intervals give uniformCubicBSpline. Pieces are converted to power form by
+/// de Boor evaluation at four points per span.
+Trajectory cubicBSpline(const Path& control_points, const std::vector<double>& knot_intervals_s);
 
 /// Rest-to-rest motion along the polyline: per segment a trapezoidal (or triangular) speed profile
 /// at the largest speed and acceleration the limits allow along that segment's direction (the
