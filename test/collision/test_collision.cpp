@@ -46,9 +46,16 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
   for (int i = 0; i < n_points; ++i) {
     const Vec3 p = sample();
     const double c = cc->clearance(p);
+    const double ce = cc->clearanceExact(p);
     const double exact = test::bruteClearance(map->points(), kind, p);
     ASSERT_LE(c, exact + 1e-9) << "clearance must never overestimate, at " << formatVec(p);
-    ASSERT_GE(c, exact - max_gap) << "clearance too conservative at " << formatVec(p);
+    ASSERT_LE(ce, exact + 1e-9) << "clearanceExact must never overestimate, at " << formatVec(p);
+    ASSERT_GE(ce, exact - max_gap) << "clearanceExact too conservative at " << formatVec(p);
+    // The fast rejection answers 0 only where the point is surely closer than S.
+    if (c != ce) {
+      ASSERT_EQ(c, 0.0);
+      ASSERT_LT(exact, s);
+    }
     EXPECT_EQ(cc->checkPoint(p).free(), c >= s);
   }
   int free_count = 0, blocked_count = 0;
