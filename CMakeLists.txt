@@ -35,6 +35,12 @@ find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(SUNDIALS REQUIRED CONFIG)
 
+# Optional: OMPL 1.5 for the torrt_ompl adaptor library and torrt_bench's comparisons.
+option(TORRT_WITH_OMPL "Build the OMPL adaptor (torrt::torrt_ompl) if OMPL is found" ON)
+if(TORRT_WITH_OMPL)
+  find_package(ompl QUIET)
+endif()
+
 add_subdirectory(src)
 if(TORRT_BUILD_APPS)
   add_subdirectory(apps)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages torrt needs to build and test. Idempotent: packages that are
 # already installed are skipped, and nothing is downloaded when all are present.
-# Usage: scripts/install-deps.sh [--with-bench]   (run as root, or with sudo available)
+# Usage: scripts/install-deps.sh [--with-fuzz]   (run as root, or with sudo available)
 set -euo pipefail
 
 pkgs=(build-essential cmake pkg-config libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
-      libsundials-dev libgtest-dev libgmock-dev)
-if [[ "${1:-}" == "--with-bench" ]]; then
-  pkgs+=(libbenchmark-dev libompl-dev)
+      libsundials-dev libgtest-dev libgmock-dev libompl-dev libbenchmark-dev)
+if [[ "${1:-}" == "--with-fuzz" ]]; then
+  pkgs+=(clang libclang-rt-14-dev)
 fi
 
 missing=()
