@@ -15,6 +15,7 @@ option(TORRT_BUILD_APPS "Build torrt_plan, torrt_fly, torrt_bench" ON)
 option(TORRT_BUILD_BENCHMARKS "Build the benchmarks in bench/" OFF)
 option(TORRT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TORRT_SANITIZE "Build with ASan + UBSan" OFF)
+option(TORRT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -51,6 +52,9 @@ if(TORRT_BUILD_TESTS)
 endif()
 if(TORRT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(TORRT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install + package config -------------------------------------------------------------

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 using namespace torrt;
 
 namespace {
@@ -210,4 +212,38 @@ TEST(PlannerRealMaps, Ahn3Delft24Pairs) {
 TEST(PlannerRealMaps, Toronto24Pairs) {
   TORRT_REQUIRE_REAL_MAPS();
   realMapRegression("TO_core_last_zoom.ply");
+}
+
+TEST(PlannerThreads, SharedMapAndCheckerAcrossThreads) {
+  // Several planners on several threads share one map and one checker: every result equals the
+  // single-threaded one for its seed (queries are const and thread-safe; counters are atomic).
+  auto cc = campusChecker();
+  const auto& q = campusPresets()[1];
+  constexpr int kThreads = 4;
+  std::vector<PlanResult> serial(kThreads), parallel(kThreads);
+  for (int i = 0; i < kThreads; ++i) {
+    RrtOptions o;
+    o.seed = 100 + static_cast<std::uint64_t>(i);
+    serial[static_cast<std::size_t>(i)] = TargetRrt(cc, o).solve(q.start, q.goal);
+  }
+  cc->resetCounters();
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i)
+    threads.emplace_back([&, i] {
+      RrtOptions o;
+      o.seed = 100 + static_cast<std::uint64_t>(i);
+      parallel[static_cast<std::size_t>(i)] = TargetRrt(cc, o).solve(q.start, q.goal);
+    });
+  for (auto& t : threads) t.join();
+  std::uint64_t total = 0;
+  for (int i = 0; i < kThreads; ++i) {
+    const auto& a = serial[static_cast<std::size_t>(i)];
+    const auto& b = parallel[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(b.solved());
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.collision_queries, b.collision_queries);
+    total += b.collision_queries;
+  }
+  // Each solve counts its own queries; the shared atomic counter saw all of them.
+  EXPECT_GE(cc->counters().clearance_queries, total);
 }
