@@ -105,13 +105,14 @@ double pieceSpeedBound(const PolyPiece& piece, double tau0, double tau1, double 
   return std::sqrt(std::max(0.0, boundWithRelTol(s2, rel_tol)));
 }
 
-LimitBounds pieceLimitBounds(const PolyPiece& piece, double rel_tol) {
+LimitBounds pieceLimitBounds(const PolyPiece& piece, double rel_tol, bool vertical) {
   LimitBounds out;
   const double h = piece.duration_s;
   const auto v = restrictedDerivative(piece, 1, 0.0, h);
   const auto a = restrictedDerivative(piece, 2, 0.0, h);
   out.max_speed_mps = std::sqrt(std::max(0.0, boundWithRelTol(squaredNorm(v), rel_tol)));
   out.max_accel_mps2 = std::sqrt(std::max(0.0, boundWithRelTol(squaredNorm(a), rel_tol)));
+  if (!vertical) return out;
   const Eigen::VectorXd vz = v.row(2).transpose(), az = a.row(2).transpose();
   out.max_vertical_speed_mps = std::max({0.0, boundWithRelTol(vz, rel_tol), boundWithRelTol(-vz, rel_tol)});
   out.max_vertical_accel_mps2 = std::max({0.0, boundWithRelTol(az, rel_tol), boundWithRelTol(-az, rel_tol)});

@@ -138,10 +138,14 @@ void fillStats(SmoothingResult& r, const Trajectory& traj) {
 
 // Snap-optimal time ratios ignore the limits: after the uniform stretch only the fastest segment
 // touches a limit and the rest fly slower than allowed. A few damped local passes move every
-// segment toward using its limits: T_i *= r_i^0.7 with r_i = the segment's own stretch factor
+// segment toward using its limits: T_i *= (r_i / r_max)^0.5 with r_i = the segment's own stretch factor
 // (limitStretch of its certified bounds) relative to the global one. The final uniform stretch in
 // fitToLimits still guarantees the limits; this only improves the duration.
+// Damping of the retiming passes (measured on AHN3: 0.5 beats 0.7 and 0.3 overall).
+constexpr double kRetimeExponent = 0.5;
+
 void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimits& limits, int iterations) {
+  const bool vertical = limits.max_vertical_speed_mps || limits.max_vertical_accel_mps2;
   // Duration after the uniform stretch is r_max * sum T; keep the best times seen, so retiming can
   // only shorten the flight (a pass can make things worse on badly conditioned time ratios).
   std::vector<double> best_t = t;
@@ -151,7 +155,7 @@ void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimit
     std::vector<double> r(t.size());
     double r_max = 0.0, sum_t = 0.0;
     for (std::size_t i = 0; i < t.size(); ++i) {
-      r[i] = limitStretch(pieceLimitBounds(traj.pieces()[i], 1e-2), limits);
+      r[i] = limitStretch(pieceLimitBounds(traj.pieces()[i], 1e-2, vertical), limits);
       r_max = std::max(r_max, r[i]);
       sum_t += t[i];
     }
@@ -160,13 +164,11 @@ void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimit
     if (duration < best_duration) {
       best_duration = duration;
       best_t = t;
-    } else {
-      break;
     }
     if (it == iterations) break;
     bool changed = false;
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const double f = std::pow(std::clamp(r[i] / r_max, 0.25, 1.0), 0.7);
+      const double f = std::pow(std::clamp(r[i] / r_max, 0.25, 1.0), kRetimeExponent);
       if (f < 0.98) changed = true;
       t[i] *= f;
     }
@@ -180,6 +182,7 @@ void retimeToLimits(const Path& wp, std::vector<double>& t, const KinematicLimit
 // (slow down where a limit binds, relative to the rest), keep the best stretched duration, and
 // finally stretch uniformly to the limits.
 Trajectory timedBSpline(const Path& q, const KinematicLimits& limits, int iterations) {
+  const bool vertical = limits.max_vertical_speed_mps || limits.max_vertical_accel_mps2;
   const std::size_t spans = q.size() - 3;
   auto intervals = [&](const std::vector<double>& d) {
     // Knot intervals outside the domain [t_3, t_n] mirror the first / last span.
@@ -197,7 +200,7 @@ Trajectory timedBSpline(const Path& q, const KinematicLimits& limits, int iterat
     std::vector<double> r(spans);
     double r_max = 0.0, sum = 0.0;
     for (std::size_t k = 0; k < spans; ++k) {
-      r[k] = limitStretch(pieceLimitBounds(traj.pieces()[k], 1e-2), limits);
+      r[k] = limitStretch(pieceLimitBounds(traj.pieces()[k], 1e-2, vertical), limits);
       r_max = std::max(r_max, r[k]);
       sum += d[k];
     }
@@ -211,7 +214,7 @@ Trajectory timedBSpline(const Path& q, const KinematicLimits& limits, int iterat
     if (it == iterations) break;
     bool changed = false;
     for (std::size_t k = 0; k < spans; ++k) {
-      const double f = std::pow(std::clamp(r[k] / r_max, 0.25, 1.0), 0.7);
+      const double f = std::pow(std::clamp(r[k] / r_max, 0.25, 1.0), kRetimeExponent);
       if (f < 0.98) changed = true;
       d[k] *= f;
     }

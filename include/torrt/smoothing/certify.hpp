@@ -26,8 +26,8 @@ struct LimitBounds {
 };
 /// Bounds are within `rel_tol` (relative) of the true maxima.
 LimitBounds trajectoryLimitBounds(const Trajectory& trajectory, double rel_tol = 1e-4);
-/// The same for one piece.
-LimitBounds pieceLimitBounds(const PolyPiece& piece, double rel_tol = 1e-4);
+/// The same for one piece; with `vertical` false the vertical fields are left 0 (cheaper).
+LimitBounds pieceLimitBounds(const PolyPiece& piece, double rel_tol = 1e-4, bool vertical = true);
 
 /// Kinematic limits on the norms of v and a, and optionally on |v_z| and |a_z|.
 struct KinematicLimits {
