@@ -1,0 +1,115 @@
+// OctoMap backend: nearest occupied leaf by an expanding bounding-box search (no DynamicEDT3D
+// in Debian's liboctomap-dev). See include/torrt/collision/octomap_checker.hpp.
+#include "torrt/collision/octomap_checker.hpp"
+
+#include "collision/height_field.hpp"
+#include "torrt/core/error.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace torrt {
+
+void OctomapOptions::validate() const {
+  if (!std::isfinite(resolution_m) || !(resolution_m > 0.0))
+    throw InvalidArgument("resolution_m: " + std::to_string(resolution_m) + " must be > 0");
+  if (!std::isfinite(search_cap_m) || search_cap_m < 0.0)
+    throw InvalidArgument("search_cap_m: " + std::to_string(search_cap_m) + " must be >= 0");
+}
+
+namespace {
+
+class OctomapCheckerImpl final : public OctomapChecker {
+ public:
+  OctomapCheckerImpl(MapPtr map, const CheckerOptions& opt, const OctomapOptions& oopt)
+      : map_(std::move(map)), opt_(opt), oopt_(oopt), tree_(oopt.resolution_m) {
+    opt_.validate();
+    oopt_.validate();
+    cspace_ = opt_.cspace.empty() ? map_->bounds() : opt_.cspace;
+    min_advance_m_ = opt_.min_advance_ratio * opt_.safe_distance_m;
+    cap_m_ = oopt_.search_cap_m > 0 ? oopt_.search_cap_m : 4.0 * opt_.safe_distance_m;
+    // The octree's key range is +-32768 leaves around the origin: the map must fit.
+    const double range = 32767.0 * oopt_.resolution_m;
+    const Aabb& b = map_->bounds();
+    if (b.min_m.cwiseAbs().maxCoeff() >= range || b.max_m.cwiseAbs().maxCoeff() >= range)
+      throw InvalidArgument("resolution_m: " + std::to_string(oopt_.resolution_m) +
+                            " is too fine for a map reaching " + std::to_string(b.max_m.cwiseAbs().maxCoeff()) + " m");
+    for (const auto& q : map_->points()) tree_.updateNode(octomap::point3d(q.x(), q.y(), q.z()), true, true);
+    tree_.updateInnerOccupancy();
+    tree_.prune();
+    // Leaf boxes can reach half a leaf beyond the points.
+    bounds_ = Aabb(b.min_m - Vec3::Constant(oopt_.resolution_m), b.max_m + Vec3::Constant(oopt_.resolution_m));
+    if (opt_.map_kind == MapKind::Airborne) {
+      const double cell = opt_.height_cell_m > 0 ? opt_.height_cell_m : std::max(0.05, opt_.safe_distance_m / 8.0);
+      heights_.emplace(map_->points(), map_->bounds(), cell);
+    }
+  }
+
+  double safeDistance() const override { return opt_.safe_distance_m; }
+  const Aabb& cspace() const override { return cspace_; }
+  MapKind mapKind() const override { return opt_.map_kind; }
+  bool belowSurface(const Vec3& p) const override { return heights_ && heights_->below(p); }
+  std::size_t memoryBytes() const override { return tree_.memoryUsage(); }
+  std::size_t leafCount() const override { return tree_.getNumLeafNodes(); }
+  double resolution() const override { return oopt_.resolution_m; }
+
+  double clearance(const Vec3& p) const override {
+    countClearance();
+    const double d3 = pointDistanceLowerBound(p);
+    if (!heights_) return d3;
+    return std::min(d3, heights_->horizontalDistanceAbove(p, d3));
+  }
+
+ private:
+  // min over occupied leaves of |p - centre| - half diagonal, searched in growing boxes: a leaf
+  // that does not meet the box of half-width r around p only holds points more than r away.
+  double pointDistanceLowerBound(const Vec3& p) const {
+    const Vec3 outside = (bounds_.min_m - p).cwiseMax(p - bounds_.max_m).cwiseMax(0.0);
+    const double to_bounds = outside.norm();  // every point is inside bounds_
+    if (to_bounds >= cap_m_) return to_bounds;
+    double r = std::max({to_bounds + 2.0 * oopt_.resolution_m, opt_.safe_distance_m, 2.0 * oopt_.resolution_m});
+    while (true) {
+      r = std::min(r, cap_m_);
+      // The box is a hair larger than r so float rounding of its corners cannot drop a leaf.
+      const Vec3 lo = (p - Vec3::Constant(r + 1e-3)).cwiseMax(bounds_.min_m),
+                 hi = (p + Vec3::Constant(r + 1e-3)).cwiseMin(bounds_.max_m);
+      double best = std::numeric_limits<double>::infinity();
+      if ((lo.array() <= hi.array()).all()) {
+        const octomap::point3d olo(static_cast<float>(lo.x()), static_cast<float>(lo.y()), static_cast<float>(lo.z()));
+        const octomap::point3d ohi(static_cast<float>(hi.x()), static_cast<float>(hi.y()), static_cast<float>(hi.z()));
+        for (auto it = tree_.begin_leafs_bbx(olo, ohi), end = tree_.end_leafs_bbx(); it != end; ++it) {
+          if (!tree_.isNodeOccupied(*it)) continue;
+          const octomap::point3d c = it.getCoordinate();
+          const double d = (Vec3(c.x(), c.y(), c.z()) - p).norm() - 0.5 * std::sqrt(3.0) * it.getSize();
+          best = std::min(best, d);
+        }
+      }
+      // Float coordinates of the leaf centres: keep a hair of margin.
+      if (best <= r) return std::max(0.0, best - 1e-5);
+      if (r >= cap_m_) return r;
+      r *= 2.0;
+    }
+  }
+
+  MapPtr map_;
+  CheckerOptions opt_;
+  OctomapOptions oopt_;
+  octomap::OcTree tree_;
+  Aabb cspace_, bounds_;
+  double cap_m_ = 0.0;
+  std::optional<HeightField> heights_;
+};
+
+}  // namespace
+
+std::shared_ptr<const OctomapChecker> makeOctomapChecker(MapPtr map, const CheckerOptions& options,
+                                                         const OctomapOptions& octomap_options) {
+  if (!map) throw InvalidArgument("map: null");
+  return std::make_shared<OctomapCheckerImpl>(std::move(map), options, octomap_options);
+}
+
+}  // namespace torrt
