@@ -11,10 +11,23 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <utility>
 
 namespace torrt {
+
+namespace {
+
+/// CVodeGetReturnFlagName returns a malloc'ed string the caller owns.
+std::string flagName(long flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : "CV_UNKNOWN";
+  std::free(name);
+  return out;
+}
+
+}  // namespace
 
 std::string toString(IntegratorMethod m) { return m == IntegratorMethod::Adams ? "adams" : "bdf"; }
 
@@ -82,11 +95,11 @@ struct OdeIntegrator::Impl {
   static void errorHandler(int error_code, const char* module, const char* function, char* msg, void* eh_data) {
     auto* self = static_cast<Impl*>(eh_data);
     self->error = std::string(module ? module : "CVODE") + "/" + (function ? function : "?") + " (" +
-                  CVodeGetReturnFlagName(error_code) + "): " + (msg ? msg : "");
+                  flagName(error_code) + "): " + (msg ? msg : "");
   }
 
   void check(int flag, const char* what) const {
-    if (flag < 0) throw Error(std::string("CVODE setup failed in ") + what + ": " + CVodeGetReturnFlagName(flag));
+    if (flag < 0) throw Error(std::string("CVODE setup failed in ") + what + ": " + flagName(flag));
   }
 };
 
@@ -164,7 +177,7 @@ bool OdeIntegrator::advance(double t_out_s, Eigen::VectorXd& y) {
   if (flag < 0) {
     CVodeGetCurrentTime(m.cvode, &t_reached);
     m.t = t_reached;
-    m.last_error = m.error.empty() ? std::string("CVODE failed: ") + CVodeGetReturnFlagName(flag) : m.error;
+    m.last_error = m.error.empty() ? "CVODE failed: " + flagName(flag) : m.error;
     return false;
   }
   m.t = t_reached;
