@@ -17,9 +17,8 @@ struct DisturbanceOptions {
   double gust_intensity_mps = 0.0;
   double gust_time_constant_s = 1.0;  ///< tau = L / V of the Dryden filter (L ~ 5 m at 5 m/s)
   /// Gust sample period, rounded to a whole number of controller periods (at least one). 20 Hz
-  /// resolves the filter (corner 1 / (2 pi tau) = 0.16 Hz at tau = 1 s) and keeps the wind's
-  /// slope changes rare enough for CVODE's multistep history (sampling at every 500 Hz tick
-  /// costs ~5 steps per tick instead of ~1).
+  /// resolves the filter (corner 1 / (2 pi tau) = 0.16 Hz at tau = 1 s); between samples the
+  /// wind is linear, so it stays continuous.
   double gust_sample_period_s = 0.05;
   /// Model mismatch: the controller believes mass and inertia are `ratio` times the plant's.
   double controller_mass_ratio = 1.0;
