@@ -1,6 +1,7 @@
 // Min-snap and smoothing benchmarks (issue 3). Google Benchmark; numbers in docs/benchmarks.md.
 //   build: cmake -DTORRT_BUILD_BENCHMARKS=ON ... && cmake --build . --target bench_minsnap
 //   run:   bench/bench_minsnap [--benchmark_filter=...]   (real maps: $TORRT_DATA_DIR or ../shared/maps)
+//   TORRT_BENCH_NO_ALLOC=1 runs the AHN3 rows without the Ceres time allocation (for comparison).
 //
 // s_per_segment is the wall time of one call divided by the number of segments (SI prefix).
 #include "torrt/analysis/map_analysis.hpp"
@@ -247,6 +248,7 @@ void BM_SmoothPathAhn3(benchmark::State& state) {
   const std::size_t which = static_cast<std::size_t>(state.range(1)) % fx.paths.size();
   SmoothingOptions opt;
   opt.kind = kind;
+  if (std::getenv("TORRT_BENCH_NO_ALLOC")) opt.optimise_times = false;
   SmoothingResult last;
   for (auto _ : state) {
     last = smoothPath(fx.paths[which], *fx.checker, opt);
