@@ -108,6 +108,47 @@ std::size_t countDataLines(const std::string& data, std::size_t from) {
   return n + content;
 }
 
+/// Checks `rows` data lines from `pos` on: each must hold exactly `fields` numbers (nan/inf are
+/// numbers here; they are dropped and counted later). Returns the position after the last row.
+std::size_t checkAsciiRows(const std::string& path, const std::string& data, std::size_t pos, std::size_t first_line,
+                           unsigned long long rows, std::size_t fields, const std::vector<std::string>& names) {
+  std::size_t line_no = first_line;
+  for (unsigned long long r = 0; r < rows && pos < data.size(); ++line_no) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    const char* p = data.data() + pos;
+    const char* end = data.data() + nl;
+    pos = nl + 1;
+    const char* q = p;
+    while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
+    if (q == end) continue;  // blank lines are not rows
+    std::size_t n = 0;
+    while (q < end) {
+      const char* tok = q;
+      while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
+      double v;
+      const char* b = tok;
+      if (*b == '+') ++b;
+      auto res = std::from_chars(b, q, v);
+      const bool numeric = (res.ec == std::errc() || res.ec == std::errc::result_out_of_range) && res.ptr == q;
+      if (!numeric)
+        fail(path, "line " + std::to_string(line_no) + ": '" + printable(std::string(tok, q)) + "' is not a number (" +
+                       (n < names.size() ? "field " + names[n] : "extra field") + ")");
+      ++n;
+      while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
+    }
+    if (n != fields)
+      fail(path, "line " + std::to_string(line_no) + ": " + std::to_string(n) + " values, header declares " +
+                     std::to_string(fields));
+    ++r;
+  }
+  return pos;
+}
+
+std::size_t lineOf(const std::string& data, std::size_t pos) {
+  return static_cast<std::size_t>(std::count(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(pos), '\n')) + 1;
+}
+
 // ---------------------------------------------------------------- PLY
 int plyTypeSize(const std::string& t) {
   static const std::pair<const char*, int> types[] = {
@@ -181,6 +222,21 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
     const std::size_t have = countDataLines(data, h.body_offset);
     if (have < need)
       fail(path, "truncated: header declares " + std::to_string(need) + " data rows, body has " + std::to_string(have));
+    // Vertex rows must be numbers (PCL would read garbage as 0). Rows of earlier elements are
+    // skipped by count.
+    std::size_t pos = h.body_offset;
+    for (const auto& e : elements) {
+      if (&e == vertex) {
+        checkAsciiRows(path, data, pos, lineOf(data, pos), e.count, e.props.size(), e.props);
+        break;
+      }
+      for (unsigned long long r = 0; r < e.count && pos < data.size();) {
+        std::size_t nl = data.find('\n', pos);
+        if (nl == std::string::npos) nl = data.size();
+        if (data.find_first_not_of(" \t\r", pos) < nl) ++r;
+        pos = nl + 1;
+      }
+    }
   } else {
     // Binary: fixed-size elements up to the first variable one must fit.
     unsigned long long need = 0;
@@ -268,6 +324,15 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     const std::size_t have = countDataLines(data, h.body_offset);
     if (have < points)
       fail(path, "truncated: header declares " + std::to_string(points) + " points, body has " + std::to_string(have) + " rows");
+    std::size_t values = 0;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      unsigned long long c = 1;
+      if (i < counts.size()) parseCount(counts[i], c);
+      values += c;
+      for (unsigned long long k = 0; k < c; ++k) names.push_back(fields[i]);
+    }
+    checkAsciiRows(path, data, h.body_offset, lineOf(data, h.body_offset), points, values, names);
   }
 }
 

@@ -127,6 +127,13 @@ MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOp
                    " non-finite dropped)");
 
   impl->offset = chooseOffset(points_file);
+  // Float storage (like PCL): local coordinates must stay well inside its range and precision.
+  for (std::size_t i = 0; i < points_file.size(); ++i) {
+    const Vec3 l = points_file[i] - impl->offset;
+    if (l.cwiseAbs().maxCoeff() > 1e7)
+      throw MapError(impl->source + ": point " + std::to_string(i) + " (" + formatVec(points_file[i]) +
+                     ") is more than 1e7 m from the rest of the map (extreme coordinates)");
+  }
   std::vector<Vec3f> pts;
   pts.reserve(points_file.size());
   for (const auto& p : points_file) pts.push_back((p - impl->offset).cast<float>());
@@ -182,7 +189,16 @@ const Vec3& PointCloudMap::offset() const { return impl_->offset; }
 const CleaningReport& PointCloudMap::cleaning() const { return impl_->report; }
 const std::string& PointCloudMap::source() const { return impl_->source; }
 
+namespace {
+// PCL asserts on non-finite queries: refuse them (and absurd ones) with a clear error instead.
+void checkQuery(const Vec3& p) {
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e15)
+    throw InvalidArgument("map query point (" + formatVec(p) + ") is not finite or out of range");
+}
+}  // namespace
+
 double PointCloudMap::nearestDistance(const Vec3& p, std::size_t* index) const {
+  checkQuery(p);
   pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   pcl::Indices idx(1);
   std::vector<float> d2(1);
@@ -193,6 +209,8 @@ double PointCloudMap::nearestDistance(const Vec3& p, std::size_t* index) const {
 }
 
 void PointCloudMap::knn(const Vec3& p, int k, std::vector<int>& indices, std::vector<float>& sq_dists) const {
+  checkQuery(p);
+  if (k < 1) throw InvalidArgument("knn: k = " + std::to_string(k) + " must be >= 1");
   pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   pcl::KdTreeFLANN<pcl::PointXYZ> const& tree = impl_->tree;
   pcl::Indices idx;
@@ -213,6 +231,8 @@ void PointCloudMap::knn(const Vec3& p, int k, std::vector<int>& indices, std::ve
 }
 
 std::size_t PointCloudMap::radiusCount(const Vec3& p, double radius_m) const {
+  checkQuery(p);
+  if (!(radius_m > 0.0) || !std::isfinite(radius_m)) throw InvalidArgument("radiusCount: radius_m must be > 0");
   pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   pcl::Indices idx;
   std::vector<float> d2;

@@ -139,6 +139,29 @@ TEST_F(MapIo, Rejections) {
                                             "POINTS 3\nDATA ascii\n1 2 3\n"), "truncated");
 }
 
+TEST_F(MapIo, NonNumericAsciiBodiesAreRejected) {
+  expectIoError(writeFile(dir, "nn.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                         "property float z\nend_header\n1 2 abc\n4 5 6\n"), "line 8: 'abc' is not a number");
+  expectIoError(writeFile(dir, "few.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                          "property float z\nend_header\n1 2\n4 5 6\n"), "2 values, header declares 3");
+  expectIoError(writeFile(dir, "nn.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                                         "POINTS 2\nDATA ascii\n1 2 3\n4 x 6\n"), "'x' is not a number (field y)");
+  // nan is a number here: it is dropped and counted, not an error.
+  const RawCloud c = readPointCloudFile(writeFile(dir, "nan.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                                                  "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\nnan nan nan\n"));
+  EXPECT_EQ(c.points.size(), 1u);
+  EXPECT_EQ(c.non_finite_dropped, 1u);
+}
+
+TEST_F(MapIo, ExtremeCoordinatesAreAMapError) {
+  try {
+    loadMap(writeFile(dir, "far.xyz", "1e300 1e300 1e300\n0 0 0\n1 1 1\n"));
+    FAIL();
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("extreme coordinates"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(MapIo, OnlyNonFiniteIsAMapError) {
   const std::string p = writeFile(dir, "nan.xyz", "nan nan nan\ninf 1 1\n");
   EXPECT_THROW(loadMap(p), MapError);

@@ -80,6 +80,13 @@ TEST(Map, KdTreeQueriesMatchBruteForce) {
   }
 }
 
+TEST(Map, NonFiniteQueriesThrowInsteadOfAsserting) {
+  auto m = PointCloudMap::fromPoints(std::vector<Vec3>{{0, 0, 0}, {1, 1, 1}}, CleaningOptions{}, "t");
+  EXPECT_THROW(m->nearestDistance(Vec3(std::nan(""), 0, 0)), InvalidArgument);
+  EXPECT_THROW(m->nearestDistance(Vec3(1e300, 0, 0)), InvalidArgument);
+  EXPECT_THROW(m->radiusCount(Vec3(0, 0, 0), -1.0), InvalidArgument);
+}
+
 TEST(Generator, DeterministicAndPaperSized) {
   const auto a = generateCampus();
   const auto b = generateCampus();
