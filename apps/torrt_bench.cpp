@@ -24,6 +24,7 @@
 #endif
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +34,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+
+#include <unistd.h>
 
 using namespace torrt;
 using namespace torrt::cli;
@@ -124,10 +127,15 @@ double residentBytes() {
 
 class Progress {
  public:
-  Progress(std::size_t total, bool enabled) : total_(total), enabled_(enabled && total > 0) {}
+  Progress(std::size_t total, bool enabled)
+      : total_(total), enabled_(enabled && total > 0), tty_(isatty(fileno(stderr)) != 0) {}
   void step(const std::string& what) {
     ++done_;
     if (!enabled_) return;
+    if (!tty_) {  // a log file: one line per 10 %
+      if (done_ * 10 / total_ != (done_ - 1) * 10 / total_) std::fprintf(stderr, "%zu/%zu %s\n", done_, total_, what.c_str());
+      return;
+    }
     const int width = 30;
     const int filled = static_cast<int>(width * static_cast<double>(done_) / static_cast<double>(total_));
     std::string bar(static_cast<std::size_t>(filled), '=');
@@ -139,7 +147,7 @@ class Progress {
 
  private:
   std::size_t total_, done_ = 0;
-  bool enabled_;
+  bool enabled_, tty_;
 };
 
 // ------------------------------------------------------------------ SVG bar chart (log scale)
@@ -346,7 +354,7 @@ Run runOmpl(const BenchContext& ctx, const CheckerPtr& cc, const OmplSetups& set
             std::vector<std::pair<double, double>>* curve = nullptr) {
   Run run;
   run.planner = spec.id;
-  run.seed = seed;
+  run.seed = seed;  // OMPL's RNG is process-global: seeded once in main() with --seed
   const omplx::OmplSetup& setup = spec.ours ? setups.ours : setups.users;
   const auto& si = setup.si;
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -355,23 +363,30 @@ Run runOmpl(const BenchContext& ctx, const CheckerPtr& cc, const OmplSetups& set
   omplx::fromVec3(q.goal, g.get());
   pdef->setStartAndGoalStates(s, g);
   pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-  const auto t0 = Clock::now();
-  if (curve) {
-    pdef->setIntermediateSolutionCallback(
-        [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
-          curve->emplace_back(since(t0), cost.value());
-        });
-  }
   ob::PlannerPtr planner = makeOmplPlanner(spec.family, si);
   planner->setProblemDefinition(pdef);
   planner->setup();
   setup.counts->reset();
+  // The asymptotically optimal planners publish their solution to the problem definition only
+  // when solve() returns, but report each improvement through the intermediate-solution
+  // callback: the first report is the time to the first solution, and stops the solve.
+  std::atomic<bool> first_found{false};
+  double first_s = kNaN;
+  const auto t0 = Clock::now();
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
+        const double t = since(t0);
+        if (!first_found.exchange(true)) first_s = t;
+        if (curve) curve->emplace_back(t, cost.value());
+      });
   const ob::PlannerTerminationCondition ptc =
       anytime_s > 0 ? ob::timedPlannerTerminationCondition(anytime_s)
-                    : ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(ctx.max_time_s),
-                                                        ob::exactSolnPlannerTerminationCondition(pdef));
+                    : ob::plannerOrTerminationCondition(
+                          ob::timedPlannerTerminationCondition(ctx.max_time_s),
+                          ob::PlannerTerminationCondition([&] { return first_found.load() || pdef->hasExactSolution(); }));
   const ob::PlannerStatus st = planner->solve(ptc);
   run.time_s = since(t0);
+  if (anytime_s <= 0 && std::isfinite(first_s)) run.time_s = std::min(run.time_s, first_s);
   run.status = st.asString();
   run.queries = setup.counts->distance_queries.load();
   ob::PlannerData pd(si);
