@@ -98,7 +98,19 @@ Trajectory cubicBSpline(const Path& q, const std::vector<double>& intervals) {
   return Trajectory(std::move(pieces));
 }
 
-Trajectory polylineTrajectory(const Path& w, const KinematicLimits& limits) {
+Trajectory polylineTrajectory(const Path& path, const KinematicLimits& limits) {
+  // Collinear runs are flown as one segment (no stop at a vertex that is not a corner).
+  Path w;
+  for (const Vec3& p : path) {
+    if (!w.empty() && (p - w.back()).norm() <= 1e-12) continue;
+    if (w.size() >= 2) {
+      const Vec3 a = w.back() - w[w.size() - 2], b = p - w.back();
+      if (a.cross(b).norm() <= 1e-9 * a.norm() * b.norm() && a.dot(b) > 0.0) w.back() = p;
+      else w.push_back(p);
+    } else {
+      w.push_back(p);
+    }
+  }
   std::vector<PolyPiece> pieces;
   auto add = [&](const Vec3& c0, const Vec3& c1, const Vec3& c2, double dur) {
     if (!(dur > 1e-12)) return;

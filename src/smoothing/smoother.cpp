@@ -68,11 +68,19 @@ Path dropRepeats(const Path& path) {
 struct PolylineCertificate {
   bool free = true;
   double min_clearance_m = std::numeric_limits<double>::infinity();
+  Path refined;  ///< the same polyline, every edge certified by one plain checkSegment call
   std::string why;
 };
 
+// clearance() is a lower bound that may be more conservative at some points than at others, so a
+// segment certified by one marching (e.g. the inflated shortcut check) can fail another's query
+// points. A segment whose two halves are certified is certified too: a failing edge is bisected
+// (up to 6 levels) and the midpoints become vertices of `refined`, so that every edge of the
+// returned path passes a plain checkSegment (callers re-check it that way).
 PolylineCertificate certifyPolyline(const Path& path, const CollisionChecker& checker) {
   PolylineCertificate c;
+  if (path.empty()) return c;
+  c.refined.push_back(path.front());
   if (path.size() == 1) {
     const PointCheck pc = checker.checkPoint(path.front());
     c.free = pc.free();
@@ -80,12 +88,13 @@ PolylineCertificate certifyPolyline(const Path& path, const CollisionChecker& ch
     if (!c.free) c.why = "waypoint 0 is " + toString(pc.status);
     return c;
   }
-  // clearance() is a lower bound that may be more conservative at some points than at others, so a
-  // segment certified by one marching (e.g. the inflated shortcut check) can fail another's query
-  // points. A segment whose two halves are certified is certified too: bisect a few levels first.
   std::function<SegmentCheck(const Vec3&, const Vec3&, int)> check = [&](const Vec3& a, const Vec3& b, int depth) {
     SegmentCheck sc = checker.checkSegment(a, b);
-    if (sc.free || depth == 0 || sc.reason == PointStatus::OutOfRange) return sc;
+    if (sc.free) {
+      c.refined.push_back(b);
+      return sc;
+    }
+    if (depth == 0 || sc.reason == PointStatus::OutOfRange) return sc;
     const Vec3 mid = 0.5 * (a + b);
     const SegmentCheck lo = check(a, mid, depth - 1);
     if (!lo.free) return lo;
@@ -426,7 +435,7 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     return finish(res);
   }
 
-  Path waypoints = input;
+  Path waypoints = input_cert.refined;
   if (opt.kind != SmootherKind::None && input.size() >= 2) {
     ShortcutOptions so;
     so.densify_spacing_m = opt.densify_spacing_m;
@@ -442,10 +451,10 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
   if (!wp_cert.free) {
     // Every shortcut was certified with S + margin, but the base checker's (different) query
     // points may still fail to certify one: keep the certified input path instead.
-    waypoints = input;
     wp_cert = input_cert;
     res.greedy_shortcuts = res.random_shortcuts = 0;
   }
+  waypoints = wp_cert.refined;
   res.waypoints = waypoints;
   res.length_after_m = pathLength(waypoints);
 
@@ -499,8 +508,8 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
   if (co.certified) {
     res.status = SmoothingStatus::Ok;
     res.trajectory = co.trajectory;
-    res.waypoints = co.waypoints;
-    res.length_after_m = pathLength(co.waypoints);
+    // res.waypoints stays the certified shortcut polyline: min-snap's inserted midpoints lie on
+    // it, and every edge of it passes a plain checkSegment (path.csv, callers' re-checks).
     res.certified = true;
     res.min_clearance_m = co.min_clearance_m;
     fillStats(res, res.trajectory);

@@ -51,6 +51,8 @@ TEST(SmoothingRealMap, Ahn3TrajectoriesAreCollisionFreeByBruteForce) {
       const SmoothingResult r = smoothPath(plan.path, *checker, opt);
       ASSERT_EQ(r.status, SmoothingStatus::Ok) << toString(kind) << ": " << r.message;
       ASSERT_TRUE(r.certified);
+      for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
+        EXPECT_TRUE(checker->checkSegment(r.waypoints[i], r.waypoints[i + 1]).free) << "edge " << i;
       std::printf("[ahn3] %-8s rrt %zu wp %.1f m -> %zu wp %.1f m, %.1f s, vmax %.2f amax %.2f, repairs %d, "
                   "iterations %d, min clearance %.2f m, %.2f ms\n",
                   toString(kind).c_str(), plan.path.size(), r.length_before_m, r.waypoints.size(), r.length_after_m,

@@ -53,6 +53,9 @@ void expectSafeAndWithinLimits(const SmoothingResult& r, const SphereWorldChecke
                                const Path& input) {
   ASSERT_FALSE(r.trajectory.empty());
   EXPECT_TRUE(r.certified);
+  // Every edge of the returned waypoint path passes a plain checkSegment (the CLI re-checks so).
+  for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
+    EXPECT_TRUE(world.checkSegment(r.waypoints[i], r.waypoints[i + 1]).free) << "edge " << i;
   EXPECT_GE(sampledMinDistance(r.trajectory, world), world.safeDistance() - 1e-9);
   EXPECT_LT((r.trajectory.evaluate(0.0) - input.front()).norm(), 1e-9);
   EXPECT_LT((r.trajectory.evaluate(r.trajectory.duration()) - input.back()).norm(), 1e-6);

@@ -6,7 +6,7 @@
 //   none      the RRT path as given         rest-to-rest trapezoid per segment
 //   shortcut  densified + shortcut path     rest-to-rest trapezoid per segment
 //   bspline   densified + shortcut path     cubic B-spline, repaired, certified, time-scaled
-//   minsnap   shortcut path (+ insertions)  degree-7 min-snap, Ceres times, repaired, certified
+//   minsnap   densified + shortcut path     degree-7 min-snap, Ceres times, repaired, certified
 //
 // Never unsafe: a trajectory is returned only if clearance >= S is certified along the whole
 // continuous curve (polyline: by checkSegment; curves: certifyTrajectory). If the repair loop
@@ -65,7 +65,8 @@ struct SmoothingOptions {
 struct SmoothingResult {
   SmoothingStatus status = SmoothingStatus::InputUnsafe;
   SmootherKind kind = SmootherKind::MinSnap;  ///< requested smoother
-  Path waypoints;                    ///< the (shortcut) waypoint path; path.csv is written from this
+  Path waypoints;                    ///< the (shortcut) waypoint path; path.csv is written from this.
+                                     ///< Every edge passes one plain checkSegment call.
   Trajectory trajectory;             ///< empty for LimitsUnreachable / InputUnsafe
   bool fallback_used = false;        ///< trajectory is the polyline fallback (RepairFailed)
   bool certified = false;            ///< clearance >= S certified along the whole trajectory
