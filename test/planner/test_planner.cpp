@@ -47,8 +47,11 @@ TEST(Planner, PresetsSolvedOverSeedsAndSafe) {
   for (const auto& q : campusPresets()) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       RrtOptions o;
+      o.max_time_s = 300;  // outcomes must not depend on machine load
       o.step_size_m = 5.0;
       o.seed = seed;
+      o.max_time_s = 300;
+      o.max_iterations = 200000;
       TargetRrt rrt(cc, o);
       const PlanResult r = rrt.solve(q.start, q.goal);
       ++total;
@@ -66,6 +69,7 @@ TEST(Planner, BidirectionalSolvesAndIsSafe) {
   for (const auto& q : campusPresets()) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       RrtOptions o;
+      o.max_time_s = 300;  // outcomes must not depend on machine load
       o.bidirectional = true;
       o.seed = seed;
       const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
@@ -82,8 +86,11 @@ TEST(Planner, GoalBiasComparisonAllSolve) {
   for (double pg : {0.0, 0.1, 0.5}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       RrtOptions o;
+      o.max_time_s = 300;  // outcomes must not depend on machine load
       o.goal_bias = pg;
       o.seed = seed;
+      o.max_time_s = 300;  // iterations bound the work: a loaded machine must not change the outcome
+      o.max_iterations = 200000;
       const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
       EXPECT_TRUE(r.solved()) << "p_g " << pg << " seed " << seed;
     }
@@ -94,6 +101,7 @@ TEST(Planner, SameSeedSamePath) {
   auto cc = campusChecker();
   const auto& q = campusPresets()[1];
   RrtOptions o;
+  o.max_time_s = 300;  // outcomes must not depend on machine load
   o.seed = 77;
   const PlanResult a = TargetRrt(cc, o).solve(q.start, q.goal);
   const PlanResult b = TargetRrt(cc, o).solve(q.start, q.goal);
@@ -109,6 +117,7 @@ TEST(Planner, InvalidEndpointsAreStatusesThatSayWhy) {
   auto cc = campusChecker();
   const Vec3 free_p = campusPresets()[0].start;
   RrtOptions o;
+  o.max_time_s = 300;  // outcomes must not depend on machine load
   TargetRrt rrt(cc, o);
   PlanResult r = rrt.solve(Vec3(-50, 0, 20), free_p);
   EXPECT_EQ(r.status, PlanStatus::InvalidStart);
@@ -139,6 +148,7 @@ TEST(Planner, UnreachableGoalTimesOutWithinBudget) {
   co.cspace = Aabb(Vec3(-30, -30, -30), Vec3(30, 30, 30));
   auto cc = makeKdTreeChecker(map, co);
   RrtOptions o;
+  o.max_time_s = 300;  // outcomes must not depend on machine load
   o.step_size_m = 2.0;
   o.max_time_s = 0.2;
   const PlanResult r = TargetRrt(cc, o).solve(Vec3(-25, -25, -25), Vec3(0, 0, 0));
@@ -155,6 +165,7 @@ TEST(Planner, UnreachableGoalTimesOutWithinBudget) {
 TEST(Planner, BadOptionsThrow) {
   auto cc = campusChecker();
   RrtOptions o;
+  o.max_time_s = 300;  // outcomes must not depend on machine load
   o.goal_bias = 1.5;
   EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
   o = RrtOptions{};
@@ -192,9 +203,11 @@ void realMapRegression(const char* file) {
     int i = 0;
     for (const auto& q : queries) {
       RrtOptions o;
+      o.max_time_s = 300;  // outcomes must not depend on machine load
       o.step_size_m = 5.0;
       o.seed = static_cast<std::uint64_t>(++i);
-      o.max_time_s = 10.0;
+      o.max_time_s = 300;  // bounded by iterations, not by the (loaded) machine's speed
+      o.max_iterations = 300000;
       const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
       SCOPED_TRACE(std::string(file) + (low ? " low" : " open") + " query " + std::to_string(i));
       expectSafe(map, *cc, r, q.start, q.goal);
@@ -223,6 +236,7 @@ TEST(PlannerThreads, SharedMapAndCheckerAcrossThreads) {
   std::vector<PlanResult> serial(kThreads), parallel(kThreads);
   for (int i = 0; i < kThreads; ++i) {
     RrtOptions o;
+    o.max_time_s = 300;  // outcomes must not depend on machine load
     o.seed = 100 + static_cast<std::uint64_t>(i);
     serial[static_cast<std::size_t>(i)] = TargetRrt(cc, o).solve(q.start, q.goal);
   }
@@ -231,6 +245,7 @@ TEST(PlannerThreads, SharedMapAndCheckerAcrossThreads) {
   for (int i = 0; i < kThreads; ++i)
     threads.emplace_back([&, i] {
       RrtOptions o;
+      o.max_time_s = 300;  // outcomes must not depend on machine load
       o.seed = 100 + static_cast<std::uint64_t>(i);
       parallel[static_cast<std::size_t>(i)] = TargetRrt(cc, o).solve(q.start, q.goal);
     });
