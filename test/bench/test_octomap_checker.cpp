@@ -1,0 +1,106 @@
+// The OctoMap backend (issue 5): certified like the kd-tree backend. Its clearance is never above
+// the brute-force distance and at most a few leaf diagonals below it; every segment it accepts
+// keeps S by brute force; options are validated.
+#include "support/oracle.hpp"
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/collision/octomap_checker.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/core/rng.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace torrt;
+
+namespace {
+
+struct Fixture {
+  MapPtr map;
+  CheckerOptions options;
+};
+
+const Fixture& campus() {
+  static const Fixture f = [] {
+    Fixture x;
+    x.map = test::campusMap();
+    const MapAnalysis an = analyzeMap(*x.map, AnalysisOptions{});
+    x.options.safe_distance_m = an.safe_distance_m;
+    x.options.cspace = an.cspace;
+    return x;
+  }();
+  return f;
+}
+
+Vec3 randomIn(Rng& rng, const Aabb& box) {
+  return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
+          rng.uniform(box.min_m.z(), box.max_m.z())};
+}
+
+void expectLowerBound(MapKind kind, double resolution_m) {
+  const auto& f = campus();
+  CheckerOptions o = f.options;
+  o.map_kind = kind;
+  OctomapOptions oo;
+  oo.resolution_m = resolution_m;
+  auto cc = makeOctomapChecker(f.map, o, oo);
+  EXPECT_GT(cc->leafCount(), 0u);
+  EXPECT_GT(cc->memoryBytes(), 0u);
+  const double cap = 4.0 * o.safe_distance_m;
+  // A pruned leaf can be a few levels above the finest: allow that in the tightness check.
+  const double slack = 4.0 * resolution_m * std::sqrt(3.0) + (kind == MapKind::Airborne ? 0.5 : 0.0);
+  Rng rng(5);
+  int near = 0;
+  for (int i = 0; i < 150; ++i) {
+    const Vec3 p = randomIn(rng, f.map->bounds());
+    const double exact = test::bruteClearance(f.map->points(), kind, p);
+    const double c = cc->clearance(p);
+    EXPECT_LE(c, exact + 1e-6) << formatVec(p);
+    if (exact < cap - slack) {
+      ++near;
+      EXPECT_GE(c, exact - slack) << formatVec(p);
+    }
+  }
+  EXPECT_GT(near, 20);
+}
+
+}  // namespace
+
+TEST(OctomapChecker, ClearanceIsALowerBoundFull3d) { expectLowerBound(MapKind::Full3d, 0.25); }
+TEST(OctomapChecker, ClearanceIsALowerBoundAirborne) { expectLowerBound(MapKind::Airborne, 0.5); }
+
+TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
+  const auto& f = campus();
+  OctomapOptions oo;
+  oo.resolution_m = 0.5;
+  auto cc = makeOctomapChecker(f.map, f.options, oo);
+  Rng rng(9);
+  int accepted = 0, rejected = 0;
+  for (int i = 0; i < 200 && accepted < 25; ++i) {
+    const Vec3 a = randomIn(rng, cc->cspace());
+    const Vec3 b = a + 40.0 * Vec3(rng.normal(), rng.normal(), 0.3 * rng.normal()).normalized();
+    if (!cc->cspace().contains(b)) continue;
+    const SegmentCheck sc = cc->checkSegment(a, b);
+    if (!sc.free) {
+      ++rejected;
+      continue;
+    }
+    ++accepted;
+    const double brute =
+        test::bruteMinClearance(f.map->points(), cc->mapKind(), {a, b}, 0.05, cc->safeDistance() + 1.0);
+    EXPECT_GE(brute, cc->safeDistance() - 1e-6) << formatVec(a) << " -> " << formatVec(b);
+  }
+  EXPECT_GT(accepted, 5);
+  EXPECT_GT(rejected, 5);
+}
+
+TEST(OctomapChecker, OptionsAreValidated) {
+  const auto& f = campus();
+  OctomapOptions oo;
+  oo.resolution_m = -1;
+  EXPECT_THROW(makeOctomapChecker(f.map, f.options, oo), InvalidArgument);
+  oo.resolution_m = 0.25;
+  oo.search_cap_m = -2;
+  EXPECT_THROW(makeOctomapChecker(f.map, f.options, oo), InvalidArgument);
+  EXPECT_THROW(makeOctomapChecker(nullptr, f.options, OctomapOptions{}), InvalidArgument);
+}
