@@ -8,6 +8,7 @@
 #include "torrt/torrt.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <cstdio>
@@ -133,6 +134,11 @@ int run(int argc, char** argv) {
     sopt.fixed_yaw_rad = args.num("fixed-yaw", 0.0);
     sopt.seed = aopt.seed;
     sopt.validate();
+    // Physically absurd limits are typos, not requests (documented in docs/reliability.md).
+    if (sopt.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
+    if (sopt.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
+    if (sopt.sample_rate_hz > 10000.0)
+      throw UsageError("--sample-rate: " + args.str("sample-rate") + " Hz is above 10000 Hz");
   } catch (const InvalidArgument& e) {
     throw UsageError(e.what());
   }
@@ -170,6 +176,16 @@ int run(int argc, char** argv) {
     map = PointCloudMap::fromPoints(std::move(raw.points), cleaning, args.str("map"), raw.non_finite_dropped);
   }
   const double load_s = seconds(t0);
+
+  // Parameters that only make sense relative to the map.
+  const double diag = map->bounds().size().norm();
+  if (aopt.step_size_m && *aopt.step_size_m > diag)
+    throw UsageError("--step-size: " + args.str("step-size") + " m is larger than the map (diagonal " +
+                     std::to_string(static_cast<long>(std::ceil(diag))) + " m)");
+  if (aopt.safe_distance_m && *aopt.safe_distance_m > 0.5 * diag)
+    throw UsageError("--safe-dist: " + args.str("safe-dist") + " m is more than half the map's diagonal");
+  if (aopt.ceiling_m && *aopt.ceiling_m > map->toFile(map->bounds().max_m).z() + 1000.0)
+    throw UsageError("--ceiling: " + args.str("ceiling") + " m is more than 1000 m above the highest point of the map");
 
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();
