@@ -4,6 +4,8 @@
 #include "torrt/io/files.hpp"
 
 #include <charconv>
+#include <iostream>
+#include <new>
 #include <cmath>
 #include <sstream>
 
@@ -22,6 +24,31 @@ std::string shown(const std::string& s) {
   return s.size() > 60 ? out + "..." : out;
 }
 }  // namespace
+
+int runMain(const char* program, int (*body)(int, char**), int argc, char** argv) {
+  auto say = [&](const std::string& kind, const char* what) { std::cerr << program << ": " << kind << ": " << what << "\n"; };
+  try {
+    return body(argc, argv);
+  } catch (const UsageError& e) {
+    say("error", e.what());
+    return kExitUsage;
+  } catch (const InvalidArgument& e) {
+    say("error", e.what());
+    return kExitUsage;
+  } catch (const IoError& e) {
+    say("error", e.what());
+    return kExitFile;
+  } catch (const MapError& e) {
+    say("error", e.what());
+    return kExitFile;
+  } catch (const std::bad_alloc&) {
+    say("error", "out of memory");
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    say("internal error", e.what());
+    return kExitInternal;
+  }
+}
 
 double parseNumber(const std::string& flag, const std::string& text) {
   const std::string t = trim(text);

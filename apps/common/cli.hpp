@@ -59,6 +59,11 @@ class Args {
   std::map<std::string, std::string> values_;
 };
 
+/// Runs an app's body and maps every exception to its documented exit code, printing one line
+/// "<program>: error: <what>" on stderr: UsageError / InvalidArgument -> 2, IoError / MapError -> 3,
+/// anything else -> 1 (a bug).
+int runMain(const char* program, int (*body)(int, char**), int argc, char** argv);
+
 /// Parses a finite double; throws UsageError "--flag: 'text' is not a number".
 double parseNumber(const std::string& flag, const std::string& text);
 /// Parses "x,y,z".

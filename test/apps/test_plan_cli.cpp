@@ -1,13 +1,12 @@
 // torrt_plan end to end: outputs, determinism, and every documented exit code.
 #include "support/data.hpp"
+#include "support/process.hpp"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -15,29 +14,10 @@ namespace {
 
 const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = torrt::test::CommandResult;
+using torrt::test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliRun plan(const std::string& args) {
-  static int n = 0;
-  const std::string base = torrt::test::tempDir("cli_io") + "/r" + std::to_string(n++);
-  const std::string cmd = "'" + kPlan + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
+CliRun plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
 
 std::string withoutTiming(const std::string& json) {
   const auto p = json.find("\"timing\"");
