@@ -242,10 +242,41 @@ struct CurveOutcome {
 };
 
 // Min-snap with time allocation, limit stretch, certification and waypoint insertion (repair).
-CurveOutcome minSnapLoop(const Path& waypoints, const CollisionChecker& checker, const SmoothingOptions& opt,
+// Corner chamfering for min-snap: a curve that must pass *through* a sharp corner has to slow
+// down there (a ~ v^2 kappa), whereas a B-spline cuts it. Each interior corner V (turn > 20 deg)
+// is replaced by the two points V + d u_a and V + d u_b on its legs, d = min(cut_m, 0.35 x the
+// shorter leg), when checkSegment certifies the chamfer between them; else V is kept. Legs are
+// certified already, so the chamfered polyline is certified.
+Path chamferCorners(const Path& w, const CollisionChecker& checker, double cut_m) {
+  if (w.size() < 3 || !(cut_m > 0.0)) return w;
+  Path out{w.front()};
+  for (std::size_t i = 1; i + 1 < w.size(); ++i) {
+    const Vec3 a = w[i - 1] - w[i], b = w[i + 1] - w[i];
+    const double la = a.norm(), lb = b.norm();
+    const double cos_turn = -a.dot(b) / (la * lb);  // 1 = straight on
+    const double d = std::min(cut_m, 0.35 * std::min(la, lb));
+    if (!(la > 0.0 && lb > 0.0) || cos_turn > std::cos(20.0 * M_PI / 180.0) || !(d > 1e-6)) {
+      out.push_back(w[i]);
+      continue;
+    }
+    const Vec3 p1 = w[i] + a * (d / la), p2 = w[i] + b * (d / lb);
+    if (checker.checkSegment(p1, p2).free) {
+      out.push_back(p1);
+      out.push_back(p2);
+    } else {
+      out.push_back(w[i]);
+    }
+  }
+  out.push_back(w.back());
+  return out;
+}
+
+CurveOutcome minSnapLoop(const Path& shortcut_path, const CollisionChecker& checker, const SmoothingOptions& opt,
                          SmoothingResult& res) {
   const KinematicLimits limits = opt.limits();
   CurveOutcome out;
+  const double cut = opt.minsnap_corner_cut_m >= 0.0 ? opt.minsnap_corner_cut_m : 2.0 * checker.safeDistance();
+  const Path waypoints = chamferCorners(shortcut_path, checker, cut);
   // A degree-7 segment has a bell-shaped speed profile (peak 35/16 of the mean for a rest-to-rest
   // one), so long straight segments are split with collinear waypoints to let the curve cruise.
   // (Never below S, and at most kMaxSplits pieces per segment: the gain is in the first few.)
@@ -282,7 +313,7 @@ CurveOutcome minSnapLoop(const Path& waypoints, const CollisionChecker& checker,
     if (cert.certified) {
       out.certified = true;
       out.trajectory = std::move(traj);
-      out.waypoints = wp;
+      out.waypoints = waypoints;  // the chamfered polyline (wp adds only points on its edges)
       out.min_clearance_m = cert.min_clearance_m;
       return out;
     }
@@ -401,6 +432,8 @@ void SmoothingOptions::validate() const {
   if (max_time_iterations < 0)
     throw InvalidArgument("max_time_iterations: must be >= 0, got " + std::to_string(max_time_iterations));
   requireNonNegative(minsnap_max_segment_m, "minsnap_max_segment_m");
+  if (!std::isfinite(minsnap_corner_cut_m))
+    throw InvalidArgument("minsnap_corner_cut_m: must be finite, got " + num(minsnap_corner_cut_m));
   if (retime_iterations < 0)
     throw InvalidArgument("retime_iterations: must be >= 0, got " + std::to_string(retime_iterations));
   requirePositive(max_duration_s, "max_duration_s");
@@ -508,8 +541,16 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
   if (co.certified) {
     res.status = SmoothingStatus::Ok;
     res.trajectory = co.trajectory;
-    // res.waypoints stays the certified shortcut polyline: min-snap's inserted midpoints lie on
-    // it, and every edge of it passes a plain checkSegment (path.csv, callers' re-checks).
+    // Min-snap: report the chamfered polyline it flies through (its repair points and splits
+    // lie on its edges), refined so every edge passes a plain checkSegment (path.csv, callers'
+    // re-checks); in the unlikely case that fails, keep the certified shortcut polyline.
+    if (opt.kind == SmootherKind::MinSnap && co.waypoints.size() >= 2) {
+      const PolylineCertificate cc = certifyPolyline(co.waypoints, checker);
+      if (cc.free) {
+        res.waypoints = cc.refined;
+        res.length_after_m = pathLength(res.waypoints);
+      }
+    }
     res.certified = true;
     res.min_clearance_m = co.min_clearance_m;
     fillStats(res, res.trajectory);
@@ -545,6 +586,7 @@ Json toJson(const SmoothingOptions& o) {
   j.set("optimise_times", o.optimise_times);
   j.set("max_time_iterations", o.max_time_iterations);
   j.set("minsnap_max_segment_m", o.minsnap_max_segment_m);
+  j.set("minsnap_corner_cut_m", o.minsnap_corner_cut_m);
   j.set("retime_iterations", o.retime_iterations);
   j.set("max_duration_s", o.max_duration_s);
   return j;

@@ -161,6 +161,7 @@ TEST(Smoother, MinSnapCornerNeedsRepairsAndWithoutThemFallsBackSafely) {
   opt.shortcut_margin_m = 0.05;  // hug the ball: the curve then cuts into the shell
   opt.densify_spacing_m = 1.0;
   opt.shortcut_iterations = 200;
+  opt.minsnap_corner_cut_m = 0.0;  // no chamfers: the curve must pass through the corners
   const SmoothingResult repaired = smoothPath(kCornerPath, world, opt);
   ASSERT_EQ(repaired.status, SmoothingStatus::Ok) << repaired.message;
   EXPECT_GT(repaired.repairs, 0);

@@ -55,6 +55,8 @@ struct SmoothingOptions {
   bool optimise_times = true;                     ///< min-snap: Ceres time allocation (else trapezoid times)
   double minsnap_max_segment_m = 0.0;             ///< min-snap: longer waypoint segments are split (a single
                                                   ///< rest-free segment cannot cruise); 0 = auto, 2 vmax^2 / amax
+  double minsnap_corner_cut_m = -1.0;             ///< min-snap: corners chamfered by up to this [m] when the
+                                                  ///< chamfer is certified; < 0 = auto, 2 S; 0 = off
   int retime_iterations = 8;                      ///< min-snap: damped per-segment passes toward the limits
   int max_time_iterations = 50;                   ///< min-snap: L-BFGS iteration budget per solve
   double max_duration_s = 36000.0;                ///< above this the limits are called unreachable
