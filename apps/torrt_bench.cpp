@@ -75,6 +75,8 @@ std::vector<FlagSpec> flags() {
       {"warframe-safe-dist", "V", "Warframe safe distance in voxels, in [0.867, 1) (default 0.9)"},
       {"warframe-step", "V", "Warframe StepSize in voxels (default 4)"},
       {"warframe-time", "S", "Warframe budget per problem [s] (default 1)"},
+      {"warframe-restarts", "N", "Warframe anytime: up to N seeded solves within the budget, shortest kept (default 10)"},
+      {"warframe-passes", "N", "Warframe: up to N shortcut passes, while each shortens by > 0.1 % (default 5)"},
       {"out", "DIR", "output directory (default bench_out)"},
       {"quiet", "", "no progress bar and no summary on stdout"},
       {"help", "", "this text"},
@@ -691,6 +693,9 @@ struct WarframeRun {
   std::size_t problem = 0;
   bool solved = false, certified = false;
   double time_s = kNaN, optimal = kNaN, raw = kNaN, smoothed = kNaN, straight = kNaN;
+  std::string smoothing;  // smoothing status (or its message when not ok)
+  int solves = 0;         // successful solves (the first + anytime restarts)
+  double total_time_s = kNaN;
 };
 
 std::vector<WarframeProblem> readScenario(const std::string& path) {
@@ -732,6 +737,8 @@ struct WarframeInput {
   std::string dir;
   std::size_t problems = 50;
   double safe_voxels = 0.9, step_voxels = 4, time_s = 1;
+  int smoothing_passes = 5;
+  int restarts = 10;
   std::uint64_t seed = 1;
   bool progress = true;
 };
@@ -768,27 +775,60 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
       r.problem = idx[k];
       r.optimal = pr.optimal;
       r.straight = (pr.goal - pr.start).norm();
-      RrtOptions ro;
-      ro.step_size_m = in.step_voxels;
-      ro.bidirectional = true;
-      ro.seed = in.seed + k;
-      ro.max_time_s = in.time_s;
-      TargetRrt rrt(cc, ro);
+      // The first solve decides "solved within the budget"; then, anytime, further seeded
+      // solves (up to `restarts` in all, inside the same budget) each shortcut in passes, and
+      // the shortest certified result is kept: a shortcut cannot leave the homotopy class the
+      // RRT picked, a new tree can.
       const auto t0 = Clock::now();
-      const PlanResult res = rrt.solve(pr.start, pr.goal);
-      r.time_s = since(t0);
-      r.solved = res.solved() && r.time_s <= in.time_s;
-      if (res.solved()) {
-        r.raw = res.length_m;
-        r.certified = pathCertified(*cc, res.path);
+      for (int attempt = 0; attempt < in.restarts; ++attempt) {
+        const double left = in.time_s - since(t0);
+        if (left <= 0) break;
+        RrtOptions ro;
+        ro.step_size_m = in.step_voxels;
+        ro.bidirectional = true;
+        ro.seed = in.seed + k + 1000003ULL * static_cast<std::uint64_t>(attempt);
+        ro.max_time_s = left;
+        TargetRrt rrt(cc, ro);
+        const PlanResult res = rrt.solve(pr.start, pr.goal);
+        if (attempt == 0) r.time_s = since(t0);
+        if (!res.solved()) continue;
+        if (attempt == 0) {
+          r.solved = r.time_s <= in.time_s;
+          r.raw = res.length_m;
+          r.certified = pathCertified(*cc, res.path);
+          r.smoothed = res.length_m;
+          r.smoothing = "ok";
+        }
+        ++r.solves;
         SmoothingOptions so;
         so.kind = SmootherKind::Shortcut;
-        so.seed = ro.seed;
         so.shortcut_margin_m = 0.0;  // tight voxel corridors: the certified S is the only margin
         so.shortcut_iterations = 300;
-        const SmoothingResult sr = smoothPath(res.path, *cc, so);
-        r.smoothed = (sr.ok() || sr.status == SmoothingStatus::RepairFailed) ? sr.length_after_m : res.length_m;
+        // Repeated shortcut passes on the previous pass's waypoints (new seed each), while they
+        // still shorten the path by > 0.1 %.
+        Path cur = res.path;
+        double cur_len = res.length_m;
+        for (int pass = 0; pass < in.smoothing_passes; ++pass) {
+          so.seed = ro.seed + 7919ULL * static_cast<std::uint64_t>(pass);
+          const SmoothingResult sr = smoothPath(cur, *cc, so);
+          if (!(sr.ok() || sr.status == SmoothingStatus::RepairFailed) || sr.waypoints.size() < 2) {
+            if (attempt == 0 && pass == 0) r.smoothing = toString(sr.status) + ": " + sr.message;
+            break;
+          }
+          const double len = pathLength(sr.waypoints);
+          const bool better = len < cur_len * (1 - 1e-3);
+          if (len < cur_len) {
+            cur_len = len;
+            cur = sr.waypoints;
+          }
+          if (!better) break;
+        }
+        if (pathCertified(*cc, cur)) r.smoothed = std::min(r.smoothed, cur_len);
+        else r.certified = false;
       }
+      r.total_time_s = since(t0);
+      for (auto& ch : r.smoothing)
+        if (ch == ',' || ch == '\n') ch = ';';
       runs.push_back(r);
       bar.step(name + " #" + std::to_string(idx[k]));
     }
@@ -950,15 +990,21 @@ int run(int argc, char** argv) {
       throw UsageError("--warframe-safe-dist: '" + args.str("warframe-safe-dist") + "' must be in [0.867, 1)");
     wi.step_voxels = positive("warframe-step", 4.0);
     wi.time_s = positive("warframe-time", 1.0);
+    wi.smoothing_passes = static_cast<int>(args.u64("warframe-passes", 5));
+    wi.restarts = static_cast<int>(args.u64("warframe-restarts", 10));
+    if (wi.restarts < 1 || wi.restarts > 100000)
+      throw UsageError("--warframe-restarts: '" + args.str("warframe-restarts") + "' must be in [1, 100000]");
+    if (wi.smoothing_passes < 1 || wi.smoothing_passes > 100)
+      throw UsageError("--warframe-passes: '" + args.str("warframe-passes") + "' must be in [1, 100]");
     wi.seed = seed;
     wi.progress = !quiet;
     const auto runs = runWarframe(wi);
-    std::string csv = "map,problem,solved,certified,time_s,optimal,raw,smoothed,straight\n";
+    std::string csv = "map,problem,solved,certified,time_s,optimal,raw,smoothed,straight,smoothing,solves,total_time_s\n";
     Json jr = Json::array();
     for (const auto& r : runs) {
       csv += r.map + "," + std::to_string(r.problem) + "," + (r.solved ? "1" : "0") + "," + (r.certified ? "1" : "0") + "," +
              fmt(r.time_s, 6) + "," + fmt(r.optimal, 9) + "," + fmt(r.raw, 9) + "," + fmt(r.smoothed, 9) + "," +
-             fmt(r.straight, 9) + "\n";
+             fmt(r.straight, 9) + "," + r.smoothing + "," + std::to_string(r.solves) + "," + fmt(r.total_time_s, 6) + "\n";
       Json j = Json::object();
       j.set("map", r.map).set("problem", r.problem).set("solved", r.solved).set("certified", r.certified);
       j.set("time_s", r.time_s).set("optimal", r.optimal).set("raw", r.raw).set("smoothed", r.smoothed);
