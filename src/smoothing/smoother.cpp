@@ -421,6 +421,8 @@ void SmoothingOptions::validate() const {
   if (max_vertical_speed_mps) requirePositive(*max_vertical_speed_mps, "max_vertical_speed_mps");
   if (max_vertical_accel_mps2) requirePositive(*max_vertical_accel_mps2, "max_vertical_accel_mps2");
   requirePositive(sample_rate_hz, "sample_rate_hz");
+  if (sample_rate_hz > 10000.0)
+    throw InvalidArgument("sample_rate_hz: must be <= 10000, got " + num(sample_rate_hz));
   if (!std::isfinite(fixed_yaw_rad)) throw InvalidArgument("fixed_yaw_rad: must be finite, got " + num(fixed_yaw_rad));
   if (max_repairs < 0) throw InvalidArgument("max_repairs: must be >= 0, got " + std::to_string(max_repairs));
   requireNonNegative(densify_spacing_m, "densify_spacing_m");

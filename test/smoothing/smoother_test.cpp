@@ -243,6 +243,9 @@ TEST(Smoother, ImpossibleLimitsAreClearErrors) {
   o.sample_rate_hz = 0.0;
   expectThrowNaming(o, "sample_rate_hz");
   o = {};
+  o.sample_rate_hz = 1e9;
+  expectThrowNaming(o, "sample_rate_hz");
+  o = {};
   o.max_vertical_speed_mps = 0.0;
   expectThrowNaming(o, "max_vertical_speed_mps");
   o = {};

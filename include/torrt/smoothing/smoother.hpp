@@ -6,7 +6,7 @@
 //   none      the RRT path as given         rest-to-rest trapezoid per segment
 //   shortcut  densified + shortcut path     rest-to-rest trapezoid per segment
 //   bspline   densified + shortcut path     cubic B-spline, repaired, certified, time-scaled
-//   minsnap   densified + shortcut path     degree-7 min-snap, Ceres times, repaired, certified
+//   minsnap   shortcut path, corners chamfered  degree-7 min-snap, Ceres times, repaired, certified
 //
 // Never unsafe: a trajectory is returned only if clearance >= S is certified along the whole
 // continuous curve (polyline: by checkSegment; curves: certifyTrajectory). If the repair loop
@@ -43,7 +43,7 @@ struct SmoothingOptions {
   double max_accel_mps2 = 3.0;                    ///< limit on |a|
   std::optional<double> max_vertical_speed_mps;   ///< optional limit on |v_z|
   std::optional<double> max_vertical_accel_mps2;  ///< optional limit on |a_z|
-  double sample_rate_hz = 100.0;                  ///< trajectory.csv rate (used by the writer, echoed)
+  double sample_rate_hz = 100.0;                  ///< trajectory.csv rate, (0, 10000] (used by the writer, echoed)
   YawMode yaw_mode = YawMode::FaceVelocity;
   double fixed_yaw_rad = 0.0;                     ///< yaw for YawMode::Fixed (and purely vertical motion)
   std::uint64_t seed = 1;                         ///< seed of the randomised shortcuts
