@@ -327,26 +327,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "torrt_fly: error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const InvalidArgument& e) {
-    std::cerr << "torrt_fly: error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const IoError& e) {
-    std::cerr << "torrt_fly: error: " << e.what() << "\n";
-    return kExitFile;
-  } catch (const MapError& e) {
-    std::cerr << "torrt_fly: error: " << e.what() << "\n";
-    return kExitFile;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "torrt_fly: error: out of memory\n";
-    return kExitInternal;
-  } catch (const std::exception& e) {
-    std::cerr << "torrt_fly: internal error: " << e.what() << "\n";
-    return kExitInternal;
-  }
-}
+int main(int argc, char** argv) { return runMain("torrt_fly", run, argc, argv); }

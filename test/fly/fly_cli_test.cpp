@@ -1,5 +1,6 @@
 // End-to-end tests of the torrt_fly binary: exit codes, one-line errors, outputs, determinism.
 #include "support/data.hpp"
+#include "support/process.hpp"
 
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
@@ -26,32 +27,16 @@ namespace {
 const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
 const char* kHeader = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps";
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using RunResult = torrt::test::CommandResult;
+using torrt::test::slurp;
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
 }
 
-RunResult fly(const std::string& args, const std::string& dir) {
-  const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
-  const std::string cmd = "'" + kFly + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+RunResult fly(const std::string& args, const std::string& /*dir*/) {
+  return torrt::test::runCommand("'" + kFly + "' " + args);
 }
 
 /// A smooth quintic from a to b over T seconds, sampled at `rate` Hz (the trajectory.csv format).
