@@ -1218,7 +1218,10 @@ int run(int argc, char** argv) {
   for (const auto& qs : sets) {
     std::vector<Bar> bars;
     for (const auto& s : sums)
-      if (s.set == qs.name) bars.push_back({s.planner, s.time_median_s * 1e3, colorOf(s.planner)});
+      if (s.set == qs.name) {
+        const double pct = s.runs ? 100.0 * double(s.certified) / double(s.runs) : 0.0;
+        bars.push_back({s.planner + " (" + fmt(pct, 3) + " % safe)", s.time_median_s * 1e3, colorOf(s.planner)});
+      }
     outputs.add("time_" + qs.name + ".svg",
                 svgBarChart("median time to first solution, " + qs.name + " set, " +
                                 std::filesystem::path(args.str("map")).filename().string() + " (log scale)",
