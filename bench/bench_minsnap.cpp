@@ -3,7 +3,7 @@
 //   run:   bench/bench_minsnap [--benchmark_filter=...]   (real maps: $TORRT_DATA_DIR or ../shared/maps)
 //   TORRT_BENCH_NO_ALLOC=1 runs the AHN3 rows without the Ceres time allocation (for comparison).
 //
-// s_per_segment is the wall time of one call divided by the number of segments (SI prefix).
+// s_per_segment is the CPU time of one call divided by the number of segments (SI prefix).
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/core/rng.hpp"

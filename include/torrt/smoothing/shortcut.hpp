@@ -13,7 +13,7 @@ namespace torrt {
 Path densifyPath(const Path& path, double spacing_m);
 
 struct ShortcutOptions {
-  double densify_spacing_m = 0.0;  ///< up-sampling step [m]; 0 = auto, S / 2
+  double densify_spacing_m = 0.0;  ///< up-sampling step [m]; 0 = auto, S
   double margin_m = -1.0;          ///< clearance a new shortcut must keep beyond S [m]; < 0 = auto, 0.25 S.
                                    ///< The margin leaves the smoothers room to certify a curve near it.
   int random_iterations = 200;     ///< randomised shortcut attempts after the greedy pass

@@ -5,8 +5,8 @@
 //   kind      waypoints (path.csv)          trajectory (trajectory.csv)
 //   none      the RRT path as given         rest-to-rest trapezoid per segment
 //   shortcut  densified + shortcut path     rest-to-rest trapezoid per segment
-//   bspline   densified + shortcut path     cubic B-spline, repaired, certified, time-scaled
-//   minsnap   shortcut path, corners chamfered  degree-7 min-snap, Ceres times, repaired, certified
+//   bspline   densified + shortcut path     cubic B-spline, knots spaced in time, repaired, certified
+//   minsnap   shortcut path, corners cut    degree-7 min-snap, Ceres times, repaired, certified
 //
 // Never unsafe: a trajectory is returned only if clearance >= S is certified along the whole
 // continuous curve (polyline: by checkSegment; curves: certifyTrajectory). If the repair loop
@@ -48,7 +48,7 @@ struct SmoothingOptions {
   double fixed_yaw_rad = 0.0;                     ///< yaw for YawMode::Fixed (and purely vertical motion)
   std::uint64_t seed = 1;                         ///< seed of the randomised shortcuts
   int max_repairs = 64;                           ///< corner-cutting repairs before giving up
-  double densify_spacing_m = 0.0;                 ///< up-sampling step before shortcutting; 0 = S / 2
+  double densify_spacing_m = 0.0;                 ///< up-sampling step before shortcutting; 0 = S
   double shortcut_margin_m = -1.0;                ///< extra clearance a shortcut keeps beyond S; < 0 = 0.25 S
   int shortcut_iterations = 100;                  ///< randomised shortcut attempts
   double bspline_spacing_m = 0.0;                 ///< B-spline control point spacing; 0 = S
@@ -57,7 +57,7 @@ struct SmoothingOptions {
                                                   ///< rest-free segment cannot cruise); 0 = auto, 2 vmax^2 / amax
   double minsnap_corner_cut_m = -1.0;             ///< min-snap: corners chamfered by up to this [m] when the
                                                   ///< chamfer is certified; < 0 = auto, 2 S; 0 = off
-  int retime_iterations = 8;                      ///< min-snap: damped per-segment passes toward the limits
+  int retime_iterations = 8;                      ///< min-snap, B-spline: damped per-segment passes toward the limits
   int max_time_iterations = 50;                   ///< min-snap: L-BFGS iteration budget per solve
   double max_duration_s = 36000.0;                ///< above this the limits are called unreachable
   void validate() const;                          ///< throws InvalidArgument naming the bad field and value
