@@ -33,6 +33,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <unistd.h>
@@ -54,6 +55,7 @@ std::vector<FlagSpec> flags() {
       {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap)"},
       {"map-kind", "KIND", "airborne (default) or full3d"},
       {"queries", "N", "queries per set, feasibleQueries with ends >= 100 m apart (default 20)"},
+      {"runs-per-query", "N", "runs of every planner on every query (torrt seeds seed + q + 1000 r; default 1)"},
       {"min-query-distance", "M", "minimum start-goal distance [m] (default 100)"},
       {"seed", "N", "query-set, planner and smoothing seed; OMPL's global seed (default 1)"},
       {"set", "NAME", "open | low | both (default both)"},
@@ -62,6 +64,8 @@ std::vector<FlagSpec> flags() {
       {"planners", "LIST", "comma list: all | torrt | ompl | a family (RRT, RRTConnect, RRTstar, InformedRRTstar, "
                            "BITstar) | an id such as RRTConnect/users (default all)"},
       {"smooth", "", "shortcut-smooth every certified path (SmootherKind::Shortcut, same checker)"},
+      {"shortcut-margin", "M", "with --smooth: extra clearance the shortcuts keep beyond S [m] (default: the smoother's, 0.25 S)"},
+      {"smooth-passes", "N", "with --smooth: repeated shortcut passes, each on the last one's waypoints (default 1)"},
       {"step-size", "M", "torrt StepSize [m] (default 5, the paper's)"},
       {"safe-dist", "M", "safe distance S [m] (default 3, the paper's)"},
       {"resolution", "F", "OMPL 'as users do' state validity checking resolution, fraction of the extent (default 0.01)"},
@@ -294,6 +298,8 @@ struct BenchContext {
   MapPtr map;
   double step_size_m = 5, safe_distance_m = 3, resolution = 0.01, max_time_s = 2;
   bool smooth = false;
+  std::optional<double> shortcut_margin_m;  // unset: the smoother's default (0.25 S)
+  int smooth_passes = 1;
   std::uint64_t seed = 1;
 };
 
@@ -304,9 +310,17 @@ void finishPath(const BenchContext& ctx, const CollisionChecker& cc, const Path&
   if (ctx.smooth && run.certified && path.size() >= 2) {
     SmoothingOptions so;
     so.kind = SmootherKind::Shortcut;
-    so.seed = run.seed;
-    const SmoothingResult sr = smoothPath(path, cc, so);
-    if (sr.ok() || sr.status == SmoothingStatus::RepairFailed) run.smoothed_m = sr.length_after_m;
+    if (ctx.shortcut_margin_m) so.shortcut_margin_m = *ctx.shortcut_margin_m;
+    // Pass k smooths pass k-1's waypoints with a new seed; the default is the single pass.
+    Path cur = path;
+    for (int pass = 0; pass < ctx.smooth_passes; ++pass) {
+      so.seed = run.seed + 7919ULL * static_cast<std::uint64_t>(pass);
+      const SmoothingResult sr = smoothPath(cur, cc, so);
+      if (!(sr.ok() || sr.status == SmoothingStatus::RepairFailed) || sr.waypoints.size() < 2) break;
+      if (std::isfinite(run.smoothed_m) && !(sr.length_after_m < run.smoothed_m)) break;
+      run.smoothed_m = sr.length_after_m;
+      cur = sr.waypoints;
+    }
   }
 }
 
@@ -1030,9 +1044,20 @@ int run(int argc, char** argv) {
   ctx.resolution = args.num("resolution", 0.01);
   if (!(ctx.resolution > 0 && ctx.resolution <= 1)) throw UsageError("--resolution: '" + args.str("resolution") + "' must be in (0, 1]");
   ctx.smooth = args.has("smooth");
+  ctx.shortcut_margin_m = args.optNum("shortcut-margin");
+  if (ctx.shortcut_margin_m && *ctx.shortcut_margin_m < 0)
+    throw UsageError("--shortcut-margin: '" + args.str("shortcut-margin") + "' must be >= 0");
+  {
+    const std::uint64_t passes = args.u64("smooth-passes", 1);
+    if (passes < 1 || passes > 100) throw UsageError("--smooth-passes: '" + args.str("smooth-passes") + "' must be in [1, 100]");
+    ctx.smooth_passes = static_cast<int>(passes);
+  }
   ctx.seed = seed;
   const std::size_t n_queries = static_cast<std::size_t>(args.u64("queries", 20));
   if (n_queries == 0) throw UsageError("--queries: must be >= 1");
+  const std::size_t runs_per_query = static_cast<std::size_t>(args.u64("runs-per-query", 1));
+  if (runs_per_query == 0 || runs_per_query > 1000)
+    throw UsageError("--runs-per-query: '" + args.str("runs-per-query") + "' must be in [1, 1000]");
   const double min_dist = positive("min-query-distance", 100.0);
   const double grid_cell = positive("grid-cell", 2.5);
   const double ceiling_above = positive("ceiling-above-ground", 14.0);
@@ -1125,7 +1150,7 @@ int run(int argc, char** argv) {
   std::vector<Run> runs;
   std::vector<AnytimeCurve> curves;
   std::size_t total = 0;
-  for (const auto& qs : sets) total += qs.queries.size() * planners.size();
+  for (const auto& qs : sets) total += qs.queries.size() * planners.size() * runs_per_query;
   Progress bar(total, !quiet);
   for (const auto& qs : sets) {
 #if TORRT_HAVE_OMPL
@@ -1134,18 +1159,21 @@ int run(int argc, char** argv) {
 #endif
     for (std::size_t qi = 0; qi < qs.queries.size(); ++qi) {
       const Query& q = qs.queries[qi];
-      for (const auto& spec : planners) {
-        Run r;
-        const std::uint64_t run_seed = seed + qi;
-        if (spec.family == "torrt") r = runTorrt(ctx, qs.checker, spec, q, run_seed);
+      for (std::size_t rep = 0; rep < runs_per_query; ++rep) {
+        for (const auto& spec : planners) {
+          Run r;
+          // Run rep of query qi: seed + qi + 1000 rep (torrt); OMPL's global stream just goes on.
+          const std::uint64_t run_seed = seed + qi + 1000ULL * rep;
+          if (spec.family == "torrt") r = runTorrt(ctx, qs.checker, spec, q, run_seed);
 #if TORRT_HAVE_OMPL
-        else r = runOmpl(ctx, qs.checker, setups, spec, q, run_seed);
+          else r = runOmpl(ctx, qs.checker, setups, spec, q, run_seed);
 #endif
-        r.set = qs.name;
-        r.query = qi;
-        r.reference_m = q.reference_length_m;
-        runs.push_back(r);
-        bar.step(qs.name + " " + spec.id);
+          r.set = qs.name;
+          r.query = qi;
+          r.reference_m = q.reference_length_m;
+          runs.push_back(r);
+          bar.step(qs.name + " " + spec.id);
+        }
       }
     }
     if (anytime) {
@@ -1194,6 +1222,8 @@ int run(int argc, char** argv) {
   }
   Json jopt = Json::object();
   jopt.set("max_time_s", ctx.max_time_s).set("smooth", ctx.smooth).set("ompl_resolution", ctx.resolution);
+  jopt.set("shortcut_margin_m", ctx.shortcut_margin_m ? Json(*ctx.shortcut_margin_m) : Json("default"));
+  jopt.set("smooth_passes", ctx.smooth_passes).set("runs_per_query", runs_per_query);
   jopt.set("min_query_distance_m", min_dist).set("grid_cell_m", grid_cell).set("ceiling_above_ground_m", ceiling_above);
   root.set("mode", "planners").set("options", jopt).set("sets", jsets);
   Json jsum = Json::array();
