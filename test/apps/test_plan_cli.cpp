@@ -130,7 +130,7 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
       {"--preset 1 --max-accel -1", 2, "max_accel"},
       {"--preset 1 --smoother spline", 2, "spline"},
       {"--preset 1 --max-speed 1e9", 2, "above 100 m/s"},
-      {"--preset 1 --sample-rate 1e9", 2, "--sample-rate"},
+      {"--preset 1 --sample-rate 1e9", 2, "10000"},
       {"--preset 1 --step-size 1e6", 2, "larger than the map"},
       {"--preset 1 --ceiling 1e9", 2, "--ceiling"},
       {"--preset 1 --ceiling -50", 5, "ceiling"},
