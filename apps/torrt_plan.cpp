@@ -105,11 +105,7 @@ int run(int argc, char** argv) {
   aopt.safe_ratio = args.num("safe-ratio", 0.6);
   aopt.ceiling_m = args.optNum("ceiling");
   aopt.min_density_ptsm2 = args.num("min-density", 0.25);
-  try {
-    aopt.validate();
-  } catch (const InvalidArgument& e) {
-    throw UsageError(e.what());
-  }
+  aopt.validate();  // InvalidArgument -> exit 2, like a UsageError (runMain)
   RrtOptions ropt;
   ropt.goal_bias = args.num("goal-bias", 0.1);
   ropt.seed = aopt.seed;
@@ -117,13 +113,9 @@ int run(int argc, char** argv) {
   ropt.max_iterations = args.u64("max-iterations", 1000000);
   ropt.bidirectional = args.has("bidirectional");
   ropt.step_size_m = aopt.step_size_m.value_or(1.0);
-  try {
-    ropt.validate();
-  } catch (const InvalidArgument& e) {
-    throw UsageError(e.what());
-  }
+  ropt.validate();
   SmoothingOptions sopt;
-  try {
+  {
     sopt.kind = parseSmootherKind(args.str("smoother", "minsnap"), "--smoother");
     sopt.max_speed_mps = args.num("max-speed", sopt.max_speed_mps);
     sopt.max_accel_mps2 = args.num("max-accel", sopt.max_accel_mps2);
@@ -139,8 +131,6 @@ int run(int argc, char** argv) {
     if (sopt.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
     if (sopt.sample_rate_hz > 10000.0)
       throw UsageError("--sample-rate: " + args.str("sample-rate") + " Hz is above 10000 Hz");
-  } catch (const InvalidArgument& e) {
-    throw UsageError(e.what());
   }
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
