@@ -129,8 +129,6 @@ int run(int argc, char** argv) {
     // Physically absurd limits are typos, not requests (documented in docs/reliability.md).
     if (sopt.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
     if (sopt.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
-    if (sopt.sample_rate_hz > 10000.0)
-      throw UsageError("--sample-rate: " + args.str("sample-rate") + " Hz is above 10000 Hz");
   }
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
