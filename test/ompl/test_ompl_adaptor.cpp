@@ -168,3 +168,26 @@ TEST(OmplAdaptor, AsUsersDoCountsNearestPointQueries) {
   // The discrete resolution is a fraction of the largest extent.
   EXPECT_NEAR(setup.si->getStateValidityCheckingResolution(), 0.01, 1e-12);
 }
+
+TEST(OmplAdaptor, AsUsersDoCallsTheInsideOfBuildingsFree) {
+  // The key finding of the benchmark in one deterministic check: the nearest-point rule accepts
+  // states under a sampled roof (far from every point, inside a building), which the airborne
+  // certified checker rejects as BelowSurface.
+  auto cc = campusChecker();
+  auto map = test::campusMap();
+  auto users = omplx::setupAsUsersDo(map, cc->cspace(), cc->safeDistance());
+  auto ours = omplx::setupCertified(cc);
+  ob::ScopedState<> a(users.si);
+  Rng rng(21);
+  int found = 0;
+  for (int i = 0; i < 20000 && found < 5; ++i) {
+    const Vec3 p = randomIn(rng, cc->cspace());
+    if (!cc->belowSurface(p) || map->nearestDistance(p) < cc->safeDistance()) continue;
+    omplx::fromVec3(p, a.get());
+    EXPECT_TRUE(users.si->isValid(a.get())) << formatVec(p);
+    EXPECT_FALSE(ours.si->isValid(a.get())) << formatVec(p);
+    EXPECT_EQ(cc->checkPoint(p).status, PointStatus::BelowSurface);
+    ++found;
+  }
+  EXPECT_EQ(found, 5) << "no state inside a building far from every point: the campus map changed?";
+}
