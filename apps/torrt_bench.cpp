@@ -3,6 +3,7 @@
 // SVG charts. Exit codes as the other apps (2 usage, 3 file, 1 internal).
 #include "common/cli.hpp"
 
+#include "torrt/collision/distance_grid_checker.hpp"
 #include "torrt/collision/octomap_checker.hpp"
 #include "torrt/smoothing/smoother.hpp"
 #include "torrt/torrt.hpp"
@@ -73,6 +74,7 @@ std::vector<FlagSpec> flags() {
       {"anytime", "S", "also run the anytime comparison with this budget per query [s]"},
       {"compare-backends", "", "map-representation comparison instead of planning"},
       {"octree-resolutions", "LIST", "OctoMap leaf sizes for --compare-backends [m] (default 0.1,0.25,0.5)"},
+      {"grid-cells", "LIST", "distance-grid cell sizes for --compare-backends [m] (default 1,0.5)"},
       {"backend-points", "N", "random points for --compare-backends agreement and timing (default 1000)"},
       {"warframe", "DIR", "Warframe folder with *.3dmap and *.3dmap.3dscen"},
       {"problems", "N", "Warframe problems per map, a seeded sample (default 50)"},
@@ -570,6 +572,7 @@ struct BackendInput {
   CheckerOptions options;
   double map_load_s = 0, map_memory_mb = 0;
   std::vector<double> resolutions;
+  std::vector<double> grid_cells;
   std::size_t points = 1000;
   std::uint64_t seed = 1;
   bool progress = true;
@@ -592,7 +595,7 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
     const Vec3 b = a + 20.0 * d.normalized();
     if (in.options.cspace.contains(b)) segs.emplace_back(a, b);
   }
-  Progress bar(pts.size() / 50 + 2 + in.resolutions.size(), in.progress);
+  Progress bar(pts.size() / 50 + 2 + in.resolutions.size() + in.grid_cells.size(), in.progress);
   std::vector<double> exact(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     exact[i] = bruteClearance(map->points(), in.options.map_kind, pts[i]);
@@ -654,6 +657,21 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
     agreement(row, [&](const Vec3& p) { return cc->clearance(p); });
     rows.push_back(row);
     bar.step("octomap " + fmt(res));
+  }
+  for (double cell : in.grid_cells) {
+    BackendRow row;
+    row.name = "distance grid " + fmt(cell) + " m (certified)";
+    DistanceGridOptions go;
+    go.cell_m = cell;
+    const double rss0 = residentBytes();
+    const auto t0 = Clock::now();
+    auto cc = makeDistanceGridChecker(map, in.options, go);
+    row.build_s = since(t0);
+    row.memory_mb = std::max(double(cc->memoryBytes()), residentBytes() - rss0) / 1e6;
+    timeChecker(row, *cc);
+    agreement(row, [&](const Vec3& p) { return cc->clearance(p); });
+    rows.push_back(row);
+    bar.step("distance grid " + fmt(cell));
   }
   {
     BackendRow row;
@@ -1073,6 +1091,12 @@ int run(int argc, char** argv) {
     if (!(r > 0)) throw UsageError("--octree-resolutions: '" + t + "' must be > 0");
     resolutions.push_back(r);
   }
+  std::vector<double> grid_cells;
+  for (const auto& t : splitList(args.str("grid-cells", "1,0.5"))) {
+    const double r = parseNumber("--grid-cells", t);
+    if (!(r > 0)) throw UsageError("--grid-cells: '" + t + "' must be > 0");
+    grid_cells.push_back(r);
+  }
 
   // ---- map, analysis (C-space), the common checker options
   const double rss0 = residentBytes();
@@ -1109,6 +1133,7 @@ int run(int argc, char** argv) {
     bi.map_load_s = load_s;
     bi.map_memory_mb = map_mb;
     bi.resolutions = resolutions;
+    bi.grid_cells = grid_cells;
     bi.points = static_cast<std::size_t>(args.u64("backend-points", 1000));
     if (bi.points == 0) throw UsageError("--backend-points: must be >= 1");
     bi.seed = seed;

@@ -1,0 +1,33 @@
+#pragma once
+// A precomputed distance-grid backend of the CollisionChecker interface (issue 5, the
+// map-representation comparison): a voxel grid of edge h over the map bounds marks the cells
+// holding a point, and an exact Euclidean distance transform gives, for every cell centre c, the
+// distance e(c) to the nearest occupied cell centre. A map point q lies in an occupied cell o,
+// so for p in the cell of centre c:  |p - q| >= |c - o| - |p - c| - |q - o| >= e(c) - h sqrt(3),
+// the certified clearance this backend returns (a lower bound, O(1) per query). Airborne maps add
+// the same below-surface column rule as the kd-tree backend.
+#include "torrt/collision/collision_checker.hpp"
+
+#include <cstddef>
+#include <memory>
+
+namespace torrt {
+
+struct DistanceGridOptions {
+  double cell_m = 0.0;                 ///< grid edge h [m]; 0 = auto (S / 6)
+  std::size_t max_cells = 200000000;   ///< refuse finer grids (memory: 4 bytes per cell)
+  void validate() const;               ///< throws InvalidArgument naming the bad field
+};
+
+class DistanceGridChecker : public CollisionChecker {
+ public:
+  virtual std::size_t memoryBytes() const = 0;  ///< the distance grid's storage
+  virtual double cellSize() const = 0;
+};
+
+/// Builds the grid and its distance transform. Throws InvalidArgument for bad options or a grid
+/// of more than max_cells cells.
+std::shared_ptr<const DistanceGridChecker> makeDistanceGridChecker(MapPtr map, const CheckerOptions& options,
+                                                                   const DistanceGridOptions& grid_options = {});
+
+}  // namespace torrt
