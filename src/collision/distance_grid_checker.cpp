@@ -145,10 +145,12 @@ class DistanceGridImpl final : public DistanceGridChecker {
     const double away = (p - clamped).norm();
     const Aabb& b = map_->bounds();
     const double to_bounds = (b.min_m - p).cwiseMax(p - b.max_m).cwiseMax(0.0).norm();
-    const double e = dist_[index(cellOf(clamped))];
-    // e(c) - h sqrt(3) bounds the distance from any point of the cell; the float grid gets a hair
-    // of margin.
-    const double in_grid = e - h_ * std::sqrt(3.0) - 1e-4 - away;
+    const Cell c = cellOf(clamped);
+    const double e = dist_[index(c)];
+    const Vec3 centre = origin_ + (Vec3(c.i, c.j, c.k) + Vec3::Constant(0.5)) * h_;
+    // |p - q| >= e(c) - |p - c| - h sqrt(3)/2 for every map point q (it lies within half a cell
+    // diagonal of its occupied centre); the float grid gets a hair of margin.
+    const double in_grid = e - (clamped - centre).norm() - 0.5 * h_ * std::sqrt(3.0) - 1e-4 - away;
     return std::max({0.0, in_grid, to_bounds});
   }
 

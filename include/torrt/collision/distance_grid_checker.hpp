@@ -3,8 +3,9 @@
 // map-representation comparison): a voxel grid of edge h over the map bounds marks the cells
 // holding a point, and an exact Euclidean distance transform gives, for every cell centre c, the
 // distance e(c) to the nearest occupied cell centre. A map point q lies in an occupied cell o,
-// so for p in the cell of centre c:  |p - q| >= |c - o| - |p - c| - |q - o| >= e(c) - h sqrt(3),
-// the certified clearance this backend returns (a lower bound, O(1) per query). Airborne maps add
+// so for p in the cell of centre c:  |p - q| >= |c - o| - |p - c| - |q - o|
+// >= e(c) - |p - c| - h sqrt(3)/2 (>= e(c) - h sqrt(3)), the certified clearance this backend
+// returns (a lower bound, O(1) per query). Airborne maps add
 // the same below-surface column rule as the kd-tree backend.
 #include "torrt/collision/collision_checker.hpp"
 
