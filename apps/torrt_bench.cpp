@@ -72,6 +72,9 @@ std::vector<FlagSpec> flags() {
       {"resolution", "F", "OMPL 'as users do' state validity checking resolution, fraction of the extent (default 0.01)"},
       {"grid-cell", "M", "lattice cell of the feasibility proof of each query [m] (default 2.5)"},
       {"anytime", "S", "also run the anytime comparison with this budget per query [s]"},
+      {"planning-checker", "KIND", "what torrt and OMPL/ours plan with: kdtree (default), grid or octomap; queries and "
+                                   "re-verification always use the kd-tree checker"},
+      {"planning-cell", "M", "cell (grid, default S/6) or leaf size (octomap, default 0.25) of --planning-checker [m]"},
       {"compare-backends", "", "map-representation comparison instead of planning"},
       {"octree-resolutions", "LIST", "OctoMap leaf sizes for --compare-backends [m] (default 0.1,0.25,0.5)"},
       {"grid-cells", "LIST", "distance-grid cell sizes for --compare-backends [m] (default 1,0.5)"},
@@ -326,7 +329,9 @@ void finishPath(const BenchContext& ctx, const CollisionChecker& cc, const Path&
   }
 }
 
-Run runTorrt(const BenchContext& ctx, const CheckerPtr& cc, const PlannerSpec& spec, const Query& q, std::uint64_t seed) {
+/// `cc` plans; `verify` (torrt's kd-tree checker) re-verifies and smooths.
+Run runTorrt(const BenchContext& ctx, const CheckerPtr& cc, const CheckerPtr& verify, const PlannerSpec& spec,
+             const Query& q, std::uint64_t seed) {
   Run run;
   run.planner = spec.id;
   run.seed = seed;
@@ -344,7 +349,7 @@ Run runTorrt(const BenchContext& ctx, const CheckerPtr& cc, const PlannerSpec& s
   run.queries = r.collision_queries;
   run.tree_size = r.tree_size;
   run.solved = r.solved();
-  if (run.solved) finishPath(ctx, *cc, r.path, run);
+  if (run.solved) finishPath(ctx, *verify, r.path, run);
   return run;
 }
 
@@ -976,7 +981,8 @@ std::string anytimeTable(const std::vector<AnytimeCurve>& curves, const std::vec
 
 struct QuerySet {
   std::string name;
-  CheckerPtr checker;
+  CheckerPtr checker;   // kd-tree: query generation, re-verification, smoothing
+  CheckerPtr planning;  // what torrt and the certified OMPL adaptor plan with (--planning-checker)
   std::vector<Query> queries;
   double generation_s = 0;
 };
@@ -1083,6 +1089,11 @@ int run(int argc, char** argv) {
   if (set_name != "open" && set_name != "low" && set_name != "both")
     throw UsageError("--set: '" + args.str("set") + "' is not open, low or both");
   const auto planners = selectPlanners(args.str("planners", "all"));
+  const std::string planning_checker = lower(args.str("planning-checker", "kdtree"));
+  if (planning_checker != "kdtree" && planning_checker != "grid" && planning_checker != "octomap")
+    throw UsageError("--planning-checker: '" + args.str("planning-checker") + "' is not kdtree, grid or octomap");
+  const double planning_cell = args.num("planning-cell", 0.0);
+  if (!(planning_cell >= 0)) throw UsageError("--planning-cell: '" + args.str("planning-cell") + "' must be >= 0");
   const std::optional<double> anytime = args.optNum("anytime");
   if (anytime && !(*anytime > 0)) throw UsageError("--anytime: '" + args.str("anytime") + "' must be > 0");
   std::vector<double> resolutions;
@@ -1159,6 +1170,17 @@ int run(int argc, char** argv) {
     CheckerOptions c = co;
     if (name == "low") c.cspace.max_m.z() = std::min(c.cspace.max_m.z(), ctx.map->bounds().min_m.z() + ceiling_above);
     qs.checker = makeKdTreeChecker(ctx.map, c);
+    if (planning_checker == "kdtree") {
+      qs.planning = qs.checker;
+    } else if (planning_checker == "grid") {
+      DistanceGridOptions go;
+      go.cell_m = planning_cell;
+      qs.planning = makeDistanceGridChecker(ctx.map, c, go);
+    } else {
+      OctomapOptions oo;
+      oo.resolution_m = planning_cell > 0 ? planning_cell : oo.resolution_m;
+      qs.planning = makeOctomapChecker(ctx.map, c, oo);
+    }
     t0 = Clock::now();
     qs.queries = feasibleQueries(*qs.checker, n_queries, min_dist, grid_cell, seed);
     qs.generation_s = since(t0);
@@ -1179,7 +1201,7 @@ int run(int argc, char** argv) {
   Progress bar(total, !quiet);
   for (const auto& qs : sets) {
 #if TORRT_HAVE_OMPL
-    OmplSetups setups{omplx::setupCertified(qs.checker),
+    OmplSetups setups{omplx::setupCertified(qs.planning),
                       omplx::setupAsUsersDo(ctx.map, qs.checker->cspace(), ctx.safe_distance_m, ctx.resolution)};
 #endif
     for (std::size_t qi = 0; qi < qs.queries.size(); ++qi) {
@@ -1189,7 +1211,7 @@ int run(int argc, char** argv) {
           Run r;
           // Run rep of query qi: seed + qi + 1000 rep (torrt); OMPL's global stream just goes on.
           const std::uint64_t run_seed = seed + qi + 1000ULL * rep;
-          if (spec.family == "torrt") r = runTorrt(ctx, qs.checker, spec, q, run_seed);
+          if (spec.family == "torrt") r = runTorrt(ctx, qs.planning, qs.checker, spec, q, run_seed);
 #if TORRT_HAVE_OMPL
           else r = runOmpl(ctx, qs.checker, setups, spec, q, run_seed);
 #endif
@@ -1205,7 +1227,7 @@ int run(int argc, char** argv) {
       Progress abar(qs.queries.size(), !quiet);
       for (std::size_t qi = 0; qi < qs.queries.size(); ++qi) {
         const Query& q = qs.queries[qi];
-        AnytimeCurve c = torrtAnytime(ctx, qs.checker, q, *anytime, seed + qi);
+        AnytimeCurve c = torrtAnytime(ctx, qs.planning, q, *anytime, seed + qi);
         c.set = qs.name;
         c.query = qi;
         c.reference_m = q.reference_length_m;
@@ -1249,6 +1271,7 @@ int run(int argc, char** argv) {
   jopt.set("max_time_s", ctx.max_time_s).set("smooth", ctx.smooth).set("ompl_resolution", ctx.resolution);
   jopt.set("shortcut_margin_m", ctx.shortcut_margin_m ? Json(*ctx.shortcut_margin_m) : Json("default"));
   jopt.set("smooth_passes", ctx.smooth_passes).set("runs_per_query", runs_per_query);
+  jopt.set("planning_checker", planning_checker).set("planning_cell_m", planning_cell);
   jopt.set("min_query_distance_m", min_dist).set("grid_cell_m", grid_cell).set("ceiling_above_ground_m", ceiling_above);
   root.set("mode", "planners").set("options", jopt).set("sets", jsets);
   Json jsum = Json::array();
