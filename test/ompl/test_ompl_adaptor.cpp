@@ -29,17 +29,7 @@ const bool kOmplSeeded = [] {
   return true;
 }();
 
-CheckerPtr campusChecker() {
-  static CheckerPtr cc = [] {
-    auto map = test::campusMap();
-    const MapAnalysis an = analyzeMap(*map, AnalysisOptions{});
-    CheckerOptions o;
-    o.safe_distance_m = an.safe_distance_m;
-    o.cspace = an.cspace;
-    return makeKdTreeChecker(map, o);
-  }();
-  return cc;
-}
+using test::campusChecker;
 
 Vec3 randomIn(Rng& rng, const Aabb& box) {
   return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),

@@ -16,17 +16,7 @@ using namespace torrt;
 
 namespace {
 
-CheckerPtr campusChecker() {
-  static CheckerPtr cc = [] {
-    auto map = test::campusMap();
-    const MapAnalysis an = analyzeMap(*map, AnalysisOptions{});
-    CheckerOptions o;
-    o.safe_distance_m = an.safe_distance_m;
-    o.cspace = an.cspace;
-    return makeKdTreeChecker(map, o);
-  }();
-  return cc;
-}
+using test::campusChecker;
 
 void expectSafe(const MapPtr& map, const CollisionChecker& cc, const PlanResult& r, const Vec3& s, const Vec3& g) {
   ASSERT_TRUE(r.solved()) << toString(r.status) << ": " << r.message;

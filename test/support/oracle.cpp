@@ -58,6 +58,7 @@ double bruteMinClearance(const std::vector<Vec3f>& all_points, MapKind kind, con
 }  // namespace torrt::test
 
 #include "support/data.hpp"
+#include "torrt/analysis/map_analysis.hpp"
 #include "torrt/io/map_io.hpp"
 #include "torrt/map/scene_generator.hpp"
 
@@ -69,6 +70,18 @@ MapPtr campusMap() {
   static MapPtr m = PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName);
   return m;
 }
+CheckerPtr campusChecker() {
+  static CheckerPtr cc = [] {
+    auto map = campusMap();
+    const MapAnalysis an = analyzeMap(*map, AnalysisOptions{});
+    CheckerOptions o;
+    o.safe_distance_m = an.safe_distance_m;
+    o.cspace = an.cspace;
+    return makeKdTreeChecker(map, o);
+  }();
+  return cc;
+}
+
 MapPtr realMap(const std::string& name) {
   static std::mutex mu;
   static std::map<std::string, MapPtr> cache;

@@ -1,6 +1,7 @@
 #pragma once
 // Brute-force oracles: independent of the code under test (no kd-tree, no height grid).
 #include "torrt/core/types.hpp"
+#include "torrt/collision/collision_checker.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
 #include <vector>
@@ -22,6 +23,8 @@ double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const P
 namespace torrt::test {
 /// The paper-adapted campus map (generated once per process, shared).
 MapPtr campusMap();
+/// The kd-tree checker on the campus with the analysis' S and C-space (built once per process).
+CheckerPtr campusChecker();
 /// A real map loaded once per process by file name in the data folder (nullptr if absent).
 MapPtr realMap(const std::string& name);
 }  // namespace torrt::test
