@@ -168,6 +168,7 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
     unsigned long long count = 0;
     long long row_bytes = 0;  // -1: has list properties (variable size)
     std::vector<std::string> props;
+    std::vector<std::string> types;
   };
   std::vector<Element> elements;
   for (std::size_t i = 1; i + 1 < h.lines.size(); ++i) {
@@ -192,11 +193,13 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
           fail(path, "header line " + std::to_string(i + 1) + ": bad list property '" + printable(h.lines[i]) + "'");
         e.row_bytes = -1;
         e.props.push_back(w[4]);
+        e.types.push_back("list");
       } else {
         if (w.size() != 3 || !plyTypeSize(w[1]))
           fail(path, "header line " + std::to_string(i + 1) + ": bad property '" + printable(h.lines[i]) + "'");
         if (e.row_bytes >= 0) e.row_bytes += plyTypeSize(w[1]);
         e.props.push_back(w[2]);
+        e.types.push_back(w[1]);
       }
     } else {
       fail(path, "header line " + std::to_string(i + 1) + ": unknown keyword '" + printable(w[0]) + "'");
@@ -207,9 +210,15 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
   for (const auto& e : elements)
     if (e.name == "vertex") vertex = &e;
   if (!vertex) fail(path, "header: no 'element vertex'");
-  for (const char* axis : {"x", "y", "z"})
-    if (std::find(vertex->props.begin(), vertex->props.end(), axis) == vertex->props.end())
-      fail(path, std::string("header: element vertex has no property '") + axis + "'");
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = std::find(vertex->props.begin(), vertex->props.end(), axis);
+    if (it == vertex->props.end()) fail(path, std::string("header: element vertex has no property '") + axis + "'");
+    // PCL's PointXYZ reader silently zeroes coordinates of any other type (found by fuzzing).
+    const std::string& t = vertex->types[static_cast<std::size_t>(it - vertex->props.begin())];
+    if (t != "float" && t != "float32")
+      fail(path, std::string("header: property ") + axis + " is '" + printable(t) +
+                     "': only float x, y, z are supported (convert, or use .xyz text)");
+  }
   if (vertex->count == 0) fail(path, "header: element vertex count is 0 (no points)");
   const std::size_t body = data.size() - h.body_offset;
   if (format == "ascii") {
@@ -256,7 +265,7 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
 // ---------------------------------------------------------------- PCD
 void validatePcd(const std::string& path, const std::string& data, std::string& format) {
   Header h = readHeader(path, data, [](const std::string& l) { return l.rfind("DATA", 0) == 0; }, "DATA");
-  std::vector<std::string> fields, sizes, counts;
+  std::vector<std::string> fields, sizes, counts, types;
   unsigned long long width = 0, height = 1, points = 0;
   bool have_points = false, have_width = false;
   for (std::size_t i = 0; i < h.lines.size(); ++i) {
@@ -270,6 +279,7 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     if (key == "FIELDS") fields.assign(w.begin() + 1, w.end());
     else if (key == "SIZE") sizes.assign(w.begin() + 1, w.end());
     else if (key == "COUNT") counts.assign(w.begin() + 1, w.end());
+    else if (key == "TYPE") types.assign(w.begin() + 1, w.end());
     else if (key == "WIDTH") { num(width); have_width = true; }
     else if (key == "HEIGHT") num(height);
     else if (key == "POINTS") { num(points); have_points = true; }
@@ -278,7 +288,7 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
       format = w[1];
       if (format != "ascii" && format != "binary" && format != "binary_compressed")
         fail(path, "header: DATA '" + printable(format) + "' is not ascii, binary or binary_compressed");
-    } else if (key != "VERSION" && key != "TYPE" && key != "VIEWPOINT") {
+    } else if (key != "VERSION" && key != "VIEWPOINT") {
       fail(path, "header line " + std::to_string(i + 1) + ": unknown keyword '" + printable(key) + "'");
     }
   }
@@ -292,8 +302,22 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     fail(path, "header: POINTS " + std::to_string(points) + " != WIDTH*HEIGHT " + std::to_string(width * height));
   if (sizes.size() != fields.size()) fail(path, "header: SIZE has " + std::to_string(sizes.size()) +
                                                     " entries for " + std::to_string(fields.size()) + " FIELDS");
+  if (types.size() != fields.size())
+    fail(path, "header: TYPE has " + std::to_string(types.size()) + " entries for " + std::to_string(fields.size()) + " FIELDS");
   unsigned long long point_bytes = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
+    // SIZE must fit TYPE, and x, y, z must be float32: PCL reads past the field otherwise
+    // (heap overflow found by fuzzing) or silently zeroes other types.
+    const bool is_axis = fields[i] == "x" || fields[i] == "y" || fields[i] == "z";
+    const bool ok_type = (types[i] == "F" && (sizes[i] == "4" || sizes[i] == "8")) ||
+                         ((types[i] == "I" || types[i] == "U") &&
+                          (sizes[i] == "1" || sizes[i] == "2" || sizes[i] == "4" || sizes[i] == "8"));
+    if (!ok_type)
+      fail(path, "header: field '" + printable(fields[i]) + "' has TYPE '" + printable(types[i]) + "' with SIZE '" +
+                     printable(sizes[i]) + "'");
+    if (is_axis && (types[i] != "F" || sizes[i] != "4" || (i < counts.size() && counts[i] != "1")))
+      fail(path, "header: field " + fields[i] + " is TYPE " + printable(types[i]) + " SIZE " + printable(sizes[i]) +
+                     ": only float32 x, y, z are supported (convert, or use .xyz text)");
     unsigned long long s = 0, c = 1;
     if (!parseCount(sizes[i], s) || (s != 1 && s != 2 && s != 4 && s != 8))
       fail(path, "header: SIZE of field '" + printable(fields[i]) + "' is '" + printable(sizes[i]) + "'");

@@ -153,6 +153,19 @@ TEST_F(MapIo, NonNumericAsciiBodiesAreRejected) {
   EXPECT_EQ(c.non_finite_dropped, 1u);
 }
 
+TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
+  // fuzz_map_loader found PCL reading past a 1-byte "float" field (PCD with SIZE 1 and no TYPE).
+  expectIoError(writeFile(dir, "size1.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE  1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                                            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n"), "TYPE");
+  expectIoError(writeFile(dir, "u8.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                                         "POINTS 1\nDATA ascii\n1 2 3\n"), "field 'x' has TYPE 'F' with SIZE '1'");
+  // Coordinates PCL would silently read as 0: rejected, not misread.
+  expectIoError(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                                        "POINTS 1\nDATA ascii\n1 2 3\n"), "only float32 x, y, z");
+  expectIoError(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
+                                        "property double z\nend_header\n1 2 3\n"), "only float x, y, z");
+}
+
 TEST_F(MapIo, ExtremeCoordinatesAreAMapError) {
   try {
     loadMap(writeFile(dir, "far.xyz", "1e300 1e300 1e300\n0 0 0\n1 1 1\n"));
