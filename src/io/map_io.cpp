@@ -80,6 +80,23 @@ Header readHeader(const std::string& path, const std::string& data, bool (*is_la
   fail(path, "header: no '" + expected + "' line found (truncated or not this format)");
 }
 
+/// Only canonical headers reach PCL's own header parsers (fuzzing crashed them otherwise):
+/// printable ASCII, and every keyword at most once.
+void requireCanonical(const std::string& path, const Header& h, const std::vector<std::string>& once) {
+  std::vector<std::string> seen;
+  for (std::size_t i = 0; i < h.lines.size(); ++i) {
+    for (unsigned char c : h.lines[i])
+      if (!(c == '\t' || (c >= 0x20 && c < 0x7f)))
+        fail(path, "header line " + std::to_string(i + 1) + ": non-text byte " + std::to_string(static_cast<int>(c)));
+    const auto sp = h.lines[i].find_first_of(" \t");
+    const std::string key = h.lines[i].substr(0, sp);
+    if (std::find(once.begin(), once.end(), key) == once.end()) continue;
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      fail(path, "header line " + std::to_string(i + 1) + ": keyword " + key + " repeated");
+    seen.push_back(key);
+  }
+}
+
 std::vector<std::string> words(const std::string& line) {
   std::istringstream ss(line);
   std::vector<std::string> w;
@@ -163,6 +180,7 @@ int plyTypeSize(const std::string& t) {
 void validatePly(const std::string& path, const std::string& data, std::string& format) {
   if (data.compare(0, 3, "ply") != 0) fail(path, "not a PLY file (first line is not 'ply')");
   Header h = readHeader(path, data, [](const std::string& l) { return l == "end_header"; }, "end_header");
+  requireCanonical(path, h, {"format"});
   struct Element {
     std::string name;
     unsigned long long count = 0;
@@ -265,6 +283,7 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
 // ---------------------------------------------------------------- PCD
 void validatePcd(const std::string& path, const std::string& data, std::string& format) {
   Header h = readHeader(path, data, [](const std::string& l) { return l.rfind("DATA", 0) == 0; }, "DATA");
+  requireCanonical(path, h, {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS"});
   std::vector<std::string> fields, sizes, counts, types;
   unsigned long long width = 0, height = 1, points = 0;
   bool have_points = false, have_width = false;
@@ -280,6 +299,15 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     else if (key == "SIZE") sizes.assign(w.begin() + 1, w.end());
     else if (key == "COUNT") counts.assign(w.begin() + 1, w.end());
     else if (key == "TYPE") types.assign(w.begin() + 1, w.end());
+    else if (key == "VIEWPOINT") {
+      double v;
+      bool ok = w.size() == 8;
+      for (std::size_t k = 1; ok && k < w.size(); ++k) {
+        auto r = std::from_chars(w[k].data(), w[k].data() + w[k].size(), v);
+        ok = r.ec == std::errc() && r.ptr == w[k].data() + w[k].size();
+      }
+      if (!ok) fail(path, "header line " + std::to_string(i + 1) + ": VIEWPOINT needs 7 numbers");
+    }
     else if (key == "WIDTH") { num(width); have_width = true; }
     else if (key == "HEIGHT") num(height);
     else if (key == "POINTS") { num(points); have_points = true; }
@@ -288,7 +316,7 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
       format = w[1];
       if (format != "ascii" && format != "binary" && format != "binary_compressed")
         fail(path, "header: DATA '" + printable(format) + "' is not ascii, binary or binary_compressed");
-    } else if (key != "VERSION" && key != "VIEWPOINT") {
+    } else if (key != "VERSION") {
       fail(path, "header line " + std::to_string(i + 1) + ": unknown keyword '" + printable(key) + "'");
     }
   }

@@ -159,6 +159,15 @@ TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
                                             "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n"), "TYPE");
   expectIoError(writeFile(dir, "u8.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                          "POINTS 1\nDATA ascii\n1 2 3\n"), "field 'x' has TYPE 'F' with SIZE '1'");
+  // ... and PCL's header parser dereferencing null on NUL bytes and repeated keywords.
+  for (const char* seed : {"regress_pcd_header_nul", "regress_pcd_size1"}) {
+    const std::string bytes = readTextFile(std::string(TORRT_SOURCE_DIR) + "/fuzz/corpus/map/" + seed);
+    expectIoError(writeFile(dir, std::string(seed) + ".pcd", bytes.substr(1)), "header");
+  }
+  expectIoError(writeFile(dir, "rep.pcd", "VERSION 0.7\nFIELDS x y z\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                          "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"), "FIELDS repeated");
+  expectIoError(writeFile(dir, "vp.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                                         "VIEWPOINT 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n"), "VIEWPOINT");
   // Coordinates PCL would silently read as 0: rejected, not misread.
   expectIoError(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                         "POINTS 1\nDATA ascii\n1 2 3\n"), "only float32 x, y, z");
