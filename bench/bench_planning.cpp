@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
     std::vector<double> load;
     MapPtr map;
     for (int rep = 0; rep < 3; ++rep) {
+      map.reset();  // freeing the previous copy is not part of loading
       auto t0 = Clock::now();
       map = loadMap(path);
       load.push_back(since(t0));
