@@ -1,5 +1,6 @@
 #include "common/cli.hpp"
 
+#include "torrt/core/text.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
 
@@ -12,17 +13,8 @@
 namespace torrt::cli {
 
 namespace {
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-std::string shown(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s.substr(0, 60)) out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-  return s.size() > 60 ? out + "..." : out;
-}
+std::string trim(const std::string& s) { return trimText(s); }
+std::string shown(const std::string& s) { return printableExcerpt(s, 60); }
 }  // namespace
 
 int runMain(const char* program, int (*body)(int, char**), int argc, char** argv) {

@@ -1,5 +1,7 @@
 #include "torrt/io/map_io.hpp"
 
+#include "torrt/core/text.hpp"
+
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
 
@@ -29,12 +31,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string printable(const std::string& s, std::size_t max_len = 40) {
-  std::string out;
-  for (unsigned char c : s.substr(0, max_len)) out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-  if (s.size() > max_len) out += "...";
-  return out;
-}
+std::string printable(const std::string& s) { return printableExcerpt(s, 40); }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw IoError(path + ": " + what); }
 

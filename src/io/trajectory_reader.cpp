@@ -1,5 +1,7 @@
 #include "torrt/io/trajectory_reader.hpp"
 
+#include "torrt/core/text.hpp"
+
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
 
@@ -12,19 +14,8 @@ namespace torrt {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-/// Printable, bounded rendering of a user value for error messages.
-std::string shown(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-  return s.size() > 40 ? out + "..." : out;
-}
+std::string trim(const std::string& s) { return trimText(s); }
+std::string shown(const std::string& s) { return printableExcerpt(s, 40); }
 
 std::vector<std::string> splitCommas(const std::string& line) {
   std::vector<std::string> out;
