@@ -32,6 +32,8 @@ foreach(dir ${TORRT_TEST_MODULES})
   endif()
   add_executable(test_${module} ${srcs})
   target_link_libraries(test_${module} PRIVATE torrt_test_support GTest::gtest_main)
+  # Header-only internals (e.g. src/planner/node_index.hpp) are tested directly.
+  target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   if(module STREQUAL "ompl")
     target_link_libraries(test_${module} PRIVATE torrt_ompl)
   endif()

@@ -18,6 +18,9 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   Level l0;
   l0.nx = nx_;
   l0.ny = ny_;
+  l0.x0 = x0_;
+  l0.y0 = y0_;
+  l0.span = cell_;
   l0.top.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<float>::infinity());
   for (const auto& p : points) {
     const int i = std::clamp(static_cast<int>(std::floor((p.x() - x0_) / cell_)), 0, nx_ - 1);
@@ -30,6 +33,9 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
     const Level& f = levels_.back();
     Level c;
     c.nx = (f.nx + 1) / 2;
+    c.x0 = x0_;
+    c.y0 = y0_;
+    c.span = f.span * 2.0;
     c.ny = (f.ny + 1) / 2;
     c.top.assign(static_cast<std::size_t>(c.nx) * c.ny, -std::numeric_limits<float>::infinity());
     for (int j = 0; j < f.ny; ++j)
@@ -39,12 +45,28 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
       }
     levels_.push_back(std::move(c));
   }
+  // 16 cells (2 S at the default cell of S / 8): most queries the planner makes are answered there.
+  local_level_ = std::min(static_cast<int>(levels_.size()) - 1, 4);
 }
 
 bool HeightField::below(const Vec3& p) const {
   // Within two cells horizontally of a point at or above p: cells finer than the scan's spacing
-  // leave empty cells inside a sampled roof, and p is still under it.
-  return horizontalDistanceAbove(p, 2.0 * cell_) < 2.0 * cell_;
+  // leave empty cells inside a sampled roof, and p is still under it. A cell three or more
+  // indices away is at least two cells away, so the 5 x 5 neighbourhood decides.
+  const double fx = (p.x() - x0_) / cell_, fy = (p.y() - y0_) / cell_;
+  if (!(fx > -3.0 && fy > -3.0 && fx < nx_ + 3.0 && fy < ny_ + 3.0)) return false;
+  const int ci = static_cast<int>(std::floor(fx)), cj = static_cast<int>(std::floor(fy));
+  const double r2 = 4.0 * cell_ * cell_;
+  const Level& L = levels_.front();
+  for (int j = std::max(0, cj - 2); j <= std::min(ny_ - 1, cj + 2); ++j)
+    for (int i = std::max(0, ci - 2); i <= std::min(nx_ - 1, ci + 2); ++i) {
+      if (L.top[static_cast<std::size_t>(j) * nx_ + i] < p.z()) continue;
+      const double xlo = x0_ + i * cell_, ylo = y0_ + j * cell_;
+      const double dx = std::max({xlo - p.x(), 0.0, p.x() - (xlo + cell_)});
+      const double dy = std::max({ylo - p.y(), 0.0, p.y() - (ylo + cell_)});
+      if (dx * dx + dy * dy < r2) return true;
+    }
+  return false;
 }
 
 double HeightField::horizontalDistanceAbove(const Vec3& p, double cap) const {
@@ -84,6 +106,75 @@ void HeightField::search(int level, int i, int j, double px, double py, double p
   for (int a = 1; a < n; ++a)  // insertion sort of at most 4
     for (int b = a; b > 0 && ch[b].d < ch[b - 1].d; --b) std::swap(ch[b], ch[b - 1]);
   for (int k = 0; k < n; ++k) search(level - 1, ch[k].i, ch[k].j, px, py, pz, best);
+}
+
+double HeightField::columnDistance(const Vec3& p, double cap, double reject_below) const {
+  double best2 = cap * cap;
+  const double reject2 = reject_below * reject_below;
+  // Local first: the 3 x 3 nodes around p on a level whose nodes span `local_span` or more; every
+  // other node is at least one span away horizontally, so if the answer is within a span it is
+  // final. Otherwise (high above everything) the whole pyramid.
+  const int lv = local_level_;
+  if (lv > 0) {
+    const double span = cell_ * double(1 << lv);
+    const double fx = (p.x() - x0_) / span, fy = (p.y() - y0_) / span;
+    const Level& L = levels_[static_cast<std::size_t>(lv)];
+    if (fx >= 0 && fy >= 0 && fx < L.nx && fy < L.ny) {
+      const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
+      struct Node { int i, j; double d2; };
+      Node nb[9];
+      int n = 0;
+      for (int j = std::max(0, j0 - 1); j <= std::min(L.ny - 1, j0 + 1); ++j)
+        for (int i = std::max(0, i0 - 1); i <= std::min(L.nx - 1, i0 + 1); ++i) {
+          const double d2 = nodeBound2(lv, i, j, p);
+          if (d2 < best2) nb[n++] = {i, j, d2};
+        }
+      for (int a = 1; a < n; ++a)
+        for (int b = a; b > 0 && nb[b].d2 < nb[b - 1].d2; --b) std::swap(nb[b], nb[b - 1]);
+      for (int k = 0; k < n; ++k) {
+        if (nb[k].d2 >= best2) break;
+        if (searchColumns(lv, nb[k].i, nb[k].j, p, reject2, best2)) return 0.0;
+      }
+      if (best2 <= span * span) return std::sqrt(best2);
+    }
+  }
+  const int root = static_cast<int>(levels_.size()) - 1;
+  const double d2 = nodeBound2(root, 0, 0, p);
+  if (d2 < best2) {
+    if (root == 0) return d2 < reject2 ? 0.0 : std::sqrt(d2);  // a single cell
+    if (searchColumns(root, 0, 0, p, reject2, best2)) return 0.0;
+  }
+  return std::sqrt(best2);
+}
+
+double HeightField::nodeBound2(int level, int i, int j, const Vec3& p) const {
+  return bound2(levels_[static_cast<std::size_t>(level)], i, j, p);
+}
+
+bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const {
+  // The node's own bound is < best2 (checked by the caller).
+  struct Child { int i, j; double d2; };
+  Child ch[4];
+  int n = 0;
+  const Level& C = levels_[static_cast<std::size_t>(level - 1)];
+  for (int dj = 0; dj < 2; ++dj)
+    for (int di = 0; di < 2; ++di) {
+      const int ci = 2 * i + di, cj = 2 * j + dj;
+      if (ci >= C.nx || cj >= C.ny) continue;
+      const double cd = bound2(C, ci, cj, p);
+      if (cd < best2) ch[n++] = {ci, cj, cd};
+    }
+  for (int a = 1; a < n; ++a)
+    for (int b = a; b > 0 && ch[b].d2 < ch[b - 1].d2; --b) std::swap(ch[b], ch[b - 1]);
+  for (int k = 0; k < n; ++k) {
+    if (ch[k].d2 >= best2) break;  // sorted: the rest are no closer
+    if (level == 1) {              // the children are leaves: the nearest one is the answer here
+      best2 = ch[k].d2;
+      return best2 < reject2;
+    }
+    if (searchColumns(level - 1, ch[k].i, ch[k].j, p, reject2, best2)) return true;
+  }
+  return false;
 }
 
 }  // namespace torrt

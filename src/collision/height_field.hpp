@@ -7,6 +7,8 @@
 // best-first search. Using the cell rectangle instead of the point makes it a lower bound.
 #include "torrt/core/types.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 namespace torrt {
@@ -18,6 +20,13 @@ class HeightField {
   /// Lower bound on the horizontal distance from p to any point with z >= p.z, or `cap` if there
   /// is none closer than cap.
   double horizontalDistanceAbove(const Vec3& p, double cap) const;
+  /// Lower bound on the 3D distance from p to the obstacle set itself, the union of the
+  /// columns below the points, or `cap` if nothing is closer. Best-first over the pyramid with a
+  /// node bound of hypot(horizontal distance to the node, p.z - highest top in it): a point's
+  /// column lies inside its cell's rectangle and below the cell's top. At most a cell diagonal
+  /// below the exact distance. Stops early and returns 0 (still a lower bound) as soon as the
+  /// distance is known to be below `reject_below`.
+  double columnDistance(const Vec3& p, double cap, double reject_below = 0.0) const;
   /// True if a point at or above p.z lies within two cells horizontally (p is under the surface).
   bool below(const Vec3& p) const;
   double cellSize() const { return cell_; }
@@ -27,10 +36,25 @@ class HeightField {
   struct Level {
     int nx = 0, ny = 0;
     std::vector<float> top;  // max z in the node; -inf when empty
+    double x0 = 0, y0 = 0, span = 1;  // node (i, j) covers [x0 + i span, x0 + (i+1) span) x ...
   };
+  /// Squared lower bound from p to every column inside node (i, j) of L; infinite when empty.
+  static double bound2(const Level& L, int i, int j, const Vec3& p) {
+    const float top = L.top[static_cast<std::size_t>(j) * static_cast<std::size_t>(L.nx) + static_cast<std::size_t>(i)];
+    if (!(top > -std::numeric_limits<float>::infinity())) return std::numeric_limits<double>::infinity();
+    const double xlo = L.x0 + i * L.span, ylo = L.y0 + j * L.span;
+    const double dx = std::max(std::max(xlo - p.x(), 0.0), p.x() - (xlo + L.span));
+    const double dy = std::max(std::max(ylo - p.y(), 0.0), p.y() - (ylo + L.span));
+    const double dz = std::max(0.0, p.z() - double(top));
+    return dx * dx + dy * dy + dz * dz;
+  }
   void search(int level, int i, int j, double px, double py, double pz, double& best) const;
+  double nodeBound2(int level, int i, int j, const Vec3& p) const;
+  /// True once a leaf closer than sqrt(reject2) is found.
+  bool searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const;
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 0, ny_ = 0;
+  int local_level_ = 0;  // columnDistance starts on this level around p
   std::vector<Level> levels_;  // levels_[0] is the finest
 };
 

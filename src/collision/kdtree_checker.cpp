@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 #include <memory>
 #include <optional>
@@ -35,6 +36,10 @@ class KdTreeChecker final : public CollisionChecker {
     // Fast rejection: a point in an occupied voxel is within h*sqrt(3) < S of the obstacle set;
     // 0 is then a valid lower bound and the kd-tree is not asked.
     if (occupied(p)) return 0.0;
+    // Airborne: the obstacle set is the union of the columns, and the surface pyramid bounds the
+    // distance to it directly (within a cell diagonal), several times faster than the kd-tree;
+    // it answers 0 as soon as the distance is surely below S.
+    if (heights_) return heights_->columnDistance(p, std::numeric_limits<double>::infinity(), opt_.safe_distance_m);
     return exactClearance(p);
   }
 

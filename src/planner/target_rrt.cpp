@@ -2,6 +2,7 @@
 #include "torrt/planner/target_rrt.hpp"
 
 #include "torrt/core/error.hpp"
+#include "planner/node_index.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -89,18 +90,12 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   };
   struct Tree {
     std::vector<Node> nodes;
-    int nearest(const Vec3& x) const {  // NEARESTNODE (linear: trees stay small)
-      int best_i = 0;
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        const double d2 = (nodes[i].p - x).squaredNorm();
-        if (d2 < best) {
-          best = d2;
-          best_i = static_cast<int>(i);
-        }
-      }
-      return best_i;
+    detail::NodeIndex index;  // NEARESTNODE
+    void add(const Node& n) {
+      nodes.push_back(n);
+      index.add(n.p);
     }
+    int nearest(const Vec3& x) const { return index.nearest(x); }
     Path branch(int i) const {  // root ... node i
       Path rev;
       for (; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) rev.push_back(nodes[static_cast<std::size_t>(i)].p);
@@ -108,8 +103,8 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
     }
   };
   Tree from_start, from_goal;
-  from_start.nodes.push_back({start, -1, cc.clearance(start)});
-  from_goal.nodes.push_back({goal, -1, cc.clearance(goal)});
+  from_start.add({start, -1, cc.clearance(start)});
+  from_goal.add({goal, -1, cc.clearance(goal)});
   res.collision_queries += 2;
   const double step = options_.step_size_m;
   auto treeSize = [&] { return from_start.nodes.size() + (options_.bidirectional ? from_goal.nodes.size() : 0); };
@@ -137,7 +132,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
       const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new);
       res.collision_queries += sc.queries;
       if (!sc.free) break;
-      t.nodes.push_back({x_new, i, sc.end_clearance_m});
+      t.add({x_new, i, sc.end_clearance_m});
       i = last = static_cast<int>(t.nodes.size()) - 1;
       if (dist <= step) {
         reached = true;

@@ -51,10 +51,18 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
     ASSERT_LE(c, exact + 1e-9) << "clearance must never overestimate, at " << formatVec(p);
     ASSERT_LE(ce, exact + 1e-9) << "clearanceExact must never overestimate, at " << formatVec(p);
     ASSERT_GE(ce, exact - max_gap) << "clearanceExact too conservative at " << formatVec(p);
-    // The fast rejection answers 0 only where the point is surely closer than S.
-    if (c != ce) {
-      ASSERT_EQ(c, 0.0);
-      ASSERT_LT(exact, s);
+    if (kind == MapKind::Full3d) {
+      // The fast rejection answers 0 only where the point is surely closer than S.
+      if (c != ce) {
+        ASSERT_EQ(c, 0.0);
+        ASSERT_LT(exact, s);
+      }
+    } else if (c == 0.0) {
+      // Airborne: 0 = "closer than S" from the occupancy grid or the surface pyramid's early out,
+      // which may be wrong only by the bound's own slack.
+      ASSERT_LT(exact, s + max_gap) << "rejected a point well clear of the map at " << formatVec(p);
+    } else {
+      ASSERT_GE(c, exact - max_gap) << "clearance too conservative at " << formatVec(p);
     }
     EXPECT_EQ(cc->checkPoint(p).free(), c >= s);
   }

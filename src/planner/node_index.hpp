@@ -1,0 +1,119 @@
+#pragma once
+// Nearest-node search for a growing RRT tree: a balanced kd-tree over the nodes added so far,
+// rebuilt when the unindexed tail grows past a quarter of it, plus a linear scan of that tail.
+// Exact: the answer is the node a plain linear scan would pick, the lowest index on ties, so a
+// seed gives the same tree whichever way it is searched.
+#include "torrt/core/types.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace torrt::detail {
+
+class NodeIndex {
+ public:
+  void add(const Vec3& p) {
+    pts_.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+    const std::size_t tail = pts_.size() - indexed_;
+    if (tail > kLeaf * 4 && tail * 4 > indexed_) rebuild();
+  }
+
+  std::size_t size() const { return pts_.size(); }
+
+  /// Index of the nearest node to q (the lowest index among equals); the index must not be empty.
+  int nearest(const Vec3& q) const {
+    const P qp{static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+    Best best;
+    if (indexed_ > 0) search(0, indexed_, qp, best);
+    for (std::size_t i = indexed_; i < pts_.size(); ++i) consider(static_cast<std::uint32_t>(i), qp, best);
+    return static_cast<int>(best.i);
+  }
+
+ private:
+  struct P {
+    float c[3];
+  };
+  struct Best {
+    float d2 = std::numeric_limits<float>::infinity();
+    std::uint32_t i = 0;
+  };
+  static constexpr std::size_t kLeaf = 8;
+
+  static float dist2(const P& a, const P& b) {
+    const float dx = a.c[0] - b.c[0], dy = a.c[1] - b.c[1], dz = a.c[2] - b.c[2];
+    return dx * dx + dy * dy + dz * dz;
+  }
+  void consider(std::uint32_t i, const P& q, Best& best) const {
+    const float d2 = dist2(pts_[i], q);
+    if (d2 < best.d2 || (d2 == best.d2 && i < best.i)) {
+      best.d2 = d2;
+      best.i = i;
+    }
+  }
+
+  // order_[lo, hi) is a subtree: its median order_[mid] splits on axis_[mid] (implicit layout).
+  void rebuild() {
+    indexed_ = pts_.size();
+    order_.resize(indexed_);
+    axis_.assign(indexed_, 0);
+    for (std::size_t i = 0; i < indexed_; ++i) order_[i] = static_cast<std::uint32_t>(i);
+    build(0, indexed_);
+  }
+  void build(std::size_t lo, std::size_t hi) {
+    if (hi - lo <= kLeaf) return;
+    float mn[3], mx[3];
+    for (int a = 0; a < 3; ++a) {
+      mn[a] = std::numeric_limits<float>::infinity();
+      mx[a] = -mn[a];
+    }
+    for (std::size_t k = lo; k < hi; ++k)
+      for (int a = 0; a < 3; ++a) {
+        mn[a] = std::min(mn[a], pts_[order_[k]].c[a]);
+        mx[a] = std::max(mx[a], pts_[order_[k]].c[a]);
+      }
+    int ax = 0;
+    for (int a = 1; a < 3; ++a)
+      if (mx[a] - mn[a] > mx[ax] - mn[ax]) ax = a;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(lo), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order_.begin() + static_cast<std::ptrdiff_t>(hi), [&](std::uint32_t a, std::uint32_t b) {
+                       const float va = pts_[a].c[ax], vb = pts_[b].c[ax];
+                       return va < vb || (va == vb && a < b);
+                     });
+    axis_[mid] = static_cast<std::uint8_t>(ax);
+    build(lo, mid);
+    build(mid + 1, hi);
+  }
+  void search(std::size_t lo, std::size_t hi, const P& q, Best& best) const {
+    if (hi - lo <= kLeaf) {
+      for (std::size_t k = lo; k < hi; ++k) consider(order_[k], q, best);
+      return;
+    }
+    const std::size_t mid = lo + (hi - lo) / 2;
+    const std::uint32_t m = order_[mid];
+    consider(m, q, best);
+    const int ax = axis_[mid];
+    const float diff = q.c[ax] - pts_[m].c[ax];
+    // Everything left of mid has coordinate <= the median's, everything right >= it.
+    const bool left_first = diff < 0;
+    if (left_first)
+      search(lo, mid, q, best);
+    else
+      search(mid + 1, hi, q, best);
+    if (diff * diff <= best.d2) {  // <=: an equally near node with a lower index may be there
+      if (left_first)
+        search(mid + 1, hi, q, best);
+      else
+        search(lo, mid, q, best);
+    }
+  }
+
+  std::vector<P> pts_;
+  std::vector<std::uint32_t> order_;
+  std::vector<std::uint8_t> axis_;
+  std::size_t indexed_ = 0;
+};
+
+}  // namespace torrt::detail
