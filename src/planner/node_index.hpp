@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -16,6 +17,9 @@ class NodeIndex {
  public:
   void add(const Vec3& p) {
     pts_.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+    tx_.push_back(pts_.back().c[0]);
+    ty_.push_back(pts_.back().c[1]);
+    tz_.push_back(pts_.back().c[2]);
     const std::size_t tail = pts_.size() - indexed_;
     if (tail > kLeaf * 4 && tail * 4 > indexed_) rebuild();
   }
@@ -27,7 +31,7 @@ class NodeIndex {
     const P qp{static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
     Best best;
     if (indexed_ > 0) search(0, indexed_, qp, best);
-    for (std::size_t i = indexed_; i < pts_.size(); ++i) consider(static_cast<std::uint32_t>(i), qp, best);
+    scanTail(qp, best);
     return static_cast<int>(best.i);
   }
 
@@ -39,6 +43,33 @@ class NodeIndex {
     float d2 = std::numeric_limits<float>::infinity();
     std::uint32_t i = 0;
   };
+
+  // The unindexed tail, kept again as coordinate arrays: squared distances are >= 0, so their
+  // float bit patterns order like the values, and an integer min reduction (which compilers
+  // vectorise) finds the smallest; then the first index holding it. Its indices are all above
+  // the kd-tree's, so a tie keeps the kd-tree's answer.
+  void scanTail(const P& q, Best& best) const {
+    const std::size_t n = tx_.size();
+    if (n == 0) return;
+    bits_.resize(n);
+    std::int32_t m = std::numeric_limits<std::int32_t>::max();
+    for (std::size_t k = 0; k < n; ++k) {
+      const float dx = tx_[k] - q.c[0], dy = ty_[k] - q.c[1], dz = tz_[k] - q.c[2];
+      const float d2 = dx * dx + dy * dy + dz * dz;
+      std::int32_t b;
+      std::memcpy(&b, &d2, sizeof b);
+      bits_[k] = b;
+      m = std::min(m, b);
+    }
+    float md2;
+    std::memcpy(&md2, &m, sizeof md2);
+    if (!(md2 < best.d2)) return;
+    std::size_t k = 0;
+    while (bits_[k] != m) ++k;
+    best.d2 = md2;
+    best.i = static_cast<std::uint32_t>(indexed_ + k);
+  }
+
   static constexpr std::size_t kLeaf = 8;
 
   static float dist2(const P& a, const P& b) {
@@ -56,6 +87,9 @@ class NodeIndex {
   // order_[lo, hi) is a subtree: its median order_[mid] splits on axis_[mid] (implicit layout).
   void rebuild() {
     indexed_ = pts_.size();
+    tx_.clear();
+    ty_.clear();
+    tz_.clear();
     order_.resize(indexed_);
     axis_.assign(indexed_, 0);
     for (std::size_t i = 0; i < indexed_; ++i) order_[i] = static_cast<std::uint32_t>(i);
@@ -114,6 +148,8 @@ class NodeIndex {
   std::vector<std::uint32_t> order_;
   std::vector<std::uint8_t> axis_;
   std::size_t indexed_ = 0;
+  std::vector<float> tx_, ty_, tz_;          // pts_[indexed_, size) again, for scanTail
+  mutable std::vector<std::int32_t> bits_;  // scratch for scanTail
 };
 
 }  // namespace torrt::detail
