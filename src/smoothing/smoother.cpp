@@ -430,6 +430,8 @@ void SmoothingOptions::validate() const {
     throw InvalidArgument("shortcut_margin_m: must be finite, got " + num(shortcut_margin_m));
   if (shortcut_iterations < 0)
     throw InvalidArgument("shortcut_iterations: must be >= 0, got " + std::to_string(shortcut_iterations));
+  if (shortcut_passes < 1 || shortcut_passes > 100)
+    throw InvalidArgument("shortcut_passes: must be in [1, 100], got " + std::to_string(shortcut_passes));
   requireNonNegative(bspline_spacing_m, "bspline_spacing_m");
   if (max_time_iterations < 0)
     throw InvalidArgument("max_time_iterations: must be >= 0, got " + std::to_string(max_time_iterations));
@@ -474,13 +476,20 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
   if (opt.kind != SmootherKind::None && input.size() >= 2) {
     ShortcutOptions so;
     so.densify_spacing_m = opt.densify_spacing_m;
-    so.margin_m = opt.shortcut_margin_m;
+    // The margin leaves a curve room near the shortcuts; a polyline is flown as it is.
+    const bool polyline = opt.kind == SmootherKind::Shortcut;
+    so.margin_m = opt.shortcut_margin_m >= 0.0 ? opt.shortcut_margin_m : (polyline ? 0.0 : -1.0);
     so.random_iterations = opt.shortcut_iterations;
-    so.seed = opt.seed;
-    const ShortcutResult sr = shortcutPath(input, checker, so);
-    waypoints = sr.path;
-    res.greedy_shortcuts = sr.greedy_shortcuts;
-    res.random_shortcuts = sr.random_shortcuts;
+    waypoints = input;
+    for (int pass = 0; pass < opt.shortcut_passes; ++pass) {
+      so.seed = opt.seed + static_cast<std::uint64_t>(pass);
+      const ShortcutResult sr = shortcutPath(waypoints, checker, so);
+      const double before = pathLength(waypoints);
+      waypoints = sr.path;
+      res.greedy_shortcuts += sr.greedy_shortcuts;
+      res.random_shortcuts += sr.random_shortcuts;
+      if (!(sr.length_after_m < before * (1.0 - 1e-3))) break;
+    }
   }
   PolylineCertificate wp_cert = certifyPolyline(waypoints, checker);
   if (!wp_cert.free) {
@@ -583,6 +592,7 @@ Json toJson(const SmoothingOptions& o) {
   j.set("max_repairs", o.max_repairs);
   j.set("densify_spacing_m", o.densify_spacing_m);
   j.set("shortcut_margin_m", o.shortcut_margin_m);
+  j.set("shortcut_passes", o.shortcut_passes);
   j.set("shortcut_iterations", o.shortcut_iterations);
   j.set("bspline_spacing_m", o.bspline_spacing_m);
   j.set("optimise_times", o.optimise_times);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace torrt {
 namespace {
@@ -278,6 +279,35 @@ TEST(Shortcut, ShortensAndStaysCertified) {
   const Path dense = densifyPath(input, 0.5);
   for (std::size_t i = 0; i + 1 < dense.size(); ++i) EXPECT_LE((dense[i + 1] - dense[i]).norm(), 0.5 + 1e-12);
   EXPECT_NEAR(pathLength(dense), pathLength(input), 1e-9);
+}
+
+TEST(Smoother, PolylineShortcutsHugSAndPassesOnlyShorten) {
+  // The shortcut (polyline) smoother keeps exactly S by default: its path may come closer than
+  // S + 0.25 S but never closer than S by the exact oracle; more passes never lengthen it.
+  const SphereWorldChecker world = forestWorld();
+  const Path input = forestPath();
+  SmoothingOptions opt;
+  opt.kind = SmootherKind::Shortcut;
+  double prev = std::numeric_limits<double>::infinity();
+  for (int passes : {1, 2, 3, 5}) {
+    opt.shortcut_passes = passes;
+    const SmoothingResult r = smoothPath(input, world, opt);
+    ASSERT_EQ(r.status, SmoothingStatus::Ok) << r.message;
+    expectSafeAndWithinLimits(r, world, opt, input);
+    EXPECT_LE(r.length_after_m, prev + 1e-9) << passes << " passes";
+    prev = r.length_after_m;
+  }
+  opt.shortcut_passes = 3;
+  const SmoothingResult tight = smoothPath(input, world, opt);
+  opt.shortcut_margin_m = 0.25 * world.safeDistance();
+  const SmoothingResult wide = smoothPath(input, world, opt);
+  EXPECT_LE(tight.length_after_m, wide.length_after_m + 1e-9);
+  double closest = 1e9;
+  for (const Vec3& p : densifyPath(tight.waypoints, 0.05)) closest = std::min(closest, world.exactDistance(p));
+  EXPECT_GE(closest, world.safeDistance() - 1e-9);
+  EXPECT_LT(closest, 1.25 * world.safeDistance()) << "default polyline margin is not 0";
+  opt.shortcut_passes = 0;
+  EXPECT_THROW(smoothPath(input, world, opt), InvalidArgument);
 }
 
 }  // namespace

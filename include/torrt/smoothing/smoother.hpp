@@ -49,8 +49,11 @@ struct SmoothingOptions {
   std::uint64_t seed = 1;                         ///< seed of the randomised shortcuts
   int max_repairs = 64;                           ///< corner-cutting repairs before giving up
   double densify_spacing_m = 0.0;                 ///< up-sampling step before shortcutting; 0 = S
-  double shortcut_margin_m = -1.0;                ///< extra clearance a shortcut keeps beyond S; < 0 = 0.25 S
-  int shortcut_iterations = 100;                  ///< randomised shortcut attempts
+  double shortcut_margin_m = -1.0;                ///< extra clearance a shortcut keeps beyond S; < 0 = auto:
+                                                  ///< 0 for polyline output (none, shortcut), 0.25 S before a curve
+  int shortcut_iterations = 100;                  ///< randomised shortcut attempts per pass
+  int shortcut_passes = 3;                        ///< shortcut passes, each on the last one's waypoints (seed + pass),
+                                                  ///< while a pass still shortens the path by > 0.1 %
   double bspline_spacing_m = 0.0;                 ///< B-spline control point spacing; 0 = S
   bool optimise_times = true;                     ///< min-snap: Ceres time allocation (else trapezoid times)
   double minsnap_max_segment_m = 0.0;             ///< min-snap: longer waypoint segments are split (a single
