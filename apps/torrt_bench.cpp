@@ -637,14 +637,15 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
   std::vector<BackendRow> rows;
   {
     BackendRow row;
-    row.name = "kd-tree (torrt, certified)";
+    row.name = in.options.map_kind == MapKind::Airborne ? "kd-tree + surface pyramid (torrt, certified)"
+                                                        : "kd-tree (torrt, certified)";
     const double rss0 = residentBytes();
     const auto t0 = Clock::now();
     auto cc = makeKdTreeChecker(map, in.options);
     row.build_s = in.map_load_s + since(t0);
     row.memory_mb = in.map_memory_mb + (residentBytes() - rss0) / 1e6;
     timeChecker(row, *cc);
-    agreement(row, [&](const Vec3& p) { return cc->clearanceExact(p); });
+    agreement(row, [&](const Vec3& p) { return cc->clearance(p); });  // what the planner is told
     rows.push_back(row);
     bar.step("kd-tree");
   }
