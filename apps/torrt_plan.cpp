@@ -41,6 +41,7 @@ std::vector<FlagSpec> flags() {
       {"max-time", "S", "planning time budget [s] (default 5)"},
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
       {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
+      {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
       {"max-speed", "V", "trajectory speed limit |v| [m/s] (default 5)"},
       {"max-accel", "A", "trajectory acceleration limit |a| [m/s^2] (default 3)"},
@@ -112,6 +113,11 @@ int run(int argc, char** argv) {
   ropt.max_time_s = args.num("max-time", 5.0);
   ropt.max_iterations = args.u64("max-iterations", 1000000);
   ropt.bidirectional = args.has("bidirectional");
+  {
+    const std::uint64_t tries = args.u64("free-space-tries", static_cast<std::uint64_t>(ropt.free_space_tries));
+    if (tries > 1000) throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
+    ropt.free_space_tries = static_cast<int>(tries);
+  }
   ropt.step_size_m = aopt.step_size_m.value_or(1.0);
   ropt.validate();
   SmoothingOptions sopt;
@@ -276,6 +282,7 @@ int run(int argc, char** argv) {
   params.set("max_iterations", ropt.max_iterations);
   params.set("bidirectional", ropt.bidirectional);
   params.set("greedy_steps", ropt.greedy_steps);
+  params.set("free_space_tries", ropt.free_space_tries);
   params.set("ceiling_m", aopt.ceiling_m ? Json(*aopt.ceiling_m) : Json());
   params.set("min_density_ptsm2", aopt.min_density_ptsm2);
   params.set("cleaning", Json::object()

@@ -49,6 +49,38 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   local_level_ = std::min(static_cast<int>(levels_.size()) - 1, 4);
 }
 
+void HeightField::prepareSurelyWithin(double s) {
+  // Node c's highest point exists somewhere in c, with its column below it. For p anywhere in
+  // node n, |horizontal offset| <= dmax(n, c), the largest distance between the two squares, so
+  // p.z < top_c + sqrt(s^2 - dmax^2) puts that column closer than s.
+  const Level& L = levels_[std::min<std::size_t>(1, levels_.size() - 1)];
+  within_nx_ = L.nx;
+  within_ny_ = L.ny;
+  within_span_ = L.span;
+  within_.assign(static_cast<std::size_t>(L.nx) * static_cast<std::size_t>(L.ny), -std::numeric_limits<float>::infinity());
+  const int r = static_cast<int>(std::ceil(s / L.span));
+  struct Off { int di, dj; double lift; };
+  std::vector<Off> offs;
+  for (int dj = -r; dj <= r; ++dj)
+    for (int di = -r; di <= r; ++di) {
+      const double dmax = L.span * std::hypot(std::abs(di) + 1.0, std::abs(dj) + 1.0);
+      if (dmax < s) offs.push_back({di, dj, std::sqrt(s * s - dmax * dmax)});
+    }
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) {
+      float best = -std::numeric_limits<float>::infinity();
+      for (const Off& o : offs) {
+        const int ci = i + o.di, cj = j + o.dj;
+        if (ci < 0 || cj < 0 || ci >= L.nx || cj >= L.ny) continue;
+        const float top = L.top[static_cast<std::size_t>(cj) * static_cast<std::size_t>(L.nx) + static_cast<std::size_t>(ci)];
+        if (!(top > -std::numeric_limits<float>::infinity())) continue;
+        // Rounded down to float: the test stays conservative.
+        best = std::max(best, std::nextafter(static_cast<float>(double(top) + o.lift), -std::numeric_limits<float>::infinity()));
+      }
+      within_[static_cast<std::size_t>(j) * static_cast<std::size_t>(L.nx) + static_cast<std::size_t>(i)] = best;
+    }
+}
+
 bool HeightField::below(const Vec3& p) const {
   // Within two cells horizontally of a point at or above p: cells finer than the scan's spacing
   // leave empty cells inside a sampled roof, and p is still under it. A cell three or more

@@ -29,6 +29,16 @@ class HeightField {
   double columnDistance(const Vec3& p, double cap, double reject_below = 0.0) const;
   /// True if a point at or above p.z lies within two cells horizontally (p is under the surface).
   bool below(const Vec3& p) const;
+  /// Prepares surelyWithin(): for each node of level 1, the height below which every point of
+  /// the node is closer than s to some column (a grey-scale dilation of the node maxima).
+  void prepareSurelyWithin(double s);
+  /// True only if p is certainly closer than s (as prepared) to the columns: one lookup.
+  bool surelyWithin(const Vec3& p) const {
+    if (within_.empty()) return false;
+    const double fx = (p.x() - x0_) / within_span_, fy = (p.y() - y0_) / within_span_;
+    if (!(fx >= 0 && fy >= 0 && fx < within_nx_ && fy < within_ny_)) return false;
+    return p.z() < within_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(within_nx_) + static_cast<std::size_t>(fx)];
+  }
   double cellSize() const { return cell_; }
   std::size_t cells() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }
 
@@ -56,6 +66,9 @@ class HeightField {
   int nx_ = 0, ny_ = 0;
   int local_level_ = 0;  // columnDistance starts on this level around p
   std::vector<Level> levels_;  // levels_[0] is the finest
+  std::vector<float> within_;  // surelyWithin() heights per level-1 node
+  int within_nx_ = 0, within_ny_ = 0;
+  double within_span_ = 1.0;
 };
 
 }  // namespace torrt

@@ -20,9 +20,10 @@ class KdTreeChecker final : public CollisionChecker {
     opt_.validate();
     cspace_ = opt_.cspace.empty() ? map_->bounds() : opt_.cspace;
     min_advance_m_ = opt_.min_advance_ratio * opt_.safe_distance_m;
-    if (opt_.map_kind == MapKind::Airborne) {
+    if (airborne()) {
       const double cell = opt_.height_cell_m > 0 ? opt_.height_cell_m : std::max(0.05, opt_.safe_distance_m / 8.0);
       heights_.emplace(map_->points(), map_->bounds(), cell);
+      heights_->prepareSurelyWithin(opt_.safe_distance_m);
     }
     buildOccupancy();
   }
@@ -39,7 +40,7 @@ class KdTreeChecker final : public CollisionChecker {
     // Airborne: the obstacle set is the union of the columns, and the surface pyramid bounds the
     // distance to it directly (within a cell diagonal), several times faster than the kd-tree;
     // it answers 0 as soon as the distance is surely below S.
-    if (heights_) return heights_->columnDistance(p, std::numeric_limits<double>::infinity(), opt_.safe_distance_m);
+    if (airborne()) return heights_->columnDistance(p, std::numeric_limits<double>::infinity(), opt_.safe_distance_m);
     return exactClearance(p);
   }
 
@@ -49,6 +50,8 @@ class KdTreeChecker final : public CollisionChecker {
   }
 
  private:
+  bool airborne() const { return opt_.map_kind == MapKind::Airborne; }
+
   bool occupied(const Vec3& p) const {
     if (occ_.empty()) return false;
     const double fx = (p.x() - occ_origin_.x()) / occ_h_, fy = (p.y() - occ_origin_.y()) / occ_h_,
@@ -92,14 +95,15 @@ class KdTreeChecker final : public CollisionChecker {
   double exactClearance(const Vec3& p) const {
     // A hair below the float kd-tree answer, so rounding can never make it an overestimate.
     const double d3 = std::max(0.0, map_->nearestDistance(p) - 1e-5);
-    if (!heights_) return d3;
+    if (!airborne()) return d3;
     // dist(p, columns) = min(dist to points, horizontal dist to points at or above p.z)
     // (a point's column is vertically below it), and the grid gives a lower bound of the latter.
     return std::min(d3, heights_->horizontalDistanceAbove(p, d3));
   }
 
  public:
-  bool belowSurface(const Vec3& p) const override { return heights_ && heights_->below(p); }
+  bool belowSurface(const Vec3& p) const override { return airborne() && heights_->below(p); }
+  bool surelyBlocked(const Vec3& p) const override { return occupied(p) || (airborne() && heights_->surelyWithin(p)); }
 
  private:
   MapPtr map_;
@@ -109,7 +113,7 @@ class KdTreeChecker final : public CollisionChecker {
   double occ_h_ = 1.0;
   int occ_n_[3] = {0, 0, 0};
   Aabb cspace_;
-  std::optional<HeightField> heights_;
+  std::optional<HeightField> heights_;  // airborne maps only
 };
 
 }  // namespace

@@ -57,6 +57,7 @@ void RrtOptions::validate() const {
   if (!std::isfinite(max_time_s) || !(max_time_s > 0.0)) bad("max_time_s", max_time_s, "must be > 0");
   if (max_iterations == 0) bad("max_iterations", 0, "must be > 0");
   if (greedy_steps < 1) bad("greedy_steps", greedy_steps, "must be >= 1");
+  if (free_space_tries < 0 || free_space_tries > 1000) bad("free_space_tries", free_space_tries, "must be in [0, 1000]");
 }
 
 TargetRrt::TargetRrt(CheckerPtr checker, RrtOptions options) : checker_(std::move(checker)), options_(options) {
@@ -174,9 +175,16 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
     const bool to_target = rng.uniform() < options_.goal_bias;
     const Vec3 target = b->nodes.front().p;
     Vec3 x = target;
-    if (!to_target)
-      x = Vec3(rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-               rng.uniform(box.min_m.z(), box.max_m.z()));
+    if (!to_target) {
+      // Uniform in the C-space box; with free_space_tries > 0, redrawn while the checker's
+      // cheap lookup says the sample is surely closer than S to the map (up to that many times;
+      // the last draw is kept either way).
+      for (int tries = 0;; ++tries) {
+        x = Vec3(rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
+                 rng.uniform(box.min_m.z(), box.max_m.z()));
+        if (tries >= options_.free_space_tries || !cc.surelyBlocked(x)) break;
+      }
+    }
     const int nearest = a->nearest(x);
     if (!options_.bidirectional) {
       if (to_target && options_.direct_connect && connects(*a, nearest, goal)) {

@@ -43,6 +43,7 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
     return Vec3(rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
                 rng.uniform(b.min_m.z(), b.max_m.z()));
   };
+  int surely = 0, blocked_points = 0;
   for (int i = 0; i < n_points; ++i) {
     const Vec3 p = sample();
     const double c = cc->clearance(p);
@@ -65,6 +66,15 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
       ASSERT_GE(c, exact - max_gap) << "clearance too conservative at " << formatVec(p);
     }
     EXPECT_EQ(cc->checkPoint(p).free(), c >= s);
+    if (cc->surelyBlocked(p)) {
+      ++surely;
+      ASSERT_LT(exact, s) << "surelyBlocked at a free point " << formatVec(p);
+    }
+    if (exact < s) ++blocked_points;
+  }
+  if (kind == MapKind::Airborne && blocked_points >= 20) {
+    // The sampler's lookup must catch a good share of the blocked points to be worth having.
+    EXPECT_GT(surely, blocked_points / 4) << surely << " of " << blocked_points;
   }
   int free_count = 0, blocked_count = 0;
   for (int i = 0; i < n_segments; ++i) {

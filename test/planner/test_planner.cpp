@@ -69,6 +69,25 @@ TEST(Planner, BidirectionalSolvesAndIsSafe) {
   }
 }
 
+TEST(Planner, PlainUniformSamplingStillSolvesAndIsSafe) {
+  // free_space_tries = 0: every random sample uniform in the box, as in the paper.
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    for (bool bi : {false, true}) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        RrtOptions o;
+        o.max_time_s = 300;  // outcomes must not depend on machine load
+        o.free_space_tries = 0;
+        o.bidirectional = bi;
+        o.seed = seed;
+        const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+        ASSERT_TRUE(r.solved()) << r.message;
+        expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
+      }
+    }
+  }
+}
+
 TEST(Planner, GoalBiasComparisonAllSolve) {
   // The paper's figures compare p_g = 0, 0.1, 0.5; all must solve preset 1.
   auto cc = campusChecker();
@@ -161,6 +180,14 @@ TEST(Planner, BadOptionsThrow) {
   o = RrtOptions{};
   o.step_size_m = 0;
   EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
+  o = RrtOptions{};
+  o.free_space_tries = -1;
+  try {
+    TargetRrt(cc, o);
+    FAIL() << "free_space_tries = -1 accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("free_space_tries"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Planner, GridSearchProvesFeasibility) {

@@ -74,6 +74,13 @@ class CollisionChecker {
   virtual double clearanceExact(const Vec3& p) const { return clearance(p); }
   /// True if p lies under the sampled surface (airborne maps; always false for Full3d).
   virtual bool belowSurface(const Vec3& p) const = 0;
+  /// A cheap test (a lookup, no search, not counted as a query) that is true only where p is
+  /// certainly closer than S to the obstacle set; false says nothing. For samplers; a backend
+  /// without one answers false.
+  virtual bool surelyBlocked(const Vec3& p) const {
+    (void)p;
+    return false;
+  }
 
   /// OUTOFRANGE, then CHECKPOINT with the safe distance (Algorithm 4).
   PointCheck checkPoint(const Vec3& p) const;

@@ -10,6 +10,7 @@ struct RrtOptions {
   double goal_bias = 0.1;               ///< p_g: probability that the sample is the target itself
   bool direct_connect = true;           ///< when the target is sampled, try the whole way to it if free
   int greedy_steps = 50;                ///< toward the target, up to this many StepSizes per iteration (1 = classic)
+  int free_space_tries = 10;            ///< redraw a random sample the checker surely calls closer than S, up to this many times (0 = uniform in the box)
   bool bidirectional = false;           ///< also grow a tree from the target and connect the two (RRT-Connect style)
   std::size_t max_iterations = 1000000; ///< iteration budget
   double max_time_s = 5.0;              ///< wall-time budget [s]
