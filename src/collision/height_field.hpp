@@ -29,8 +29,8 @@ class HeightField {
   double columnDistance(const Vec3& p, double cap, double reject_below = 0.0) const;
   /// True if a point at or above p.z lies within two cells horizontally (p is under the surface).
   bool below(const Vec3& p) const;
-  /// Prepares surelyWithin(): for each node of level 1, the height below which every point of
-  /// the node is closer than s to some column (a grey-scale dilation of the node maxima).
+  /// Prepares surelyWithin(): for each cell, the height below which every point of the cell is
+  /// closer than s to some column (a grey-scale dilation of the cell maxima).
   void prepareSurelyWithin(double s);
   /// True only if p is certainly closer than s (as prepared) to the columns: one lookup.
   bool surelyWithin(const Vec3& p) const {
@@ -66,7 +66,7 @@ class HeightField {
   int nx_ = 0, ny_ = 0;
   int local_level_ = 0;  // columnDistance starts on this level around p
   std::vector<Level> levels_;  // levels_[0] is the finest
-  std::vector<float> within_;  // surelyWithin() heights per level-1 node
+  std::vector<float> within_;  // surelyWithin() heights per cell
   int within_nx_ = 0, within_ny_ = 0;
   double within_span_ = 1.0;
 };
