@@ -58,6 +58,7 @@ void HeightField::prepareSurelyWithin(double s) {
   within_nx_ = L.nx;
   within_ny_ = L.ny;
   within_span_ = L.span;
+  within_inv_span_ = 1.0 / L.span;
   const std::size_t nx = static_cast<std::size_t>(L.nx);
   within_.assign(nx * static_cast<std::size_t>(L.ny), -std::numeric_limits<float>::infinity());
   const int r = static_cast<int>(std::ceil(s / L.span));

@@ -35,7 +35,7 @@ class HeightField {
   /// True only if p is certainly closer than s (as prepared) to the columns: one lookup.
   bool surelyWithin(const Vec3& p) const {
     if (within_.empty()) return false;
-    const double fx = (p.x() - x0_) / within_span_, fy = (p.y() - y0_) / within_span_;
+    const double fx = (p.x() - x0_) * within_inv_span_, fy = (p.y() - y0_) * within_inv_span_;
     if (!(fx >= 0 && fy >= 0 && fx < within_nx_ && fy < within_ny_)) return false;
     return p.z() < within_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(within_nx_) + static_cast<std::size_t>(fx)];
   }
@@ -68,7 +68,7 @@ class HeightField {
   std::vector<Level> levels_;  // levels_[0] is the finest
   std::vector<float> within_;  // surelyWithin() heights per cell
   int within_nx_ = 0, within_ny_ = 0;
-  double within_span_ = 1.0;
+  double within_span_ = 1.0, within_inv_span_ = 1.0;
 };
 
 }  // namespace torrt

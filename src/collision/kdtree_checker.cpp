@@ -54,8 +54,10 @@ class KdTreeChecker final : public CollisionChecker {
 
   bool occupied(const Vec3& p) const {
     if (occ_.empty()) return false;
-    const double fx = (p.x() - occ_origin_.x()) / occ_h_, fy = (p.y() - occ_origin_.y()) / occ_h_,
-                 fz = (p.z() - occ_origin_.z()) / occ_h_;
+    // (A product, not a division: at a voxel face it may pick the neighbour, whose closed box
+    // also holds p; the 0.1 % margin of h covers the rounding.)
+    const double fx = (p.x() - occ_origin_.x()) * occ_inv_h_, fy = (p.y() - occ_origin_.y()) * occ_inv_h_,
+                 fz = (p.z() - occ_origin_.z()) * occ_inv_h_;
     if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < occ_n_[0] && fy < occ_n_[1] && fz < occ_n_[2])) return false;
     const std::size_t i = static_cast<std::size_t>(fx), j = static_cast<std::size_t>(fy), k = static_cast<std::size_t>(fz);
     return occ_[(k * static_cast<std::size_t>(occ_n_[1]) + j) * static_cast<std::size_t>(occ_n_[0]) + i] != 0;
@@ -65,6 +67,7 @@ class KdTreeChecker final : public CollisionChecker {
     // Voxel edge h with h * sqrt(3) < S: any point of an occupied voxel is closer than S to the
     // obstacle inside it. Airborne: a voxel is occupied if a column passes through it.
     occ_h_ = opt_.safe_distance_m / std::sqrt(3.0) * 0.999;
+    occ_inv_h_ = 1.0 / occ_h_;
     const Aabb& b = map_->bounds();
     occ_origin_ = b.min_m;
     double cells = 1;
@@ -110,7 +113,7 @@ class KdTreeChecker final : public CollisionChecker {
   CheckerOptions opt_;
   std::vector<std::uint8_t> occ_;
   Vec3 occ_origin_{Vec3::Zero()};
-  double occ_h_ = 1.0;
+  double occ_h_ = 1.0, occ_inv_h_ = 1.0;
   int occ_n_[3] = {0, 0, 0};
   Aabb cspace_;
   std::optional<HeightField> heights_;  // airborne maps only

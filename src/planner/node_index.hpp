@@ -1,6 +1,6 @@
 #pragma once
 // Nearest-node search for a growing RRT tree: a balanced kd-tree over the nodes added so far,
-// rebuilt when the unindexed tail grows past a quarter of it, plus a linear scan of that tail.
+// rebuilt when the unindexed tail grows past half of it, plus a linear scan of that tail.
 // Exact: the answer is the node a plain linear scan would pick, the lowest index on ties, so a
 // seed gives the same tree whichever way it is searched.
 #include "torrt/core/types.hpp"
@@ -21,7 +21,7 @@ class NodeIndex {
     ty_.push_back(pts_.back().c[1]);
     tz_.push_back(pts_.back().c[2]);
     const std::size_t tail = pts_.size() - indexed_;
-    if (tail > kLeaf * 4 && tail * 4 > indexed_) rebuild();
+    if (tail > kLeaf * 4 && tail * 2 > indexed_) rebuild();
   }
 
   std::size_t size() const { return pts_.size(); }
