@@ -153,7 +153,7 @@ double HeightField::columnDistance(const Vec3& p, double cap, double reject_belo
       int n = 0;
       for (int j = std::max(0, j0 - 1); j <= std::min(L.ny - 1, j0 + 1); ++j)
         for (int i = std::max(0, i0 - 1); i <= std::min(L.nx - 1, i0 + 1); ++i) {
-          const double d2 = nodeBound2(lv, i, j, p);
+          const double d2 = bound2(L, i, j, p);
           if (d2 < best2) nb[n++] = {i, j, d2};
         }
       for (int a = 1; a < n; ++a)
@@ -166,16 +166,12 @@ double HeightField::columnDistance(const Vec3& p, double cap, double reject_belo
     }
   }
   const int root = static_cast<int>(levels_.size()) - 1;
-  const double d2 = nodeBound2(root, 0, 0, p);
+  const double d2 = bound2(levels_.back(), 0, 0, p);
   if (d2 < best2) {
     if (root == 0) return d2 < reject2 ? 0.0 : std::sqrt(d2);  // a single cell
     if (searchColumns(root, 0, 0, p, reject2, best2)) return 0.0;
   }
   return std::sqrt(best2);
-}
-
-double HeightField::nodeBound2(int level, int i, int j, const Vec3& p) const {
-  return bound2(levels_[static_cast<std::size_t>(level)], i, j, p);
 }
 
 bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const {
@@ -184,6 +180,17 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
   Child ch[4];
   int n = 0;
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
+  if (level == 1) {  // the children are leaves: only the nearest one matters
+    double m = best2;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        const int ci = 2 * i + di, cj = 2 * j + dj;
+        if (ci < C.nx && cj < C.ny) m = std::min(m, bound2(C, ci, cj, p));
+      }
+    if (m >= best2) return false;
+    best2 = m;
+    return best2 < reject2;
+  }
   for (int dj = 0; dj < 2; ++dj)
     for (int di = 0; di < 2; ++di) {
       const int ci = 2 * i + di, cj = 2 * j + dj;
@@ -195,10 +202,6 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
     for (int b = a; b > 0 && ch[b].d2 < ch[b - 1].d2; --b) std::swap(ch[b], ch[b - 1]);
   for (int k = 0; k < n; ++k) {
     if (ch[k].d2 >= best2) break;  // sorted: the rest are no closer
-    if (level == 1) {              // the children are leaves: the nearest one is the answer here
-      best2 = ch[k].d2;
-      return best2 < reject2;
-    }
     if (searchColumns(level - 1, ch[k].i, ch[k].j, p, reject2, best2)) return true;
   }
   return false;

@@ -59,7 +59,6 @@ class HeightField {
     return dx * dx + dy * dy + dz * dz;
   }
   void search(int level, int i, int j, double px, double py, double pz, double& best) const;
-  double nodeBound2(int level, int i, int j, const Vec3& p) const;
   /// True once a leaf closer than sqrt(reject2) is found.
   bool searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const;
   double x0_ = 0, y0_ = 0, cell_ = 1;
