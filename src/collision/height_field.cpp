@@ -50,8 +50,8 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
 }
 
 void HeightField::prepareSurelyWithin(double s) {
-  // Node c's highest point exists somewhere in c, with its column below it. For p anywhere in
-  // node n, |horizontal offset| <= dmax(n, c), the largest distance between the two squares, so
+  // Cell c's highest point exists somewhere in c, with its column below it. For p anywhere in
+  // cell n, |horizontal offset| <= dmax(n, c), the largest distance between the two squares, so
   // p.z < top_c + sqrt(s^2 - dmax^2) puts that column closer than s. A grey-scale dilation, one
   // shifted row pass per offset; 1 cm of margin covers the float sums.
   const Level& L = levels_.front();  // the finest: ~8 ms on AHN3 and 8 % fewer RRT iterations than level 1
@@ -138,9 +138,9 @@ void HeightField::search(int level, int i, int j, double px, double py, double p
 double HeightField::columnDistance(const Vec3& p, double cap, double reject_below) const {
   double best2 = cap * cap;
   const double reject2 = reject_below * reject_below;
-  // Local first: the 3 x 3 nodes around p on a level whose nodes span `local_span` or more; every
-  // other node is at least one span away horizontally, so if the answer is within a span it is
-  // final. Otherwise (high above everything) the whole pyramid.
+  // Local first: the 3 x 3 nodes around p on level local_level_ (16 cells wide each); every
+  // other node is at least one such span away horizontally, so if the answer is within a span it
+  // is final. Otherwise (high above everything) the whole pyramid.
   const int lv = local_level_;
   if (lv > 0) {
     const double span = cell_ * double(1 << lv);
