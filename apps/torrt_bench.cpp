@@ -547,7 +547,9 @@ std::string colorOf(const std::string& planner) {
 
 // ------------------------------------------------------------------ map-representation comparison
 
-Vec3 uniformIn(Rng& rng, const Aabb& box) {
+// x drawn first (a braced list is sequenced), unlike torrt::uniformIn: kept so that the backend
+// tables in docs/benchmarks.md reproduce from their seeds.
+Vec3 uniformInXFirst(Rng& rng, const Aabb& box) {
   return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
           rng.uniform(box.min_m.z(), box.max_m.z())};
 }
@@ -592,10 +594,10 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
   box.min_m = box.min_m.cwiseMax(in.options.cspace.min_m);
   box.max_m = box.max_m.cwiseMin(in.options.cspace.max_m);
   std::vector<Vec3> pts(in.points);
-  for (auto& p : pts) p = uniformIn(rng, box);
+  for (auto& p : pts) p = uniformInXFirst(rng, box);
   std::vector<std::pair<Vec3, Vec3>> segs;
   while (segs.size() < in.points) {
-    const Vec3 a = uniformIn(rng, box);
+    const Vec3 a = uniformInXFirst(rng, box);
     Vec3 d(rng.normal(), rng.normal(), rng.normal());
     const Vec3 b = a + 20.0 * d.normalized();
     if (in.options.cspace.contains(b)) segs.emplace_back(a, b);

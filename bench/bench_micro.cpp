@@ -52,9 +52,7 @@ const World& world() {
 std::vector<Vec3> randomPoints(const Aabb& box, std::size_t n, std::uint64_t seed) {
   Rng rng(seed);
   std::vector<Vec3> v(n);
-  for (auto& p : v)
-    p = {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-         rng.uniform(box.min_m.z(), box.max_m.z())};
+  for (auto& p : v) p = uniformIn(rng, box);
   return v;
 }
 
@@ -64,8 +62,7 @@ std::vector<std::pair<Vec3, Vec3>> freeSegments(const CollisionChecker& cc, doub
   std::vector<std::pair<Vec3, Vec3>> v;
   const Aabb& box = cc.cspace();
   while (v.size() < n) {
-    const Vec3 a(rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-                 rng.uniform(box.min_m.z(), box.max_m.z()));
+    const Vec3 a = uniformIn(rng, box);
     const Vec3 b = a + length_m * Vec3(rng.normal(), rng.normal(), 0.2 * rng.normal()).normalized();
     if (box.contains(b) && cc.isFree(a)) v.emplace_back(a, b);
   }

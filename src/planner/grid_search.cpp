@@ -94,8 +94,7 @@ std::vector<Query> feasibleQueries(const CollisionChecker& cc, std::size_t count
   const Aabb& b = cc.cspace();
   auto sampleFree = [&](Vec3& out) {
     for (int i = 0; i < 1000; ++i) {
-      out = Vec3(rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
-                 rng.uniform(b.min_m.z(), b.max_m.z()));
+      out = uniformIn(rng, b);
       if (cc.isFree(out)) return true;
     }
     return false;

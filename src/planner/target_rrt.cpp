@@ -180,8 +180,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
       // cheap lookup says the sample is surely closer than S to the map (up to that many times;
       // the last draw is kept either way).
       for (int tries = 0;; ++tries) {
-        x = Vec3(rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-                 rng.uniform(box.min_m.z(), box.max_m.z()));
+        x = uniformIn(rng, box);
         if (tries >= options_.free_space_tries || !cc.surelyBlocked(x)) break;
       }
     }

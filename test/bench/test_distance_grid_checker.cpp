@@ -31,11 +31,6 @@ const Campus& campus() {
   return c;
 }
 
-Vec3 randomIn(Rng& rng, const Aabb& box) {
-  return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-          rng.uniform(box.min_m.z(), box.max_m.z())};
-}
-
 void expectLowerBound(MapKind kind, double cell_m) {
   const auto& c = campus();
   CheckerOptions o = c.options;
@@ -52,7 +47,7 @@ void expectLowerBound(MapKind kind, double cell_m) {
   wide.min_m -= Vec3::Constant(20.0);
   wide.max_m += Vec3::Constant(20.0);
   for (int i = 0; i < 200; ++i) {
-    const Vec3 p = randomIn(rng, i % 4 == 0 ? wide : c.map->bounds());
+    const Vec3 p = uniformIn(rng, i % 4 == 0 ? wide : c.map->bounds());
     const double exact = test::bruteClearance(c.map->points(), kind, p);
     const double got = cc->clearance(p);
     EXPECT_LE(got, exact + 1e-6) << formatVec(p);
@@ -73,7 +68,7 @@ TEST(DistanceGridChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
   Rng rng(4);
   int accepted = 0, rejected = 0;
   for (int i = 0; i < 300 && accepted < 25; ++i) {
-    const Vec3 a = randomIn(rng, cc->cspace());
+    const Vec3 a = uniformIn(rng, cc->cspace());
     const Vec3 b = a + 40.0 * Vec3(rng.normal(), rng.normal(), 0.3 * rng.normal()).normalized();
     if (!cc->cspace().contains(b)) continue;
     if (!cc->checkSegment(a, b).free) {

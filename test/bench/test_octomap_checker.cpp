@@ -32,11 +32,6 @@ const Fixture& campus() {
   return f;
 }
 
-Vec3 randomIn(Rng& rng, const Aabb& box) {
-  return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-          rng.uniform(box.min_m.z(), box.max_m.z())};
-}
-
 void expectLowerBound(MapKind kind, double resolution_m) {
   const auto& f = campus();
   CheckerOptions o = f.options;
@@ -52,7 +47,7 @@ void expectLowerBound(MapKind kind, double resolution_m) {
   Rng rng(5);
   int near = 0;
   for (int i = 0; i < 150; ++i) {
-    const Vec3 p = randomIn(rng, f.map->bounds());
+    const Vec3 p = uniformIn(rng, f.map->bounds());
     const double exact = test::bruteClearance(f.map->points(), kind, p);
     const double c = cc->clearance(p);
     EXPECT_LE(c, exact + 1e-6) << formatVec(p);
@@ -77,7 +72,7 @@ TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
   Rng rng(9);
   int accepted = 0, rejected = 0;
   for (int i = 0; i < 200 && accepted < 25; ++i) {
-    const Vec3 a = randomIn(rng, cc->cspace());
+    const Vec3 a = uniformIn(rng, cc->cspace());
     const Vec3 b = a + 40.0 * Vec3(rng.normal(), rng.normal(), 0.3 * rng.normal()).normalized();
     if (!cc->cspace().contains(b)) continue;
     const SegmentCheck sc = cc->checkSegment(a, b);

@@ -39,10 +39,7 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
   auto cc = makeKdTreeChecker(map, o);
   const Aabb& b = cc->cspace();
   Rng rng(seed);
-  auto sample = [&] {
-    return Vec3(rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
-                rng.uniform(b.min_m.z(), b.max_m.z()));
-  };
+  auto sample = [&] { return uniformIn(rng, b); };
   int surely = 0, blocked_points = 0;
   for (int i = 0; i < n_points; ++i) {
     const Vec3 p = sample();
@@ -195,8 +192,7 @@ TEST(Collision, TorontoTowersAreSolid) {
   int tested = 0;
   const Aabb& b = map->bounds();
   while (tested < 300) {
-    const Vec3 p(rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
-                 rng.uniform(b.min_m.z(), b.max_m.z()));
+    const Vec3 p = uniformIn(rng, b);
     // top surface above p: highest point within 1 m horizontally
     double top = -1e9;
     for (const auto& q : map->points())

@@ -31,11 +31,6 @@ const bool kOmplSeeded = [] {
 
 using test::campusChecker;
 
-Vec3 randomIn(Rng& rng, const Aabb& box) {
-  return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-          rng.uniform(box.min_m.z(), box.max_m.z())};
-}
-
 }  // namespace
 
 TEST(OmplAdaptor, StateSpaceHasTheCspaceBounds) {
@@ -59,7 +54,7 @@ TEST(OmplAdaptor, ValidityAndMotionAgreeWithTheChecker) {
   Rng rng(7);
   int valid = 0, motions_free = 0;
   for (int i = 0; i < 400; ++i) {
-    const Vec3 p = randomIn(rng, cc->cspace());
+    const Vec3 p = uniformIn(rng, cc->cspace());
     omplx::fromVec3(p, a.get());
     const bool v = si->isValid(a.get());
     EXPECT_EQ(v, cc->checkPoint(p).free()) << formatVec(p);
@@ -68,7 +63,7 @@ TEST(OmplAdaptor, ValidityAndMotionAgreeWithTheChecker) {
     EXPECT_EQ(si->getStateValidityChecker()->isValid(a.get(), dist), v);
     EXPECT_NEAR(dist, cc->clearance(p) - cc->safeDistance(), 1e-9);
     // Segments of up to 60 m from p.
-    const Vec3 q = p + (randomIn(rng, Aabb(Vec3::Constant(-30), Vec3::Constant(30))));
+    const Vec3 q = p + (uniformIn(rng, Aabb(Vec3::Constant(-30), Vec3::Constant(30))));
     if (!cc->cspace().contains(q)) continue;
     omplx::fromVec3(q, b.get());
     const bool m = si->checkMotion(a.get(), b.get());
@@ -91,9 +86,9 @@ TEST(OmplAdaptor, LastValidPrefixIsFreeByBruteForce) {
   Rng rng(11);
   int blocked = 0;
   for (int i = 0; i < 300 && blocked < 25; ++i) {
-    const Vec3 p = randomIn(rng, cc->cspace());
+    const Vec3 p = uniformIn(rng, cc->cspace());
     if (!cc->checkPoint(p).free()) continue;
-    const Vec3 q = randomIn(rng, cc->cspace());
+    const Vec3 q = uniformIn(rng, cc->cspace());
     omplx::fromVec3(p, a.get());
     omplx::fromVec3(q, b.get());
     std::pair<ob::State*, double> lv(last.get(), -1.0);
@@ -149,7 +144,7 @@ TEST(OmplAdaptor, AsUsersDoCountsNearestPointQueries) {
   ob::ScopedState<> a(setup.si);
   Rng rng(3);
   for (int i = 0; i < 100; ++i) {
-    const Vec3 p = randomIn(rng, cc->cspace());
+    const Vec3 p = uniformIn(rng, cc->cspace());
     omplx::fromVec3(p, a.get());
     EXPECT_EQ(setup.si->isValid(a.get()), map->nearestDistance(p) >= cc->safeDistance());
   }
@@ -171,7 +166,7 @@ TEST(OmplAdaptor, AsUsersDoCallsTheInsideOfBuildingsFree) {
   Rng rng(21);
   int found = 0;
   for (int i = 0; i < 20000 && found < 5; ++i) {
-    const Vec3 p = randomIn(rng, cc->cspace());
+    const Vec3 p = uniformIn(rng, cc->cspace());
     if (!cc->belowSurface(p) || map->nearestDistance(p) < cc->safeDistance()) continue;
     omplx::fromVec3(p, a.get());
     EXPECT_TRUE(users.si->isValid(a.get())) << formatVec(p);

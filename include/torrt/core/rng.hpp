@@ -2,6 +2,8 @@
 // A small, fast, portable RNG (xoshiro256++ seeded through splitmix64). Unlike std::uniform_*
 // distributions its outputs are the same bytes on every standard library, so a seed reproduces
 // a result everywhere. No global state: every planner owns one.
+#include "torrt/core/types.hpp"
+
 #include <cstdint>
 
 namespace torrt {
@@ -49,5 +51,15 @@ class Rng {
   }
   std::uint64_t s_[4]{};
 };
+
+/// A point uniform in the box. The coordinates are drawn z, then y, then x, in sequence: the
+/// order GCC gave the former `Vec3(uniform(x), uniform(y), uniform(z))` (whose argument order C++
+/// leaves open), so seeds keep their results and now give them under every compiler.
+inline Vec3 uniformIn(Rng& rng, const Aabb& box) {
+  const double z = rng.uniform(box.min_m.z(), box.max_m.z());
+  const double y = rng.uniform(box.min_m.y(), box.max_m.y());
+  const double x = rng.uniform(box.min_m.x(), box.max_m.x());
+  return Vec3(x, y, z);
+}
 
 }  // namespace torrt
