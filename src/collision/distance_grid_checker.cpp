@@ -103,10 +103,7 @@ class DistanceGridImpl final : public DistanceGridChecker {
       }
     for (auto& d : dist_) d = std::sqrt(d) * static_cast<float>(h_);  // metres between centres
     grid_box_ = Aabb(origin_, origin_ + Vec3(n_[0], n_[1], n_[2]) * h_);
-    if (opt_.map_kind == MapKind::Airborne) {
-      const double cell = opt_.height_cell_m > 0 ? opt_.height_cell_m : std::max(0.05, opt_.safe_distance_m / 8.0);
-      heights_.emplace(map_->points(), map_->bounds(), cell);
-    }
+    heights_ = HeightField::forChecker(*map_, opt_);
   }
 
   double safeDistance() const override { return opt_.safe_distance_m; }
@@ -118,9 +115,7 @@ class DistanceGridImpl final : public DistanceGridChecker {
 
   double clearance(const Vec3& p) const override {
     countClearance();
-    const double d3 = pointDistanceLowerBound(p);
-    if (!heights_) return d3;
-    return std::min(d3, heights_->horizontalDistanceAbove(p, d3));
+    return withColumns(heights_, p, pointDistanceLowerBound(p));
   }
 
  private:

@@ -76,6 +76,12 @@ void HeightField::prepareSurelyWithin(double s) {
     }
 }
 
+std::optional<HeightField> HeightField::forChecker(const PointCloudMap& map, const CheckerOptions& opt) {
+  if (opt.map_kind != MapKind::Airborne) return std::nullopt;
+  const double cell = opt.height_cell_m > 0 ? opt.height_cell_m : std::max(0.05, opt.safe_distance_m / 8.0);
+  return HeightField(map.points(), map.bounds(), cell);
+}
+
 bool HeightField::below(const Vec3& p) const {
   // Within two cells horizontally of a point at or above p: cells finer than the scan's spacing
   // leave empty cells inside a sampled roof, and p is still under it. A cell three or more
@@ -87,11 +93,7 @@ bool HeightField::below(const Vec3& p) const {
   const Level& L = levels_.front();
   for (int j = std::max(0, cj - 2); j <= std::min(ny_ - 1, cj + 2); ++j)
     for (int i = std::max(0, ci - 2); i <= std::min(nx_ - 1, ci + 2); ++i) {
-      if (L.top[static_cast<std::size_t>(j) * nx_ + i] < p.z()) continue;
-      const double xlo = x0_ + i * cell_, ylo = y0_ + j * cell_;
-      const double dx = std::max({xlo - p.x(), 0.0, p.x() - (xlo + cell_)});
-      const double dy = std::max({ylo - p.y(), 0.0, p.y() - (ylo + cell_)});
-      if (dx * dx + dy * dy < r2) return true;
+      if (L.at(i, j) >= p.z() && L.gap2(i, j, p.x(), p.y()) < r2) return true;
     }
   return false;
 }
@@ -104,12 +106,8 @@ double HeightField::horizontalDistanceAbove(const Vec3& p, double cap) const {
 
 void HeightField::search(int level, int i, int j, double px, double py, double pz, double& best) const {
   const Level& L = levels_[static_cast<std::size_t>(level)];
-  if (L.top[static_cast<std::size_t>(j) * L.nx + i] < pz) return;
-  const double span = cell_ * double(1 << level);
-  const double xlo = x0_ + i * span, ylo = y0_ + j * span;
-  const double dx = std::max({xlo - px, 0.0, px - (xlo + span)});
-  const double dy = std::max({ylo - py, 0.0, py - (ylo + span)});
-  const double d = std::sqrt(dx * dx + dy * dy);
+  if (L.at(i, j) < pz) return;
+  const double d = std::sqrt(L.gap2(i, j, px, py));
   if (d >= best) return;
   if (level == 0) {
     best = d;
@@ -120,15 +118,10 @@ void HeightField::search(int level, int i, int j, double px, double py, double p
   Child ch[4];
   int n = 0;
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
-  const double cs = span * 0.5;
   for (int dj = 0; dj < 2; ++dj)
     for (int di = 0; di < 2; ++di) {
       const int ci = 2 * i + di, cj = 2 * j + dj;
-      if (ci >= C.nx || cj >= C.ny) continue;
-      const double cx = x0_ + ci * cs, cy = y0_ + cj * cs;
-      const double ex = std::max({cx - px, 0.0, px - (cx + cs)});
-      const double ey = std::max({cy - py, 0.0, py - (cy + cs)});
-      ch[n++] = {ci, cj, ex * ex + ey * ey};
+      if (ci < C.nx && cj < C.ny) ch[n++] = {ci, cj, C.gap2(ci, cj, px, py)};
     }
   for (int a = 1; a < n; ++a)  // insertion sort of at most 4
     for (int b = a; b > 0 && ch[b].d < ch[b - 1].d; --b) std::swap(ch[b], ch[b - 1]);

@@ -5,10 +5,12 @@
 // height is their horizontal distance; this grid keeps the highest point of each cell and a
 // max-pyramid over it, so "the horizontal distance to the nearest cell whose top is >= p.z" is a
 // best-first search. Using the cell rectangle instead of the point makes it a lower bound.
+#include "torrt/collision/collision_checker.hpp"
 #include "torrt/core/types.hpp"
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace torrt {
@@ -16,6 +18,9 @@ namespace torrt {
 class HeightField {
  public:
   HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, double cell_m);
+  /// The surface grid every backend builds for an airborne map: cell `height_cell_m`, or S / 8
+  /// and at least 5 cm; none for a full3d map.
+  static std::optional<HeightField> forChecker(const PointCloudMap& map, const CheckerOptions& opt);
 
   /// Lower bound on the horizontal distance from p to any point with z >= p.z, or `cap` if there
   /// is none closer than cap.
@@ -47,16 +52,21 @@ class HeightField {
     int nx = 0, ny = 0;
     std::vector<float> top;  // max z in the node; -inf when empty
     double x0 = 0, y0 = 0, span = 1;  // node (i, j) covers [x0 + i span, x0 + (i+1) span) x ...
+    float at(int i, int j) const { return top[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)]; }
+    /// Squared horizontal distance from (px, py) to node (i, j)'s rectangle.
+    double gap2(int i, int j, double px, double py) const {
+      const double xlo = x0 + i * span, ylo = y0 + j * span;
+      const double dx = std::max(std::max(xlo - px, 0.0), px - (xlo + span));
+      const double dy = std::max(std::max(ylo - py, 0.0), py - (ylo + span));
+      return dx * dx + dy * dy;
+    }
   };
   /// Squared lower bound from p to every column inside node (i, j) of L; infinite when empty.
   static double bound2(const Level& L, int i, int j, const Vec3& p) {
-    const float top = L.top[static_cast<std::size_t>(j) * static_cast<std::size_t>(L.nx) + static_cast<std::size_t>(i)];
+    const float top = L.at(i, j);
     if (!(top > -std::numeric_limits<float>::infinity())) return std::numeric_limits<double>::infinity();
-    const double xlo = L.x0 + i * L.span, ylo = L.y0 + j * L.span;
-    const double dx = std::max(std::max(xlo - p.x(), 0.0), p.x() - (xlo + L.span));
-    const double dy = std::max(std::max(ylo - p.y(), 0.0), p.y() - (ylo + L.span));
     const double dz = std::max(0.0, p.z() - double(top));
-    return dx * dx + dy * dy + dz * dz;
+    return L.gap2(i, j, p.x(), p.y()) + dz * dz;
   }
   void search(int level, int i, int j, double px, double py, double pz, double& best) const;
   /// True once a leaf closer than sqrt(reject2) is found.
@@ -69,5 +79,11 @@ class HeightField {
   int within_nx_ = 0, within_ny_ = 0;
   double within_span_ = 1.0, within_inv_span_ = 1.0;
 };
+
+/// The distance to the obstacle set from d3, a lower bound of the distance to the points:
+/// min(d3, the grid's horizontal distance to the points at or above p), or d3 without a grid (full3d).
+inline double withColumns(const std::optional<HeightField>& heights, const Vec3& p, double d3) {
+  return heights ? std::min(d3, heights->horizontalDistanceAbove(p, d3)) : d3;
+}
 
 }  // namespace torrt

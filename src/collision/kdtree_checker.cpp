@@ -20,11 +20,8 @@ class KdTreeChecker final : public CollisionChecker {
     opt_.validate();
     cspace_ = opt_.cspace.empty() ? map_->bounds() : opt_.cspace;
     min_advance_m_ = opt_.min_advance_ratio * opt_.safe_distance_m;
-    if (airborne()) {
-      const double cell = opt_.height_cell_m > 0 ? opt_.height_cell_m : std::max(0.05, opt_.safe_distance_m / 8.0);
-      heights_.emplace(map_->points(), map_->bounds(), cell);
-      heights_->prepareSurelyWithin(opt_.safe_distance_m);
-    }
+    heights_ = HeightField::forChecker(*map_, opt_);
+    if (heights_) heights_->prepareSurelyWithin(opt_.safe_distance_m);
     buildOccupancy();
   }
 
@@ -97,11 +94,7 @@ class KdTreeChecker final : public CollisionChecker {
 
   double exactClearance(const Vec3& p) const {
     // A hair below the float kd-tree answer, so rounding can never make it an overestimate.
-    const double d3 = std::max(0.0, map_->nearestDistance(p) - 1e-5);
-    if (!airborne()) return d3;
-    // dist(p, columns) = min(dist to points, horizontal dist to points at or above p.z)
-    // (a point's column is vertically below it), and the grid gives a lower bound of the latter.
-    return std::min(d3, heights_->horizontalDistanceAbove(p, d3));
+    return withColumns(heights_, p, std::max(0.0, map_->nearestDistance(p) - 1e-5));
   }
 
  public:

@@ -43,10 +43,7 @@ class OctomapCheckerImpl final : public OctomapChecker {
     tree_.prune();
     // Leaf boxes can reach half a leaf beyond the points.
     bounds_ = Aabb(b.min_m - Vec3::Constant(oopt_.resolution_m), b.max_m + Vec3::Constant(oopt_.resolution_m));
-    if (opt_.map_kind == MapKind::Airborne) {
-      const double cell = opt_.height_cell_m > 0 ? opt_.height_cell_m : std::max(0.05, opt_.safe_distance_m / 8.0);
-      heights_.emplace(map_->points(), map_->bounds(), cell);
-    }
+    heights_ = HeightField::forChecker(*map_, opt_);
   }
 
   double safeDistance() const override { return opt_.safe_distance_m; }
@@ -59,9 +56,7 @@ class OctomapCheckerImpl final : public OctomapChecker {
 
   double clearance(const Vec3& p) const override {
     countClearance();
-    const double d3 = pointDistanceLowerBound(p);
-    if (!heights_) return d3;
-    return std::min(d3, heights_->horizontalDistanceAbove(p, d3));
+    return withColumns(heights_, p, pointDistanceLowerBound(p));
   }
 
  private:
