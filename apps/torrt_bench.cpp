@@ -651,35 +651,31 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
     rows.push_back(row);
     bar.step("kd-tree");
   }
-  for (double res : in.resolutions) {
+  // A backend built here: its own build time, and its own size or the resident-set growth.
+  auto measureBuilt = [&](const std::string& name, const std::string& step, const auto& build) {
     BackendRow row;
-    row.name = "OctoMap " + fmt(res) + " m (certified)";
+    row.name = name;
+    const double rss0 = residentBytes();
+    const auto t0 = Clock::now();
+    auto cc = build();
+    row.build_s = since(t0);
+    row.memory_mb = std::max(double(cc->memoryBytes()), residentBytes() - rss0) / 1e6;
+    timeChecker(row, *cc);
+    agreement(row, [&](const Vec3& p) { return cc->clearance(p); });
+    rows.push_back(row);
+    bar.step(step);
+  };
+  for (double res : in.resolutions) {
     OctomapOptions oo;
     oo.resolution_m = res;
-    const double rss0 = residentBytes();
-    const auto t0 = Clock::now();
-    auto cc = makeOctomapChecker(map, in.options, oo);
-    row.build_s = since(t0);
-    row.memory_mb = std::max(double(cc->memoryBytes()), residentBytes() - rss0) / 1e6;
-    timeChecker(row, *cc);
-    agreement(row, [&](const Vec3& p) { return cc->clearance(p); });
-    rows.push_back(row);
-    bar.step("octomap " + fmt(res));
+    measureBuilt("OctoMap " + fmt(res) + " m (certified)", "octomap " + fmt(res),
+                 [&] { return makeOctomapChecker(map, in.options, oo); });
   }
   for (double cell : in.grid_cells) {
-    BackendRow row;
-    row.name = "distance grid " + fmt(cell) + " m (certified)";
     DistanceGridOptions go;
     go.cell_m = cell;
-    const double rss0 = residentBytes();
-    const auto t0 = Clock::now();
-    auto cc = makeDistanceGridChecker(map, in.options, go);
-    row.build_s = since(t0);
-    row.memory_mb = std::max(double(cc->memoryBytes()), residentBytes() - rss0) / 1e6;
-    timeChecker(row, *cc);
-    agreement(row, [&](const Vec3& p) { return cc->clearance(p); });
-    rows.push_back(row);
-    bar.step("distance grid " + fmt(cell));
+    measureBuilt("distance grid " + fmt(cell) + " m (certified)", "distance grid " + fmt(cell),
+                 [&] { return makeDistanceGridChecker(map, in.options, go); });
   }
   {
     BackendRow row;

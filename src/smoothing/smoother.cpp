@@ -484,11 +484,10 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     for (int pass = 0; pass < opt.shortcut_passes; ++pass) {
       so.seed = opt.seed + static_cast<std::uint64_t>(pass);
       const ShortcutResult sr = shortcutPath(waypoints, checker, so);
-      const double before = pathLength(waypoints);
       waypoints = sr.path;
       res.greedy_shortcuts += sr.greedy_shortcuts;
       res.random_shortcuts += sr.random_shortcuts;
-      if (!(sr.length_after_m < before * (1.0 - 1e-3))) break;
+      if (!(sr.length_after_m < sr.length_before_m * (1.0 - 1e-3))) break;
     }
   }
   PolylineCertificate wp_cert = certifyPolyline(waypoints, checker);

@@ -2,7 +2,6 @@
 // the brute-force distance and at most a few leaf diagonals below it; every segment it accepts
 // keeps S by brute force; options are validated.
 #include "support/oracle.hpp"
-#include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/octomap_checker.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
@@ -15,30 +14,13 @@ using namespace torrt;
 
 namespace {
 
-struct Fixture {
-  MapPtr map;
-  CheckerOptions options;
-};
-
-const Fixture& campus() {
-  static const Fixture f = [] {
-    Fixture x;
-    x.map = test::campusMap();
-    const MapAnalysis an = analyzeMap(*x.map, AnalysisOptions{});
-    x.options.safe_distance_m = an.safe_distance_m;
-    x.options.cspace = an.cspace;
-    return x;
-  }();
-  return f;
-}
-
 void expectLowerBound(MapKind kind, double resolution_m) {
-  const auto& f = campus();
-  CheckerOptions o = f.options;
+  const MapPtr map = test::campusMap();
+  CheckerOptions o = test::campusOptions();
   o.map_kind = kind;
   OctomapOptions oo;
   oo.resolution_m = resolution_m;
-  auto cc = makeOctomapChecker(f.map, o, oo);
+  auto cc = makeOctomapChecker(map, o, oo);
   EXPECT_GT(cc->leafCount(), 0u);
   EXPECT_GT(cc->memoryBytes(), 0u);
   const double cap = 4.0 * o.safe_distance_m;
@@ -47,8 +29,8 @@ void expectLowerBound(MapKind kind, double resolution_m) {
   Rng rng(5);
   int near = 0;
   for (int i = 0; i < 150; ++i) {
-    const Vec3 p = uniformIn(rng, f.map->bounds());
-    const double exact = test::bruteClearance(f.map->points(), kind, p);
+    const Vec3 p = uniformIn(rng, map->bounds());
+    const double exact = test::bruteClearance(map->points(), kind, p);
     const double c = cc->clearance(p);
     EXPECT_LE(c, exact + 1e-6) << formatVec(p);
     if (exact < cap - slack) {
@@ -65,10 +47,11 @@ TEST(OctomapChecker, ClearanceIsALowerBoundFull3d) { expectLowerBound(MapKind::F
 TEST(OctomapChecker, ClearanceIsALowerBoundAirborne) { expectLowerBound(MapKind::Airborne, 0.5); }
 
 TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
-  const auto& f = campus();
+  const MapPtr map = test::campusMap();
+  const CheckerOptions& options = test::campusOptions();
   OctomapOptions oo;
   oo.resolution_m = 0.5;
-  auto cc = makeOctomapChecker(f.map, f.options, oo);
+  auto cc = makeOctomapChecker(map, options, oo);
   Rng rng(9);
   int accepted = 0, rejected = 0;
   for (int i = 0; i < 200 && accepted < 25; ++i) {
@@ -82,7 +65,7 @@ TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
     }
     ++accepted;
     const double brute =
-        test::bruteMinClearance(f.map->points(), cc->mapKind(), {a, b}, 0.05, cc->safeDistance() + 1.0);
+        test::bruteMinClearance(map->points(), cc->mapKind(), {a, b}, 0.05, cc->safeDistance() + 1.0);
     EXPECT_GE(brute, cc->safeDistance() - 1e-6) << formatVec(a) << " -> " << formatVec(b);
   }
   EXPECT_GT(accepted, 5);
@@ -90,12 +73,13 @@ TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
 }
 
 TEST(OctomapChecker, OptionsAreValidated) {
-  const auto& f = campus();
+  const MapPtr map = test::campusMap();
+  const CheckerOptions& options = test::campusOptions();
   OctomapOptions oo;
   oo.resolution_m = -1;
-  EXPECT_THROW(makeOctomapChecker(f.map, f.options, oo), InvalidArgument);
+  EXPECT_THROW(makeOctomapChecker(map, options, oo), InvalidArgument);
   oo.resolution_m = 0.25;
   oo.search_cap_m = -2;
-  EXPECT_THROW(makeOctomapChecker(f.map, f.options, oo), InvalidArgument);
-  EXPECT_THROW(makeOctomapChecker(nullptr, f.options, OctomapOptions{}), InvalidArgument);
+  EXPECT_THROW(makeOctomapChecker(map, options, oo), InvalidArgument);
+  EXPECT_THROW(makeOctomapChecker(nullptr, options, OctomapOptions{}), InvalidArgument);
 }

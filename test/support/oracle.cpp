@@ -70,15 +70,18 @@ MapPtr campusMap() {
   static MapPtr m = PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName);
   return m;
 }
-CheckerPtr campusChecker() {
-  static CheckerPtr cc = [] {
-    auto map = campusMap();
-    const MapAnalysis an = analyzeMap(*map, AnalysisOptions{});
-    CheckerOptions o;
-    o.safe_distance_m = an.safe_distance_m;
-    o.cspace = an.cspace;
-    return makeKdTreeChecker(map, o);
+const CheckerOptions& campusOptions() {
+  static const CheckerOptions o = [] {
+    const MapAnalysis an = analyzeMap(*campusMap(), AnalysisOptions{});
+    CheckerOptions x;
+    x.safe_distance_m = an.safe_distance_m;
+    x.cspace = an.cspace;
+    return x;
   }();
+  return o;
+}
+CheckerPtr campusChecker() {
+  static CheckerPtr cc = makeKdTreeChecker(campusMap(), campusOptions());
   return cc;
 }
 

@@ -23,7 +23,9 @@ double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const P
 namespace torrt::test {
 /// The paper-adapted campus map (generated once per process, shared).
 MapPtr campusMap();
-/// The kd-tree checker on the campus with the analysis' S and C-space (built once per process).
+/// The campus analysis' S and C-space as checker options (airborne; computed once per process).
+const CheckerOptions& campusOptions();
+/// The kd-tree checker on the campus with campusOptions() (built once per process).
 CheckerPtr campusChecker();
 /// A real map loaded once per process by file name in the data folder (nullptr if absent).
 MapPtr realMap(const std::string& name);
