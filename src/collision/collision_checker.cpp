@@ -92,24 +92,37 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   const Vec3 u = d / len;
   // A free point with clearance c certifies the ball of radius c - S around it (the distance to
   // the obstacle set is 1-Lipschitz). March from both ends until the certified intervals meet.
-  double t_lo = 0.0, t_hi = len;  // query positions
-  double c_lo = ca, c_hi = cb;
-  bool from_lo = true;
-  while (t_lo + (c_lo - s) < t_hi - (c_hi - s)) {
-    if (from_lo) {
-      const double adv = c_lo - s;
-      if (adv < min_advance_m_) return blocked(a + u * t_lo, c_lo);
-      t_lo += adv;
-      c_lo = query(a + u * t_lo);
-      if (c_lo < s) return blocked(a + u * t_lo, c_lo);
-    } else {
-      const double adv = c_hi - s;
-      if (adv < min_advance_m_) return blocked(a + u * t_hi, c_hi);
-      t_hi -= adv;
-      c_hi = query(a + u * t_hi);
-      if (c_hi < s) return blocked(a + u * t_hi, c_hi);
+  // Where a side's margin c - S shrinks, the march would crawl toward the point where the bound
+  // reaches S and only give up at the minimum advance (Uncertified, ~8 queries later); instead
+  // the side extrapolates the shrinking margin linearly and probes once just past the predicted
+  // crossing: a probe closer than S ends the check there (that point is not certified either),
+  // a free probe is ignored. Probes only ever turn a check blocked earlier, so `free` still
+  // certifies the whole segment.
+  double t[2] = {0.0, len};  // query positions, from a (side 0) and from b (side 1)
+  double c[2] = {ca, cb};
+  bool probed[2] = {false, false};
+  auto margin = [&](int k) { return c[k] - s; };
+  int k = 0;
+  while (t[0] + margin(0) < t[1] - margin(1)) {
+    const double sign = k == 0 ? 1.0 : -1.0;
+    const double adv = margin(k);
+    if (adv < min_advance_m_) return blocked(a + u * t[k], c[k]);
+    t[k] += sign * adv;
+    c[k] = query(a + u * t[k]);
+    if (c[k] < s) return blocked(a + u * t[k], c[k]);
+    const double e = margin(k);
+    if (!probed[k] && e < 0.9 * adv) {
+      // The margin fell by adv - e over a distance adv: it reaches 0 about e * adv / (adv - e)
+      // further on; probe e beyond that, if still inside the uncertified gap.
+      const double tp = t[k] + sign * (e * adv / (adv - e) + e);
+      if ((tp - (t[0] + margin(0))) * (t[1] - margin(1) - tp) > 0.0) {
+        probed[k] = true;
+        const Vec3 pp = a + u * tp;
+        const double cp = query(pp);
+        if (cp < s) return blocked(pp, cp);
+      }
     }
-    from_lo = !from_lo;
+    k = 1 - k;
   }
   r.free = true;
   return r;
