@@ -15,33 +15,34 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   y0_ = bounds.min_m.y();
   nx_ = std::max(1, static_cast<int>(std::floor(size.x() / cell_)) + 1);
   ny_ = std::max(1, static_cast<int>(std::floor(size.y() / cell_)) + 1);
-  Level l0;
-  l0.nx = nx_;
-  l0.ny = ny_;
-  l0.x0 = x0_;
-  l0.y0 = y0_;
-  l0.span = cell_;
-  l0.top.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<float>::infinity());
+  // Every level is stored in 2 x 2 blocks (padded with empty nodes to even sizes), so the four
+  // children of a node are one 16-byte load.
+  auto make = [&](int nx, int ny, double span) {
+    Level l;
+    l.nx = nx;
+    l.ny = ny;
+    l.bw = (nx + 1) / 2;
+    l.x0 = x0_;
+    l.y0 = y0_;
+    l.span = span;
+    l.top.assign(static_cast<std::size_t>(l.bw) * static_cast<std::size_t>((ny + 1) / 2) * 4u, -std::numeric_limits<float>::infinity());
+    return l;
+  };
+  Level l0 = make(nx_, ny_, cell_);
   for (const auto& p : points) {
     const int i = std::clamp(static_cast<int>(std::floor((p.x() - x0_) / cell_)), 0, nx_ - 1);
     const int j = std::clamp(static_cast<int>(std::floor((p.y() - y0_) / cell_)), 0, ny_ - 1);
-    float& t = l0.top[static_cast<std::size_t>(j) * nx_ + i];
+    float& t = l0.top[Level::index(i, j, l0.bw)];
     t = std::max(t, p.z());
   }
   levels_.push_back(std::move(l0));
   while (levels_.back().nx > 1 || levels_.back().ny > 1) {
     const Level& f = levels_.back();
-    Level c;
-    c.nx = (f.nx + 1) / 2;
-    c.x0 = x0_;
-    c.y0 = y0_;
-    c.span = f.span * 2.0;
-    c.ny = (f.ny + 1) / 2;
-    c.top.assign(static_cast<std::size_t>(c.nx) * c.ny, -std::numeric_limits<float>::infinity());
-    for (int j = 0; j < f.ny; ++j)
-      for (int i = 0; i < f.nx; ++i) {
-        float& t = c.top[static_cast<std::size_t>(j / 2) * c.nx + i / 2];
-        t = std::max(t, f.top[static_cast<std::size_t>(j) * f.nx + i]);
+    Level c = make((f.nx + 1) / 2, (f.ny + 1) / 2, f.span * 2.0);
+    for (int j = 0; j < c.ny; ++j)
+      for (int i = 0; i < c.nx; ++i) {
+        const float* k = f.block(i, j);
+        c.top[Level::index(i, j, c.bw)] = std::max(std::max(k[0], k[1]), std::max(k[2], k[3]));
       }
     levels_.push_back(std::move(c));
   }
@@ -61,6 +62,9 @@ void HeightField::prepareSurelyWithin(double s) {
   within_inv_span_ = 1.0 / L.span;
   const std::size_t nx = static_cast<std::size_t>(L.nx);
   within_.assign(nx * static_cast<std::size_t>(L.ny), -std::numeric_limits<float>::infinity());
+  std::vector<float> rows(within_.size());
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] = L.at(i, j);
   const int r = static_cast<int>(std::ceil(s / L.span));
   for (int dj = -r; dj <= r; ++dj)
     for (int di = -r; di <= r; ++di) {
@@ -70,7 +74,7 @@ void HeightField::prepareSurelyWithin(double s) {
       const int i_lo = std::max(0, -di), i_hi = std::min(L.nx, L.nx - di);
       for (int j = std::max(0, -dj); j < std::min(L.ny, L.ny - dj); ++j) {
         float* out = within_.data() + static_cast<std::size_t>(j) * nx;
-        const float* in = L.top.data() + static_cast<std::size_t>(j + dj) * nx + di;
+        const float* in = rows.data() + static_cast<std::size_t>(j + dj) * nx + di;
         for (int i = i_lo; i < i_hi; ++i) out[i] = std::max(out[i], in[i] + lift);
       }
     }
@@ -168,34 +172,40 @@ double HeightField::columnDistance(const Vec3& p, double cap, double reject_belo
 }
 
 bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const {
-  // The node's own bound is < best2 (checked by the caller).
-  struct Child { int i, j; double d2; };
-  Child ch[4];
-  int n = 0;
+  // The node's own bound is < best2 (checked by the caller). Its children are one block of the
+  // level below, padded with empty (-inf) nodes: their bound is infinite, no range checks.
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
+  const float* top = C.block(i, j);
+  const double h = C.span, px = p.x(), py = p.y(), pz = p.z();
+  double dx[2], dy[2];
+  for (int k = 0; k < 2; ++k) {
+    const double xlo = C.x0 + (2 * i + k) * h, ylo = C.y0 + (2 * j + k) * h;
+    const double gx = std::max(std::max(xlo - px, 0.0), px - (xlo + h));
+    const double gy = std::max(std::max(ylo - py, 0.0), py - (ylo + h));
+    dx[k] = gx * gx;
+    dy[k] = gy * gy;
+  }
+  double d2[4];
+  for (int k = 0; k < 4; ++k) {
+    const double dz = std::max(0.0, pz - double(top[k]));
+    d2[k] = dx[k & 1] + dy[k >> 1] + dz * dz;
+  }
   if (level == 1) {  // the children are leaves: only the nearest one matters
-    double m = best2;
-    for (int dj = 0; dj < 2; ++dj)
-      for (int di = 0; di < 2; ++di) {
-        const int ci = 2 * i + di, cj = 2 * j + dj;
-        if (ci < C.nx && cj < C.ny) m = std::min(m, bound2(C, ci, cj, p));
-      }
+    const double m = std::min(std::min(d2[0], d2[1]), std::min(d2[2], d2[3]));
     if (m >= best2) return false;
     best2 = m;
     return best2 < reject2;
   }
-  for (int dj = 0; dj < 2; ++dj)
-    for (int di = 0; di < 2; ++di) {
-      const int ci = 2 * i + di, cj = 2 * j + dj;
-      if (ci >= C.nx || cj >= C.ny) continue;
-      const double cd = bound2(C, ci, cj, p);
-      if (cd < best2) ch[n++] = {ci, cj, cd};
-    }
+  int order[4];
+  int n = 0;
+  for (int k = 0; k < 4; ++k)
+    if (d2[k] < best2) order[n++] = k;
   for (int a = 1; a < n; ++a)
-    for (int b = a; b > 0 && ch[b].d2 < ch[b - 1].d2; --b) std::swap(ch[b], ch[b - 1]);
+    for (int b = a; b > 0 && d2[order[b]] < d2[order[b - 1]]; --b) std::swap(order[b], order[b - 1]);
   for (int k = 0; k < n; ++k) {
-    if (ch[k].d2 >= best2) break;  // sorted: the rest are no closer
-    if (searchColumns(level - 1, ch[k].i, ch[k].j, p, reject2, best2)) return true;
+    const int c = order[k];
+    if (d2[c] >= best2) break;  // sorted: the rest are no closer
+    if (searchColumns(level - 1, 2 * i + (c & 1), 2 * j + (c >> 1), p, reject2, best2)) return true;
   }
   return false;
 }

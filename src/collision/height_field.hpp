@@ -50,9 +50,16 @@ class HeightField {
  private:
   struct Level {
     int nx = 0, ny = 0;
-    std::vector<float> top;  // max z in the node; -inf when empty
+    int bw = 0;              // blocks per row: (nx + 1) / 2
+    std::vector<float> top;  // max z in the node, -inf when empty; 2 x 2 blocks of 4 consecutive floats
     double x0 = 0, y0 = 0, span = 1;  // node (i, j) covers [x0 + i span, x0 + (i+1) span) x ...
-    float at(int i, int j) const { return top[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)]; }
+    static std::size_t index(int i, int j, int bw) {
+      return (static_cast<std::size_t>(j >> 1) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i >> 1)) * 4u +
+             static_cast<std::size_t>(((j & 1) << 1) | (i & 1));
+    }
+    float at(int i, int j) const { return top[index(i, j, bw)]; }
+    /// The four children (2i + (k & 1), 2j + (k >> 1)) of node (i, j) of the level above.
+    const float* block(int i, int j) const { return top.data() + (static_cast<std::size_t>(j) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i)) * 4u; }
     /// Squared horizontal distance from (px, py) to node (i, j)'s rectangle.
     double gap2(int i, int j, double px, double py) const {
       const double xlo = x0 + i * span, ylo = y0 + j * span;
