@@ -15,35 +15,38 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   y0_ = bounds.min_m.y();
   nx_ = std::max(1, static_cast<int>(std::floor(size.x() / cell_)) + 1);
   ny_ = std::max(1, static_cast<int>(std::floor(size.y() / cell_)) + 1);
-  // Every level is stored in 2 x 2 blocks (padded with empty nodes to even sizes), so the four
-  // children of a node are one 16-byte load.
-  auto make = [&](int nx, int ny, double span) {
+  // Levels are stored in 2 x 2 blocks, so the four children of a node are one 16-byte load, and
+  // the leaves in 4 x 4 blocks, so the 16 leaves under a level-2 node are one 64-byte block. The
+  // padding to whole blocks is empty: the searches need no range checks.
+  auto make = [&](int nx, int ny, double span, int shift) {
     Level l;
     l.nx = nx;
     l.ny = ny;
-    l.bw = (nx + 1) / 2;
+    l.shift = shift;
+    const int b = 1 << shift;
+    l.bw = (nx + b - 1) / b;
     l.x0 = x0_;
     l.y0 = y0_;
     l.span = span;
-    l.top.assign(static_cast<std::size_t>(l.bw) * static_cast<std::size_t>((ny + 1) / 2) * 4u, -std::numeric_limits<float>::infinity());
+    l.top.assign(static_cast<std::size_t>(l.bw) * static_cast<std::size_t>((ny + b - 1) / b) * static_cast<std::size_t>(b * b),
+                 -std::numeric_limits<float>::infinity());
     return l;
   };
-  Level l0 = make(nx_, ny_, cell_);
+  Level l0 = make(nx_, ny_, cell_, 2);
   for (const auto& p : points) {
     const int i = std::clamp(static_cast<int>(std::floor((p.x() - x0_) / cell_)), 0, nx_ - 1);
     const int j = std::clamp(static_cast<int>(std::floor((p.y() - y0_) / cell_)), 0, ny_ - 1);
-    float& t = l0.top[Level::index(i, j, l0.bw)];
+    float& t = l0.top[l0.index(i, j)];
     t = std::max(t, p.z());
   }
   levels_.push_back(std::move(l0));
   while (levels_.back().nx > 1 || levels_.back().ny > 1) {
     const Level& f = levels_.back();
-    Level c = make((f.nx + 1) / 2, (f.ny + 1) / 2, f.span * 2.0);
+    Level c = make((f.nx + 1) / 2, (f.ny + 1) / 2, f.span * 2.0, 1);
     for (int j = 0; j < c.ny; ++j)
-      for (int i = 0; i < c.nx; ++i) {
-        const float* k = f.block(i, j);
-        c.top[Level::index(i, j, c.bw)] = std::max(std::max(k[0], k[1]), std::max(k[2], k[3]));
-      }
+      for (int i = 0; i < c.nx; ++i)
+        c.top[c.index(i, j)] = std::max(std::max(f.at(2 * i, 2 * j), f.at(2 * i + 1, 2 * j)),
+                                        std::max(f.at(2 * i, 2 * j + 1), f.at(2 * i + 1, 2 * j + 1)));
     levels_.push_back(std::move(c));
   }
   // 16 cells (2 S at the default cell of S / 8): most queries the planner makes are answered there.
@@ -172,10 +175,19 @@ double HeightField::columnDistance(const Vec3& p, double cap, double reject_belo
 }
 
 bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const {
-  // The node's own bound is < best2 (checked by the caller). Its children are one block of the
-  // level below, padded with empty (-inf) nodes: their bound is infinite, no range checks.
+  // The node's own bound is < best2 (checked by the caller). Level 2 skips level 1: its 16 leaves
+  // are one 4 x 4 block of level 0, and only the nearest one matters. (Skipping level 3 the same
+  // way from level 4 measured no faster.)
+  if (level == 2) {
+    double d2[16];
+    grandchildBounds(0, i, j, p, d2);
+    double m = d2[0];
+    for (int k = 1; k < 16; ++k) m = std::min(m, d2[k]);
+    if (m >= best2) return false;
+    best2 = m;
+    return best2 < reject2;
+  }
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
-  const float* top = C.block(i, j);
   const double h = C.span, px = p.x(), py = p.y(), pz = p.z();
   double dx[2], dy[2];
   for (int k = 0; k < 2; ++k) {
@@ -184,6 +196,14 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
     const double gy = std::max(std::max(ylo - py, 0.0), py - (ylo + h));
     dx[k] = gx * gx;
     dy[k] = gy * gy;
+  }
+  // The children: one 2 x 2 block of the level below, or four reads from level 0's 4 x 4 blocks
+  // (a level-1 root or local level); empty nodes have an infinite bound.
+  float top[4];
+  if (C.shift == 2) {
+    for (int k = 0; k < 4; ++k) top[k] = C.at(2 * i + (k & 1), 2 * j + (k >> 1));
+  } else {
+    std::copy_n(C.block(i, j), 4, top);
   }
   double d2[4];
   for (int k = 0; k < 4; ++k) {
@@ -208,6 +228,27 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
     if (searchColumns(level - 1, 2 * i + (c & 1), 2 * j + (c >> 1), p, reject2, best2)) return true;
   }
   return false;
+}
+
+void HeightField::grandchildBounds(int level, int i, int j, const Vec3& p, double* d2) const {
+  // Branch-free over the 4 x 4 block (i, j) of `level`: cheaper than ordering and pruning four
+  // nodes of four, and the same answers, since a node's bound never exceeds its children's.
+  const Level& L = levels_[static_cast<std::size_t>(level)];
+  const float* top = L.block(i, j);
+  const double h = L.span, px = p.x(), py = p.y(), pz = p.z();
+  double dx[4], dy[4];
+  for (int k = 0; k < 4; ++k) {
+    const double xlo = L.x0 + (4 * i + k) * h, ylo = L.y0 + (4 * j + k) * h;
+    const double gx = std::max(std::max(xlo - px, 0.0), px - (xlo + h));
+    const double gy = std::max(std::max(ylo - py, 0.0), py - (ylo + h));
+    dx[k] = gx * gx;
+    dy[k] = gy * gy;
+  }
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const double dz = std::max(0.0, pz - double(top[4 * r + c]));
+      d2[4 * r + c] = dx[c] + dy[r] + dz * dz;
+    }
 }
 
 }  // namespace torrt

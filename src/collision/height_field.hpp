@@ -50,16 +50,22 @@ class HeightField {
  private:
   struct Level {
     int nx = 0, ny = 0;
-    int bw = 0;              // blocks per row: (nx + 1) / 2
-    std::vector<float> top;  // max z in the node, -inf when empty; 2 x 2 blocks of 4 consecutive floats
+    int shift = 1;           // stored in blocks of 2^shift x 2^shift nodes (row-major inside a block)
+    int bw = 0;              // blocks per row
+    std::vector<float> top;  // max z in the node, -inf when empty (also the padding to whole blocks)
     double x0 = 0, y0 = 0, span = 1;  // node (i, j) covers [x0 + i span, x0 + (i+1) span) x ...
-    static std::size_t index(int i, int j, int bw) {
-      return (static_cast<std::size_t>(j >> 1) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i >> 1)) * 4u +
-             static_cast<std::size_t>(((j & 1) << 1) | (i & 1));
+    std::size_t index(int i, int j) const {
+      const int m = (1 << shift) - 1;
+      return ((static_cast<std::size_t>(j >> shift) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i >> shift))
+              << (2 * shift)) |
+             static_cast<std::size_t>(((j & m) << shift) | (i & m));
     }
-    float at(int i, int j) const { return top[index(i, j, bw)]; }
-    /// The four children (2i + (k & 1), 2j + (k >> 1)) of node (i, j) of the level above.
-    const float* block(int i, int j) const { return top.data() + (static_cast<std::size_t>(j) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i)) * 4u; }
+    float at(int i, int j) const { return top[index(i, j)]; }
+    /// Block (i, j): with shift 1 the four children (2i + (k & 1), 2j + (k >> 1)) of node (i, j)
+    /// of the level above; with shift 2 the 4 x 4 grandchildren, row by row.
+    const float* block(int i, int j) const {
+      return top.data() + ((static_cast<std::size_t>(j) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i)) << (2 * shift));
+    }
     /// Squared horizontal distance from (px, py) to node (i, j)'s rectangle.
     double gap2(int i, int j, double px, double py) const {
       const double xlo = x0 + i * span, ylo = y0 + j * span;
@@ -78,6 +84,8 @@ class HeightField {
   void search(int level, int i, int j, double px, double py, double pz, double& best) const;
   /// True once a leaf closer than sqrt(reject2) is found.
   bool searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const;
+  /// Squared bounds of the 16 nodes of the 4 x 4 block (i, j) of `level` (stored so), row by row.
+  void grandchildBounds(int level, int i, int j, const Vec3& p, double* d2) const;
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 0, ny_ = 0;
   int local_level_ = 0;  // columnDistance starts on this level around p

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace torrt;
 
 namespace {
@@ -107,6 +109,35 @@ TEST(Collision, Full3dMatchesOracleExactly) { checkAgainstOracle(randomCloud(1, 
 TEST(Collision, AirborneIsACertifiedLowerBound) {
   // The surface grid cell is S/8: the bound is at most a cell diagonal below the exact value.
   checkAgainstOracle(randomCloud(2, 150), MapKind::Airborne, 1.0, 12, 400, 300, 1.0 / 8 * std::sqrt(2.0) + 1e-4);
+}
+
+TEST(Collision, AirborneBoundHoldsOnSmallAndOddGrids) {
+  // Surface grids of 1 to ~60 cells a side, none a multiple of the pyramid's 4 x 4 leaf blocks:
+  // the padding and the shallow pyramids must give the same certified bound as a large map.
+  const double s = 1.5, cell = s / 8, max_gap = cell * std::sqrt(2.0) + 1e-6;
+  std::uint64_t seed = 100;
+  for (const double wx : {0.0, 0.3, 1.1, 2.9, 7.3, 11.0})
+    for (const double wy : {0.0, 0.7, 5.2}) {
+      Rng rng(++seed);
+      std::vector<Vec3f> pts;
+      for (int i = 0; i < 60; ++i)
+        pts.emplace_back(float(rng.uniform(0, wx)), float(rng.uniform(0, wy)), float(rng.uniform(0, 4)));
+      auto map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "small");
+      CheckerOptions o;
+      o.safe_distance_m = s;
+      o.cspace = Aabb(Vec3(-6, -6, -1), Vec3(wx + 6, wy + 6, 10));
+      auto cc = makeKdTreeChecker(map, o);
+      for (int k = 0; k < 300; ++k) {
+        const Vec3 p = uniformIn(rng, o.cspace);
+        const double c = cc->clearance(p);
+        const double exact = test::bruteClearance(map->points(), MapKind::Airborne, p);
+        ASSERT_LE(c, exact + 1e-9) << wx << " x " << wy << " at " << formatVec(p);
+        if (c == 0.0)
+          ASSERT_LT(exact, s + max_gap) << wx << " x " << wy << " at " << formatVec(p);
+        else
+          ASSERT_GE(c, exact - max_gap) << wx << " x " << wy << " at " << formatVec(p);
+      }
+    }
 }
 
 TEST(Collision, UnderARoofIsSolidOnAirborneMaps) {
