@@ -91,38 +91,29 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   }
   const Vec3 u = d / len;
   // A free point with clearance c certifies the ball of radius c - S around it (the distance to
-  // the obstacle set is 1-Lipschitz). March from both ends until the certified intervals meet.
-  // Where a side's margin c - S shrinks, the march would crawl toward the point where the bound
-  // reaches S and only give up at the minimum advance (Uncertified, ~8 queries later); instead
-  // the side extrapolates the shrinking margin linearly and probes once just past the predicted
-  // crossing: a probe closer than S ends the check there (that point is not certified either),
-  // a free probe is ignored. Probes only ever turn a check blocked earlier, so `free` still
-  // certifies the whole segment.
-  double t[2] = {0.0, len};  // query positions, from a (side 0) and from b (side 1)
-  double c[2] = {ca, cb};
-  bool probed[2] = {false, false};
-  auto margin = [&](int k) { return c[k] - s; };
-  int k = 0;
-  while (t[0] + margin(0) < t[1] - margin(1)) {
-    const double sign = k == 0 ? 1.0 : -1.0;
-    const double adv = margin(k);
-    if (adv < min_advance_m_) return blocked(a + u * t[k], c[k]);
-    t[k] += sign * adv;
-    c[k] = query(a + u * t[k]);
-    if (c[k] < s) return blocked(a + u * t[k], c[k]);
-    const double e = margin(k);
-    if (!probed[k] && e < 0.9 * adv) {
-      // The margin fell by adv - e over a distance adv: it reaches 0 about e * adv / (adv - e)
-      // further on; probe e beyond that, if still inside the uncertified gap.
-      const double tp = t[k] + sign * (e * adv / (adv - e) + e);
-      if ((tp - (t[0] + margin(0))) * (t[1] - margin(1) - tp) > 0.0) {
-        probed[k] = true;
-        const Vec3 pp = a + u * tp;
-        const double cp = query(pp);
-        if (cp < s) return blocked(pp, cp);
-      }
-    }
-    k = 1 - k;
+  // the obstacle set is 1-Lipschitz). The two ends certify a prefix and a suffix; each query then
+  // goes to the middle of an uncertified gap: its ball either covers the gap or leaves two
+  // shorter ones. A query closer than S ends the check there, as does a ball thinner than the
+  // minimum advance (Uncertified). The middle, not the gap's edge, because a ball there covers
+  // its whole diameter, and because a stretch that dips below S is hit after a few halvings
+  // instead of approached by ever shorter steps.
+  struct Gap {
+    double lo, hi;
+  };
+  Gap stack[64];
+  int n = 0;
+  if (ca - s + (cb - s) < len) stack[n++] = {ca - s, len - (cb - s)};
+  while (n > 0) {
+    const Gap g = stack[--n];
+    const double mid = 0.5 * (g.lo + g.hi);
+    const Vec3 pm = a + u * mid;
+    const double c = query(pm);
+    if (c < s) return blocked(pm, c);
+    const double rad = c - s;
+    if (rad >= 0.5 * (g.hi - g.lo)) continue;
+    if (rad < min_advance_m_ || n + 2 > 64) return blocked(pm, c);
+    stack[n++] = {mid + rad, g.hi};
+    stack[n++] = {g.lo, mid - rad};
   }
   r.free = true;
   return r;

@@ -191,10 +191,10 @@ TEST(Collision, StepsByClearanceNotFixedSpacing) {
   EXPECT_LE(sc.queries, 4u);
 }
 
-TEST(Collision, GrazingSegmentProbesPastTheCrossing) {
-  // A segment passing 1.5 m from a pole (S = 3): the march from each end crawls toward the point
-  // where the clearance reaches S; the probe past the extrapolated crossing finds the blocked
-  // stretch instead of giving up there as Uncertified after many shrinking steps.
+TEST(Collision, GrazingSegmentEndsBlockedNotUncertified) {
+  // A segment passing 1.5 m from a pole (S = 3). Marching from the ends by c - S would crawl
+  // toward the points where the clearance reaches S and give up there as Uncertified after many
+  // shrinking steps; querying the middle of the uncertified gap finds the blocked stretch.
   std::vector<Vec3f> pts;
   for (float z = 0; z <= 40; z += 0.25f) pts.emplace_back(30.0f, 30.0f, z);
   auto map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "pole");
@@ -208,7 +208,7 @@ TEST(Collision, GrazingSegmentProbesPastTheCrossing) {
   EXPECT_EQ(sc.reason, PointStatus::TooClose) << toString(sc.reason);
   EXPECT_LT(test::bruteClearance(map->points(), MapKind::Full3d, sc.blocked_at), 3.0);
   EXPECT_LE(sc.queries, 4u);
-  // Passing at 3.5 m the same segment is free: a probe never blocks a certifiable segment here.
+  // Passing at 3.5 m the same segment is free.
   EXPECT_TRUE(cc->checkSegment(Vec3(0, 33.5, 20), Vec3(60, 33.5, 20)).free);
 }
 
