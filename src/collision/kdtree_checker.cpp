@@ -35,7 +35,7 @@ class KdTreeChecker final : public CollisionChecker {
     // and so is one under the surely-within height of its surface cell (airborne); 0 is then a
     // valid lower bound and no search is made (the latter catches 70 % of the pyramid's early
     // outs on AHN3 at one lookup each: -13 % planning time there).
-    if (occupied(p) || (airborne() && heights_->surelyWithin(p))) return 0.0;
+    if (surelyBlocked(p)) return 0.0;
     // Airborne: the obstacle set is the union of the columns, and the surface pyramid bounds the
     // distance to it directly (within a cell diagonal), several times faster than the kd-tree;
     // it answers 0 as soon as the distance is surely below S.
@@ -101,7 +101,8 @@ class KdTreeChecker final : public CollisionChecker {
 
  public:
   bool belowSurface(const Vec3& p) const override { return airborne() && heights_->below(p); }
-  bool surelyBlocked(const Vec3& p) const override { return occupied(p) || (airborne() && heights_->surelyWithin(p)); }
+  // The surface lookup first: a 2D grid, smaller and more often true than the voxels.
+  bool surelyBlocked(const Vec3& p) const override { return (airborne() && heights_->surelyWithin(p)) || occupied(p); }
 
  private:
   MapPtr map_;
