@@ -72,16 +72,6 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
     r.min_clearance_m = std::min(r.min_clearance_m, c);
     return c;
   };
-  const Vec3 d = b - a;
-  const double len = d.norm();
-  if (clearance_a >= s + len) {
-    // a's ball covers the whole segment: no query; b's clearance is at least clearance_a - len
-    // (1-Lipschitz), a valid lower bound to pass on.
-    r.free = true;
-    r.end_clearance_m = clearance_a - len;
-    r.min_clearance_m = r.end_clearance_m;
-    return r;
-  }
   // Cheap rejection first: the far end is where a new edge most often hits.
   const double cb = query(b);
   r.end_clearance_m = cb;
@@ -93,6 +83,8 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   } else {
     r.min_clearance_m = std::min(r.min_clearance_m, ca);
   }
+  const Vec3 d = b - a;
+  const double len = d.norm();
   if (len == 0.0) {
     r.free = true;
     return r;

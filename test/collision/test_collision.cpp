@@ -189,16 +189,6 @@ TEST(Collision, StepsByClearanceNotFixedSpacing) {
   const SegmentCheck sc = cc->checkSegment(Vec3(0, 0, 150), Vec3(60, 60, 150));
   EXPECT_TRUE(sc.free);
   EXPECT_LE(sc.queries, 4u);
-  // A known clearance at a whose ball covers the segment certifies it without a query, and b's
-  // clearance passed on is a lower bound.
-  const Vec3 a(30, 30, 150), b(36, 30, 142);
-  const double ca = cc->clearance(a);
-  ASSERT_GT(ca, 3.0 + (b - a).norm());
-  const SegmentCheck known = cc->checkSegment(a, ca, b);
-  EXPECT_TRUE(known.free);
-  EXPECT_EQ(known.queries, 0u);
-  EXPECT_LE(known.end_clearance_m, test::bruteClearance(map->points(), MapKind::Airborne, b));
-  EXPECT_GE(known.end_clearance_m, 3.0);
 }
 
 TEST(Collision, GrazingSegmentEndsBlockedNotUncertified) {
