@@ -83,7 +83,15 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   } else {
     r.min_clearance_m = std::min(r.min_clearance_m, ca);
   }
-  const Vec3 d = b - a;
+  // From here on the segment is walked from its lexicographically smaller end, so that [a, b]
+  // and [b, a] make the very same queries: a path re-checked edge by edge, in either direction
+  // and without the stored clearances (which are the same clearance() values), gets the same
+  // answer as the planner did.
+  const bool flip = std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3);
+  const Vec3& lo = flip ? b : a;
+  const Vec3& hi = flip ? a : b;
+  const double c_lo = flip ? cb : ca, c_hi = flip ? ca : cb;
+  const Vec3 d = hi - lo;
   const double len = d.norm();
   if (len == 0.0) {
     r.free = true;
@@ -102,11 +110,11 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   };
   Gap stack[64];
   int n = 0;
-  if (ca - s + (cb - s) < len) stack[n++] = {ca - s, len - (cb - s)};
+  if (c_lo - s + (c_hi - s) < len) stack[n++] = {c_lo - s, len - (c_hi - s)};
   while (n > 0) {
     const Gap g = stack[--n];
     const double mid = 0.5 * (g.lo + g.hi);
-    const Vec3 pm = a + u * mid;
+    const Vec3 pm = lo + u * mid;
     const double c = query(pm);
     if (c < s) return blocked(pm, c);
     const double rad = c - s;

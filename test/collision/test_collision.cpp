@@ -82,6 +82,13 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
     Vec3 e = a + d;
     if (!b.contains(e)) continue;
     const SegmentCheck sc = cc->checkSegment(a, e);
+    // The same queries whichever way round, and with a's clearance passed in.
+    const SegmentCheck rev = cc->checkSegment(e, a);
+    ASSERT_EQ(rev.free, sc.free) << formatVec(a) << " -> " << formatVec(e);
+    if (sc.free) {
+      ASSERT_EQ(rev.queries, sc.queries);
+    }
+    ASSERT_EQ(cc->checkSegment(a, cc->clearance(a), e).free, sc.free);
     const double truth = test::bruteMinClearance(map->points(), kind, {a, e}, 0.02, s + 1.0);
     if (sc.free) {
       ++free_count;

@@ -27,6 +27,12 @@ void expectSafe(const MapPtr& map, const CollisionChecker& cc, const PlanResult&
   const double brute = test::bruteMinClearance(map->points(), cc.mapKind(), r.path, 0.1, cc.safeDistance() + 1.0);
   EXPECT_GE(brute, cc.safeDistance() - 1e-6) << "path comes too close to the map (brute force)";
   EXPECT_NEAR(r.length_m, pathLength(r.path), 1e-9);
+  // torrt_plan and torrt_bench re-certify every edge from scratch, in path order: a planner
+  // edge (checked from the tree's side, with stored clearances) must pass that check too.
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+    EXPECT_TRUE(cc.checkSegment(r.path[i], r.path[i + 1]).free) << "edge " << i << " fails re-certification";
+    EXPECT_TRUE(cc.checkSegment(r.path[i + 1], r.path[i]).free) << "edge " << i << " fails reversed";
+  }
 }
 
 }  // namespace
@@ -209,7 +215,8 @@ void realMapRegression(const char* file) {
   ao.safe_distance_m = 3.0;
   const MapAnalysis an = analyzeMap(*map, ao);
   ASSERT_TRUE(an.ok) << an.failure;
-  for (const bool low : {false, true}) {
+  for (const bool low : {false, true})
+  for (const bool bi : {false, true}) {
     CheckerOptions co;
     co.safe_distance_m = 3.0;
     co.cspace = an.cspace;
@@ -225,8 +232,9 @@ void realMapRegression(const char* file) {
       o.seed = static_cast<std::uint64_t>(++i);
       o.max_time_s = 300;  // bounded by iterations, not by the (loaded) machine's speed
       o.max_iterations = 300000;
+      o.bidirectional = bi;
       const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
-      SCOPED_TRACE(std::string(file) + (low ? " low" : " open") + " query " + std::to_string(i));
+      SCOPED_TRACE(std::string(file) + (low ? " low" : " open") + (bi ? " bidirectional" : "") + " query " + std::to_string(i));
       expectSafe(map, *cc, r, q.start, q.goal);
       for (const auto& p : r.path) EXPECT_FALSE(cc->belowSurface(p));
     }
