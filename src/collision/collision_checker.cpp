@@ -105,12 +105,15 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   // minimum advance (Uncertified). The middle, not the gap's edge, because a ball there covers
   // its whole diameter, and because a stretch that dips below S is hit after a few halvings
   // instead of approached by ever shorter steps.
+  // Of the two halves a query leaves, the one beside the smaller clearance goes first: that is
+  // where a blocked segment is found soonest (a free one makes the same queries in any order).
   struct Gap {
-    double lo, hi;
+    double lo, hi;    // along the segment
+    double c_lo, c_hi;  // clearance at the centres of the balls that bound it
   };
   Gap stack[64];
   int n = 0;
-  if (c_lo - s + (c_hi - s) < len) stack[n++] = {c_lo - s, len - (c_hi - s)};
+  if (c_lo - s + (c_hi - s) < len) stack[n++] = {c_lo - s, len - (c_hi - s), c_lo, c_hi};
   while (n > 0) {
     const Gap g = stack[--n];
     const double mid = 0.5 * (g.lo + g.hi);
@@ -120,8 +123,14 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
     const double rad = c - s;
     if (rad >= 0.5 * (g.hi - g.lo)) continue;
     if (rad < min_advance_m_ || n + 2 > 64) return blocked(pm, c);
-    stack[n++] = {mid + rad, g.hi};
-    stack[n++] = {g.lo, mid - rad};
+    const Gap left{g.lo, mid - rad, g.c_lo, c}, right{mid + rad, g.hi, c, g.c_hi};
+    if (g.c_lo <= g.c_hi) {
+      stack[n++] = right;
+      stack[n++] = left;
+    } else {
+      stack[n++] = left;
+      stack[n++] = right;
+    }
   }
   r.free = true;
   return r;
