@@ -42,6 +42,7 @@ std::vector<FlagSpec> flags() {
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
       {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
       {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
+      {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 1, or 50 with --bidirectional)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
       {"max-speed", "V", "trajectory speed limit |v| [m/s] (default 5)"},
       {"max-accel", "A", "trajectory acceleration limit |a| [m/s^2] (default 3)"},
@@ -117,6 +118,9 @@ int run(int argc, char** argv) {
     const std::uint64_t tries = args.u64("free-space-tries", static_cast<std::uint64_t>(ropt.free_space_tries));
     if (tries > 1000) throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
     ropt.free_space_tries = static_cast<int>(tries);
+    const std::uint64_t steps = args.u64("random-steps", 0);
+    if (steps > 100000) throw UsageError("--random-steps: '" + args.str("random-steps") + "' must be in [0, 100000]");
+    ropt.random_steps = static_cast<int>(steps);
   }
   ropt.step_size_m = aopt.step_size_m.value_or(1.0);
   ropt.validate();
@@ -283,6 +287,7 @@ int run(int argc, char** argv) {
   params.set("bidirectional", ropt.bidirectional);
   params.set("greedy_steps", ropt.greedy_steps);
   params.set("free_space_tries", ropt.free_space_tries);
+  params.set("random_steps", ropt.randomSteps());
   params.set("ceiling_m", aopt.ceiling_m ? Json(*aopt.ceiling_m) : Json());
   params.set("min_density_ptsm2", aopt.min_density_ptsm2);
   params.set("cleaning", Json::object()

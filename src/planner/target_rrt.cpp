@@ -57,6 +57,7 @@ void RrtOptions::validate() const {
   if (!std::isfinite(max_time_s) || !(max_time_s > 0.0)) bad("max_time_s", max_time_s, "must be > 0");
   if (max_iterations == 0) bad("max_iterations", 0, "must be > 0");
   if (greedy_steps < 1) bad("greedy_steps", greedy_steps, "must be >= 1");
+  if (random_steps < 0) bad("random_steps", random_steps, "must be >= 0 (0 = auto)");
   if (free_space_tries < 0 || free_space_tries > 1000) bad("free_space_tries", free_space_tries, "must be in [0, 1000]");
 }
 
@@ -108,6 +109,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   from_goal.add({goal, -1, cc.clearance(goal)});
   res.collision_queries += 2;
   const double step = options_.step_size_m;
+  const int random_steps = options_.randomSteps();
   auto treeSize = [&] { return from_start.nodes.size() + (options_.bidirectional ? from_goal.nodes.size() : 0); };
   // The exact final connection between a node of `t` and a point p of known clearance.
   auto connects = [&](const Tree& t, int i, const Vec3& p) {
@@ -191,10 +193,10 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
         p.push_back(goal);
         return solvedWith(std::move(p));
       }
-      // STEER one StepSize toward the sample; toward the target keep stepping while the way is
-      // free (the target-oriented greedy extension).
+      // STEER one StepSize toward the sample (random_steps, 1 by default here); toward the target
+      // keep stepping while the way is free (the target-oriented greedy extension).
       bool reached = false;
-      const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : 1, reached);
+      const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : random_steps, reached);
       // FLAG: within one StepSize of the target, then the exact final connection.
       if (last >= 0 && (a->nodes[static_cast<std::size_t>(last)].p - goal).norm() < step && connects(*a, last, goal)) {
         Path p = a->branch(last);
@@ -203,9 +205,10 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
       }
       continue;
     }
-    // Bidirectional: extend one tree, then pull the other greedily toward the new node.
+    // Bidirectional: extend one tree (greedily by default: random_steps), then pull the other
+    // greedily toward its newest node.
     bool reached = false;
-    const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : 1, reached);
+    const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : random_steps, reached);
     if (last >= 0) {
       const Vec3 x_new = a->nodes[static_cast<std::size_t>(last)].p;
       const int nb = b->nearest(x_new);

@@ -135,6 +135,7 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
       {"--preset 1 --ceiling 1e9", 2, "--ceiling"},
       {"--preset 1 --ceiling -50", 5, "ceiling"},
       {"--preset 1 --seed -1", 2, "--seed"},
+      {"--preset 1 --random-steps 1e9", 2, "--random-steps"},
   };
   for (const auto& c : cases) {
     const CliRun r = plan(c.args + " --out '" + out + "'");

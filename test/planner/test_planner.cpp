@@ -75,6 +75,33 @@ TEST(Planner, BidirectionalSolvesAndIsSafe) {
   }
 }
 
+TEST(Planner, RandomStepsChangeTheTreeNotTheSafety) {
+  // The extension toward a random sample: one StepSize (the paper's STEER) or greedy (CONNECT),
+  // with one tree or two; auto picks 1 and greedy_steps.
+  RrtOptions d;
+  EXPECT_EQ(d.randomSteps(), 1);
+  d.bidirectional = true;
+  EXPECT_EQ(d.randomSteps(), d.greedy_steps);
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    for (bool bi : {false, true})
+      for (int steps : {1, 50}) {
+        std::size_t iterations = 0;
+        for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+          RrtOptions o;
+          o.max_time_s = 300;  // outcomes must not depend on machine load
+          o.bidirectional = bi;
+          o.random_steps = steps;
+          o.seed = seed;
+          const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+          expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
+          iterations += r.iterations;
+        }
+        EXPECT_GT(iterations, 0u);
+      }
+  }
+}
+
 TEST(Planner, PlainUniformSamplingStillSolvesAndIsSafe) {
   // free_space_tries = 0: every random sample uniform in the box, as in the paper.
   auto cc = campusChecker();
@@ -185,6 +212,9 @@ TEST(Planner, BadOptionsThrow) {
   EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
   o = RrtOptions{};
   o.step_size_m = 0;
+  EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
+  o = RrtOptions{};
+  o.random_steps = -1;
   EXPECT_THROW(TargetRrt(cc, o), InvalidArgument);
   o = RrtOptions{};
   o.free_space_tries = -1;

@@ -10,12 +10,17 @@ struct RrtOptions {
   double goal_bias = 0.1;               ///< p_g: probability that the sample is the target itself
   bool direct_connect = true;           ///< when the target is sampled, try the whole way to it if free
   int greedy_steps = 50;                ///< toward the target, up to this many StepSizes per iteration (1 = classic)
+  /// Toward a random sample, up to this many StepSizes per iteration while each edge is free.
+  /// 0 = auto: 1 with one tree (the paper's STEER), greedy_steps when bidirectional (RRT-Connect's
+  /// CONNECT on both trees, 20-27 % faster than one step there; docs/planner.md).
+  int random_steps = 0;
   int free_space_tries = 10;            ///< redraw a random sample the checker surely calls closer than S, up to this many times (0 = uniform in the box)
   bool bidirectional = false;           ///< also grow a tree from the target and connect the two (RRT-Connect style)
   std::size_t max_iterations = 1000000; ///< iteration budget
   double max_time_s = 5.0;              ///< wall-time budget [s]
   std::uint64_t seed = 1;               ///< RNG seed (the planner owns its RNG)
   void validate() const;                ///< throws InvalidArgument naming the bad field
+  int randomSteps() const { return random_steps > 0 ? random_steps : (bidirectional ? greedy_steps : 1); }
 };
 
 class TargetRrt final : public Planner {
