@@ -42,7 +42,7 @@ std::vector<FlagSpec> flags() {
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
       {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
       {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
-      {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 1, or 50 with --bidirectional)"},
+      {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 50 with --bidirectional on an airborne map, else 1)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
       {"max-speed", "V", "trajectory speed limit |v| [m/s] (default 5)"},
       {"max-accel", "A", "trajectory acceleration limit |a| [m/s^2] (default 3)"},
@@ -287,7 +287,7 @@ int run(int argc, char** argv) {
   params.set("bidirectional", ropt.bidirectional);
   params.set("greedy_steps", ropt.greedy_steps);
   params.set("free_space_tries", ropt.free_space_tries);
-  params.set("random_steps", ropt.randomSteps());
+  params.set("random_steps", ropt.randomSteps(checker->mapKind()));
   params.set("ceiling_m", aopt.ceiling_m ? Json(*aopt.ceiling_m) : Json());
   params.set("min_density_ptsm2", aopt.min_density_ptsm2);
   params.set("cleaning", Json::object()

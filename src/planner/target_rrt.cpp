@@ -109,7 +109,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   from_goal.add({goal, -1, cc.clearance(goal)});
   res.collision_queries += 2;
   const double step = options_.step_size_m;
-  const int random_steps = options_.randomSteps();
+  const int random_steps = options_.randomSteps(cc.mapKind());
   auto treeSize = [&] { return from_start.nodes.size() + (options_.bidirectional ? from_goal.nodes.size() : 0); };
   // The exact final connection between a node of `t` and a point p of known clearance.
   auto connects = [&](const Tree& t, int i, const Vec3& p) {

@@ -79,9 +79,10 @@ TEST(Planner, RandomStepsChangeTheTreeNotTheSafety) {
   // The extension toward a random sample: one StepSize (the paper's STEER) or greedy (CONNECT),
   // with one tree or two; auto picks 1 and greedy_steps.
   RrtOptions d;
-  EXPECT_EQ(d.randomSteps(), 1);
+  EXPECT_EQ(d.randomSteps(MapKind::Airborne), 1);
   d.bidirectional = true;
-  EXPECT_EQ(d.randomSteps(), d.greedy_steps);
+  EXPECT_EQ(d.randomSteps(MapKind::Airborne), d.greedy_steps);
+  EXPECT_EQ(d.randomSteps(MapKind::Full3d), 1);
   auto cc = campusChecker();
   for (const auto& q : campusPresets()) {
     for (bool bi : {false, true})

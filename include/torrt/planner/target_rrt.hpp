@@ -11,8 +11,8 @@ struct RrtOptions {
   bool direct_connect = true;           ///< when the target is sampled, try the whole way to it if free
   int greedy_steps = 50;                ///< toward the target, up to this many StepSizes per iteration (1 = classic)
   /// Toward a random sample, up to this many StepSizes per iteration while each edge is free.
-  /// 0 = auto: 1 with one tree (the paper's STEER), greedy_steps when bidirectional (RRT-Connect's
-  /// CONNECT on both trees, 20-27 % faster than one step there; docs/planner.md).
+  /// 0 = auto: greedy_steps when bidirectional on an airborne map (RRT-Connect's CONNECT on both
+  /// trees, 20-27 % faster than one step there), else 1 (the paper's STEER; docs/planner.md).
   int random_steps = 0;
   int free_space_tries = 10;            ///< redraw a random sample the checker surely calls closer than S, up to this many times (0 = uniform in the box)
   bool bidirectional = false;           ///< also grow a tree from the target and connect the two (RRT-Connect style)
@@ -20,7 +20,10 @@ struct RrtOptions {
   double max_time_s = 5.0;              ///< wall-time budget [s]
   std::uint64_t seed = 1;               ///< RNG seed (the planner owns its RNG)
   void validate() const;                ///< throws InvalidArgument naming the bad field
-  int randomSteps() const { return random_steps > 0 ? random_steps : (bidirectional ? greedy_steps : 1); }
+  int randomSteps(MapKind kind) const {
+    if (random_steps > 0) return random_steps;
+    return bidirectional && kind == MapKind::Airborne ? greedy_steps : 1;
+  }
 };
 
 class TargetRrt final : public Planner {
