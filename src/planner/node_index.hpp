@@ -1,7 +1,8 @@
 #pragma once
 // Nearest-node search for a growing RRT tree: a balanced kd-tree over the nodes added so far,
-// rebuilt when the unindexed tail grows past 256 nodes and half of it, plus a linear scan of
-// that tail (so a tree of up to 256 nodes is only scanned).
+// rebuilt when the unindexed tail grows past 256 nodes and 4 sqrt(n), plus a linear scan of
+// that tail (so a tree of up to 256 nodes is only scanned; a 40k-node tree scans <= 800 per
+// query and is rebuilt ~50 times, instead of scanning up to 20k with a half-size tail).
 // Exact: the answer is the node a plain linear scan would pick, the lowest index on ties, so a
 // seed gives the same tree whichever way it is searched.
 #include "torrt/core/types.hpp"
@@ -22,7 +23,7 @@ class NodeIndex {
     ty_.push_back(pts_.back().c[1]);
     tz_.push_back(pts_.back().c[2]);
     const std::size_t tail = pts_.size() - indexed_;
-    if (tail > kMinTail && tail * 2 > indexed_) rebuild();
+    if (tail > kMinTail && tail * tail > 16 * indexed_) rebuild();
   }
 
   std::size_t size() const { return pts_.size(); }
