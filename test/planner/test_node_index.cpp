@@ -33,7 +33,7 @@ TEST(NodeIndex, MatchesALinearScanWhileGrowing) {
   torrt::detail::NodeIndex index;
   std::vector<Vec3> pts;
   int checked = 0;
-  for (int n = 0; n < 3000; ++n) {
+  for (int n = 0; n < 9000; ++n) {
     // A tree-like cloud: mostly near an earlier node, sometimes anywhere; some exact duplicates.
     Vec3 p(rng.uniform(0, 300), rng.uniform(0, 200), rng.uniform(0, 20));
     if (!pts.empty() && rng.uniform() < 0.7) {
@@ -43,6 +43,8 @@ TEST(NodeIndex, MatchesALinearScanWhileGrowing) {
     pts.push_back(p);
     index.add(p);
     ASSERT_EQ(index.size(), pts.size());
+    // Every size up to 3000; then every 10th, into the regime where rebuilds follow 4 sqrt(n).
+    if (n >= 3000 && n % 10 != 0) continue;
     for (int k = 0; k < 4; ++k) {
       Vec3 q(rng.uniform(-50, 350), rng.uniform(-50, 250), rng.uniform(-10, 30));
       if (k == 0) q = pts[static_cast<std::size_t>(rng.uniform(0, double(pts.size()) - 1e-9))];  // exactly on a node
@@ -50,7 +52,7 @@ TEST(NodeIndex, MatchesALinearScanWhileGrowing) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 12000);
+  EXPECT_EQ(checked, 12000 + 600 * 4);
 }
 
 TEST(NodeIndex, AllPointsEqualPicksTheFirst) {
