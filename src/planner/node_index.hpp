@@ -1,8 +1,11 @@
 #pragma once
-// Nearest-node search for a growing RRT tree: a balanced kd-tree over the nodes added so far,
-// rebuilt when the unindexed tail grows past 256 nodes and 4 sqrt(n), plus a linear scan of
-// that tail (so a tree of up to 256 nodes is only scanned; a 40k-node tree scans <= 800 per
-// query and is rebuilt ~50 times, instead of scanning up to 20k with a half-size tail).
+// Nearest-node search for a growing RRT tree: balanced kd-trees over the nodes added so far,
+// plus a vectorised linear scan of the last (up to 256) nodes. Every 256 nodes the scanned tail
+// becomes a tree, and trees of equal size merge (the logarithmic method): each node is rebuilt
+// into O(log n) trees in all, and a query searches O(log n) trees and at most 256 tail nodes.
+// (Up to 256 nodes the scan alone is faster than a tree; the first version, one tree rebuilt
+// when the tail reached half its size, scanned up to 20k nodes per query in a 40k-node tree,
+// and rebuilding it more often cost more than the scan.)
 // Exact: the answer is the node a plain linear scan would pick, the lowest index on ties, so a
 // seed gives the same tree whichever way it is searched.
 #include "torrt/core/types.hpp"
@@ -22,8 +25,7 @@ class NodeIndex {
     tx_.push_back(pts_.back().c[0]);
     ty_.push_back(pts_.back().c[1]);
     tz_.push_back(pts_.back().c[2]);
-    const std::size_t tail = pts_.size() - indexed_;
-    if (tail > kMinTail && tail * tail > 16 * indexed_) rebuild();
+    if (pts_.size() - indexed_ == kTail) addTree();
   }
 
   std::size_t size() const { return pts_.size(); }
@@ -32,7 +34,7 @@ class NodeIndex {
   int nearest(const Vec3& q) const {
     const P qp{static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
     Best best;
-    if (indexed_ > 0) search(0, indexed_, qp, best);
+    for (const Range& t : trees_) search(t.lo, t.hi, qp, best);
     scanTail(qp, best);
     return static_cast<int>(best.i);
   }
@@ -72,11 +74,10 @@ class NodeIndex {
     best.i = static_cast<std::uint32_t>(indexed_ + k);
   }
 
-  // Measured on the AHN3 and Toronto planning benchmarks: scanning up to 256 unindexed nodes
-  // (vectorised) beats searching a kd-tree over them (-12 % planning time against leaves of 8
-  // and a first rebuild at 32).
+  // The tail length: measured on the AHN3 and Toronto planning benchmarks, scanning up to 256
+  // nodes beats searching a tree over them (-12 % planning time against 32 and leaves of 8).
   static constexpr std::size_t kLeaf = 16;
-  static constexpr std::size_t kMinTail = 256;
+  static constexpr std::size_t kTail = 256;
 
   static float dist2(const P& a, const P& b) {
     const float dx = a.c[0] - b.c[0], dy = a.c[1] - b.c[1], dz = a.c[2] - b.c[2];
@@ -90,16 +91,27 @@ class NodeIndex {
     }
   }
 
-  // order_[lo, hi) is a subtree: its median order_[mid] splits on axis_[mid] (implicit layout).
-  void rebuild() {
+  // Each tree covers the consecutive nodes [lo, hi); order_[lo, hi) is a subtree whose median
+  // order_[mid] splits on axis_[mid] (implicit layout). Older trees are larger.
+  struct Range {
+    std::size_t lo, hi;
+  };
+  void addTree() {
+    trees_.push_back({indexed_, pts_.size()});
     indexed_ = pts_.size();
     tx_.clear();
     ty_.clear();
     tz_.clear();
+    while (trees_.size() >= 2 && trees_[trees_.size() - 2].hi - trees_[trees_.size() - 2].lo <= trees_.back().hi - trees_.back().lo) {
+      trees_[trees_.size() - 2].hi = trees_.back().hi;
+      trees_.pop_back();
+    }
+    const Range& t = trees_.back();
     order_.resize(indexed_);
-    axis_.assign(indexed_, 0);
-    for (std::size_t i = 0; i < indexed_; ++i) order_[i] = static_cast<std::uint32_t>(i);
-    build(0, indexed_);
+    axis_.resize(indexed_);
+    for (std::size_t i = t.lo; i < t.hi; ++i) order_[i] = static_cast<std::uint32_t>(i);
+    std::fill(axis_.begin() + static_cast<std::ptrdiff_t>(t.lo), axis_.end(), std::uint8_t{0});
+    build(t.lo, t.hi);
   }
   void build(std::size_t lo, std::size_t hi) {
     if (hi - lo <= kLeaf) return;
@@ -153,7 +165,8 @@ class NodeIndex {
   std::vector<P> pts_;
   std::vector<std::uint32_t> order_;
   std::vector<std::uint8_t> axis_;
-  std::size_t indexed_ = 0;
+  std::size_t indexed_ = 0;   // nodes [0, indexed_) are in trees_
+  std::vector<Range> trees_;
   std::vector<float> tx_, ty_, tz_;          // pts_[indexed_, size) again, for scanTail
   mutable std::vector<std::int32_t> bits_;  // scratch for scanTail
 };
