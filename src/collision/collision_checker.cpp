@@ -48,6 +48,10 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, const Vec3& b) const 
 }
 
 SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b) const {
+  return checkSegment(a, clearance_a, b, -1.0);
+}
+
+SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b, double clearance_b) const {
   segment_checks_.fetch_add(1, std::memory_order_relaxed);
   SegmentCheck r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -73,7 +77,12 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
     return c;
   };
   // Cheap rejection first: the far end is where a new edge most often hits.
-  const double cb = query(b);
+  double cb = clearance_b;
+  if (cb < 0.0) {
+    cb = query(b);
+  } else {
+    r.min_clearance_m = std::min(r.min_clearance_m, cb);
+  }
   r.end_clearance_m = cb;
   if (cb < s) return blocked(b, cb);
   double ca = clearance_a;

@@ -93,6 +93,10 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   struct Tree {
     std::vector<Node> nodes;
     detail::NodeIndex index;  // NEARESTNODE
+    // Toward the other tree's root (fixed) from a given node every check repeats exactly, so a
+    // node from which the direct connection failed, or whose first greedy step was blocked, is
+    // not tried again: the same answers, without their queries.
+    int direct_failed = -1, greedy_stuck = -1;
     void add(const Node& n) {
       nodes.push_back(n);
       index.add(n.p);
@@ -111,16 +115,18 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   const double step = options_.step_size_m;
   const int random_steps = options_.randomSteps(cc.mapKind());
   auto treeSize = [&] { return from_start.nodes.size() + (options_.bidirectional ? from_goal.nodes.size() : 0); };
-  // The exact final connection between a node of `t` and a point p of known clearance.
-  auto connects = [&](const Tree& t, int i, const Vec3& p) {
+  // The exact final connection between node i of `t` and p, a node (the target, or the other
+  // tree's newest) whose clearance is known.
+  auto connects = [&](const Tree& t, int i, const Node& p) {
     const Node& n = t.nodes[static_cast<std::size_t>(i)];
-    const SegmentCheck sc = cc.checkSegment(n.p, n.clearance, p);
+    const SegmentCheck sc = cc.checkSegment(n.p, n.clearance, p.p, p.clearance);
     res.collision_queries += sc.queries;
     return sc.free;
   };
   // STEER from node i of t toward x, one StepSize at a time, up to max_steps; returns the last
-  // node added (or -1). `reached` is set when x itself was added.
-  auto extend = [&](Tree& t, int i, const Vec3& x, int max_steps, bool& reached) {
+  // node added (or -1). `reached` is set when x itself was added. x_clearance: x's clearance if
+  // x is a node (the target, the other tree's newest), else negative.
+  auto extend = [&](Tree& t, int i, const Vec3& x, double x_clearance, int max_steps, bool& reached) {
     int last = -1;
     reached = false;
     for (int k = 0; k < max_steps; ++k) {
@@ -132,7 +138,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
         break;
       }
       const Vec3 x_new = dist > step ? Vec3(nn.p + dir * (step / dist)) : x;
-      const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new);
+      const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new, dist > step ? -1.0 : x_clearance);
       res.collision_queries += sc.queries;
       if (!sc.free) break;
       t.add({x_new, i, sc.end_clearance_m});
@@ -151,7 +157,8 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
   };
 
   // Algorithm 2, line 1: if the way to the target is free, take it.
-  if (connects(from_start, 0, goal)) return solvedWith({start, goal});
+  const Node goal_node = from_goal.nodes.front();
+  if (connects(from_start, 0, goal_node)) return solvedWith({start, goal});
 
   Rng rng(options_.seed);
   const Aabb& box = cc.cspace();
@@ -188,17 +195,23 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
     }
     const int nearest = a->nearest(x);
     if (!options_.bidirectional) {
-      if (to_target && options_.direct_connect && connects(*a, nearest, goal)) {
-        Path p = a->branch(nearest);
-        p.push_back(goal);
-        return solvedWith(std::move(p));
+      if (to_target && options_.direct_connect && nearest != a->direct_failed) {
+        if (connects(*a, nearest, goal_node)) {
+          Path p = a->branch(nearest);
+          p.push_back(goal);
+          return solvedWith(std::move(p));
+        }
+        a->direct_failed = nearest;
       }
+      if (to_target && nearest == a->greedy_stuck) continue;
       // STEER one StepSize toward the sample (random_steps, 1 by default here); toward the target
       // keep stepping while the way is free (the target-oriented greedy extension).
       bool reached = false;
-      const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : random_steps, reached);
+      const int last = extend(*a, nearest, x, to_target ? b->nodes.front().clearance : -1.0,
+                            to_target ? options_.greedy_steps : random_steps, reached);
+      if (to_target && last < 0) a->greedy_stuck = nearest;
       // FLAG: within one StepSize of the target, then the exact final connection.
-      if (last >= 0 && (a->nodes[static_cast<std::size_t>(last)].p - goal).norm() < step && connects(*a, last, goal)) {
+      if (last >= 0 && (a->nodes[static_cast<std::size_t>(last)].p - goal).norm() < step && connects(*a, last, goal_node)) {
         Path p = a->branch(last);
         p.push_back(goal);
         return solvedWith(std::move(p));
@@ -207,14 +220,20 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
     }
     // Bidirectional: extend one tree (greedily by default: random_steps), then pull the other
     // greedily toward its newest node.
+    if (to_target && nearest == a->greedy_stuck) {
+      std::swap(a, b);
+      continue;
+    }
     bool reached = false;
-    const int last = extend(*a, nearest, x, to_target ? options_.greedy_steps : random_steps, reached);
+    const int last = extend(*a, nearest, x, to_target ? b->nodes.front().clearance : -1.0,
+                            to_target ? options_.greedy_steps : random_steps, reached);
+    if (to_target && last < 0) a->greedy_stuck = nearest;
     if (last >= 0) {
       const Vec3 x_new = a->nodes[static_cast<std::size_t>(last)].p;
       const int nb = b->nearest(x_new);
-      const int last_b = extend(*b, nb, x_new, options_.greedy_steps, reached);
+      const int last_b = extend(*b, nb, x_new, a->nodes[static_cast<std::size_t>(last)].clearance, options_.greedy_steps, reached);
       const int tip = last_b >= 0 ? last_b : nb;
-      if (reached || ((b->nodes[static_cast<std::size_t>(tip)].p - x_new).norm() < step && connects(*b, tip, x_new))) {
+      if (reached || ((b->nodes[static_cast<std::size_t>(tip)].p - x_new).norm() < step && connects(*b, tip, a->nodes[static_cast<std::size_t>(last)]))) {
         // When reached, the tip *is* x_new (already certified): drop the duplicate.
         Path pa = a->branch(last), pb = b->branch(tip);
         if (reached) pb.pop_back();

@@ -90,7 +90,11 @@ class CollisionChecker {
   /// certifies a ball), so clearance >= S holds on the whole segment when it returns free.
   SegmentCheck checkSegment(const Vec3& a, const Vec3& b) const;
   /// The same, with a known clearance at a (e.g. stored with a tree node) to save a query.
+  /// It must be clearance(a) itself (so that the answer is the one a fresh check gives); a
+  /// negative value means unknown.
   SegmentCheck checkSegment(const Vec3& a, double clearance_a, const Vec3& b) const;
+  /// The same, with known clearances at both ends (each clearance() itself, or negative).
+  SegmentCheck checkSegment(const Vec3& a, double clearance_a, const Vec3& b, double clearance_b) const;
 
   QueryCounters counters() const;
   void resetCounters() const;
