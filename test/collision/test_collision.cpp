@@ -89,6 +89,11 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
       ASSERT_EQ(rev.queries, sc.queries);
     }
     ASSERT_EQ(cc->checkSegment(a, cc->clearance(a), e).free, sc.free);
+    const SegmentCheck known = cc->checkSegment(a, cc->clearance(a), e, cc->clearance(e));
+    ASSERT_EQ(known.free, sc.free);
+    if (sc.free) {
+      ASSERT_EQ(known.queries + 2, sc.queries);  // the two end queries saved
+    }
     const double truth = test::bruteMinClearance(map->points(), kind, {a, e}, 0.02, s + 1.0);
     if (sc.free) {
       ++free_count;
