@@ -188,15 +188,10 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
     return best2 < reject2;
   }
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
-  const double h = C.span, px = p.x(), py = p.y(), pz = p.z();
+  const double pz = p.z();
   double dx[2], dy[2];
-  for (int k = 0; k < 2; ++k) {
-    const double xlo = C.x0 + (2 * i + k) * h, ylo = C.y0 + (2 * j + k) * h;
-    const double gx = std::max(std::max(xlo - px, 0.0), px - (xlo + h));
-    const double gy = std::max(std::max(ylo - py, 0.0), py - (ylo + h));
-    dx[k] = gx * gx;
-    dy[k] = gy * gy;
-  }
+  gaps2(C.x0, C.span, 2 * i, 2, p.x(), dx);
+  gaps2(C.y0, C.span, 2 * j, 2, p.y(), dy);
   // The children: one 2 x 2 block of the level below, or four reads from level 0's 4 x 4 blocks
   // (a level-1 root or local level); empty nodes have an infinite bound.
   float top[4];
@@ -235,15 +230,10 @@ void HeightField::grandchildBounds(int level, int i, int j, const Vec3& p, doubl
   // nodes of four, and the same answers, since a node's bound never exceeds its children's.
   const Level& L = levels_[static_cast<std::size_t>(level)];
   const float* top = L.block(i, j);
-  const double h = L.span, px = p.x(), py = p.y(), pz = p.z();
+  const double pz = p.z();
   double dx[4], dy[4];
-  for (int k = 0; k < 4; ++k) {
-    const double xlo = L.x0 + (4 * i + k) * h, ylo = L.y0 + (4 * j + k) * h;
-    const double gx = std::max(std::max(xlo - px, 0.0), px - (xlo + h));
-    const double gy = std::max(std::max(ylo - py, 0.0), py - (ylo + h));
-    dx[k] = gx * gx;
-    dy[k] = gy * gy;
-  }
+  gaps2(L.x0, L.span, 4 * i, 4, p.x(), dx);
+  gaps2(L.y0, L.span, 4 * j, 4, p.y(), dy);
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) {
       const double dz = std::max(0.0, pz - double(top[4 * r + c]));

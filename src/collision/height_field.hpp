@@ -68,12 +68,21 @@ class HeightField {
     }
     /// Squared horizontal distance from (px, py) to node (i, j)'s rectangle.
     double gap2(int i, int j, double px, double py) const {
-      const double xlo = x0 + i * span, ylo = y0 + j * span;
-      const double dx = std::max(std::max(xlo - px, 0.0), px - (xlo + span));
-      const double dy = std::max(std::max(ylo - py, 0.0), py - (ylo + span));
-      return dx * dx + dy * dy;
+      double gx, gy;
+      gaps2(x0, span, i, 1, px, &gx);
+      gaps2(y0, span, j, 1, py, &gy);
+      return gx + gy;
     }
   };
+  /// Squared distances from coordinate v to the n consecutive intervals [o + c h, o + (c + 1) h),
+  /// c = first, first + 1, ... (0 inside), into out[0, n).
+  static void gaps2(double o, double h, int first, int n, double v, double* out) {
+    for (int k = 0; k < n; ++k) {
+      const double lo = o + (first + k) * h;
+      const double g = std::max(std::max(lo - v, 0.0), v - (lo + h));
+      out[k] = g * g;
+    }
+  }
   /// Squared lower bound from p to every column inside node (i, j) of L; infinite when empty.
   static double bound2(const Level& L, int i, int j, const Vec3& p) {
     const float top = L.at(i, j);
