@@ -51,7 +51,7 @@ class NodeIndex {
   // The unindexed tail, kept again as coordinate arrays: squared distances are >= 0, so their
   // float bit patterns order like the values, and an integer min reduction (which compilers
   // vectorise) finds the smallest; then the first index holding it. Its indices are all above
-  // the kd-tree's, so a tie keeps the kd-tree's answer.
+  // the trees', so a tie keeps the trees' answer.
   void scanTail(const P& q, Best& best) const {
     const std::size_t n = tx_.size();
     if (n == 0) return;
