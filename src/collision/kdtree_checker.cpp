@@ -53,8 +53,9 @@ class KdTreeChecker final : public CollisionChecker {
 
   bool occupied(const Vec3& p) const {
     if (occ_.empty()) return false;
-    // (A product, not a division: at a voxel face it may pick the neighbour, whose closed box
-    // also holds p; the 0.1 % margin of h covers the rounding.)
+    // (The same index as buildOccupancy() gives a point: a product by 1/h. A point and a query
+    // in one computed voxel lie in its closed box up to rounding, which the 0.1 % margin of h
+    // covers.)
     const double fx = (p.x() - occ_origin_.x()) * occ_inv_h_, fy = (p.y() - occ_origin_.y()) * occ_inv_h_,
                  fz = (p.z() - occ_origin_.z()) * occ_inv_h_;
     if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < occ_n_[0] && fy < occ_n_[1] && fz < occ_n_[2])) return false;
@@ -77,8 +78,9 @@ class KdTreeChecker final : public CollisionChecker {
     if (cells > 64e6) return;  // too fine for the map: go without the fast path
     occ_.assign(static_cast<std::size_t>(cells), 0);
     const std::size_t nx = static_cast<std::size_t>(occ_n_[0]), ny = static_cast<std::size_t>(occ_n_[1]);
-    auto cell = [&](float v, int a) {
-      return static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((v - occ_origin_[a]) / occ_h_)), 0, occ_n_[a] - 1));
+    auto cell = [&](float v, int a) {  // occupied()'s index, clamped into the grid
+      return static_cast<std::size_t>(
+          std::clamp(static_cast<int>(std::floor((double(v) - occ_origin_[a]) * occ_inv_h_)), 0, occ_n_[a] - 1));
     };
     if (opt_.map_kind == MapKind::Full3d) {
       for (const auto& q : map_->points()) occ_[(cell(q.z(), 2) * ny + cell(q.y(), 1)) * nx + cell(q.x(), 0)] = 1;
