@@ -61,7 +61,6 @@ void HeightField::prepareSurelyWithin(double s) {
   const Level& L = levels_.front();  // the finest: ~8 ms on AHN3 and 8 % fewer RRT iterations than level 1
   within_nx_ = L.nx;
   within_ny_ = L.ny;
-  within_span_ = L.span;
   within_inv_span_ = 1.0 / L.span;
   const std::size_t nx = static_cast<std::size_t>(L.nx);
   within_.assign(nx * static_cast<std::size_t>(L.ny), -std::numeric_limits<float>::infinity());
@@ -178,39 +177,19 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
   // The node's own bound is < best2 (checked by the caller). Level 2 skips level 1: its 16 leaves
   // are one 4 x 4 block of level 0, and only the nearest one matters. (Skipping level 3 the same
   // way from level 4 measured no faster.)
-  if (level == 2) {
-    double d2[16];
-    grandchildBounds(0, i, j, p, d2);
-    double m = d2[0];
-    for (int k = 1; k < 16; ++k) m = std::min(m, d2[k]);
-    if (m >= best2) return false;
-    best2 = m;
-    return best2 < reject2;
-  }
+  if (level == 2) return takeLeaf(leafBlockBound2(i, j, p), reject2, best2);
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
-  const double pz = p.z();
   double dx[2], dy[2];
   gaps2(C.x0, C.span, 2 * i, 2, p.x(), dx);
   gaps2(C.y0, C.span, 2 * j, 2, p.y(), dy);
-  // The children: one 2 x 2 block of the level below, or four reads from level 0's 4 x 4 blocks
-  // (a level-1 root or local level); empty nodes have an infinite bound.
-  float top[4];
-  if (C.shift == 2) {
-    for (int k = 0; k < 4; ++k) top[k] = C.at(2 * i + (k & 1), 2 * j + (k >> 1));
-  } else {
-    std::copy_n(C.block(i, j), 4, top);
-  }
+  // The children (2i + (k & 1), 2j + (k >> 1)): empty ones have an infinite bound.
   double d2[4];
-  for (int k = 0; k < 4; ++k) {
-    const double dz = std::max(0.0, pz - double(top[k]));
-    d2[k] = dx[k & 1] + dy[k >> 1] + dz * dz;
+  if (level == 1) {  // leaves, in level 0's 4 x 4 blocks (a level-1 root or local level): the nearest one
+    for (int k = 0; k < 4; ++k) d2[k] = withTop(dx[k & 1] + dy[k >> 1], C.at(2 * i + (k & 1), 2 * j + (k >> 1)), p.z());
+    return takeLeaf(std::min(std::min(d2[0], d2[1]), std::min(d2[2], d2[3])), reject2, best2);
   }
-  if (level == 1) {  // the children are leaves: only the nearest one matters
-    const double m = std::min(std::min(d2[0], d2[1]), std::min(d2[2], d2[3]));
-    if (m >= best2) return false;
-    best2 = m;
-    return best2 < reject2;
-  }
+  const float* top = C.block(i, j);  // one 2 x 2 block
+  for (int k = 0; k < 4; ++k) d2[k] = withTop(dx[k & 1] + dy[k >> 1], top[k], p.z());
   int order[4];
   int n = 0;
   for (int k = 0; k < 4; ++k)
@@ -225,20 +204,20 @@ bool HeightField::searchColumns(int level, int i, int j, const Vec3& p, double r
   return false;
 }
 
-void HeightField::grandchildBounds(int level, int i, int j, const Vec3& p, double* d2) const {
-  // Branch-free over the 4 x 4 block (i, j) of `level`: cheaper than ordering and pruning four
-  // nodes of four, and the same answers, since a node's bound never exceeds its children's.
-  const Level& L = levels_[static_cast<std::size_t>(level)];
+double HeightField::leafBlockBound2(int i, int j, const Vec3& p) const {
+  // Branch-free over the 16 leaves: cheaper than ordering and pruning four nodes of four, and the
+  // same answer, since a node's bound never exceeds its children's.
+  const Level& L = levels_.front();
   const float* top = L.block(i, j);
-  const double pz = p.z();
   double dx[4], dy[4];
   gaps2(L.x0, L.span, 4 * i, 4, p.x(), dx);
   gaps2(L.y0, L.span, 4 * j, 4, p.y(), dy);
+  double d2[16];
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      const double dz = std::max(0.0, pz - double(top[4 * r + c]));
-      d2[4 * r + c] = dx[c] + dy[r] + dz * dz;
-    }
+    for (int c = 0; c < 4; ++c) d2[4 * r + c] = withTop(dx[c] + dy[r], top[4 * r + c], p.z());
+  double m = d2[0];
+  for (int k = 1; k < 16; ++k) m = std::min(m, d2[k]);
+  return m;
 }
 
 }  // namespace torrt

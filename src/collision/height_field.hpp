@@ -83,25 +83,34 @@ class HeightField {
       out[k] = g * g;
     }
   }
+  /// Squared lower bound from height pz to every column under `top` within horizontal squared
+  /// distance gap2; infinite for an empty node (top = -inf).
+  static double withTop(double gap2, float top, double pz) {
+    const double dz = std::max(0.0, pz - double(top));
+    return gap2 + dz * dz;
+  }
   /// Squared lower bound from p to every column inside node (i, j) of L; infinite when empty.
   static double bound2(const Level& L, int i, int j, const Vec3& p) {
-    const float top = L.at(i, j);
-    if (!(top > -std::numeric_limits<float>::infinity())) return std::numeric_limits<double>::infinity();
-    const double dz = std::max(0.0, p.z() - double(top));
-    return L.gap2(i, j, p.x(), p.y()) + dz * dz;
+    return withTop(L.gap2(i, j, p.x(), p.y()), L.at(i, j), p.z());
+  }
+  /// A leaf bound m found: the best so far if nearer; true once it is below sqrt(reject2).
+  static bool takeLeaf(double m, double reject2, double& best2) {
+    if (m >= best2) return false;
+    best2 = m;
+    return best2 < reject2;
   }
   void search(int level, int i, int j, double px, double py, double pz, double& best) const;
   /// True once a leaf closer than sqrt(reject2) is found.
   bool searchColumns(int level, int i, int j, const Vec3& p, double reject2, double& best2) const;
-  /// Squared bounds of the 16 nodes of the 4 x 4 block (i, j) of `level` (stored so), row by row.
-  void grandchildBounds(int level, int i, int j, const Vec3& p, double* d2) const;
+  /// The nearest squared bound among the 16 leaves of block (i, j) of level 0 (under level-2 node (i, j)).
+  double leafBlockBound2(int i, int j, const Vec3& p) const;
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 0, ny_ = 0;
   int local_level_ = 0;  // columnDistance starts on this level around p
   std::vector<Level> levels_;  // levels_[0] is the finest
   std::vector<float> within_;  // surelyWithin() heights per cell
   int within_nx_ = 0, within_ny_ = 0;
-  double within_span_ = 1.0, within_inv_span_ = 1.0;
+  double within_inv_span_ = 1.0;
 };
 
 /// The distance to the obstacle set from d3, a lower bound of the distance to the points:
