@@ -182,8 +182,8 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
     // Target orientation: with probability p_g the sample is the target itself (the other
     // tree's root when growing two trees).
     const bool to_target = rng.uniform() < options_.goal_bias;
-    const Vec3 target = b->nodes.front().p;
-    Vec3 x = target;
+    const Node target = b->nodes.front();
+    Vec3 x = target.p;
     if (!to_target) {
       // Uniform in the C-space box; with free_space_tries > 0, redrawn while the checker's
       // cheap lookup says the sample is surely closer than S to the map (up to that many times;
@@ -207,7 +207,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
       // STEER one StepSize toward the sample (random_steps, 1 by default here); toward the target
       // keep stepping while the way is free (the target-oriented greedy extension).
       bool reached = false;
-      const int last = extend(*a, nearest, x, to_target ? b->nodes.front().clearance : -1.0,
+      const int last = extend(*a, nearest, x, to_target ? target.clearance : -1.0,
                             to_target ? options_.greedy_steps : random_steps, reached);
       if (to_target && last < 0) a->greedy_stuck = nearest;
       // FLAG: within one StepSize of the target, then the exact final connection.
@@ -225,7 +225,7 @@ PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondi
       continue;
     }
     bool reached = false;
-    const int last = extend(*a, nearest, x, to_target ? b->nodes.front().clearance : -1.0,
+    const int last = extend(*a, nearest, x, to_target ? target.clearance : -1.0,
                             to_target ? options_.greedy_steps : random_steps, reached);
     if (to_target && last < 0) a->greedy_stuck = nearest;
     if (last >= 0) {
