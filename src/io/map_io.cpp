@@ -278,7 +278,13 @@ void validatePly(const std::string& path, const std::string& data, std::string& 
 }
 
 // ---------------------------------------------------------------- PCD
-void validatePcd(const std::string& path, const std::string& data, std::string& format) {
+/// Where the float32 x, y, z of each point sit in a validated binary PCD body.
+struct PcdLayout {
+  std::size_t body = 0;
+  unsigned long long points = 0, point_bytes = 0, axis[3] = {0, 0, 0};
+};
+
+void validatePcd(const std::string& path, const std::string& data, std::string& format, PcdLayout& layout) {
   Header h = readHeader(path, data, [](const std::string& l) { return l.rfind("DATA", 0) == 0; }, "DATA");
   requireCanonical(path, h, {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS"});
   std::vector<std::string> fields, sizes, counts, types;
@@ -348,9 +354,13 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
       fail(path, "header: SIZE of field '" + printable(fields[i]) + "' is '" + printable(sizes[i]) + "'");
     if (i < counts.size() && (!parseCount(counts[i], c) || c == 0 || c > 100000))
       fail(path, "header: COUNT of field '" + printable(fields[i]) + "' is '" + printable(counts[i]) + "'");
+    if (is_axis) layout.axis[fields[i][0] - 'x'] = point_bytes;
     point_bytes += s * c;
   }
   const std::size_t body = data.size() - h.body_offset;
+  layout.body = h.body_offset;
+  layout.points = points;
+  layout.point_bytes = point_bytes;
   if (points > (1ULL << 40) / std::max<unsigned long long>(1, point_bytes))
     fail(path, "header: POINTS " + std::to_string(points) + " is absurd");
   if (format == "binary") {
@@ -510,7 +520,24 @@ RawCloud readPointCloudFile(const std::string& path) {
       pcl::PLYReader reader;
       if (reader.read(path, cloud) < 0) fail(path, "PCL could not parse the PLY body (corrupted or non-numeric data)");
     } else {
-      validatePcd(path, data, format);
+      PcdLayout layout;
+      validatePcd(path, data, format, layout);
+      if (format == "binary") {
+        // Read here from the validated layout: PCL's reader crashed (SEGV, found by fuzzing) on
+        // a binary body holding newline bytes after a well-formed header.
+        RawCloud out;
+        out.format = "pcd-binary";
+        out.points.reserve(static_cast<std::size_t>(layout.points));
+        for (unsigned long long k = 0; k < layout.points; ++k) {
+          const char* rec = data.data() + layout.body + k * layout.point_bytes;
+          float v[3];
+          for (int a = 0; a < 3; ++a) std::memcpy(&v[a], rec + layout.axis[a], sizeof(float));
+          const Vec3 q(v[0], v[1], v[2]);
+          if (q.allFinite()) out.points.push_back(q);
+          else ++out.non_finite_dropped;
+        }
+        return out;
+      }
       pcl::PCDReader reader;
       if (reader.read(path, cloud) < 0) fail(path, "PCL could not parse the PCD body (corrupted or non-numeric data)");
     }

@@ -168,6 +168,14 @@ TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
                                           "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"), "FIELDS repeated");
   expectIoError(writeFile(dir, "vp.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                          "VIEWPOINT 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n"), "VIEWPOINT");
+  // ... and PCL's binary reader crashing (SEGV) on a well-formed 2-point body holding newline
+  // bytes: torrt reads binary PCD bodies itself, from the validated layout.
+  {
+    const std::string bytes = readTextFile(std::string(TORRT_SOURCE_DIR) + "/fuzz/corpus/map/regress_pcd_binary_newlines");
+    const RawCloud c = readPointCloudFile(writeFile(dir, "nl.pcd", bytes.substr(1)));
+    EXPECT_EQ(c.format, "pcd-binary");
+    EXPECT_EQ(c.points.size() + c.non_finite_dropped, 2u);
+  }
   // Coordinates PCL would silently read as 0: rejected, not misread.
   expectIoError(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                         "POINTS 1\nDATA ascii\n1 2 3\n"), "only float32 x, y, z");
