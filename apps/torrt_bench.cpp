@@ -547,13 +547,6 @@ std::string colorOf(const std::string& planner) {
 
 // ------------------------------------------------------------------ map-representation comparison
 
-// x drawn first (a braced list is sequenced), unlike torrt::uniformIn: kept so that the backend
-// tables in docs/benchmarks.md reproduce from their seeds.
-Vec3 uniformInXFirst(Rng& rng, const Aabb& box) {
-  return {rng.uniform(box.min_m.x(), box.max_m.x()), rng.uniform(box.min_m.y(), box.max_m.y()),
-          rng.uniform(box.min_m.z(), box.max_m.z())};
-}
-
 /// Exact distance to the obstacle set by scanning every point (and the column rule if airborne).
 double bruteClearance(const std::vector<Vec3f>& pts, MapKind kind, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
@@ -594,11 +587,15 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
   box.min_m = box.min_m.cwiseMax(in.options.cspace.min_m);
   box.max_m = box.max_m.cwiseMin(in.options.cspace.max_m);
   std::vector<Vec3> pts(in.points);
-  for (auto& p : pts) p = uniformInXFirst(rng, box);
+  for (auto& p : pts) p = uniformVec(rng, box.min_m, box.max_m);
   std::vector<std::pair<Vec3, Vec3>> segs;
   while (segs.size() < in.points) {
-    const Vec3 a = uniformInXFirst(rng, box);
-    Vec3 d(rng.normal(), rng.normal(), rng.normal());
+    const Vec3 a = uniformVec(rng, box.min_m, box.max_m);
+    // z, y, x: the order GCC gave the one-expression form, so the backend tables reproduce.
+    const double dz = rng.normal();
+    const double dy = rng.normal();
+    const double dx = rng.normal();
+    const Vec3 d(dx, dy, dz);
     const Vec3 b = a + 20.0 * d.normalized();
     if (in.options.cspace.contains(b)) segs.emplace_back(a, b);
   }

@@ -63,7 +63,7 @@ std::vector<std::pair<Vec3, Vec3>> freeSegments(const CollisionChecker& cc, doub
   const Aabb& box = cc.cspace();
   while (v.size() < n) {
     const Vec3 a = uniformIn(rng, box);
-    const Vec3 b = a + length_m * Vec3(rng.normal(), rng.normal(), 0.2 * rng.normal()).normalized();
+    const Vec3 b = a + length_m * normalVec(rng).cwiseProduct(Vec3(1, 1, 0.2)).normalized();
     if (box.contains(b) && cc.isFree(a)) v.emplace_back(a, b);
   }
   return v;
@@ -127,7 +127,7 @@ void BM_MinSnapFixedTime(benchmark::State& st) {
   Path wp{Vec3::Zero()};
   std::vector<double> durations;
   for (int i = 1; i < n; ++i) {
-    wp.push_back(wp.back() + Vec3(rng.uniform(4, 10), rng.uniform(-5, 5), rng.uniform(-2, 2)));
+    wp.push_back(wp.back() + uniformVec(rng, Vec3(4, -5, -2), Vec3(10, 5, 2)));
     durations.push_back(rng.uniform(1.5, 3.0));
   }
   for (auto _ : st) benchmark::DoNotOptimize(minSnapFixedTime(wp, durations));

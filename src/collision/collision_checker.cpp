@@ -159,6 +159,14 @@ void CollisionChecker::resetCounters() const {
   clearance_queries_ = 0;
 }
 
+long firstUncertifiedEdge(const CollisionChecker& checker, const Path& path) {
+  if (path.empty()) return 0;
+  if (path.size() == 1) return checker.checkPoint(path[0]).free() ? -1 : 0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    if (!checker.checkSegment(path[i], path[i + 1]).free) return static_cast<long>(i);
+  return -1;
+}
+
 double pathMinClearance(const CollisionChecker& checker, const Path& path, double spacing_m) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < path.size(); ++i) {

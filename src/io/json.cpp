@@ -90,6 +90,7 @@ void Json::dumpTo(std::string& out, int indent) const {
     case Type::Null: out += "null"; break;
     case Type::Bool: out += b_ ? "true" : "false"; break;
     case Type::Int: out += std::to_string(i_); break;
+    case Type::UInt: out += std::to_string(u_); break;
     case Type::Double: out += formatNumber(d_); break;
     case Type::String: out += '"' + jsonEscape(s_) + '"'; break;
     case Type::Array: {

@@ -66,8 +66,14 @@ std::vector<Vec3f> generateCampus(const CampusOptions& opt) {
   std::vector<Vec3f> pts;
   pts.reserve(420000);
   auto add = [&](double x, double y, double z) {
-    pts.emplace_back(static_cast<float>(x + opt.noise_m * rng.normal()), static_cast<float>(y + opt.noise_m * rng.normal()),
-                     static_cast<float>(z + opt.noise_m * rng.normal()));
+    // One draw per statement, z first: C++ leaves the order of evaluation of function arguments
+    // open, and the campus must be the same under every compiler (z, y, x is the order GCC gave
+    // the former one-expression form, so the campus stays the one the docs describe).
+    const double nz = rng.normal();
+    const double ny = rng.normal();
+    const double nx = rng.normal();
+    pts.emplace_back(static_cast<float>(x + opt.noise_m * nx), static_cast<float>(y + opt.noise_m * ny),
+                     static_cast<float>(z + opt.noise_m * nz));
   };
   const double g = opt.ground_spacing_m;
   // Ground: a jittered grid with gentle relief (a slope and a wave), not under buildings.

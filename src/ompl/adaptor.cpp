@@ -170,12 +170,4 @@ OmplSetup setupAsUsersDo(MapPtr map, const Aabb& cspace, double safe_distance_m,
   return {si, counts};
 }
 
-long firstUncertifiedEdge(const CollisionChecker& checker, const Path& path) {
-  if (path.empty()) return 0;
-  if (path.size() == 1) return checker.checkPoint(path[0]).free() ? -1 : 0;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i)
-    if (!checker.checkSegment(path[i], path[i + 1]).free) return static_cast<long>(i);
-  return -1;
-}
-
 }  // namespace torrt::omplx

@@ -3,9 +3,7 @@
 // plus a vectorised linear scan of the last (up to 256) nodes. Every 256 nodes the scanned tail
 // becomes a tree, and trees of equal size merge (the logarithmic method): each node is rebuilt
 // into O(log n) trees in all, and a query searches O(log n) trees and at most 256 tail nodes.
-// (Up to 256 nodes the scan alone is faster than a tree; the first version, one tree rebuilt
-// when the tail reached half its size, scanned up to 20k nodes per query in a 40k-node tree,
-// and rebuilding it more often cost more than the scan.)
+// (Up to 256 nodes the scan alone is faster than a tree.)
 // Exact: the answer is the node a plain linear scan would pick, the lowest index on ties, so a
 // seed gives the same tree whichever way it is searched.
 #include "torrt/core/types.hpp"

@@ -166,7 +166,8 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
     }
     if (k == n_ticks) break;
 
-    // Zero-order hold: restart CVODE at each tick, the input is constant until the next one.
+    // Zero-order hold: the input is constant until the next tick. CVODE is initialised at the
+    // first tick, and again at every tick only with restart_each_tick.
     if (k == 0 || options.restart_each_tick) integrator.reset(t, y);
     const double t_next = t0 + static_cast<double>(k + 1) * dt;
     if (!integrator.advance(t_next, y)) {

@@ -530,7 +530,7 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     return finish(res);
   }
 
-  if (opt.kind == SmootherKind::None || opt.kind == SmootherKind::Shortcut || waypoints.size() < 2) {
+  if (opt.kind == SmootherKind::None || opt.kind == SmootherKind::Shortcut) {
     usePolyline(waypoints, wp_cert.min_clearance_m);
     if (res.duration_s > opt.max_duration_s) {
       tooLong("meeting the limits needs " + num(res.duration_s) + " s > max_duration_s " + num(opt.max_duration_s));

@@ -52,7 +52,7 @@ TEST(DistanceGridChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
   int accepted = 0, rejected = 0;
   for (int i = 0; i < 300 && accepted < 25; ++i) {
     const Vec3 a = uniformIn(rng, cc->cspace());
-    const Vec3 b = a + 40.0 * Vec3(rng.normal(), rng.normal(), 0.3 * rng.normal()).normalized();
+    const Vec3 b = a + 40.0 * normalVec(rng).cwiseProduct(Vec3(1, 1, 0.3)).normalized();
     if (!cc->cspace().contains(b)) continue;
     if (!cc->checkSegment(a, b).free) {
       ++rejected;

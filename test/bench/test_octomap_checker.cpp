@@ -56,7 +56,7 @@ TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
   int accepted = 0, rejected = 0;
   for (int i = 0; i < 200 && accepted < 25; ++i) {
     const Vec3 a = uniformIn(rng, cc->cspace());
-    const Vec3 b = a + 40.0 * Vec3(rng.normal(), rng.normal(), 0.3 * rng.normal()).normalized();
+    const Vec3 b = a + 40.0 * normalVec(rng).cwiseProduct(Vec3(1, 1, 0.3)).normalized();
     if (!cc->cspace().contains(b)) continue;
     const SegmentCheck sc = cc->checkSegment(a, b);
     if (!sc.free) {

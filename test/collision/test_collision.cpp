@@ -78,7 +78,8 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
   int free_count = 0, blocked_count = 0;
   for (int i = 0; i < n_segments; ++i) {
     const Vec3 a = sample();
-    const Vec3 d = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.3, 0.3)).normalized() * rng.uniform(1, 15);
+    const Vec3 dir = uniformVec(rng, Vec3(-1, -1, -0.3), Vec3(1, 1, 0.3)).normalized();
+    const Vec3 d = dir * rng.uniform(1, 15);
     Vec3 e = a + d;
     if (!b.contains(e)) continue;
     const SegmentCheck sc = cc->checkSegment(a, e);

@@ -67,7 +67,7 @@ TEST(Map, KdTreeQueriesMatchBruteForce) {
   std::vector<int> idx;
   std::vector<float> d2;
   for (int t = 0; t < 200; ++t) {
-    const Vec3 p(rng.uniform(-2, 12), rng.uniform(-2, 12), rng.uniform(-2, 12));
+    const Vec3 p = uniformVec(rng, Vec3(-2, -2, -2), Vec3(12, 12, 12));
     std::vector<double> all;
     for (const auto& q : m->points()) all.push_back((q.cast<double>() - p).norm());
     std::sort(all.begin(), all.end());

@@ -130,7 +130,7 @@ TEST(OmplAdaptor, RrtConnectThroughTheAdaptorIsCollisionFree) {
     ASSERT_GE(path.size(), 2u);
     EXPECT_LT((path.front() - q.start).norm(), 1e-9);
     EXPECT_LT((path.back() - q.goal).norm(), 1e-9);
-    EXPECT_EQ(omplx::firstUncertifiedEdge(*cc, path), -1);
+    EXPECT_EQ(firstUncertifiedEdge(*cc, path), -1);
     const double brute = test::bruteMinClearance(map->points(), cc->mapKind(), path, 0.1, cc->safeDistance() + 1.0);
     EXPECT_GE(brute, cc->safeDistance() - 1e-6) << "preset " << q.id << ": the OMPL path comes too close (brute force)";
   }

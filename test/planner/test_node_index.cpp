@@ -35,10 +35,10 @@ TEST(NodeIndex, MatchesALinearScanWhileGrowing) {
   int checked = 0;
   for (int n = 0; n < 9000; ++n) {
     // A tree-like cloud: mostly near an earlier node, sometimes anywhere; some exact duplicates.
-    Vec3 p(rng.uniform(0, 300), rng.uniform(0, 200), rng.uniform(0, 20));
+    Vec3 p = uniformVec(rng, Vec3(0, 0, 0), Vec3(300, 200, 20));
     if (!pts.empty() && rng.uniform() < 0.7) {
       const Vec3& base = pts[static_cast<std::size_t>(rng.uniform(0, double(pts.size()) - 1e-9))];
-      p = rng.uniform() < 0.05 ? base : Vec3(base + Vec3(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1)));
+      p = rng.uniform() < 0.05 ? base : Vec3(base + uniformVec(rng, Vec3(-5, -5, -1), Vec3(5, 5, 1)));
     }
     pts.push_back(p);
     index.add(p);
@@ -46,7 +46,7 @@ TEST(NodeIndex, MatchesALinearScanWhileGrowing) {
     // Every size up to 3000; then every 10th, into the regime where rebuilds follow 4 sqrt(n).
     if (n >= 3000 && n % 10 != 0) continue;
     for (int k = 0; k < 4; ++k) {
-      Vec3 q(rng.uniform(-50, 350), rng.uniform(-50, 250), rng.uniform(-10, 30));
+      Vec3 q = uniformVec(rng, Vec3(-50, -50, -10), Vec3(350, 250, 30));
       if (k == 0) q = pts[static_cast<std::size_t>(rng.uniform(0, double(pts.size()) - 1e-9))];  // exactly on a node
       ASSERT_EQ(index.nearest(q), linearNearest(pts, q)) << "n = " << pts.size() << ", query " << k;
       ++checked;

@@ -46,7 +46,6 @@ TEST(Planner, PresetsSolvedOverSeedsAndSafe) {
       o.max_time_s = 300;  // outcomes must not depend on machine load
       o.step_size_m = 5.0;
       o.seed = seed;
-      o.max_time_s = 300;
       o.max_iterations = 200000;
       TargetRrt rrt(cc, o);
       const PlanResult r = rrt.solve(q.start, q.goal);
@@ -83,23 +82,30 @@ TEST(Planner, RandomStepsChangeTheTreeNotTheSafety) {
   d.bidirectional = true;
   EXPECT_EQ(d.randomSteps(MapKind::Airborne), d.greedy_steps);
   EXPECT_EQ(d.randomSteps(MapKind::Full3d), 1);
+  // With the same seed, greedy steps must grow another tree (fewer iterations in all: each one
+  // goes further), and every path stays safe.
   auto cc = campusChecker();
   for (const auto& q : campusPresets()) {
-    for (bool bi : {false, true})
-      for (int steps : {1, 50}) {
-        std::size_t iterations = 0;
-        for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (bool bi : {false, true}) {
+      std::size_t iterations[2] = {0, 0};
+      int differing = 0;
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        PlanResult r[2];
+        for (int k = 0; k < 2; ++k) {
           RrtOptions o;
           o.max_time_s = 300;  // outcomes must not depend on machine load
           o.bidirectional = bi;
-          o.random_steps = steps;
+          o.random_steps = k == 0 ? 1 : 50;
           o.seed = seed;
-          const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
-          expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
-          iterations += r.iterations;
+          r[k] = TargetRrt(cc, o).solve(q.start, q.goal);
+          expectSafe(test::campusMap(), *cc, r[k], q.start, q.goal);
+          iterations[k] += r[k].iterations;
         }
-        EXPECT_GT(iterations, 0u);
+        if (r[0].tree_size != r[1].tree_size || r[0].path != r[1].path) ++differing;
       }
+      EXPECT_GT(differing, 0) << "random_steps 50 grew the same trees as 1";
+      EXPECT_LE(iterations[1], iterations[0]) << "greedy steps took more iterations";
+    }
   }
 }
 
@@ -129,10 +135,9 @@ TEST(Planner, GoalBiasComparisonAllSolve) {
   for (double pg : {0.0, 0.1, 0.5}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       RrtOptions o;
-      o.max_time_s = 300;  // outcomes must not depend on machine load
+      o.max_time_s = 300;  // iterations bound the work: a loaded machine must not change the outcome
       o.goal_bias = pg;
       o.seed = seed;
-      o.max_time_s = 300;  // iterations bound the work: a loaded machine must not change the outcome
       o.max_iterations = 200000;
       const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
       EXPECT_TRUE(r.solved()) << "p_g " << pg << " seed " << seed;
@@ -191,7 +196,6 @@ TEST(Planner, UnreachableGoalTimesOutWithinBudget) {
   co.cspace = Aabb(Vec3(-30, -30, -30), Vec3(30, 30, 30));
   auto cc = makeKdTreeChecker(map, co);
   RrtOptions o;
-  o.max_time_s = 300;  // outcomes must not depend on machine load
   o.step_size_m = 2.0;
   o.max_time_s = 0.2;
   const PlanResult r = TargetRrt(cc, o).solve(Vec3(-25, -25, -25), Vec3(0, 0, 0));
@@ -258,7 +262,6 @@ void realMapRegression(const char* file) {
     int i = 0;
     for (const auto& q : queries) {
       RrtOptions o;
-      o.max_time_s = 300;  // outcomes must not depend on machine load
       o.step_size_m = 5.0;
       o.seed = static_cast<std::uint64_t>(++i);
       o.max_time_s = 300;  // bounded by iterations, not by the (loaded) machine's speed

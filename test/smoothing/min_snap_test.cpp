@@ -17,7 +17,7 @@ Path randomWaypoints(Rng& rng, int n) {
   Vec3 p = Vec3::Zero();
   for (int i = 0; i < n; ++i) {
     w.push_back(p);
-    p += Vec3(rng.uniform(2.0, 10.0), rng.uniform(-6.0, 6.0), rng.uniform(-2.0, 2.0));
+    p += uniformVec(rng, Vec3(2.0, -6.0, -2.0), Vec3(10.0, 6.0, 2.0));
   }
   return w;
 }

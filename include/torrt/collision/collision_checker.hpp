@@ -114,6 +114,12 @@ using CheckerPtr = std::shared_ptr<const CollisionChecker>;
 /// The PCL kd-tree backend on the raw cloud (plus the airborne below-surface rule).
 CheckerPtr makeKdTreeChecker(MapPtr map, const CheckerOptions& options);
 
+/// Re-verifies a path from scratch, edge by edge in path order, with plain checkSegment() calls
+/// (the test every path torrt writes must pass). Returns the index of the first edge that is not
+/// certified free, or -1 if the whole path is. An empty path fails at 0; a single point is
+/// certified when checkPoint() calls it free.
+long firstUncertifiedEdge(const CollisionChecker& checker, const Path& path);
+
 /// Path clearance: the minimum of clearance() along the polyline, sampled every `spacing_m` and
 /// at every vertex (for reports; certification uses checkSegment).
 double pathMinClearance(const CollisionChecker& checker, const Path& path, double spacing_m = 0.1);

@@ -62,4 +62,21 @@ inline Vec3 uniformIn(Rng& rng, const Aabb& box) {
   return Vec3(x, y, z);
 }
 
+/// A vector of three draws in x, y, z order, each uniform in [lo_i, hi_i). (Never write
+/// `Vec3(rng.uniform(..), rng.uniform(..), ..)`: C++ leaves the order of those draws open.)
+inline Vec3 uniformVec(Rng& rng, const Vec3& lo, const Vec3& hi) {
+  const double x = rng.uniform(lo.x(), hi.x());
+  const double y = rng.uniform(lo.y(), hi.y());
+  const double z = rng.uniform(lo.z(), hi.z());
+  return Vec3(x, y, z);
+}
+
+/// Three standard normal draws in x, y, z order.
+inline Vec3 normalVec(Rng& rng) {
+  const double x = rng.normal();
+  const double y = rng.normal();
+  const double z = rng.normal();
+  return Vec3(x, y, z);
+}
+
 }  // namespace torrt

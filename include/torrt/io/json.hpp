@@ -12,7 +12,7 @@ namespace torrt {
 
 class Json {
  public:
-  enum class Type { Null, Bool, Int, Double, String, Array, Object };
+  enum class Type { Null, Bool, Int, UInt, Double, String, Array, Object };
 
   Json() = default;
   Json(std::nullptr_t) {}
@@ -20,9 +20,10 @@ class Json {
   Json(int v) : type_(Type::Int), i_(v) {}
   Json(long v) : type_(Type::Int), i_(v) {}
   Json(long long v) : type_(Type::Int), i_(v) {}
-  Json(unsigned v) : type_(Type::Int), i_(static_cast<long long>(v)) {}
-  Json(unsigned long v) : type_(Type::Int), i_(static_cast<long long>(v)) {}
-  Json(unsigned long long v) : type_(Type::Int), i_(static_cast<long long>(v)) {}
+  // Unsigned values keep their full range (a 64-bit seed >= 2^63 is written as it is).
+  Json(unsigned v) : type_(Type::UInt), u_(v) {}
+  Json(unsigned long v) : type_(Type::UInt), u_(v) {}
+  Json(unsigned long long v) : type_(Type::UInt), u_(v) {}
   Json(double v) : type_(Type::Double), d_(v) {}
   Json(const char* s) : type_(Type::String), s_(s) {}
   Json(std::string s) : type_(Type::String), s_(std::move(s)) {}
@@ -52,6 +53,7 @@ class Json {
   Type type_ = Type::Null;
   bool b_ = false;
   long long i_ = 0;
+  unsigned long long u_ = 0;
   double d_ = 0.0;
   std::string s_;
   std::vector<Json> items_;

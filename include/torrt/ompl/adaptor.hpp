@@ -107,8 +107,4 @@ OmplSetup setupCertified(CheckerPtr checker, CheckCountsPtr counts = nullptr);
 OmplSetup setupAsUsersDo(MapPtr map, const Aabb& cspace, double safe_distance_m, double resolution = 0.01,
                          CheckCountsPtr counts = nullptr);
 
-/// Re-verifies an OMPL path with torrt's certified checker: every edge checkSegment()-free.
-/// Returns the index of the first edge that fails, or -1 if the whole path is certified.
-long firstUncertifiedEdge(const CollisionChecker& checker, const Path& path);
-
 }  // namespace torrt::omplx

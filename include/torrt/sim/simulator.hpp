@@ -5,7 +5,10 @@
 //
 // Numerics: the integration runs in a frame shifted to the trajectory's first position, so large
 // map coordinates (UTM, ~5e6 m) do not eat the integrator's tolerances; the log is in the
-// trajectory's own frame. The quaternion is renormalised at every tick (a projection step).
+// trajectory's own frame. With restart_each_tick the quaternion is renormalised at every tick
+// (a projection step); without it the state is left to the integrator, whose history must stay
+// consistent with it; the model and the controller read the quaternion normalised, so a slow
+// drift of its norm changes no force or attitude.
 #include "torrt/control/controller.hpp"
 #include "torrt/dynamics/quadrotor.hpp"
 #include "torrt/sim/disturbance.hpp"
