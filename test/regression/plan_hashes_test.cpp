@@ -1,0 +1,126 @@
+// Pins the bytes of what torrt_plan writes: path.csv and trajectory.csv of a fixed set of runs on
+// the real maps (every smoother, one tree and two) and on the embedded campus, and the campus
+// points themselves. A change that alters a plan fails here; when that is intended, re-baseline
+// on purpose (the commit says why):
+//   TORRT_REBASELINE=1 build/test/test_regression --gtest_filter='PlanHashes.*'
+// prints the new table for plan_hashes.txt.
+#include "support/data.hpp"
+#include "support/process.hpp"
+
+#include "torrt/map/scene_generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ULL;
+  return h;
+}
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+struct PlanRun {
+  std::string name;
+  bool real_map;  // needs the real maps folder
+  std::string args;
+};
+
+std::vector<PlanRun> runs() {
+  const std::string m = torrt::test::dataDir();
+  const std::string ahn3 = "--map '" + m + "/ahn3_delft_merged.ply' --step-size 5 --safe-dist 3 ";
+  const std::string to = "--map '" + m + "/TO_core_last_zoom.ply' --step-size 5 --safe-dist 3 ";
+  return {
+      {"ahn3_minsnap", true, ahn3 + "--start 190.8,91.3,12.89 --goal 78.8,224.3,7.89 --ceiling 13.394 --seed 5"},
+      {"ahn3_bi_bspline", true,
+       ahn3 + "--start 157.350,87.118,7.327 --goal 3.999,135.013,12.408 --ceiling 13.6 --bidirectional "
+              "--smoother bspline --seed 2"},
+      {"ahn3_shortcut", true, ahn3 + "--start 190.8,91.3,12.89 --goal 3.999,135.013,12.408 --smoother shortcut --seed 3"},
+      {"toronto_minsnap", true, to + "--start 20,20,70 --goal 230,230,60 --seed 1"},
+      {"toronto_bi", true, to + "--start 15,120,75 --goal 240,130,65 --ceiling 90 --bidirectional --seed 4"},
+      {"preset1", false, "--preset 1 --seed 1"},
+      {"preset3_bspline", false, "--preset 3 --seed 2 --smoother bspline"},
+  };
+}
+
+/// name -> "path_hash trajectory_hash", from the pinned table beside this file.
+std::map<std::string, std::string> pinned() {
+  std::ifstream in(TORRT_SOURCE_DIR "/test/regression/plan_hashes.txt");
+  std::map<std::string, std::string> t;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::string name, a, b;
+    ss >> name >> a >> b;
+    t[name] = a + " " + b;
+  }
+  return t;
+}
+
+bool rebaseline() { return std::getenv("TORRT_REBASELINE") != nullptr; }
+
+}  // namespace
+
+TEST(PlanHashes, PathAndTrajectoryBytesArePinned) {
+  const auto table = pinned();
+  if (!rebaseline()) {
+    ASSERT_FALSE(table.empty()) << "test/regression/plan_hashes.txt is missing or empty";
+  }
+  const bool have_maps = !torrt::test::dataDir().empty();
+  if (!have_maps) std::printf("real maps not found: only the campus runs are checked\n");
+  const std::string exe = TORRT_BINARY_DIR "/apps/torrt_plan";
+  int checked = 0;
+  for (const PlanRun& r : runs()) {
+    if (r.real_map && !have_maps) continue;
+    const std::string dir = torrt::test::tempDir("hashes") + "/" + r.name;
+    const auto res = torrt::test::runCommand("'" + exe + "' --quiet --out '" + dir + "' " + r.args);
+    ASSERT_EQ(res.code, 0) << r.name << ": " << res.err;
+    const std::string path = torrt::test::slurp(dir + "/path.csv"), traj = torrt::test::slurp(dir + "/trajectory.csv");
+    ASSERT_FALSE(path.empty()) << r.name;
+    ASSERT_FALSE(traj.empty()) << r.name;
+    const std::string got = hex(fnv1a(path.data(), path.size())) + " " + hex(fnv1a(traj.data(), traj.size()));
+    ++checked;
+    if (rebaseline()) {
+      std::printf("%s %s\n", r.name.c_str(), got.c_str());
+      continue;
+    }
+    const auto it = table.find(r.name);
+    ASSERT_NE(it, table.end()) << r.name << " is not in plan_hashes.txt; its hashes: " << got;
+    EXPECT_EQ(got, it->second) << r.name << ": path.csv / trajectory.csv changed (args: " << r.args << ")";
+  }
+  EXPECT_GE(checked, 2);
+}
+
+TEST(PlanHashes, CampusPointsArePinned) {
+  // The embedded map is generated in code: the same points under every compiler and library.
+  const std::vector<torrt::Vec3f> pts = torrt::generateCampus();
+  ASSERT_FALSE(pts.empty());
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const auto& p : pts) {
+    const float c[3] = {p.x(), p.y(), p.z()};
+    h = fnv1a(c, sizeof c, h);
+  }
+  const auto table = pinned();
+  const auto it = table.find("campus_points");
+  if (rebaseline()) {
+    std::printf("campus_points %s %zu\n", hex(h).c_str(), pts.size());
+    return;
+  }
+  ASSERT_NE(it, table.end());
+  EXPECT_EQ(hex(h) + " " + std::to_string(pts.size()), it->second);
+}
