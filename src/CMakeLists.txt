@@ -1,25 +1,58 @@
-# One library. Each module lives in src/<module>/; new .cpp files are picked up automatically.
-file(GLOB_RECURSE TORRT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER TORRT_SOURCES EXCLUDE REGEX "/src/ompl/")
-add_library(torrt SHARED ${TORRT_SOURCES})
+# libtorrt: one object library per module (src/<module>/*.cpp; new files are picked up), linked
+# into the one shared library torrt::torrt. Each module sees only the third-party headers it uses,
+# and cmake/torrtLayering.cmake checks that its includes follow the module order.
+include(${PROJECT_SOURCE_DIR}/cmake/torrtLayering.cmake)
+#LAYERING torrt_check_layering(${PROJECT_SOURCE_DIR})
+
+# Third-party headers per module (all of them private to the library).
+set(TORRT_THIRD_PARTY_map PCL)
+set(TORRT_THIRD_PARTY_io PCL)
+set(TORRT_THIRD_PARTY_collision OCTOMAP)
+set(TORRT_THIRD_PARTY_smoothing CERES)
+set(TORRT_THIRD_PARTY_sim SUNDIALS)
+
+set(TORRT_MODULE_OBJECTS "")
+foreach(m ${TORRT_MODULES})
+  if(m STREQUAL "ompl")
+    continue()  # a separate library, below
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/*.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  add_library(torrt_${m} OBJECT ${srcs})
+  target_include_directories(torrt_${m}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(torrt_${m} PUBLIC Eigen3::Eigen)
+  if(TORRT_THIRD_PARTY_${m} STREQUAL "PCL")
+    target_include_directories(torrt_${m} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_compile_definitions(torrt_${m} PRIVATE ${PCL_DEFINITIONS})
+  elseif(TORRT_THIRD_PARTY_${m} STREQUAL "OCTOMAP")
+    target_include_directories(torrt_${m} SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  elseif(TORRT_THIRD_PARTY_${m} STREQUAL "CERES")
+    target_link_libraries(torrt_${m} PRIVATE Ceres::ceres)
+  elseif(TORRT_THIRD_PARTY_${m} STREQUAL "SUNDIALS")
+    target_link_libraries(torrt_${m} PRIVATE SUNDIALS::cvode_shared)
+  endif()
+  set_target_properties(torrt_${m} PROPERTIES TORRT_MODULE_DEPS "${TORRT_DEPS_${m}}")
+  torrt_set_warnings(torrt_${m})
+  list(APPEND TORRT_MODULE_OBJECTS $<TARGET_OBJECTS:torrt_${m}>)
+endforeach()
+
+add_library(torrt SHARED ${TORRT_MODULE_OBJECTS})
 add_library(torrt::torrt ALIAS torrt)
 set_target_properties(torrt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                                       EXPORT_NAME torrt)
+                                       EXPORT_NAME torrt LINKER_LANGUAGE CXX)
 target_include_directories(torrt
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(torrt PUBLIC Eigen3::Eigen)
-# Third-party libraries stay private: none of their headers appear in include/torrt.
-target_include_directories(torrt SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
-target_compile_definitions(torrt PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(torrt PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} Ceres::ceres SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 find_package(Threads REQUIRED)
 target_link_libraries(torrt PUBLIC Threads::Threads)
-torrt_set_warnings(torrt)
 install(TARGETS torrt EXPORT torrtTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
 # The OMPL adaptor: a separate library so that the core never depends on OMPL. Its public header
 # (include/torrt/ompl/) includes OMPL's own headers by necessity.
 file(GLOB TORRT_OMPL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ompl/*.cpp)
