@@ -124,3 +124,14 @@ TEST(PlanHashes, CampusPointsArePinned) {
   ASSERT_NE(it, table.end());
   EXPECT_EQ(hex(h) + " " + std::to_string(pts.size()), it->second);
 }
+
+TEST(PlanHashes, TopSeedIsWrittenAsItIs) {
+  // Seeds >= 2^63 once came out negative in plan.json.
+  const std::string dir = torrt::test::tempDir("hashes") + "/seed";
+  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --preset 1 --smoother none --quiet "
+                                           "--seed 18446744073709551615 --out '" + dir + "'");
+  ASSERT_EQ(res.code, 0) << res.err;
+  const std::string json = torrt::test::slurp(dir + "/plan.json");
+  EXPECT_NE(json.find("\"seed\": 18446744073709551615,"), std::string::npos);
+  EXPECT_EQ(json.find("\"seed\": -"), std::string::npos);
+}

@@ -60,7 +60,8 @@ class Json {
   std::vector<std::pair<std::string, Json>> members_;
 };
 
-/// Escapes a string for JSON (without the quotes).
+/// Escapes a string for JSON (without the quotes). Well-formed UTF-8 passes through; any other
+/// byte b is written as \u00bb (its Latin-1 reading), so the output is always valid JSON.
 std::string jsonEscape(const std::string& s);
 /// Shortest round-trip decimal form of a double ("null" for NaN/Inf).
 std::string formatNumber(double v);
