@@ -1,0 +1,74 @@
+// pathClearance against hand-computed distances and against a dense brute-force sampling that
+// shares no code with it (test/support/oracle).
+#include "support/oracle.hpp"
+
+#include "torrt/analysis/path_clearance.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/core/rng.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace torrt {
+namespace {
+
+MapPtr mapOf(const std::vector<Vec3>& pts) { return PointCloudMap::fromPoints(pts, CleaningOptions{}, "test"); }
+
+TEST(PathClearance, HandCasesFull3dAndColumns) {
+  // One point at (0, 0, 10); a segment passing 3 m beside it at its height, then one 4 m above.
+  const MapPtr m = mapOf({Vec3(0, 0, 10), Vec3(50, 50, 0)});
+  const Path beside{Vec3(-10, 3, 10), Vec3(10, 3, 10)};
+  const PathClearance r = pathClearance(*m, MapKind::Full3d, beside);
+  EXPECT_NEAR(r.clearance_m, 3.0, 1e-12);
+  EXPECT_EQ(r.segment, 0u);
+  EXPECT_NEAR(r.fraction, 0.5, 1e-12);
+  EXPECT_NEAR((r.at - Vec3(0, 3, 10)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((r.obstacle - Vec3(0, 0, 10)).norm(), 0.0, 1e-6);
+  // Airborne: the column below the point. A segment at height 5 passing 3 m beside the column
+  // is 3 m from it, though 5.83 m from the point itself.
+  const Path low{Vec3(-10, 3, 5), Vec3(10, 3, 5)};
+  EXPECT_NEAR(pathClearance(*m, MapKind::Full3d, low).clearance_m, std::sqrt(9.0 + 25.0), 1e-9);
+  EXPECT_NEAR(pathClearance(*m, MapKind::Airborne, low).clearance_m, 3.0, 1e-9);
+  // A descending segment that passes over the top and then beside the column.
+  const Path dive{Vec3(-6, 1, 14), Vec3(6, 1, 2)};
+  EXPECT_NEAR(pathClearance(*m, MapKind::Airborne, dive).clearance_m, 1.0, 1e-9);
+  // Over the top only: the distance to the top point.
+  const Path over{Vec3(-10, 0, 14), Vec3(10, 0, 14)};
+  EXPECT_NEAR(pathClearance(*m, MapKind::Airborne, over).clearance_m, 4.0, 1e-9);
+  // A single point is a path too.
+  EXPECT_NEAR(pathClearance(*m, MapKind::Airborne, Path{Vec3(0, 2, 3)}).clearance_m, 2.0, 1e-9);
+}
+
+TEST(PathClearance, CapAndErrors) {
+  const MapPtr m = mapOf({Vec3(0, 0, 0), Vec3(1, 1, 1)});
+  const PathClearance r = pathClearance(*m, MapKind::Full3d, Path{Vec3(500, 0, 0), Vec3(600, 0, 0)}, 50.0);
+  EXPECT_TRUE(r.capped);
+  EXPECT_EQ(r.clearance_m, 50.0);
+  EXPECT_THROW(pathClearance(*m, MapKind::Full3d, Path{}), InvalidArgument);
+  EXPECT_THROW(pathClearance(*m, MapKind::Full3d, Path{Vec3(0, 0, std::nan(""))}), InvalidArgument);
+  EXPECT_THROW(pathClearance(*m, MapKind::Full3d, Path{Vec3(0, 0, 0)}, 0.0), InvalidArgument);
+}
+
+TEST(PathClearance, AgreesWithDenseBruteForce) {
+  // A random cloud of "trees" and random polylines among them: the exact answer is at most the
+  // minimum over dense samples, and at least that minus half the sample spacing (the distance is
+  // 1-Lipschitz along the path).
+  Rng rng(11);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 2000; ++i) pts.push_back(uniformVec(rng, Vec3(0, 0, 0), Vec3(60, 60, 15)));
+  const MapPtr m = mapOf(pts);
+  const double spacing = 0.005;
+  for (MapKind kind : {MapKind::Full3d, MapKind::Airborne})
+    for (int trial = 0; trial < 12; ++trial) {
+      Path path;
+      for (int k = 0; k < 4; ++k) path.push_back(uniformVec(rng, Vec3(5, 5, 2), Vec3(55, 55, 20)));
+      const double exact = pathClearance(*m, kind, path).clearance_m;
+      const double sampled = test::bruteMinClearance(m->points(), kind, path, spacing);
+      EXPECT_LE(exact, sampled + 1e-9) << "trial " << trial;
+      EXPECT_GE(exact, sampled - 0.5 * spacing - 1e-6) << "trial " << trial;
+    }
+}
+
+}  // namespace
+}  // namespace torrt
