@@ -18,14 +18,14 @@ TEST(Certify, SoundOnRandomCurvesAmongBalls) {
   Rng rng(2024);
   std::vector<Ball> balls;
   for (int i = 0; i < 25; ++i) {
-    const Vec3 centre = uniformVec(rng, Vec3(0, 0, 0), Vec3(60, 60, 20));
+    const Vec3 centre = uniformIn(rng, Aabb(Vec3(0, 0, 0), Vec3(60, 60, 20)));
     balls.push_back({centre, rng.uniform(1.0, 4.0)});
   }
   const SphereWorldChecker world(balls, 1.5, Aabb(Vec3(-5, -5, -5), Vec3(65, 65, 25)));
   int certified = 0, rejected = 0;
   for (int trial = 0; trial < 60; ++trial) {
     Path w;
-    for (int k = 0; k < 4; ++k) w.push_back(uniformVec(rng, Vec3(0, 0, 0), Vec3(60, 60, 20)));
+    for (int k = 0; k < 4; ++k) w.push_back(uniformIn(rng, Aabb(Vec3(0, 0, 0), Vec3(60, 60, 20))));
     const Trajectory traj = minSnapFixedTime(w, {3.0, 4.0, 3.0});
     const CurveCertificate c = certifyTrajectory(traj, world);
     double truth = 1e9;
