@@ -3,6 +3,7 @@
 
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
+#include "torrt/core/stats.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -40,12 +41,6 @@ namespace {
   throw InvalidArgument(field + ": " + buf + " " + why);
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 }  // namespace
 
 void AnalysisOptions::validate() const {
@@ -65,6 +60,7 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   MapAnalysis a;
   a.seed = opt.seed;
+  a.map_kind = opt.map_kind;
   a.points = map.size();
   const auto& pts = map.points();
   const std::size_t n = pts.size();
@@ -111,9 +107,9 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
     a.spacing.min_m = *std::min_element(nn_d.begin(), nn_d.end());
     a.spacing.max_m = *std::max_element(nn_d.begin(), nn_d.end());
     a.spacing.mean_m = std::accumulate(nn_d.begin(), nn_d.end(), 0.0) / double(nn_d.size());
-    a.spacing.median_m = quantile(nn_d, 0.5);
-    a.spacing.p90_m = quantile(nn_d, 0.9);
-    a.spacing.p99_m = quantile(nn_d, 0.99);
+    a.spacing.median_m = nearestRankQuantile(nn_d, 0.5);
+    a.spacing.p90_m = nearestRankQuantile(nn_d, 0.9);
+    a.spacing.p99_m = nearestRankQuantile(nn_d, 0.99);
   }
 
   // SA: StepSize from the spacing. A ball of radius S can slip through a sampled surface whose
@@ -141,8 +137,8 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   std::vector<double> zs;
   zs.reserve(n);
   for (const auto& p : pts) zs.push_back(p.z());
-  a.ground_z_m = quantile(zs, 0.001);
-  a.top_z_m = quantile(zs, 0.9999);
+  a.ground_z_m = nearestRankQuantile(zs, 0.001);
+  a.top_z_m = nearestRankQuantile(zs, 0.9999);
   const Aabb& b = map.bounds();
   // On airborne maps nothing within S of the ground is free: the floor starts there.
   a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(),

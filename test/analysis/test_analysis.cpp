@@ -1,11 +1,15 @@
 // Algorithm 3 on synthetic clouds of known density, and on every real map.
 #include "support/data.hpp"
 #include "support/oracle.hpp"
+#include "torrt/analysis/checker_options.hpp"
 #include "torrt/analysis/map_analysis.hpp"
+#include "torrt/core/stats.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 using namespace torrt;
 
@@ -98,4 +102,30 @@ TEST(Analysis, EveryRealMapAnalyses) {
     EXPECT_NEAR(a.step_size_m * 0.6, a.safe_distance_m, 1e-9);
     EXPECT_GT(a.cspace.max_m.z() - a.cspace.min_m.z(), 2 * a.safe_distance_m) << f;
   }
+}
+
+TEST(Stats, NearestRankAndInterpolatedQuantilesKeepTheirRules) {
+  const std::vector<double> v = {4, 1, 3, 2};
+  // Nearest rank: the sample of rank round(q (n - 1)).
+  EXPECT_EQ(nearestRankQuantile(v, 0.5), 3.0);  // round(1.5) = 2 -> 3
+  EXPECT_EQ(nearestRankQuantile(v, 0.0), 1.0);
+  EXPECT_EQ(nearestRankQuantile(v, 1.0), 4.0);
+  EXPECT_EQ(nearestRankQuantile({}, 0.5), 0.0);
+  // Interpolated: between the samples around q (n - 1), over the finite values.
+  EXPECT_DOUBLE_EQ(interpolatedQuantile(v, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(interpolatedQuantile({1, 2, std::nan(""), 3, INFINITY}, 0.75), 2.5);
+  EXPECT_TRUE(std::isnan(interpolatedQuantile({std::nan("")}, 0.5)));
+}
+
+TEST(Analysis, CheckerOptionsFollowTheAnalysis) {
+  AnalysisOptions o;
+  o.map_kind = MapKind::Full3d;
+  o.safe_distance_m = 1.25;
+  const MapAnalysis a = analyzeMap(*plane(0.5, 60, 0.3), o);
+  ASSERT_TRUE(a.ok) << a.failure;
+  const CheckerOptions c = checkerOptions(a);
+  EXPECT_EQ(c.safe_distance_m, 1.25);
+  EXPECT_EQ(c.map_kind, MapKind::Full3d);
+  EXPECT_EQ(c.cspace.min_m, a.cspace.min_m);
+  EXPECT_EQ(c.cspace.max_m, a.cspace.max_m);
 }

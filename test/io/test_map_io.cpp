@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -230,4 +231,65 @@ TEST(Json, OrderedDeterministicAndEscaped) {
   Json j = Json::object();
   j.set("b", 1).set("a", 0.1).set("s", "q\"\n").set("nan", std::nan("")).set("v", Json::array({1.5, 2.0}));
   EXPECT_EQ(j.dump(), "{\n  \"b\": 1,\n  \"a\": 0.1,\n  \"s\": \"q\\\"\\n\",\n  \"nan\": null,\n  \"v\": [1.5, 2]\n}\n");
+}
+
+TEST_F(MapIo, PlyElementsBeforeTheVerticesAreSkipped) {
+  // Binary: a face element with list properties first, then vertices with extra properties
+  // around x, y, z. The coordinates are the stored floats, bit for bit.
+  auto put = [](std::string& s, const void* p, std::size_t n, bool big) {
+    std::string b(static_cast<const char*>(p), n);
+    if (big) std::reverse(b.begin(), b.end());
+    s += b;
+  };
+  for (bool big : {false, true}) {
+    std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement face 2\nproperty list uchar int vertex_indices\nproperty uchar flag\n"
+                    "element vertex 2\nproperty ushort id\nproperty float x\nproperty float y\nproperty int q\n"
+                    "property float z\nend_header\n";
+    const unsigned char three = 3, one = 1, flag = 9;
+    const int idx[3] = {0, 1, 1};
+    put(s, &three, 1, big);
+    for (int i : idx) put(s, &i, 4, big);
+    put(s, &flag, 1, big);
+    put(s, &one, 1, big);
+    put(s, &idx[0], 4, big);
+    put(s, &flag, 1, big);
+    for (const Vec3f& p : {Vec3f(1.1f, -2.2f, 3.3f), Vec3f(1e7f, 0.1f, -0.0f)}) {
+      const unsigned short id = 5;
+      const int q = -1;
+      put(s, &id, 2, big);
+      put(s, &p.x(), 4, big);
+      put(s, &p.y(), 4, big);
+      put(s, &q, 4, big);
+      put(s, &p.z(), 4, big);
+    }
+    const RawCloud c = readPointCloudFile(writeFile(dir, big ? "faces_be.ply" : "faces_le.ply", s));
+    ASSERT_EQ(c.points.size(), 2u);
+    EXPECT_EQ(c.points[0], Vec3f(1.1f, -2.2f, 3.3f).cast<double>());
+    EXPECT_EQ(c.points[1], Vec3f(1e7f, 0.1f, -0.0f).cast<double>());
+    // A list count that runs past the end of the file is a truncation, not a read past it.
+    std::string cut = s;
+    cut[cut.find("end_header\n") + 11] = static_cast<char>(200);
+    expectIoError(writeFile(dir, "cut.ply", cut.substr(0, cut.size() - 30)), "truncated");
+  }
+  // ASCII: the rows of earlier elements are skipped; values are correctly rounded floats.
+  const RawCloud a = readPointCloudFile(writeFile(
+      dir, "faces.ply",
+      "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int v\nelement vertex 2\nproperty uchar r\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n3 0 1 1\n\n7 0.1 +2.5e3 -1e-3\n8 1e50 1 2\n"));
+  ASSERT_EQ(a.points.size(), 1u);
+  EXPECT_EQ(a.points[0], Vec3f(0.1f, 2.5e3f, -1e-3f).cast<double>());
+  EXPECT_EQ(a.non_finite_dropped, 1u);  // 1e50 is beyond float: +inf, dropped and counted
+  expectIoError(writeFile(dir, "vlist.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                            "property float z\nproperty list uchar int n\nend_header\n1 2 3 0\n"),
+                "list property");
+}
+
+TEST_F(MapIo, LoadMapReportsTheFormat) {
+  std::string format;
+  const MapPtr m = loadMap(writeFile(dir, "fmt.ply", plyBinary(somePoints(), true)), CleaningOptions{}, &format);
+  EXPECT_EQ(format, "ply-binary_big_endian");
+  EXPECT_EQ(m->size(), somePoints().size());
+  loadMap(writeFile(dir, "fmt.xyz", "1 2 3\n4 5 6\n"), CleaningOptions{}, &format);
+  EXPECT_EQ(format, "xyz");
 }

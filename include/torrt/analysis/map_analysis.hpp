@@ -50,6 +50,7 @@ struct MapAnalysis {
   double ground_z_m = 0.0;          ///< robust lowest surface (local frame)
   double top_z_m = 0.0;             ///< robust highest structure (local frame)
   Aabb cspace;                      ///< CSA(map), local frame
+  MapKind map_kind = MapKind::Airborne;  ///< the kind the analysis assumed (AnalysisOptions::map_kind)
   double analysis_time_s = 0.0;
   std::uint64_t seed = 0;
 };

@@ -1,7 +1,9 @@
 #pragma once
 // Map files. Formats, chosen by extension (case-insensitive):
-//   .ply  ASCII / binary little- and big-endian (read through PCL)
-//   .pcd  ascii / binary / binary_compressed (read through PCL)
+//   .ply  ASCII / binary little- and big-endian, float x, y, z (read by torrt from the bytes
+//         it validated: the file is read once)
+//   .pcd  ascii / binary / binary_compressed, float32 x, y, z (binary read by torrt, the others
+//         through PCL)
 //   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
 //                   '#' comments and one non-numeric header line allowed)
 //   .3dmap  Warframe voxel maps (Brewer & Sturtevant 2018): blocked voxel centres
@@ -25,9 +27,10 @@ struct RawCloud {
 /// Reads the points of a map file. Throws IoError.
 RawCloud readPointCloudFile(const std::string& path);
 
-/// Reads and cleans a map file: readPointCloudFile + PointCloudMap::fromPoints.
+/// Reads and cleans a map file: readPointCloudFile + PointCloudMap::fromPoints. If `format` is
+/// given, it receives RawCloud::format (what the file turned out to be, for reports).
 /// Throws IoError (file problems) or MapError (no usable points).
-MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {});
+MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, std::string* format = nullptr);
 
 /// Binary little-endian PLY with float x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame

@@ -1,0 +1,42 @@
+#pragma once
+// Internal to io: the header and body checks that every map reader shares, and the readers of
+// the formats with a header (PLY, PCD). map_io.cpp dispatches on the extension.
+#include "torrt/io/map_io.hpp"
+
+#include <string>
+#include <vector>
+
+namespace torrt::map_format {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what);
+/// A user value, bounded and printable, for error messages.
+std::string printable(const std::string& s);
+
+/// Header lines up to and including the terminator line, and the byte offset of the body.
+struct Header {
+  std::vector<std::string> lines;
+  std::size_t body_offset = 0;
+};
+/// Reads header lines (within the first MiB) up to the line `is_last` accepts; throws naming
+/// `expected` if there is none.
+Header readHeader(const std::string& path, const std::string& data, bool (*is_last)(const std::string&),
+                  const std::string& expected);
+/// Printable ASCII only, and every keyword of `once` at most once.
+void requireCanonical(const std::string& path, const Header& h, const std::vector<std::string>& once);
+std::vector<std::string> words(const std::string& line);
+bool parseCount(const std::string& s, unsigned long long& out);
+/// Non-blank lines from byte `from` on.
+std::size_t countDataLines(const std::string& data, std::size_t from);
+/// Checks `rows` data lines from `pos` on: each must hold exactly `fields` numbers (nan/inf are
+/// numbers here; they are dropped and counted later). Returns the position after the last row.
+std::size_t checkAsciiRows(const std::string& path, const std::string& data, std::size_t pos, std::size_t first_line,
+                           unsigned long long rows, std::size_t fields, const std::vector<std::string>& names);
+/// 1-based line number of byte `pos`.
+std::size_t lineOf(const std::string& data, std::size_t pos);
+
+/// A whole .ply file already in memory: validated, then its vertices read from the same bytes.
+RawCloud readPly(const std::string& path, const std::string& data);
+/// A whole .pcd file already in memory (ascii and binary_compressed bodies go through PCL).
+RawCloud readPcd(const std::string& path, const std::string& data);
+
+}  // namespace torrt::map_format

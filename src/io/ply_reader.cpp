@@ -1,0 +1,281 @@
+#include "map_format.hpp"
+
+#include "torrt/core/error.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+// PLY bodies are read here from the validated header, from the bytes already in memory (one read
+// of the file, no PCL): float x, y, z are copied bit for bit (byte-swapped for big-endian), ASCII
+// values are parsed as float, correctly rounded.
+namespace torrt::map_format {
+namespace {
+
+/// The position after `rows` non-blank lines from `pos`.
+std::size_t skipAsciiRows(const std::string& data, std::size_t pos, unsigned long long rows) {
+  for (unsigned long long r = 0; r < rows && pos < data.size();) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    if (data.find_first_not_of(" \t\r", pos) < nl) ++r;
+    pos = nl + 1;
+  }
+  return pos;
+}
+
+int plyTypeSize(const std::string& t) {
+  static const std::pair<const char*, int> types[] = {
+      {"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
+      {"int16", 2},  {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+  for (const auto& [n, s] : types)
+    if (t == n) return s;
+  return 0;
+}
+
+struct Element {
+  std::string name;
+  unsigned long long count = 0;
+  long long row_bytes = 0;  // -1: has list properties (variable size)
+  std::vector<std::string> props;
+  std::vector<std::string> types;  // "list" for a list property
+  std::vector<int> bytes;          // scalar: its size; list: the size of one item
+  std::vector<int> count_bytes;    // list: the size of its count; scalar: 0
+};
+
+/// What the reader needs of a validated header.
+struct PlyLayout {
+  std::string format;  // ascii, binary_little_endian, binary_big_endian
+  std::vector<Element> elements;
+  std::size_t vertex = 0;  // index into elements
+  std::size_t body = 0;    // byte offset of the body
+};
+
+PlyLayout validatePly(const std::string& path, const std::string& data) {
+  if (data.compare(0, 3, "ply") != 0) fail(path, "not a PLY file (first line is not 'ply')");
+  Header h = readHeader(path, data, [](const std::string& l) { return l == "end_header"; }, "end_header");
+  requireCanonical(path, h, {"format"});
+  PlyLayout layout;
+  layout.body = h.body_offset;
+  std::string& format = layout.format;
+  std::vector<Element>& elements = layout.elements;
+  for (std::size_t i = 1; i + 1 < h.lines.size(); ++i) {
+    const auto w = words(h.lines[i]);
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (w.size() < 2) fail(path, "header line " + std::to_string(i + 1) + ": format has no value");
+      format = w[1];
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        fail(path, "header: format '" + printable(format) + "' is not ascii, binary_little_endian or binary_big_endian");
+    } else if (w[0] == "element") {
+      Element e;
+      if (w.size() != 3 || !parseCount(w[2], e.count))
+        fail(path, "header line " + std::to_string(i + 1) + ": bad element line '" + printable(h.lines[i]) + "'");
+      e.name = w[1];
+      elements.push_back(e);
+    } else if (w[0] == "property") {
+      if (elements.empty()) fail(path, "header line " + std::to_string(i + 1) + ": property before any element");
+      Element& e = elements.back();
+      if (w.size() >= 2 && w[1] == "list") {
+        if (w.size() != 5 || !plyTypeSize(w[2]) || !plyTypeSize(w[3]))
+          fail(path, "header line " + std::to_string(i + 1) + ": bad list property '" + printable(h.lines[i]) + "'");
+        e.row_bytes = -1;
+        e.props.push_back(w[4]);
+        e.types.push_back("list");
+        e.bytes.push_back(plyTypeSize(w[3]));
+        e.count_bytes.push_back(plyTypeSize(w[2]));
+      } else {
+        if (w.size() != 3 || !plyTypeSize(w[1]))
+          fail(path, "header line " + std::to_string(i + 1) + ": bad property '" + printable(h.lines[i]) + "'");
+        if (e.row_bytes >= 0) e.row_bytes += plyTypeSize(w[1]);
+        e.props.push_back(w[2]);
+        e.types.push_back(w[1]);
+        e.bytes.push_back(plyTypeSize(w[1]));
+        e.count_bytes.push_back(0);
+      }
+    } else {
+      fail(path, "header line " + std::to_string(i + 1) + ": unknown keyword '" + printable(w[0]) + "'");
+    }
+  }
+  if (format.empty()) fail(path, "header: no format line");
+  const Element* vertex = nullptr;
+  for (std::size_t i = 0; i < elements.size(); ++i)
+    if (elements[i].name == "vertex") {
+      vertex = &elements[i];
+      layout.vertex = i;
+    }
+  if (!vertex) fail(path, "header: no 'element vertex'");
+  if (vertex->row_bytes < 0) fail(path, "header: element vertex has a list property (unsupported)");
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = std::find(vertex->props.begin(), vertex->props.end(), axis);
+    if (it == vertex->props.end()) fail(path, std::string("header: element vertex has no property '") + axis + "'");
+    // PCL's PointXYZ reader silently zeroes coordinates of any other type (found by fuzzing).
+    const std::string& t = vertex->types[static_cast<std::size_t>(it - vertex->props.begin())];
+    if (t != "float" && t != "float32")
+      fail(path, std::string("header: property ") + axis + " is '" + printable(t) +
+                     "': only float x, y, z are supported (convert, or use .xyz text)");
+  }
+  if (vertex->count == 0) fail(path, "header: element vertex count is 0 (no points)");
+  const std::size_t body = data.size() - h.body_offset;
+  if (format == "ascii") {
+    // Each vertex row needs at least one byte per property plus separators.
+    if (vertex->count > body / 2 + 1)
+      fail(path, "header claims " + std::to_string(vertex->count) + " vertices but the body has only " +
+                     std::to_string(body) + " bytes (truncated?)");
+    std::size_t need = 0;
+    for (const auto& e : elements) need += e.count;
+    const std::size_t have = countDataLines(data, h.body_offset);
+    if (have < need)
+      fail(path, "truncated: header declares " + std::to_string(need) + " data rows, body has " + std::to_string(have));
+    // Vertex rows must be numbers (PCL would read garbage as 0). Rows of earlier elements are
+    // skipped by count.
+    std::size_t pos = h.body_offset;
+    for (const auto& e : elements) {
+      if (&e == vertex) {
+        checkAsciiRows(path, data, pos, lineOf(data, pos), e.count, e.props.size(), e.props);
+        break;
+      }
+      pos = skipAsciiRows(data, pos, e.count);
+    }
+  } else {
+    // Binary: fixed-size elements up to the first variable one must fit.
+    unsigned long long need = 0;
+    for (const auto& e : elements) {
+      if (e.row_bytes < 0) break;
+      if (e.count > (1ULL << 40) / static_cast<unsigned long long>(std::max<long long>(1, e.row_bytes)))
+        fail(path, "header: element " + e.name + " count " + std::to_string(e.count) + " is absurd");
+      need += e.count * static_cast<unsigned long long>(e.row_bytes);
+    }
+    if (need > body)
+      fail(path, "truncated: header declares " + std::to_string(vertex->count) + " vertices (" + std::to_string(need) +
+                     " bytes of data) but only " + std::to_string(body) + " bytes follow the header");
+  }
+  return layout;
+}
+
+/// Unsigned value of `bytes` bytes in the file's byte order.
+std::uint64_t readUnsigned(const char* p, int bytes, bool big_endian) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) {
+    const auto b = static_cast<unsigned char>(p[big_endian ? i : bytes - 1 - i]);
+    v = (v << 8) | b;
+  }
+  return v;
+}
+
+float readFloat(const char* p, bool big_endian) {
+  char b[4];
+  std::memcpy(b, p, 4);
+  if (big_endian) {
+    std::swap(b[0], b[3]);
+    std::swap(b[1], b[2]);
+  }
+  float f;
+  std::memcpy(&f, b, 4);  // the library targets little-endian hosts (x86_64, aarch64)
+  return f;
+}
+
+/// A validated ASCII number as float: correctly rounded; out of range gives +-inf or a
+/// subnormal / 0, as strtof does.
+float parseFloat(const char* b, const char* e) {
+  if (b < e && *b == '+') ++b;
+  float v = 0.0f;
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc::result_out_of_range) return std::strtof(std::string(b, e).c_str(), nullptr);
+  return v;
+}
+
+void keep(RawCloud& out, float x, float y, float z) {
+  const Vec3 q(x, y, z);
+  if (q.allFinite()) out.points.push_back(q);
+  else ++out.non_finite_dropped;
+}
+
+void readBinaryVertices(const std::string& path, const std::string& data, const PlyLayout& layout, RawCloud& out) {
+  const bool big = layout.format == "binary_big_endian";
+  std::size_t pos = layout.body;
+  auto need = [&](std::uint64_t bytes) {
+    if (bytes > data.size() - pos)
+      fail(path, "truncated: the body ends inside element data (" + std::to_string(data.size() - layout.body) +
+                     " bytes follow the header)");
+  };
+  for (std::size_t i = 0; i < layout.vertex; ++i) {  // skip the elements before the vertices
+    const Element& e = layout.elements[i];
+    if (e.row_bytes >= 0) {
+      need(e.count * static_cast<std::uint64_t>(e.row_bytes));
+      pos += static_cast<std::size_t>(e.count * static_cast<std::uint64_t>(e.row_bytes));
+      continue;
+    }
+    for (unsigned long long r = 0; r < e.count; ++r)
+      for (std::size_t k = 0; k < e.props.size(); ++k) {
+        std::uint64_t bytes = static_cast<std::uint64_t>(e.bytes[k]);
+        if (e.count_bytes[k] > 0) {
+          need(static_cast<std::uint64_t>(e.count_bytes[k]));
+          const std::uint64_t n = readUnsigned(data.data() + pos, e.count_bytes[k], big);
+          pos += static_cast<std::size_t>(e.count_bytes[k]);
+          if (n > (data.size() - pos) / bytes + 1) need(data.size());  // cannot fit: truncated
+          bytes *= n;
+        }
+        need(bytes);
+        pos += static_cast<std::size_t>(bytes);
+      }
+  }
+  const Element& v = layout.elements[layout.vertex];
+  std::size_t offset[3] = {0, 0, 0};
+  for (std::size_t k = 0, at = 0; k < v.props.size(); at += static_cast<std::size_t>(v.bytes[k]), ++k)
+    if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") offset[v.props[k][0] - 'x'] = at;
+  const auto row = static_cast<std::size_t>(v.row_bytes);
+  need(v.count * static_cast<std::uint64_t>(row));
+  out.points.reserve(static_cast<std::size_t>(v.count));
+  for (unsigned long long k = 0; k < v.count; ++k) {
+    const char* rec = data.data() + pos + k * row;
+    keep(out, readFloat(rec + offset[0], big), readFloat(rec + offset[1], big), readFloat(rec + offset[2], big));
+  }
+}
+
+void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawCloud& out) {
+  std::size_t pos = layout.body;
+  for (std::size_t i = 0; i < layout.vertex; ++i) pos = skipAsciiRows(data, pos, layout.elements[i].count);
+  const Element& v = layout.elements[layout.vertex];
+  std::size_t column[3] = {0, 0, 0};
+  for (std::size_t k = 0; k < v.props.size(); ++k)
+    if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") column[v.props[k][0] - 'x'] = k;
+  out.points.reserve(static_cast<std::size_t>(v.count));
+  std::vector<std::pair<const char*, const char*>> tokens;
+  for (unsigned long long r = 0; r < v.count && pos < data.size();) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    const char* q = data.data() + pos;
+    const char* end = data.data() + nl;
+    pos = nl + 1;
+    tokens.clear();
+    while (q < end) {
+      while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
+      const char* t = q;
+      while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
+      if (q > t) tokens.emplace_back(t, q);
+    }
+    if (tokens.empty()) continue;  // blank lines are not rows
+    ++r;
+    float c[3];
+    for (int a = 0; a < 3; ++a) c[a] = parseFloat(tokens[column[a]].first, tokens[column[a]].second);
+    keep(out, c[0], c[1], c[2]);
+  }
+}
+
+}  // namespace
+
+RawCloud readPly(const std::string& path, const std::string& data) {
+  const PlyLayout layout = validatePly(path, data);
+  RawCloud out;
+  out.format = "ply-" + layout.format;
+  if (layout.format == "ascii") readAsciiVertices(data, layout, out);
+  else readBinaryVertices(path, data, layout, out);
+  return out;
+}
+
+}  // namespace torrt::map_format
