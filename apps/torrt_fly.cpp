@@ -1,6 +1,9 @@
 // torrt_fly: trajectory.csv -> closed-loop quadrotor simulation (paper section 6) -> flight files.
 // Thin: parse, call the library, write. See docs/flight.md for the model, outputs and exit codes.
 #include "common/cli.hpp"
+#include "common/outputs.hpp"
+
+#include "torrt/analysis/checker_options.hpp"
 
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
@@ -12,6 +15,7 @@
 #include "torrt/io/trajectory_reader.hpp"
 #include "torrt/sim/simulator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,9 +32,7 @@ const char* kUsage =
     "usage: torrt_fly --trajectory FILE|DIR [options]\n"
     "Flies a trajectory (trajectory.csv, or a torrt_plan output directory containing one) with a\n"
     "simulated ~1 kg quadrotor: cascaded controller (paper eqs. 8-11) at --rate Hz, rigid-body\n"
-    "dynamics integrated by SUNDIALS CVODE. Writes flight.csv, flight.json and SVG plots.\n"
-    "Exit codes: 0 ok, 2 bad arguments, 3 file error, 4 flight failed (diverged, integrator\n"
-    "failure, or with --map: the flown path came closer than the safe distance).\n\n"
+    "dynamics integrated by SUNDIALS CVODE. Writes flight.csv, flight.json and SVG plots.\n\n"
     "options:\n";
 
 std::vector<FlagSpec> flags() {
@@ -65,10 +67,6 @@ std::vector<FlagSpec> flags() {
   };
 }
 
-double seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 /// Wraps a library InvalidArgument from option validation as a usage error.
@@ -85,7 +83,7 @@ int run(int argc, char** argv) {
   Args args("torrt_fly", flags());
   args.parse(argc, argv);
   if (args.has("help")) {
-    std::cout << kUsage << args.help();
+    std::cout << helpText(kUsage, args);
     return kExitOk;
   }
   if (args.has("config")) args.mergeConfigFile(args.str("config"));
@@ -96,7 +94,7 @@ int run(int argc, char** argv) {
   std::string traj_path = args.str("trajectory");
   std::error_code ec;
   const bool traj_is_dir = fs::is_directory(traj_path, ec);
-  if (traj_is_dir) traj_path = (fs::path(traj_path) / "trajectory.csv").string();
+  if (traj_is_dir) traj_path = (fs::path(traj_path) / out::kTrajectoryCsv).string();
   std::string out_dir = args.str("out");
   if (out_dir.empty()) {
     const fs::path parent = fs::path(traj_path).parent_path();
@@ -161,19 +159,19 @@ int run(int argc, char** argv) {
     aopt.seed = seed;
     if (safe_dist) aopt.safe_distance_m = *safe_dist;
     analysis = analyzeMap(*map, aopt);
-    if (!analysis->ok) throw MapError(args.str("map") + ": unusable for the clearance report: " + analysis->failure);
-    CheckerOptions copt;
-    copt.safe_distance_m = analysis->safe_distance_m;
-    copt.map_kind = kind;
-    copt.cspace = analysis->cspace;
-    checker = makeKdTreeChecker(map, copt);
-    load_s = seconds(t0);
+    if (!analysis->ok) {
+      std::cerr << "torrt_fly: error: map " << map->source() << " is unusable for the clearance report: "
+                << analysis->failure << "\n";
+      return kExitMapUnusable;
+    }
+    checker = makeKdTreeChecker(map, checkerOptions(*analysis));
+    load_s = secondsSince(t0);
   }
 
   // ---- fly
   const auto t_sim = std::chrono::steady_clock::now();
   const SimResult res = simulateFlight(plant, ctl, reference, sim);
-  const double sim_wall_s = seconds(t_sim);
+  const double sim_wall_s = secondsSince(t_sim);
   const double flight_time_s = res.time_reached_s - reference.startTime();
 
   // ---- clearance of the flown path (local map frame), under the planner's rules
@@ -268,9 +266,7 @@ int run(int argc, char** argv) {
                             .set("attitude_noise_rad", d.attitude_noise_rad)
                             .set("rate_noise_radps", d.rate_noise_radps)
                             .set("seed", d.seed));
-  Json given = Json::object();
-  for (const auto& [k, v] : args.given()) given.set(k, v);
-  p.set("command_line", given);
+  p.set("command_line", givenJson(args));
   j.set("parameters", p);
 
   Json s = Json::object();
@@ -283,12 +279,15 @@ int run(int argc, char** argv) {
   j.set("metrics", flightMetricsJson(res.metrics));
   j.set("clearance", clearance);
   Json files = Json::array();
-  files.push("flight.csv");
-  files.push("flight.json");
+  files.push(out::kFlightCsv);
+  files.push(out::kFlightJson);
 
   OutputSet outputs(out_dir);
-  outputs.add("flight.csv", flightCsv(res));
+  outputs.add(out::kFlightCsv, flightCsv(res));
+  const std::vector<std::string> listed = outputNames("torrt_fly");
   for (auto& [name, content] : flightPlots(res)) {
+    if (std::find(listed.begin(), listed.end(), name) == listed.end())
+      throw std::logic_error("flightPlots wrote " + name + ", which common/outputs.hpp does not list");
     files.push(name);
     outputs.add(name, std::move(content));
   }
@@ -299,9 +298,9 @@ int run(int argc, char** argv) {
   timing.set("map_load_s", load_s);
   timing.set("simulation_wall_s", sim_wall_s);
   timing.set("real_time_factor", sim_wall_s > 0.0 ? flight_time_s / sim_wall_s : 0.0);
-  timing.set("total_wall_s", seconds(t_all));
+  timing.set("total_wall_s", secondsSince(t_all));
   j.set("timing", timing);
-  outputs.add("flight.json", j.dump());
+  outputs.add(out::kFlightJson, j.dump());
   outputs.commit();
 
   if (!quiet) {
@@ -316,7 +315,7 @@ int run(int argc, char** argv) {
       std::printf("  flown min clearance %.3f m vs safe distance %.3f m%s\n", min_clearance_m,
                   checker->safeDistance(), collided ? " -> COLLIDED" : "");
     }
-    std::printf("wrote %s/{flight.csv,flight.json,top_view.svg,side_view.svg,tracking_error.svg}\n", out_dir.c_str());
+    std::cout << "wrote " << wroteLine(out_dir, listed) << "\n";
   }
   if (!res.ok() || collided) {
     std::cerr << "torrt_fly: flight failed: " << status << ": " << message << "\n";

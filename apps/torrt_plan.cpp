@@ -1,7 +1,10 @@
 // torrt_plan: map -> analysis -> certified target-oriented RRT -> path files.
 // Thin: parse, call the library, write. See README "torrt_plan" for flags, outputs, exit codes.
 #include "common/cli.hpp"
+#include "common/outputs.hpp"
 #include "common/report.hpp"
+
+#include "torrt/analysis/checker_options.hpp"
 
 #include "torrt/io/trajectory_csv.hpp"
 #include "torrt/smoothing/smoother.hpp"
@@ -66,10 +69,6 @@ std::vector<FlagSpec> flags() {
   };
 }
 
-double seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 std::string pathCsv(const Path& path, const Vec3& offset) {
   std::string out = "x_m,y_m,z_m\n";
   char buf[128];
@@ -85,7 +84,7 @@ int run(int argc, char** argv) {
   Args args("torrt_plan", flags());
   args.parse(argc, argv);
   if (args.has("help")) {
-    std::cout << kUsage << args.help();
+    std::cout << helpText(kUsage, args);
     return kExitOk;
   }
   if (args.has("config")) args.mergeConfigFile(args.str("config"));
@@ -167,13 +166,9 @@ int run(int argc, char** argv) {
     map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    RawCloud raw = readPointCloudFile(args.str("map"));
-    format = raw.format;
-    if (raw.points.empty())
-      throw MapError(args.str("map") + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
-    map = PointCloudMap::fromPoints(std::move(raw.points), cleaning, args.str("map"), raw.non_finite_dropped);
+    map = loadMap(args.str("map"), cleaning, &format);
   }
-  const double load_s = seconds(t0);
+  const double load_s = secondsSince(t0);
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -188,7 +183,7 @@ int run(int argc, char** argv) {
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();
   const MapAnalysis an = analyzeMap(*map, aopt);
-  const double analysis_s = seconds(t0);
+  const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 
   Json plan = Json::object();
@@ -212,19 +207,15 @@ int run(int argc, char** argv) {
   }
   if (analyze_only) {
     plan.set("status", "analyzed");
-    outputs.add("analysis.json", plan.dump());
+    outputs.add(out::kAnalysisJson, plan.dump());
     outputs.commit();
     if (exported) exported->commit();
-    if (!quiet) std::cout << "wrote " << out_dir << "/analysis.json\n";
+    if (!quiet) std::cout << "wrote " << out_dir << "/" << out::kAnalysisJson << "\n";
     return kExitOk;
   }
 
   // ---- plan (Algorithms 1, 2, 4)
-  CheckerOptions copt;
-  copt.safe_distance_m = an.safe_distance_m;
-  copt.map_kind = kind;
-  copt.cspace = an.cspace;
-  auto checker = makeKdTreeChecker(map, copt);
+  auto checker = makeKdTreeChecker(map, checkerOptions(an));
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
@@ -252,7 +243,7 @@ int run(int argc, char** argv) {
     }
   }
   const double rrt_min_clearance = pathMinClearance(*checker, res.path, 0.05);
-  const double verify_s = seconds(t0);
+  const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
   const SmoothingResult sm = smoothPath(res.path, *checker, sopt);
@@ -294,10 +285,8 @@ int run(int argc, char** argv) {
                              .set("drop_duplicates", cleaning.drop_duplicates)
                              .set("remove_outliers", cleaning.remove_outliers)
                              .set("voxel_size_m", cleaning.voxel_size_m));
-  Json given = Json::object();
-  for (const auto& [k, v] : args.given()) given.set(k, v);
   params.set("smoothing", toJson(sopt));
-  params.set("command_line", given);
+  params.set("command_line", givenJson(args));
   plan.set("parameters", params);
   plan.set("status", toString(res.status));
   plan.set("smoothing_status", toString(sm.status));
@@ -318,11 +307,11 @@ int run(int argc, char** argv) {
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
   plan.set("smoothing", smoothing);
 
-  outputs.add("path.csv", pathCsv(waypoints, off));
-  outputs.add("trajectory.csv", trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
+  outputs.add(out::kPathCsv, pathCsv(waypoints, off));
+  outputs.add(out::kTrajectoryCsv, trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
   Path flown;
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p);
-  outputs.add("scene.ply", scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
+  outputs.add(out::kScenePly, scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
@@ -332,9 +321,9 @@ int run(int argc, char** argv) {
   timing.set("planning_time_s", res.planning_time_s);
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
-  timing.set("total_s", seconds(t_all));
+  timing.set("total_s", secondsSince(t_all));
   plan.set("timing", timing);
-  outputs.add("plan.json", plan.dump());
+  outputs.add(out::kPlanJson, plan.dump());
   outputs.commit();
   if (exported) exported->commit();
 
@@ -348,7 +337,7 @@ int run(int argc, char** argv) {
                 toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
                 sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, sm.min_clearance_m,
                 sm.smoothing_time_s * 1e3);
-    std::printf("wrote %s/{path.csv, trajectory.csv, plan.json, scene.ply}\n", out_dir.c_str());
+    std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly}) << "\n";
   }
   return kExitOk;
 }

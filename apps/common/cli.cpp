@@ -1,5 +1,7 @@
 #include "common/cli.hpp"
 
+#include "common/outputs.hpp"
+
 #include "torrt/core/text.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
@@ -35,11 +37,25 @@ int runMain(const char* program, int (*body)(int, char**), int argc, char** argv
     return kExitFile;
   } catch (const std::bad_alloc&) {
     say("error", "out of memory");
-    return kExitInternal;
+    return kExitOutOfMemory;
   } catch (const std::exception& e) {
     say("internal error", e.what());
     return kExitInternal;
   }
+}
+
+std::string helpText(const std::string& usage, const Args& args) {
+  return usage + args.help() + "\n" + outputsHelp(args.program()) + "\n" + exitCodesHelp();
+}
+
+Json givenJson(const Args& args) {
+  Json given = Json::object();
+  for (const auto& [k, v] : args.given()) given.set(k, v);
+  return given;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 double parseNumber(const std::string& flag, const std::string& text) {

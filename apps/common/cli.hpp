@@ -1,26 +1,22 @@
 #pragma once
 // Shared command-line plumbing for the torrt apps: a small declarative flag parser, typed value
 // parsing with one-line errors that name the flag and the value, a flat YAML-subset config file
-// reader (`key: value` lines, '#' comments; keys are the long flag names), and the exit codes.
-#include "torrt/core/types.hpp"
+// reader (`key: value` lines, '#' comments; keys are the long flag names), and the one runMain
+// that maps exceptions to the exit codes of common/exit_codes.hpp.
+#include "common/exit_codes.hpp"
 
+#include "torrt/core/types.hpp"
+#include "torrt/io/json.hpp"
+
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace torrt::cli {
-
-/// Documented exit codes shared by all apps (README "Exit codes").
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitInternal = 1,   ///< a bug: an unexpected exception
-  kExitUsage = 2,      ///< bad arguments / options / start or goal (message names the flag)
-  kExitFile = 3,       ///< map or other file unreadable or malformed
-  kExitNoResult = 4,   ///< no path within the budget / flight failed
-  kExitMapUnusable = 5 ///< map analysis FAIL (too sparse) or a C-space that leaves no room
-};
 
 /// Thrown for usage errors; main() prints "torrt_x: error: <what>" and exits with kExitUsage.
 struct UsageError : std::runtime_error {
@@ -47,6 +43,7 @@ class Args {
   std::optional<double> optNum(const std::string& name) const;
   std::uint64_t u64(const std::string& name, std::uint64_t def) const;
   Vec3 vec3(const std::string& name) const;
+  /// The flag list of --help.
   std::string help() const;
   const std::string& program() const { return program_; }
   /// Every value given (command line or config), in flag order, for echoing into outputs.
@@ -60,9 +57,18 @@ class Args {
 };
 
 /// Runs an app's body and maps every exception to its documented exit code, printing one line
-/// "<program>: error: <what>" on stderr: UsageError / InvalidArgument -> 2, IoError / MapError -> 3,
-/// anything else -> 1 (a bug).
+/// "<program>: error: <what>" on stderr: UsageError / InvalidArgument -> kExitUsage, IoError /
+/// MapError -> kExitFile, std::bad_alloc -> kExitOutOfMemory, anything else -> kExitInternal (a bug).
 int runMain(const char* program, int (*body)(int, char**), int argc, char** argv);
+
+/// The whole --help text: `usage`, the flags, the app's output files and the exit codes.
+std::string helpText(const std::string& usage, const Args& args);
+
+/// The values given on the command line or in the config, as a JSON object (echoed into outputs).
+Json givenJson(const Args& args);
+
+/// Wall-clock seconds since t0 (for the "timing" objects only).
+double secondsSince(std::chrono::steady_clock::time_point t0);
 
 /// Parses a finite double; throws UsageError "--flag: 'text' is not a number".
 double parseNumber(const std::string& flag, const std::string& text);

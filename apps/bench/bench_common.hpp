@@ -1,0 +1,96 @@
+#pragma once
+// torrt_bench's shared pieces: formatting, the progress bar, one benchmark run's record, and the
+// post-processing every planner's path gets (certification, clearance, shortcut passes).
+#include "common/cli.hpp"
+
+#include "torrt/core/stats.hpp"
+#include "torrt/smoothing/smoother.hpp"
+#include "torrt/torrt.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace torrt::bench {
+
+using Clock = std::chrono::steady_clock;
+inline double since(Clock::time_point t0) { return cli::secondsSince(t0); }
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// "%.<digits>g"; "" for a non-finite value (an empty CSV cell).
+std::string fmt(double v, int digits = 4);
+/// Comma-separated items, empty ones dropped.
+std::vector<std::string> splitList(const std::string& s);
+std::string lower(std::string s);
+/// Resident set size [bytes] from /proc/self/statm (0 where unavailable).
+double residentBytes();
+/// A positive number flag, or UsageError naming it.
+double positiveFlag(const cli::Args& args, const std::string& flag, double def);
+
+/// A progress bar on stderr (one line per 10 % when stderr is not a terminal).
+class Progress {
+ public:
+  Progress(std::size_t total, bool enabled);
+  void step(const std::string& what);
+
+ private:
+  std::size_t total_, done_ = 0;
+  bool enabled_, tty_;
+};
+
+/// What every planner run of the comparison shares.
+struct BenchContext {
+  MapPtr map;
+  double step_size_m = 5, safe_distance_m = 3, resolution = 0.01, max_time_s = 2;
+  bool smooth = false;
+  std::optional<double> shortcut_margin_m;  // unset: the smoother's default (0.25 S)
+  int smooth_passes = 1;
+  std::uint64_t seed = 1;
+};
+
+/// One planner run on one query.
+struct Run {
+  std::string set, planner;
+  std::size_t query = 0;
+  std::uint64_t seed = 0;
+  bool solved = false;     // the planner reported an exact solution
+  bool certified = false;  // re-verified by torrt's certified checker (every edge)
+  double time_s = kNaN;
+  double length_m = kNaN, reference_m = kNaN;
+  double simplified_m = kNaN;       // OMPL's PathSimplifier (OMPL planners only)
+  bool simplified_certified = false;
+  double smoothed_m = kNaN;         // smoothPath(Shortcut) on the certified path
+  double min_clearance_m = kNaN;    // sampled every 0.25 m with clearanceExact (certified checker)
+  std::uint64_t queries = 0;        // clearance / kd-tree distance evaluations
+  std::size_t tree_size = 0;
+  std::string status;
+};
+
+/// Clearance along the polyline every spacing_m (tightest bound of the backend).
+double sampledMinClearance(const CollisionChecker& cc, const Path& path, double spacing_m);
+
+/// A path of at least two points whose every edge checkSegment certifies (firstUncertifiedEdge):
+/// the test torrt_plan re-runs before writing. A single point is no path here.
+bool certifiedPath(const CollisionChecker& cc, const Path& path);
+
+/// Repeated shortcut passes (SmootherKind::Shortcut), each on the previous pass's waypoints with
+/// seed `seed + 7919 pass`. A pass is kept when it is shorter than the best so far (the first
+/// pass is compared with `start_length_m`); the passes stop after `max_passes`, at the first
+/// failed pass, or at the first that does not shorten the best by more than the fraction
+/// `min_gain`.
+struct ShortcutPasses {
+  Path waypoints;           // the shortest kept (the input if none was)
+  double length_m = kNaN;   // its length; start_length_m if no pass was kept
+  std::string first_error;  // "status: message" when the first pass failed
+};
+ShortcutPasses shortcutPasses(const Path& path, const CollisionChecker& cc, SmoothingOptions options,
+                              std::uint64_t seed, int max_passes, double start_length_m, double min_gain);
+
+/// Length, certification and clearance of a planner's path, and with ctx.smooth its shortcut
+/// length.
+void finishPath(const BenchContext& ctx, const CollisionChecker& cc, const Path& path, Run& run);
+
+}  // namespace torrt::bench

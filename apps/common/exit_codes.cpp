@@ -1,0 +1,45 @@
+#include "common/exit_codes.hpp"
+
+#include <cstdio>
+
+namespace torrt::cli {
+
+const std::vector<ExitCodeInfo>& exitCodes() {
+  static const std::vector<ExitCodeInfo> table = {
+      {kExitOk, "ok", "success", false},
+      {kExitInternal, "internal_error", "internal error (a bug: please report)", false},
+      {kExitUsage, "usage_error",
+       "bad arguments: unknown flag, bad number, out-of-range option, start/goal outside the C-space, in collision or "
+       "equal",
+       false},
+      {kExitFile, "file_error", "map, config or trajectory file missing, unreadable, malformed or truncated", false},
+      {kExitNoResult, "no_result",
+       "no result: no path within the budget, no feasible trajectory, or the flight failed (diverged, integrator "
+       "failure, or with --map: closer than the safe distance)",
+       false},
+      {kExitMapUnusable, "map_unusable",
+       "map unusable: surface density at or below the bound, or a ceiling below the floor", false},
+      {kExitOutOfMemory, "out_of_memory", "out of memory (the input needs more memory than the process could get)",
+       false},
+      {kExitMarginViolated, "margin_violated", "reserved: a safety margin was violated", true},
+      {kExitCollided, "collided", "reserved: the flight collided with the map", true},
+      {kExitOutsideKnownMap, "outside_known_map", "reserved: the vehicle left the known map", true},
+      {kExitBatteryExhausted, "battery_exhausted", "reserved: the battery ran out", true},
+      {kExitRetryLimit, "retry_limit", "reserved: the retry limit was reached", true},
+  };
+  return table;
+}
+
+std::string exitCodesHelp() {
+  std::string out = "exit codes:\n";
+  char buf[64];
+  for (const auto& e : exitCodes()) {
+    std::snprintf(buf, sizeof buf, "  %-3d %-18s ", static_cast<int>(e.code), e.name);
+    out += buf;
+    out += e.meaning;
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace torrt::cli

@@ -1,0 +1,59 @@
+#include "common/outputs.hpp"
+
+#include <algorithm>
+
+namespace torrt::cli {
+
+std::string out::timeChartSvg(const std::string& set) { return "time_" + set + ".svg"; }
+
+const std::vector<OutputFileInfo>& outputFiles() {
+  static const std::vector<OutputFileInfo> table = {
+      {"torrt_plan", out::kPathCsv, "the certified waypoints x_m,y_m,z_m (file frame)"},
+      {"torrt_plan", out::kTrajectoryCsv, "the smoothed trajectory sampled at --sample-rate (file frame)"},
+      {"torrt_plan", out::kPlanJson, "map, analysis, parameters, result, smoothing and timing"},
+      {"torrt_plan", out::kScenePly, "the map in grey with the RRT path, the waypoints and the trajectory"},
+      {"torrt_plan", out::kAnalysisJson, "with --analyze-only: the map and its analysis"},
+      {"torrt_fly", out::kFlightCsv, "the flown and the desired state over time"},
+      {"torrt_fly", out::kFlightJson, "status, parameters, simulation, metrics, clearance, timing"},
+      {"torrt_fly", out::kTopViewSvg, "x-y plot of the planned and the flown path"},
+      {"torrt_fly", out::kSideViewSvg, "distance along the track vs z"},
+      {"torrt_fly", out::kTrackingErrorSvg, "|p - p_des| over time"},
+      {"torrt_bench", out::kResultsCsv, "planner comparison: one row per run"},
+      {"torrt_bench", out::kResultsJson, "every mode: arguments, options and results"},
+      {"torrt_bench", out::kSummaryMd, "planner comparison: the summary table"},
+      {"torrt_bench", out::timeChartSvg("open"), "planner comparison: median time per planner, open set"},
+      {"torrt_bench", out::timeChartSvg("low"), "planner comparison: median time per planner, low-altitude set"},
+      {"torrt_bench", out::kAnytimeMd, "with --anytime: best length over time, table"},
+      {"torrt_bench", out::kAnytimeCsv, "with --anytime: best length over time, every improvement"},
+      {"torrt_bench", out::kBackendsMd, "--compare-backends: the backend table"},
+      {"torrt_bench", out::kWarframeCsv, "--warframe: one row per problem"},
+      {"torrt_bench", out::kWarframeMd, "--warframe: the summary table"},
+  };
+  return table;
+}
+
+std::vector<std::string> outputNames(const std::string& app) {
+  std::vector<std::string> names;
+  for (const auto& f : outputFiles())
+    if (f.app == app) names.push_back(f.name);
+  return names;
+}
+
+std::string outputsHelp(const std::string& app) {
+  std::string s = "outputs (in --out DIR):\n";
+  for (const auto& f : outputFiles()) {
+    if (f.app != app) continue;
+    std::string left = "  " + f.name;
+    left.resize(std::max<std::size_t>(left.size() + 1, 22), ' ');
+    s += left + f.meaning + "\n";
+  }
+  return s;
+}
+
+std::string wroteLine(const std::string& dir, const std::vector<std::string>& names) {
+  std::string s = dir + "/{";
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
+  return s + "}";
+}
+
+}  // namespace torrt::cli

@@ -1,0 +1,50 @@
+#pragma once
+// The files each app writes, in one place: the writers use these names, --help lists them, and
+// README.md's output lists copy them.
+#include <string>
+#include <vector>
+
+namespace torrt::cli {
+
+namespace out {
+// torrt_plan
+inline constexpr const char* kPathCsv = "path.csv";              ///< certified waypoints, file frame
+inline constexpr const char* kTrajectoryCsv = "trajectory.csv";  ///< sampled trajectory, file frame
+inline constexpr const char* kPlanJson = "plan.json";            ///< map, analysis, parameters, result, timing
+inline constexpr const char* kScenePly = "scene.ply";            ///< map grey, RRT path red, waypoints blue, flown green
+inline constexpr const char* kAnalysisJson = "analysis.json";    ///< --analyze-only: the map and its analysis
+// torrt_fly
+inline constexpr const char* kFlightCsv = "flight.csv";
+inline constexpr const char* kFlightJson = "flight.json";
+inline constexpr const char* kTopViewSvg = "top_view.svg";
+inline constexpr const char* kSideViewSvg = "side_view.svg";
+inline constexpr const char* kTrackingErrorSvg = "tracking_error.svg";
+// torrt_bench
+inline constexpr const char* kResultsCsv = "results.csv";
+inline constexpr const char* kResultsJson = "results.json";
+inline constexpr const char* kSummaryMd = "summary.md";
+inline constexpr const char* kAnytimeMd = "anytime.md";
+inline constexpr const char* kAnytimeCsv = "anytime.csv";
+inline constexpr const char* kBackendsMd = "backends.md";
+inline constexpr const char* kWarframeCsv = "warframe.csv";
+inline constexpr const char* kWarframeMd = "warframe.md";
+/// The planner-comparison time chart of one query set ("open" or "low").
+std::string timeChartSvg(const std::string& set);
+}  // namespace out
+
+struct OutputFileInfo {
+  std::string app;      ///< torrt_plan, torrt_fly, torrt_bench
+  std::string name;     ///< file name inside the output directory
+  std::string meaning;  ///< one line
+};
+
+/// Every output file of every app.
+const std::vector<OutputFileInfo>& outputFiles();
+/// The names `app` writes, in table order.
+std::vector<std::string> outputNames(const std::string& app);
+/// The "outputs:" section of an app's --help.
+std::string outputsHelp(const std::string& app);
+/// "DIR/{a, b, c}" for a summary line.
+std::string wroteLine(const std::string& dir, const std::vector<std::string>& names);
+
+}  // namespace torrt::cli
