@@ -1,15 +1,14 @@
 // torrt_bench end to end on a small generated map: outputs, the re-verification columns, and the
 // documented exit codes. Skipped when the app was not built (e.g. -DTORRT_BUILD_APPS=OFF).
 #include "support/data.hpp"
+#include "support/process.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -17,29 +16,10 @@ namespace {
 
 const std::string kBench = TORRT_BINARY_DIR "/apps/torrt_bench";
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = torrt::test::CommandResult;
+using torrt::test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliRun bench(const std::string& args) {
-  static int n = 0;
-  const std::string base = torrt::test::tempDir("bench_io") + "/r" + std::to_string(n++);
-  const std::string cmd = "'" + kBench + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
+CliRun bench(const std::string& args) { return torrt::test::runCommand("'" + kBench + "' " + args); }
 
 /// A 240 x 60 m airborne-like scene: ground every metre and a 12 m tall wall across the middle
 /// with a gap, so a query from one end to the other has to find the gap.
@@ -151,4 +131,16 @@ TEST(BenchCli, WarframeSampleIsSolvedAndNearTheOptimum) {
   }
   EXPECT_EQ(n, 10);
   EXPECT_GE(solved, 9);
+}
+
+TEST(BenchCli, OutOfMemoryHasItsOwnExitCode) {
+  // 2e12 backend points need ~48 TB: std::bad_alloc, which torrt_bench reported as an internal
+  // error (exit 1) before it shared runMain with the other apps.
+  if (!built()) GTEST_SKIP() << kBench << " not built";
+  const std::string out = torrt::test::tempDir("bench_oom") + "/never";
+  const CliRun r = bench("--map '" + smallMap() + "' --compare-backends --backend-points 2000000000000 --quiet --out '" +
+                         out + "'");
+  EXPECT_EQ(r.code, 6) << r.err;
+  EXPECT_NE(r.err.find("torrt_bench: error: out of memory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }

@@ -239,6 +239,23 @@ TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
   EXPECT_FALSE(fs::exists(dir + "/br"));
 }
 
+TEST(FlyCli, AnUnusableMapExitsFiveLikeTorrtPlan) {
+  // A 4 m grid (0.06 pts/m^2) is below the density bound: the clearance report cannot be made.
+  // torrt_fly exited 3 (file error) here; the map is readable, just unusable: 5, as torrt_plan.
+  const std::string dir = torrt::test::tempDir("fly_sparse");
+  {
+    std::ofstream sparse(dir + "/sparse.xyz");
+    for (int i = 0; i < 50; ++i)
+      for (int j = 0; j < 50; ++j) sparse << i * 4 << " " << j * 4 << " 0\n";
+  }
+  const std::string traj = goodTrajectory(dir);
+  const RunResult r = fly("--trajectory '" + traj + "' --map '" + dir + "/sparse.xyz' --out '" + dir + "/never'", dir);
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("unusable"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lower bound"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+}
+
 TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   // The whole pipeline through the library (plan, min-snap) and the binary (fly) on a real scan
   // in absolute UTM coordinates: the file-frame trajectory must line up with the map.
