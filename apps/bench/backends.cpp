@@ -203,11 +203,7 @@ int backendsMode(BenchRun& run, const MapModeOptions& options, const BenchMap& m
   for (const auto& r : rows) jr.push(backendJson(r));
   run.root.set("mode", "compare-backends").set("backends", jr);
   const std::string table = backendTable(rows);
-  run.outputs.add(cli::out::kBackendsMd, table);
-  run.outputs.add(cli::out::kResultsJson, run.root.dump());
-  run.outputs.commit();
-  if (!run.quiet) std::cout << table;
-  return cli::kExitOk;
+  return commitResults(run, cli::out::kBackendsMd, table);
 }
 
 }  // namespace torrt::bench

@@ -1,11 +1,14 @@
 #include "bench/bench_common.hpp"
 
+#include "common/outputs.hpp"
+
 #include "torrt/smoothing/smoother.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include <unistd.h>
@@ -44,6 +47,14 @@ double positiveFlag(const cli::Args& args, const std::string& flag, double def) 
   const double v = args.num(flag, def);
   if (!(v > 0)) throw cli::UsageError("--" + flag + ": '" + args.str(flag) + "' must be > 0");
   return v;
+}
+
+int commitResults(BenchRun& run, const std::string& table_file, const std::string& table) {
+  run.outputs.add(table_file, table);
+  run.outputs.add(cli::out::kResultsJson, run.root.dump());
+  run.outputs.commit();
+  if (!run.quiet) std::cout << table;
+  return cli::kExitOk;
 }
 
 Progress::Progress(std::size_t total, bool enabled)

@@ -41,6 +41,19 @@ class Progress {
   bool enabled_, tty_;
 };
 
+/// One torrt_bench invocation: its arguments, its output files and results.json's root object.
+struct BenchRun {
+  const cli::Args& args;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+  OutputSet& outputs;
+  Json& root;
+};
+
+/// The end of a comparison: adds `table` as `table_file` and results.json, writes every output,
+/// prints the table unless quiet. Returns kExitOk.
+int commitResults(BenchRun& run, const std::string& table_file, const std::string& table);
+
 /// What every planner run of the comparison shares.
 struct BenchContext {
   MapPtr map;

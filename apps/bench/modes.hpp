@@ -7,14 +7,6 @@
 
 namespace torrt::bench {
 
-struct BenchRun {
-  const cli::Args& args;
-  std::uint64_t seed = 1;
-  bool quiet = false;
-  OutputSet& outputs;
-  Json& root;
-};
-
 /// --warframe DIR: the Warframe voxel benchmark.
 int warframeMode(BenchRun& run);
 

@@ -267,11 +267,9 @@ int plannersMode(BenchRun& run, const MapModeOptions& o, const BenchMap& bm) {
     run.outputs.add(cli::out::timeChartSvg(qs.name), svgLogBarChart(bars, chart));
   }
   run.outputs.add(cli::out::kResultsCsv, runsCsv(runs));
-  run.outputs.add(cli::out::kSummaryMd, table);
-  run.outputs.add(cli::out::kResultsJson, run.root.dump());
-  run.outputs.commit();
+  commitResults(run, cli::out::kSummaryMd, table);
   if (!run.quiet)
-    std::cout << table << "wrote "
+    std::cout << "wrote "
               << cli::wroteLine(run.outputs.directory(), {cli::out::kResultsCsv, cli::out::kResultsJson, cli::out::kSummaryMd,
                                                           cli::out::timeChartSvg("*")})
               << "\n";

@@ -231,11 +231,7 @@ int warframeMode(BenchRun& run) {
   run.root.set("mode", "warframe").set("safe_distance_voxels", wi.safe_voxels).set("step_voxels", wi.step_voxels);
   run.root.set("budget_s", wi.time_s).set("runs", jr);
   run.outputs.add(cli::out::kWarframeCsv, warframeCsv(runs));
-  run.outputs.add(cli::out::kWarframeMd, table);
-  run.outputs.add(cli::out::kResultsJson, run.root.dump());
-  run.outputs.commit();
-  if (!run.quiet) std::cout << table;
-  return cli::kExitOk;
+  return commitResults(run, cli::out::kWarframeMd, table);
 }
 
 }  // namespace torrt::bench
