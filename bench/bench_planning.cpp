@@ -1,7 +1,9 @@
-// Core benchmark (issue 2): map load + index, analysis, and per-query planning time on the real
+// Core benchmark: map load + index, analysis, and per-query planning time on the real
 // AHN3 Delft and Toronto maps, open and low-altitude query sets. Prints a table; not a test.
 //   build: cmake -DTORRT_BUILD_BENCHMARKS=ON ... && make bench_planning
 //   run:   bench_planning [DATA_DIR]   (default $TORRT_DATA_DIR or ../shared/maps)
+#include "torrt/analysis/checker_options.hpp"
+#include "torrt/core/stats.hpp"
 #include "torrt/torrt.hpp"
 
 #include <algorithm>
@@ -15,18 +17,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-double pct(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size() - 1) + 0.5))];
-}
+double pct(const std::vector<double>& v, double q) { return nearestRankQuantile(v, q); }
 
 void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double ceiling_local, int n_queries, MapKind kind,
             bool bidirectional) {
-  CheckerOptions co;
-  co.safe_distance_m = 3.0;
+  CheckerOptions co = checkerOptions(an);  // S = 3 m (the analysis' override)
   co.map_kind = kind;
-  co.cspace = an.cspace;
   if (std::isfinite(ceiling_local)) co.cspace.max_m.z() = ceiling_local;
   auto checker = makeKdTreeChecker(map, co);
   auto t0 = Clock::now();

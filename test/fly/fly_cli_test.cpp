@@ -2,6 +2,7 @@
 #include "support/data.hpp"
 #include "support/process.hpp"
 
+#include "torrt/analysis/checker_options.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/io/map_io.hpp"
@@ -267,10 +268,7 @@ TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   AnalysisOptions ao;
   const MapAnalysis an = analyzeMap(*map, ao);
   ASSERT_TRUE(an.ok) << an.failure;
-  CheckerOptions co;
-  co.safe_distance_m = an.safe_distance_m;
-  co.cspace = an.cspace;
-  const CheckerPtr checker = makeKdTreeChecker(map, co);
+  const CheckerPtr checker = makeKdTreeChecker(map, checkerOptions(an));
   const Aabb& b = an.cspace;
   const Vec3 range = b.max_m - b.min_m;
   const Vec3 start = b.min_m + Vec3(0.15 * range.x(), 0.2 * range.y(), 0.7 * range.z());
