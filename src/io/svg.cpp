@@ -159,4 +159,52 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   return out;
 }
 
+std::string svgLogBarChart(const std::vector<SvgBar>& bars, const SvgBarChartOptions& options) {
+  const int label_w = 260, plot_w = 520, row_h = 22, top = 50;
+  const int h = top + row_h * static_cast<int>(bars.size()) + 50;
+  auto drawn = [](const SvgBar& b) { return std::isfinite(b.value) && b.value > 0; };
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (const auto& b : bars)
+    if (drawn(b)) {
+      lo = std::min(lo, b.value);
+      hi = std::max(hi, b.value);
+    }
+  if (!std::isfinite(lo)) lo = hi = 1;
+  const double d0 = std::floor(std::log10(lo)), d1 = std::max(d0 + 1, std::ceil(std::log10(hi)));
+  auto xOf = [&](double v) { return label_w + plot_w * (std::log10(v) - d0) / (d1 - d0); };
+  std::string o;
+  char buf[512];
+  o += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(label_w + plot_w + 80) + "\" height=\"" +
+       std::to_string(h) + "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o += "<text x=\"10\" y=\"24\" font-size=\"15\">" + escape(options.title) + "</text>\n";
+  for (double d = d0; d <= d1 + 1e-9; d += 1) {
+    const double x = xOf(std::pow(10.0, d));
+    std::snprintf(buf, sizeof buf,
+                  "<line x1=\"%.2f\" y1=\"%d\" x2=\"%.2f\" y2=\"%d\" stroke=\"#ccc\"/>\n"
+                  "<text x=\"%.2f\" y=\"%d\" text-anchor=\"middle\">%g %s</text>\n",
+                  x, top - 5, x, h - 40, x, h - 25, std::pow(10.0, d), escape(options.unit).c_str());
+    o += buf;
+  }
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    const int y = top + row_h * static_cast<int>(i);
+    std::snprintf(buf, sizeof buf, "<text x=\"%d\" y=\"%d\" text-anchor=\"end\">%s</text>\n", label_w - 8, y + 15,
+                  escape(bars[i].label).c_str());
+    o += buf;
+    if (drawn(bars[i])) {
+      const double x = xOf(bars[i].value);
+      std::snprintf(buf, sizeof buf,
+                    "<rect x=\"%d\" y=\"%d\" width=\"%.2f\" height=\"%d\" fill=\"%s\"/>\n"
+                    "<text x=\"%.2f\" y=\"%d\">%.3g</text>\n",
+                    label_w, y + 3, std::max(1.0, x - label_w), row_h - 6, escape(bars[i].color).c_str(), x + 4, y + 15,
+                    bars[i].value);
+    } else {
+      std::snprintf(buf, sizeof buf, "<text x=\"%d\" y=\"%d\" fill=\"#a00\">%s</text>\n", label_w + 4, y + 15,
+                    escape(options.missing_text).c_str());
+    }
+    o += buf;
+  }
+  o += "</svg>\n";
+  return o;
+}
+
 }  // namespace torrt

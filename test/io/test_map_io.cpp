@@ -3,6 +3,7 @@
 #include "torrt/core/error.hpp"
 #include "torrt/io/json.hpp"
 #include "torrt/io/map_io.hpp"
+#include "torrt/io/svg.hpp"
 #include "torrt/io/files.hpp"
 
 #include <gtest/gtest.h>
@@ -292,4 +293,18 @@ TEST_F(MapIo, LoadMapReportsTheFormat) {
   EXPECT_EQ(m->size(), somePoints().size());
   loadMap(writeFile(dir, "fmt.xyz", "1 2 3\n4 5 6\n"), CleaningOptions{}, &format);
   EXPECT_EQ(format, "xyz");
+}
+
+TEST(Svg, LogBarChartSpansWholeDecadesAndMarksMissingBars) {
+  SvgBarChartOptions o;
+  o.title = "t <1>";
+  o.unit = "ms";
+  const std::string svg = svgLogBarChart({{"a", 3.0, "#111111"}, {"b", 250.0, "#222222"}, {"c", std::nan(""), "#333333"}}, o);
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find(">1 ms<"), std::string::npos);     // the axis starts at the decade below 3
+  EXPECT_NE(svg.find(">1000 ms<"), std::string::npos);  // and ends at the one above 250
+  EXPECT_EQ(svg.find(">10000 ms<"), std::string::npos);
+  EXPECT_NE(svg.find(">250<"), std::string::npos);
+  EXPECT_NE(svg.find(">no solution<"), std::string::npos);
+  EXPECT_NE(svg.find("t &lt;1&gt;"), std::string::npos);  // text is escaped
 }

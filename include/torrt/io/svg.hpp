@@ -1,5 +1,6 @@
 #pragma once
-// A small, dependency-free SVG line-plot writer (flight plots: top/side views, errors over time).
+// A small, dependency-free SVG writer: line plots (flight plots: top/side views, errors over time)
+// and horizontal bar charts on a log scale (benchmark times).
 // Output is deterministic: every coordinate is printed with two decimals.
 #include <string>
 #include <vector>
@@ -25,5 +26,21 @@ struct SvgPlotOptions {
 
 /// The whole SVG document. Throws InvalidArgument if a series has x and y of different lengths.
 std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptions& options);
+
+struct SvgBar {
+  std::string label;
+  double value = 0.0;  ///< > 0 to draw a bar; anything else is shown as `SvgBarChartOptions::missing_text`
+  std::string color = "#1f77b4";
+};
+
+struct SvgBarChartOptions {
+  std::string title;
+  std::string unit;                          ///< printed after every decade on the axis
+  std::string missing_text = "no solution";  ///< in place of a bar without a positive value
+};
+
+/// One bar per row on a log10 axis spanning whole decades around the values; each bar is labelled
+/// with its value ("%.3g").
+std::string svgLogBarChart(const std::vector<SvgBar>& bars, const SvgBarChartOptions& options);
 
 }  // namespace torrt
