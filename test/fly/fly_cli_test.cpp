@@ -2,6 +2,7 @@
 #include "support/data.hpp"
 #include "support/process.hpp"
 
+#include "torrt/analysis/checker_options.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/io/map_io.hpp"
@@ -239,6 +240,23 @@ TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
   EXPECT_FALSE(fs::exists(dir + "/br"));
 }
 
+TEST(FlyCli, AnUnusableMapExitsFiveLikeTorrtPlan) {
+  // A 4 m grid (0.06 pts/m^2) is below the density bound: the clearance report cannot be made.
+  // torrt_fly exited 3 (file error) here; the map is readable, just unusable: 5, as torrt_plan.
+  const std::string dir = torrt::test::tempDir("fly_sparse");
+  {
+    std::ofstream sparse(dir + "/sparse.xyz");
+    for (int i = 0; i < 50; ++i)
+      for (int j = 0; j < 50; ++j) sparse << i * 4 << " " << j * 4 << " 0\n";
+  }
+  const std::string traj = goodTrajectory(dir);
+  const RunResult r = fly("--trajectory '" + traj + "' --map '" + dir + "/sparse.xyz' --out '" + dir + "/never'", dir);
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("unusable"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lower bound"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+}
+
 TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   // The whole pipeline through the library (plan, min-snap) and the binary (fly) on a real scan
   // in absolute UTM coordinates: the file-frame trajectory must line up with the map.
@@ -250,10 +268,7 @@ TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   AnalysisOptions ao;
   const MapAnalysis an = analyzeMap(*map, ao);
   ASSERT_TRUE(an.ok) << an.failure;
-  CheckerOptions co;
-  co.safe_distance_m = an.safe_distance_m;
-  co.cspace = an.cspace;
-  const CheckerPtr checker = makeKdTreeChecker(map, co);
+  const CheckerPtr checker = makeKdTreeChecker(map, checkerOptions(an));
   const Aabb& b = an.cspace;
   const Vec3 range = b.max_m - b.min_m;
   const Vec3 start = b.min_m + Vec3(0.15 * range.x(), 0.2 * range.y(), 0.7 * range.z());
