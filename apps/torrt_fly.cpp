@@ -144,7 +144,7 @@ int run(int argc, char** argv) {
 
   // ---- trajectory (IoError -> exit 3)
   const auto t_all = std::chrono::steady_clock::now();
-  std::vector<ReferenceSample> samples = readTrajectoryCsv(traj_path);
+  std::vector<FlatState> samples = readTrajectoryCsv(traj_path);
   const std::size_t rows = samples.size();
   const SampledTrajectory reference(std::move(samples));
 

@@ -321,7 +321,7 @@ int run(int argc, char** argv) {
   outputs.add("path.csv", pathCsv(waypoints, off));
   outputs.add("trajectory.csv", trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
   Path flown;
-  for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p);
+  for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
   outputs.add("scene.ply", scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the

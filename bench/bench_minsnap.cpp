@@ -31,7 +31,7 @@ Path randomWaypoints(int n, std::uint64_t seed) {
   Vec3 p(0, 0, 20);
   for (int i = 0; i < n; ++i) {
     w.push_back(p);
-    const double yaw = rng.uniform(-M_PI, M_PI);
+    const double yaw = rng.uniform(-kPi, kPi);
     const double len = rng.uniform(4.0, 10.0);
     p += Vec3(len * std::cos(yaw), len * std::sin(yaw), rng.uniform(-1.0, 1.0));
   }

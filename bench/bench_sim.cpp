@@ -17,7 +17,6 @@ namespace {
 
 using namespace torrt;
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// Horizontal circle of radius r at speed v, with C2 quintic ramps of t_ramp at both ends.
 FunctionTrajectory circle(double r_m, double v_mps, double duration_s, double t_ramp_s = 4.0) {
@@ -37,7 +36,7 @@ FunctionTrajectory circle(double r_m, double v_mps, double duration_s, double t_
         } else {
           th = w * t_ramp_s * 0.5 + w * (t - t_ramp_s), thd = w;
         }
-        TraState st;
+        FlatState st;
         st.p_w_m = Vec3(r_m * std::cos(th), r_m * std::sin(th), 20.0);
         st.v_w_mps = Vec3(-r_m * std::sin(th) * thd, r_m * std::cos(th) * thd, 0.0);
         st.a_w_mps2 = Vec3(-r_m * std::cos(th) * thd * thd - r_m * std::sin(th) * thdd,
@@ -159,7 +158,7 @@ void BM_ControllerTick(benchmark::State& state) {
   const Controller c(QuadrotorParams{}, ControllerOptions{});
   QuadState x;
   x.q_wb = quaternionFromEuler(Vec3(0.1, 0.2, 0.3));
-  TraState r;
+  FlatState r;
   r.p_w_m = Vec3(1, 2, 3);
   r.a_w_mps2 = Vec3(1, 0, 0);
   for (auto _ : state) benchmark::DoNotOptimize(c.compute(x, r));

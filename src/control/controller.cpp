@@ -59,7 +59,7 @@ Controller::Controller(const QuadrotorParams& model, const ControllerOptions& op
   allocation_inverse_ = model_.allocationMatrix().inverse();
 }
 
-ControlOutput Controller::compute(const QuadState& x, const TraState& ref) const {
+ControlOutput Controller::compute(const QuadState& x, const FlatState& ref) const {
   const ControllerGains& k = options_.gains;
   const double g = model_.gravity_mps2;
   const double m = model_.mass_kg;

@@ -87,13 +87,6 @@ bool QuadState::allFinite() const { return toVector().allFinite(); }
 
 // ---- conversions -----------------------------------------------------------------------------
 
-double wrapAngle(double angle_rad) {
-  constexpr double kPi = 3.14159265358979323846;
-  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (a <= 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
-
 Vec3 eulerFromQuaternion(const Eigen::Quaterniond& q_in) {
   const Eigen::Quaterniond q = q_in.normalized();
   const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
@@ -133,7 +126,7 @@ QuadState toQuadState(const QState& q) {
   return x;
 }
 
-QState qStateFromTraState(const TraState& t, double gravity_mps2) {
+QState qStateFromFlatState(const FlatState& t, double gravity_mps2) {
   QState q;
   q.p_w_m = t.p_w_m;
   q.v_w_mps = t.v_w_mps;
@@ -158,8 +151,8 @@ QState qStateFromTraState(const TraState& t, double gravity_mps2) {
   return q;
 }
 
-TraState traStateFromQuadState(const QuadState& x, const Vec3& a_w_mps2) {
-  TraState t;
+FlatState flatStateFromQuadState(const QuadState& x, const Vec3& a_w_mps2) {
+  FlatState t;
   t.p_w_m = x.p_w_m;
   t.v_w_mps = x.v_w_mps;
   t.a_w_mps2 = a_w_mps2;

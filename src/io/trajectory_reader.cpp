@@ -4,6 +4,7 @@
 
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
+#include "torrt/io/trajectory_csv.hpp"
 
 #include <array>
 #include <charconv>
@@ -32,18 +33,23 @@ std::vector<std::string> splitCommas(const std::string& line) {
   return out;
 }
 
-constexpr int kColumns = 12;
-constexpr int kRequired = 10;  // the first ten; the yaw columns are optional
+constexpr int kColumns = static_cast<int>(kTrajectoryCsvColumnCount);
+constexpr int kRequired = static_cast<int>(kTrajectoryCsvRequiredColumns);
+
+// "t_s,...,az_mps2[,yaw_rad,yaw_rate_radps]": the required columns, then the optional ones.
+std::string expectedHeader() {
+  const auto& names = trajectoryCsvColumns();
+  std::string h;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    if (c == kTrajectoryCsvRequiredColumns) h += '[';
+    h += (c ? "," : "") + names[c];
+  }
+  return h + "]";
+}
 
 }  // namespace
 
-const std::vector<std::string>& trajectoryCsvColumns() {
-  static const std::vector<std::string> cols{"t_s",     "x_m",     "y_m",     "z_m",     "vx_mps",  "vy_mps",
-                                             "vz_mps",  "ax_mps2", "ay_mps2", "az_mps2", "yaw_rad", "yaw_rate_radps"};
-  return cols;
-}
-
-std::vector<ReferenceSample> parseTrajectoryCsv(const std::string& text, const std::string& source) {
+std::vector<FlatState> parseTrajectoryCsv(const std::string& text, const std::string& source) {
   const auto& names = trajectoryCsvColumns();
   std::istringstream in(text);
   std::string line;
@@ -52,7 +58,7 @@ std::vector<ReferenceSample> parseTrajectoryCsv(const std::string& text, const s
   std::size_t n_fields = 0;
   std::array<int, kColumns> index{};
   index.fill(-1);
-  std::vector<ReferenceSample> out;
+  std::vector<FlatState> out;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find('\0') != std::string::npos)
@@ -73,17 +79,16 @@ std::vector<ReferenceSample> parseTrajectoryCsv(const std::string& text, const s
       for (int c = 0; c < kRequired; ++c)
         if (index[static_cast<std::size_t>(c)] < 0)
           throw IoError(source + ": line " + std::to_string(line_no) + ": missing column '" +
-                        names[static_cast<std::size_t>(c)] + "' (header must name t_s,x_m,y_m,z_m,vx_mps,vy_mps,"
-                        "vz_mps,ax_mps2,ay_mps2,az_mps2[,yaw_rad,yaw_rate_radps])");
+                        names[static_cast<std::size_t>(c)] + "' (header must name " + expectedHeader() + ")");
       continue;
     }
     if (fields.size() != n_fields)
       throw IoError(source + ": line " + std::to_string(line_no) + ": " + std::to_string(fields.size()) +
                     " fields, the header has " + std::to_string(n_fields));
-    std::array<double, kColumns> v{};
+    FlatState smp;  // an optional column that is absent stays 0
     for (int c = 0; c < kColumns; ++c) {
       const int f = index[static_cast<std::size_t>(c)];
-      if (f < 0) continue;  // optional column absent: 0
+      if (f < 0) continue;
       const std::string& s = fields[static_cast<std::size_t>(f)];
       const char* b = s.data();
       const char* e = s.data() + s.size();
@@ -93,15 +98,8 @@ std::vector<ReferenceSample> parseTrajectoryCsv(const std::string& text, const s
       if (s.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(x))
         throw IoError(source + ": line " + std::to_string(line_no) + ", column " + names[static_cast<std::size_t>(c)] +
                       ": '" + shown(s) + "' is not a finite number");
-      v[static_cast<std::size_t>(c)] = x;
+      trajectoryCsvField(smp, static_cast<std::size_t>(c)) = x;
     }
-    ReferenceSample smp;
-    smp.t_s = v[0];
-    smp.state.p_w_m = Vec3(v[1], v[2], v[3]);
-    smp.state.v_w_mps = Vec3(v[4], v[5], v[6]);
-    smp.state.a_w_mps2 = Vec3(v[7], v[8], v[9]);
-    smp.state.yaw_rad = v[10];
-    smp.state.yaw_rate_radps = v[11];
     if (!out.empty() && !(smp.t_s > out.back().t_s)) {
       std::ostringstream os;
       os.precision(17);
@@ -116,7 +114,7 @@ std::vector<ReferenceSample> parseTrajectoryCsv(const std::string& text, const s
   return out;
 }
 
-std::vector<ReferenceSample> readTrajectoryCsv(const std::string& path) {
+std::vector<FlatState> readTrajectoryCsv(const std::string& path) {
   return parseTrajectoryCsv(readTextFile(path, "trajectory"), path);
 }
 

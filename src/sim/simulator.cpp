@@ -46,7 +46,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
   // Ticks at t0 + k dt; the last one is at (or just past) t_end.
   const long n_ticks = std::max(1L, static_cast<long>(std::ceil((t_end - t0) / dt - 1e-9)));
 
-  const TraState start = reference.evaluate(t0);
+  const FlatState start = reference.evaluate(t0);
   const Vec3 origin = start.p_w_m;  // integration frame = trajectory frame shifted by origin
   const bool motors = plant.motor_time_constant_s > 0.0;
   const int n = QuadState::kSize + (motors ? 4 : 0);
@@ -75,7 +75,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
   OdeIntegrator integrator(n, rhs, options.integrator);
 
   // Initial state: at the first point with its velocity, attitude by flatness (eq. 5 -> 7 -> 6).
-  QuadState x0 = toQuadState(qStateFromTraState(start, plant.gravity_mps2));
+  QuadState x0 = toQuadState(qStateFromFlatState(start, plant.gravity_mps2));
   x0.p_w_m.setZero();
   x0.omega_b_radps.setZero();
   Eigen::VectorXd y(n);
@@ -102,7 +102,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
     QuadState x_local = QuadState::fromVector(y.head<QuadState::kSize>());
     QuadState x = x_local;
     x.p_w_m += origin;
-    const TraState desired = reference.evaluate(t);
+    const FlatState desired = reference.evaluate(t);
     result.time_reached_s = t;
 
     // Health and metrics on the true state.
@@ -136,7 +136,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
     }
 
     // Controller tick on what the sensors report, in the integration frame.
-    TraState desired_local = desired;
+    FlatState desired_local = desired;
     desired_local.p_w_m -= origin;
     const QuadState measured = noisy ? noise.apply(x_local) : x_local;
     const ControlOutput u = controller.compute(measured, desired_local);

@@ -255,7 +255,7 @@ Path chamferCorners(const Path& w, const CollisionChecker& checker, double cut_m
     const double la = a.norm(), lb = b.norm();
     const double cos_turn = -a.dot(b) / (la * lb);  // 1 = straight on
     const double d = std::min(cut_m, 0.35 * std::min(la, lb));
-    if (!(la > 0.0 && lb > 0.0) || cos_turn > std::cos(20.0 * M_PI / 180.0) || !(d > 1e-6)) {
+    if (!(la > 0.0 && lb > 0.0) || cos_turn > std::cos(20.0 * kPi / 180.0) || !(d > 1e-6)) {
       out.push_back(w[i]);
       continue;
     }

@@ -9,7 +9,6 @@
 namespace torrt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Controller, PaperExactModeIsEquations8To11) {
   QuadrotorParams model;
@@ -22,7 +21,7 @@ TEST(Controller, PaperExactModeIsEquations8To11) {
   x.v_w_mps = Vec3(0.2, -0.1, 0.05);
   x.q_wb = quaternionFromEuler(Vec3(0.02, -0.03, 0.4));
   x.omega_b_radps = Vec3(0.1, -0.2, 0.05);
-  TraState r;
+  FlatState r;
   r.p_w_m = Vec3(1.3, 1.8, 10.0);
   r.v_w_mps = Vec3(0.5, 0.1, 0.0);
   r.a_w_mps2 = Vec3(0.3, -0.2, 0.1);
@@ -62,7 +61,7 @@ TEST(Controller, HoverCommandIsTheWeightAndNoMoment) {
     const Controller c(model, o);
     QuadState x;
     x.p_w_m = Vec3(0, 0, 10);
-    TraState r;
+    FlatState r;
     r.p_w_m = x.p_w_m;
     const ControlOutput u = c.compute(x, r);
     EXPECT_NEAR(u.wrench_cmd.thrust_N, model.hoverThrustN(), 1e-12);
@@ -75,7 +74,7 @@ TEST(Controller, ExactInversionPointsTheThrustAlongTheCommandedAcceleration) {
   const QuadrotorParams model;
   const Controller c(model, ControllerOptions{});
   QuadState x;  // level
-  TraState r;
+  FlatState r;
   r.a_w_mps2 = Vec3(4.0, -3.0, 1.0);
   r.yaw_rad = 1.2;
   const ControlOutput u = c.compute(x, r);
@@ -90,7 +89,7 @@ TEST(Controller, YawErrorWrapsTheShortWayRound) {
   const Controller c(model, ControllerOptions{});
   QuadState x;
   x.q_wb = quaternionFromEuler(Vec3(0, 0, kPi - 0.1));
-  TraState r;
+  FlatState r;
   r.yaw_rad = -kPi + 0.1;  // 0.2 rad ahead, across the +-pi seam
   const ControlOutput u = c.compute(x, r);
   EXPECT_GT(u.wrench_cmd.moment_b_Nm.z(), 0.0);
@@ -103,7 +102,7 @@ TEST(Controller, TiltAndThrustSaturate) {
   o.max_tilt_rad = 0.5;
   const Controller c(model, o);
   QuadState x;
-  TraState r;
+  FlatState r;
   r.p_w_m = Vec3(100.0, 0.0, 0.0);  // absurd position error
   ControlOutput u = c.compute(x, r);
   EXPECT_TRUE(u.saturated);

@@ -11,7 +11,6 @@
 namespace torrt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::VectorXd integrateOpenLoop(const QuadrotorParams& params, const QuadState& x0, const Wrench& w,
                                   const Vec3& wind, double t_end, const IntegratorOptions& opts = {}) {
@@ -201,12 +200,12 @@ TEST(StateConversions, QStateRoundTrip) {
 }
 
 TEST(StateConversions, FlatnessGivesThrustAlongAccelerationPlusGravity) {
-  TraState t;
+  FlatState t;
   t.a_w_mps2 = Vec3(3.0, -2.0, 1.0);
   t.yaw_rad = 0.8;
   t.yaw_rate_radps = 0.4;
   const double g = 9.81;
-  const QState q = qStateFromTraState(t, g);
+  const QState q = qStateFromFlatState(t, g);
   const Eigen::Quaterniond R = quaternionFromEuler(q.euler_rad);
   const Vec3 z_b = R * Vec3::UnitZ();
   const Vec3 expected = (t.a_w_mps2 + g * Vec3::UnitZ()).normalized();
@@ -215,7 +214,7 @@ TEST(StateConversions, FlatnessGivesThrustAlongAccelerationPlusGravity) {
   const Vec3 x_b = R * Vec3::UnitX();
   EXPECT_NEAR(std::atan2(x_b.y(), x_b.x()), t.yaw_rad, 1e-12);
   // Back to eq. 5: yaw and yaw rate survive.
-  const TraState back = traStateFromQuadState(toQuadState(q), t.a_w_mps2);
+  const FlatState back = flatStateFromQuadState(toQuadState(q), t.a_w_mps2);
   EXPECT_NEAR(back.yaw_rad, t.yaw_rad, 1e-12);
   EXPECT_NEAR(back.yaw_rate_radps, t.yaw_rate_radps, 1e-12);
 }

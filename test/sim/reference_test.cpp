@@ -14,55 +14,54 @@
 namespace torrt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(SampledTrajectory, HermiteIsExactForCubicsAndHoldsTheEnds) {
   // p(t) = (t^3, 2 t^2 - t, 5), sampled at uneven times with exact velocities.
   const auto p = [](double t) { return Vec3(t * t * t, 2 * t * t - t, 5.0); };
   const auto v = [](double t) { return Vec3(3 * t * t, 4 * t - 1, 0.0); };
-  std::vector<ReferenceSample> rows;
+  std::vector<FlatState> rows;
   for (double t : {0.0, 0.3, 1.0, 1.7, 2.0}) {
-    ReferenceSample s;
+    FlatState s;
     s.t_s = t;
-    s.state.p_w_m = p(t);
-    s.state.v_w_mps = v(t);
-    s.state.a_w_mps2 = Vec3(6 * t, 4, 0);
+    s.p_w_m = p(t);
+    s.v_w_mps = v(t);
+    s.a_w_mps2 = Vec3(6 * t, 4, 0);
     rows.push_back(s);
   }
   const SampledTrajectory traj(rows);
   for (double t = 0.0; t <= 2.0; t += 0.01) {
-    const TraState s = traj.evaluate(t);
+    const FlatState s = traj.evaluate(t);
     EXPECT_LT((s.p_w_m - p(t)).norm(), 1e-12) << t;
     EXPECT_LT((s.v_w_mps - v(t)).norm(), 1e-11) << t;
     EXPECT_LT((s.a_w_mps2 - Vec3(6 * t, 4, 0)).norm(), 1e-12) << t;  // linear is exact here
   }
-  const TraState after = traj.evaluate(5.0);
+  const FlatState after = traj.evaluate(5.0);
   EXPECT_LT((after.p_w_m - p(2.0)).norm(), 1e-12);
   EXPECT_EQ(after.v_w_mps, Vec3::Zero());
   EXPECT_EQ(after.a_w_mps2, Vec3::Zero());
 }
 
 TEST(SampledTrajectory, YawInterpolatesAcrossTheSeam) {
-  std::vector<ReferenceSample> rows(2);
+  std::vector<FlatState> rows(2);
   rows[0].t_s = 0.0;
-  rows[0].state.yaw_rad = kPi - 0.1;
+  rows[0].yaw_rad = kPi - 0.1;
   rows[1].t_s = 1.0;
-  rows[1].state.yaw_rad = -kPi + 0.1;
+  rows[1].yaw_rad = -kPi + 0.1;
   const SampledTrajectory traj(rows);
-  const TraState mid = traj.evaluate(0.5);
+  const FlatState mid = traj.evaluate(0.5);
   EXPECT_NEAR(std::abs(mid.yaw_rad), kPi, 1e-9);  // through +-pi, not through 0
   EXPECT_GT(mid.yaw_rate_radps, 0.0);
 }
 
 TEST(SampledTrajectory, RejectsBadSamples) {
-  std::vector<ReferenceSample> rows(2);
+  std::vector<FlatState> rows(2);
   rows[0].t_s = 1.0;
   rows[1].t_s = 1.0;
   EXPECT_THROW(SampledTrajectory{rows}, InvalidArgument);
   rows[1].t_s = 2.0;
-  rows[1].state.v_w_mps.x() = std::nan("");
+  rows[1].v_w_mps.x() = std::nan("");
   EXPECT_THROW(SampledTrajectory{rows}, InvalidArgument);
-  EXPECT_THROW(SampledTrajectory{std::vector<ReferenceSample>{}}, InvalidArgument);
+  EXPECT_THROW(SampledTrajectory{std::vector<FlatState>{}}, InvalidArgument);
 }
 
 TEST(TrajectoryReader, ColumnsByNameOptionalYawAndComments) {
@@ -75,9 +74,9 @@ TEST(TrajectoryReader, ColumnsByNameOptionalYawAndComments) {
   const auto rows = parseTrajectoryCsv(text, "hand.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].t_s, 1.0);
-  EXPECT_EQ(rows[1].state.p_w_m, Vec3(1.5, 2, 3));
-  EXPECT_EQ(rows[0].state.v_w_mps, Vec3(0.5, 0, 0));
-  EXPECT_EQ(rows[0].state.yaw_rad, 0.0);
+  EXPECT_EQ(rows[1].p_w_m, Vec3(1.5, 2, 3));
+  EXPECT_EQ(rows[0].v_w_mps, Vec3(0.5, 0, 0));
+  EXPECT_EQ(rows[0].yaw_rad, 0.0);
 }
 
 TEST(TrajectoryReader, ErrorsNameFileLineColumnAndValue) {
@@ -108,7 +107,7 @@ TEST(TrajectoryReader, ReadsWhatTheSmootherWritesAndMatchesTheTrajectory) {
   const PolynomialReference exact(traj);
   EXPECT_NEAR(sampled.endTime(), exact.endTime(), 1e-6);
   for (double t = 0.0; t <= traj.duration(); t += 0.037) {
-    const TraState a = sampled.evaluate(t), b = exact.evaluate(t);
+    const FlatState a = sampled.evaluate(t), b = exact.evaluate(t);
     // 6 decimals in the file and cubic interpolation between 10 ms rows.
     EXPECT_LT((a.p_w_m - offset - b.p_w_m).norm(), 1e-5) << t;
     EXPECT_LT((a.v_w_mps - b.v_w_mps).norm(), 5e-4) << t;  // d/dt of 1e-6-rounded positions, 10 ms apart

@@ -13,12 +13,11 @@
 namespace torrt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 FunctionTrajectory hoverAt(const Vec3& p, double duration_s, double yaw = 0.0) {
   return FunctionTrajectory(
       [p, yaw](double) {
-        TraState s;
+        FlatState s;
         s.p_w_m = p;
         s.yaw_rad = yaw;
         return s;
@@ -53,7 +52,7 @@ FunctionTrajectory circle(double r_m, double v_mps, double duration_s, double t_
           th = w * t_ramp_s * 0.5 + w * (t - t_ramp_s);
           thd = w;
         }
-        TraState s;
+        FlatState s;
         s.p_w_m = Vec3(r_m * std::cos(th) - r_m, r_m * std::sin(th), 10.0);
         s.v_w_mps = Vec3(-r_m * std::sin(th) * thd, r_m * std::cos(th) * thd, 0.0);
         s.a_w_mps2 = Vec3(-r_m * std::cos(th) * thd * thd - r_m * std::sin(th) * thdd,
@@ -91,7 +90,7 @@ TEST(Simulator, PositionStepSettles) {
   // Start at the origin, then the set point jumps 2 m in x and 1 m in z at t = 0+.
   FunctionTrajectory ref(
       [](double t) {
-        TraState s;
+        FlatState s;
         s.p_w_m = t > 0.0 ? Vec3(2.0, 0.0, 11.0) : Vec3(0.0, 0.0, 10.0);
         return s;
       },
@@ -119,7 +118,7 @@ std::vector<QuadState> rk4ClosedLoop(const QuadrotorParams& plant, const Control
   const double h = dt / substeps;
   const Vec3 origin = ref.evaluate(0.0).p_w_m;
   // Same initial state as the simulator: at the first point, attitude by flatness.
-  QuadState x0 = toQuadState(qStateFromTraState(ref.evaluate(0.0), plant.gravity_mps2));
+  QuadState x0 = toQuadState(qStateFromFlatState(ref.evaluate(0.0), plant.gravity_mps2));
   x0.p_w_m.setZero();
   x0.omega_b_radps.setZero();
   QuadState::Vector y = x0.toVector();
@@ -131,7 +130,7 @@ std::vector<QuadState> rk4ClosedLoop(const QuadrotorParams& plant, const Control
     xw.p_w_m += origin;
     out.push_back(xw);
     if (k == n) break;
-    TraState d = ref.evaluate(static_cast<double>(k) * dt);
+    FlatState d = ref.evaluate(static_cast<double>(k) * dt);
     d.p_w_m -= origin;
     const Wrench w = wrenchFromRotorThrusts(plant, ctl.compute(x, d).rotor_thrusts_N);
     for (int i = 0; i < substeps; ++i) {
@@ -334,7 +333,7 @@ TEST(Simulator, NanInTheModelIsAStatusNotACrash) {
   // A NaN the validation cannot see: a reference that becomes NaN mid-flight.
   FunctionTrajectory bad(
       [](double t) {
-        TraState s;
+        FlatState s;
         s.p_w_m = Vec3(0, 0, 10);
         if (t > 1.0) s.a_w_mps2.x() = std::nan("");
         return s;
@@ -350,7 +349,7 @@ TEST(Simulator, UnreachableReferenceDiverges) {
   const QuadrotorParams plant;
   FunctionTrajectory ref(
       [](double t) {
-        TraState s;
+        FlatState s;
         s.p_w_m = Vec3(60.0 * t, 0.0, 10.0);  // 60 m/s: far beyond the vehicle
         s.v_w_mps = Vec3(60.0, 0.0, 0.0);
         return s;

@@ -31,8 +31,8 @@ TEST(Certify, SoundOnRandomCurvesAmongBalls) {
     double truth = 1e9;
     bool inside = true;
     for (const auto& s : traj.sample(0.001)) {
-      truth = std::min(truth, world.exactDistance(s.p));
-      inside = inside && world.cspace().contains(s.p);
+      truth = std::min(truth, world.exactDistance(s.p_w_m));
+      inside = inside && world.cspace().contains(s.p_w_m);
     }
     if (c.certified) {
       ++certified;

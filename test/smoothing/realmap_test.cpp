@@ -61,10 +61,10 @@ TEST(SmoothingRealMap, Ahn3TrajectoriesAreCollisionFreeByBruteForce) {
       EXPECT_LE(r.max_speed_mps, opt.max_speed_mps * (1 + 1e-6));
       EXPECT_LE(r.max_accel_mps2, opt.max_accel_mps2 * (1 + 1e-6));
       Path samples;
-      for (const auto& smp : r.trajectory.sample(0.02)) samples.push_back(smp.p);
+      for (const auto& smp : r.trajectory.sample(0.02)) samples.push_back(smp.p_w_m);
       const double truth = test::bruteMinClearance(map->points(), MapKind::Airborne, samples, 0.1, s + 1.0);
       EXPECT_GE(truth, s - 1e-6) << toString(kind) << " comes within " << truth << " m of the cloud";
-      for (const auto& smp : r.trajectory.sample(0.5)) ASSERT_TRUE(checker->cspace().contains(smp.p));
+      for (const auto& smp : r.trajectory.sample(0.5)) ASSERT_TRUE(checker->cspace().contains(smp.p_w_m));
     }
   }
 }

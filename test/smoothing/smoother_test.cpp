@@ -46,7 +46,7 @@ Path forestPath() {
 // Oracle: dense samples of the returned trajectory against the exact analytic distance.
 double sampledMinDistance(const Trajectory& traj, const SphereWorldChecker& world, double dt = 0.002) {
   double best = 1e9;
-  for (const auto& s : traj.sample(dt)) best = std::min(best, world.exactDistance(s.p));
+  for (const auto& s : traj.sample(dt)) best = std::min(best, world.exactDistance(s.p_w_m));
   return best;
 }
 
@@ -64,10 +64,10 @@ void expectSafeAndWithinLimits(const SmoothingResult& r, const SphereWorldChecke
   EXPECT_LT(r.trajectory.evaluate(r.trajectory.duration(), 1).norm(), 1e-6);
   double vmax = 0.0, amax = 0.0, vz = 0.0, az = 0.0;
   for (const auto& s : r.trajectory.sample(0.005)) {
-    vmax = std::max(vmax, s.v.norm());
-    amax = std::max(amax, s.a.norm());
-    vz = std::max(vz, std::abs(s.v.z()));
-    az = std::max(az, std::abs(s.a.z()));
+    vmax = std::max(vmax, s.v_w_mps.norm());
+    amax = std::max(amax, s.a_w_mps2.norm());
+    vz = std::max(vz, std::abs(s.v_w_mps.z()));
+    az = std::max(az, std::abs(s.a_w_mps2.z()));
   }
   EXPECT_LE(vmax, opt.max_speed_mps * (1 + 1e-6));
   EXPECT_LE(amax, opt.max_accel_mps2 * (1 + 1e-6));
@@ -104,7 +104,7 @@ TEST_P(AllKinds, ForestPathIsSafeAndWithinLimits) {
     // The min-snap curve passes through every waypoint (at some time).
     for (const Vec3& w : r.waypoints) {
       double best = 1e9;
-      for (const auto& s : r.trajectory.sample(0.002)) best = std::min(best, (s.p - w).norm());
+      for (const auto& s : r.trajectory.sample(0.002)) best = std::min(best, (s.p_w_m - w).norm());
       EXPECT_LT(best, 0.05);
     }
   }

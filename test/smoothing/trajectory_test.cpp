@@ -58,7 +58,7 @@ TEST(Trajectory, YawFacesVelocityAndYawRateIsItsDerivative) {
     if (std::hypot(v.x(), v.y()) < 0.1) continue;
     EXPECT_NEAR(traj.yaw(t), std::atan2(v.y(), v.x()), 1e-12);
     const double h = 1e-5;
-    const double dyaw = std::remainder(traj.yaw(t + h) - traj.yaw(t - h), 2 * M_PI) / (2 * h);
+    const double dyaw = std::remainder(traj.yaw(t + h) - traj.yaw(t - h), 2 * kPi) / (2 * h);
     EXPECT_NEAR(traj.yawRate(t), dyaw, 1e-4 * std::max(1.0, std::abs(dyaw)));
   }
   // At rest the heading is the direction of departure (start) and of arrival (end).
@@ -66,8 +66,8 @@ TEST(Trajectory, YawFacesVelocityAndYawRateIsItsDerivative) {
   EXPECT_NEAR(traj.yaw(traj.duration()), traj.yaw(traj.duration() - 1e-3), 1e-2);
   const Path line{Vec3::Zero(), Vec3(-5, 5, 0)};
   const Trajectory straight = minSnapFixedTime(line, {2.0});
-  EXPECT_NEAR(straight.yaw(0.0), 0.75 * M_PI, 1e-9);
-  EXPECT_NEAR(straight.yaw(2.0), 0.75 * M_PI, 1e-9);
+  EXPECT_NEAR(straight.yaw(0.0), 0.75 * kPi, 1e-9);
+  EXPECT_NEAR(straight.yaw(2.0), 0.75 * kPi, 1e-9);
 }
 
 TEST(Trajectory, FixedYaw) {
@@ -160,8 +160,8 @@ TEST(Polyline, TrapezoidRespectsLimitsAndStaysOnThePath) {
     double best = 1e9;
     for (std::size_t i = 0; i + 1 < w.size(); ++i) {
       const Vec3 d = w[i + 1] - w[i];
-      const double f = std::clamp((s.p - w[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-      best = std::min(best, (s.p - (w[i] + f * d)).norm());
+      const double f = std::clamp((s.p_w_m - w[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (s.p_w_m - (w[i] + f * d)).norm());
     }
     EXPECT_LT(best, 1e-9);
   }

@@ -51,7 +51,7 @@ class Controller {
   Controller(const QuadrotorParams& model, const ControllerOptions& options);
 
   /// One control step: the state the controller sees, the desired state of eq. 5.
-  ControlOutput compute(const QuadState& x, const TraState& ref) const;
+  ControlOutput compute(const QuadState& x, const FlatState& ref) const;
 
   const QuadrotorParams& model() const { return model_; }
   const ControllerOptions& options() const { return options_; }

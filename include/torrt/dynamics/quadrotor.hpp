@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-body quadrotor model (paper section 6, eqs. 5-7) and its equations of motion.
+// Rigid-body quadrotor model (paper section 6, eqs. 5-7; the eq. 5 state is trajectory/FlatState) and its equations of motion.
 //
 // Frames: world ENU (z up, gravity along -z), body FLU (x forward, y left, z up; the rotors
 // push along +z_b). Euler angles are Z-Y-X (yaw psi, pitch theta, roll phi):
@@ -14,6 +14,7 @@
 // A rotor spinning clockwise (seen from above) pushes a counter-clockwise (+z_b) reaction torque
 // of (drag_coeff / thrust_coeff) * f_i onto the body.
 #include "torrt/core/types.hpp"
+#include "torrt/trajectory/flat_state.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -54,15 +55,6 @@ struct QuadrotorParams {
   Mat3 inertiaMatrix() const { return inertia_kgm2.asDiagonal(); }
   /// Allocation matrix: [F, Mx, My, Mz]^T = A * [f_0 .. f_3]^T.
   Mat4 allocationMatrix() const;
-};
-
-/// eq. 5: the desired (flat) state from the trajectory.
-struct TraState {
-  Vec3 p_w_m{Vec3::Zero()};
-  Vec3 v_w_mps{Vec3::Zero()};
-  Vec3 a_w_mps2{Vec3::Zero()};
-  double yaw_rad = 0.0;
-  double yaw_rate_radps = 0.0;
 };
 
 /// eq. 6: the vehicle state, 13 numbers [p, v, q_wxyz, omega].
@@ -108,12 +100,10 @@ QuadState toQuadState(const QState& q);
 /// eq. 5 -> eq. 7 by differential flatness: the attitude whose thrust axis is along a + g e_z
 /// with the desired yaw, and the body rates of a constant-yaw-rate motion (jerk is not in eq. 5,
 /// so roll and pitch rates are taken as zero).
-QState qStateFromTraState(const TraState& t, double gravity_mps2);
-/// eq. 6 -> eq. 5: position and velocity, acceleration from the given thrust (if known), yaw.
-TraState traStateFromQuadState(const QuadState& x, const Vec3& a_w_mps2 = Vec3::Zero());
-
-/// Wraps an angle to (-pi, pi].
-double wrapAngle(double angle_rad);
+QState qStateFromFlatState(const FlatState& t, double gravity_mps2);
+/// eq. 6 -> eq. 5: position and velocity, acceleration from the given thrust (if known), yaw;
+/// t_s is left 0 (the vehicle state carries no time).
+FlatState flatStateFromQuadState(const QuadState& x, const Vec3& a_w_mps2 = Vec3::Zero());
 /// Tilt of the body z axis from the world vertical [rad].
 double tiltAngle(const Eigen::Quaterniond& q_wb);
 

@@ -52,7 +52,7 @@ struct SimOptions {
 struct FlightSample {
   double t_s = 0.0;
   QuadState state;              ///< true plant state (trajectory frame)
-  TraState desired;             ///< eq. 5 at t
+  FlatState desired;             ///< eq. 5 at t
   Vec3 euler_des_rad{Vec3::Zero()};
   Wrench wrench_cmd;            ///< F, M of eqs. 10-11 (after thrust saturation)
   Vec4 rotor_cmd_N{Vec4::Zero()};     ///< per-rotor commands after mixing and saturation

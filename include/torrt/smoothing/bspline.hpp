@@ -3,7 +3,7 @@
 // time parameterisation used when no smoothing curve is wanted.
 #include "torrt/core/types.hpp"
 #include "torrt/smoothing/certify.hpp"
-#include "torrt/smoothing/trajectory.hpp"
+#include "torrt/trajectory/trajectory.hpp"
 
 #include <vector>
 

@@ -2,7 +2,7 @@
 // Certified checks of a continuous trajectory: limit bounds (Bernstein enclosure, not spot samples)
 // and clearance along the whole curve (a marching ball argument). See docs/smoothing.md.
 #include "torrt/collision/collision_checker.hpp"
-#include "torrt/smoothing/trajectory.hpp"
+#include "torrt/trajectory/trajectory.hpp"
 
 #include <Eigen/Core>
 

@@ -12,7 +12,7 @@
 // tridiagonal SPD system (3x3 blocks, one per interior waypoint, 3 right-hand sides x/y/z), solved
 // by block Cholesky-Thomas in O(N).
 #include "torrt/core/types.hpp"
-#include "torrt/smoothing/trajectory.hpp"
+#include "torrt/trajectory/trajectory.hpp"
 
 #include <cstddef>
 #include <string>

@@ -15,7 +15,7 @@
 #include "torrt/core/types.hpp"
 #include "torrt/io/json.hpp"
 #include "torrt/smoothing/certify.hpp"
-#include "torrt/smoothing/trajectory.hpp"
+#include "torrt/trajectory/trajectory.hpp"
 
 #include <cstddef>
 #include <cstdint>

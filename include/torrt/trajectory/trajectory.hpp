@@ -1,11 +1,13 @@
 #pragma once
-// Trajectory: a piecewise polynomial p(t) in the world frame, plus a yaw rule. This is the desired
-// state the controller tracks (paper eq. 5): Tra_state = [p, v, a, psi, psi_dot].
+// Trajectory: a piecewise polynomial p(t) in the world frame, plus a yaw rule. Sampled, it gives
+// the desired state the controller tracks (paper eq. 5, FlatState). Depends on core only: the
+// smoothers make it, the simulator flies it, io writes it.
 //
 // Each piece i covers [t_i, t_i + T_i] and stores p(t) = sum_k c_k tau^k with tau = t - t_i, so
 // any derivative is exact (no finite differences). Pieces of different degrees may be mixed
 // (degree 2 for a trapezoidal profile, 3 for a B-spline span, 7 for min-snap).
 #include "torrt/core/types.hpp"
+#include "torrt/trajectory/flat_state.hpp"
 
 #include <Eigen/Core>
 
@@ -23,16 +25,6 @@ enum class YawMode {
 std::string toString(YawMode mode);
 /// Parses "velocity" / "fixed"; throws InvalidArgument naming `field` otherwise.
 YawMode parseYawMode(const std::string& text, const std::string& field = "yaw-mode");
-
-/// One sampled desired state (paper eq. 5). Yaw is wrapped to (-pi, pi].
-struct TrajectorySample {
-  double t_s = 0.0;
-  Vec3 p{Vec3::Zero()};  ///< position [m], world frame
-  Vec3 v{Vec3::Zero()};  ///< velocity [m/s]
-  Vec3 a{Vec3::Zero()};  ///< acceleration [m/s^2]
-  double yaw_rad = 0.0;
-  double yaw_rate_radps = 0.0;
-};
 
 /// One polynomial piece: p(tau) = coeffs.col(k) * tau^k for tau in [0, duration_s].
 struct PolyPiece {
@@ -63,9 +55,10 @@ class Trajectory {
   Vec3 evaluate(double t, int derivative_order = 0) const;
   double yaw(double t) const;
   double yawRate(double t) const;
-  TrajectorySample sampleAt(double t) const;
+  /// The desired state at t (t_s = t; position and derivatives clamped as evaluate(), yaw in (-pi, pi]).
+  FlatState sampleAt(double t) const;
   /// Samples at t = 0, dt, 2 dt, ... and always exactly at the end time (dt > 0).
-  std::vector<TrajectorySample> sample(double dt) const;
+  std::vector<FlatState> sample(double dt) const;
 
   YawMode yawMode() const { return yaw_mode_; }
   double fixedYaw() const { return fixed_yaw_rad_; }

@@ -1,4 +1,4 @@
-#include "torrt/smoothing/trajectory.hpp"
+#include "torrt/trajectory/trajectory.hpp"
 
 #include "torrt/core/error.hpp"
 
@@ -14,12 +14,6 @@ namespace {
 constexpr double kHeadingEps = 1e-9;
 // Yaw rate is reported as 0 below this horizontal speed [m/s] (heading is undefined at rest).
 constexpr double kYawRateMinSpeedMps = 1e-3;
-
-double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // in [-pi, pi]
-  if (a <= -M_PI) a += 2.0 * M_PI;
-  return a;
-}
 
 }  // namespace
 
@@ -104,24 +98,24 @@ double Trajectory::yawRate(double t) const {
   return (v.x() * a.y() - v.y() * a.x()) / s2;
 }
 
-TrajectorySample Trajectory::sampleAt(double t) const {
-  TrajectorySample s;
+FlatState Trajectory::sampleAt(double t) const {
+  FlatState s;
   s.t_s = t;
-  s.p = evaluate(t, 0);
-  s.v = evaluate(t, 1);
-  s.a = evaluate(t, 2);
+  s.p_w_m = evaluate(t, 0);
+  s.v_w_mps = evaluate(t, 1);
+  s.a_w_mps2 = evaluate(t, 2);
   s.yaw_rad = yaw(t);
   s.yaw_rate_radps = yawRate(t);
   return s;
 }
 
-std::vector<TrajectorySample> Trajectory::sample(double dt) const {
+std::vector<FlatState> Trajectory::sample(double dt) const {
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     std::ostringstream os;
     os << "sample: dt must be > 0, got " << dt;
     throw InvalidArgument(os.str());
   }
-  std::vector<TrajectorySample> out;
+  std::vector<FlatState> out;
   if (pieces_.empty()) return out;
   // t_k = k dt (multiplication, not accumulation: no drift); the end time is always included and
   // a sample closer than dt/1000 to it is replaced by it.
