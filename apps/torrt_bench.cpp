@@ -315,11 +315,11 @@ void finishPath(const BenchContext& ctx, const CollisionChecker& cc, const Path&
   if (ctx.smooth && run.certified && path.size() >= 2) {
     SmoothingOptions so;
     so.kind = SmootherKind::Shortcut;
-    if (ctx.shortcut_margin_m) so.shortcut_margin_m = *ctx.shortcut_margin_m;
+    if (ctx.shortcut_margin_m) so.shortcut.margin_m = *ctx.shortcut_margin_m;
     // Pass k smooths pass k-1's waypoints with a new seed; the default is the single pass.
     Path cur = path;
     for (int pass = 0; pass < ctx.smooth_passes; ++pass) {
-      so.seed = run.seed + 7919ULL * static_cast<std::uint64_t>(pass);
+      so.shortcut.seed = run.seed + 7919ULL * static_cast<std::uint64_t>(pass);
       const SmoothingResult sr = smoothPath(cur, cc, so);
       if (!(sr.ok() || sr.status == SmoothingStatus::RepairFailed) || sr.waypoints.size() < 2) break;
       if (std::isfinite(run.smoothed_m) && !(sr.length_after_m < run.smoothed_m)) break;
@@ -835,14 +835,14 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
         ++r.solves;
         SmoothingOptions so;
         so.kind = SmootherKind::Shortcut;
-        so.shortcut_margin_m = 0.0;  // tight voxel corridors: the certified S is the only margin
-        so.shortcut_iterations = 300;
+        so.shortcut.margin_m = 0.0;  // tight voxel corridors: the certified S is the only margin
+        so.shortcut.random_iterations = 300;
         // Repeated shortcut passes on the previous pass's waypoints (new seed each), while they
         // still shorten the path by > 0.1 %.
         Path cur = res.path;
         double cur_len = res.length_m;
         for (int pass = 0; pass < in.smoothing_passes; ++pass) {
-          so.seed = ro.seed + 7919ULL * static_cast<std::uint64_t>(pass);
+          so.shortcut.seed = ro.seed + 7919ULL * static_cast<std::uint64_t>(pass);
           const SmoothingResult sr = smoothPath(cur, *cc, so);
           if (!(sr.ok() || sr.status == SmoothingStatus::RepairFailed) || sr.waypoints.size() < 2) {
             if (attempt == 0 && pass == 0) r.smoothing = toString(sr.status) + ": " + sr.message;
@@ -932,7 +932,7 @@ AnytimeCurve torrtAnytime(const BenchContext& ctx, const CheckerPtr& cc, const Q
     if (!r.solved()) continue;
     SmoothingOptions so;
     so.kind = SmootherKind::Shortcut;
-    so.seed = ro.seed;
+    so.shortcut.seed = ro.seed;
     const SmoothingResult sr = smoothPath(r.path, *cc, so);
     const double len = sr.ok() ? sr.length_after_m : r.length_m;
     if (since(t0) > budget_s) break;

@@ -127,18 +127,18 @@ int run(int argc, char** argv) {
   SmoothingOptions sopt;
   {
     sopt.kind = parseSmootherKind(args.str("smoother", "minsnap"), "--smoother");
-    sopt.max_speed_mps = args.num("max-speed", sopt.max_speed_mps);
-    sopt.max_accel_mps2 = args.num("max-accel", sopt.max_accel_mps2);
-    sopt.max_vertical_speed_mps = args.optNum("max-vertical-speed");
-    sopt.max_vertical_accel_mps2 = args.optNum("max-vertical-accel");
+    sopt.limits.max_speed_mps = args.num("max-speed", sopt.limits.max_speed_mps);
+    sopt.limits.max_accel_mps2 = args.num("max-accel", sopt.limits.max_accel_mps2);
+    sopt.limits.max_vertical_speed_mps = args.optNum("max-vertical-speed");
+    sopt.limits.max_vertical_accel_mps2 = args.optNum("max-vertical-accel");
     sopt.sample_rate_hz = args.num("sample-rate", sopt.sample_rate_hz);
     sopt.yaw_mode = parseYawMode(args.str("yaw", "velocity"), "--yaw");
     sopt.fixed_yaw_rad = args.num("fixed-yaw", 0.0);
-    sopt.seed = aopt.seed;
+    sopt.shortcut.seed = aopt.seed;
     sopt.validate();
     // Physically absurd limits are typos, not requests (documented in docs/reliability.md).
-    if (sopt.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
-    if (sopt.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
+    if (sopt.limits.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
+    if (sopt.limits.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
   }
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");

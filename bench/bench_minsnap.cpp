@@ -157,9 +157,9 @@ void BM_MinSnapPipelineWithRepairs(benchmark::State& state) {
   const CornerBallsChecker checker(w);
   SmoothingOptions opt;
   opt.kind = SmootherKind::MinSnap;
-  opt.optimise_times = allocate;
-  opt.shortcut_iterations = 0;
-  opt.shortcut_margin_m = 1e6;  // keep all n waypoints
+  opt.minsnap.optimise_times = allocate;
+  opt.shortcut.random_iterations = 0;
+  opt.shortcut.margin_m = 1e6;  // keep all n waypoints
   SmoothingResult last;
   for (auto _ : state) {
     last = smoothPath(w, checker, opt);
@@ -181,9 +181,9 @@ void BM_MinSnapPipelineOpenSpace(benchmark::State& state) {
   const OpenSpaceChecker checker;
   SmoothingOptions opt;
   opt.kind = SmootherKind::MinSnap;
-  opt.optimise_times = allocate;
-  opt.shortcut_iterations = 0;
-  opt.shortcut_margin_m = 1e6;  // no shortcut is ever accepted: keep all n waypoints
+  opt.minsnap.optimise_times = allocate;
+  opt.shortcut.random_iterations = 0;
+  opt.shortcut.margin_m = 1e6;  // no shortcut is ever accepted: keep all n waypoints
   int segments = 0, repairs = 0;
   for (auto _ : state) {
     const SmoothingResult r = smoothPath(w, checker, opt);
@@ -248,7 +248,7 @@ void BM_SmoothPathAhn3(benchmark::State& state) {
   const std::size_t which = static_cast<std::size_t>(state.range(1)) % fx.paths.size();
   SmoothingOptions opt;
   opt.kind = kind;
-  if (std::getenv("TORRT_BENCH_NO_ALLOC")) opt.optimise_times = false;
+  if (std::getenv("TORRT_BENCH_NO_ALLOC")) opt.minsnap.optimise_times = false;
   SmoothingResult last;
   for (auto _ : state) {
     last = smoothPath(fx.paths[which], *fx.checker, opt);

@@ -66,10 +66,13 @@ void ShortcutOptions::validate() const {
     throw InvalidArgument("shortcut margin_m: must be finite, got " + num(margin_m));
   if (random_iterations < 0)
     throw InvalidArgument("shortcut random_iterations: must be >= 0, got " + std::to_string(random_iterations));
+  if (passes < 1 || passes > 100)
+    throw InvalidArgument("shortcut passes: must be in [1, 100], got " + std::to_string(passes));
 }
 
-ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, const ShortcutOptions& options) {
-  options.validate();
+namespace {
+
+ShortcutResult shortcutPass(const Path& path, const CollisionChecker& checker, const ShortcutOptions& options) {
   ShortcutResult res;
   res.length_before_m = pathLength(path);
   if (path.size() < 3) {
@@ -137,6 +140,29 @@ ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, c
   if (cur.size() >= 3) cur = greedyPass(cur);
   res.path = std::move(cur);
   res.length_after_m = pathLength(res.path);
+  return res;
+}
+
+}  // namespace
+
+ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, const ShortcutOptions& options) {
+  options.validate();
+  ShortcutResult res;
+  res.path = path;
+  res.length_before_m = pathLength(path);
+  res.length_after_m = res.length_before_m;
+  ShortcutOptions pass = options;
+  for (int k = 0; k < options.passes; ++k) {
+    pass.seed = options.seed + static_cast<std::uint64_t>(k);
+    const ShortcutResult r = shortcutPass(res.path, checker, pass);
+    res.path = r.path;
+    res.length_after_m = r.length_after_m;
+    res.greedy_shortcuts += r.greedy_shortcuts;
+    res.random_shortcuts += r.random_shortcuts;
+    res.segment_checks += r.segment_checks;
+    ++res.passes;
+    if (!(r.length_after_m < r.length_before_m * (1.0 - 1e-3))) break;
+  }
   return res;
 }
 

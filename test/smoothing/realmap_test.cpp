@@ -58,8 +58,8 @@ TEST(SmoothingRealMap, Ahn3TrajectoriesAreCollisionFreeByBruteForce) {
                   toString(kind).c_str(), plan.path.size(), r.length_before_m, r.waypoints.size(), r.length_after_m,
                   r.duration_s, r.max_speed_mps, r.max_accel_mps2, r.repairs, r.solver_iterations, r.min_clearance_m,
                   r.smoothing_time_s * 1e3);
-      EXPECT_LE(r.max_speed_mps, opt.max_speed_mps * (1 + 1e-6));
-      EXPECT_LE(r.max_accel_mps2, opt.max_accel_mps2 * (1 + 1e-6));
+      EXPECT_LE(r.max_speed_mps, opt.limits.max_speed_mps * (1 + 1e-6));
+      EXPECT_LE(r.max_accel_mps2, opt.limits.max_accel_mps2 * (1 + 1e-6));
       Path samples;
       for (const auto& smp : r.trajectory.sample(0.02)) samples.push_back(smp.p_w_m);
       const double truth = test::bruteMinClearance(map->points(), MapKind::Airborne, samples, 0.1, s + 1.0);

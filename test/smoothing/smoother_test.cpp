@@ -69,13 +69,13 @@ void expectSafeAndWithinLimits(const SmoothingResult& r, const SphereWorldChecke
     vz = std::max(vz, std::abs(s.v_w_mps.z()));
     az = std::max(az, std::abs(s.a_w_mps2.z()));
   }
-  EXPECT_LE(vmax, opt.max_speed_mps * (1 + 1e-6));
-  EXPECT_LE(amax, opt.max_accel_mps2 * (1 + 1e-6));
-  if (opt.max_vertical_speed_mps) {
-    EXPECT_LE(vz, *opt.max_vertical_speed_mps * (1 + 1e-6));
+  EXPECT_LE(vmax, opt.limits.max_speed_mps * (1 + 1e-6));
+  EXPECT_LE(amax, opt.limits.max_accel_mps2 * (1 + 1e-6));
+  if (opt.limits.max_vertical_speed_mps) {
+    EXPECT_LE(vz, *opt.limits.max_vertical_speed_mps * (1 + 1e-6));
   }
-  if (opt.max_vertical_accel_mps2) {
-    EXPECT_LE(az, *opt.max_vertical_accel_mps2 * (1 + 1e-6));
+  if (opt.limits.max_vertical_accel_mps2) {
+    EXPECT_LE(az, *opt.limits.max_vertical_accel_mps2 * (1 + 1e-6));
   }
   // The reported maxima are certified bounds: never below what sampling finds.
   EXPECT_GE(r.max_speed_mps, vmax - 1e-9);
@@ -90,8 +90,8 @@ TEST_P(AllKinds, ForestPathIsSafeAndWithinLimits) {
   const Path input = forestPath();
   SmoothingOptions opt;
   opt.kind = GetParam();
-  opt.max_speed_mps = 5.0;
-  opt.max_accel_mps2 = 3.0;
+  opt.limits.max_speed_mps = 5.0;
+  opt.limits.max_accel_mps2 = 3.0;
   const SmoothingResult r = smoothPath(input, world, opt);
   ASSERT_EQ(r.status, SmoothingStatus::Ok) << r.message;
   expectSafeAndWithinLimits(r, world, opt, input);
@@ -128,13 +128,13 @@ TEST_P(AllKinds, VerticalLimitsHold) {
   const Path input{Vec3(2, 2, 2), Vec3(2, 2, 25), Vec3(30, 2.5, 25), Vec3(30, 2.5, 5)};
   SmoothingOptions opt;
   opt.kind = GetParam();
-  opt.max_vertical_speed_mps = 1.0;
-  opt.max_vertical_accel_mps2 = 0.5;
+  opt.limits.max_vertical_speed_mps = 1.0;
+  opt.limits.max_vertical_accel_mps2 = 0.5;
   const SmoothingResult r = smoothPath(input, world, opt);
   ASSERT_EQ(r.status, SmoothingStatus::Ok) << r.message;
   expectSafeAndWithinLimits(r, world, opt, input);
   // Time is stretched only as far as needed: some limit is tight.
-  const double tight = std::max({r.max_speed_mps / opt.max_speed_mps, r.max_accel_mps2 / opt.max_accel_mps2,
+  const double tight = std::max({r.max_speed_mps / opt.limits.max_speed_mps, r.max_accel_mps2 / opt.limits.max_accel_mps2,
                                  r.max_vertical_speed_mps / 1.0, r.max_vertical_accel_mps2 / 0.5});
   EXPECT_NEAR(tight, 1.0, 1e-3);
 }
@@ -143,7 +143,7 @@ TEST_P(AllKinds, SameSeedSameBytes) {
   const SphereWorldChecker world = forestWorld();
   SmoothingOptions opt;
   opt.kind = GetParam();
-  opt.seed = 42;
+  opt.shortcut.seed = 42;
   const SmoothingResult a = smoothPath(forestPath(), world, opt);
   const SmoothingResult b = smoothPath(forestPath(), world, opt);
   EXPECT_EQ(trajectoryCsv(a.trajectory, 100.0), trajectoryCsv(b.trajectory, 100.0));
@@ -159,16 +159,16 @@ TEST(Smoother, MinSnapCornerNeedsRepairsAndWithoutThemFallsBackSafely) {
   const SphereWorldChecker world = cornerWorld();
   SmoothingOptions opt;
   opt.kind = SmootherKind::MinSnap;
-  opt.shortcut_margin_m = 0.05;  // hug the ball: the curve then cuts into the shell
-  opt.densify_spacing_m = 1.0;
-  opt.shortcut_iterations = 200;
-  opt.minsnap_corner_cut_m = 0.0;  // no chamfers: the curve must pass through the corners
+  opt.shortcut.margin_m = 0.05;  // hug the ball: the curve then cuts into the shell
+  opt.shortcut.densify_spacing_m = 1.0;
+  opt.shortcut.random_iterations = 200;
+  opt.minsnap.corner_cut_m = 0.0;  // no chamfers: the curve must pass through the corners
   const SmoothingResult repaired = smoothPath(kCornerPath, world, opt);
   ASSERT_EQ(repaired.status, SmoothingStatus::Ok) << repaired.message;
   EXPECT_GT(repaired.repairs, 0);
   expectSafeAndWithinLimits(repaired, world, opt, kCornerPath);
 
-  opt.max_repairs = 0;
+  opt.repair.max_repairs = 0;
   const SmoothingResult failed = smoothPath(kCornerPath, world, opt);
   EXPECT_EQ(failed.status, SmoothingStatus::RepairFailed);
   EXPECT_TRUE(failed.fallback_used);
@@ -188,12 +188,12 @@ TEST(Smoother, BSplineCornerNeedsRepairs) {
   const SphereWorldChecker world = blockCornerWorld();
   SmoothingOptions opt;
   opt.kind = SmootherKind::BSpline;
-  opt.bspline_spacing_m = 8.0;  // coarse control polygon: cuts the corner
+  opt.bspline.spacing_m = 8.0;  // coarse control polygon: cuts the corner
   const SmoothingResult r = smoothPath(kBlockCornerPath, world, opt);
   ASSERT_EQ(r.status, SmoothingStatus::Ok) << r.message;
   EXPECT_GT(r.repairs, 0);
   expectSafeAndWithinLimits(r, world, opt, kBlockCornerPath);
-  opt.max_repairs = 0;
+  opt.repair.max_repairs = 0;
   const SmoothingResult failed = smoothPath(kBlockCornerPath, world, opt);
   EXPECT_EQ(failed.status, SmoothingStatus::RepairFailed);
   expectSafeAndWithinLimits(failed, world, opt, kBlockCornerPath);
@@ -232,13 +232,13 @@ TEST(Smoother, ImpossibleLimitsAreClearErrors) {
     }
   };
   SmoothingOptions o;
-  o.max_speed_mps = 0.0;
+  o.limits.max_speed_mps = 0.0;
   expectThrowNaming(o, "max_speed_mps");
   o = {};
-  o.max_accel_mps2 = -1.0;
+  o.limits.max_accel_mps2 = -1.0;
   expectThrowNaming(o, "max_accel_mps2");
   o = {};
-  o.max_speed_mps = std::nan("");
+  o.limits.max_speed_mps = std::nan("");
   expectThrowNaming(o, "max_speed_mps");
   o = {};
   o.sample_rate_hz = 0.0;
@@ -247,10 +247,10 @@ TEST(Smoother, ImpossibleLimitsAreClearErrors) {
   o.sample_rate_hz = 1e9;
   expectThrowNaming(o, "sample_rate_hz");
   o = {};
-  o.max_vertical_speed_mps = 0.0;
+  o.limits.max_vertical_speed_mps = 0.0;
   expectThrowNaming(o, "max_vertical_speed_mps");
   o = {};
-  o.max_repairs = -1;
+  o.repair.max_repairs = -1;
   expectThrowNaming(o, "max_repairs");
   EXPECT_THROW(smoothPath({Vec3::Zero()}, world, SmoothingOptions{}), InvalidArgument);
   EXPECT_THROW(parseSmootherKind("spline"), InvalidArgument);
@@ -258,7 +258,7 @@ TEST(Smoother, ImpossibleLimitsAreClearErrors) {
 
   // Limits so low that the flight would take longer than max_duration_s: a status, no trajectory.
   SmoothingOptions slow;
-  slow.max_speed_mps = 1e-4;
+  slow.limits.max_speed_mps = 1e-4;
   const SmoothingResult r = smoothPath(kCornerPath, world, slow);
   EXPECT_EQ(r.status, SmoothingStatus::LimitsUnreachable);
   EXPECT_TRUE(r.trajectory.empty());
@@ -290,24 +290,80 @@ TEST(Smoother, PolylineShortcutsHugSAndPassesOnlyShorten) {
   opt.kind = SmootherKind::Shortcut;
   double prev = std::numeric_limits<double>::infinity();
   for (int passes : {1, 2, 3, 5}) {
-    opt.shortcut_passes = passes;
+    opt.shortcut.passes = passes;
     const SmoothingResult r = smoothPath(input, world, opt);
     ASSERT_EQ(r.status, SmoothingStatus::Ok) << r.message;
     expectSafeAndWithinLimits(r, world, opt, input);
     EXPECT_LE(r.length_after_m, prev + 1e-9) << passes << " passes";
     prev = r.length_after_m;
   }
-  opt.shortcut_passes = 3;
+  opt.shortcut.passes = 3;
   const SmoothingResult tight = smoothPath(input, world, opt);
-  opt.shortcut_margin_m = 0.25 * world.safeDistance();
+  opt.shortcut.margin_m = 0.25 * world.safeDistance();
   const SmoothingResult wide = smoothPath(input, world, opt);
   EXPECT_LE(tight.length_after_m, wide.length_after_m + 1e-9);
   double closest = 1e9;
   for (const Vec3& p : densifyPath(tight.waypoints, 0.05)) closest = std::min(closest, world.exactDistance(p));
   EXPECT_GE(closest, world.safeDistance() - 1e-9);
   EXPECT_LT(closest, 1.25 * world.safeDistance()) << "default polyline margin is not 0";
-  opt.shortcut_passes = 0;
+  opt.shortcut.passes = 0;
   EXPECT_THROW(smoothPath(input, world, opt), InvalidArgument);
+}
+
+TEST(Shortcut, PassesChainSeedsAndStopOnceAPassGainsAtMostOnePermille) {
+  // shortcutPath with n passes is pass k = one pass with seed + k on pass k-1's path, stopping
+  // after the first pass that shortens the path by <= 0.1 %.
+  const SphereWorldChecker world = forestWorld();
+  const Path input = forestPath();
+  ShortcutOptions one;
+  one.seed = 11;
+  one.passes = 1;
+  ShortcutOptions many = one;
+  many.passes = 6;
+  const ShortcutResult r = shortcutPath(input, world, many);
+  ASSERT_GE(r.passes, 1);
+  ASSERT_LE(r.passes, 6);
+  Path cur = input;
+  std::size_t greedy = 0, random = 0;
+  for (int k = 0; k < r.passes; ++k) {
+    one.seed = 11 + static_cast<std::uint64_t>(k);
+    const ShortcutResult p = shortcutPath(cur, world, one);
+    EXPECT_EQ(p.passes, 1);
+    const bool gained = p.length_after_m < p.length_before_m * (1.0 - 1e-3);
+    if (k + 1 < r.passes) {
+      EXPECT_TRUE(gained) << "pass " << k << " gained <= 0.1 % but a later pass ran";
+    } else if (r.passes < 6) {
+      EXPECT_FALSE(gained) << "stopped after a pass that still gained";
+    }
+    cur = p.path;
+    greedy += p.greedy_shortcuts;
+    random += p.random_shortcuts;
+  }
+  EXPECT_EQ(r.path, cur);
+  EXPECT_EQ(r.greedy_shortcuts, greedy);
+  EXPECT_EQ(r.random_shortcuts, random);
+  EXPECT_NEAR(r.length_before_m, pathLength(input), 1e-12);
+  EXPECT_NEAR(r.length_after_m, pathLength(cur), 1e-12);
+  many.passes = 0;
+  EXPECT_THROW(shortcutPath(input, world, many), InvalidArgument);
+  many.passes = 101;
+  EXPECT_THROW(shortcutPath(input, world, many), InvalidArgument);
+}
+
+TEST(Smoother, OptionsEchoNestsLikeTheOptions) {
+  SmoothingOptions o;
+  o.limits.max_vertical_speed_mps = 1.5;
+  o.shortcut.seed = 77;
+  o.minsnap.corner_cut_m = 0.0;
+  Json j = toJson(o);
+  for (const char* group : {"limits", "shortcut", "minsnap", "bspline", "repair"})
+    EXPECT_TRUE(j.contains(group)) << group;
+  EXPECT_FALSE(j.contains("max_speed_mps"));  // the limits are echoed once, inside "limits"
+  EXPECT_TRUE(j["limits"].contains("max_speed_mps"));
+  EXPECT_NE(j["limits"].dump().find("1.5"), std::string::npos) << j["limits"].dump();
+  EXPECT_NE(j["shortcut"].dump().find("77"), std::string::npos) << j["shortcut"].dump();
+  EXPECT_TRUE(j["minsnap"].contains("corner_cut_m"));
+  EXPECT_TRUE(j["repair"].contains("max_repairs"));
 }
 
 }  // namespace

@@ -1,9 +1,13 @@
 // Trajectory evaluation, yaw, time scaling, Bernstein bounds, B-spline and polyline profiles, CSV.
 #include "torrt/core/error.hpp"
 #include "torrt/io/trajectory_csv.hpp"
+#include "torrt/io/trajectory_reader.hpp"
 #include "torrt/smoothing/bspline.hpp"
+#include "torrt/smoothing/polyline.hpp"
 #include "torrt/smoothing/certify.hpp"
+#include "torrt/smoothing/limits.hpp"
 #include "torrt/smoothing/min_snap.hpp"
+#include "torrt/trajectory/flat_state.hpp"
 
 #include <gtest/gtest.h>
 
@@ -227,6 +231,85 @@ TEST(BSpline, NonUniformIsC2AndStartsAtRest) {
           << i << " " << r;
     }
   EXPECT_THROW(cubicBSpline(q, std::vector<double>(3, 1.0)), InvalidArgument);
+}
+
+TEST(FlatState, WrapAngleIsExactInsideTheRangeAndMapsToMinusPiExclusive) {
+  // Angles already in (-pi, pi] come back bit for bit (a wrap through angle + pi would round them:
+  // 1e-20 became 0 and 0.1 lost its last bits).
+  for (double a : {0.0, 1e-20, -1e-20, 0.1, -0.1, 1.0, -3.0, 3.14159, kPi}) EXPECT_EQ(wrapAngle(a), a) << a;
+  EXPECT_EQ(wrapAngle(-kPi), kPi);
+  EXPECT_NEAR(wrapAngle(3.0 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrapAngle(-7.0), -7.0 + 2.0 * kPi, 1e-12);
+  EXPECT_NEAR(wrapAngle(100.0), 100.0 - 32.0 * kPi, 1e-12);
+  for (double a = -20.0; a <= 20.0; a += 0.37) {
+    const double w = wrapAngle(a);
+    EXPECT_GT(w, -kPi);
+    EXPECT_LE(w, kPi);
+    EXPECT_NEAR(std::remainder(w - a, 2.0 * kPi), 0.0, 1e-12);
+  }
+}
+
+TEST(TrajectoryCsv, OneColumnTableForWriterAndReader) {
+  // The header is the table's names; every table field is a distinct member of FlatState; a
+  // written file reads back as the sampled states (6 decimals).
+  const auto& names = trajectoryCsvColumns();
+  ASSERT_EQ(names.size(), kTrajectoryCsvColumnCount);
+  std::string joined;
+  for (const auto& n : names) joined += (joined.empty() ? "" : ",") + n;
+  EXPECT_EQ(trajectoryCsvHeader(), joined);
+  EXPECT_EQ(joined, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps");
+  FlatState s;
+  for (std::size_t c = 0; c < kTrajectoryCsvColumnCount; ++c) trajectoryCsvField(s, c) = static_cast<double>(c + 1);
+  EXPECT_EQ(s.t_s, 1.0);
+  EXPECT_EQ(s.p_w_m, Vec3(2, 3, 4));
+  EXPECT_EQ(s.v_w_mps, Vec3(5, 6, 7));
+  EXPECT_EQ(s.a_w_mps2, Vec3(8, 9, 10));
+  EXPECT_EQ(s.yaw_rad, 11.0);
+  EXPECT_EQ(s.yaw_rate_radps, 12.0);
+  EXPECT_THROW(trajectoryCsvField(s, kTrajectoryCsvColumnCount), InvalidArgument);
+
+  const Trajectory traj = sampleTrajectory();
+  const Vec3 offset(100.0, -50.0, 2.0);
+  const std::vector<FlatState> rows = parseTrajectoryCsv(trajectoryCsv(traj, 20.0, offset), "mem.csv");
+  const std::vector<FlatState> want = traj.sample(1.0 / 20.0);
+  ASSERT_EQ(rows.size(), want.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    FlatState w = want[i];
+    w.p_w_m += offset;
+    for (std::size_t c = 0; c < kTrajectoryCsvColumnCount; ++c)
+      EXPECT_NEAR(trajectoryCsvField(rows[i], c), trajectoryCsvField(w, c), 5e-7) << "row " << i << " " << names[c];
+  }
+}
+
+TEST(KinematicLimits, AlongADirectionAppliesTheVerticalLimitsOverUz) {
+  KinematicLimits l;
+  l.max_speed_mps = 5.0;
+  l.max_accel_mps2 = 3.0;
+  DirectionalLimits d = l.along(Vec3(0, 0, 2));  // no vertical limits: the norm limits everywhere
+  EXPECT_EQ(d.speed_mps, 5.0);
+  EXPECT_EQ(d.accel_mps2, 3.0);
+  l.max_vertical_speed_mps = 1.0;
+  l.max_vertical_accel_mps2 = 0.5;
+  d = l.along(Vec3(3, 4, 0));  // horizontal: unaffected
+  EXPECT_EQ(d.speed_mps, 5.0);
+  EXPECT_EQ(d.accel_mps2, 3.0);
+  d = l.along(Vec3(0, 0, -7));  // straight down: the vertical limits
+  EXPECT_DOUBLE_EQ(d.speed_mps, 1.0);
+  EXPECT_DOUBLE_EQ(d.accel_mps2, 0.5);
+  d = l.along(Vec3(3, 0, 4));  // u_z = 0.8: v_z = 0.8 v
+  EXPECT_DOUBLE_EQ(d.speed_mps, 1.0 / 0.8);
+  EXPECT_DOUBLE_EQ(d.accel_mps2, 0.5 / 0.8);
+  d = l.along(Vec3(100, 0, 1));  // nearly level: the norm limits bind
+  EXPECT_EQ(d.speed_mps, 5.0);
+  EXPECT_EQ(d.accel_mps2, 3.0);
+  EXPECT_NO_THROW(l.validate());
+  l.max_vertical_speed_mps = -1.0;
+  try {
+    l.validate("limits.");
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.max_vertical_speed_mps"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,8 +1,7 @@
 #pragma once
-// Cubic B-spline smoothing ("B-spline optimisation" of the paper, test case 3) and the polyline
-// time parameterisation used when no smoothing curve is wanted.
+// Cubic B-spline curves ("B-spline optimisation" of the paper, test case 3); the smoother that
+// fits, retimes and repairs them is the pipeline's "bspline" kind (smoother.hpp).
 #include "torrt/core/types.hpp"
-#include "torrt/smoothing/certify.hpp"
 #include "torrt/trajectory/trajectory.hpp"
 
 #include <vector>
@@ -24,11 +23,5 @@ Trajectory uniformCubicBSpline(const Path& control_points, double span_duration_
 /// points k..k+3. Equal intervals give uniformCubicBSpline. Pieces are converted to power form by
 /// de Boor evaluation at four points per span.
 Trajectory cubicBSpline(const Path& control_points, const std::vector<double>& knot_intervals_s);
-
-/// Rest-to-rest motion along the polyline: per segment a trapezoidal (or triangular) speed profile
-/// at the largest speed and acceleration the limits allow along that segment's direction (the
-/// vertical limits divided by |u_z|). Every position lies on the polyline. Collinear consecutive
-/// segments are flown as one (no stop at a vertex that is not a corner).
-Trajectory polylineTrajectory(const Path& waypoints, const KinematicLimits& limits);
 
 }  // namespace torrt

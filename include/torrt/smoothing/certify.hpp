@@ -2,13 +2,13 @@
 // Certified checks of a continuous trajectory: limit bounds (Bernstein enclosure, not spot samples)
 // and clearance along the whole curve (a marching ball argument). See docs/smoothing.md.
 #include "torrt/collision/collision_checker.hpp"
+#include "torrt/smoothing/limits.hpp"
 #include "torrt/trajectory/trajectory.hpp"
 
 #include <Eigen/Core>
 
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 
 namespace torrt {
 
@@ -29,13 +29,6 @@ LimitBounds trajectoryLimitBounds(const Trajectory& trajectory, double rel_tol =
 /// The same for one piece; with `vertical` false the vertical fields are left 0 (cheaper).
 LimitBounds pieceLimitBounds(const PolyPiece& piece, double rel_tol = 1e-4, bool vertical = true);
 
-/// Kinematic limits on the norms of v and a, and optionally on |v_z| and |a_z|.
-struct KinematicLimits {
-  double max_speed_mps = 5.0;
-  double max_accel_mps2 = 3.0;
-  std::optional<double> max_vertical_speed_mps;   ///< unset: only the norm limit applies
-  std::optional<double> max_vertical_accel_mps2;  ///< unset: only the norm limit applies
-};
 /// The smallest time stretch alpha >= 0 such that trajectory.timeScaled(alpha) meets the limits:
 /// speeds scale by 1/alpha and accelerations by 1/alpha^2, so
 /// alpha = max(v/vmax, sqrt(a/amax), |v_z|/vzmax, sqrt(|a_z|/azmax)) over the certified bounds.

@@ -1,6 +1,6 @@
 #pragma once
-// The smoothing stage of the pipeline (issue 3): RRT path in, certified time-parameterised
-// trajectory out. The one entry point the CLI calls is smoothPath(); see docs/smoothing.md.
+// The smoothing stage of the pipeline: RRT path in, certified time-parameterised trajectory out.
+// The one entry point the CLI calls is smoothPath(); see docs/smoothing.md.
 //
 //   kind      waypoints (path.csv)          trajectory (trajectory.csv)
 //   none      the RRT path as given         rest-to-rest trapezoid per segment
@@ -15,11 +15,12 @@
 #include "torrt/core/types.hpp"
 #include "torrt/io/json.hpp"
 #include "torrt/smoothing/certify.hpp"
+#include "torrt/smoothing/limits.hpp"
+#include "torrt/smoothing/shortcut.hpp"
 #include "torrt/trajectory/trajectory.hpp"
 
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <string>
 
 namespace torrt {
@@ -37,34 +38,42 @@ enum class SmoothingStatus {
 };
 std::string toString(SmoothingStatus status);
 
+/// Min-snap smoother settings (the "minsnap" kind).
+struct MinSnapOptions {
+  bool optimise_times = true;      ///< Ceres time allocation (else trapezoid times)
+  int max_time_iterations = 50;    ///< L-BFGS iteration budget per solve
+  double max_segment_m = 0.0;      ///< longer waypoint segments are split (a single rest-free segment
+                                   ///< cannot cruise); 0 = auto, 2 vmax^2 / amax (at least S)
+  double corner_cut_m = -1.0;      ///< corners chamfered by up to this [m] when the chamfer is
+                                   ///< certified; < 0 = auto, 2 S; 0 = off
+};
+
+/// B-spline smoother settings (the "bspline" kind).
+struct BSplineOptions {
+  double spacing_m = 0.0;  ///< control point spacing along the shortcut polyline; 0 = S
+};
+
+/// How hard a curve smoother tries before it returns the polyline fallback.
+struct RepairOptions {
+  int max_repairs = 64;  ///< waypoint insertions (min-snap) / control point changes (B-spline)
+};
+
 struct SmoothingOptions {
   SmootherKind kind = SmootherKind::MinSnap;
-  double max_speed_mps = 5.0;                     ///< limit on |v|
-  double max_accel_mps2 = 3.0;                    ///< limit on |a|
-  std::optional<double> max_vertical_speed_mps;   ///< optional limit on |v_z|
-  std::optional<double> max_vertical_accel_mps2;  ///< optional limit on |a_z|
-  double sample_rate_hz = 100.0;                  ///< trajectory.csv rate, (0, 10000] (used by the writer, echoed)
+  KinematicLimits limits;          ///< certified along the whole trajectory
+  /// The shortcut passes before any trajectory is built (kinds other than none); shortcut.seed is
+  /// the seed of the run. shortcut.margin_m < 0 = auto: 0 for the shortcut (polyline) kind, which
+  /// is flown as it is, and 0.25 S before a curve, which needs room near the shortcuts.
+  ShortcutOptions shortcut;
+  MinSnapOptions minsnap;
+  BSplineOptions bspline;
+  RepairOptions repair;
+  int retime_iterations = 8;       ///< min-snap, B-spline: damped per-piece passes toward the limits
+  double sample_rate_hz = 100.0;   ///< trajectory.csv rate, (0, 10000] (used by the writer, echoed)
   YawMode yaw_mode = YawMode::FaceVelocity;
-  double fixed_yaw_rad = 0.0;                     ///< yaw for YawMode::Fixed (and purely vertical motion)
-  std::uint64_t seed = 1;                         ///< seed of the randomised shortcuts
-  int max_repairs = 64;                           ///< corner-cutting repairs before giving up
-  double densify_spacing_m = 0.0;                 ///< up-sampling step before shortcutting; 0 = S
-  double shortcut_margin_m = -1.0;                ///< extra clearance a shortcut keeps beyond S; < 0 = auto:
-                                                  ///< 0 for polyline output (none, shortcut), 0.25 S before a curve
-  int shortcut_iterations = 100;                  ///< randomised shortcut attempts per pass
-  int shortcut_passes = 3;                        ///< shortcut passes, each on the last one's waypoints (seed + pass),
-                                                  ///< while a pass still shortens the path by > 0.1 %
-  double bspline_spacing_m = 0.0;                 ///< B-spline control point spacing; 0 = S
-  bool optimise_times = true;                     ///< min-snap: Ceres time allocation (else trapezoid times)
-  double minsnap_max_segment_m = 0.0;             ///< min-snap: longer waypoint segments are split (a single
-                                                  ///< rest-free segment cannot cruise); 0 = auto, 2 vmax^2 / amax
-  double minsnap_corner_cut_m = -1.0;             ///< min-snap: corners chamfered by up to this [m] when the
-                                                  ///< chamfer is certified; < 0 = auto, 2 S; 0 = off
-  int retime_iterations = 8;                      ///< min-snap, B-spline: damped per-segment passes toward the limits
-  int max_time_iterations = 50;                   ///< min-snap: L-BFGS iteration budget per solve
-  double max_duration_s = 36000.0;                ///< above this the limits are called unreachable
-  void validate() const;                          ///< throws InvalidArgument naming the bad field and value
-  KinematicLimits limits() const;
+  double fixed_yaw_rad = 0.0;      ///< yaw for YawMode::Fixed (and purely vertical motion)
+  double max_duration_s = 36000.0; ///< above this the limits are called unreachable
+  void validate() const;           ///< throws InvalidArgument naming the bad field and value
 };
 
 struct SmoothingResult {
@@ -91,7 +100,7 @@ struct SmoothingResult {
   std::size_t random_shortcuts = 0;
   std::uint64_t clearance_queries = 0;
   double smoothing_time_s = 0.0;     ///< wall time of smoothPath (the only non-deterministic field)
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;            ///< options.shortcut.seed
   std::string message;               ///< one line: what happened
   bool ok() const { return status == SmoothingStatus::Ok; }
 };
@@ -101,8 +110,10 @@ struct SmoothingResult {
 /// the trajectory of the requested kind. Deterministic for a given input, checker and seed.
 SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker, const SmoothingOptions& options);
 
-/// For plan.json: the smoother and every option ("smoother": {...}).
+/// For plan.json: the smoother and every option ("smoother": {...}), nested as the options are.
 Json toJson(const SmoothingOptions& options);
+Json toJson(const KinematicLimits& limits);
+Json toJson(const ShortcutOptions& options);
 /// For plan.json: status, lengths, duration, largest speed/accel, clearance, solver numbers.
 Json toJson(const SmoothingResult& result);
 
