@@ -44,7 +44,7 @@ std::vector<FlagSpec> flags() {
                            "BITstar) | an id such as RRTConnect/users (default all)"},
       {"smooth", "", "shortcut-smooth every certified path (SmootherKind::Shortcut, same checker)"},
       {"shortcut-margin", "M", "with --smooth: extra clearance the shortcuts keep beyond S [m] (default: the smoother's, 0.25 S)"},
-      {"smooth-passes", "N", "with --smooth: repeated shortcut passes, each on the last one's waypoints (default 1)"},
+      {"smooth-passes", "N", "with --smooth: shortcut passes, each on the last one's waypoints, while one shortens by > 0.1 % (default 3, the smoother's)"},
       {"step-size", "M", "torrt StepSize [m] (default 5, the paper's)"},
       {"safe-dist", "M", "safe distance S [m] (default 3, the paper's)"},
       {"resolution", "F", "OMPL 'as users do' state validity checking resolution, fraction of the extent (default 0.01)"},
@@ -63,7 +63,7 @@ std::vector<FlagSpec> flags() {
       {"warframe-step", "V", "Warframe StepSize in voxels (default 4)"},
       {"warframe-time", "S", "Warframe budget per problem [s] (default 1)"},
       {"warframe-restarts", "N", "Warframe anytime: up to N seeded solves within the budget, shortest kept (default 10)"},
-      {"warframe-passes", "N", "Warframe: up to N shortcut passes, while each shortens by > 0.1 % (default 5)"},
+      {"warframe-passes", "N", "Warframe: up to N shortcut passes, while each shortens by > 0.1 % (default 15)"},
       {"out", "DIR", "output directory (default bench_out)"},
       {"quiet", "", "no progress bar and no summary on stdout"},
       {"help", "", "this text"},
@@ -97,7 +97,7 @@ MapModeOptions parseMapModeOptions(const Args& args, std::uint64_t seed) {
   ctx.shortcut_margin_m = args.optNum("shortcut-margin");
   if (ctx.shortcut_margin_m && *ctx.shortcut_margin_m < 0)
     throw UsageError("--shortcut-margin: '" + args.str("shortcut-margin") + "' must be >= 0");
-  const std::uint64_t passes = args.u64("smooth-passes", 1);
+  const std::uint64_t passes = args.u64("smooth-passes", 3);
   if (passes < 1 || passes > 100) throw UsageError("--smooth-passes: '" + args.str("smooth-passes") + "' must be in [1, 100]");
   ctx.smooth_passes = static_cast<int>(passes);
   ctx.seed = seed;

@@ -32,7 +32,7 @@ AnytimeCurve torrtAnytime(const BenchContext& ctx, const CheckerPtr& cc, const Q
     if (!r.solved()) continue;
     SmoothingOptions so;
     so.kind = SmootherKind::Shortcut;
-    so.seed = ro.seed;
+    so.shortcut.seed = ro.seed;
     const SmoothingResult sr = smoothPath(r.path, *cc, so);
     const double len = sr.ok() ? sr.length_after_m : r.length_m;
     if (since(t0) > budget_s) break;

@@ -91,25 +91,19 @@ bool certifiedPath(const CollisionChecker& cc, const Path& path) {
 }
 
 ShortcutPasses shortcutPasses(const Path& path, const CollisionChecker& cc, SmoothingOptions options,
-                              std::uint64_t seed, int max_passes, double start_length_m, double min_gain) {
+                              std::uint64_t seed, int passes) {
   options.kind = SmootherKind::Shortcut;
+  options.shortcut.seed = seed;
+  options.shortcut.passes = passes;
   ShortcutPasses out;
   out.waypoints = path;
-  out.length_m = start_length_m;
-  for (int pass = 0; pass < max_passes; ++pass) {
-    options.seed = seed + 7919ULL * static_cast<std::uint64_t>(pass);
-    const SmoothingResult sr = smoothPath(out.waypoints, cc, options);
-    if (!(sr.ok() || sr.status == SmoothingStatus::RepairFailed) || sr.waypoints.size() < 2) {
-      if (pass == 0) out.first_error = toString(sr.status) + ": " + sr.message;
-      break;
-    }
-    const bool better = sr.length_after_m < out.length_m * (1 - min_gain);
-    if (sr.length_after_m < out.length_m) {
-      out.length_m = sr.length_after_m;
-      out.waypoints = sr.waypoints;
-    }
-    if (!better) break;
+  const SmoothingResult sr = smoothPath(path, cc, options);
+  if (!(sr.ok() || sr.status == SmoothingStatus::RepairFailed) || sr.waypoints.size() < 2) {
+    out.first_error = toString(sr.status) + ": " + sr.message;
+    return out;
   }
+  out.waypoints = sr.waypoints;
+  out.length_m = sr.length_after_m;
   return out;
 }
 
@@ -119,10 +113,8 @@ void finishPath(const BenchContext& ctx, const CollisionChecker& cc, const Path&
   run.min_clearance_m = sampledMinClearance(cc, path, 0.25);
   if (ctx.smooth && run.certified) {
     SmoothingOptions so;
-    if (ctx.shortcut_margin_m) so.shortcut_margin_m = *ctx.shortcut_margin_m;
-    // The first pass is kept whatever its length; later ones while they shorten the path.
-    const double inf = std::numeric_limits<double>::infinity();
-    const ShortcutPasses sp = shortcutPasses(path, cc, so, run.seed, ctx.smooth_passes, inf, 0.0);
+    if (ctx.shortcut_margin_m) so.shortcut.margin_m = *ctx.shortcut_margin_m;
+    const ShortcutPasses sp = shortcutPasses(path, cc, so, run.seed, ctx.smooth_passes);
     if (std::isfinite(sp.length_m)) run.smoothed_m = sp.length_m;
   }
 }

@@ -60,7 +60,7 @@ struct BenchContext {
   double step_size_m = 5, safe_distance_m = 3, resolution = 0.01, max_time_s = 2;
   bool smooth = false;
   std::optional<double> shortcut_margin_m;  // unset: the smoother's default (0.25 S)
-  int smooth_passes = 1;
+  int smooth_passes = 3;
   std::uint64_t seed = 1;
 };
 
@@ -89,18 +89,16 @@ double sampledMinClearance(const CollisionChecker& cc, const Path& path, double 
 /// the test torrt_plan re-runs before writing. A single point is no path here.
 bool certifiedPath(const CollisionChecker& cc, const Path& path);
 
-/// Repeated shortcut passes (SmootherKind::Shortcut), each on the previous pass's waypoints with
-/// seed `seed + 7919 pass`. A pass is kept when it is shorter than the best so far (the first
-/// pass is compared with `start_length_m`); the passes stop after `max_passes`, at the first
-/// failed pass, or at the first that does not shorten the best by more than the fraction
-/// `min_gain`.
+/// The shortcut smoother (SmootherKind::Shortcut) with `passes` passes from `seed`: the
+/// library's multi-pass shortcut (pass k uses seed + k, each on the last one's waypoints, until a
+/// pass shortens the path by <= 0.1 %).
 struct ShortcutPasses {
-  Path waypoints;           // the shortest kept (the input if none was)
-  double length_m = kNaN;   // its length; start_length_m if no pass was kept
-  std::string first_error;  // "status: message" when the first pass failed
+  Path waypoints;           // the smoothed waypoints (the input if smoothing failed)
+  double length_m = kNaN;   // their length; NaN if smoothing failed
+  std::string first_error;  // "status: message" when smoothing failed
 };
 ShortcutPasses shortcutPasses(const Path& path, const CollisionChecker& cc, SmoothingOptions options,
-                              std::uint64_t seed, int max_passes, double start_length_m, double min_gain);
+                              std::uint64_t seed, int passes);
 
 /// Length, certification and clearance of a planner's path, and with ctx.smooth its shortcut
 /// length.

@@ -69,7 +69,7 @@ struct WarframeInput {
   std::string dir;
   std::size_t problems = 50;
   double safe_voxels = 0.9, step_voxels = 4, time_s = 1;
-  int smoothing_passes = 5;
+  int smoothing_passes = 15;
   int restarts = 10;
   std::uint64_t seed = 1;
   bool progress = true;
@@ -133,13 +133,12 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
         }
         ++r.solves;
         SmoothingOptions so;
-        so.shortcut_margin_m = 0.0;  // tight voxel corridors: the certified S is the only margin
-        so.shortcut_iterations = 300;
-        // Passes while they still shorten the path by > 0.1 %.
-        const ShortcutPasses sp = shortcutPasses(res.path, *cc, so, ro.seed, in.smoothing_passes, res.length_m, 1e-3);
+        so.shortcut.margin_m = 0.0;  // tight voxel corridors: the certified S is the only margin
+        so.shortcut.random_iterations = 300;
+        const ShortcutPasses sp = shortcutPasses(res.path, *cc, so, ro.seed, in.smoothing_passes);
         if (attempt == 0 && !sp.first_error.empty()) r.smoothing = sp.first_error;
-        const Path& cur = sp.waypoints;
-        const double cur_len = sp.length_m;
+        const Path& cur = sp.first_error.empty() ? sp.waypoints : res.path;
+        const double cur_len = sp.first_error.empty() ? sp.length_m : res.length_m;
         if (certifiedPath(*cc, cur)) r.smoothed = std::min(r.smoothed, cur_len);
         else r.certified = false;
       }
@@ -211,7 +210,7 @@ int warframeMode(BenchRun& run) {
     throw UsageError("--warframe-safe-dist: '" + args.str("warframe-safe-dist") + "' must be in [0.867, 1)");
   wi.step_voxels = positiveFlag(args, "warframe-step", 4.0);
   wi.time_s = positiveFlag(args, "warframe-time", 1.0);
-  wi.smoothing_passes = static_cast<int>(args.u64("warframe-passes", 5));
+  wi.smoothing_passes = static_cast<int>(args.u64("warframe-passes", 15));
   wi.restarts = static_cast<int>(args.u64("warframe-restarts", 10));
   if (wi.restarts < 1 || wi.restarts > 100000)
     throw UsageError("--warframe-restarts: '" + args.str("warframe-restarts") + "' must be in [1, 100000]");
