@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 using namespace torrt;
 
@@ -88,30 +89,20 @@ void BM_MinSnapWithTimeAllocation(benchmark::State& state) {
 }
 BENCHMARK(BM_MinSnapWithTimeAllocation)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
-// An analytic checker (free space with a floor at z = 0) so that the pipeline numbers measure the
-// smoother, not the map: time allocation + retiming + limit stretch + certification (+ repairs).
-class OpenSpaceChecker final : public CollisionChecker {
+// Analytic obstacle models (free space with a floor at z = 0) so that the pipeline numbers measure
+// the smoother, not the map: time allocation + retiming + limit stretch + certification (+ repairs).
+class OpenSpace final : public DistanceBackend {
  public:
-  OpenSpaceChecker() : box_(Vec3::Constant(-1e4), Vec3::Constant(1e4)) { min_advance_m_ = 0.03; }
-  double safeDistance() const override { return 3.0; }
-  const Aabb& cspace() const override { return box_; }
-  MapKind mapKind() const override { return MapKind::Full3d; }
-  double clearance(const Vec3& p) const override {
-    countClearance();
-    return std::max(0.0, p.z());
-  }
-  bool belowSurface(const Vec3&) const override { return false; }
-
- private:
-  Aabb box_;
+  double distanceBound(const Vec3& p, double) const override { return std::max(0.0, p.z()); }
+  std::size_t memoryBytes() const override { return 0; }
+  std::string name() const override { return "open space"; }
 };
 
 // Balls inside every corner of a forward zig-zag, S + 0.6 m from both legs: the polyline is free
 // but a smooth curve through the corner cuts into the shell, so the repair loop has work to do.
-class CornerBallsChecker final : public CollisionChecker {
+class CornerBalls final : public DistanceBackend {
  public:
-  explicit CornerBallsChecker(const Path& w) : box_(Vec3::Constant(-1e4), Vec3::Constant(1e4)) {
-    min_advance_m_ = 0.03;
+  explicit CornerBalls(const Path& w) {
     for (std::size_t i = 1; i + 1 < w.size(); ++i) {
       const Vec3 a = (w[i - 1] - w[i]).normalized(), b = (w[i + 1] - w[i]).normalized();
       const Vec3 bis = (a + b).normalized();
@@ -120,22 +111,27 @@ class CornerBallsChecker final : public CollisionChecker {
       centers_.push_back(w[i] + bis * ((3.0 + 0.6 + kRadius) / std::sin(half)));
     }
   }
-  double safeDistance() const override { return 3.0; }
-  const Aabb& cspace() const override { return box_; }
-  MapKind mapKind() const override { return MapKind::Full3d; }
-  double clearance(const Vec3& p) const override {
-    countClearance();
+  double distanceBound(const Vec3& p, double) const override {
     double d = std::max(0.0, p.z());
     for (const Vec3& c : centers_) d = std::min(d, std::max(0.0, (p - c).norm() - kRadius));
     return d;
   }
-  bool belowSurface(const Vec3&) const override { return false; }
+  std::size_t memoryBytes() const override { return 0; }
+  std::string name() const override { return "corner balls"; }
 
  private:
   static constexpr double kRadius = 0.5;
-  Aabb box_;
   std::vector<Vec3> centers_;
 };
+
+/// A full3d checker with S = 3 m over a 20 km box around the origin.
+CollisionChecker analyticChecker(std::shared_ptr<const DistanceBackend> backend) {
+  CheckerOptions o;
+  o.safe_distance_m = 3.0;
+  o.map_kind = MapKind::Full3d;
+  o.cspace = Aabb(Vec3::Constant(-1e4), Vec3::Constant(1e4));
+  return CollisionChecker(std::move(backend), o);
+}
 
 Path zigZag(int n, std::uint64_t seed) {
   Rng rng(seed);
@@ -154,7 +150,7 @@ void BM_MinSnapPipelineWithRepairs(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool allocate = state.range(1) != 0;
   const Path w = zigZag(n, 2);
-  const CornerBallsChecker checker(w);
+  const CollisionChecker checker = analyticChecker(std::make_shared<const CornerBalls>(w));
   SmoothingOptions opt;
   opt.kind = SmootherKind::MinSnap;
   opt.optimise_times = allocate;
@@ -178,7 +174,7 @@ void BM_MinSnapPipelineOpenSpace(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool allocate = state.range(1) != 0;
   const Path w = randomWaypoints(n, 1);
-  const OpenSpaceChecker checker;
+  const CollisionChecker checker = analyticChecker(std::make_shared<const OpenSpace>());
   SmoothingOptions opt;
   opt.kind = SmootherKind::MinSnap;
   opt.optimise_times = allocate;

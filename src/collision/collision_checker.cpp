@@ -1,11 +1,15 @@
 // Algorithm 4 (OUTOFRANGE, INTERP, CHECKPOINT), made certifiable: see docs/collision.md.
 #include "torrt/collision/collision_checker.hpp"
 
+#include "collision/height_field.hpp"
+#include "collision/occupancy_voxels.hpp"
 #include "torrt/core/error.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace torrt {
 
@@ -20,6 +24,18 @@ std::string toString(PointStatus s) {
   return "unknown";
 }
 
+namespace {
+
+/// OUTOFRANGE for a segment: the C-space is a box, hence convex: both ends inside => the whole
+/// segment is. Returns the first end outside (or not finite), else null.
+const Vec3* outOfRange(const Aabb& cspace, const Vec3& a, const Vec3& b) {
+  for (const Vec3* p : {&a, &b})
+    if (!p->allFinite() || !cspace.contains(*p)) return p;
+  return nullptr;
+}
+
+}  // namespace
+
 void CheckerOptions::validate() const {
   if (!std::isfinite(safe_distance_m) || !(safe_distance_m > 0.0))
     throw InvalidArgument("safe_distance_m: " + std::to_string(safe_distance_m) + " must be > 0");
@@ -31,15 +47,95 @@ void CheckerOptions::validate() const {
     throw InvalidArgument("cspace: bounds must be finite");
 }
 
+// What a checker and its inflated() views share.
+struct CollisionChecker::Shared {
+  std::shared_ptr<const DistanceBackend> backend;
+  CheckerOptions options;  // options.safe_distance_m: the threshold of the fast rejections
+  Aabb cspace;
+  std::optional<HeightField> heights;     // airborne maps only
+  std::optional<OccupancyVoxels> voxels;  // search backends only
+  bool column_pyramid = false;            // airborne search backend: clearance from the pyramid alone
+  mutable std::atomic<std::uint64_t> point_checks{0}, segment_checks{0}, clearance_queries{0};
+};
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const DistanceBackend> backend, const CheckerOptions& options,
+                                   MapPtr map) {
+  if (!backend) throw InvalidArgument("backend: null");
+  options.validate();
+  if (!map && options.cspace.empty()) throw InvalidArgument("cspace: must be set for a checker without a map");
+  if (!map && options.map_kind == MapKind::Airborne)
+    throw InvalidArgument("map_kind: airborne needs a map (the columns under its points)");
+  auto sh = std::make_shared<Shared>();
+  sh->backend = std::move(backend);
+  sh->options = options;
+  sh->cspace = options.cspace.empty() ? map->bounds() : options.cspace;
+  if (map) sh->heights = HeightField::forChecker(*map, options);
+  if (map && sh->backend->cost() == BackendCost::Search) {
+    // A search is costly: one-lookup rejections first, and on airborne maps the surface pyramid
+    // (it bounds the distance to the columns, which hold the points, several times faster).
+    if (sh->heights) sh->heights->prepareSurelyWithin(options.safe_distance_m);
+    sh->voxels.emplace(*map, options.map_kind, options.safe_distance_m);
+    sh->column_pyramid = sh->heights.has_value();
+  }
+  shared_ = std::move(sh);
+  safe_m_ = options.safe_distance_m;
+  min_advance_m_ = options.min_advance_ratio * options.safe_distance_m;
+}
+
+CollisionChecker::CollisionChecker(std::shared_ptr<Shared> shared, double safe_m, double min_advance_m)
+    : shared_(std::move(shared)), safe_m_(safe_m), min_advance_m_(min_advance_m) {}
+
+CollisionChecker CollisionChecker::inflated(double margin_m) const {
+  const double s = safe_m_ + margin_m;
+  if (!std::isfinite(s) || !(s > 0.0))
+    throw InvalidArgument("margin_m: " + std::to_string(margin_m) + " leaves no positive safe distance");
+  return CollisionChecker(shared_, s, shared_->options.min_advance_ratio * s);
+}
+
+const Aabb& CollisionChecker::cspace() const { return shared_->cspace; }
+MapKind CollisionChecker::mapKind() const { return shared_->options.map_kind; }
+const DistanceBackend& CollisionChecker::backend() const { return *shared_->backend; }
+std::size_t CollisionChecker::memoryBytes() const { return shared_->backend->memoryBytes(); }
+
+double CollisionChecker::clearance(const Vec3& p) const {
+  const Shared& sh = *shared_;
+  sh.clearance_queries.fetch_add(1, std::memory_order_relaxed);
+  // Fast rejections: 0 is a valid lower bound for a point surely closer than S, and no search is made.
+  if (surelyBlocked(p)) return 0.0;
+  const double reject = sh.options.safe_distance_m;
+  if (sh.column_pyramid) return sh.heights->columnDistance(p, std::numeric_limits<double>::infinity(), reject);
+  return withColumns(sh.heights, p, sh.backend->distanceBound(p, reject));
+}
+
+double CollisionChecker::clearanceExact(const Vec3& p) const {
+  const Shared& sh = *shared_;
+  sh.clearance_queries.fetch_add(1, std::memory_order_relaxed);
+  return withColumns(sh.heights, p, sh.backend->tightestBound(p));
+}
+
+bool CollisionChecker::belowSurface(const Vec3& p) const { return shared_->heights && shared_->heights->below(p); }
+
+bool CollisionChecker::surelyBlocked(const Vec3& p) const {
+  const Shared& sh = *shared_;
+  // The surface lookup first: a 2D grid, smaller and more often true than the voxels.
+  return (sh.heights && sh.heights->surelyWithin(p)) || (sh.voxels && sh.voxels->occupied(p)) ||
+         sh.backend->surelyBlocked(p, sh.options.safe_distance_m);
+}
+
+PointStatus CollisionChecker::blockedStatus(const Vec3& p, double c) const {
+  if (c >= safe_m_) return PointStatus::Uncertified;
+  return belowSurface(p) ? PointStatus::BelowSurface : PointStatus::TooClose;
+}
+
 PointCheck CollisionChecker::checkPoint(const Vec3& p) const {
-  point_checks_.fetch_add(1, std::memory_order_relaxed);
+  shared_->point_checks.fetch_add(1, std::memory_order_relaxed);
   PointCheck r;
   if (!p.allFinite() || !cspace().contains(p)) {
     r.status = PointStatus::OutOfRange;
     return r;
   }
   r.clearance_m = clearance(p);
-  if (r.clearance_m < safeDistance()) r.status = belowSurface(p) ? PointStatus::BelowSurface : PointStatus::TooClose;
+  if (r.clearance_m < safe_m_) r.status = blockedStatus(p, r.clearance_m);
   return r;
 }
 
@@ -52,23 +148,20 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
 }
 
 SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b, double clearance_b) const {
-  segment_checks_.fetch_add(1, std::memory_order_relaxed);
+  shared_->segment_checks.fetch_add(1, std::memory_order_relaxed);
   SegmentCheck r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
-  const double s = safeDistance();
+  const double s = safe_m_;
   auto blocked = [&](const Vec3& p, double c) {
     r.free = false;
     r.blocked_at = p;
-    r.reason = c < s ? (belowSurface(p) ? PointStatus::BelowSurface : PointStatus::TooClose) : PointStatus::Uncertified;
+    r.reason = blockedStatus(p, c);
     return r;
   };
-  // OUTOFRANGE: the C-space is a box, hence convex: both ends inside => the whole segment is.
-  for (const Vec3* p : {&a, &b}) {
-    if (!p->allFinite() || !cspace().contains(*p)) {
-      r.reason = PointStatus::OutOfRange;
-      r.blocked_at = *p;
-      return r;
-    }
+  if (const Vec3* out = outOfRange(cspace(), a, b)) {
+    r.reason = PointStatus::OutOfRange;
+    r.blocked_at = *out;
+    return r;
   }
   auto query = [&](const Vec3& p) {
     ++r.queries;
@@ -145,18 +238,56 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   return r;
 }
 
+PrefixCheck CollisionChecker::certifiedPrefix(const Vec3& a, const Vec3& b) const {
+  shared_->segment_checks.fetch_add(1, std::memory_order_relaxed);
+  PrefixCheck r;
+  r.last_valid = a;
+  if (outOfRange(cspace(), a, b)) {
+    r.reason = PointStatus::OutOfRange;
+    return r;
+  }
+  const double len = (b - a).norm();
+  // Each free query point certifies the ball of radius clearance - S, so [0, reach] is free;
+  // the next query goes to its edge.
+  double t = 0.0;
+  while (true) {
+    const Vec3 p = len > 0 ? Vec3(a + (b - a) * (t / len)) : a;
+    ++r.queries;
+    const double c = clearance(p);
+    if (c < safe_m_) {
+      r.reason = blockedStatus(p, c);
+      break;
+    }
+    const double reach = t + (c - safe_m_);
+    if (reach >= len) {
+      r.free = true;
+      r.fraction = 1.0;
+      r.last_valid = b;
+      return r;
+    }
+    r.fraction = reach / len;
+    if (c - safe_m_ < min_advance_m_) {
+      r.reason = PointStatus::Uncertified;
+      break;
+    }
+    t = reach;
+  }
+  r.last_valid = a + (b - a) * r.fraction;
+  return r;
+}
+
 QueryCounters CollisionChecker::counters() const {
   QueryCounters c;
-  c.point_checks = point_checks_.load(std::memory_order_relaxed);
-  c.segment_checks = segment_checks_.load(std::memory_order_relaxed);
-  c.clearance_queries = clearance_queries_.load(std::memory_order_relaxed);
+  c.point_checks = shared_->point_checks.load(std::memory_order_relaxed);
+  c.segment_checks = shared_->segment_checks.load(std::memory_order_relaxed);
+  c.clearance_queries = shared_->clearance_queries.load(std::memory_order_relaxed);
   return c;
 }
 
 void CollisionChecker::resetCounters() const {
-  point_checks_ = 0;
-  segment_checks_ = 0;
-  clearance_queries_ = 0;
+  shared_->point_checks = 0;
+  shared_->segment_checks = 0;
+  shared_->clearance_queries = 0;
 }
 
 long firstUncertifiedEdge(const CollisionChecker& checker, const Path& path) {

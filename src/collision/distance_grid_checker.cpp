@@ -3,13 +3,12 @@
 // See include/torrt/collision/distance_grid_checker.hpp.
 #include "torrt/collision/distance_grid_checker.hpp"
 
-#include "collision/height_field.hpp"
 #include "torrt/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
+#include <memory>
 #include <vector>
 
 namespace torrt {
@@ -58,15 +57,11 @@ void transform1d(const float* f, std::size_t stride, int n, float* d, std::vecto
   }
 }
 
-class DistanceGridImpl final : public DistanceGridChecker {
+class DistanceGrid final : public DistanceBackend {
  public:
-  DistanceGridImpl(MapPtr map, const CheckerOptions& opt, const DistanceGridOptions& gopt)
-      : map_(std::move(map)), opt_(opt) {
-    opt_.validate();
-    gopt.validate();
-    cspace_ = opt_.cspace.empty() ? map_->bounds() : opt_.cspace;
-    min_advance_m_ = opt_.min_advance_ratio * opt_.safe_distance_m;
-    h_ = gopt.cell_m > 0 ? gopt.cell_m : opt_.safe_distance_m / 6.0;
+  /// Options already validated.
+  DistanceGrid(MapPtr map, double safe_distance_m, const DistanceGridOptions& gopt) : map_(std::move(map)) {
+    h_ = gopt.cell_m > 0 ? gopt.cell_m : safe_distance_m / 6.0;
     const Aabb& b = map_->bounds();
     origin_ = b.min_m - Vec3::Constant(h_);  // one cell of padding on every side
     double cells = 1;
@@ -103,20 +98,15 @@ class DistanceGridImpl final : public DistanceGridChecker {
       }
     for (auto& d : dist_) d = std::sqrt(d) * static_cast<float>(h_);  // metres between centres
     grid_box_ = Aabb(origin_, origin_ + Vec3(n_[0], n_[1], n_[2]) * h_);
-    heights_ = HeightField::forChecker(*map_, opt_);
   }
 
-  double safeDistance() const override { return opt_.safe_distance_m; }
-  const Aabb& cspace() const override { return cspace_; }
-  MapKind mapKind() const override { return opt_.map_kind; }
-  bool belowSurface(const Vec3& p) const override { return heights_ && heights_->below(p); }
+  double distanceBound(const Vec3& p, double reject_below) const override {
+    (void)reject_below;
+    return pointDistanceLowerBound(p);
+  }
   std::size_t memoryBytes() const override { return dist_.size() * sizeof(float); }
-  double cellSize() const override { return h_; }
-
-  double clearance(const Vec3& p) const override {
-    countClearance();
-    return withColumns(heights_, p, pointDistanceLowerBound(p));
-  }
+  std::string name() const override { return "distance grid"; }
+  double cellSize() const { return h_; }
 
  private:
   struct Cell {
@@ -150,13 +140,11 @@ class DistanceGridImpl final : public DistanceGridChecker {
   }
 
   MapPtr map_;
-  CheckerOptions opt_;
-  Aabb cspace_, grid_box_;
+  Aabb grid_box_;
   Vec3 origin_{Vec3::Zero()};
   double h_ = 1.0;
   int n_[3] = {0, 0, 0};
   std::vector<float> dist_;
-  std::optional<HeightField> heights_;
 };
 
 }  // namespace
@@ -164,7 +152,11 @@ class DistanceGridImpl final : public DistanceGridChecker {
 std::shared_ptr<const DistanceGridChecker> makeDistanceGridChecker(MapPtr map, const CheckerOptions& options,
                                                                    const DistanceGridOptions& grid_options) {
   if (!map) throw InvalidArgument("map: null");
-  return std::make_shared<DistanceGridImpl>(std::move(map), options, grid_options);
+  options.validate();
+  grid_options.validate();
+  auto grid = std::make_shared<const DistanceGrid>(map, options.safe_distance_m, grid_options);
+  const double cell = grid->cellSize();
+  return std::make_shared<const DistanceGridChecker>(CollisionChecker(std::move(grid), options, std::move(map)), cell);
 }
 
 }  // namespace torrt

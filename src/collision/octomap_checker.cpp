@@ -2,7 +2,6 @@
 // in Debian's liboctomap-dev). See include/torrt/collision/octomap_checker.hpp.
 #include "torrt/collision/octomap_checker.hpp"
 
-#include "collision/height_field.hpp"
 #include "torrt/core/error.hpp"
 
 #include <octomap/OcTree.h>
@@ -10,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
+#include <memory>
 
 namespace torrt {
 
@@ -23,41 +22,32 @@ void OctomapOptions::validate() const {
 
 namespace {
 
-class OctomapCheckerImpl final : public OctomapChecker {
+class OctomapBackend final : public DistanceBackend {
  public:
-  OctomapCheckerImpl(MapPtr map, const CheckerOptions& opt, const OctomapOptions& oopt)
-      : map_(std::move(map)), opt_(opt), oopt_(oopt), tree_(oopt.resolution_m) {
-    opt_.validate();
-    oopt_.validate();
-    cspace_ = opt_.cspace.empty() ? map_->bounds() : opt_.cspace;
-    min_advance_m_ = opt_.min_advance_ratio * opt_.safe_distance_m;
-    cap_m_ = oopt_.search_cap_m > 0 ? oopt_.search_cap_m : 4.0 * opt_.safe_distance_m;
+  /// Options already validated.
+  OctomapBackend(const PointCloudMap& map, double safe_distance_m, const OctomapOptions& oopt)
+      : safe_m_(safe_distance_m), oopt_(oopt), tree_(oopt.resolution_m) {
+    cap_m_ = oopt_.search_cap_m > 0 ? oopt_.search_cap_m : 4.0 * safe_m_;
     // The octree's key range is +-32768 leaves around the origin: the map must fit.
     const double range = 32767.0 * oopt_.resolution_m;
-    const Aabb& b = map_->bounds();
+    const Aabb& b = map.bounds();
     if (b.min_m.cwiseAbs().maxCoeff() >= range || b.max_m.cwiseAbs().maxCoeff() >= range)
       throw InvalidArgument("resolution_m: " + std::to_string(oopt_.resolution_m) +
                             " is too fine for a map reaching " + std::to_string(b.max_m.cwiseAbs().maxCoeff()) + " m");
-    for (const auto& q : map_->points()) tree_.updateNode(octomap::point3d(q.x(), q.y(), q.z()), true, true);
+    for (const auto& q : map.points()) tree_.updateNode(octomap::point3d(q.x(), q.y(), q.z()), true, true);
     tree_.updateInnerOccupancy();
     tree_.prune();
     // Leaf boxes can reach half a leaf beyond the points.
     bounds_ = Aabb(b.min_m - Vec3::Constant(oopt_.resolution_m), b.max_m + Vec3::Constant(oopt_.resolution_m));
-    heights_ = HeightField::forChecker(*map_, opt_);
   }
 
-  double safeDistance() const override { return opt_.safe_distance_m; }
-  const Aabb& cspace() const override { return cspace_; }
-  MapKind mapKind() const override { return opt_.map_kind; }
-  bool belowSurface(const Vec3& p) const override { return heights_ && heights_->below(p); }
+  double distanceBound(const Vec3& p, double reject_below) const override {
+    (void)reject_below;
+    return pointDistanceLowerBound(p);
+  }
   std::size_t memoryBytes() const override { return tree_.memoryUsage(); }
-  std::size_t leafCount() const override { return tree_.getNumLeafNodes(); }
-  double resolution() const override { return oopt_.resolution_m; }
-
-  double clearance(const Vec3& p) const override {
-    countClearance();
-    return withColumns(heights_, p, pointDistanceLowerBound(p));
-  }
+  std::string name() const override { return "octomap"; }
+  std::size_t leafCount() const { return tree_.getNumLeafNodes(); }
 
  private:
   // min over occupied leaves of |p - centre| - half diagonal, searched in growing boxes: a leaf
@@ -66,7 +56,7 @@ class OctomapCheckerImpl final : public OctomapChecker {
     const Vec3 outside = (bounds_.min_m - p).cwiseMax(p - bounds_.max_m).cwiseMax(0.0);
     const double to_bounds = outside.norm();  // every point is inside bounds_
     if (to_bounds >= cap_m_) return to_bounds;
-    double r = std::max({to_bounds + 2.0 * oopt_.resolution_m, opt_.safe_distance_m, 2.0 * oopt_.resolution_m});
+    double r = std::max({to_bounds + 2.0 * oopt_.resolution_m, safe_m_, 2.0 * oopt_.resolution_m});
     while (true) {
       r = std::min(r, cap_m_);
       // The box is a hair larger than r so float rounding of its corners cannot drop a leaf.
@@ -90,13 +80,11 @@ class OctomapCheckerImpl final : public OctomapChecker {
     }
   }
 
-  MapPtr map_;
-  CheckerOptions opt_;
+  double safe_m_;
   OctomapOptions oopt_;
   octomap::OcTree tree_;
-  Aabb cspace_, bounds_;
+  Aabb bounds_;
   double cap_m_ = 0.0;
-  std::optional<HeightField> heights_;
 };
 
 }  // namespace
@@ -104,7 +92,12 @@ class OctomapCheckerImpl final : public OctomapChecker {
 std::shared_ptr<const OctomapChecker> makeOctomapChecker(MapPtr map, const CheckerOptions& options,
                                                          const OctomapOptions& octomap_options) {
   if (!map) throw InvalidArgument("map: null");
-  return std::make_shared<OctomapCheckerImpl>(std::move(map), options, octomap_options);
+  options.validate();
+  octomap_options.validate();
+  auto tree = std::make_shared<const OctomapBackend>(*map, options.safe_distance_m, octomap_options);
+  const std::size_t leaves = tree->leafCount();
+  return std::make_shared<const OctomapChecker>(CollisionChecker(std::move(tree), options, std::move(map)), leaves,
+                                                octomap_options.resolution_m);
 }
 
 }  // namespace torrt

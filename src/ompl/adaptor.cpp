@@ -6,7 +6,6 @@
 
 #include <ompl/base/DiscreteMotionValidator.h>
 
-#include <algorithm>
 #include <cmath>
 
 namespace ob = ompl::base;
@@ -86,39 +85,16 @@ bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State*
 bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                            std::pair<ob::State*, double>& last_valid) const {
   counts_->motion_checks.fetch_add(1, std::memory_order_relaxed);
-  const Vec3 a = toVec3(s1), b = toVec3(s2);
-  const double s = checker_->safeDistance();
-  const double len = (b - a).norm();
-  // March from a only: each free query point certifies the ball of radius clearance - S, so
-  // [0, t_certified] is free; stop at the first blocked query or too small a step.
-  double t = 0.0, t_certified = 0.0;
-  bool free_all = false;
-  const bool in_range = checker_->cspace().contains(a) && checker_->cspace().contains(b);
-  if (in_range) {
-    const double min_step = 0.01 * s;
-    while (true) {
-      counts_->distance_queries.fetch_add(1, std::memory_order_relaxed);
-      const Vec3 p = len > 0 ? Vec3(a + (b - a) * (t / len)) : a;
-      const double c = checker_->clearance(p);
-      if (c < s) break;
-      t_certified = t + (c - s);
-      if (t_certified >= len) {
-        free_all = true;
-        break;
-      }
-      if (c - s < min_step) break;
-      t = t_certified;
-    }
-  }
-  if (free_all) {
+  const PrefixCheck pc = checker_->certifiedPrefix(toVec3(s1), toVec3(s2));
+  counts_->distance_queries.fetch_add(pc.queries, std::memory_order_relaxed);
+  if (pc.free) {
     ++valid_;
     return true;
   }
   ++invalid_;
-  // t_certified is 0 when a itself is not certified: OMPL then gets s1 back with fraction 0.
-  const double frac = len > 0 ? std::clamp(t_certified / len, 0.0, 1.0) : 0.0;
-  last_valid.second = frac;
-  if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, frac, last_valid.first);
+  // The fraction is 0 when s1 itself is not certified: OMPL then gets s1 back.
+  last_valid.second = pc.fraction;
+  if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, pc.fraction, last_valid.first);
   return false;
 }
 

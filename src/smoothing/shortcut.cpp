@@ -2,7 +2,6 @@
 
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
-#include "smoothing/inflated_checker.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -80,7 +79,7 @@ ShortcutResult shortcutPath(const Path& path, const CollisionChecker& checker, c
   const double s = checker.safeDistance();
   const double spacing = options.densify_spacing_m > 0.0 ? options.densify_spacing_m : s;
   const double margin = options.margin_m >= 0.0 ? options.margin_m : 0.25 * s;
-  const detail::InflatedChecker strict(checker, margin);
+  const CollisionChecker strict = checker.inflated(margin);
   auto visible = [&](const Vec3& a, const Vec3& b) {
     ++res.segment_checks;
     return strict.checkSegment(a, b).free;

@@ -1,6 +1,7 @@
 // The OMPL adaptor: the certified validity checker and motion validator agree with the torrt
 // checker, their lastValid prefix is really free, and an RRTConnect plan through the adaptor is
 // collision-free by brute force. The "as users do" set-up is exercised for counting.
+#include "smoothing/sphere_world.hpp"
 #include "support/oracle.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/error.hpp"
@@ -106,6 +107,29 @@ TEST(OmplAdaptor, LastValidPrefixIsFreeByBruteForce) {
     EXPECT_GE(brute, cc->safeDistance() - 1e-6) << formatVec(p) << " -> " << formatVec(l);
   }
   EXPECT_GE(blocked, 10);
+}
+
+TEST(OmplAdaptor, LastValidHonoursTheMinimumAdvanceRatio) {
+  // A wall filling y >= 2: along y = 0 every ball has radius 2 - S = 0.5, below the minimum
+  // advance 1.0 * S but far above the default 0.01 * S.
+  auto wall = std::make_shared<const test::SphereWorld>(
+      std::vector<test::Ball>{}, std::vector<test::Block>{{Vec3(-100, 2, -100), Vec3(100, 10, 100)}});
+  auto lastValidAlongTheWall = [&](double ratio, double& fraction) {
+    CheckerOptions o = test::sphereWorldOptions(1.5, Aabb(Vec3(-50, -50, -50), Vec3(50, 1.99, 50)));
+    o.min_advance_ratio = ratio;
+    auto setup = omplx::setupCertified(std::make_shared<const CollisionChecker>(wall, o));
+    ob::ScopedState<> a(setup.si), b(setup.si), last(setup.si);
+    omplx::fromVec3(Vec3(-20, 0, 0), a.get());
+    omplx::fromVec3(Vec3(20, 0, 0), b.get());
+    std::pair<ob::State*, double> lv(last.get(), -1.0);
+    const bool free = setup.si->checkMotion(a.get(), b.get(), lv);
+    fraction = lv.second;
+    return free;
+  };
+  double fraction = -1.0;
+  EXPECT_TRUE(lastValidAlongTheWall(0.01, fraction));
+  EXPECT_FALSE(lastValidAlongTheWall(1.0, fraction)) << "lastValid ignored min_advance_ratio";
+  EXPECT_NEAR(fraction, 0.5 / 40.0, 1e-12);
 }
 
 TEST(OmplAdaptor, RrtConnectThroughTheAdaptorIsCollisionFree) {

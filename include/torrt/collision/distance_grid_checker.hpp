@@ -1,12 +1,10 @@
 #pragma once
-// A precomputed distance-grid backend of the CollisionChecker interface (issue 5, the
-// map-representation comparison): a voxel grid of edge h over the map bounds marks the cells
-// holding a point, and an exact Euclidean distance transform gives, for every cell centre c, the
+// A precomputed distance-grid backend (a DistanceBackend) for the map-representation comparison: a
+// voxel grid of edge h over the map bounds marks the cells holding a point, and an exact Euclidean distance transform gives, for every cell centre c, the
 // distance e(c) to the nearest occupied cell centre. A map point q lies in an occupied cell o,
 // so for p in the cell of centre c:  |p - q| >= |c - o| - |p - c| - |q - o|
 // >= e(c) - |p - c| - h sqrt(3)/2 (>= e(c) - h sqrt(3)), the certified clearance this backend
-// returns (a lower bound, O(1) per query). Airborne maps add
-// the same below-surface column rule as the kd-tree backend.
+// returns (a lower bound, O(1) per query). The checker adds the airborne column rule.
 #include "torrt/collision/collision_checker.hpp"
 
 #include <cstddef>
@@ -20,10 +18,15 @@ struct DistanceGridOptions {
   void validate() const;               ///< throws InvalidArgument naming the bad field
 };
 
+/// A CollisionChecker over the distance grid, with the grid's statistics (memoryBytes() is the
+/// grid's storage).
 class DistanceGridChecker : public CollisionChecker {
  public:
-  virtual std::size_t memoryBytes() const = 0;  ///< the distance grid's storage
-  virtual double cellSize() const = 0;
+  DistanceGridChecker(CollisionChecker checker, double cell_m) : CollisionChecker(std::move(checker)), cell_m_(cell_m) {}
+  double cellSize() const { return cell_m_; }
+
+ private:
+  double cell_m_;
 };
 
 /// Builds the grid and its distance transform. Throws InvalidArgument for bad options or a grid

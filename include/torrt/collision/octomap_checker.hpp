@@ -1,9 +1,8 @@
 #pragma once
-// An OctoMap backend of the CollisionChecker interface (issue 5, the map-representation
-// comparison): the cloud is inserted into an octomap::OcTree at a chosen resolution and the
-// clearance is the distance to the nearest occupied leaf centre minus half that leaf's diagonal,
+// An OctoMap backend (a DistanceBackend) for the map-representation comparison: the cloud is
+// inserted into an octomap::OcTree at a chosen resolution and the clearance is the distance to the nearest occupied leaf centre minus half that leaf's diagonal,
 // a certified lower bound of the distance to the points (every point lies inside its leaf).
-// Airborne maps add the same below-surface column rule as the kd-tree backend.
+// The checker adds the airborne column rule.
 //
 // The nearest-leaf search expands a box around the query (OctoMap's bounding-box leaf
 // iterator) until a leaf is found inside it or the box reaches `search_cap_m`; beyond the cap
@@ -21,11 +20,18 @@ struct OctomapOptions {
   void validate() const;       ///< throws InvalidArgument naming the bad field
 };
 
+/// A CollisionChecker over the octree, with its statistics (memoryBytes() is octomap's own
+/// estimate, OcTree::memoryUsage).
 class OctomapChecker : public CollisionChecker {
  public:
-  virtual std::size_t memoryBytes() const = 0;  ///< octomap's own estimate (OcTree::memoryUsage)
-  virtual std::size_t leafCount() const = 0;    ///< leaves after pruning
-  virtual double resolution() const = 0;
+  OctomapChecker(CollisionChecker checker, std::size_t leaf_count, double resolution_m)
+      : CollisionChecker(std::move(checker)), leaf_count_(leaf_count), resolution_m_(resolution_m) {}
+  std::size_t leafCount() const { return leaf_count_; }  ///< leaves after pruning
+  double resolution() const { return resolution_m_; }
+
+ private:
+  std::size_t leaf_count_;
+  double resolution_m_;
 };
 
 /// Builds the octree from the map's points (local frame). Throws InvalidArgument for bad options.

@@ -1,5 +1,5 @@
 #pragma once
-// OMPL adaptor (issue 5): plan with any OMPL geometric planner on a torrt map.
+// OMPL adaptor: plan with any OMPL geometric planner on a torrt map.
 //
 // Two set-ups of the same ompl::base::RealVectorStateSpace(3), bounded by the C-space box:
 //   * certified (setupCertified): a StateValidityChecker and a MotionValidator backed by a torrt
@@ -65,7 +65,7 @@ class CertifiedValidityChecker final : public ompl::base::StateValidityChecker {
 };
 
 /// checkMotion(a, b) is checker.checkSegment(a, b).free: certified along the whole segment.
-/// The lastValid overload marches from a by certified balls and reports the end of the certified
+/// The lastValid overload is checker.certifiedPrefix(a, b): it reports the end of the certified
 /// part (a certified-free prefix, never beyond the first obstacle).
 class CertifiedMotionValidator final : public ompl::base::MotionValidator {
  public:
