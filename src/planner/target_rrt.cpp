@@ -2,12 +2,13 @@
 #include "torrt/planner/target_rrt.hpp"
 
 #include "torrt/core/error.hpp"
-#include "planner/node_index.hpp"
+#include "planner/rrt_tree.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
+#include <optional>
+#include <utility>
 
 namespace torrt {
 
@@ -66,188 +67,175 @@ TargetRrt::TargetRrt(CheckerPtr checker, RrtOptions options) : checker_(std::mov
   options_.validate();
 }
 
-PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondition& stop) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  PlanResult res;
-  res.seed = options_.seed;
-  const CollisionChecker& cc = *checker_;
-  auto finish = [&](PlanStatus s) {
-    res.status = s;
-    res.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    res.length_m = pathLength(res.path);
-    return res;
-  };
-  res.message = describeEndpointProblem(cc, start, "start");
-  if (!res.message.empty()) return finish(PlanStatus::InvalidStart);
-  res.message = describeEndpointProblem(cc, goal, "goal");
-  if (!res.message.empty()) return finish(PlanStatus::InvalidGoal);
-  res.collision_queries += 2;
+namespace {
 
-  // Trees of certified nodes; each stores its clearance so an edge check saves a query.
-  struct Node {
-    Vec3 p;
-    int parent;
-    double clearance;
-  };
-  struct Tree {
-    std::vector<Node> nodes;
-    detail::NodeIndex index;  // NEARESTNODE
-    // Toward the other tree's root (fixed) from a given node every check repeats exactly, so a
-    // node from which the direct connection failed, or whose first greedy step was blocked, is
-    // not tried again: the same answers, without their queries.
-    int direct_failed = -1, greedy_stuck = -1;
-    void add(const Node& n) {
-      nodes.push_back(n);
-      index.add(n.p);
-    }
-    int nearest(const Vec3& x) const { return index.nearest(x); }
-    Path branch(int i) const {  // root ... node i
-      Path rev;
-      for (; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) rev.push_back(nodes[static_cast<std::size_t>(i)].p);
-      return Path(rev.rbegin(), rev.rend());
-    }
-  };
-  Tree from_start, from_goal;
-  from_start.add({start, -1, cc.clearance(start)});
-  from_goal.add({goal, -1, cc.clearance(goal)});
-  res.collision_queries += 2;
-  const double step = options_.step_size_m;
-  const int random_steps = options_.randomSteps(cc.mapKind());
-  auto treeSize = [&] { return from_start.nodes.size() + (options_.bidirectional ? from_goal.nodes.size() : 0); };
-  // The exact final connection between node i of `t` and p, a node (the target, or the other
-  // tree's newest) whose clearance is known.
-  auto connects = [&](const Tree& t, int i, const Node& p) {
-    const Node& n = t.nodes[static_cast<std::size_t>(i)];
-    const SegmentCheck sc = cc.checkSegment(n.p, n.clearance, p.p, p.clearance);
-    res.collision_queries += sc.queries;
-    return sc.free;
-  };
-  // STEER from node i of t toward x, one StepSize at a time, up to max_steps; returns the last
-  // node added (or -1). `reached` is set when x itself was added. x_clearance: x's clearance if
-  // x is a node (the target, the other tree's newest), else negative.
-  auto extend = [&](Tree& t, int i, const Vec3& x, double x_clearance, int max_steps, bool& reached) {
-    int last = -1;
-    reached = false;
-    for (int k = 0; k < max_steps; ++k) {
-      const Node nn = t.nodes[static_cast<std::size_t>(i)];
-      const Vec3 dir = x - nn.p;
-      const double dist = dir.norm();
-      if (dist < 1e-9) {
-        reached = true;
-        break;
-      }
-      const Vec3 x_new = dist > step ? Vec3(nn.p + dir * (step / dist)) : x;
-      const SegmentCheck sc = cc.checkSegment(nn.p, nn.clearance, x_new, dist > step ? -1.0 : x_clearance);
-      res.collision_queries += sc.queries;
-      if (!sc.free) break;
-      t.add({x_new, i, sc.end_clearance_m});
-      i = last = static_cast<int>(t.nodes.size()) - 1;
-      if (dist <= step) {
-        reached = true;
-        break;
-      }
-    }
-    return last;
-  };
-  auto solvedWith = [&](Path p) {
-    res.path = std::move(p);
-    res.tree_size = treeSize();
-    return finish(PlanStatus::Solved);
-  };
+using Clock = std::chrono::steady_clock;
+using detail::ExtendStatus;
+using detail::Extension;
+using detail::RrtNode;
+using detail::RrtTree;
 
-  // Algorithm 2, line 1: if the way to the target is free, take it.
-  const Node goal_node = from_goal.nodes.front();
-  if (connects(from_start, 0, goal_node)) return solvedWith({start, goal});
-
-  Rng rng(options_.seed);
-  const Aabb& box = cc.cspace();
-  const double deadline = options_.max_time_s;
-  Tree* a = &from_start;  // the tree grown this iteration
-  Tree* b = &from_goal;   // the other one (bidirectional only)
-  for (std::size_t it = 0; it < options_.max_iterations; ++it) {
-    res.iterations = it + 1;
-    if ((it & 31) == 0) {
-      if (std::chrono::duration<double>(Clock::now() - t0).count() > deadline) {
-        res.tree_size = treeSize();
-        res.message = "no path within the time budget of " + std::to_string(deadline) + " s";
-        return finish(PlanStatus::Timeout);
-      }
-      if (stop && stop()) {
-        res.tree_size = treeSize();
-        res.message = "stopped by the caller";
-        return finish(PlanStatus::Stopped);
-      }
-    }
-    // Target orientation: with probability p_g the sample is the target itself (the other
-    // tree's root when growing two trees).
-    const bool to_target = rng.uniform() < options_.goal_bias;
-    const Node target = b->nodes.front();
-    Vec3 x = target.p;
-    if (!to_target) {
-      // Uniform in the C-space box; with free_space_tries > 0, redrawn while the checker's
-      // cheap lookup says the sample is surely closer than S to the map (up to that many times;
-      // the last draw is kept either way).
-      for (int tries = 0;; ++tries) {
-        x = uniformIn(rng, box);
-        if (tries >= options_.free_space_tries || !cc.surelyBlocked(x)) break;
-      }
-    }
-    const int nearest = a->nearest(x);
-    if (!options_.bidirectional) {
-      if (to_target && options_.direct_connect && nearest != a->direct_failed) {
-        if (connects(*a, nearest, goal_node)) {
-          Path p = a->branch(nearest);
-          p.push_back(goal);
-          return solvedWith(std::move(p));
-        }
-        a->direct_failed = nearest;
-      }
-      if (to_target && nearest == a->greedy_stuck) continue;
-      // STEER one StepSize toward the sample (random_steps, 1 by default here); toward the target
-      // keep stepping while the way is free (the target-oriented greedy extension).
-      bool reached = false;
-      const int last = extend(*a, nearest, x, to_target ? target.clearance : -1.0,
-                            to_target ? options_.greedy_steps : random_steps, reached);
-      if (to_target && last < 0) a->greedy_stuck = nearest;
-      // FLAG: within one StepSize of the target, then the exact final connection.
-      if (last >= 0 && (a->nodes[static_cast<std::size_t>(last)].p - goal).norm() < step && connects(*a, last, goal_node)) {
-        Path p = a->branch(last);
-        p.push_back(goal);
-        return solvedWith(std::move(p));
-      }
-      continue;
-    }
-    // Bidirectional: extend one tree (greedily by default: random_steps), then pull the other
-    // greedily toward its newest node.
-    if (to_target && nearest == a->greedy_stuck) {
-      std::swap(a, b);
-      continue;
-    }
-    bool reached = false;
-    const int last = extend(*a, nearest, x, to_target ? target.clearance : -1.0,
-                            to_target ? options_.greedy_steps : random_steps, reached);
-    if (to_target && last < 0) a->greedy_stuck = nearest;
-    if (last >= 0) {
-      const Vec3 x_new = a->nodes[static_cast<std::size_t>(last)].p;
-      const int nb = b->nearest(x_new);
-      const int last_b = extend(*b, nb, x_new, a->nodes[static_cast<std::size_t>(last)].clearance, options_.greedy_steps, reached);
-      const int tip = last_b >= 0 ? last_b : nb;
-      if (reached || ((b->nodes[static_cast<std::size_t>(tip)].p - x_new).norm() < step && connects(*b, tip, a->nodes[static_cast<std::size_t>(last)]))) {
-        // When reached, the tip *is* x_new (already certified): drop the duplicate.
-        Path pa = a->branch(last), pb = b->branch(tip);
-        if (reached) pb.pop_back();
-        Path p = a == &from_start ? pa : pb;
-        Path q = a == &from_start ? pb : pa;
-        p.insert(p.end(), q.rbegin(), q.rend());
-        return solvedWith(std::move(p));
-      }
-    }
-    std::swap(a, b);
+/// One solve(): the trees, the RNG, the budget and the result being filled in.
+class Search {
+ public:
+  Search(const CollisionChecker& checker, const RrtOptions& options, const StopCondition& stop)
+      : cc_(checker), opt_(options), stop_(stop), rng_(options.seed), random_steps_(options.randomSteps(checker.mapKind())) {
+    res_.seed = options.seed;
   }
-  res.tree_size = treeSize();
-  res.message = "no path within " + std::to_string(options_.max_iterations) + " iterations";
-  return finish(PlanStatus::IterationLimit);
+
+  /// Algorithm 2: the direct way to the target if it is free, then grow the tree(s) until they
+  /// reach the target (or each other) or a budget runs out.
+  PlanResult run(const Vec3& start, const Vec3& goal) {
+    res_.message = describeEndpointProblem(cc_, start, "start");
+    if (!res_.message.empty()) return finish(PlanStatus::InvalidStart);
+    res_.message = describeEndpointProblem(cc_, goal, "goal");
+    if (!res_.message.empty()) return finish(PlanStatus::InvalidGoal);
+    res_.collision_queries += 2;
+    from_start_.emplace(cc_, start, res_.collision_queries);
+    from_goal_.emplace(cc_, goal, res_.collision_queries);
+    if (from_start_->connects(0, from_goal_->root())) return solvedWith({start, goal});
+    a_ = &*from_start_;
+    b_ = &*from_goal_;
+    for (std::size_t it = 0; it < opt_.max_iterations; ++it) {
+      res_.iterations = it + 1;
+      if ((it & 31) == 0 && outOfBudget()) return finish(res_.status);
+      std::optional<Path> path = opt_.bidirectional ? growTwoTrees() : growOneTree();
+      if (path) return solvedWith(std::move(*path));
+    }
+    res_.tree_size = treeSize();
+    res_.message = "no path within " + std::to_string(opt_.max_iterations) + " iterations";
+    return finish(PlanStatus::IterationLimit);
+  }
+
+ private:
+  /// Algorithm 1 on the start tree: EXTEND toward the sample, then FLAG (within one StepSize of
+  /// the target) and the exact final connection.
+  std::optional<Path> growOneTree() {
+    RrtTree& t = *a_;
+    const RrtNode& goal = b_->root();
+    const bool to_target = drawTargetSample();
+    const Vec3 x = to_target ? goal.p : freeSample();
+    const int nearest = t.nearest(x);
+    if (to_target && opt_.direct_connect && nearest != t.direct_failed) {
+      if (t.connects(nearest, goal)) return withGoal(t.branch(nearest));
+      t.direct_failed = nearest;
+    }
+    if (to_target && nearest == t.greedy_stuck) return std::nullopt;
+    const Extension e = extendToward(t, nearest, x, to_target, goal);
+    if (e.last >= 0 && (t.node(e.last).p - goal.p).norm() < opt_.step_size_m && t.connects(e.last, goal)) {
+      return withGoal(t.branch(e.last));
+    }
+    return std::nullopt;
+  }
+
+  /// RRT-Connect style: EXTEND tree a toward the sample (its target: the other tree's root), pull
+  /// tree b greedily toward a's newest node, then swap the trees' roles.
+  std::optional<Path> growTwoTrees() {
+    const RrtNode target = b_->root();
+    const bool to_target = drawTargetSample();
+    const Vec3 x = to_target ? target.p : freeSample();
+    const int nearest = a_->nearest(x);
+    std::optional<Path> path;
+    if (!(to_target && nearest == a_->greedy_stuck)) {
+      const Extension e = extendToward(*a_, nearest, x, to_target, target);
+      if (e.last >= 0) path = connectTrees(e.last);
+    }
+    std::swap(a_, b_);
+    return path;
+  }
+
+  /// Tree b toward node `last` of tree a; the joined path (start first) if they meet.
+  std::optional<Path> connectTrees(int last) {
+    const RrtNode x_new = a_->node(last);
+    const int nb = b_->nearest(x_new.p);
+    const Extension e = b_->extend(nb, x_new.p, x_new.clearance, opt_.greedy_steps, opt_.step_size_m);
+    const int tip = e.last >= 0 ? e.last : nb;
+    const bool reached = e.status == ExtendStatus::Reached;
+    if (!reached && !((b_->node(tip).p - x_new.p).norm() < opt_.step_size_m && b_->connects(tip, x_new))) {
+      return std::nullopt;
+    }
+    // When reached, the tip *is* x_new (already certified): drop the duplicate.
+    Path pa = a_->branch(last), pb = b_->branch(tip);
+    if (reached) pb.pop_back();
+    const bool a_is_start = a_ == &*from_start_;
+    Path p = a_is_start ? std::move(pa) : std::move(pb);
+    const Path q = a_is_start ? std::move(pb) : std::move(pa);
+    p.insert(p.end(), q.rbegin(), q.rend());
+    return p;
+  }
+
+  /// STEER toward x: one StepSize toward a random sample (random_steps), and toward the target
+  /// while the way is free (the target-oriented greedy extension, greedy_steps).
+  Extension extendToward(RrtTree& t, int nearest, const Vec3& x, bool to_target, const RrtNode& target) {
+    const Extension e = t.extend(nearest, x, to_target ? target.clearance : -1.0,
+                                 to_target ? opt_.greedy_steps : random_steps_, opt_.step_size_m);
+    if (to_target && e.last < 0) t.greedy_stuck = nearest;
+    return e;
+  }
+
+  /// Target orientation: with probability p_g the sample is the target itself (the other
+  /// tree's root when growing two trees).
+  bool drawTargetSample() { return rng_.uniform() < opt_.goal_bias; }
+
+  /// Uniform in the C-space box; with free_space_tries > 0, redrawn while the checker's cheap
+  /// lookup says the sample is surely closer than S to the map (up to that many times; the last
+  /// draw is kept either way).
+  Vec3 freeSample() {
+    for (int tries = 0;; ++tries) {
+      const Vec3 x = uniformIn(rng_, cc_.cspace());
+      if (tries >= opt_.free_space_tries || !cc_.surelyBlocked(x)) return x;
+    }
+  }
+
+  /// True (with status and message set) once the time budget or the stop condition ends the search.
+  bool outOfBudget() {
+    if (elapsed() > opt_.max_time_s) {
+      res_.status = PlanStatus::Timeout;
+      res_.message = "no path within the time budget of " + std::to_string(opt_.max_time_s) + " s";
+    } else if (stop_ && stop_()) {
+      res_.status = PlanStatus::Stopped;
+      res_.message = "stopped by the caller";
+    } else {
+      return false;
+    }
+    res_.tree_size = treeSize();
+    return true;
+  }
+
+  Path withGoal(Path p) const {
+    p.push_back(from_goal_->root().p);
+    return p;
+  }
+  std::size_t treeSize() const { return from_start_->size() + (opt_.bidirectional ? from_goal_->size() : 0); }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  PlanResult solvedWith(Path p) {
+    res_.path = std::move(p);
+    res_.tree_size = treeSize();
+    return finish(PlanStatus::Solved);
+  }
+  PlanResult finish(PlanStatus s) {
+    res_.status = s;
+    res_.planning_time_s = elapsed();
+    res_.length_m = pathLength(res_.path);
+    return res_;
+  }
+
+  const CollisionChecker& cc_;
+  const RrtOptions& opt_;
+  const StopCondition& stop_;
+  const Clock::time_point t0_ = Clock::now();
+  PlanResult res_;
+  Rng rng_;
+  const int random_steps_;
+  std::optional<RrtTree> from_start_, from_goal_;
+  RrtTree* a_ = nullptr;  // the tree grown this iteration
+  RrtTree* b_ = nullptr;  // the other one (its root is the target)
+};
+
+}  // namespace
+
+PlanResult TargetRrt::solve(const Vec3& start, const Vec3& goal, const StopCondition& stop) {
+  return Search(*checker_, options_, stop).run(start, goal);
 }
 
 }  // namespace torrt
