@@ -1,8 +1,9 @@
 #pragma once
 // An OctoMap backend (a DistanceBackend) for the map-representation comparison: the cloud is
-// inserted into an octomap::OcTree at a chosen resolution and the clearance is the distance to the nearest occupied leaf centre minus half that leaf's diagonal,
-// a certified lower bound of the distance to the points (every point lies inside its leaf).
-// The checker adds the airborne column rule.
+// inserted into an octomap::OcTree at a chosen resolution and the clearance is the distance to
+// the nearest occupied leaf centre minus half that leaf's diagonal, a certified lower bound of the
+// distance to the points (every point lies inside its leaf). The checker adds the airborne
+// column rule.
 //
 // The nearest-leaf search expands a box around the query (OctoMap's bounding-box leaf
 // iterator) until a leaf is found inside it or the box reaches `search_cap_m`; beyond the cap
@@ -34,7 +35,8 @@ class OctomapChecker : public CollisionChecker {
   double resolution_m_;
 };
 
-/// Builds the octree from the map's points (local frame). Throws InvalidArgument for bad options.
+/// Builds the octree from the map's points (local frame). Throws InvalidArgument for a null map or
+/// bad options.
 std::shared_ptr<const OctomapChecker> makeOctomapChecker(MapPtr map, const CheckerOptions& options,
                                                          const OctomapOptions& octomap_options = {});
 
