@@ -39,6 +39,7 @@ foreach(m ${TORRT_MODULES})
   torrt_set_warnings(torrt_${m})
   list(APPEND TORRT_MODULE_OBJECTS $<TARGET_OBJECTS:torrt_${m}>)
 endforeach()
+include(${PROJECT_SOURCE_DIR}/cmake/torrtSceneHtmlAssets.cmake)
 
 add_library(torrt SHARED ${TORRT_MODULE_OBJECTS})
 add_library(torrt::torrt ALIAS torrt)

@@ -1,0 +1,86 @@
+#pragma once
+// scene.html: a self-contained 3D viewer page for a planning result. One HTML file holds the map
+// (points coloured by height), the paths, start and goal, keep-out zones, flights replayed with a
+// time slider, a legend and the key numbers. The page draws with its own small WebGL code and
+// fetches nothing: it opens from disk with no network.
+//
+// Map points beyond SceneHtml::max_map_points are decimated on a voxel grid (decimateScenePoints);
+// kept points are quantised to int16 per axis over the map's bounding box (resolution = box size /
+// 65535) and embedded as base64. Lines and flights are float32 relative to the box centre. With
+// the default budget of 1,000,000 points the page stays under about 9 MB.
+//
+// Output is deterministic: the same scene gives the same bytes (no dates, timings or random ids).
+#include "torrt/core/types.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace torrt {
+
+/// Default point budget of the embedded map (about 8 MB of base64).
+inline constexpr std::size_t kSceneHtmlMaxMapPoints = 1'000'000;
+
+/// A polyline drawn as a thick line of one colour, e.g. the RRT path (255, 60, 60), the
+/// waypoints (40, 90, 255) and the trajectory (40, 220, 40), as in scene.ply.
+struct SceneHtmlPolyline {
+  std::string name;  ///< legend text (any bytes; escaped in the page)
+  Path points_m;     ///< local frame
+  std::uint8_t r = 255, g = 60, b = 60;
+};
+
+/// A keep-out zone: a polygon in the xy plane extruded over [z_min_m, z_max_m].
+struct SceneHtmlZone {
+  std::string name;
+  std::vector<Eigen::Vector2d> polygon_m;  ///< local frame, >= 3 vertices, closed implicitly
+  double z_min_m = 0.0;
+  double z_max_m = 0.0;
+};
+
+/// A flown trajectory: positions over time with one value per sample (e.g. tracking error),
+/// drawn coloured by that value and replayed by the page's time slider.
+struct SceneHtmlFlight {
+  std::string name;
+  std::vector<double> t_s;   ///< non-decreasing
+  Path position_m;           ///< local frame, same length as t_s
+  std::vector<double> value; ///< same length as t_s
+  std::string value_label = "tracking error [m]";
+};
+
+/// One line of the numbers panel; both strings are shown as they are.
+struct SceneHtmlStat {
+  std::string label;
+  std::string value;
+};
+
+/// Everything the page shows; plain data in the map's local frame.
+struct SceneHtml {
+  std::string title = "torrt scene";
+  std::vector<Vec3f> map_points_m;   ///< local frame
+  Vec3 map_offset_m = Vec3::Zero();  ///< file frame minus local frame (reported, not applied)
+  std::vector<SceneHtmlPolyline> polylines;
+  std::optional<Vec3> start_m;
+  std::optional<Vec3> goal_m;
+  std::vector<SceneHtmlStat> stats;
+  std::vector<SceneHtmlZone> zones;
+  std::vector<SceneHtmlFlight> flights;
+  std::size_t max_map_points = kSceneHtmlMaxMapPoints;  ///< decimation budget, > 0
+};
+
+/// The map points the page embeds: all of them if there are at most max_points, else one point
+/// per cell of the finest cubic voxel grid (sizes growing by 10 % from the spacing that a surface
+/// of max_points would have) that keeps at most max_points. The first point of each cell in input
+/// order is kept, and kept points stay in input order, so the result depends on the input only.
+/// Throws InvalidArgument if max_points is 0.
+std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::size_t max_points);
+
+/// The whole HTML page. Throws InvalidArgument on malformed input (a flight whose arrays differ
+/// in length or whose times decrease, a zone with fewer than 3 vertices or z_max_m < z_min_m,
+/// non-finite coordinates, max_map_points == 0).
+std::string sceneHtml(const SceneHtml& scene);
+
+}  // namespace torrt
