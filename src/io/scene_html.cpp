@@ -47,21 +47,6 @@ void validate(const SceneHtml& s) {
   }
 }
 
-/// Text for an HTML element (the <title>).
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 /// JSON that is safe inside <script>: '<', '>' and '&' only occur inside JSON strings, where
 /// their \u escapes mean the same, and "</script>" or "<!--" can then never appear.
 std::string scriptSafe(const std::string& json) {
@@ -189,7 +174,8 @@ std::string sceneHtml(const SceneHtml& scene) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  html += "<title>" + htmlEscape(scene.title) + "</title>\n<style>\n";
+  // The script sets the document title from the data: no second escaping scheme for one string.
+  html += "<title>torrt scene</title>\n<style>\n";
   html += scene_html::viewerStyle();
   html += "</style>\n</head>\n<body>\n<canvas id=\"view\"></canvas>\n";
   html += "<div id=\"panel\"><h1 id=\"title\"></h1><div id=\"legend\"></div><table id=\"stats\"></table>"

@@ -148,6 +148,7 @@ function fmt(x) { return Number(x).toFixed(Math.abs(x) >= 100 ? 1 : 2); }
 
 function buildPanel(data, scene) {
   const rgbCss = (c) => 'rgb(' + c.join(',') + ')', ov = data.overlays;
+  document.title = data.title;
   document.getElementById('title').textContent = data.title;
   const legend = document.getElementById('legend');
   const zfile = (z) => z + data.origin_local[2] + data.map_offset[2];

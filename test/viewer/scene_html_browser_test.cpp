@@ -52,7 +52,7 @@ std::string chromium(const std::string& mode_flags, const std::string& page) {
 }
 
 struct RenderStatus {
-  std::string status, errors, raw;
+  std::string status, errors, raw, dom;
   long map_pixels = -1, other_pixels = -1;
   std::vector<long> line_pixels;
 };
@@ -61,6 +61,7 @@ RenderStatus renderPage(const std::string& page) {
   const test::CommandResult r = test::runCommand(chromium("--dump-dom", page));
   EXPECT_EQ(r.code, 0) << r.err;
   RenderStatus s;
+  s.dom = r.out;
   std::smatch m;
   if (!std::regex_search(r.out, m, std::regex("<pre id=\"render-status\">([^<]*)</pre>"))) {
     ADD_FAILURE() << "no #render-status in the dumped DOM; stderr:\n" << r.err;
@@ -90,16 +91,20 @@ TEST(SceneHtmlPage, ReferencesNoUrl) {
     EXPECT_EQ(html.find(bad), std::string::npos) << "the page references '" << bad << "'";
 }
 
-TEST(SceneHtmlBrowser, DrawsTheMapAndTheRedPath) {
-  TORRT_REQUIRE_CHROMIUM();
-  const std::string page = writePage(test::boxScene(), "box_scene");
-  const RenderStatus s = renderPage(page);
+/// The page drew without script errors, with at least min_map map pixels and min_line pixels of
+/// its one polyline.
+void expectDrawn(const RenderStatus& s, long min_map, long min_line) {
   EXPECT_EQ(s.status, "ok") << s.raw;
   EXPECT_EQ(s.errors, "") << s.raw;
-  // 1000 x 700 pixels: the map covers a large part of the view, the 5 px path a few thousand.
-  EXPECT_GT(s.map_pixels, 50'000) << s.raw;
+  EXPECT_GE(s.map_pixels, min_map) << s.raw;
   ASSERT_EQ(s.line_pixels.size(), 1u) << s.raw;
-  EXPECT_GT(s.line_pixels[0], 1'000) << s.raw;
+  EXPECT_GE(s.line_pixels[0], min_line) << s.raw;
+}
+
+TEST(SceneHtmlBrowser, DrawsTheMapAndTheRedPath) {
+  TORRT_REQUIRE_CHROMIUM();
+  // The view is 1000 x 557 pixels: the map covers a large part of it, the 5 px path a few thousand.
+  expectDrawn(renderPage(writePage(test::boxScene(), "box_scene")), 50'000, 1'000);
 }
 
 TEST(SceneHtmlBrowser, EmptyMapDrawsNoMapPixels) {
@@ -107,22 +112,23 @@ TEST(SceneHtmlBrowser, EmptyMapDrawsNoMapPixels) {
   SceneHtml scene = test::boxScene();
   scene.map_points_m.clear();
   const RenderStatus s = renderPage(writePage(scene, "no_map"));
-  EXPECT_EQ(s.status, "ok") << s.raw;
+  expectDrawn(s, 0, 1'000);
   EXPECT_EQ(s.map_pixels, 0) << s.raw;
-  ASSERT_EQ(s.line_pixels.size(), 1u) << s.raw;
-  EXPECT_GT(s.line_pixels[0], 1'000) << s.raw;
 }
 
 TEST(SceneHtmlBrowser, DrawsZonesAndFlightsWithoutScriptErrors) {
   TORRT_REQUIRE_CHROMIUM();
-  const std::string page = writePage(test::fullScene(), "full_scene");
+  SceneHtml scene = test::fullScene();
+  scene.title = "full <scene> & \"title\"";
+  scene.polylines.front().name = "<b>red</b> & path";
+  const std::string page = writePage(scene, "full_scene");
   const RenderStatus s = renderPage(page);
-  EXPECT_EQ(s.status, "ok") << s.raw;
-  EXPECT_EQ(s.errors, "") << s.raw;
-  EXPECT_GT(s.map_pixels, 20'000) << s.raw;  // the zone's translucent walls tint part of the map
-  ASSERT_EQ(s.line_pixels.size(), 1u) << s.raw;
-  EXPECT_GT(s.line_pixels[0], 500) << s.raw;
+  expectDrawn(s, 20'000, 500);  // the zone's translucent walls tint part of the map
   EXPECT_GT(s.other_pixels, 1'000) << "the flight and the zone should add pixels of their own colours: " << s.raw;
+  // Names reach the DOM as text, not markup.
+  EXPECT_NE(s.dom.find("<title>full &lt;scene&gt; &amp; \"title\"</title>"), std::string::npos);
+  EXPECT_NE(s.dom.find("&lt;b&gt;red&lt;/b&gt; &amp; path"), std::string::npos);
+  EXPECT_EQ(s.dom.find("<b>red"), std::string::npos);
 
   const std::string png = outputDir() + "/full_scene.png";
   fs::remove(png);

@@ -99,8 +99,7 @@ TEST(SceneHtml, NamesAreEscaped) {
   EXPECT_EQ(countOf(html, "</script>"), 2u);
   EXPECT_EQ(countOf(html, "<b>"), 0u);
   EXPECT_EQ(countOf(html, "<!--"), 0u);
-  EXPECT_NE(html.find("<title>&lt;/script&gt;&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &lt;b&gt;"),
-            std::string::npos);
+  EXPECT_NE(html.find("<title>torrt scene</title>"), std::string::npos);  // the script sets the real one
   EXPECT_NE(html.find("\\u003c/script\\u003e\\u003cscript\\u003ealert(\\\"x\\\")"), std::string::npos);
   EXPECT_NE(html.find(" \\u0026 \\u003cb\\u003ebold\\u003c/b\\u003e \\u003c!-- \\\\\""), std::string::npos);
 }
