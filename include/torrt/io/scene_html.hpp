@@ -6,8 +6,8 @@
 //
 // Map points beyond SceneHtml::max_map_points are decimated on a voxel grid (decimateScenePoints);
 // kept points are quantised to int16 per axis over the map's bounding box (resolution = box size /
-// 65535) and embedded as base64. Lines and flights are float32 relative to the box centre. With
-// the default budget of 1,000,000 points the page stays under about 9 MB.
+// 65535) and embedded as base64 (8 bytes a point). Lines and flights are float32 relative to the
+// box centre. With the default budget of 1,000,000 points the page stays under about 8.1 MB.
 //
 // Output is deterministic: the same scene gives the same bytes (no dates, timings or random ids).
 #include "torrt/core/types.hpp"
@@ -22,7 +22,7 @@
 
 namespace torrt {
 
-/// Default point budget of the embedded map (about 8 MB of base64).
+/// Default point budget of the embedded map (8 MB of base64).
 inline constexpr std::size_t kSceneHtmlMaxMapPoints = 1'000'000;
 
 /// A polyline drawn as a thick line of one colour, e.g. the RRT path (255, 60, 60), the
