@@ -1,0 +1,69 @@
+#pragma once
+// Internals of the LAS reader (include/torrt/io/las.hpp), shared by src/io/las_*.cpp and the tests.
+#include "torrt/io/las.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+namespace torrt::las_detail {
+
+/// Little-endian field readers; p must point at sizeof(T) readable bytes.
+inline std::uint16_t u16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
+inline std::uint32_t u32(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+inline std::int32_t i32(const std::uint8_t* p) { return static_cast<std::int32_t>(u32(p)); }
+inline std::uint64_t u64(const std::uint8_t* p) {
+  return static_cast<std::uint64_t>(u32(p)) | (static_cast<std::uint64_t>(u32(p + 4)) << 32);
+}
+inline double f64(const std::uint8_t* p) {
+  const std::uint64_t bits = u64(p);
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+
+/// A fixed-size, NUL-padded character field as a string (up to the first NUL).
+std::string fixedString(const std::uint8_t* p, std::size_t n);
+
+/// Throws IoError("<path>: <what>").
+[[noreturn]] void fail(const std::string& path, const std::string& what);
+
+/// A read-only view of a whole file: memory-mapped where possible. Not copyable.
+class MappedFile {
+ public:
+  /// Throws IoError naming the file. populate: read the whole file in now (one pass over the
+  /// point block follows), rather than page by page on first access.
+  MappedFile(const std::string& path, bool populate);
+  ~MappedFile();
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  const std::uint8_t* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/// Validates the public header, the VLR and EVLR headers and the point block's extent of a LAS
+/// file of `size` bytes at `data`; rejects LAZ. Fills everything but info.crs.
+LasInfo parseLasStructure(const std::string& path, const std::uint8_t* data, std::size_t size);
+
+/// The CRS and unit factors from the GeoKey and WKT records of `info`.
+LasCrs parseLasCrs(const std::string& path, const std::uint8_t* data, const LasInfo& info);
+
+/// What a WKT (OGC WKT1 or WKT2) text says about units and EPSG code.
+struct WktUnits {
+  int epsg = 0;
+  bool geographic = false;
+  double horizontal_unit_to_m = 0;  ///< 0: not stated
+  double vertical_unit_to_m = 0;    ///< 0: not stated
+};
+/// Throws IoError naming `path` and the position when the text is not well-formed WKT.
+WktUnits parseWktUnits(const std::string& path, const std::string& wkt);
+
+}  // namespace torrt::las_detail
