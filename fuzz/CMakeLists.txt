@@ -5,7 +5,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "TORRT_BUILD_FUZZERS needs clang (CXX=clang++)")
 endif()
-foreach(name fuzz_map_loader fuzz_config fuzz_trajectory_csv)
+foreach(name fuzz_map_loader fuzz_config fuzz_trajectory_csv fuzz_las_reader)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE torrt_app_common)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)

@@ -10,9 +10,9 @@ bash "$root/scripts/install-deps.sh" --with-fuzz
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTORRT_BUILD_FUZZERS=ON \
   -DTORRT_SANITIZE=ON -DTORRT_BUILD_TESTS=OFF -DTORRT_BUILD_APPS=ON -DTORRT_WITH_OMPL=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" >/dev/null
-cmake --build "$build" -j "$(nproc)" --target fuzz_map_loader fuzz_config fuzz_trajectory_csv
+cmake --build "$build" -j "$(nproc)" --target fuzz_map_loader fuzz_config fuzz_trajectory_csv fuzz_las_reader
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-for t in fuzz_map_loader:map fuzz_config:config fuzz_trajectory_csv:trajectory; do
+for t in fuzz_map_loader:map fuzz_config:config fuzz_trajectory_csv:trajectory fuzz_las_reader:las; do
   bin=${t%%:*}; corpus=${t##*:}
   work=$build/corpus-$corpus
   mkdir -p "$work" "$build/crashes"

@@ -46,35 +46,37 @@ void checkScaleOffset(const std::string& path, const LasHeader& h) {
   }
 }
 
-/// The VLRs: between the header and the point data, each a 54-byte header and its payload.
-void readVlrs(const std::string& path, const std::uint8_t* data, LasInfo& info) {
-  const LasHeader& h = info.header;
-  const std::uint64_t area = h.point_data_offset - h.header_size;
-  if (static_cast<std::uint64_t>(h.vlr_count) * kVlrHeaderBytes > area)
-    fail(path, "LAS header: " + std::to_string(h.vlr_count) + " VLRs need at least " +
-                   std::to_string(static_cast<std::uint64_t>(h.vlr_count) * kVlrHeaderBytes) + " bytes, but only " +
-                   std::to_string(area) + " lie between the header and the point data offset");
-  std::uint64_t pos = h.header_size;
-  for (std::uint32_t i = 0; i < h.vlr_count; ++i) {
-    if (pos + kVlrHeaderBytes > h.point_data_offset)
-      fail(path, "VLR " + std::to_string(i) + ": header at byte " + std::to_string(pos) +
-                     " runs past the point data offset " + std::to_string(h.point_data_offset));
+/// The records (VLRs, or EVLRs with extended) from byte `begin` to byte `end` of the file: each a
+/// header (54 bytes, or 60 with a 64-bit length) and its payload. `limit` names `end` in messages.
+void readRecords(const std::string& path, const std::uint8_t* data, std::uint64_t begin, std::uint64_t end,
+                 std::uint32_t count, bool extended, const std::string& limit, LasInfo& info) {
+  const char* kind = extended ? "EVLR" : "VLR";
+  const std::uint64_t header_bytes = extended ? kEvlrHeaderBytes : kVlrHeaderBytes;
+  if (static_cast<std::uint64_t>(count) * header_bytes > end - begin)
+    fail(path, "LAS header: " + std::to_string(count) + " " + kind + "s need at least " +
+                   std::to_string(static_cast<std::uint64_t>(count) * header_bytes) + " bytes, but only " +
+                   std::to_string(end - begin) + " lie between byte " + std::to_string(begin) + " and " + limit);
+  std::uint64_t pos = begin;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    if (pos + header_bytes > end)
+      fail(path, std::string(kind) + " " + std::to_string(i) + ": header at byte " + std::to_string(pos) +
+                     " runs past " + limit);
     const std::uint8_t* p = data + pos;
     LasVlr v;
     v.user_id = fixedString(p + 2, 16);
     v.record_id = u16(p + 18);
-    v.data_length = u16(p + 20);
-    v.data_offset = pos + kVlrHeaderBytes;
-    if (v.data_offset + v.data_length > h.point_data_offset)
-      fail(path, "VLR " + std::to_string(i) + " (" + v.user_id + " " + std::to_string(v.record_id) +
-                     "): record length " + std::to_string(v.data_length) + " runs past the point data offset " +
-                     std::to_string(h.point_data_offset));
+    v.data_length = extended ? u64(p + 20) : u16(p + 20);
+    v.data_offset = pos + header_bytes;
+    v.extended = extended;
+    if (v.data_length > end - v.data_offset)
+      fail(path, std::string(kind) + " " + std::to_string(i) + " (" + v.user_id + " " + std::to_string(v.record_id) +
+                     "): record length " + std::to_string(v.data_length) + " runs past " + limit);
     pos = v.data_offset + v.data_length;
     info.vlrs.push_back(std::move(v));
   }
 }
 
-/// The EVLRs (1.4): from evlr_offset, each a 60-byte header and its payload, inside the file.
+/// The EVLRs (1.4): from the start of the first EVLR, after the point data, to the end of the file.
 void readEvlrs(const std::string& path, const std::uint8_t* data, std::size_t size, LasInfo& info) {
   const LasHeader& h = info.header;
   if (h.evlr_count == 0) return;
@@ -83,30 +85,8 @@ void readEvlrs(const std::string& path, const std::uint8_t* data, std::size_t si
     fail(path, "LAS header: start of first EVLR " + std::to_string(h.evlr_offset) +
                    " is outside the bytes after the point data [" + std::to_string(points_end) + ", " +
                    std::to_string(size) + "]");
-  const std::uint64_t area = size - h.evlr_offset;
-  if (static_cast<std::uint64_t>(h.evlr_count) * kEvlrHeaderBytes > area)
-    fail(path, "LAS header: " + std::to_string(h.evlr_count) + " EVLRs need at least " +
-                   std::to_string(static_cast<std::uint64_t>(h.evlr_count) * kEvlrHeaderBytes) +
-                   " bytes, but the file has " + std::to_string(area) + " after the first EVLR's start");
-  std::uint64_t pos = h.evlr_offset;
-  for (std::uint32_t i = 0; i < h.evlr_count; ++i) {
-    if (pos + kEvlrHeaderBytes > size)
-      fail(path, "EVLR " + std::to_string(i) + ": header at byte " + std::to_string(pos) + " runs past the end of the file (" +
-                     std::to_string(size) + " bytes)");
-    const std::uint8_t* p = data + pos;
-    LasVlr v;
-    v.user_id = fixedString(p + 2, 16);
-    v.record_id = u16(p + 18);
-    v.data_length = u64(p + 20);
-    v.data_offset = pos + kEvlrHeaderBytes;
-    v.extended = true;
-    if (v.data_length > size - v.data_offset)
-      fail(path, "EVLR " + std::to_string(i) + " (" + v.user_id + " " + std::to_string(v.record_id) +
-                     "): record length " + std::to_string(v.data_length) + " runs past the end of the file (" +
-                     std::to_string(size) + " bytes)");
-    pos = v.data_offset + v.data_length;
-    info.vlrs.push_back(std::move(v));
-  }
+  readRecords(path, data, h.evlr_offset, size, h.evlr_count, true,
+              "the end of the file (" + std::to_string(size) + " bytes)", info);
 }
 
 /// The number of point records: the 64-bit count of 1.4 (the legacy count where it is 0), else
@@ -169,7 +149,8 @@ LasInfo parseLasStructure(const std::string& path, const std::uint8_t* data, std
   if (h.point_data_offset < h.header_size || h.point_data_offset > size)
     fail(path, "LAS header: offset to point data " + std::to_string(h.point_data_offset) + " is outside [" +
                    std::to_string(h.header_size) + ", " + std::to_string(size) + "] (header size, file size)");
-  readVlrs(path, data, info);
+  readRecords(path, data, h.header_size, h.point_data_offset, h.vlr_count, false,
+              "the point data offset " + std::to_string(h.point_data_offset), info);
   for (const LasVlr& v : info.vlrs)
     if (v.user_id == "laszip encoded" && v.record_id == kLaszipRecordId) failLaz(path, "it has a LASzip VLR 22204");
   h.point_count = pointCount(path, data, h.version_minor);

@@ -97,36 +97,36 @@ TEST(LasCrs, WktProjectedInUsFeet) {
   EXPECT_TRUE(c.horizontal_unit_stated);
 }
 
-TEST(LasCrs, WktCompoundWithAVerticalUnit) {
-  const std::string w =
-      "COMPD_CS[\"x + y\",PROJCS[\"p\",GEOGCS[\"g\",UNIT[\"degree\",0.0174532925199433]],UNIT[\"metre\",1],"
-      "AUTHORITY[\"EPSG\",\"32610\"]],VERT_CS[\"NAVD88 height (ftUS)\",VERT_DATUM[\"d\",2005],"
-      "UNIT[\"US survey foot\",0.304800609601219],AXIS[\"Up\",UP]]]";
-  const auto u = las_detail::parseWktUnits("w", w);
-  EXPECT_EQ(u.epsg, 32610);
-  EXPECT_EQ(u.horizontal_unit_to_m, 1.0);
-  EXPECT_DOUBLE_EQ(u.vertical_unit_to_m, 0.304800609601219);
-  EXPECT_FALSE(u.geographic);
-}
-
-TEST(LasCrs, Wkt2AxisLengthUnits) {
-  const std::string w =
-      "PROJCRS[\"p\",BASEGEOGCRS[\"g\",DATUM[\"d\",ELLIPSOID[\"e\",6378137,298.257222101,LENGTHUNIT[\"metre\",1]]],"
-      "ANGLEUNIT[\"degree\",0.0174532925199433]],CONVERSION[\"c\",METHOD[\"m\"],PARAMETER[\"k\",1,"
-      "SCALEUNIT[\"unity\",1]]],CS[Cartesian,2],AXIS[\"easting (X)\",east,ORDER[1],LENGTHUNIT[\"foot\",0.3048]],"
-      "AXIS[\"northing (Y)\",north,ORDER[2],LENGTHUNIT[\"foot\",0.3048]],ID[\"EPSG\",2994]]";
-  const auto u = las_detail::parseWktUnits("w", w);
-  EXPECT_EQ(u.epsg, 2994);
-  EXPECT_EQ(u.horizontal_unit_to_m, 0.3048);
-  EXPECT_EQ(u.vertical_unit_to_m, 0.0);
-}
-
-TEST(LasCrs, WktGeographic) {
-  const auto u = las_detail::parseWktUnits(
-      "w", "GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,298.257223563]],UNIT[\"degree\",0.0174532925199433],AUTHORITY[\"EPSG\",\"4326\"]]");
-  EXPECT_TRUE(u.geographic);
-  EXPECT_EQ(u.epsg, 4326);
-  EXPECT_EQ(u.horizontal_unit_to_m, 0.0);
+TEST(LasCrs, WktCompoundWkt2AndGeographic) {
+  struct Case {
+    const char* what;
+    std::string wkt;
+    las_detail::WktUnits want;
+  };
+  const Case cases[] = {
+      {"compound with a vertical CRS in US feet",
+       "COMPD_CS[\"x + y\",PROJCS[\"p\",GEOGCS[\"g\",UNIT[\"degree\",0.0174532925199433]],UNIT[\"metre\",1],"
+       "AUTHORITY[\"EPSG\",\"32610\"]],VERT_CS[\"NAVD88 height (ftUS)\",VERT_DATUM[\"d\",2005],"
+       "UNIT[\"US survey foot\",0.304800609601219],AXIS[\"Up\",UP]]]",
+       {32610, false, 1.0, 0.304800609601219}},
+      {"WKT2 with the unit on the axes",
+       "PROJCRS[\"p\",BASEGEOGCRS[\"g\",DATUM[\"d\",ELLIPSOID[\"e\",6378137,298.257222101,LENGTHUNIT[\"metre\",1]]],"
+       "ANGLEUNIT[\"degree\",0.0174532925199433]],CONVERSION[\"c\",METHOD[\"m\"],PARAMETER[\"k\",1,"
+       "SCALEUNIT[\"unity\",1]]],CS[Cartesian,2],AXIS[\"easting (X)\",east,ORDER[1],LENGTHUNIT[\"foot\",0.3048]],"
+       "AXIS[\"northing (Y)\",north,ORDER[2],LENGTHUNIT[\"foot\",0.3048]],ID[\"EPSG\",2994]]",
+       {2994, false, 0.3048, 0.0}},
+      {"geographic",
+       "GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,298.257223563]],"
+       "UNIT[\"degree\",0.0174532925199433],AUTHORITY[\"EPSG\",\"4326\"]]",
+       {4326, true, 0.0, 0.0}},
+  };
+  for (const Case& c : cases) {
+    const auto u = las_detail::parseWktUnits("w", c.wkt);
+    EXPECT_EQ(u.epsg, c.want.epsg) << c.what;
+    EXPECT_EQ(u.geographic, c.want.geographic) << c.what;
+    EXPECT_EQ(u.horizontal_unit_to_m, c.want.horizontal_unit_to_m) << c.what;
+    EXPECT_EQ(u.vertical_unit_to_m, c.want.vertical_unit_to_m) << c.what;
+  }
 }
 
 TEST(LasCrs, MalformedWktIsRejectedWithItsPosition) {
