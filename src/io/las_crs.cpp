@@ -151,8 +151,8 @@ LasCrs parseLasCrs(const std::string& path, const std::uint8_t* data, const LasI
   crs.horizontal_unit_to_m = crs.horizontal_unit_stated ? h.factor : 1.0;
   crs.vertical_unit_stated = v.factor > 0;
   crs.vertical_unit_to_m = crs.vertical_unit_stated ? v.factor : crs.horizontal_unit_to_m;
-  crs.units_note = "horizontal: " +
-                   (crs.horizontal_unit_stated ? h.from + " (" + metres(h.factor) + ")" : std::string("not stated (1 m assumed)")) +
+  const std::string unstated = crs.geographic ? "angles (geographic CRS), factor 1" : "not stated (1 m assumed)";
+  crs.units_note = "horizontal: " + (crs.horizontal_unit_stated ? h.from + " (" + metres(h.factor) + ")" : unstated) +
                    "; vertical: " +
                    (crs.vertical_unit_stated ? v.from + " (" + metres(v.factor) + ")" : std::string("not stated, same as horizontal"));
   return crs;

@@ -59,6 +59,8 @@ TEST(LasCrs, GeographicKeys) {
   const LasCrs c = crsOf({keys({{1024, 0, 1, 2}, {2048, 0, 1, 4326}, {4099, 0, 1, 9003}})});
   EXPECT_EQ(c.epsg, 4326);
   EXPECT_TRUE(c.geographic);
+  EXPECT_FALSE(c.horizontal_unit_stated);
+  EXPECT_NE(c.units_note.find("geographic"), std::string::npos) << c.units_note;
   EXPECT_EQ(c.vertical_unit_to_m, kUsFoot);
 }
 

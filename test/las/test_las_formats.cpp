@@ -84,6 +84,18 @@ TEST(LasRead, FormatSizesAreTheSpecificationsOnes) {
   EXPECT_EQ(lasPointFormatSize(-1), 0u);
 }
 
+TEST(LasRead, AFormatLaterThanTheVersionIsReadAsWritten) {
+  LasTestFile f;
+  f.minor = 2;
+  f.format = 6;  // defined by 1.4 only
+  f.points = test::lasTestPoints(5, 255, 12);
+  const std::string path = test::writeBytes(test::tempDir("las_late"), "late.las", test::lasBytes(f));
+  const LasCloud c = readLas(path, LasReadOptions{{}, {}});
+  ASSERT_EQ(c.points.size(), 5u);
+  EXPECT_EQ(c.classes[4], f.points[4].cls);
+  EXPECT_EQ(c.points[4].x(), f.points[4].x * f.scale.x() + f.offset.x());
+}
+
 TEST(LasRead, EmptyFileHasNoPoints) {
   LasTestFile f;
   f.minor = 4;

@@ -5,6 +5,8 @@
 // The whole header, every VLR and EVLR header and the point block's extent are validated before
 // anything is allocated: memory stays bounded by the real size of the file. Every failure throws
 // IoError with a one-line message naming the file, the field and the value.
+// A point format is read whatever version the header states (1.0-1.3 files with a later format
+// are read as written); the version decides only the header's layout.
 // LAZ (LASzip-compressed) files are recognised and rejected with a message saying how to
 // decompress them.
 #include "torrt/core/types.hpp"
@@ -58,7 +60,7 @@ struct LasVlr {
 struct LasCrs {
   int epsg = 0;                          ///< ProjectedCSTypeGeoKey, else GeographicTypeGeoKey, else the WKT's authority; 0: none
   std::string wkt;                       ///< the WKT record's text ("" if absent)
-  bool geographic = false;               ///< horizontal coordinates are angles (no projected CRS stated)
+  bool geographic = false;               ///< horizontal coordinates are angles: no length factor applies
   /// Metres per horizontal file unit: ProjLinearUnitsGeoKey (3076), else the WKT's linear UNIT,
   /// else 1. With the WKT global-encoding bit set (1.4), the WKT comes first.
   double horizontal_unit_to_m = 1.0;
