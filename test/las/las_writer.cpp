@@ -83,7 +83,8 @@ std::string lasBytes(const LasTestFile& f) {
   const std::size_t offset = header + vlr_bytes + pad;
   const std::uint16_t rec_len = static_cast<std::uint16_t>(kBase[f.format] + f.extra_bytes);
   const std::uint64_t n = f.points.size();
-  const bool legacy_ok = f.format <= 5 && n <= 0xFFFFFFFFull;
+  // LAS 1.4 leaves the legacy count 0 for formats 6-10; earlier versions have no other count.
+  const bool legacy_ok = (f.format <= 5 || f.minor < 4) && n <= 0xFFFFFFFFull;
 
   std::string b = "LASF";
   append<std::uint16_t>(b, 7);                     // file source id
