@@ -35,6 +35,9 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search filters)
 find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(SUNDIALS REQUIRED CONFIG)
+# geo: CRS transforms (PROJ) and the GeoJSON geofence reader (nlohmann-json, header only).
+find_package(PROJ CONFIG REQUIRED)
+find_package(nlohmann_json 3.2 CONFIG REQUIRED)
 
 # Optional: OMPL 1.5 for the torrt_ompl adaptor library and torrt_bench's comparisons.
 option(TORRT_WITH_OMPL "Build the OMPL adaptor (torrt::torrt_ompl) if OMPL is found" ON)

@@ -7,7 +7,7 @@
 # added after configuring fails the suite too:
 #   cmake -DTORRT_SOURCE_DIR=. -P cmake/torrtLayering.cmake
 cmake_policy(SET CMP0057 NEW)
-set(TORRT_MODULES core trajectory map analysis collision planner smoothing dynamics control sim io ompl)
+set(TORRT_MODULES core trajectory map analysis collision planner smoothing dynamics control sim io geo ompl)
 set(TORRT_DEPS_core "")
 set(TORRT_DEPS_trajectory core)
 set(TORRT_DEPS_map core)
@@ -19,6 +19,7 @@ set(TORRT_DEPS_dynamics core trajectory)
 set(TORRT_DEPS_control core trajectory dynamics)
 set(TORRT_DEPS_sim core trajectory dynamics control)
 set(TORRT_DEPS_io core map analysis trajectory dynamics control sim)
+set(TORRT_DEPS_geo core)
 set(TORRT_DEPS_ompl core map collision planner)
 
 # Checks every file of every module; fails (FATAL_ERROR) listing each include that runs against

@@ -5,7 +5,8 @@
 set -euo pipefail
 
 pkgs=(build-essential cmake pkg-config libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
-      libsundials-dev libgtest-dev libgmock-dev libompl-dev libbenchmark-dev)
+      libsundials-dev libgtest-dev libgmock-dev libompl-dev libbenchmark-dev libproj-dev proj-data proj-bin
+      nlohmann-json3-dev)
 if [[ "${1:-}" == "--with-fuzz" ]]; then
   pkgs+=(clang libclang-rt-14-dev)
 fi
