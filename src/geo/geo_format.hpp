@@ -15,6 +15,9 @@ std::string fixed(double v, int decimals);
 /// v rounded to `decimals` decimals, as a double (for JSON writers that print the shortest form).
 double rounded(double v, int decimals);
 
+/// s with every byte sequence that is not UTF-8 replaced by U+FFFD (names may come from file names).
+std::string validUtf8(const std::string& s);
+
 /// The ring closed (last == first) and counter-clockwise in the lon/lat plane (RFC 7946 exterior).
 std::vector<LonLat> closedCounterClockwise(const std::vector<LonLat>& ring);
 

@@ -4,6 +4,8 @@
 #include "geo/geo_format.hpp"
 #include "torrt/core/error.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <charconv>
 #include <cmath>
 
@@ -21,6 +23,12 @@ double rounded(double v, int decimals) {
   const double scale = std::pow(10.0, decimals);
   const double r = std::round(v * scale) / scale;
   return r == 0.0 ? 0.0 : r;  // no negative zero
+}
+
+std::string validUtf8(const std::string& s) {
+  // nlohmann-json's serializer does the replacing; its parser returns the cleaned string.
+  using nlohmann::json;
+  return json::parse(json(s).dump(-1, ' ', false, json::error_handler_t::replace)).get<std::string>();
 }
 
 std::vector<LonLat> closedCounterClockwise(const std::vector<LonLat>& ring) {

@@ -43,7 +43,7 @@ Json pointProperties(const GeoMission& m, const GeoWaypoint& w, const char* role
 
 std::string xmlEscaped(const std::string& s) {
   std::string out;
-  for (const char c : s) {
+  for (const char c : validUtf8(s)) {
     switch (c) {
       case '&': out += "&amp;"; break;
       case '<': out += "&lt;"; break;
@@ -106,7 +106,7 @@ std::string pathGeoJson(const GeoMission& m) {
     features.push_back(feature(Json{{"type", "Polygon"}, {"coordinates", Json::array({ring})}}, props));
   }
   Json doc{{"type", "FeatureCollection"}, {"features", features}};
-  return doc.dump(2) + "\n";
+  return doc.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string pathKml(const GeoMission& m) {

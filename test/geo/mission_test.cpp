@@ -321,3 +321,16 @@ TEST(MissionExports, RejectInvalidMissions) {
   m.waypoints_m[1].x() = std::nan("");
   EXPECT_THROW(georeference(m, rdNew()), InvalidArgument);
 }
+
+TEST(MissionExports, NamesThatAreNotUtf8StayValidText) {
+  Mission mission = delftMission();
+  mission.name = "caf\xE9.ply";  // a Latin-1 file name
+  mission.zones[0].name = "to\xFFwer";
+  const GeoMission g = georeference(mission, rdNew());
+  const json doc = json::parse(pathGeoJson(g));  // parsing checks the UTF-8
+  EXPECT_EQ(doc["features"][0]["properties"]["name"], "caf\xEF\xBF\xBD.ply");  // U+FFFD
+  const std::string kml = pathKml(g);
+  EXPECT_NE(kml.find("<name>caf\xEF\xBF\xBD.ply</name>"), std::string::npos);
+  EXPECT_EQ(kml.find("\xE9"), std::string::npos);
+  EXPECT_EQ(kml.find("\xFF"), std::string::npos);
+}
