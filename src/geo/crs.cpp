@@ -43,8 +43,8 @@ double axisUnitM(PJ_CONTEXT* ctx, const PJ* crs, int axis) {
     return 1.0;
   }
   double factor = 1.0;
-  if (!proj_cs_get_axis_info(ctx, cs.get(), axis, nullptr, nullptr, nullptr, &factor, nullptr,
-                             nullptr, nullptr)) {
+  if (!proj_cs_get_axis_info(ctx, cs.get(), axis, nullptr, nullptr, nullptr, &factor, nullptr, nullptr,
+                             nullptr)) {
     return 1.0;
   }
   return factor > 0.0 ? factor : 1.0;
@@ -88,8 +88,8 @@ PjPtr operationAt(PJ_CONTEXT* ctx, const PJ* source, const char* target_text, co
 PJ_COORD transformOrThrow(PJ* op, PJ_DIRECTION dir, const PJ_COORD& in, const char* what) {
   const PJ_COORD out = proj_trans(op, dir, in);
   if (!finite(out)) {
-    throw InvalidArgument(std::string("GeoTransform: ") + what + " failed at (" +
-                          std::to_string(in.xyzt.x) + ", " + std::to_string(in.xyzt.y) +
+    throw InvalidArgument(std::string("GeoTransform: ") + what + " failed at (" + std::to_string(in.xyzt.x) +
+                          ", " + std::to_string(in.xyzt.y) +
                           "): outside the CRS's area or the operation's grids");
   }
   return out;
@@ -99,9 +99,9 @@ PJ_COORD transformOrThrow(PJ* op, PJ_DIRECTION dir, const PJ_COORD& in, const ch
 
 struct GeoTransform::Impl {
   ContextPtr ctx{proj_context_create()};  // first member: destroyed after the operations
-  PjPtr horizontal;    // CRS units -> lon, lat [deg]
-  PjPtr to_ellipsoid;  // CRS units with height -> lon, lat, WGS84 ellipsoid height [m]
-  PjPtr to_msl;        // CRS units with height -> lon, lat, EGM96 height [m]
+  PjPtr horizontal;                       // CRS units -> lon, lat [deg]
+  PjPtr to_ellipsoid;                     // CRS units with height -> lon, lat, WGS84 ellipsoid height [m]
+  PjPtr to_msl;                           // CRS units with height -> lon, lat, EGM96 height [m]
   double h_unit_m = 1.0;
   double v_unit_m = 1.0;
   GeoTransformReport report;
@@ -112,9 +112,8 @@ struct GeoTransform::Impl {
   }
   void requireAbsolute(const char* what) const {
     if (!report.absolute_altitude) {
-      throw InvalidArgument(std::string("GeoTransform::") + what + ": heights of " +
-                            report.source_crs_name + " do not convert offline (" +
-                            report.vertical_note + ")");
+      throw InvalidArgument(std::string("GeoTransform::") + what + ": heights of " + report.source_crs_name +
+                            " do not convert offline (" + report.vertical_note + ")");
     }
   }
   void setUpVertical(PJ* crs, const Vec3& reference_m);
@@ -130,8 +129,9 @@ void GeoTransform::Impl::setUpVertical(PJ* crs, const Vec3& reference_m) {
   } else {
     PjPtr cs(proj_crs_get_coordinate_system(c, crs));
     if (!cs || proj_cs_get_axis_count(c, cs.get()) < 3) {
-      report.vertical_note = "the CRS has no vertical datum, so map heights are not tied to the WGS84 "
-                             "ellipsoid or to mean sea level: altitudes are relative to home";
+      report.vertical_note =
+          "the CRS has no vertical datum, so map heights are not tied to the WGS84 "
+          "ellipsoid or to mean sea level: altitudes are relative to home";
       return;
     }
     v_unit_m = axisUnitM(c, crs, 2);
@@ -156,7 +156,8 @@ void GeoTransform::Impl::setUpVertical(PJ* crs, const Vec3& reference_m) {
   report.vertical_accuracy_m = proj_coordoperation_get_accuracy(c, to_msl.get());
   report.ellipsoid_operation = nameOf(to_ellipsoid.get());
   report.ellipsoid_accuracy_m = proj_coordoperation_get_accuracy(c, to_ellipsoid.get());
-  report.vertical_note = "the heights of " + vname + " convert offline to EGM96 (mean sea level) and WGS84 "
+  report.vertical_note = "the heights of " + vname +
+                         " convert offline to EGM96 (mean sea level) and WGS84 "
                          "ellipsoid heights";
 }
 
@@ -184,9 +185,8 @@ GeoTransform::GeoTransform(const std::string& crs_text, const Vec3& reference_m)
     throw InvalidArgument("GeoTransform: the CRS '" + shown +
                           "' is not projected (map coordinates must be eastings and northings)");
   }
-  PjPtr base(proj_get_type(projected.get()) == PJ_TYPE_BOUND_CRS
-                 ? proj_get_source_crs(c, projected.get())
-                 : proj_clone(c, projected.get()));
+  PjPtr base(proj_get_type(projected.get()) == PJ_TYPE_BOUND_CRS ? proj_get_source_crs(c, projected.get())
+                                                                 : proj_clone(c, projected.get()));
   im.h_unit_m = axisUnitM(c, base.get(), 0);
   im.report.crs_unit_m = im.h_unit_m;
 
@@ -213,8 +213,8 @@ bool GeoTransform::hasAbsoluteAltitude() const { return impl_->report.absolute_a
 
 LonLat GeoTransform::toLonLat(const Vec3& p_m) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  const PJ_COORD out =
-      transformOrThrow(impl_->horizontal.get(), PJ_FWD, impl_->source(Vec3(p_m.x(), p_m.y(), 0.0)), "toLonLat");
+  const PJ_COORD out = transformOrThrow(impl_->horizontal.get(), PJ_FWD,
+                                        impl_->source(Vec3(p_m.x(), p_m.y(), 0.0)), "toLonLat");
   return LonLat{out.lp.lam, out.lp.phi};
 }
 

@@ -15,7 +15,8 @@ namespace geo_detail {
 std::string fixed(double v, int decimals) {
   const double r = rounded(v, decimals);
   char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, r == 0.0 ? 0.0 : r, std::chars_format::fixed, decimals);
+  const auto res =
+      std::to_chars(buf, buf + sizeof buf, r == 0.0 ? 0.0 : r, std::chars_format::fixed, decimals);
   return std::string(buf, res.ptr);
 }
 
@@ -108,7 +109,8 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
   g.zones = mission.zones;
   const bool absolute = transform.hasAbsoluteAltitude();
   g.has_ellipsoid_heights = absolute;
-  g.altitude_frame = absolute && mission.absolute_altitude ? AltitudeFrame::Msl : AltitudeFrame::RelativeToHome;
+  g.altitude_frame =
+      absolute && mission.absolute_altitude ? AltitudeFrame::Msl : AltitudeFrame::RelativeToHome;
 
   const auto convert = [&](const Vec3& p_m) {
     GeoWaypoint w;
@@ -128,10 +130,12 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
 
   g.notes.push_back("altitudes: " + g.transform.vertical_note);
   if (mission.absolute_altitude && !absolute) {
-    g.notes.push_back("absolute altitudes were asked for but the datum does not convert: the mission "
-                      "files use altitudes relative to home (MAV_FRAME_GLOBAL_RELATIVE_ALT)");
+    g.notes.push_back(
+        "absolute altitudes were asked for but the datum does not convert: the mission "
+        "files use altitudes relative to home (MAV_FRAME_GLOBAL_RELATIVE_ALT)");
   }
-  g.notes.push_back("mission.plan, mission.waypoints: altitudes " + geo_detail::altitudeFrameName(g.altitude_frame));
+  g.notes.push_back("mission.plan, mission.waypoints: altitudes " +
+                    geo_detail::altitudeFrameName(g.altitude_frame));
   g.notes.push_back(absolute ? "path.kml: altitudeMode absolute (above mean sea level, EGM96); path.geojson: "
                                "heights above the WGS84 ellipsoid"
                              : "path.kml: altitudeMode relativeToGround with altitudes relative to home; "

@@ -16,9 +16,7 @@ namespace {
 using namespace geo_detail;  // fixed, rounded, kDegreeDecimals, kMetreDecimals, ...
 using Json = nlohmann::ordered_json;
 
-Json optionalMetres(double v) {
-  return std::isfinite(v) ? Json(rounded(v, kMetreDecimals)) : Json(nullptr);
-}
+Json optionalMetres(double v) { return std::isfinite(v) ? Json(rounded(v, kMetreDecimals)) : Json(nullptr); }
 
 Json position(const GeoMission& m, const GeoWaypoint& w) {
   Json p = Json::array({rounded(w.ll.lon_deg, kDegreeDecimals), rounded(w.ll.lat_deg, kDegreeDecimals)});
@@ -45,11 +43,20 @@ std::string xmlEscaped(const std::string& s) {
   std::string out;
   for (const char c : validUtf8(s)) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') ? '?' : c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') ? '?' : c;
     }
   }
   return out;
@@ -81,9 +88,9 @@ std::string pathGeoJson(const GeoMission& m) {
     line.push_back(position(m, w));
     rel.push_back(rounded(w.alt_rel_home_m, kMetreDecimals));
   }
-  features.push_back(feature(Json{{"type", "LineString"}, {"coordinates", line}},
-                             Json{{"role", "path"}, {"name", m.name}, {"altitude_reference", reference},
-                                  {"alt_rel_home_m", rel}}));
+  features.push_back(feature(
+      Json{{"type", "LineString"}, {"coordinates", line}},
+      Json{{"role", "path"}, {"name", m.name}, {"altitude_reference", reference}, {"alt_rel_home_m", rel}}));
   features.push_back(feature(Json{{"type", "Point"}, {"coordinates", position(m, m.home)}},
                              pointProperties(m, m.home, "home")));
   for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
@@ -94,7 +101,8 @@ std::string pathGeoJson(const GeoMission& m) {
   for (const GeoZone& z : m.zones) {
     Json ring = Json::array();
     for (const LonLat& ll : geo_detail::closedCounterClockwise(z.ring)) {
-      ring.push_back(Json::array({rounded(ll.lon_deg, kDegreeDecimals), rounded(ll.lat_deg, kDegreeDecimals)}));
+      ring.push_back(
+          Json::array({rounded(ll.lon_deg, kDegreeDecimals), rounded(ll.lat_deg, kDegreeDecimals)}));
     }
     Json props{{"role", "zone"},
                {"type", z.kind == ZoneKind::Inclusion ? "inclusion" : "exclusion"},

@@ -74,9 +74,7 @@ std::vector<Item> missionItems(const GeoMission& m) {
   return items;
 }
 
-Json number(double v, int decimals) {
-  return std::isnan(v) ? Json(nullptr) : Json(rounded(v, decimals));
-}
+Json number(double v, int decimals) { return std::isnan(v) ? Json(nullptr) : Json(rounded(v, decimals)); }
 
 Json itemJson(const Item& it, int jump_id) {
   Json j = Json::object();
@@ -103,7 +101,8 @@ Json geoFenceJson(const GeoMission& m) {
   for (const GeoZone& z : m.zones) {
     Json ring = Json::array();
     for (const LonLat& ll : z.ring) {  // QGC polygons are [lat, lon] and not closed
-      ring.push_back(Json::array({rounded(ll.lat_deg, kDegreeDecimals), rounded(ll.lon_deg, kDegreeDecimals)}));
+      ring.push_back(
+          Json::array({rounded(ll.lat_deg, kDegreeDecimals), rounded(ll.lon_deg, kDegreeDecimals)}));
     }
     polygons.push_back(Json{{"inclusion", z.kind == ZoneKind::Inclusion}, {"polygon", ring}, {"version", 1}});
   }

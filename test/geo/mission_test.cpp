@@ -22,7 +22,9 @@ namespace {
 // A mission over Delft in RD New: map heights in NAP, home on the ground at -2 m NAP.
 Mission delftMission() {
   Mission m;
-  m.waypoints_m = {{85000.0, 446000.0, 8.0}, {85040.0, 446030.0, 20.0}, {85100.0, 446100.0, 25.5},
+  m.waypoints_m = {{85000.0, 446000.0, 8.0},
+                   {85040.0, 446030.0, 20.0},
+                   {85100.0, 446100.0, 25.5},
                    {85160.0, 446180.0, 12.25}};
   m.home_height_m = -2.0;
   m.cruise_speed_mps = 6.0;
@@ -49,7 +51,8 @@ const GeoTransform& rdNew() {
 double twiceSignedArea(const json& ring) {
   double a = 0.0;
   for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-    a += ring[i][0].get<double>() * ring[i + 1][1].get<double>() - ring[i + 1][0].get<double>() * ring[i][1].get<double>();
+    a += ring[i][0].get<double>() * ring[i + 1][1].get<double>() -
+         ring[i + 1][0].get<double>() * ring[i][1].get<double>();
   }
   return a;
 }
@@ -189,7 +192,7 @@ TEST(QgcPlan, AbsoluteAltitudesWhereTheDatumConverts) {
   EXPECT_NEAR(line[1][2].get<double>(), t.ellipsoidHeight(mission.waypoints_m[1]), 1e-3);
   EXPECT_NE(pathKml(g).find("<altitudeMode>absolute</altitudeMode>"), std::string::npos);
   const std::vector<std::string> wpl = lines(qgcWplText(g));
-  EXPECT_EQ(split(wpl[1], '\t')[2], "0");       // home: MAV_FRAME_GLOBAL
+  EXPECT_EQ(split(wpl[1], '\t')[2], "0");        // home: MAV_FRAME_GLOBAL
   EXPECT_EQ(split(wpl[1], '\t')[10], "12.000");  // its AMSL altitude
 }
 
@@ -213,9 +216,9 @@ TEST(QgcWpl, HasTwelveTabSeparatedColumnsAndHomeFirst) {
     EXPECT_NEAR(std::stod(c[9]), 4.37, 0.05);
     EXPECT_EQ(c[11], "1");
   }
-  EXPECT_EQ(split(l[1], '\t')[2], "3");    // home: 0 m relative to home (no AMSL known)
+  EXPECT_EQ(split(l[1], '\t')[2], "3");  // home: 0 m relative to home (no AMSL known)
   EXPECT_EQ(split(l[1], '\t')[10], "0.000");
-  EXPECT_EQ(split(l[3], '\t')[5], "0.750");  // param 2: acceptance radius
+  EXPECT_EQ(split(l[3], '\t')[5], "0.750");    // param 2: acceptance radius
   EXPECT_EQ(split(l[3], '\t')[10], "22.000");  // 20 m NAP, home at -2 m
 }
 
@@ -235,7 +238,8 @@ TEST(PathGeoJson, IsRfc7946) {
     EXPECT_NEAR(line[i][0].get<double>(), ll.lon_deg, 1e-8);  // longitude first
     EXPECT_NEAR(line[i][1].get<double>(), ll.lat_deg, 1e-8);
   }
-  EXPECT_NE(f[0]["properties"]["altitude_reference"].get<std::string>().find("relative to home"), std::string::npos);
+  EXPECT_NE(f[0]["properties"]["altitude_reference"].get<std::string>().find("relative to home"),
+            std::string::npos);
   EXPECT_NEAR(f[0]["properties"]["alt_rel_home_m"][2].get<double>(), 27.5, 1e-9);
   EXPECT_EQ(f[1]["properties"]["role"], "home");
   EXPECT_EQ(f[1]["geometry"]["type"], "Point");
@@ -247,8 +251,8 @@ TEST(PathGeoJson, IsRfc7946) {
     ++polygons;
     const json& ring = feat["geometry"]["coordinates"][0];
     ASSERT_GE(ring.size(), 4u);
-    EXPECT_EQ(ring.front(), ring.back());       // closed
-    EXPECT_GT(twiceSignedArea(ring), 0.0);      // exterior ring counter-clockwise
+    EXPECT_EQ(ring.front(), ring.back());   // closed
+    EXPECT_GT(twiceSignedArea(ring), 0.0);  // exterior ring counter-clockwise
   }
   EXPECT_EQ(polygons, 2u);
   const json& tower = f[f.size() - 2]["properties"];
@@ -287,7 +291,8 @@ TEST(PathKml, IsWellFormedKml22) {
   std::ofstream(path) << kml;
   const test::CommandResult r = test::runCommand(
       "python3 -c \"import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); "
-      "print(len(d.getElementsByTagName('Placemark')))\" " + path);
+      "print(len(d.getElementsByTagName('Placemark')))\" " +
+      path);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "7\n");  // the path, 4 waypoints, 2 zones
 }
@@ -327,7 +332,7 @@ TEST(MissionExports, NamesThatAreNotUtf8StayValidText) {
   mission.name = "caf\xE9.ply";  // a Latin-1 file name
   mission.zones[0].name = "to\xFFwer";
   const GeoMission g = georeference(mission, rdNew());
-  const json doc = json::parse(pathGeoJson(g));  // parsing checks the UTF-8
+  const json doc = json::parse(pathGeoJson(g));                                // parsing checks the UTF-8
   EXPECT_EQ(doc["features"][0]["properties"]["name"], "caf\xEF\xBF\xBD.ply");  // U+FFFD
   const std::string kml = pathKml(g);
   EXPECT_NE(kml.find("<name>caf\xEF\xBF\xBD.ply</name>"), std::string::npos);
