@@ -31,9 +31,9 @@ std::string nameOf(const PJ* obj) {
   return n ? n : "";
 }
 
+// proj_trans reports a failure as HUGE_VAL (infinite) coordinates.
 bool finite(const PJ_COORD& c) {
-  return std::isfinite(c.xyzt.x) && std::isfinite(c.xyzt.y) && std::isfinite(c.xyzt.z) &&
-         c.xyzt.x != HUGE_VAL && c.xyzt.y != HUGE_VAL;
+  return std::isfinite(c.xyzt.x) && std::isfinite(c.xyzt.y) && std::isfinite(c.xyzt.z);
 }
 
 // Metres per unit of the CRS's axis `axis`; 1 when PROJ cannot say.
