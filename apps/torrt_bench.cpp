@@ -7,7 +7,7 @@
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
 
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 #include "torrt/torrt.hpp"
 
 #if TORRT_HAVE_OMPL

@@ -3,14 +3,14 @@
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
 
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
 #include "torrt/io/flight_log.hpp"
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 #include "torrt/io/map_io.hpp"
 #include "torrt/io/trajectory_reader.hpp"
 #include "torrt/sim/simulator.hpp"

@@ -4,7 +4,7 @@
 #include "common/outputs.hpp"
 #include "common/report.hpp"
 
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 
 #include "torrt/io/trajectory_csv.hpp"
 #include "torrt/smoothing/smoother.hpp"

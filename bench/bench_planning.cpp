@@ -2,7 +2,7 @@
 // AHN3 Delft and Toronto maps, open and low-altitude query sets. Prints a table; not a test.
 //   build: cmake -DTORRT_BUILD_BENCHMARKS=ON ... && make bench_planning
 //   run:   bench_planning [DATA_DIR]   (default $TORRT_DATA_DIR or ../shared/maps)
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 #include "torrt/core/stats.hpp"
 #include "torrt/torrt.hpp"
 

@@ -2,7 +2,7 @@
 # into the one shared library torrt::torrt. Each module sees only the third-party headers it uses,
 # and cmake/torrtLayering.cmake checks that its includes follow the module order.
 include(${PROJECT_SOURCE_DIR}/cmake/torrtLayering.cmake)
-#LAYERING torrt_check_layering(${PROJECT_SOURCE_DIR})
+torrt_check_layering(${PROJECT_SOURCE_DIR})
 
 # Third-party headers per module (all of them private to the library).
 set(TORRT_THIRD_PARTY_map PCL)

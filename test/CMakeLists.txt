@@ -54,3 +54,12 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${PROJECT_BINARY_DIR}/install_consumer -DSANITIZE=${TORRT_SANITIZE} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# The module order (cmake/torrtLayering.cmake) on the includes as they are now, and proof that the
+# check fails on an include that runs back up the order.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DTORRT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/torrtLayering.cmake)
+add_test(NAME layering_rejects_upward_include
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/layering_fixture
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/upward_include.cmake)
+set_tests_properties(layering_rejects_upward_include PROPERTIES WILL_FAIL TRUE)
+add_test(NAME umbrella_header COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/umbrella.cmake)

@@ -6,7 +6,7 @@
 #include "common/exit_codes.hpp"
 
 #include "torrt/core/types.hpp"
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 
 #include <chrono>
 #include <cstdint>

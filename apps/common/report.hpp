@@ -1,7 +1,7 @@
 #pragma once
 // JSON views of the library's result structs, shared by the apps.
 #include "torrt/analysis/map_analysis.hpp"
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 #include "torrt/planner/planner.hpp"
 

@@ -3,7 +3,7 @@
 #include "io/scene_html_assets.hpp"
 #include "io/scene_html_data.hpp"
 #include "torrt/core/error.hpp"
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Algorithm 3 on synthetic clouds of known density, and on every real map.
 #include "support/data.hpp"
 #include "support/oracle.hpp"
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/stats.hpp"
 #include "torrt/core/error.hpp"

@@ -1,5 +1,5 @@
 // The JSON writer of every torrt output: exact bytes for the cases that once went wrong.
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 
 #include <gtest/gtest.h>
 

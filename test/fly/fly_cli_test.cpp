@@ -2,7 +2,7 @@
 #include "support/data.hpp"
 #include "support/process.hpp"
 
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/io/map_io.hpp"

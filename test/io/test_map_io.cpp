@@ -1,7 +1,7 @@
 // Loaders: every format, and every rejection with a message that names the file and the problem.
 #include "support/data.hpp"
 #include "torrt/core/error.hpp"
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 #include "torrt/io/map_io.hpp"
 #include "torrt/io/svg.hpp"
 #include "torrt/io/files.hpp"

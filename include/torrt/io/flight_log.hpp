@@ -1,7 +1,7 @@
 #pragma once
 // Writers for a simulated flight (docs/flight.md): flight.csv, the metrics part of flight.json and
 // the SVG plots. Every writer is deterministic: the same SimResult gives the same bytes.
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 #include "torrt/sim/simulator.hpp"
 
 #include <string>

@@ -13,7 +13,7 @@
 // gives up, status is RepairFailed and the trajectory is the certified polyline fallback.
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/core/types.hpp"
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 #include "torrt/smoothing/certify.hpp"
 #include "torrt/smoothing/limits.hpp"
 #include "torrt/smoothing/shortcut.hpp"

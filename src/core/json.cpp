@@ -1,4 +1,4 @@
-#include "torrt/io/json.hpp"
+#include "torrt/core/json.hpp"
 
 #include <charconv>
 #include <cmath>

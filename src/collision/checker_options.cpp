@@ -1,4 +1,4 @@
-#include "torrt/analysis/checker_options.hpp"
+#include "torrt/collision/checker_options.hpp"
 
 namespace torrt {
 

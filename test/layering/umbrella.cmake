@@ -1,0 +1,17 @@
+# torrt/torrt.hpp includes every public header but the OMPL adaptor's (a separate library).
+#   cmake -DSOURCE_DIR=<torrt> -P umbrella.cmake
+file(GLOB_RECURSE headers RELATIVE ${SOURCE_DIR}/include ${SOURCE_DIR}/include/torrt/*.hpp)
+file(READ ${SOURCE_DIR}/include/torrt/torrt.hpp umbrella)
+set(missing "")
+foreach(h ${headers})
+  if(h STREQUAL "torrt/torrt.hpp" OR h MATCHES "^torrt/ompl/")
+    continue()
+  endif()
+  string(FIND "${umbrella}" "#include \"${h}\"" at)
+  if(at EQUAL -1)
+    string(APPEND missing " ${h}")
+  endif()
+endforeach()
+if(missing)
+  message(FATAL_ERROR "torrt/torrt.hpp does not include:${missing}")
+endif()

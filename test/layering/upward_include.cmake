@@ -1,0 +1,8 @@
+# Builds a two-module tree whose core header includes a planner header (an include against the
+# module order) and runs the layering check on it: the check must fail (ctest WILL_FAIL).
+#   cmake -DSOURCE_DIR=<torrt> -DWORK_DIR=<scratch> -P upward_include.cmake
+file(REMOVE_RECURSE ${WORK_DIR})
+file(WRITE ${WORK_DIR}/include/torrt/core/types.hpp "#pragma once\n#include \"torrt/planner/planner.hpp\"\n")
+file(WRITE ${WORK_DIR}/include/torrt/planner/planner.hpp "#pragma once\n#include \"torrt/core/types.hpp\"\n")
+include(${SOURCE_DIR}/cmake/torrtLayering.cmake)
+torrt_check_layering(${WORK_DIR})
