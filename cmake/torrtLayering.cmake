@@ -6,7 +6,7 @@
 # runs at configure time (torrt_check_layering) and again as the ctest `layering`, so an include
 # added after configuring fails the suite too:
 #   cmake -DTORRT_SOURCE_DIR=. -P cmake/torrtLayering.cmake
-cmake_policy(SET CMP0057 NEW)
+cmake_policy(VERSION 3.16)
 set(TORRT_MODULES core trajectory map analysis collision planner smoothing dynamics control sim io geo ompl)
 set(TORRT_DEPS_core "")
 set(TORRT_DEPS_trajectory core)

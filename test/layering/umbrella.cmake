@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.16)
 # torrt/torrt.hpp includes every public header but the OMPL adaptor's (a separate library).
 #   cmake -DSOURCE_DIR=<torrt> -P umbrella.cmake
 file(GLOB_RECURSE headers RELATIVE ${SOURCE_DIR}/include ${SOURCE_DIR}/include/torrt/*.hpp)

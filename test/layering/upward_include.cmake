@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.16)
 # Builds a two-module tree whose core header includes a planner header (an include against the
 # module order) and runs the layering check on it: the check must fail (ctest WILL_FAIL).
 #   cmake -DSOURCE_DIR=<torrt> -DWORK_DIR=<scratch> -P upward_include.cmake
