@@ -12,6 +12,7 @@
 #include "torrt/io/flight_log.hpp"
 #include "torrt/core/json.hpp"
 #include "torrt/io/map_io.hpp"
+#include "torrt/io/report_json.hpp"
 #include "torrt/io/trajectory_reader.hpp"
 #include "torrt/sim/simulator.hpp"
 
@@ -67,7 +68,6 @@ std::vector<FlagSpec> flags() {
   };
 }
 
-Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 /// Wraps a library InvalidArgument from option validation as a usage error.
 template <typename F>
@@ -217,55 +217,17 @@ int run(int argc, char** argv) {
   traj.set("start_time_s", reference.startTime());
   traj.set("end_time_s", reference.endTime());
   traj.set("duration_s", reference.endTime() - reference.startTime());
-  traj.set("start_m", vec(reference.evaluate(reference.startTime()).p_w_m));
-  traj.set("end_m", vec(reference.evaluate(reference.endTime()).p_w_m));
+  traj.set("start_m", vecJson(reference.evaluate(reference.startTime()).p_w_m));
+  traj.set("end_m", vecJson(reference.evaluate(reference.endTime()).p_w_m));
   j.set("trajectory", traj);
 
   Json p = Json::object();
   p.set("seed", seed);
-  p.set("controller_rate_hz", sim.controller_rate_hz);
   p.set("log_rate_hz", log_rate_hz);
-  p.set("log_every_n_ticks", sim.log_every_n_ticks);
-  p.set("settle_time_s", sim.settle_time_s);
-  p.set("max_position_error_m", sim.max_position_error_m);
-  p.set("max_tilt_rad", sim.max_tilt_rad);
-  p.set("integrator", Json::object()
-                          .set("method", toString(sim.integrator.method))
-                          .set("rel_tol", sim.integrator.rel_tol)
-                          .set("abs_tol", sim.integrator.abs_tol)
-                          .set("max_steps", sim.integrator.max_steps)
-                          .set("restart_each_tick", sim.restart_each_tick));
-  p.set("vehicle", Json::object()
-                       .set("mass_kg", plant.mass_kg)
-                       .set("inertia_kgm2", vec(plant.inertia_kgm2))
-                       .set("arm_length_m", plant.arm_length_m)
-                       .set("thrust_coeff_N_per_radps2", plant.thrust_coeff_N_per_radps2)
-                       .set("drag_coeff_Nm_per_radps2", plant.drag_coeff_Nm_per_radps2)
-                       .set("rotor_speed_min_radps", plant.rotor_speed_min_radps)
-                       .set("rotor_speed_max_radps", plant.rotor_speed_max_radps)
-                       .set("rotor_thrust_max_N", plant.rotorThrustMaxN())
-                       .set("gravity_mps2", plant.gravity_mps2)
-                       .set("linear_drag_Ns_per_m", vec(plant.linear_drag_Ns_per_m))
-                       .set("motor_time_constant_s", plant.motor_time_constant_s));
-  p.set("controller", Json::object()
-                          .set("paper_exact", ctl.paper_exact)
-                          .set("kp_pos_per_s2", vec(ctl.gains.kp_pos_per_s2))
-                          .set("kv_pos_per_s", vec(ctl.gains.kv_pos_per_s))
-                          .set("kp_att_per_s2", vec(ctl.gains.kp_att_per_s2))
-                          .set("kv_att_per_s", vec(ctl.gains.kv_att_per_s))
-                          .set("max_tilt_rad", ctl.max_tilt_rad)
-                          .set("max_acceleration_mps2", ctl.max_acceleration_mps2));
-  p.set("disturbances", Json::object()
-                            .set("wind_w_mps", vec(d.wind_w_mps))
-                            .set("gust_intensity_mps", d.gust_intensity_mps)
-                            .set("gust_time_constant_s", d.gust_time_constant_s)
-                            .set("controller_mass_ratio", d.controller_mass_ratio)
-                            .set("controller_inertia_ratio", d.controller_inertia_ratio)
-                            .set("position_noise_m", d.position_noise_m)
-                            .set("velocity_noise_mps", d.velocity_noise_mps)
-                            .set("attitude_noise_rad", d.attitude_noise_rad)
-                            .set("rate_noise_radps", d.rate_noise_radps)
-                            .set("seed", d.seed));
+  p.set("simulation", toJson(sim));
+  p.set("vehicle", toJson(plant));
+  p.set("controller", toJson(ctl));
+  p.set("disturbances", toJson(d));
   p.set("command_line", givenJson(args));
   j.set("parameters", p);
 
@@ -276,7 +238,7 @@ int run(int argc, char** argv) {
   s.set("integrator_steps", res.integrator_steps);
   s.set("rhs_evaluations", res.rhs_evaluations);
   j.set("simulation", s);
-  j.set("metrics", flightMetricsJson(res.metrics));
+  j.set("metrics", toJson(res.metrics));
   j.set("clearance", clearance);
   Json files = Json::array();
   files.push(out::kFlightCsv);

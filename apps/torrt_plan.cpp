@@ -3,6 +3,8 @@
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
 #include "common/report.hpp"
+#include "torrt/analysis/path_clearance.hpp"
+#include "torrt/io/report_json.hpp"
 
 #include "torrt/collision/checker_options.hpp"
 
@@ -188,8 +190,8 @@ int run(int argc, char** argv) {
 
   Json plan = Json::object();
   plan.set("torrt_version", "0.1.0");
-  plan.set("map", mapJson(*map, kind, format));
-  plan.set("analysis", analysisJson(an, off));
+  plan.set("map", toJson(*map, kind, format));
+  plan.set("analysis", toJson(an, off));
   OutputSet outputs(out_dir);
   if (!quiet) std::cout << analysisText(an, *map);
   // --export-map FILE: written at the end with the other outputs.
@@ -242,7 +244,6 @@ int run(int argc, char** argv) {
       return kExitInternal;
     }
   }
-  const double rrt_min_clearance = pathMinClearance(*checker, res.path, 0.05);
   const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
@@ -262,7 +263,13 @@ int run(int argc, char** argv) {
       return kExitInternal;
     }
   }
-  const double min_clearance = pathMinClearance(*checker, waypoints, 0.05);
+
+  // Reported clearances are the truth under the map's rule (exact for the polylines; for the
+  // trajectory, exact for its 100 Hz chords less their largest deviation from the curve).
+  const ClearanceIndex truth(*map, kind, checker->cspace());
+  const PathClearance rrt_truth = truth.path(res.path);
+  const PathClearance wp_truth = truth.path(waypoints);
+  const TrajectoryClearance traj_truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
 
   Json params = Json::object();
   params.set("start_m", vecJson(start_file));
@@ -271,40 +278,27 @@ int run(int argc, char** argv) {
   params.set("map_kind", toString(kind));
   params.set("step_size_m", an.step_size_m);
   params.set("safe_distance_m", an.safe_distance_m);
-  params.set("goal_bias", ropt.goal_bias);
-  params.set("seed", ropt.seed);
-  params.set("max_time_s", ropt.max_time_s);
-  params.set("max_iterations", ropt.max_iterations);
-  params.set("bidirectional", ropt.bidirectional);
-  params.set("greedy_steps", ropt.greedy_steps);
-  params.set("free_space_tries", ropt.free_space_tries);
-  params.set("random_steps", ropt.randomSteps(checker->mapKind()));
-  params.set("ceiling_m", aopt.ceiling_m ? Json(*aopt.ceiling_m) : Json());
-  params.set("min_density_ptsm2", aopt.min_density_ptsm2);
-  params.set("cleaning", Json::object()
-                             .set("drop_duplicates", cleaning.drop_duplicates)
-                             .set("remove_outliers", cleaning.remove_outliers)
-                             .set("voxel_size_m", cleaning.voxel_size_m));
+  params.set("analysis", toJson(aopt));
+  params.set("rrt", toJson(ropt, checker->mapKind()));
+  params.set("cleaning", toJson(cleaning));
   params.set("smoothing", toJson(sopt));
   params.set("command_line", givenJson(args));
   plan.set("parameters", params);
   plan.set("status", toString(res.status));
   plan.set("smoothing_status", toString(sm.status));
-  Json result = Json::object();
+  Json result = toJson(res);
   result.set("planner", planner.name());
-  result.set("iterations", res.iterations);
-  result.set("tree_size", res.tree_size);
-  result.set("collision_queries", res.collision_queries);
-  result.set("rrt_waypoints", res.path.size());
-  result.set("rrt_path_length_m", res.length_m);
-  result.set("rrt_min_clearance_m", rrt_min_clearance);
-  result.set("waypoints", waypoints.size());
-  result.set("path_length_m", pathLength(waypoints));
+  result.set("rrt_min_clearance_m", rrt_truth.clearance_m);
+  result.set("smoothed_waypoints", waypoints.size());
+  result.set("smoothed_path_length_m", pathLength(waypoints));
   result.set("straight_line_m", (goal - start).norm());
-  result.set("min_clearance_m", min_clearance);
+  result.set("min_clearance_m", wp_truth.clearance_m);
+  result.set("min_clearance_at_m", vecJson(map->toFile(wp_truth.at)));
   plan.set("result", result);
   Json smoothing = toJson(sm);
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
+  smoothing.set("trajectory_min_clearance_m", traj_truth.clearance_m);
+  smoothing.set("trajectory_min_clearance_t_s", traj_truth.t_s);
   plan.set("smoothing", smoothing);
 
   outputs.add(out::kPathCsv, pathCsv(waypoints, off));
@@ -329,13 +323,13 @@ int run(int argc, char** argv) {
 
   if (!quiet) {
     std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",
-                res.planning_time_s * 1e3, res.path.size(), res.length_m, (goal - start).norm(), min_clearance,
+                res.planning_time_s * 1e3, res.path.size(), res.length_m, (goal - start).norm(), wp_truth.clearance_m,
                 an.safe_distance_m);
     std::printf("  %zu iterations, tree %zu nodes, %llu collision queries, seed %llu\n", res.iterations, res.tree_size,
                 static_cast<unsigned long long>(res.collision_queries), static_cast<unsigned long long>(res.seed));
     std::printf("%s: %s, %zu waypoints, %.1f m, trajectory %.1f s / %.1f m, max %.2f m/s %.2f m/s^2, min clearance %.2f m (%.1f ms)\n",
                 toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
-                sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, sm.min_clearance_m,
+                sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
                 sm.smoothing_time_s * 1e3);
     std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly}) << "\n";
   }

@@ -24,6 +24,7 @@
 #include "torrt/io/flight_log.hpp"
 #include "torrt/io/las.hpp"
 #include "torrt/io/map_io.hpp"
+#include "torrt/io/report_json.hpp"
 #include "torrt/io/scene_html.hpp"
 #include "torrt/io/svg.hpp"
 #include "torrt/io/trajectory_csv.hpp"

@@ -103,55 +103,130 @@ class Grid {
 
 }  // namespace
 
-PathClearance pathClearance(const PointCloudMap& map, MapKind kind, const Path& path, double cap_m) {
-  if (path.empty()) throw InvalidArgument("pathClearance: the path is empty");
-  if (!std::isfinite(cap_m) || !(cap_m > 0.0))
-    throw InvalidArgument("pathClearance: cap_m " + std::to_string(cap_m) + " must be > 0");
+namespace {
+Aabb boxOf(const Path& path, const char* what) {
+  if (path.empty()) throw InvalidArgument(std::string(what) + ": the path is empty");
   Aabb box(path.front(), path.front());
   for (std::size_t i = 0; i < path.size(); ++i) {
-    if (!path[i].allFinite()) throw InvalidArgument("pathClearance: path point " + std::to_string(i) + " is not finite");
+    if (!path[i].allFinite())
+      throw InvalidArgument(std::string(what) + ": path point " + std::to_string(i) + " is not finite");
     box.min_m = box.min_m.cwiseMin(path[i]);
     box.max_m = box.max_m.cwiseMax(path[i]);
   }
-  const bool airborne = kind == MapKind::Airborne;
-  // Every point that can be within cap_m of the polyline lies in its box grown by cap_m; on an
-  // airborne map a column reaches down from any height, so only the lower bound of z is kept.
-  Aabb near(box.min_m - Vec3::Constant(cap_m), box.max_m + Vec3::Constant(cap_m));
-  if (airborne) near.max_m.z() = std::numeric_limits<double>::infinity();
-  const Grid grid(map.points(), near, std::max(1.0, cap_m / 16.0));
+  return box;
+}
+}  // namespace
 
-  PathClearance r;
-  Closest best;
-  best.d2 = cap_m * cap_m;
-  std::size_t best_seg = 0;
-  bool found = false;
-  const std::size_t segments = path.size() == 1 ? 1 : path.size() - 1;
-  for (std::size_t s = 0; s < segments; ++s) {
-    const Vec3& a = path[s];
-    const Vec3 d = path.size() == 1 ? Vec3::Zero() : Vec3(path[s + 1] - a);
-    const double reach = std::sqrt(best.d2);
-    const Vec3 lo = a.cwiseMin(a + d) - Vec3::Constant(reach), hi = a.cwiseMax(a + d) + Vec3::Constant(reach);
-    const double before = best.d2;
-    grid.visit(lo.x(), hi.x(), lo.y(), hi.y(), [&](const Vec3& q) {
-      // A point (or a column's top) below the reach is farther than the best so far; so is a
-      // point above it, but a column reaches down through the segment's heights.
-      if (q.z() < lo.z() || (!airborne && q.z() > hi.z())) return;
-      if (airborne) columnCandidate(a, d, q, best);
-      else pointCandidate(a, d, q, 0.0, 1.0, best);
-    });
-    if (best.d2 < before) {
-      best_seg = s;
-      found = true;
-    }
+struct ClearanceIndex::Impl {
+  Impl(const PointCloudMap& map, MapKind kind, const Aabb& region_in, double cap)
+      : airborne(kind == MapKind::Airborne), region(region_in), cap_m(cap), grid(build(map, region_in, cap)) {}
+
+  static Grid build(const PointCloudMap& map, const Aabb& region, double cap_m) {
+    // Every point that can be within cap_m of the region lies in it grown by cap_m; a column
+    // reaches down from any height, so above the region nothing is cut on airborne maps (the
+    // grid keeps the kind-independent superset: the query skips what does not apply).
+    Aabb near(region.min_m - Vec3::Constant(cap_m), region.max_m + Vec3::Constant(cap_m));
+    near.max_m.z() = std::numeric_limits<double>::infinity();
+    // 2 m cells, coarser where the corridor is so large that they would pass ~4 million.
+    const double area = (near.max_m.x() - near.min_m.x()) * (near.max_m.y() - near.min_m.y());
+    return Grid(map.points(), near, std::max(2.0, std::sqrt(area / 4e6)));
   }
-  r.capped = !found;
-  r.clearance_m = found ? std::sqrt(best.d2) : cap_m;
-  r.segment = best_seg;
-  r.fraction = found ? best.t : 0.0;
-  const Vec3 d = path.size() == 1 ? Vec3::Zero() : Vec3(path[best_seg + 1] - path[best_seg]);
-  r.at = path[best_seg] + r.fraction * d;
-  r.obstacle = best.obstacle;
+
+  PathClearance query(const Path& path) const {
+    const Aabb box = boxOf(path, "ClearanceIndex");
+    const Vec3 tol = Vec3::Constant(1e-9 * (1.0 + region.size().maxCoeff()));
+    if (!(box.min_m.array() >= (region.min_m - tol).array()).all() || !(box.max_m.array() <= (region.max_m + tol).array()).all())
+      throw InvalidArgument("ClearanceIndex: the path leaves the indexed region");
+    // Searches with a growing reach: a pass that finds anything closer than its reach is exact
+    // (every closer point lies within the reach of some segment's box); otherwise the reach
+    // doubles, up to cap_m. The first pass is usually the last: clearances are a few metres.
+    Closest best;
+    std::size_t best_seg = 0;
+    bool found = false;
+    const std::size_t segments = path.size() == 1 ? 1 : path.size() - 1;
+    for (double reach0 = std::min(cap_m, 4.0);; reach0 = std::min(cap_m, 2.0 * reach0)) {
+      best = Closest{};
+      best.d2 = reach0 * reach0;
+      for (std::size_t s = 0; s < segments; ++s) {
+        const Vec3& a = path[s];
+        const Vec3 d = path.size() == 1 ? Vec3::Zero() : Vec3(path[s + 1] - a);
+        const double reach = std::sqrt(best.d2);
+        const Vec3 lo = a.cwiseMin(a + d) - Vec3::Constant(reach), hi = a.cwiseMax(a + d) + Vec3::Constant(reach);
+        const double before = best.d2;
+        grid.visit(lo.x(), hi.x(), lo.y(), hi.y(), [&](const Vec3& q) {
+          // Outside the segment's box grown by the reach, a point is farther than the best so far;
+          // so is a column whose top is below it (a column reaches down through the heights).
+          if (q.x() < lo.x() || q.x() > hi.x() || q.y() < lo.y() || q.y() > hi.y() || q.z() < lo.z()) return;
+          if (airborne) columnCandidate(a, d, q, best);
+          else if (q.z() <= hi.z()) pointCandidate(a, d, q, 0.0, 1.0, best);
+        });
+        if (best.d2 < before) {
+          best_seg = s;
+          found = true;
+        }
+      }
+      if (found || reach0 >= cap_m) break;
+    }
+    PathClearance r;
+    r.capped = !found;
+    r.clearance_m = found ? std::sqrt(best.d2) : cap_m;
+    r.segment = best_seg;
+    r.fraction = found ? best.t : 0.0;
+    const Vec3 d = path.size() == 1 ? Vec3::Zero() : Vec3(path[best_seg + 1] - path[best_seg]);
+    r.at = path[best_seg] + r.fraction * d;
+    r.obstacle = best.obstacle;
+    return r;
+  }
+
+  bool airborne;
+  Aabb region;
+  double cap_m;
+  Grid grid;
+};
+
+ClearanceIndex::ClearanceIndex(const PointCloudMap& map, MapKind kind, const Aabb& region, double cap_m) {
+  if (!std::isfinite(cap_m) || !(cap_m > 0.0))
+    throw InvalidArgument("ClearanceIndex: cap_m " + std::to_string(cap_m) + " must be > 0");
+  if (region.empty() || !region.min_m.allFinite() || !region.max_m.allFinite())
+    throw InvalidArgument("ClearanceIndex: the region must be a finite, non-empty box");
+  impl_ = std::make_unique<Impl>(map, kind, region, cap_m);
+}
+ClearanceIndex::~ClearanceIndex() = default;
+ClearanceIndex::ClearanceIndex(ClearanceIndex&&) noexcept = default;
+ClearanceIndex& ClearanceIndex::operator=(ClearanceIndex&&) noexcept = default;
+
+PathClearance ClearanceIndex::path(const Path& path) const { return impl_->query(path); }
+
+TrajectoryClearance ClearanceIndex::trajectory(const Trajectory& trajectory, double max_accel_mps2, double dt_s) const {
+  if (trajectory.empty()) throw InvalidArgument("trajectoryClearance: the trajectory is empty");
+  if (!std::isfinite(dt_s) || !(dt_s > 0.0)) throw InvalidArgument("trajectoryClearance: dt_s must be > 0");
+  if (!std::isfinite(max_accel_mps2) || max_accel_mps2 < 0.0)
+    throw InvalidArgument("trajectoryClearance: max_accel_mps2 must be >= 0");
+  const std::vector<FlatState> samples = trajectory.sample(dt_s);
+  Path chords;
+  chords.reserve(samples.size());
+  for (const FlatState& s : samples) chords.push_back(s.p_w_m);
+  const PathClearance c = path(chords);
+  TrajectoryClearance r;
+  r.chord_bound_m = max_accel_mps2 * dt_s * dt_s / 8.0;
+  r.clearance_m = std::max(0.0, c.clearance_m - r.chord_bound_m);
+  const std::size_t i = std::min(c.segment, samples.size() - 1);
+  const std::size_t j = std::min(i + 1, samples.size() - 1);
+  r.t_s = samples[i].t_s + c.fraction * (samples[j].t_s - samples[i].t_s);
+  r.at = c.at;
   return r;
+}
+
+PathClearance pathClearance(const PointCloudMap& map, MapKind kind, const Path& path, double cap_m) {
+  return ClearanceIndex(map, kind, boxOf(path, "pathClearance"), cap_m).path(path);
+}
+
+TrajectoryClearance trajectoryClearance(const PointCloudMap& map, MapKind kind, const Trajectory& trajectory,
+                                        double max_accel_mps2, double dt_s, double cap_m) {
+  if (trajectory.empty()) throw InvalidArgument("trajectoryClearance: the trajectory is empty");
+  Path samples;
+  for (const FlatState& s : trajectory.sample(dt_s > 0.0 && std::isfinite(dt_s) ? dt_s : 1.0)) samples.push_back(s.p_w_m);
+  return ClearanceIndex(map, kind, boxOf(samples, "trajectoryClearance"), cap_m).trajectory(trajectory, max_accel_mps2, dt_s);
 }
 
 }  // namespace torrt

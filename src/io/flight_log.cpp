@@ -63,21 +63,6 @@ std::string flightCsv(const SimResult& result) {
   return out;
 }
 
-Json flightMetricsJson(const FlightMetrics& m) {
-  Json j = Json::object();
-  j.set("rms_position_error_m", m.rms_position_error_m);
-  j.set("max_position_error_m", m.max_position_error_m);
-  j.set("final_position_error_m", m.final_position_error_m);
-  j.set("max_tilt_rad", m.max_tilt_rad);
-  j.set("max_tilt_deg", m.max_tilt_rad * 180.0 / 3.14159265358979323846);
-  j.set("max_thrust_N", m.max_thrust_N);
-  j.set("max_rotor_thrust_N", m.max_rotor_thrust_N);
-  j.set("max_speed_mps", m.max_speed_mps);
-  j.set("saturated_ticks", m.saturated_ticks);
-  j.set("controller_ticks", m.ticks);
-  return j;
-}
-
 std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& result) {
   SvgSeries plan_xy{"planned", {}, {}, "#888888", 1.5, true};
   SvgSeries fly_xy{"flown", {}, {}, "#d62728", 1.5, false};

@@ -4,6 +4,7 @@
 #include "io/scene_html_data.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/json.hpp"
+#include "torrt/io/report_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -62,8 +63,6 @@ std::string scriptSafe(const std::string& json) {
   }
   return out;
 }
-
-Json vecJson(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 std::string float32Base64(const Path& points, const Vec3& origin) {
   std::vector<std::uint8_t> bytes;

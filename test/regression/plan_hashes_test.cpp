@@ -5,6 +5,7 @@
 //   TORRT_REBASELINE=1 build/test/test_regression --gtest_filter='PlanHashes.*'
 // prints the new table for plan_hashes.txt.
 #include "support/data.hpp"
+#include "support/oracle.hpp"
 #include "support/process.hpp"
 
 #include "torrt/map/scene_generator.hpp"
@@ -13,6 +14,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -134,4 +136,49 @@ TEST(PlanHashes, TopSeedIsWrittenAsItIs) {
   const std::string json = torrt::test::slurp(dir + "/plan.json");
   EXPECT_NE(json.find("\"seed\": 18446744073709551615,"), std::string::npos);
   EXPECT_EQ(json.find("\"seed\": -"), std::string::npos);
+}
+
+namespace {
+double jsonNumber(const std::string& json, const std::string& key) {
+  const auto p = json.find("\"" + key + "\": ");
+  if (p == std::string::npos) return std::nan("");
+  return std::strtod(json.c_str() + p + key.size() + 4, nullptr);
+}
+torrt::Path readPathCsv(const std::string& text) {
+  torrt::Path path;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    double x = 0, y = 0, z = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &z) == 3) path.emplace_back(x, y, z);
+  }
+  return path;
+}
+}  // namespace
+
+TEST(PlanHashes, ReportedClearanceIsTheTruth) {
+  // plan.json's min_clearance_m is the exact distance of path.csv from the campus under the
+  // airborne rule: at most the brute-force minimum over 5 mm samples, and at least that less
+  // half the spacing (the distance is 1-Lipschitz along the path); path.csv rounds to 0.1 mm,
+  // which moves a distance by at most sqrt(3) x 0.05 mm.
+  const std::string dir = torrt::test::tempDir("hashes") + "/truth";
+  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --preset 2 --seed 4 --quiet --out '" +
+                                           dir + "'");
+  ASSERT_EQ(res.code, 0) << res.err;
+  const std::string json = torrt::test::slurp(dir + "/plan.json");
+  const double reported = jsonNumber(json, "min_clearance_m");
+  const double safe = jsonNumber(json, "safe_distance_m");
+  ASSERT_TRUE(std::isfinite(reported)) << json.substr(0, 400);
+  const torrt::Path path = readPathCsv(torrt::test::slurp(dir + "/path.csv"));
+  ASSERT_GE(path.size(), 2u);
+  const auto map = torrt::test::campusMap();
+  torrt::Path local;
+  for (const auto& p : path) local.push_back(map->toLocal(p));
+  const double spacing = 0.005;
+  const double brute = torrt::test::bruteMinClearance(map->points(), torrt::MapKind::Airborne, local, spacing, 20.0);
+  const double csv = 1e-4;
+  EXPECT_LE(reported, brute + csv);
+  EXPECT_GE(reported, brute - 0.5 * spacing - csv);
+  EXPECT_GE(reported, safe);  // and it keeps the safe distance it reports
 }

@@ -7,6 +7,7 @@
 #include "torrt/io/trajectory_csv.hpp"
 #include "torrt/smoothing/shortcut.hpp"
 #include "torrt/smoothing/smoother.hpp"
+#include "torrt/io/report_json.hpp"
 
 #include <gtest/gtest.h>
 
@@ -109,7 +110,7 @@ TEST_P(AllKinds, ForestPathIsSafeAndWithinLimits) {
     }
   }
   const Json j = toJson(r);
-  EXPECT_TRUE(j.contains("min_clearance_m"));
+  EXPECT_TRUE(j.contains("certificate_min_clearance_m"));
   EXPECT_TRUE(j.contains("solver"));
   EXPECT_NE(toJson(opt).dump().find("\"smoother\": \"" + toString(opt.kind) + "\""), std::string::npos);
 }

@@ -7,8 +7,10 @@
 // as a point is closer than S) nor a minimum over samples.
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
+#include "torrt/trajectory/trajectory.hpp"
 
 #include <cstddef>
+#include <memory>
 
 namespace torrt {
 
@@ -26,5 +28,38 @@ struct PathClearance {
 /// cap_m and `capped`. An empty path throws InvalidArgument; so does a non-finite coordinate or
 /// cap_m <= 0. Thread-safe (reads the immutable map only).
 PathClearance pathClearance(const PointCloudMap& map, MapKind kind, const Path& path, double cap_m = 100.0);
+
+struct TrajectoryClearance {
+  double clearance_m = 0.0;  ///< a lower bound within chord_bound_m of the exact clearance
+  double t_s = 0.0;          ///< when the minimum occurs (at a chord's closest point)
+  Vec3 at{Vec3::Zero()};     ///< where (the map's local frame)
+  double chord_bound_m = 0.0;  ///< max |a| dt^2 / 8: how far a chord can stray from the curve
+};
+
+/// An index of the map's points that can come within cap_m of `region` (the points near a
+/// corridor, or the C-space box), answering clearance queries for any polyline or trajectory that
+/// lies in the region: build it once for several reports on one map. Queries are const and
+/// thread-safe. A query outside the region throws InvalidArgument (its answer could miss points).
+class ClearanceIndex {
+ public:
+  ClearanceIndex(const PointCloudMap& map, MapKind kind, const Aabb& region, double cap_m = 100.0);
+  ~ClearanceIndex();
+  ClearanceIndex(ClearanceIndex&&) noexcept;
+  ClearanceIndex& operator=(ClearanceIndex&&) noexcept;
+
+  PathClearance path(const Path& path) const;
+  TrajectoryClearance trajectory(const Trajectory& trajectory, double max_accel_mps2, double dt_s = 0.01) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Clearance of a trajectory: pathClearance of the chords between its samples every dt_s, less
+/// max_accel_mps2 dt^2 / 8, the most a C^2 curve with |a| <= max_accel_mps2 strays from a chord
+/// (at 100 Hz and 3 m/s^2 that is 0.04 mm). Never above the truth. An empty trajectory throws
+/// InvalidArgument.
+TrajectoryClearance trajectoryClearance(const PointCloudMap& map, MapKind kind, const Trajectory& trajectory,
+                                        double max_accel_mps2, double dt_s = 0.01, double cap_m = 100.0);
 
 }  // namespace torrt

@@ -1,7 +1,7 @@
 #pragma once
-// Writers for a simulated flight (docs/flight.md): flight.csv, the metrics part of flight.json and
-// the SVG plots. Every writer is deterministic: the same SimResult gives the same bytes.
-#include "torrt/core/json.hpp"
+// Writers for a simulated flight (docs/flight.md): flight.csv and the SVG plots (flight.json's
+// metrics are toJson(FlightMetrics), report_json.hpp). Every writer is deterministic: the same
+// SimResult gives the same bytes.
 #include "torrt/sim/simulator.hpp"
 
 #include <string>
@@ -19,9 +19,6 @@ const char* flightCsvHeader();
 
 /// One row per logged tick; numbers "%.6f" (quaternion "%.9f"), C locale.
 std::string flightCsv(const SimResult& result);
-
-/// The metrics as an ordered JSON object (units in the key names).
-Json flightMetricsJson(const FlightMetrics& metrics);
 
 /// The plots: top_view.svg (x-y), side_view.svg (horizontal distance along the track vs z) and
 /// tracking_error.svg (|p - p_des| over time); planned (desired) dashed, flown solid.

@@ -13,7 +13,6 @@
 // gives up, status is RepairFailed and the trajectory is the certified polyline fallback.
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/core/types.hpp"
-#include "torrt/core/json.hpp"
 #include "torrt/smoothing/certify.hpp"
 #include "torrt/smoothing/limits.hpp"
 #include "torrt/smoothing/shortcut.hpp"
@@ -109,12 +108,5 @@ struct SmoothingResult {
 /// InvalidArgument otherwise), shortcuts (unless kind None), then builds, repairs and certifies
 /// the trajectory of the requested kind. Deterministic for a given input, checker and seed.
 SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker, const SmoothingOptions& options);
-
-/// For plan.json: the smoother and every option ("smoother": {...}), nested as the options are.
-Json toJson(const SmoothingOptions& options);
-Json toJson(const KinematicLimits& limits);
-Json toJson(const ShortcutOptions& options);
-/// For plan.json: status, lengths, duration, largest speed/accel, clearance, solver numbers.
-Json toJson(const SmoothingResult& result);
 
 }  // namespace torrt
