@@ -1,4 +1,4 @@
-// Micro-benchmarks (issue 5): the kd-tree point query, the checker's certified clearance and
+// Micro-benchmarks: the kd-tree point query, the checker's certified clearance and
 // segment check (kd-tree and OctoMap backends), one fixed-time min-snap solve and one simulator
 // step (a 2 ms controller tick of the 13-state model integrated by CVODE).
 //   build: cmake -DTORRT_BUILD_BENCHMARKS=ON ... && make bench_micro

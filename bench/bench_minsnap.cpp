@@ -1,4 +1,4 @@
-// Min-snap and smoothing benchmarks (issue 3). Google Benchmark; numbers in docs/benchmarks.md.
+// Min-snap and smoothing benchmarks. Google Benchmark; numbers in docs/benchmarks.md.
 //   build: cmake -DTORRT_BUILD_BENCHMARKS=ON ... && cmake --build . --target bench_minsnap
 //   run:   bench/bench_minsnap [--benchmark_filter=...]   (real maps: $TORRT_DATA_DIR or ../shared/maps)
 //   TORRT_BENCH_NO_ALLOC=1 runs the AHN3 rows without the Ceres time allocation (for comparison).

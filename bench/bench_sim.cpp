@@ -1,6 +1,6 @@
-// Flight-simulation benchmarks (issue 4): real-time factor of a 60 s flight at 500 Hz, tracking
+// Flight-simulation benchmarks: real-time factor of a 60 s flight at 500 Hz, tracking
 // error versus speed in calm air, and arrival in 5 m/s wind with gusts. Results and the command
-// line are recorded in docs/benchmarks.md ("Flight simulation (issue 4)").
+// line are recorded in docs/benchmarks.md ("Flight simulation").
 //
 // Counters: real_time_factor = simulated seconds per wall second; rms_err_m / max_err_m /
 // final_err_m = position tracking errors of the (last) flight; steps_per_tick = CVODE steps per

@@ -61,7 +61,7 @@ std::vector<BackendRow> compareBackends(const BackendInput& in) {
   std::vector<std::pair<Vec3, Vec3>> segs;
   while (segs.size() < in.points) {
     const Vec3 a = uniformVec(rng, box.min_m, box.max_m);
-    // z, y, x: the order GCC gave the one-expression form, so the backend tables reproduce.
+    // One draw per statement (z, y, x), so the backend tables reproduce under every compiler.
     const double dz = rng.normal();
     const double dy = rng.normal();
     const double dx = rng.normal();

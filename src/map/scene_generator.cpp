@@ -67,8 +67,7 @@ std::vector<Vec3f> generateCampus(const CampusOptions& opt) {
   pts.reserve(420000);
   auto add = [&](double x, double y, double z) {
     // One draw per statement, z first: C++ leaves the order of evaluation of function arguments
-    // open, and the campus must be the same under every compiler (z, y, x is the order GCC gave
-    // the former one-expression form, so the campus stays the one the docs describe).
+    // open, and the campus must be the same under every compiler (test_regression pins it).
     const double nz = rng.normal();
     const double ny = rng.normal();
     const double nx = rng.normal();

@@ -73,7 +73,7 @@ class NodeIndex {
   }
 
   // The tail length: measured on the AHN3 and Toronto planning benchmarks, scanning up to 256
-  // nodes beats searching a tree over them (-12 % planning time against 32 and leaves of 8).
+  // nodes beats searching a tree over them (and leaves of 16 beat 8).
   static constexpr std::size_t kLeaf = 16;
   static constexpr std::size_t kTail = 256;
 

@@ -1,4 +1,4 @@
-// The OctoMap backend (issue 5): certified like the kd-tree backend. Its clearance is never above
+// The OctoMap backend: certified like the kd-tree backend. Its clearance is never above
 // the brute-force distance and at most a few leaf diagonals below it; every segment it accepts
 // keeps S by brute force; options are validated.
 #include "support/oracle.hpp"

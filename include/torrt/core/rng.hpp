@@ -52,9 +52,9 @@ class Rng {
   std::uint64_t s_[4]{};
 };
 
-/// A point uniform in the box. The coordinates are drawn z, then y, then x, in sequence: the
-/// order GCC gave the former `Vec3(uniform(x), uniform(y), uniform(z))` (whose argument order C++
-/// leaves open), so seeds keep their results and now give them under every compiler.
+/// A point uniform in the box. The coordinates are drawn z, then y, then x, in sequence (the
+/// order GCC evaluates `Vec3(uniform(x), uniform(y), uniform(z))`, whose argument order C++
+/// leaves open): a seed gives the same points under every compiler.
 inline Vec3 uniformIn(Rng& rng, const Aabb& box) {
   const double z = rng.uniform(box.min_m.z(), box.max_m.z());
   const double y = rng.uniform(box.min_m.y(), box.max_m.y());

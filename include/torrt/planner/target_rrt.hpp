@@ -12,7 +12,7 @@ struct RrtOptions {
   int greedy_steps = 50;                ///< toward the target, up to this many StepSizes per iteration (1 = classic)
   /// Toward a random sample, up to this many StepSizes per iteration while each edge is free.
   /// 0 = auto: greedy_steps when bidirectional on an airborne map (RRT-Connect's CONNECT on both
-  /// trees, 20-27 % faster than one step there), else 1 (the paper's STEER; docs/planner.md).
+  /// trees, which measures faster there: docs/benchmarks.md), else 1 (the paper's STEER; docs/planner.md).
   int random_steps = 0;
   int free_space_tries = 10;            ///< redraw a random sample the checker surely calls closer than S, up to this many times (0 = uniform in the box)
   bool bidirectional = false;           ///< also grow a tree from the target and connect the two (RRT-Connect style)
