@@ -13,6 +13,8 @@
 #include "torrt/core/json.hpp"
 #include "torrt/io/map_io.hpp"
 #include "torrt/io/report_json.hpp"
+#include "torrt/analysis/path_clearance.hpp"
+#include "torrt/sim/energy.hpp"
 #include "torrt/io/trajectory_reader.hpp"
 #include "torrt/sim/simulator.hpp"
 
@@ -42,6 +44,8 @@ std::vector<FlagSpec> flags() {
       {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
+      {"body-radius", "M", "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
+      {"battery-wh", "WH", "usable battery charge [Wh]: a flight that needs more fails (default: unlimited)"},
       {"wind", "VX,VY,VZ", "constant wind [m/s], world ENU (default 0,0,0)"},
       {"gust-intensity", "M/S", "gust standard deviation per axis [m/s] (default 0: no gusts)"},
       {"gust-time-constant", "S", "gust correlation time L/V [s] (default 1)"},
@@ -135,6 +139,11 @@ int run(int argc, char** argv) {
     plant.validate();
     ctl.validate();
   });
+  const double body_radius_m = args.num("body-radius", plant.arm_length_m + PowerModel{}.rotor_radius_m);
+  if (!(body_radius_m >= 0.0) || body_radius_m > 100.0)
+    throw UsageError("--body-radius: '" + args.str("body-radius") + "' must be in [0, 100] m");
+  const std::optional<double> battery_wh = args.optNum("battery-wh");
+  if (battery_wh && !(*battery_wh > 0.0)) throw UsageError("--battery-wh: '" + args.str("battery-wh") + "' must be > 0");
   std::optional<double> safe_dist = args.optNum("safe-dist");
   if (safe_dist && !(*safe_dist > 0.0)) throw UsageError("--safe-dist: must be positive, got " + args.str("safe-dist"));
   if (!args.has("map") && (args.has("safe-dist") || args.has("map-kind")))
@@ -174,37 +183,98 @@ int run(int argc, char** argv) {
   const double sim_wall_s = secondsSince(t_sim);
   const double flight_time_s = res.time_reached_s - reference.startTime();
 
-  // ---- clearance of the flown path (local map frame), under the planner's rules
+  // ---- clearance of the flown path (local map frame): the exact distance of the flown polyline
+  // from the map under its rule, and where it is closest.
   Json clearance;  // null without --map
-  bool collided = false;
+  std::string status = toString(res.status);
+  std::string message = res.message;
+  ExitCode failure = res.ok() ? kExitOk : kExitNoResult;
+  auto fail = [&](ExitCode code, const std::string& name, const std::string& why) {
+    if (failure != kExitOk) return;  // the first failure found is the one reported
+    failure = code;
+    status = name;
+    message = why;
+  };
   double min_clearance_m = 0.0;
   if (checker) {
     Path flown, planned;
-    std::size_t out_of_cspace = 0;
+    std::vector<double> times;
+    std::size_t outside_map = 0, above_ceiling = 0;
+    double max_above_ceiling = 0.0;
+    const Aabb& box = map->bounds();
+    const Aabb& cspace = checker->cspace();
+    Aabb region = cspace;
     for (const FlightSample& s : res.log) {
       flown.push_back(map->toLocal(s.state.p_w_m));
       planned.push_back(map->toLocal(s.desired.p_w_m));
-      if (!checker->cspace().contains(flown.back())) ++out_of_cspace;
+      times.push_back(s.t_s);
+      for (const Vec3* p : {&flown.back(), &planned.back()}) {
+        region.min_m = region.min_m.cwiseMin(*p);
+        region.max_m = region.max_m.cwiseMax(*p);
+      }
+      const Vec3& p = flown.back();
+      // Beyond the scan's footprint nothing is known: not "safe", unknown.
+      if (p.x() < box.min_m.x() || p.x() > box.max_m.x() || p.y() < box.min_m.y() || p.y() > box.max_m.y()) ++outside_map;
+      if (p.z() > cspace.max_m.z()) {
+        ++above_ceiling;
+        max_above_ceiling = std::max(max_above_ceiling, p.z() - cspace.max_m.z());
+      }
     }
-    const double min_c = pathMinClearance(*checker, flown, 0.05);
-    min_clearance_m = min_c;
-    const double min_planned = pathMinClearance(*checker, planned, 0.05);
-    collided = !(min_c >= checker->safeDistance());
+    const ClearanceIndex truth(*map, kind, region);
+    const PathClearance c = truth.path(flown);
+    const PathClearance cp = truth.path(planned);
+    min_clearance_m = c.clearance_m;
+    const std::size_t j = std::min(c.segment + 1, times.size() - 1);
+    const double at_t = times[c.segment] + c.fraction * (times[j] - times[c.segment]);
+    const double s_m = checker->safeDistance();
     clearance = Json::object();
     clearance.set("map", args.str("map"));
     clearance.set("map_kind", toString(kind));
-    clearance.set("safe_distance_m", checker->safeDistance());
-    clearance.set("min_clearance_m", min_c);
-    clearance.set("planned_min_clearance_m", min_planned);
-    clearance.set("collided", collided);
-    clearance.set("hit_obstacle", !(min_c > 0.0));
-    clearance.set("samples_outside_cspace", out_of_cspace);
-    clearance.set("sample_spacing_m", 0.05);
+    clearance.set("safe_distance_m", s_m);
+    clearance.set("body_radius_m", body_radius_m);
+    clearance.set("min_clearance_m", c.clearance_m);
+    clearance.set("min_clearance_t_s", at_t);
+    clearance.set("min_clearance_at_m", vecJson(map->toFile(c.at)));
+    clearance.set("planned_min_clearance_m", cp.clearance_m);
+    clearance.set("margin_violated", c.clearance_m < s_m);
+    clearance.set("collided", c.clearance_m < body_radius_m);
+    clearance.set("samples_outside_map", outside_map);
+    clearance.set("samples_above_ceiling", above_ceiling);
+    clearance.set("max_above_ceiling_m", max_above_ceiling);
+    clearance.set("method", "exact distance of the flown polyline (logged samples) under the map's rule");
+    if (outside_map > 0)
+      fail(kExitOutsideKnownMap, "outside_known_map",
+           std::to_string(outside_map) + " flown samples are outside the scanned map's footprint: their clearance is unknown");
+    if (c.clearance_m < body_radius_m)
+      fail(kExitCollided, "collided", "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
+                                          formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
+    if (c.clearance_m < s_m)
+      fail(kExitMarginViolated, "margin_violated", "the flown path came within " + formatNumber(c.clearance_m) +
+                                                        " m of the map, closer than the safe distance " + formatNumber(s_m) +
+                                                        " m, at t = " + formatNumber(at_t) + " s");
   }
-  std::string status = toString(res.status);
-  if (res.ok() && collided) status = "collided";
-  const std::string message =
-      res.ok() && collided ? "the flown path came closer than the safe distance to the map" : res.message;
+
+  // ---- energy (momentum-theory rotor power over the logged rotor thrusts)
+  std::vector<double> log_t;
+  std::vector<Eigen::Vector4d> log_f;
+  for (const FlightSample& s : res.log) {
+    log_t.push_back(s.t_s);
+    log_f.push_back(s.rotor_thrust_N);
+  }
+  const PowerModel power;
+  const EnergyUse energy = integrateEnergy(power, log_t, log_f);
+  Json ej = Json::object()
+                .set("energy_Wh", energy.energy_Wh)
+                .set("mean_power_W", energy.mean_power_W)
+                .set("peak_power_W", energy.peak_power_W)
+                .set("model", toJson(power));
+  if (battery_wh) {
+    ej.set("battery_Wh", *battery_wh);
+    ej.set("charge_left_Wh", chargeLeftWh(*battery_wh, energy));
+    if (chargeLeftWh(*battery_wh, energy) < 0.0)
+      fail(kExitBatteryExhausted, "battery_exhausted", "the flight needs " + formatNumber(energy.energy_Wh) +
+                                                            " Wh, more than the battery's " + formatNumber(*battery_wh) + " Wh");
+  }
 
   // ---- outputs
   Json j = Json::object();
@@ -240,6 +310,7 @@ int run(int argc, char** argv) {
   j.set("simulation", s);
   j.set("metrics", toJson(res.metrics));
   j.set("clearance", clearance);
+  j.set("energy", ej);
   Json files = Json::array();
   files.push(out::kFlightCsv);
   files.push(out::kFlightJson);
@@ -269,19 +340,19 @@ int run(int argc, char** argv) {
     std::printf("%s: %s\n", status.c_str(), message.c_str());
     std::printf("  tracking error rms %.3f m, max %.3f m, final %.3f m; max tilt %.1f deg, max thrust %.2f N\n",
                 res.metrics.rms_position_error_m, res.metrics.max_position_error_m,
-                res.metrics.final_position_error_m, res.metrics.max_tilt_rad * 180.0 / 3.14159265358979323846,
+                res.metrics.final_position_error_m, res.metrics.max_tilt_rad * 180.0 / kPi,
                 res.metrics.max_thrust_N);
     std::printf("  flew %.2f s in %.3f s wall (%.0fx real time)\n", flight_time_s, sim_wall_s,
                 sim_wall_s > 0.0 ? flight_time_s / sim_wall_s : 0.0);
     if (checker) {
-      std::printf("  flown min clearance %.3f m vs safe distance %.3f m%s\n", min_clearance_m,
-                  checker->safeDistance(), collided ? " -> COLLIDED" : "");
+      std::printf("  flown min clearance %.3f m (exact) vs safe distance %.3f m, body radius %.3f m%s\n", min_clearance_m,
+                  checker->safeDistance(), body_radius_m, failure != kExitOk ? (" -> " + status).c_str() : "");
     }
     std::cout << "wrote " << wroteLine(out_dir, listed) << "\n";
   }
-  if (!res.ok() || collided) {
+  if (failure != kExitOk) {
     std::cerr << "torrt_fly: flight failed: " << status << ": " << message << "\n";
-    return kExitNoResult;
+    return failure;
   }
   return kExitOk;
 }

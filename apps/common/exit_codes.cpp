@@ -14,17 +14,20 @@ const std::vector<ExitCodeInfo>& exitCodes() {
        false},
       {kExitFile, "file_error", "map, config or trajectory file missing, unreadable, malformed or truncated", false},
       {kExitNoResult, "no_result",
-       "no result: no path within the budget, no feasible trajectory, or the flight failed (diverged, integrator "
-       "failure, or with --map: closer than the safe distance)",
+       "no result: no path within the budget, no feasible trajectory, or the simulation failed (diverged, "
+       "integrator failure)",
        false},
       {kExitMapUnusable, "map_unusable",
        "map unusable: surface density at or below the bound, or a ceiling below the floor", false},
       {kExitOutOfMemory, "out_of_memory", "out of memory (the input needs more memory than the process could get)",
        false},
-      {kExitMarginViolated, "margin_violated", "reserved: a safety margin was violated", true},
-      {kExitCollided, "collided", "reserved: the flight collided with the map", true},
-      {kExitOutsideKnownMap, "outside_known_map", "reserved: the vehicle left the known map", true},
-      {kExitBatteryExhausted, "battery_exhausted", "reserved: the battery ran out", true},
+      {kExitMarginViolated, "margin_violated",
+       "the flown path came closer to the map than the safe distance S (torrt_fly --map)", false},
+      {kExitCollided, "collided", "the flown path came closer to the map than the vehicle's body radius (torrt_fly --map)",
+       false},
+      {kExitOutsideKnownMap, "outside_known_map",
+       "the flight left the scanned map's footprint, where nothing is known (torrt_fly --map)", false},
+      {kExitBatteryExhausted, "battery_exhausted", "the flight needs more energy than --battery-wh (torrt_fly)", false},
       {kExitRetryLimit, "retry_limit", "reserved: the retry limit was reached", true},
   };
   return table;

@@ -258,4 +258,13 @@ Json toJson(const DisturbanceOptions& d) {
       .set("seed", d.seed);
 }
 
+Json toJson(const PowerModel& m) {
+  return Json::object()
+      .set("rotor_radius_m", m.rotor_radius_m)
+      .set("figure_of_merit", m.figure_of_merit)
+      .set("drive_efficiency", m.drive_efficiency)
+      .set("air_density_kgpm3", m.air_density_kgpm3)
+      .set("avionics_W", m.avionics_W);
+}
+
 }  // namespace torrt

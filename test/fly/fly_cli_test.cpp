@@ -224,15 +224,36 @@ TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
   EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
   EXPECT_NE(json.find("\"min_clearance_m\""), std::string::npos);
   EXPECT_NE(json.find("\"safe_distance_m\": 2"), std::string::npos);
-  // The same route 7 m lower flies through the block (airborne: solid below its top): collided, exit 4.
+  // The same route 7 m lower flies through the block (airborne: solid below its top): inside the
+  // body radius, collided, exit 8.
   const double a[3] = {0, 0, 3}, b[3] = {30, 10, 5};
   write(dir + "/low.csv", quinticCsv(8.0, a, b));
   r = fly("--trajectory '" + dir + "/low.csv' --map '" + map + "' --safe-dist 2 --out '" + dir + "/lo' --quiet", dir);
-  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_EQ(r.code, 8) << r.err;
   EXPECT_NE(r.err.find("collided"), std::string::npos) << r.err;
   json = slurp(dir + "/lo/flight.json");
   EXPECT_NE(json.find("\"status\": \"collided\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"collided\": true"), std::string::npos);
+  // 1 m over the ground, far from the block: closer than S = 2 m but clear of the 0.352 m body:
+  // the margin is violated, nothing was hit (exit 7); the clearance is the exact 1 m, not 0.
+  const double ga[3] = {30, 0, 1}, gb[3] = {50, 10, 1};
+  write(dir + "/skim.csv", quinticCsv(8.0, ga, gb));
+  r = fly("--trajectory '" + dir + "/skim.csv' --map '" + map + "' --safe-dist 2 --out '" + dir + "/sk' --quiet", dir);
+  EXPECT_EQ(r.code, 7) << r.err;
+  json = slurp(dir + "/sk/flight.json");
+  EXPECT_NE(json.find("\"status\": \"margin_violated\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"planned_min_clearance_m\": 1,"), std::string::npos) << json;  // exactly 1 m
+  // Beyond the scanned footprint (x > 70 m) nothing is known: outside_known_map, exit 9.
+  const double oa[3] = {60, 0, 10}, ob[3] = {90, 0, 10};
+  write(dir + "/out.csv", quinticCsv(8.0, oa, ob));
+  r = fly("--trajectory '" + dir + "/out.csv' --map '" + map + "' --safe-dist 2 --out '" + dir + "/ou' --quiet", dir);
+  EXPECT_EQ(r.code, 9) << r.err;
+  EXPECT_NE(slurp(dir + "/ou/flight.json").find("\"status\": \"outside_known_map\""), std::string::npos);
+  // A battery too small for the flight: battery_exhausted, exit 10.
+  r = fly("--trajectory '" + traj + "' --map '" + map + "' --safe-dist 2 --battery-wh 0.01 --out '" + dir + "/bat' --quiet", dir);
+  EXPECT_EQ(r.code, 10) << r.err;
+  EXPECT_NE(slurp(dir + "/bat/flight.json").find("\"battery_exhausted\""), std::string::npos);
   // A broken map file is a file error.
   write(dir + "/broken.xyz", "1 2\n");
   r = fly("--trajectory '" + traj + "' --map '" + dir + "/broken.xyz' --out '" + dir + "/br'", dir);
@@ -288,7 +309,8 @@ TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   const std::string json = slurp(dir + "/flight.json");
   EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"samples_outside_cspace\": 0"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"margin_violated\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"samples_outside_map\": 0"), std::string::npos) << json;
 }
 
 TEST(FlyCli, ReadmePlanThenFlyChain) {

@@ -8,6 +8,7 @@
 #include "torrt/map/point_cloud_map.hpp"
 #include "torrt/planner/planner.hpp"
 #include "torrt/planner/target_rrt.hpp"
+#include "torrt/sim/energy.hpp"
 #include "torrt/sim/simulator.hpp"
 #include "torrt/smoothing/smoother.hpp"
 
@@ -44,5 +45,7 @@ Json toJson(const SimOptions& options);
 Json toJson(const QuadrotorParams& params);
 Json toJson(const ControllerOptions& options);
 Json toJson(const DisturbanceOptions& options);
+/// The rotor power model's parameters.
+Json toJson(const PowerModel& model);
 
 }  // namespace torrt
