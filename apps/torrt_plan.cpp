@@ -164,11 +164,13 @@ int run(int argc, char** argv) {
   auto t0 = std::chrono::steady_clock::now();
   MapPtr map;
   std::string format;
+  RawCloud file_info;  // what the map file said about itself: CRS, units, classes
   if (embedded) {
     map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    map = loadMap(args.str("map"), cleaning, &format);
+    map = loadMap(args.str("map"), cleaning, &file_info);
+    format = file_info.format;
   }
   const double load_s = secondsSince(t0);
 
@@ -190,7 +192,9 @@ int run(int argc, char** argv) {
 
   Json plan = Json::object();
   plan.set("torrt_version", "0.1.0");
-  plan.set("map", toJson(*map, kind, format));
+  Json map_json = toJson(*map, kind, format);
+  if (!embedded) map_json.set("file", toJson(file_info));
+  plan.set("map", map_json);
   plan.set("analysis", toJson(an, off));
   OutputSet outputs(out_dir);
   if (!quiet) std::cout << analysisText(an, *map);

@@ -1,5 +1,7 @@
 #include "torrt/io/map_io.hpp"
 
+#include "torrt/io/las.hpp"
+
 #include "map_format.hpp"
 
 #include "torrt/core/text.hpp"
@@ -134,6 +136,36 @@ RawCloud read3dmap(const std::string& path, const std::string& data) {
   return out;
 }
 
+/// A LAS file as a RawCloud in metres: x, y scaled by the horizontal unit (not for geographic
+/// coordinates, which are angles), z by the vertical one.
+RawCloud readLasCloud(const std::string& path) {
+  LasCloud las = readLas(path);
+  RawCloud out;
+  const LasCrs& crs = las.info.crs;
+  out.format = las.info.format;
+  out.crs = crs.epsg > 0 ? "EPSG:" + std::to_string(crs.epsg) : crs.wkt;
+  out.unit_to_m = crs.geographic ? 1.0 : crs.horizontal_unit_to_m;
+  out.vertical_unit_to_m = crs.vertical_unit_to_m;
+  out.units_note = crs.units_note;
+  out.non_finite_dropped = las.non_finite_dropped;
+  std::string kept, dropped;
+  for (int c = 0; c < 256; ++c) {
+    const auto k = las.kept_by_class[static_cast<std::size_t>(c)], d = las.dropped_by_class[static_cast<std::size_t>(c)];
+    if (k) kept += (kept.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(k);
+    if (d) dropped += (dropped.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(d);
+    out.class_dropped += d;
+  }
+  out.classes_note = "kept classes {" + kept + "}, dropped {" + dropped + "} (noise, 7 and 18, is dropped by default)";
+  out.points = std::move(las.points);
+  if (out.unit_to_m != 1.0 || out.vertical_unit_to_m != 1.0)
+    for (Vec3& p : out.points) {
+      p.x() *= out.unit_to_m;
+      p.y() *= out.unit_to_m;
+      p.z() *= out.vertical_unit_to_m;
+    }
+  return out;
+}
+
 }  // namespace
 
 RawCloud readPointCloudFile(const std::string& path) {
@@ -145,12 +177,20 @@ RawCloud readPointCloudFile(const std::string& path) {
   if (ext == ".pcd") return map_format::readPcd(path, readTextFile(path, "map"));
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv") return readXyz(path, readTextFile(path, "map"));
   if (ext == ".3dmap") return read3dmap(path, readTextFile(path, "map"));
-  fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv or .3dmap)");
+  if (ext == ".las") return readLasCloud(path);
+  if (ext == ".laz")
+    fail(path, "LAZ (compressed LAS) is not read: decompress it first, e.g. `laszip -i " + printable(path) +
+                   " -o out.las` or `pdal translate " + printable(path) + " out.las`");
+  fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv, .3dmap or .las)");
 }
 
-MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, std::string* format) {
+MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
   RawCloud raw = readPointCloudFile(path);
-  if (format) *format = raw.format;
+  if (file_info) {
+    *file_info = raw;
+    file_info->points.clear();
+    file_info->points.shrink_to_fit();
+  }
   if (raw.points.empty())
     throw MapError(path + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
   return PointCloudMap::fromPoints(std::move(raw.points), cleaning, path, raw.non_finite_dropped);

@@ -33,6 +33,20 @@ Json toJson(const PointCloudMap& map, MapKind kind, const std::string& format) {
   return j;
 }
 
+Json toJson(const RawCloud& f) {
+  Json j = Json::object();
+  j.set("format", f.format);
+  j.set("crs", f.crs.empty() ? Json() : Json(f.crs));
+  j.set("unit_to_m", f.unit_to_m);
+  j.set("vertical_unit_to_m", f.vertical_unit_to_m);
+  if (!f.units_note.empty()) j.set("units_note", f.units_note);
+  if (!f.classes_note.empty()) {
+    j.set("class_dropped", f.class_dropped);
+    j.set("classes_note", f.classes_note);
+  }
+  return j;
+}
+
 Json toJson(const CleaningOptions& o) {
   return Json::object()
       .set("drop_duplicates", o.drop_duplicates)

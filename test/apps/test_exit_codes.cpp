@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -15,16 +14,29 @@ namespace {
 
 using Row = std::tuple<int, std::string, std::string>;  // code, name, meaning
 
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+bool allDigits(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
+
 /// The rows after the "exit codes:" line of a --help text: "  <code>  <name>  <meaning>".
+/// (Plain parsing, no std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under ASan.)
 std::vector<Row> helpTable(const std::string& help) {
   std::vector<Row> rows;
   const auto at = help.find("\nexit codes:\n");
   if (at == std::string::npos) return rows;
   std::istringstream in(help.substr(at + 13));
-  const std::regex line(R"(^\s+(\d+)\s+(\S+)\s+(.*\S)\s*$)");
-  std::smatch m;
-  for (std::string l; std::getline(in, l) && std::regex_match(l, m, line);)
-    rows.emplace_back(std::stoi(m[1]), m[2], m[3]);
+  for (std::string l; std::getline(in, l);) {
+    if (l.empty() || (l[0] != ' ' && l[0] != '\t')) break;
+    std::istringstream fields(l);
+    std::string code, name, meaning;
+    fields >> code >> name;
+    std::getline(fields, meaning);
+    if (!allDigits(code) || name.empty() || trim(meaning).empty()) break;
+    rows.emplace_back(std::stoi(code), name, trim(meaning));
+  }
   return rows;
 }
 
@@ -34,14 +46,23 @@ std::vector<Row> readmeTable(const std::string& readme) {
   const auto at = readme.find("\n## Exit codes");
   if (at == std::string::npos) return rows;
   std::istringstream in(readme.substr(at + 1));
-  const std::regex line(R"(^\|\s*(\d+)\s*\|\s*`([^`]+)`\s*\|\s*(.*\S)\s*\|\s*$)");
-  std::smatch m;
   bool in_table = false;
   for (std::string l; std::getline(in, l);) {
     if (l.rfind("## ", 0) == 0 && in_table) break;
-    if (std::regex_match(l, m, line)) {
+    // "| 0 | `ok` | success |": cells between the bars.
+    std::vector<std::string> cells;
+    if (!l.empty() && l[0] == '|' && l.back() == '|') {
+      std::size_t from = 1;
+      for (std::size_t bar = l.find('|', from); bar != std::string::npos; bar = l.find('|', from)) {
+        cells.push_back(trim(l.substr(from, bar - from)));
+        from = bar + 1;
+      }
+    }
+    const bool row = cells.size() == 3 && allDigits(cells[0]) && cells[1].size() > 2 && cells[1].front() == '`' &&
+                     cells[1].back() == '`';
+    if (row) {
       in_table = true;
-      rows.emplace_back(std::stoi(m[1]), m[2], m[3]);
+      rows.emplace_back(std::stoi(cells[0]), cells[1].substr(1, cells[1].size() - 2), cells[2]);
     } else if (in_table && l.rfind("|", 0) != 0) {
       break;
     }

@@ -287,12 +287,25 @@ TEST_F(MapIo, PlyElementsBeforeTheVerticesAreSkipped) {
 }
 
 TEST_F(MapIo, LoadMapReportsTheFormat) {
-  std::string format;
-  const MapPtr m = loadMap(writeFile(dir, "fmt.ply", plyBinary(somePoints(), true)), CleaningOptions{}, &format);
-  EXPECT_EQ(format, "ply-binary_big_endian");
+  RawCloud info;
+  const MapPtr m = loadMap(writeFile(dir, "fmt.ply", plyBinary(somePoints(), true)), CleaningOptions{}, &info);
+  EXPECT_EQ(info.format, "ply-binary_big_endian");
+  EXPECT_TRUE(info.points.empty());  // the points went into the map
+  EXPECT_EQ(info.unit_to_m, 1.0);
   EXPECT_EQ(m->size(), somePoints().size());
-  loadMap(writeFile(dir, "fmt.xyz", "1 2 3\n4 5 6\n"), CleaningOptions{}, &format);
-  EXPECT_EQ(format, "xyz");
+  loadMap(writeFile(dir, "fmt.xyz", "1 2 3\n4 5 6\n"), CleaningOptions{}, &info);
+  EXPECT_EQ(info.format, "xyz");
+}
+
+TEST_F(MapIo, LazIsRefusedWithHowToDecompress) {
+  try {
+    readPointCloudFile(writeFile(dir, "scan.laz", "LASF"));
+    FAIL() << "a .laz file was read";
+  } catch (const IoError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("scan.laz"), std::string::npos) << m;
+    EXPECT_NE(m.find("laszip"), std::string::npos) << m;
+  }
 }
 
 TEST(Svg, LogBarChartSpansWholeDecadesAndMarksMissingBars) {

@@ -5,6 +5,7 @@
 // in the key names; map-frame positions are written in file coordinates (local + offset).
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/json.hpp"
+#include "torrt/io/map_io.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 #include "torrt/planner/planner.hpp"
 #include "torrt/planner/target_rrt.hpp"
@@ -24,6 +25,8 @@ Json aabbJson(const Aabb& box, const Vec3& offset);
 /// The map: source, format, kind, point count, offset, bounds (file frame), cleaning counts.
 Json toJson(const PointCloudMap& map, MapKind kind, const std::string& format);
 Json toJson(const CleaningOptions& options);
+/// What a map file said about itself: format, CRS, unit factors (applied on load), classes.
+Json toJson(const RawCloud& file_info);
 Json toJson(const AnalysisOptions& options);
 /// The analysis, heights and the C-space in the file frame (local + offset).
 Json toJson(const MapAnalysis& analysis, const Vec3& offset);
