@@ -137,6 +137,12 @@ TEST(BenchCli, OutOfMemoryHasItsOwnExitCode) {
   // 2e12 backend points need ~48 TB: std::bad_alloc, which torrt_bench reported as an internal
   // error (exit 1) before it shared runMain with the other apps.
   if (!built()) GTEST_SKIP() << kBench << " not built";
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan replaces operator new and aborts on an impossible request instead of throwing
+  // std::bad_alloc: the exit code cannot be observed in the sanitizer build (the plain build
+  // runs this test).
+  GTEST_SKIP() << "AddressSanitizer aborts on allocation failure instead of throwing std::bad_alloc";
+#endif
   const std::string out = torrt::test::tempDir("bench_oom") + "/never";
   const CliRun r = bench("--map '" + smallMap() + "' --compare-backends --backend-points 2000000000000 --quiet --out '" +
                          out + "'");
