@@ -65,7 +65,8 @@ std::vector<FlagSpec> flags() {
       {"velocity-noise", "M/S", "sensor noise std on velocity [m/s] (default 0)"},
       {"attitude-noise", "RAD", "sensor noise std on attitude [rad] (default 0)"},
       {"rate-noise", "RAD/S", "sensor noise std on body rates [rad/s] (default 0)"},
-      {"paper-controller", "", "use eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z))"},
+      {"paper-controller", "", "use eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z), no disturbance observer)"},
+      {"observer-bandwidth", "RAD/S", "disturbance observer (integral action) poles [rad/s] (default 12; 0 = PD law alone)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"quiet", "", "no summary on stdout"},
       {"help", "", "this text"},
@@ -132,6 +133,7 @@ int run(int argc, char** argv) {
   plant.motor_time_constant_s = args.num("motor-time-constant", 0.0);
   ControllerOptions ctl;
   ctl.paper_exact = args.has("paper-controller");
+  ctl.observer_bandwidth_radps = args.num("observer-bandwidth", ctl.observer_bandwidth_radps);
   MapKind kind = MapKind::Airborne;
   asUsage([&] {
     if (args.has("map-kind")) kind = parseMapKind(args.str("map-kind"), "--map-kind");

@@ -142,6 +142,44 @@ void BM_WindGustsArrival(benchmark::State& state) {
 }
 BENCHMARK(BM_WindGustsArrival)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
+/// Tracking in wind on the 5 m/s min-snap lap: args = (wind speed, gust intensity x 10,
+/// controller: 0 default (disturbance observer), 1 PD only, 2 paper). The wind blows from 8
+/// directions (45 deg apart), one gust seed each (seeds 1..8); rms_err_m is the worst RMS over the
+/// 8 flights, mean_rms_err_m their mean, max_err_m the worst peak error.
+void BM_WindTracking(benchmark::State& state) {
+  const PolynomialReference ref = minSnapLap(5.0);
+  const double wind = static_cast<double>(state.range(0));
+  const double gust = static_cast<double>(state.range(1)) / 10.0;
+  ControllerOptions c;
+  if (state.range(2) == 1) c.observer_bandwidth_radps = 0.0;
+  if (state.range(2) == 2) c.paper_exact = true;
+  SimResult worst;
+  double worst_rms = -1.0, sum_rms = 0.0, worst_peak = 0.0;
+  for (auto _ : state) {
+    worst_rms = -1.0, sum_rms = 0.0, worst_peak = 0.0;
+    for (int i = 0; i < 8; ++i) {
+      const double dir = i * kPi / 4.0;
+      SimOptions o;
+      o.log_every_n_ticks = 50;
+      o.disturbances.wind_w_mps = Vec3(wind * std::cos(dir), wind * std::sin(dir), 0.0);
+      o.disturbances.gust_intensity_mps = gust;
+      o.disturbances.seed = static_cast<std::uint64_t>(i + 1);
+      SimResult r = simulateFlight(QuadrotorParams{}, c, ref, o);
+      const double rms = r.ok() ? r.metrics.rms_position_error_m : 1e9;
+      sum_rms += rms;
+      worst_peak = std::max(worst_peak, r.metrics.max_position_error_m);
+      if (rms > worst_rms) worst_rms = rms, worst = std::move(r);
+    }
+  }
+  report(state, worst, 8.0 * (ref.endTime() + 2.0));
+  state.counters["mean_rms_err_m"] = sum_rms / 8.0;
+  state.counters["max_err_m"] = worst_peak;
+  state.SetLabel(state.range(2) == 0 ? "observer" : state.range(2) == 1 ? "pd" : "paper");
+}
+BENCHMARK(BM_WindTracking)
+    ->Args({5, 15, 0})->Args({8, 25, 0})->Args({5, 15, 1})->Args({8, 25, 1})->Args({5, 15, 2})->Args({8, 25, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
 void BM_Derivative(benchmark::State& state) {
   const QuadrotorParams p;
   QuadState x;

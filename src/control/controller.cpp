@@ -29,6 +29,12 @@ void ControllerOptions::validate() const {
   if (!(max_acceleration_mps2 > 0.0) || !std::isfinite(max_acceleration_mps2))
     throw InvalidArgument("ControllerOptions: max_acceleration_mps2 must be positive, got " +
                           std::to_string(max_acceleration_mps2));
+  if (!(observer_bandwidth_radps >= 0.0 && observer_bandwidth_radps <= 200.0))
+    throw InvalidArgument("ControllerOptions: observer_bandwidth_radps must be in [0, 200], got " +
+                          std::to_string(observer_bandwidth_radps));
+  if (!(max_disturbance_mps2 >= 0.0) || !std::isfinite(max_disturbance_mps2))
+    throw InvalidArgument("ControllerOptions: max_disturbance_mps2 must be >= 0 and finite, got " +
+                          std::to_string(max_disturbance_mps2));
 }
 
 Vec4 mixRotorThrusts(const QuadrotorParams& params, const Wrench& wrench, bool* saturated) {
@@ -59,7 +65,7 @@ Controller::Controller(const QuadrotorParams& model, const ControllerOptions& op
   allocation_inverse_ = model_.allocationMatrix().inverse();
 }
 
-ControlOutput Controller::compute(const QuadState& x, const FlatState& ref) const {
+ControlOutput Controller::compute(const QuadState& x, const FlatState& ref, const Vec3& disturbance_w_mps2) const {
   const ControllerGains& k = options_.gains;
   const double g = model_.gravity_mps2;
   const double m = model_.mass_kg;
@@ -71,6 +77,8 @@ ControlOutput Controller::compute(const QuadState& x, const FlatState& ref) cons
   if (!options_.paper_exact) {
     // Drag feed-forward: the model's drag at the vehicle's velocity (still air assumed).
     a += model_.linear_drag_Ns_per_m.cwiseProduct(x.v_w_mps) / m;
+    // Integral action: cancel what the observer says the model misses.
+    a -= disturbance_w_mps2;
   }
   if (a.norm() > options_.max_acceleration_mps2) {
     a *= options_.max_acceleration_mps2 / a.norm();
@@ -132,6 +140,52 @@ ControlOutput Controller::compute(const QuadState& x, const FlatState& ref) cons
   out.saturated = out.saturated || rotor_sat;
   out.wrench_applied = wrenchFromRotorThrusts(model_, out.rotor_thrusts_N);
   return out;
+}
+
+// ---- disturbance observer -------------------------------------------------------------------
+
+DisturbanceObserver::DisturbanceObserver(const QuadrotorParams& model, double bandwidth_radps,
+                                         double max_disturbance_mps2)
+    : model_(model), w_(bandwidth_radps), max_d_(max_disturbance_mps2) {
+  if (!(w_ > 0.0) || !std::isfinite(w_))
+    throw InvalidArgument("DisturbanceObserver: bandwidth_radps must be positive, got " + std::to_string(w_));
+  if (!(max_d_ >= 0.0) || !std::isfinite(max_d_))
+    throw InvalidArgument("DisturbanceObserver: max_disturbance_mps2 must be >= 0, got " + std::to_string(max_d_));
+}
+
+void DisturbanceObserver::update(const QuadState& previous, const Wrench& applied, const QuadState& measured,
+                                 double dt_s) {
+  if (!started_) {
+    v_hat_ = measured.v_w_mps;
+    started_ = true;
+    return;
+  }
+  const double m = model_.mass_kg;
+  const Vec3 z_b = previous.q_wb.normalized() * Vec3::UnitZ();
+  const Vec3 a_model = (applied.thrust_N / m) * z_b - model_.gravity_mps2 * Vec3::UnitZ() -
+                       model_.linear_drag_Ns_per_m.cwiseProduct(previous.v_w_mps) / m;
+  const Vec3 e = measured.v_w_mps - v_hat_;
+  v_hat_ += dt_s * (a_model + d_hat_ + 2.0 * w_ * e);
+  Vec3 d = d_hat_ + dt_s * w_ * w_ * e;
+  limited_ = d.norm() > max_d_;
+  if (limited_) d *= max_d_ / d.norm();
+  d_hat_ = d;
+}
+
+ControlLoop::ControlLoop(const QuadrotorParams& model, const ControllerOptions& options, double dt_s)
+    : controller_(model, options), dt_s_(dt_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw InvalidArgument("ControlLoop: dt_s must be positive, got " + std::to_string(dt_s));
+  if (!options.paper_exact && options.observer_bandwidth_radps > 0.0)
+    observer_.emplace(controller_.model(), options.observer_bandwidth_radps, options.max_disturbance_mps2);
+}
+
+ControlOutput ControlLoop::tick(const QuadState& measured, const FlatState& ref) {
+  if (observer_) observer_->update(previous_.value_or(measured), applied_, measured, dt_s_);
+  const ControlOutput u = controller_.compute(measured, ref, disturbanceEstimate());
+  previous_ = measured;
+  applied_ = u.wrench_applied;
+  return u;
 }
 
 }  // namespace torrt

@@ -255,7 +255,9 @@ Json toJson(const ControllerOptions& ctl) {
       .set("kp_att_per_s2", vecJson(ctl.gains.kp_att_per_s2))
       .set("kv_att_per_s", vecJson(ctl.gains.kv_att_per_s))
       .set("max_tilt_rad", ctl.max_tilt_rad)
-      .set("max_acceleration_mps2", ctl.max_acceleration_mps2);
+      .set("max_acceleration_mps2", ctl.max_acceleration_mps2)
+      .set("observer_bandwidth_radps", ctl.paper_exact ? 0.0 : ctl.observer_bandwidth_radps)
+      .set("max_disturbance_mps2", ctl.max_disturbance_mps2);
 }
 
 Json toJson(const DisturbanceOptions& d) {

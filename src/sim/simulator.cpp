@@ -37,12 +37,12 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
                          const TrajectoryReference& reference, const SimOptions& options) {
   plant.validate();
   options.validate();
-  const Controller controller(mismatchedModel(plant, options.disturbances), controller_options);
   const double t0 = reference.startTime();
   const double t_end = reference.endTime() + options.settle_time_s;
   if (!std::isfinite(t0) || !std::isfinite(t_end) || !(t_end >= t0))
     throw InvalidArgument("simulateFlight: reference time span is not finite");
   const double dt = 1.0 / options.controller_rate_hz;
+  ControlLoop controller(mismatchedModel(plant, options.disturbances), controller_options, dt);
   // Ticks at t0 + k dt; the last one is at (or just past) t_end.
   const long n_ticks = std::max(1L, static_cast<long>(std::ceil((t_end - t0) / dt - 1e-9)));
 
@@ -139,7 +139,7 @@ SimResult simulateFlight(const QuadrotorParams& plant, const ControllerOptions& 
     FlatState desired_local = desired;
     desired_local.p_w_m -= origin;
     const QuadState measured = noisy ? noise.apply(x_local) : x_local;
-    const ControlOutput u = controller.compute(measured, desired_local);
+    const ControlOutput u = controller.tick(measured, desired_local);
     if (u.saturated) ++m.saturated_ticks;
     m.max_thrust_N = std::max(m.max_thrust_N, u.wrench_cmd.thrust_N);
     const Vec4 rotor_actual = motors ? Vec4(y.tail<4>()) : u.rotor_thrusts_N;

@@ -159,6 +159,26 @@ TEST(ControllerOptions, ValidateNamesTheField) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("kp_pos_per_s2"), std::string::npos);
   }
+  ControllerOptions b;
+  b.observer_bandwidth_radps = -1.0;
+  EXPECT_THROW(b.validate(), InvalidArgument);
+  b.observer_bandwidth_radps = 12.0;
+  b.max_disturbance_mps2 = std::nan("");
+  EXPECT_THROW(b.validate(), InvalidArgument);
+}
+
+TEST(Controller, TheDisturbanceEstimateIsSubtractedInEquation8ButNotInPaperMode) {
+  const QuadrotorParams model;
+  QuadState x;
+  FlatState r;
+  r.p_w_m = Vec3(0.5, 0.0, 0.0);
+  const Vec3 d(0.4, -0.2, 0.1);
+  ControllerOptions o;
+  const Controller c(model, o);
+  EXPECT_LT((c.compute(x, r, d).a_cmd_w_mps2 - (c.compute(x, r).a_cmd_w_mps2 - d)).norm(), 1e-12);
+  o.paper_exact = true;
+  const Controller p(model, o);
+  EXPECT_EQ(p.compute(x, r, d).a_cmd_w_mps2, p.compute(x, r).a_cmd_w_mps2);
 }
 
 }  // namespace

@@ -113,8 +113,8 @@ TEST(Simulator, PositionStepSettles) {
 /// same rate and zero-order hold: the reference the CVODE simulation must agree with.
 std::vector<QuadState> rk4ClosedLoop(const QuadrotorParams& plant, const ControllerOptions& copts,
                                      const TrajectoryReference& ref, double rate_hz, double t_end, int substeps) {
-  const Controller ctl(plant, copts);
   const double dt = 1.0 / rate_hz;
+  ControlLoop ctl(plant, copts, dt);
   const double h = dt / substeps;
   const Vec3 origin = ref.evaluate(0.0).p_w_m;
   // Same initial state as the simulator: at the first point, attitude by flatness.
@@ -132,7 +132,7 @@ std::vector<QuadState> rk4ClosedLoop(const QuadrotorParams& plant, const Control
     if (k == n) break;
     FlatState d = ref.evaluate(static_cast<double>(k) * dt);
     d.p_w_m -= origin;
-    const Wrench w = wrenchFromRotorThrusts(plant, ctl.compute(x, d).rotor_thrusts_N);
+    const Wrench w = wrenchFromRotorThrusts(plant, ctl.tick(x, d).rotor_thrusts_N);
     for (int i = 0; i < substeps; ++i) {
       const QuadState::Vector k1 = quadrotorDerivative(plant, y, w);
       const QuadState::Vector k2 = quadrotorDerivative(plant, y + 0.5 * h * k1, w);
@@ -252,6 +252,72 @@ TEST(Simulator, WindAndGustsStillArrive) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(r.metrics.final_position_error_m, 0.5);
   EXPECT_GT(r.metrics.rms_position_error_m, 1e-3);  // the wind did something
+}
+
+/// Mean position error over the last `window_s` of a hover in steady wind.
+Vec3 steadyHoverOffset(const ControllerOptions& c, const Vec3& wind, double mass_ratio = 1.0) {
+  const Vec3 p(3.0, -2.0, 15.0);
+  SimOptions opts;
+  opts.settle_time_s = 0.0;
+  opts.disturbances.wind_w_mps = wind;
+  opts.disturbances.controller_mass_ratio = mass_ratio;
+  const SimResult r = simulateFlight(QuadrotorParams{}, c, hoverAt(p, 12.0), opts);
+  EXPECT_TRUE(r.ok()) << r.message;
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (const auto& s : r.log)
+    if (s.t_s > 9.0) sum += s.state.p_w_m - p, ++n;
+  return sum / std::max(1, n);
+}
+
+TEST(Simulator, TheDisturbanceObserverRemovesTheSteadyWindOffset) {
+  // Steady wind is a constant force the PD law can only balance with an offset (F_drag / K_p);
+  // the observer's integral action takes it out. The PD offset is the check that the wind acts.
+  const Vec3 wind(5.0, -3.0, 0.0);
+  ControllerOptions pd;
+  pd.observer_bandwidth_radps = 0.0;
+  const Vec3 pd_offset = steadyHoverOffset(pd, wind);
+  const Vec3 dob_offset = steadyHoverOffset(ControllerOptions{}, wind);
+  EXPECT_GT(pd_offset.head<2>().norm(), 0.03) << pd_offset.transpose();
+  EXPECT_LT(dob_offset.norm(), 1e-3) << dob_offset.transpose();
+  // The paper's controller has no observer: it keeps the offset.
+  ControllerOptions paper;
+  paper.paper_exact = true;
+  EXPECT_GT(steadyHoverOffset(paper, wind).head<2>().norm(), 0.03);
+}
+
+TEST(Simulator, TheDisturbanceObserverRemovesAMassErrorOffset) {
+  // The controller believes the vehicle 15 % lighter: the PD law sags, the observer does not.
+  ControllerOptions pd;
+  pd.observer_bandwidth_radps = 0.0;
+  EXPECT_LT(steadyHoverOffset(pd, Vec3::Zero(), 0.85).z(), -0.1);
+  EXPECT_LT(std::abs(steadyHoverOffset(ControllerOptions{}, Vec3::Zero(), 0.85).z()), 1e-3);
+}
+
+TEST(DisturbanceObserver, EstimatesAConstantAccelerationAndHoldsItsBound) {
+  // An independent plant in closed form: hovering thrust plus an unexplained 0.8 m/s^2 push in x.
+  const QuadrotorParams model;
+  const double dt = 0.002;
+  Wrench hover;
+  hover.thrust_N = model.mass_kg * model.gravity_mps2;
+  const Vec3 push(0.8, 0.0, 0.0);
+  for (const double bound : {5.0, 0.5}) {
+    DisturbanceObserver obs(model, 12.0, bound);
+    QuadState prev, x;
+    obs.update(prev, hover, x, dt);
+    for (int k = 0; k < 1500; ++k) {  // 3 s
+      prev = x;
+      x.v_w_mps += dt * (push - model.linear_drag_Ns_per_m.cwiseProduct(x.v_w_mps) / model.mass_kg);
+      obs.update(prev, hover, x, dt);
+    }
+    if (bound > 1.0) {
+      EXPECT_LT((obs.estimate() - push).norm(), 2e-3) << obs.estimate().transpose();
+      EXPECT_FALSE(obs.limited());
+    } else {
+      EXPECT_NEAR(obs.estimate().norm(), bound, 1e-12);  // anti-windup: held at the bound
+      EXPECT_TRUE(obs.limited());
+    }
+  }
 }
 
 TEST(Simulator, ModelMismatchAndNoiseStillArrive) {

@@ -12,8 +12,12 @@
 // With `paper_exact = true` exactly these are used (only the saturations remain). The default
 // adds: drag feed-forward in eq. 8, the exact (large-angle) inversion of the thrust vector in place
 // of the small-angle eq. 9, thrust tilt compensation in eq. 10 (F = m |a + g e_z|), and the
-// gyroscopic term omega x I omega in eq. 11. See docs/flight.md.
+// gyroscopic term omega x I omega in eq. 11, and a disturbance observer whose estimate of the
+// unmodelled acceleration (wind drag, mass error) is subtracted in eq. 8: the integral action the
+// PD law lacks. See docs/flight.md.
 #include "torrt/dynamics/quadrotor.hpp"
+
+#include <optional>
 
 namespace torrt {
 
@@ -29,6 +33,13 @@ struct ControllerOptions {
   bool paper_exact = false;           ///< true: eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z))
   double max_tilt_rad = 0.7;          ///< desired roll/pitch are scaled down to this tilt (~40 deg)
   double max_acceleration_mps2 = 15.0;  ///< |a| of eq. 8 is clipped to this
+  /// Disturbance observer (ignored with paper_exact): a second-order velocity observer with both
+  /// poles at -observer_bandwidth_radps estimates the acceleration the model does not explain.
+  /// 0 turns it off (the PD law alone).
+  double observer_bandwidth_radps = 12.0;
+  /// Anti-windup: |estimate| is held at this bound [m/s^2] (a 1 kg vehicle in 15 m/s of wind
+  /// needs ~1.5 m/s^2 with the default drag).
+  double max_disturbance_mps2 = 5.0;
   void validate() const;              ///< throws InvalidArgument naming the bad field
 };
 
@@ -50,8 +61,10 @@ class Controller {
   /// `model` is what the controller believes about the vehicle (it may differ from the plant).
   Controller(const QuadrotorParams& model, const ControllerOptions& options);
 
-  /// One control step: the state the controller sees, the desired state of eq. 5.
-  ControlOutput compute(const QuadState& x, const FlatState& ref) const;
+  /// One control step: the state the controller sees, the desired state of eq. 5, and an estimate
+  /// of the unmodelled acceleration to cancel (world frame; ignored with paper_exact).
+  ControlOutput compute(const QuadState& x, const FlatState& ref,
+                        const Vec3& disturbance_w_mps2 = Vec3::Zero()) const;
 
   const QuadrotorParams& model() const { return model_; }
   const ControllerOptions& options() const { return options_; }
@@ -60,6 +73,48 @@ class Controller {
   QuadrotorParams model_;
   ControllerOptions options_;
   Mat4 allocation_inverse_;
+};
+
+/// Estimates the acceleration the controller's model does not explain (wind drag, a mass or
+/// thrust error) from the measured velocity and the wrench the rotors produced:
+///   v_hat' = a_model + d_hat + 2 w (v - v_hat),   d_hat' = w^2 (v - v_hat),
+/// a_model = F R e_z / m - g e_z - D v / m (still-air drag). Both error poles sit at -w. Because
+/// a_model uses the thrust actually produced (after rotor saturation), a saturated tick does not
+/// wind the estimate up; |d_hat| is also held at max_disturbance_mps2. Euler-discretised at the
+/// controller's period.
+class DisturbanceObserver {
+ public:
+  DisturbanceObserver(const QuadrotorParams& model, double bandwidth_radps, double max_disturbance_mps2);
+  /// Advances over dt_s: `previous` is the state measured at the last tick and `applied` the wrench
+  /// held since then; `measured` is the state now. The first call only initialises.
+  void update(const QuadState& previous, const Wrench& applied, const QuadState& measured, double dt_s);
+  const Vec3& estimate() const { return d_hat_; }
+  bool limited() const { return limited_; }  ///< the bound held the last update
+
+ private:
+  QuadrotorParams model_;
+  double w_, max_d_;
+  bool started_ = false, limited_ = false;
+  Vec3 v_hat_{Vec3::Zero()}, d_hat_{Vec3::Zero()};
+};
+
+/// The controller with its memory: what a flight runs at each tick. Without an observer (paper
+/// mode, or bandwidth 0) it is exactly Controller::compute.
+class ControlLoop {
+ public:
+  ControlLoop(const QuadrotorParams& model, const ControllerOptions& options, double dt_s);
+  /// One tick on the state the sensors report.
+  ControlOutput tick(const QuadState& measured, const FlatState& ref);
+  const Controller& controller() const { return controller_; }
+  /// The current disturbance estimate [m/s^2, world] (zero without an observer).
+  Vec3 disturbanceEstimate() const { return observer_ ? observer_->estimate() : Vec3::Zero(); }
+
+ private:
+  Controller controller_;
+  double dt_s_;
+  std::optional<DisturbanceObserver> observer_;
+  std::optional<QuadState> previous_;
+  Wrench applied_;
 };
 
 }  // namespace torrt
