@@ -62,6 +62,10 @@ std::vector<FlagSpec> flags() {
       {"remove-outliers", "", "statistical outlier removal (opt-in)"},
       {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
       {"keep-duplicates", "", "do not drop exact duplicate points"},
+      {"wind-envelope", "V", "flight check: fly the trajectory in V m/s of wind from several directions and re-plan with a margin where a flight misses S (default 0: off)"},
+      {"gust-intensity", "G", "flight check: gust std per axis [m/s] (default 0.3 x --wind-envelope)"},
+      {"envelope-directions", "N", "flight check: wind directions, 360/N degrees apart (default 8)"},
+      {"envelope-seeds", "N", "flight check: gust seeds per direction (default 1)"},
       {"out", "DIR", "output directory (default torrt_out)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"analyze-only", "", "print the map analysis, write DIR/analysis.json, stop"},
@@ -141,6 +145,21 @@ int run(int argc, char** argv) {
     if (sopt.limits.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
     if (sopt.limits.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
   }
+  FlightCheckOptions fco;
+  {
+    WindEnvelope& e = fco.envelope;
+    e.wind_mps = args.num("wind-envelope", 0.0);
+    e.gust_intensity_mps = args.num("gust-intensity", 0.3 * e.wind_mps);
+    const std::uint64_t dirs = args.u64("envelope-directions", 8), seeds = args.u64("envelope-seeds", 1);
+    if (dirs < 1 || dirs > 360) throw UsageError("--envelope-directions: '" + args.str("envelope-directions") + "' must be in [1, 360]");
+    if (seeds < 1 || seeds > 100) throw UsageError("--envelope-seeds: '" + args.str("envelope-seeds") + "' must be in [1, 100]");
+    e.directions = static_cast<int>(dirs);
+    e.seeds_per_direction = static_cast<int>(seeds);
+    e.seed = aopt.seed;
+    fco.model.sample_rate_hz = sopt.sample_rate_hz;
+    fco.validate();  // InvalidArgument -> exit 2
+  }
+  const bool flight_check = fco.envelope.wind_mps > 0.0 || fco.envelope.gust_intensity_mps > 0.0;
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
   const bool embedded = !args.has("map");
@@ -225,7 +244,7 @@ int run(int argc, char** argv) {
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
-  const PlanResult res = planner.solve(start, goal);
+  PlanResult res = planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
@@ -251,7 +270,7 @@ int run(int argc, char** argv) {
   const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
-  const SmoothingResult sm = smoothPath(res.path, *checker, sopt);
+  SmoothingResult sm = smoothPath(res.path, *checker, sopt);
   if (sm.trajectory.empty()) {
     std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
     return kExitNoResult;
@@ -259,6 +278,15 @@ int run(int argc, char** argv) {
   if (!sm.certified) {
     std::cerr << "torrt_plan: internal error: the smoother returned an uncertified trajectory\n";
     return kExitInternal;
+  }
+  // ---- flight check (--wind-envelope): fly the envelope; re-plan with a margin where a flight misses S
+  std::optional<FlightCheckResult> fc;
+  if (flight_check) {
+    fc = flightCheck(res, sm, checker, *map, ropt, sopt, fco);
+    if (fc->margin_m > 0.0) {
+      res = fc->plan;
+      sm = fc->smoothing;
+    }
   }
   const Path& waypoints = sm.waypoints;
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
@@ -286,6 +314,7 @@ int run(int argc, char** argv) {
   params.set("rrt", toJson(ropt, checker->mapKind()));
   params.set("cleaning", toJson(cleaning));
   params.set("smoothing", toJson(sopt));
+  if (flight_check) params.set("wind_envelope", toJson(fco.envelope));
   params.set("command_line", givenJson(args));
   plan.set("parameters", params);
   plan.set("status", toString(res.status));
@@ -304,6 +333,20 @@ int run(int argc, char** argv) {
   smoothing.set("trajectory_min_clearance_m", traj_truth.clearance_m);
   smoothing.set("trajectory_min_clearance_t_s", traj_truth.t_s);
   plan.set("smoothing", smoothing);
+  // Still air: the flight and energy torrt_fly reports for this trajectory without wind.
+  const FlightEstimate calm = estimateFlight(sm.trajectory, fco.model);
+  plan.set("still_air_flight", Json::object()
+                                   .set("status", toString(calm.flight.status))
+                                   .set("energy", toJson(calm.energy))
+                                   .set("rms_error_m", calm.flight.metrics.rms_position_error_m)
+                                   .set("power_model", toJson(fco.model.power)));
+  if (fc) {
+    Json j = toJson(*fc, off);
+    j.set("note", "flown in simulation with torrt's vehicle and controller model; a real autopilot tracks differently");
+    plan.set("flight_check", j);
+  } else {
+    plan.set("flight_check", Json::object().set("status", "not_flight_checked").set("note", "no --wind-envelope given: the trajectory was not flown before it was written"));
+  }
 
   outputs.add(out::kPathCsv, pathCsv(waypoints, off));
   outputs.add(out::kTrajectoryCsv, trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
@@ -324,6 +367,11 @@ int run(int argc, char** argv) {
   outputs.add(out::kPlanJson, plan.dump());
   outputs.commit();
   if (exported) exported->commit();
+  if (fc && !fc->passed()) {
+    std::cerr << "torrt_plan: flight check " << toString(fc->status) << ": " << fc->message << " (outputs written; see "
+              << out_dir << "/" << out::kPlanJson << " flight_check)\n";
+    return kExitRetryLimit;
+  }
 
   if (!quiet) {
     std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",
@@ -335,6 +383,9 @@ int run(int argc, char** argv) {
                 toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
                 sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
                 sm.smoothing_time_s * 1e3);
+    if (fc) std::printf("flight check: %s\n", fc->message.c_str());
+    std::printf("still air: %.2f Wh over %.1f s (mean %.0f W)\n", calm.energy.energy_Wh, calm.energy.duration_s,
+                calm.energy.mean_power_W);
     std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly}) << "\n";
   }
   return kExitOk;

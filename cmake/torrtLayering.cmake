@@ -7,7 +7,7 @@
 # added after configuring fails the suite too:
 #   cmake -DTORRT_SOURCE_DIR=. -P cmake/torrtLayering.cmake
 cmake_policy(VERSION 3.16)
-set(TORRT_MODULES core trajectory map analysis collision planner smoothing dynamics control sim io geo ompl)
+set(TORRT_MODULES core trajectory map analysis collision planner smoothing dynamics control sim flightcheck io geo ompl)
 set(TORRT_DEPS_core "")
 set(TORRT_DEPS_trajectory core)
 set(TORRT_DEPS_map core)
@@ -18,7 +18,8 @@ set(TORRT_DEPS_smoothing core map collision trajectory)
 set(TORRT_DEPS_dynamics core trajectory)
 set(TORRT_DEPS_control core trajectory dynamics)
 set(TORRT_DEPS_sim core trajectory dynamics control)
-set(TORRT_DEPS_io core map analysis collision planner smoothing trajectory dynamics control sim)
+set(TORRT_DEPS_flightcheck core trajectory map analysis collision planner smoothing dynamics control sim)
+set(TORRT_DEPS_io core map analysis collision planner smoothing trajectory dynamics control sim flightcheck)
 set(TORRT_DEPS_geo core)
 set(TORRT_DEPS_ompl core map collision planner)
 

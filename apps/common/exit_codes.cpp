@@ -28,7 +28,10 @@ const std::vector<ExitCodeInfo>& exitCodes() {
       {kExitOutsideKnownMap, "outside_known_map",
        "the flight left the scanned map's footprint, where nothing is known (torrt_fly --map)", false},
       {kExitBatteryExhausted, "battery_exhausted", "the flight needs more energy than --battery-wh (torrt_fly)", false},
-      {kExitRetryLimit, "retry_limit", "reserved: the retry limit was reached", true},
+      {kExitRetryLimit, "retry_limit",
+       "the flight check reached its limit: a flight in the wind envelope misses S and no larger margin could be "
+       "certified (torrt_plan --wind-envelope; the outputs are written, plan.json flight_check says why)",
+       false},
   };
   return table;
 }

@@ -283,4 +283,52 @@ Json toJson(const PowerModel& m) {
       .set("avionics_W", m.avionics_W);
 }
 
+Json toJson(const EnergyUse& e) {
+  return Json::object()
+      .set("energy_Wh", e.energy_Wh)
+      .set("mean_power_W", e.mean_power_W)
+      .set("peak_power_W", e.peak_power_W)
+      .set("duration_s", e.duration_s);
+}
+
+Json toJson(const WindEnvelope& e) {
+  return Json::object()
+      .set("wind_mps", e.wind_mps)
+      .set("gust_intensity_mps", e.gust_intensity_mps)
+      .set("gust_time_constant_s", e.gust_time_constant_s)
+      .set("directions", e.directions)
+      .set("first_direction_rad", e.first_direction_rad)
+      .set("seeds_per_direction", e.seeds_per_direction)
+      .set("seed", e.seed);
+}
+
+Json toJson(const FlightCheckResult& r, const Vec3& offset) {
+  Json rounds = Json::array();
+  for (const FlightCheckRound& round : r.rounds) {
+    Json flights = Json::array();
+    for (const CheckFlight& f : round.flights)
+      flights.push(Json::object()
+                       .set("wind_mps", vecJson(f.wind_w_mps))
+                       .set("gust_seed", f.seed)
+                       .set("status", toString(f.status))
+                       .set("min_clearance_m", f.min_clearance_m)
+                       .set("min_clearance_t_s", f.min_clearance_t_s)
+                       .set("min_clearance_at_m", vecJson(f.min_clearance_at + offset))
+                       .set("rms_error_m", f.rms_error_m)
+                       .set("max_error_m", f.max_error_m)
+                       .set("samples_outside_map", f.samples_outside_map));
+    rounds.push(Json::object()
+                    .set("margin_m", round.margin_m)
+                    .set("worst_clearance_m", round.worst_clearance_m)
+                    .set("worst_error_m", round.worst_error_m)
+                    .set("flights", flights));
+  }
+  return Json::object()
+      .set("status", toString(r.status))
+      .set("message", r.message)
+      .set("margin_m", r.margin_m)
+      .set("worst_flown_clearance_m", r.worst_clearance_m)
+      .set("rounds", rounds);
+}
+
 }  // namespace torrt

@@ -42,13 +42,38 @@ double bruteMinClearance(const std::vector<Vec3f>& all_points, MapKind kind, con
   }
   if (!path.empty()) samples.push_back(path.back());
   if (samples.empty()) return std::numeric_limits<double>::infinity();
+  // A plain 2-D bucket grid (cells of at least cap_m in x and y): a point more than cap_m from a
+  // sample horizontally is more than cap_m away under either rule, so only the 3 x 3 cells around
+  // the sample's cell are scanned.
+  const double ox = box.min_m.x() - cap_m, oy = box.min_m.y() - cap_m;
+  const double ex = box.max_m.x() - box.min_m.x() + 2 * cap_m, ey = box.max_m.y() - box.min_m.y() + 2 * cap_m;
+  const double cell = std::max({cap_m, ex / 1024.0, ey / 1024.0, 1e-9});
+  const long nx = std::max(1L, static_cast<long>(std::ceil(ex / cell))), ny = std::max(1L, static_cast<long>(std::ceil(ey / cell)));
+  std::vector<std::vector<Vec3f>> grid(static_cast<std::size_t>(nx * ny));
+  const auto cellOf = [&](double x, double y, long* ix, long* iy) {
+    *ix = std::clamp(static_cast<long>(std::floor((x - ox) / cell)), 0L, nx - 1);
+    *iy = std::clamp(static_cast<long>(std::floor((y - oy) / cell)), 0L, ny - 1);
+  };
+  for (const auto& q : points) {
+    long ix, iy;
+    cellOf(q.x(), q.y(), &ix, &iy);
+    grid[static_cast<std::size_t>(iy * nx + ix)].push_back(q);
+  }
+  const auto nearClearance = [&](const Vec3& p) {
+    long ix, iy;
+    cellOf(p.x(), p.y(), &ix, &iy);
+    double best = std::numeric_limits<double>::infinity();
+    for (long y = std::max(0L, iy - 1); y <= std::min(ny - 1, iy + 1); ++y)
+      for (long x = std::max(0L, ix - 1); x <= std::min(nx - 1, ix + 1); ++x)
+        for (const auto& q : grid[static_cast<std::size_t>(y * nx + x)]) best = std::min(best, columnDist2(q, kind, p));
+    return std::sqrt(best);
+  };
   const unsigned nt = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
   std::vector<double> best(nt, std::numeric_limits<double>::infinity());
   std::vector<std::thread> threads;
   for (unsigned t = 0; t < nt; ++t) {
     threads.emplace_back([&, t] {
-      for (std::size_t i = t; i < samples.size(); i += nt)
-        best[t] = std::min(best[t], bruteClearance(points, kind, samples[i]));
+      for (std::size_t i = t; i < samples.size(); i += nt) best[t] = std::min(best[t], nearClearance(samples[i]));
     });
   }
   for (auto& th : threads) th.join();

@@ -13,8 +13,9 @@ namespace torrt::test {
 double bruteClearance(const std::vector<Vec3f>& points, MapKind kind, const Vec3& p);
 
 /// Minimum brute-force clearance along a polyline, sampled every `spacing_m` (and at vertices).
-/// Multi-threaded over samples. Only points that can come within `cap_m` of the polyline's box
-/// are scanned (a plain box filter), so the answer is exact when below cap_m and cap_m otherwise.
+/// Multi-threaded over samples. Only points within `cap_m` horizontally of a sample are scanned
+/// (a plain box filter, then a 2-D bucket grid with cells of at least cap_m), so the answer is
+/// exact when below cap_m and cap_m otherwise.
 double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const Path& path, double spacing_m,
                          double cap_m = 1e9);
 

@@ -5,6 +5,7 @@
 // in the key names; map-frame positions are written in file coordinates (local + offset).
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/json.hpp"
+#include "torrt/flightcheck/flight_check.hpp"
 #include "torrt/io/map_io.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 #include "torrt/planner/planner.hpp"
@@ -50,5 +51,11 @@ Json toJson(const ControllerOptions& options);
 Json toJson(const DisturbanceOptions& options);
 /// The rotor power model's parameters.
 Json toJson(const PowerModel& model);
+/// Energy, mean and peak power, duration.
+Json toJson(const EnergyUse& energy);
+Json toJson(const WindEnvelope& envelope);
+/// The check: status, message, margin, worst clearance, and every round's flights (positions in
+/// file coordinates: local + offset).
+Json toJson(const FlightCheckResult& result, const Vec3& offset);
 
 }  // namespace torrt
