@@ -8,3 +8,7 @@ foreach(src ${TORRT_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE TORRT_DATA_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/../shared/maps")
   torrt_set_warnings(${name})
 endforeach()
+# bench_scale measures PCL's own loader and kd-tree beside torrt_plan (the baseline users write).
+target_include_directories(bench_scale SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_scale PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(bench_scale PRIVATE ${PCL_LIBRARIES})
