@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 
 namespace torrt {
@@ -59,16 +60,45 @@ Vec3 chooseOffset(const std::vector<Vec3>& pts) {
   return off;
 }
 
-struct FloatKeyHash {
-  std::size_t operator()(const Vec3f& p) const {
+/// Drops every exact duplicate (bitwise equal coordinates) but the first, keeping the file order
+/// of the rest; returns how many were dropped. An open-addressing table of indices (4 bytes a slot,
+/// at most half full) instead of a node-based map: one pass, no allocation per point.
+std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
+  const std::size_t n = pts.size();
+  if (n < 2) return 0;
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw MapError("map has " + std::to_string(n) + " points, more than the duplicate filter indexes");
+  std::size_t cap = 1;
+  while (cap < 2 * n) cap <<= 1;
+  const std::size_t mask = cap - 1;
+  std::vector<std::uint32_t> slot(cap, 0);  // 0 = empty, else 1 + index of a kept point
+  const auto bits = [](const Vec3f& p, std::uint32_t b[3]) { std::memcpy(b, p.data(), 3 * sizeof(float)); };
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t b[3];
-    std::memcpy(b, p.data(), sizeof b);
+    bits(pts[i], b);
     std::uint64_t h = b[0] * 0x9E3779B97F4A7C15ULL;
     h ^= b[1] + 0x7F4A7C159E3779B9ULL + (h << 6) + (h >> 2);
     h ^= b[2] + 0x94D049BB133111EBULL + (h << 6) + (h >> 2);
-    return static_cast<std::size_t>(h);
+    h ^= h >> 29;
+    std::size_t k = static_cast<std::size_t>(h) & mask;
+    bool duplicate = false;
+    for (; slot[k] != 0; k = (k + 1) & mask) {
+      std::uint32_t c[3];
+      bits(pts[slot[k] - 1], c);
+      if (c[0] == b[0] && c[1] == b[1] && c[2] == b[2]) {
+        duplicate = true;
+        break;
+      }
+    }
+    if (duplicate) continue;
+    pts[w] = pts[i];  // w <= i: the kept points stay compacted at the front
+    slot[k] = static_cast<std::uint32_t>(++w);
   }
-};
+  const std::size_t dropped = n - w;
+  pts.resize(w);
+  return dropped;
+}
 
 std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) {
   struct Acc { Eigen::Vector3d sum{Eigen::Vector3d::Zero()}; std::size_t n = 0; std::size_t order = 0; };
@@ -140,15 +170,7 @@ MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOp
   std::vector<Vec3>().swap(points_file);
 
   if (options.drop_duplicates) {
-    // Keep the first of each exact duplicate, preserving the file order of the rest.
-    std::unordered_map<Vec3f, char, FloatKeyHash> seen;
-    seen.reserve(pts.size());
-    std::size_t w = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (seen.emplace(pts[i], 0).second) pts[w++] = pts[i];
-    }
-    rep.duplicates_dropped = pts.size() - w;
-    pts.resize(w);
+    rep.duplicates_dropped = dropExactDuplicates(pts);
   }
   if (options.voxel_size_m > 0.0) {
     const std::size_t before = pts.size();
