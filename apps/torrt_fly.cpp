@@ -2,6 +2,7 @@
 // Thin: parse, call the library, write. See docs/flight.md for the model, outputs and exit codes.
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
+#include "common/pages.hpp"
 
 #include "torrt/collision/checker_options.hpp"
 
@@ -318,12 +319,18 @@ int run(int argc, char** argv) {
   OutputSet outputs(out_dir);
   outputs.add(out::kFlightCsv, flightCsv(res));
   const std::vector<std::string> listed = outputNames("torrt_fly");
-  for (auto& [name, content] : flightPlots(res)) {
+  for (auto& [name, content] : flightPlots(res, map.get(), checker ? checker->safeDistance() : 0.0)) {
     if (std::find(listed.begin(), listed.end(), name) == listed.end())
       throw std::logic_error("flightPlots wrote " + name + ", which common/outputs.hpp does not list");
     files.push(name);
     outputs.add(name, std::move(content));
   }
+  std::vector<SceneHtmlStat> page_stats = {{"status", status}};
+  if (checker)
+    page_stats.push_back({"flown min clearance", fixed2(min_clearance_m, " m") + " (S " + fixed2(checker->safeDistance(), " m") +
+                                                     ", body " + fixed2(body_radius_m, " m") + ")"});
+  outputs.add(out::kFlightHtml, flightSceneHtml(res, map.get(), "torrt_fly: " + traj_path, page_stats));
+  files.push(out::kFlightHtml);
   j.set("outputs", files);
   // Wall-clock numbers differ run to run: they live in this object only (last), so everything
   // else is byte-identical for the same inputs and seed.

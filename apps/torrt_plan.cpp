@@ -2,6 +2,7 @@
 // Thin: parse, call the library, write. See README "torrt_plan" for flags, outputs, exit codes.
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
+#include "common/pages.hpp"
 #include "common/report.hpp"
 #include "torrt/analysis/path_clearance.hpp"
 #include "torrt/io/report_json.hpp"
@@ -311,6 +312,8 @@ int run(int argc, char** argv) {
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
   outputs.add(out::kScenePly, scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
+  outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
+                                              wp_truth.clearance_m, traj_truth.clearance_m}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();
@@ -335,7 +338,7 @@ int run(int argc, char** argv) {
                 toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
                 sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
                 sm.smoothing_time_s * 1e3);
-    std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly}) << "\n";
+    std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly, out::kSceneHtml}) << "\n";
   }
   return kExitOk;
 }

@@ -12,10 +12,12 @@ inline constexpr const char* kPathCsv = "path.csv";              ///< certified 
 inline constexpr const char* kTrajectoryCsv = "trajectory.csv";  ///< sampled trajectory, file frame
 inline constexpr const char* kPlanJson = "plan.json";            ///< map, analysis, parameters, result, timing
 inline constexpr const char* kScenePly = "scene.ply";            ///< map grey, RRT path red, waypoints blue, flown green
+inline constexpr const char* kSceneHtml = "scene.html";          ///< the same scene in a self-contained browser page
 inline constexpr const char* kAnalysisJson = "analysis.json";    ///< --analyze-only: the map and its analysis
 // torrt_fly
 inline constexpr const char* kFlightCsv = "flight.csv";
 inline constexpr const char* kFlightJson = "flight.json";
+inline constexpr const char* kFlightHtml = "flight.html";        ///< the flight replayed in a browser page
 inline constexpr const char* kTopViewSvg = "top_view.svg";
 inline constexpr const char* kSideViewSvg = "side_view.svg";
 inline constexpr const char* kTrackingErrorSvg = "tracking_error.svg";

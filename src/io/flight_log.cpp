@@ -1,9 +1,12 @@
 #include "torrt/io/flight_log.hpp"
 
+#include "torrt/core/error.hpp"
 #include "torrt/io/svg.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace torrt {
 
@@ -63,12 +66,88 @@ std::string flightCsv(const SimResult& result) {
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& result) {
-  SvgSeries plan_xy{"planned", {}, {}, "#888888", 1.5, true};
-  SvgSeries fly_xy{"flown", {}, {}, "#d62728", 1.5, false};
-  SvgSeries plan_side{"planned", {}, {}, "#888888", 1.5, true};
-  SvgSeries fly_side{"flown", {}, {}, "#d62728", 1.5, false};
-  SvgSeries err{"|p - p_des|", {}, {}, "#1f77b4", 1.5, false};
+SvgRaster mapHeightRaster(const PointCloudMap& map, int max_cells) {
+  if (max_cells < 1) throw InvalidArgument("mapHeightRaster: max_cells must be >= 1, got " + std::to_string(max_cells));
+  const Aabb& b = map.bounds();
+  const Vec3& off = map.offset();
+  const double ext = std::max({b.size().x(), b.size().y(), 1e-3});
+  SvgRaster r;
+  r.label = "map height [m]";
+  r.cell_x = r.cell_y = ext / max_cells;
+  r.nx = std::clamp(static_cast<int>(std::ceil(b.size().x() / r.cell_x)), 1, max_cells);
+  r.ny = std::clamp(static_cast<int>(std::ceil(b.size().y() / r.cell_y)), 1, max_cells);
+  r.x0 = b.min_m.x() + off.x();
+  r.y0 = b.min_m.y() + off.y();
+  r.values.assign(static_cast<std::size_t>(r.nx) * static_cast<std::size_t>(r.ny), std::numeric_limits<double>::quiet_NaN());
+  for (const Vec3f& p : map.points()) {
+    const int ix = std::clamp(static_cast<int>((p.x() - b.min_m.x()) / r.cell_x), 0, r.nx - 1);
+    const int iy = std::clamp(static_cast<int>((p.y() - b.min_m.y()) / r.cell_y), 0, r.ny - 1);
+    double& v = r.values[static_cast<std::size_t>(iy) * static_cast<std::size_t>(r.nx) + static_cast<std::size_t>(ix)];
+    const double z = static_cast<double>(p.z()) + off.z();
+    if (!(v >= z)) v = z;  // NaN (empty) or lower
+  }
+  return r;
+}
+
+std::vector<double> mapProfile(const PointCloudMap& map, const std::vector<Vec3>& stations_file, double radius_m) {
+  if (!(radius_m > 0.0) || !std::isfinite(radius_m))
+    throw InvalidArgument("mapProfile: radius_m must be positive, got " + std::to_string(radius_m));
+  // Points bucketed on an xy grid of cell radius_m (local frame), sorted by cell.
+  const Aabb& b = map.bounds();
+  const double c = radius_m;
+  const auto n_of = [&](double ext) {
+    return static_cast<std::size_t>(std::min(std::floor(ext / c) + 1.0, 1e6));
+  };
+  std::size_t nx = n_of(b.size().x()), ny = n_of(b.size().y());
+  double cell = c;
+  while (nx * ny > 4'000'000) {  // a coarse grid for a radius far below the map's size
+    cell *= 2.0;
+    nx = static_cast<std::size_t>(std::floor(b.size().x() / cell)) + 1;
+    ny = static_cast<std::size_t>(std::floor(b.size().y() / cell)) + 1;
+  }
+  const auto cellOf = [&](double v, double lo, std::size_t n) {
+    return static_cast<std::size_t>(std::clamp(std::floor((v - lo) / cell), 0.0, static_cast<double>(n - 1)));
+  };
+  const std::vector<Vec3f>& pts = map.points();
+  std::vector<std::size_t> start(nx * ny + 1, 0), order(pts.size());
+  for (const Vec3f& p : pts) ++start[cellOf(p.y(), b.min_m.y(), ny) * nx + cellOf(p.x(), b.min_m.x(), nx) + 1];
+  for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      order[fill[cellOf(pts[i].y(), b.min_m.y(), ny) * nx + cellOf(pts[i].x(), b.min_m.x(), nx)]++] = i;
+  }
+  const double r2 = radius_m * radius_m;
+  std::vector<double> out;
+  out.reserve(stations_file.size());
+  for (const Vec3& s_file : stations_file) {
+    const Vec3 s = map.toLocal(s_file);
+    double best = -std::numeric_limits<double>::infinity();
+    if (s.x() + radius_m >= b.min_m.x() && s.x() - radius_m <= b.max_m.x() && s.y() + radius_m >= b.min_m.y() &&
+        s.y() - radius_m <= b.max_m.y()) {
+      const std::size_t x_lo = cellOf(s.x() - radius_m, b.min_m.x(), nx), x_hi = cellOf(s.x() + radius_m, b.min_m.x(), nx);
+      const std::size_t y_lo = cellOf(s.y() - radius_m, b.min_m.y(), ny), y_hi = cellOf(s.y() + radius_m, b.min_m.y(), ny);
+      for (std::size_t iy = y_lo; iy <= y_hi; ++iy)
+        for (std::size_t ix = x_lo; ix <= x_hi; ++ix)
+          for (std::size_t k = start[iy * nx + ix]; k < start[iy * nx + ix + 1]; ++k) {
+            const Vec3f& p = pts[order[k]];
+            const double dx = p.x() - s.x(), dy = p.y() - s.y();
+            if (dx * dx + dy * dy <= r2) best = std::max(best, static_cast<double>(p.z()));
+          }
+    }
+    out.push_back(std::isfinite(best) ? best + map.offset().z() : std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& result, const PointCloudMap* map,
+                                                             double safe_distance_m) {
+  SvgSeries plan_xy{"planned", {}, {}, "#2b4fc4", 1.5, true, "", 1.0};
+  SvgSeries fly_xy{"flown", {}, {}, "#d62728", 1.5, false, "", 1.0};
+  SvgSeries plan_side{"planned", {}, {}, "#2b4fc4", 1.5, true, "", 1.0};
+  SvgSeries fly_side{"flown", {}, {}, "#d62728", 1.5, false, "", 1.0};
+  SvgSeries err{"|p - p_des|", {}, {}, "#1f77b4", 1.5, false, "", 1.0};
+  std::vector<Vec3> stations;
   double s_plan = 0.0, s_fly = 0.0;
   for (std::size_t i = 0; i < result.log.size(); ++i) {
     const FlightSample& f = result.log[i];
@@ -87,6 +166,7 @@ std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& re
     fly_side.y.push_back(f.state.p_w_m.z());
     err.x.push_back(f.t_s);
     err.y.push_back((f.state.p_w_m - f.desired.p_w_m).norm());
+    stations.push_back(f.desired.p_w_m);
   }
   std::vector<std::pair<std::string, std::string>> out;
   SvgPlotOptions top;
@@ -94,12 +174,55 @@ std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& re
   top.x_label = "x [m]";
   top.y_label = "y [m]";
   top.equal_aspect = true;
+  if (map) top.raster = mapHeightRaster(*map);
   out.emplace_back("top_view.svg", svgLinePlot({plan_xy, fly_xy}, top));
   SvgPlotOptions side;
   side.title = "Side view: planned vs flown";
   side.x_label = "horizontal distance along the track [m]";
   side.y_label = "z [m]";
-  out.emplace_back("side_view.svg", svgLinePlot({plan_side, fly_side}, side));
+  std::vector<SvgSeries> side_series;
+  if (map && safe_distance_m > 0.0 && !stations.empty()) {
+    side.title = "Side view: planned vs flown over the map profile";
+    const std::vector<double> profile = mapProfile(*map, stations, safe_distance_m);
+    const std::vector<double> wide = mapProfile(*map, stations, 3.0 * safe_distance_m);
+    // The ground of the plot: below the lowest profile point and the lowest planned point - S.
+    double base = std::numeric_limits<double>::infinity();
+    for (double z : wide)
+      if (std::isfinite(z)) base = std::min(base, z);
+    for (double z : plan_side.y) base = std::min(base, z - safe_distance_m);
+    for (double z : fly_side.y) base = std::min(base, z);
+    base -= 2.0;
+    // A profile as a filled area down to the base (no point within the radius: the base).
+    const auto area = [&](const std::string& label, const std::vector<double>& z, const char* fill, double opacity) {
+      SvgSeries a{label, {}, {}, fill, 0.0, false, fill, opacity};
+      a.x.push_back(plan_side.x.front());
+      a.y.push_back(base);
+      for (std::size_t i = 0; i < z.size(); ++i) {
+        a.x.push_back(plan_side.x[i]);
+        a.y.push_back(std::isfinite(z[i]) ? z[i] : base);
+      }
+      a.x.push_back(plan_side.x.back());
+      a.y.push_back(base);
+      return a;
+    };
+    const SvgSeries wide_area = area("map: highest point within 3 S", wide, "#cdc3b4", 1.0);
+    const SvgSeries ground = area("map: highest point within S", profile, "#8c7b66", 1.0);
+    SvgSeries band{"planned z +- S", {}, {}, "#2b4fc4", 0.0, false, "#2b4fc4", 0.18};
+    for (std::size_t i = 0; i < plan_side.x.size(); ++i) {
+      band.x.push_back(plan_side.x[i]);
+      band.y.push_back(plan_side.y[i] + safe_distance_m);
+    }
+    for (std::size_t i = plan_side.x.size(); i-- > 0;) {
+      band.x.push_back(plan_side.x[i]);
+      band.y.push_back(plan_side.y[i] - safe_distance_m);
+    }
+    side_series.push_back(wide_area);
+    side_series.push_back(ground);
+    side_series.push_back(band);
+  }
+  side_series.push_back(plan_side);
+  side_series.push_back(fly_side);
+  out.emplace_back("side_view.svg", svgLinePlot(side_series, side));
   SvgPlotOptions e;
   e.title = "Position tracking error";
   e.x_label = "t [s]";

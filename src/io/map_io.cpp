@@ -202,6 +202,11 @@ void putFloat(std::string& out, float f) {
   std::memcpy(b, &f, 4);  // the library targets little-endian hosts (x86_64, aarch64)
   out.append(b, 4);
 }
+void putDouble(std::string& out, double d) {
+  char b[8];
+  std::memcpy(b, &d, 8);
+  out.append(b, 8);
+}
 }  // namespace
 
 std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m) {
@@ -215,22 +220,20 @@ std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& p
     if (!cp.points.empty()) path_pts.emplace_back(cp.points.back(), &cp);
   }
   const Vec3& off = map.offset();
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n";
-  if (!off.isZero()) out += "comment offset_xyz " + formatVec(off) + " (added to the written coordinates)\n";
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n"
+                    "comment x, y, z are double, in the map file's frame: nothing to add\n";
   out += "element vertex " + std::to_string(map.size() + path_pts.size()) +
-         "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+         "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
          "property uchar blue\nend_header\n";
-  out.reserve(out.size() + 15 * (map.size() + path_pts.size()));
-  for (const auto& p : map.points()) {
-    const Vec3 q = p.cast<double>() + off;
-    putFloat(out, float(q.x())); putFloat(out, float(q.y())); putFloat(out, float(q.z()));
-    out.push_back(char(150)); out.push_back(char(150)); out.push_back(char(150));
-  }
-  for (const auto& [p, cp] : path_pts) {
-    const Vec3 q = p + off;
-    putFloat(out, float(q.x())); putFloat(out, float(q.y())); putFloat(out, float(q.z()));
-    out.push_back(static_cast<char>(cp->r)); out.push_back(static_cast<char>(cp->g)); out.push_back(static_cast<char>(cp->b));
-  }
+  out.reserve(out.size() + 27 * (map.size() + path_pts.size()));
+  const auto put = [&out](const Vec3& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    for (int a = 0; a < 3; ++a) putDouble(out, q[a]);
+    out.push_back(static_cast<char>(r));
+    out.push_back(static_cast<char>(g));
+    out.push_back(static_cast<char>(b));
+  };
+  for (const auto& p : map.points()) put(p.cast<double>() + off, 150, 150, 150);
+  for (const auto& [p, cp] : path_pts) put(p + off, cp->r, cp->g, cp->b);
   return out;
 }
 

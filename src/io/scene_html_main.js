@@ -30,7 +30,9 @@ function drawScene(gl, progs, scene, cam, replay) {
   for (const l of scene.lines) drawMesh(gl, lines, l.mesh);
   gl.uniform1f(lines.loc.u_width, 1.5 * dpr);
   for (const z of scene.zones) for (const o of z.outline) drawMesh(gl, lines, o);
-  gl.uniform1f(lines.loc.u_width, 2.0 * dpr);
+  // Flights are drawn wider than the lines and win ties, so a flight over its planned line shows.
+  gl.uniform1f(lines.loc.u_width, 4.0 * dpr);
+  gl.depthFunc(gl.LEQUAL);
   const heads = [], headRgb = [];
   for (const f of scene.flights) {
     const head = flightHead(f, replay.t);
@@ -40,6 +42,7 @@ function drawScene(gl, progs, scene, cam, replay) {
     headRgb.push(255, 255, 255);
   }
 
+  gl.depthFunc(gl.LESS);
   gl.useProgram(pts.program);
   gl.uniform1f(pts.loc.u_round, 1);
   gl.uniform1f(pts.loc.u_fixed, 14 * dpr);
@@ -63,27 +66,37 @@ function drawScene(gl, progs, scene, cam, replay) {
   gl.depthMask(true);
 }
 
+// Membership of a colour ramp on a 32^3 colour cube (8 levels per cell, 10 levels of tolerance).
+function rampCube(ramp) {
+  const samples = [];
+  for (let i = 0; i <= 128; ++i) samples.push(rampColor(ramp, i / 128));
+  const on = new Uint8Array(32768);
+  for (let c = 0; c < 32768; ++c) {
+    const q = [((c >> 10) & 31) * 8 + 4, ((c >> 5) & 31) * 8 + 4, (c & 31) * 8 + 4];
+    on[c] = samples.some((s) => Math.abs(s[0] - q[0]) <= 10 && Math.abs(s[1] - q[1]) <= 10 && Math.abs(s[2] - q[2]) <= 10) ? 1 : 0;
+  }
+  return on;
+}
+
 // Counts the drawn pixels by colour: background, each polyline's colour, the map's height ramp,
-// anything else. Must run right after drawScene (the drawing buffer is not preserved).
+// the flights' value ramp, anything else; and the page's network requests (resource timing:
+// none for a page that loads nothing). Must run right after drawScene (the drawing buffer is
+// not preserved).
 function checkRender(gl, scene) {
   const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight, px = new Uint8Array(4 * w * h);
   gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
-  // Height-ramp membership on a 32^3 colour cube (8 levels per cell).
-  const samples = [];
-  for (let i = 0; i <= 128; ++i) samples.push(rampColor(HEIGHT_RAMP, i / 128));
-  const onRamp = new Uint8Array(32768);
-  for (let c = 0; c < 32768; ++c) {
-    const q = [((c >> 10) & 31) * 8 + 4, ((c >> 5) & 31) * 8 + 4, (c & 31) * 8 + 4];
-    onRamp[c] = samples.some((s) => Math.abs(s[0] - q[0]) <= 10 && Math.abs(s[1] - q[1]) <= 10 && Math.abs(s[2] - q[2]) <= 10) ? 1 : 0;
-  }
+  const onMap = rampCube(HEIGHT_RAMP), onFlight = rampCube(VALUE_RAMP);
   const near = (i, c, tol) => Math.abs(px[i] - c[0]) <= tol && Math.abs(px[i + 1] - c[1]) <= tol && Math.abs(px[i + 2] - c[2]) <= tol;
+  const resources = performance.getEntriesByType('resource').map((e) => e.name);
   const status = { status: 'ok', width: w, height: h, background_pixels: 0, map_pixels: 0,
-    line_pixels: scene.lines.map(() => 0), other_pixels: 0 };
+    line_pixels: scene.lines.map(() => 0), flight_pixels: 0, other_pixels: 0, resources: resources };
   for (let i = 0; i < px.length; i += 4) {
     if (near(i, BACKGROUND, 4)) { status.background_pixels++; continue; }
     const l = scene.lines.findIndex((line) => near(i, line.rgb, 16));
+    const cube = ((px[i] >> 3) << 10) | ((px[i + 1] >> 3) << 5) | (px[i + 2] >> 3);
     if (l >= 0) status.line_pixels[l]++;
-    else if (onRamp[((px[i] >> 3) << 10) | ((px[i + 1] >> 3) << 5) | (px[i + 2] >> 3)]) status.map_pixels++;
+    else if (onMap[cube]) status.map_pixels++;
+    else if (scene.flights.length && onFlight[cube]) status.flight_pixels++;
     else status.other_pixels++;
   }
   return status;

@@ -47,6 +47,31 @@ std::string tickLabel(double v, double step) {
   return buf;
 }
 
+/// The raster ramp: light to dark, green-grey to brown, so that the red, blue and grey lines drawn
+/// over it stay readable.
+constexpr int kRasterLevels = 32;
+std::string rasterColor(int level) {
+  static const double stops[][3] = {{236, 240, 228}, {196, 214, 182}, {160, 182, 150}, {168, 148, 112}, {112, 88, 64}};
+  const double u = static_cast<double>(level) / (kRasterLevels - 1) * 4.0;
+  const int i = std::min(static_cast<int>(u), 3);
+  const double f = u - i;
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(stops[i][0] + (stops[i + 1][0] - stops[i][0]) * f)),
+                static_cast<int>(std::lround(stops[i][1] + (stops[i + 1][1] - stops[i][1]) * f)),
+                static_cast<int>(std::lround(stops[i][2] + (stops[i + 1][2] - stops[i][2]) * f)));
+  return buf;
+}
+
+void validateRaster(const SvgRaster& r) {
+  if (r.nx < 0 || r.ny < 0 || r.values.size() != static_cast<std::size_t>(r.nx) * static_cast<std::size_t>(r.ny))
+    throw InvalidArgument("svgLinePlot: raster has " + std::to_string(r.values.size()) + " values for " +
+                          std::to_string(r.nx) + " x " + std::to_string(r.ny) + " cells");
+  if (!(r.cell_x > 0.0) || !(r.cell_y > 0.0) || !std::isfinite(r.x0) || !std::isfinite(r.y0) ||
+      !std::isfinite(r.cell_x) || !std::isfinite(r.cell_y))
+    throw InvalidArgument("svgLinePlot: raster cells must be positive and finite, got " + num(r.cell_x) + " x " +
+                          num(r.cell_y) + " at " + num(r.x0) + ", " + num(r.y0));
+}
+
 }  // namespace
 
 std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptions& o) {
@@ -63,6 +88,18 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
       y1 = std::max(y1, s.y[i]);
     }
   }
+  double r_lo = std::numeric_limits<double>::infinity(), r_hi = -r_lo;
+  if (o.raster) {
+    const SvgRaster& r = *o.raster;
+    validateRaster(r);
+    for (double v : r.values)
+      if (std::isfinite(v)) r_lo = std::min(r_lo, v), r_hi = std::max(r_hi, v);
+    if (r.nx > 0 && r.ny > 0) {
+      x0 = std::min(x0, r.x0), x1 = std::max(x1, r.x0 + r.nx * r.cell_x);
+      y0 = std::min(y0, r.y0), y1 = std::max(y1, r.y0 + r.ny * r.cell_y);
+    }
+  }
+  const bool color_bar = r_hi >= r_lo;
   if (!(x1 >= x0)) x0 = 0.0, x1 = 1.0;
   if (!(y1 >= y0)) y0 = 0.0, y1 = 1.0;
   if (x1 - x0 < 1e-9) x0 -= 0.5, x1 += 0.5;
@@ -71,7 +108,7 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   const double mx = 0.05 * (x1 - x0), my = 0.05 * (y1 - y0);
   x0 -= mx, x1 += mx, y0 -= my, y1 += my;
 
-  const double left = 70, right = 20, top = 40, bottom = 55;
+  const double left = 70, right = color_bar ? 100 : 20, top = 40, bottom = 55;
   const double pw = o.width_px - left - right, ph = o.height_px - top - bottom;
   double sx = pw / (x1 - x0), sy = ph / (y1 - y0);
   if (o.equal_aspect) {
@@ -93,6 +130,56 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   out += "<text x=\"" + num(o.width_px / 2.0) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" +
          escape(o.title) + "</text>\n";
+  // The raster, under the grid: one rectangle per run of equal levels in a row.
+  if (color_bar) {
+    const SvgRaster& r = *o.raster;
+    const double span = std::max(r_hi - r_lo, 1e-12);
+    const auto level = [&](double v) {
+      return std::clamp(static_cast<int>(std::floor((v - r_lo) / span * kRasterLevels)), 0, kRasterLevels - 1);
+    };
+    out += "<g shape-rendering=\"crispEdges\">\n";
+    for (int iy = 0; iy < r.ny; ++iy)
+      for (int ix = 0; ix < r.nx;) {
+        const double v = r.values[static_cast<std::size_t>(iy) * r.nx + ix];
+        if (!std::isfinite(v)) {
+          ++ix;
+          continue;
+        }
+        const int lv = level(v);
+        int end = ix + 1;
+        while (end < r.nx) {
+          const double w = r.values[static_cast<std::size_t>(iy) * r.nx + end];
+          if (!std::isfinite(w) || level(w) != lv) break;
+          ++end;
+        }
+        const double xa = X(r.x0 + ix * r.cell_x), xb = X(r.x0 + end * r.cell_x);
+        const double ya = Y(r.y0 + (iy + 1) * r.cell_y), yb = Y(r.y0 + iy * r.cell_y);
+        out += "<rect x=\"" + num(xa) + "\" y=\"" + num(ya) + "\" width=\"" + num(xb - xa) + "\" height=\"" +
+               num(yb - ya) + "\" fill=\"" + rasterColor(lv) + "\"/>\n";
+        ix = end;
+      }
+    out += "</g>\n";
+    // Colour bar: the levels bottom (low) to top (high), with ticks in the raster's unit.
+    const double bx = left + pw + 14, bw = 14, bh = ph;
+    out += "<g shape-rendering=\"crispEdges\">\n";
+    for (int lv = 0; lv < kRasterLevels; ++lv) {
+      const double ya = top + bh * (1.0 - (lv + 1.0) / kRasterLevels), yb = top + bh * (1.0 - lv / double(kRasterLevels));
+      out += "<rect x=\"" + num(bx) + "\" y=\"" + num(ya) + "\" width=\"" + num(bw) + "\" height=\"" +
+             num(yb - ya) + "\" fill=\"" + rasterColor(lv) + "\"/>\n";
+    }
+    out += "</g>\n<rect x=\"" + num(bx) + "\" y=\"" + num(top) + "\" width=\"" + num(bw) + "\" height=\"" + num(bh) +
+           "\" fill=\"none\" stroke=\"black\"/>\n";
+    const double ts = niceStep(span, 5);
+    for (double v = std::ceil(r_lo / ts) * ts; v <= r_hi + 1e-9 * ts; v += ts) {
+      const double y = top + bh * (1.0 - (v - r_lo) / span);
+      out += "<line x1=\"" + num(bx + bw) + "\" y1=\"" + num(y) + "\" x2=\"" + num(bx + bw + 4) + "\" y2=\"" + num(y) +
+             "\" stroke=\"black\"/>\n<text x=\"" + num(bx + bw + 6) + "\" y=\"" + num(y + 4) + "\">" + tickLabel(v, ts) +
+             "</text>\n";
+    }
+    const double lx = bx + bw + 44, ly = top + bh / 2;
+    out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" text-anchor=\"middle\" transform=\"rotate(-90 " + num(lx) +
+           " " + num(ly) + ")\">" + escape(r.label) + "</text>\n";
+  }
   // Grid and ticks.
   const double xs = niceStep(x1 - x0, 8), ys = niceStep(y1 - y0, 6);
   out += "<g stroke=\"#dddddd\" stroke-width=\"1\">\n";
@@ -118,6 +205,21 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   out += "<clipPath id=\"plot\"><rect x=\"" + num(left) + "\" y=\"" + num(top) + "\" width=\"" + num(pw) +
          "\" height=\"" + num(ph) + "\"/></clipPath>\n<g clip-path=\"url(#plot)\">\n";
   for (const auto& s : series) {
+    if (s.fill.empty()) continue;
+    std::string pts;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      if (!pts.empty()) pts += ' ';
+      pts += num(X(s.x[i])) + "," + num(Y(s.y[i]));
+    }
+    if (pts.empty()) continue;
+    out += "<polygon fill=\"" + escape(s.fill) + "\" fill-opacity=\"" + num(s.fill_opacity) + "\"" +
+           (s.width_px > 0.0 ? " stroke=\"" + escape(s.color) + "\" stroke-width=\"" + num(s.width_px) + "\""
+                             : std::string(" stroke=\"none\"")) +
+           " points=\"" + pts + "\"/>\n";
+  }
+  for (const auto& s : series) {
+    if (!s.fill.empty()) continue;
     std::string pts;
     bool have_last = false;
     double last_x = 0.0, last_y = 0.0;
@@ -145,14 +247,30 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
     flush();
   }
   out += "</g>\n";
-  // Legend.
+  // Legend, on a white box so it reads over a raster.
   double ly = top + 14;
+  int entries = 0;
+  std::size_t longest = 0;
+  for (const auto& s : series)
+    if (!s.label.empty()) ++entries, longest = std::max(longest, s.label.size());
+  // About 7 px per character at font-size 12; the box grows to the left for long labels.
+  const double legend_x = left + pw - 150 - std::max(0.0, 7.0 * static_cast<double>(longest) - 110.0);
+  if (entries > 0)
+    out += "<rect x=\"" + num(legend_x - 6) + "\" y=\"" + num(top + 2) + "\" width=\"" + num(left + pw - 2 - (legend_x - 6)) +
+           "\" height=\"" + num(16.0 * entries + 4) + "\" fill=\"white\" fill-opacity=\"0.85\"/>\n";
   for (const auto& s : series) {
     if (s.label.empty()) continue;
-    out += "<line x1=\"" + num(left + pw - 150) + "\" y1=\"" + num(ly - 4) + "\" x2=\"" + num(left + pw - 120) +
+    if (!s.fill.empty()) {
+      out += "<rect x=\"" + num(legend_x) + "\" y=\"" + num(ly - 9) + "\" width=\"30\" height=\"10\" fill=\"" +
+             escape(s.fill) + "\" fill-opacity=\"" + num(s.fill_opacity) + "\"/>\n";
+      out += "<text x=\"" + num(legend_x + 36) + "\" y=\"" + num(ly) + "\">" + escape(s.label) + "</text>\n";
+      ly += 16;
+      continue;
+    }
+    out += "<line x1=\"" + num(legend_x) + "\" y1=\"" + num(ly - 4) + "\" x2=\"" + num(legend_x + 30) +
            "\" y2=\"" + num(ly - 4) + "\" stroke=\"" + escape(s.color) + "\" stroke-width=\"2\"" +
            (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
-    out += "<text x=\"" + num(left + pw - 114) + "\" y=\"" + num(ly) + "\">" + escape(s.label) + "</text>\n";
+    out += "<text x=\"" + num(legend_x + 36) + "\" y=\"" + num(ly) + "\">" + escape(s.label) + "</text>\n";
     ly += 16;
   }
   out += "</svg>\n";

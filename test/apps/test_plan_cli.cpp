@@ -47,6 +47,10 @@ TEST(PlanCli, PresetWritesAllOutputs) {
                           "\"min_clearance_m\"", "\"collision_queries\"", "\"tree_size\"", "\"density_class\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   EXPECT_EQ(slurp(dir + "/scene.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  const std::string page = slurp(dir + "/scene.html");
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  for (const char* key : {"\"total\": 352663", "\"RRT path length\"", "\"safe distance S\"", "\"name\": \"trajectory\""})
+    EXPECT_NE(page.find(key), std::string::npos) << key;
   EXPECT_EQ(slurp(dir + "/trajectory.csv").rfind("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps\n", 0), 0u);
   EXPECT_NE(json.find("\"smoothing_status\": \"ok\""), std::string::npos);
   EXPECT_NE(r.out.find("solved"), std::string::npos);
@@ -59,6 +63,7 @@ TEST(PlanCli, SameSeedSameBytes) {
   ASSERT_EQ(plan("--preset 2 --seed 9 --quiet --out '" + a + "'").code, 0);
   EXPECT_EQ(slurp(a + "/path.csv"), slurp(b + "/path.csv"));
   EXPECT_EQ(slurp(a + "/scene.ply"), slurp(b + "/scene.ply"));
+  EXPECT_EQ(slurp(a + "/scene.html"), slurp(b + "/scene.html"));
   EXPECT_EQ(slurp(a + "/trajectory.csv"), slurp(b + "/trajectory.csv"));
   EXPECT_EQ(withoutTiming(slurp(a + "/plan.json")), withoutTiming(slurp(b + "/plan.json")));
   EXPECT_NE(slurp(a + "/plan.json").find("\"timing\""), std::string::npos);

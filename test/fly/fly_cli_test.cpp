@@ -144,8 +144,10 @@ TEST(FlyCli, FliesAndWritesEveryOutput) {
   // A torrt_plan-style directory as input: outputs go beside trajectory.csv by default.
   const RunResult r = fly("--trajectory '" + dir + "' --quiet", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg"})
+  for (const char* f : {"flight.csv", "flight.json", "flight.html", "top_view.svg", "side_view.svg", "tracking_error.svg"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  // Without --map the page says how to get the map into it.
+  EXPECT_NE(slurp(dir + "/flight.html").find("run torrt_fly with --map to draw it"), std::string::npos);
   const std::string csv = slurp(dir + "/flight.csv");
   EXPECT_EQ(csv.rfind("t_s,x_m,y_m,z_m,xd_m,yd_m,zd_m,", 0), 0u);
   EXPECT_NE(csv.find("F_N,Mx_Nm,My_Nm,Mz_Nm,f0_N"), std::string::npos);
@@ -166,8 +168,9 @@ TEST(FlyCli, SameSeedGivesByteIdenticalOutputs) {
                            "--position-noise 0.01 --seed 9 --quiet";
   ASSERT_EQ(fly(args, dir).code, 0);
   const std::string csv1 = slurp(dir + "/out/flight.csv"), json1 = slurp(dir + "/out/flight.json");
-  const std::string svg1 = slurp(dir + "/out/top_view.svg");
+  const std::string svg1 = slurp(dir + "/out/top_view.svg"), html1 = slurp(dir + "/out/flight.html");
   ASSERT_EQ(fly(args, dir).code, 0);
+  EXPECT_EQ(html1, slurp(dir + "/out/flight.html"));
   EXPECT_EQ(csv1, slurp(dir + "/out/flight.csv"));
   EXPECT_EQ(withoutTiming(json1), withoutTiming(slurp(dir + "/out/flight.json")));
   EXPECT_EQ(svg1, slurp(dir + "/out/top_view.svg"));
@@ -328,6 +331,12 @@ TEST(FlyCli, ReadmePlanThenFlyChain) {
   const std::string json = slurp(dir + "/run/flight.json");
   EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
+  // With --map the plots and the page show the map.
+  EXPECT_NE(slurp(dir + "/run/top_view.svg").find("map height [m]"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/run/side_view.svg").find("highest point within S"), std::string::npos);
+  const std::string page = slurp(dir + "/run/flight.html");
+  EXPECT_NE(page.find("\"total\": 352663"), std::string::npos) << "flight.html without the campus map";
+  EXPECT_NE(page.find("\"flown min clearance\""), std::string::npos);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "torrt/io/map_io.hpp"
 #include "torrt/io/svg.hpp"
 #include "torrt/io/files.hpp"
+#include "torrt/map/point_cloud_map.hpp"
 
 #include <gtest/gtest.h>
 
@@ -181,8 +182,8 @@ TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
   // Coordinates PCL would silently read as 0: rejected, not misread.
   expectIoError(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                         "POINTS 1\nDATA ascii\n1 2 3\n"), "only float32 x, y, z");
-  expectIoError(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
-                                        "property double z\nend_header\n1 2 3\n"), "only float x, y, z");
+  expectIoError(writeFile(dir, "i.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty int y\n"
+                                        "property int z\nend_header\n1 2 3\n"), "only float or double x, y, z");
 }
 
 TEST_F(MapIo, ExtremeCoordinatesAreAMapError) {
@@ -320,4 +321,61 @@ TEST(Svg, LogBarChartSpansWholeDecadesAndMarksMissingBars) {
   EXPECT_NE(svg.find(">250<"), std::string::npos);
   EXPECT_NE(svg.find(">no solution<"), std::string::npos);
   EXPECT_NE(svg.find("t &lt;1&gt;"), std::string::npos);  // text is escaped
+}
+
+TEST_F(MapIo, PlyDoubleCoordinatesKeepTheirPrecision) {
+  // UTM-sized values that float would round to 0.5 m.
+  const double x = 630251.123456789, y = 4834502.987654321, z = -12.0000001;
+  const RawCloud a = readPointCloudFile(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                                               "property double x\nproperty float y\nproperty double z\n"
+                                                               "end_header\n630251.123456789 4834502.987654321 -12.0000001\n"));
+  ASSERT_EQ(a.points.size(), 1u);
+  EXPECT_EQ(a.points[0].x(), x);
+  EXPECT_EQ(a.points[0].y(), static_cast<double>(static_cast<float>(y)));  // declared float: read as float
+  EXPECT_EQ(a.points[0].z(), z);
+  for (const bool big : {false, true}) {
+    std::string h = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement vertex 1\nproperty uchar c\nproperty double x\nproperty double y\nproperty double z\n"
+                    "end_header\n";
+    h.push_back(9);
+    for (const double v : {x, y, z}) {
+      char b[8];
+      std::memcpy(b, &v, 8);
+      if (big) std::reverse(b, b + 8);
+      h.append(b, 8);
+    }
+    const RawCloud c = readPointCloudFile(writeFile(dir, big ? "be.ply" : "le.ply", h));
+    ASSERT_EQ(c.points.size(), 1u);
+    EXPECT_EQ(c.points[0], Vec3(x, y, z)) << (big ? "big" : "little") << " endian";
+  }
+}
+
+TEST_F(MapIo, ScenePlyRoundTripsInTheFileFrame) {
+  // A map in absolute UTM-like coordinates: the map shifts it to a local frame internally.
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 50; ++i)
+    pts.emplace_back(630250.0 + 0.37 * i + 0.001 * (i % 7), 4834500.0 + 0.53 * i, 76.25 + 0.01 * i);
+  const MapPtr map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "utm");
+  ASSERT_FALSE(map->offset().isZero());
+  const Path path = {map->toLocal(Vec3(630251.0, 4834501.0, 90.0)), map->toLocal(Vec3(630255.0, 4834509.0, 95.0))};
+  const std::string ply = scenePly(*map, {ColoredPath{path, 255, 60, 60}}, 1.0);
+  // The header states the frame and nothing is to be added.
+  EXPECT_NE(ply.find("comment x, y, z are double, in the map file's frame"), std::string::npos);
+  EXPECT_EQ(ply.find("offset_xyz"), std::string::npos);
+  const RawCloud back = readPointCloudFile(writeFile(dir, "scene.ply", ply));
+  ASSERT_GE(back.points.size(), map->size() + 2);
+  // Map points come back where the map has them in the file frame (float local + offset, exactly).
+  double worst = 0.0;
+  for (std::size_t i = 0; i < map->size(); ++i)
+    worst = std::max(worst, (back.points[i] - map->toFile(map->points()[i].cast<double>())).cwiseAbs().maxCoeff());
+  EXPECT_EQ(worst, 0.0);
+  // ... and within a millimetre of the input (float local coordinates near a round offset).
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    bool found = false;
+    for (std::size_t k = 0; k < map->size() && !found; ++k) found = (back.points[k] - pts[i]).norm() < 1e-3;
+    EXPECT_TRUE(found) << "input point " << i << " not within 1 mm in scene.ply";
+  }
+  // The path's ends, in the file frame.
+  EXPECT_LT((back.points[map->size()] - Vec3(630251.0, 4834501.0, 90.0)).norm(), 1e-9);
+  EXPECT_LT((back.points.back() - Vec3(630255.0, 4834509.0, 95.0)).norm(), 1e-9);
 }

@@ -117,7 +117,7 @@ TEST(TrajectoryReader, ReadsWhatTheSmootherWritesAndMatchesTheTrajectory) {
 }
 
 TEST(Svg, DeterministicAndRejectsMismatchedSeries) {
-  SvgSeries s{"a", {0, 1, 2}, {0, 1, 4}, "#ff0000", 1.5, false};
+  SvgSeries s{"a", {0, 1, 2}, {0, 1, 4}, "#ff0000", 1.5, false, "", 1.0};
   SvgPlotOptions o;
   o.title = "t <&>";
   const std::string a = svgLinePlot({s}, o), b = svgLinePlot({s}, o);

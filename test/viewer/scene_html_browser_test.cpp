@@ -1,6 +1,8 @@
 // scene.html in a real browser: headless Chromium (software WebGL) opens the page from disk, the
 // page draws, reads its own pixels back and reports what it saw in #render-status, which the
-// test reads from --dump-dom. A screenshot lands in <build>/test/viewer/ for a person to look at.
+// test reads from --dump-dom. Chromium's network log shows every request the page made (there
+// must be none). A screenshot lands in <build>/test/viewer/ for a person to look at. The pages
+// torrt_plan and torrt_fly write for the README's first command are rendered the same way.
 #include "torrt/io/scene_html.hpp"
 
 #include "support/data.hpp"
@@ -9,10 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 
 namespace torrt {
@@ -41,27 +45,51 @@ std::string writePage(const SceneHtml& scene, const std::string& name) {
   return path;
 }
 
-/// Headless Chromium with software WebGL (SwiftShader), offline and with a fresh profile.
-std::string chromium(const std::string& mode_flags, const std::string& page) {
+/// Headless Chromium with software WebGL (SwiftShader), with a fresh profile; with net_log, its
+/// network log goes to that file.
+std::string chromium(const std::string& mode_flags, const std::string& page, const std::string& net_log = "") {
   const std::string profile = test::tempDir("chromium_profile");
   return std::string("timeout 180 ") + kChromium +
          " --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader"
          " --disable-quic --no-first-run --disable-background-networking --disable-component-update"
          " --disable-sync --user-data-dir='" + profile + "' --window-size=1000,700"
-         " --virtual-time-budget=10000 " + mode_flags + " 'file://" + page + "'";
+         " --virtual-time-budget=10000 " + (net_log.empty() ? "" : "--log-net-log='" + net_log + "' ") + mode_flags +
+         " 'file://" + page + "'";
+}
+
+/// The URLs of the network requests a file:// page made, from Chromium's network log (one event
+/// a line; the page's requests carry its file:// isolation key, the browser's own do not).
+std::vector<std::string> pageRequests(const std::string& net_log) {
+  std::vector<std::string> urls;
+  std::istringstream in(test::slurp(net_log));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("\"network_isolation_key\":\"file://") == std::string::npos) continue;
+    const std::string key = "\"url\":\"";
+    const auto b = line.find(key);
+    if (b == std::string::npos) continue;
+    const auto e = line.find('"', b + key.size());
+    urls.push_back(line.substr(b + key.size(), e - b - key.size()));
+  }
+  return urls;
 }
 
 struct RenderStatus {
-  std::string status, errors, raw, dom;
-  long map_pixels = -1, other_pixels = -1;
+  std::string status, errors, raw, dom, resources;
+  long map_pixels = -1, flight_pixels = -1, other_pixels = -1;
   std::vector<long> line_pixels;
+  std::vector<std::string> requests;  ///< from the network log
+  bool net_log_written = false;
 };
 
 RenderStatus renderPage(const std::string& page) {
-  const test::CommandResult r = test::runCommand(chromium("--dump-dom", page));
+  const std::string net_log = test::tempDir("chromium_net") + "/net.json";
+  const test::CommandResult r = test::runCommand(chromium("--dump-dom", page, net_log));
   EXPECT_EQ(r.code, 0) << r.err;
   RenderStatus s;
   s.dom = r.out;
+  s.net_log_written = test::slurp(net_log).find("\"events\"") != std::string::npos;
+  s.requests = pageRequests(net_log);
   std::smatch m;
   if (!std::regex_search(r.out, m, std::regex("<pre id=\"render-status\">([^<]*)</pre>"))) {
     ADD_FAILURE() << "no #render-status in the dumped DOM; stderr:\n" << r.err;
@@ -75,8 +103,11 @@ RenderStatus renderPage(const std::string& page) {
   };
   s.status = field("\"status\":\"([^\"]*)\"");
   s.errors = field("\"errors\":\\[(.*)\\]");
+  s.resources = field("\"resources\":\\[([^\\]]*)\\]");
   const std::string map = field("\"map_pixels\":([0-9]+)"), other = field("\"other_pixels\":([0-9]+)");
+  const std::string flight = field("\"flight_pixels\":([0-9]+)");
   if (!map.empty()) s.map_pixels = std::stol(map);
+  if (!flight.empty()) s.flight_pixels = std::stol(flight);
   if (!other.empty()) s.other_pixels = std::stol(other);
   const std::string lines = field("\"line_pixels\":\\[([0-9,]*)\\]");
   std::smatch n;
@@ -91,13 +122,16 @@ TEST(SceneHtmlPage, ReferencesNoUrl) {
     EXPECT_EQ(html.find(bad), std::string::npos) << "the page references '" << bad << "'";
 }
 
-/// The page drew without script errors, with at least min_map map pixels and min_line pixels of
-/// its one polyline.
-void expectDrawn(const RenderStatus& s, long min_map, long min_line) {
+/// The page drew without script errors and loaded nothing, with at least min_map map pixels and
+/// min_line pixels of its first polyline (of `lines`).
+void expectDrawn(const RenderStatus& s, long min_map, long min_line, std::size_t lines = 1) {
   EXPECT_EQ(s.status, "ok") << s.raw;
   EXPECT_EQ(s.errors, "") << s.raw;
+  EXPECT_EQ(s.resources, "") << "the page loaded resources: " << s.raw;
+  EXPECT_TRUE(s.net_log_written) << "Chromium wrote no network log";
+  for (const std::string& u : s.requests) ADD_FAILURE() << "the page requested " << u;
   EXPECT_GE(s.map_pixels, min_map) << s.raw;
-  ASSERT_EQ(s.line_pixels.size(), 1u) << s.raw;
+  ASSERT_EQ(s.line_pixels.size(), lines) << s.raw;
   EXPECT_GE(s.line_pixels[0], min_line) << s.raw;
 }
 
@@ -124,7 +158,8 @@ TEST(SceneHtmlBrowser, DrawsZonesAndFlightsWithoutScriptErrors) {
   const std::string page = writePage(scene, "full_scene");
   const RenderStatus s = renderPage(page);
   expectDrawn(s, 20'000, 500);  // the zone's translucent walls tint part of the map
-  EXPECT_GT(s.other_pixels, 1'000) << "the flight and the zone should add pixels of their own colours: " << s.raw;
+  EXPECT_GT(s.flight_pixels, 500) << "the flight should be drawn in its value colours: " << s.raw;
+  EXPECT_GT(s.other_pixels, 500) << "the zone should add pixels of its own colour: " << s.raw;
   // Names reach the DOM as text, not markup.
   EXPECT_NE(s.dom.find("<title>full &lt;scene&gt; &amp; \"title\"</title>"), std::string::npos);
   EXPECT_NE(s.dom.find("&lt;b&gt;red&lt;/b&gt; &amp; path"), std::string::npos);
@@ -137,6 +172,46 @@ TEST(SceneHtmlBrowser, DrawsZonesAndFlightsWithoutScriptErrors) {
   const std::string bytes = test::slurp(png);
   ASSERT_GT(bytes.size(), 8u) << "no screenshot at " << png;
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+TEST(SceneHtmlBrowser, NetworkLogCatchesAPageThatLoadsSomething) {
+  TORRT_REQUIRE_CHROMIUM();
+  // The control for the "loaded nothing" checks: a page that does load something is caught.
+  const std::string page = outputDir() + "/fetches.html";
+  std::ofstream(page, std::ios::binary) << "<!DOCTYPE html><html><body><img src=\"http://example.invalid/x.png\">"
+                                           "</body></html>\n";
+  const std::string net_log = test::tempDir("chromium_net") + "/net.json";
+  const test::CommandResult r = test::runCommand(chromium("--dump-dom", page, net_log));
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> urls = pageRequests(net_log);
+  EXPECT_NE(std::find(urls.begin(), urls.end(), "http://example.invalid/x.png"), urls.end())
+      << "the network log does not show the page's request";
+}
+
+/// The README's first command (scripts/setup.sh): plan case 1 on the embedded campus, export
+/// the map, fly with it; then scene.html and flight.html open offline and show the scene.
+TEST(SceneHtmlBrowser, PlanAndFlyPagesShowTheScene) {
+  TORRT_REQUIRE_CHROMIUM();
+  const std::string dir = test::tempDir("viewer_apps") + "/run";
+  const std::string bin = std::string(TORRT_BINARY_DIR) + "/apps/";
+  const test::CommandResult plan =
+      test::runCommand("'" + bin + "torrt_plan' --preset 1 --quiet --out '" + dir + "' --export-map '" + dir + "/campus.ply'");
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  const test::CommandResult fly =
+      test::runCommand("'" + bin + "torrt_fly' --trajectory '" + dir + "' --map '" + dir + "/campus.ply' --quiet");
+  ASSERT_EQ(fly.code, 0) << fly.err;
+
+  const RenderStatus scene = renderPage(dir + "/scene.html");
+  // Three lines: RRT path (red), waypoints (blue), trajectory (green).
+  expectDrawn(scene, 50'000, 300, 3);  // the campus covers about a sixth of the view
+  EXPECT_GT(scene.line_pixels[2], 300) << scene.raw;
+  EXPECT_NE(scene.dom.find("RRT path length"), std::string::npos);
+
+  const RenderStatus flight = renderPage(dir + "/flight.html");
+  expectDrawn(flight, 50'000, 0, 1);  // the planned line lies under the flown one
+  EXPECT_GT(flight.flight_pixels, 500) << flight.raw;
+  EXPECT_NE(flight.dom.find("flown min clearance"), std::string::npos);
+  EXPECT_NE(flight.dom.find("id=\"timebar\">"), std::string::npos) << "the time slider is hidden";
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // Map files. Formats, chosen by extension (case-insensitive):
-//   .ply  ASCII / binary little- and big-endian, float x, y, z (read by torrt from the bytes
+//   .ply  ASCII / binary little- and big-endian, float or double x, y, z (read by torrt from the bytes
 //         it validated: the file is read once)
 //   .pcd  ascii / binary / binary_compressed, float32 x, y, z (binary read by torrt, the others
 //         through PCL)
@@ -41,9 +41,10 @@ RawCloud readPointCloudFile(const std::string& path);
 /// points).
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
 
-/// Binary little-endian PLY with float x,y,z and uchar red,green,blue: the map in grey and each
+/// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
-/// points are written in file coordinates (+ map offset).
+/// points are written in the map file's frame (+ map offset) as double, so UTM coordinates keep
+/// their precision and viewers show the scene where the map is; a header comment says so.
 struct ColoredPath {
   Path points;                       ///< local frame
   std::uint8_t r = 255, g = 0, b = 0;

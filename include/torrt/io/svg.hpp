@@ -1,7 +1,9 @@
 #pragma once
-// A small, dependency-free SVG writer: line plots (flight plots: top/side views, errors over time)
-// and horizontal bar charts on a log scale (benchmark times).
+// A small, dependency-free SVG writer: line plots (flight plots: top/side views, errors over time),
+// optionally over a height raster with a colour bar or with filled areas, and horizontal bar
+// charts on a log scale (benchmark times).
 // Output is deterministic: every coordinate is printed with two decimals.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,21 @@ struct SvgSeries {
   std::string color = "#1f77b4";
   double width_px = 1.5;
   bool dashed = false;
+  /// Non-empty: the points form a closed polygon filled with this colour (at fill_opacity),
+  /// drawn before every line; its outline is drawn only if width_px > 0.
+  std::string fill;
+  double fill_opacity = 1.0;
+};
+
+/// A grid of values drawn under the series, each cell coloured by its value on a light terrain
+/// ramp (32 levels between the smallest and the largest finite value), with a colour bar at the
+/// right. Horizontal runs of cells of one level are drawn as one rectangle.
+struct SvgRaster {
+  double x0 = 0.0, y0 = 0.0;        ///< lower-left corner of cell (0, 0), data units
+  double cell_x = 1.0, cell_y = 1.0;  ///< cell size, data units, > 0
+  int nx = 0, ny = 0;
+  std::vector<double> values;       ///< nx * ny values, index iy * nx + ix; non-finite: no data (not drawn)
+  std::string label;                ///< colour bar title, e.g. "map height [m]"
 };
 
 struct SvgPlotOptions {
@@ -22,9 +39,11 @@ struct SvgPlotOptions {
   int width_px = 800;
   int height_px = 600;
   bool equal_aspect = false;  ///< same scale on both axes (maps: top and side views)
+  std::optional<SvgRaster> raster;  ///< drawn under the series; its extent widens the axes
 };
 
-/// The whole SVG document. Throws InvalidArgument if a series has x and y of different lengths.
+/// The whole SVG document. Throws InvalidArgument if a series has x and y of different lengths,
+/// or if the raster's values do not number nx * ny or its cells are not positive.
 std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptions& options);
 
 struct SvgBar {

@@ -1,0 +1,40 @@
+#pragma once
+// The apps' scene.html and flight.html pages: what each shows, built from the library's results
+// and drawn by the library's viewer (torrt/io/scene_html.hpp).
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/io/scene_html.hpp"
+#include "torrt/map/point_cloud_map.hpp"
+#include "torrt/planner/planner.hpp"
+#include "torrt/sim/simulator.hpp"
+#include "torrt/smoothing/smoother.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace torrt::cli {
+
+/// One plan as torrt_plan reports it (local frame, clearances exact under the map's rule).
+struct PlanPage {
+  const PointCloudMap* map = nullptr;
+  const MapAnalysis* analysis = nullptr;
+  const PlanResult* plan = nullptr;
+  const SmoothingResult* smoothing = nullptr;
+  std::string planner;
+  double rrt_clearance_m = 0.0, waypoint_clearance_m = 0.0, trajectory_clearance_m = 0.0;
+};
+
+/// scene.html: the map coloured by height, the RRT path red, the waypoints blue, the trajectory
+/// green (as in scene.ply), start and goal, and the plan's numbers.
+std::string planSceneHtml(const PlanPage& page);
+
+/// flight.html: the map (if any), the planned trajectory green, the flown path coloured by its
+/// tracking error and replayed by the time slider, start and goal, the flight's numbers and
+/// `extra` (e.g. the clearance report) after them. Positions of `result` are in the file frame.
+std::string flightSceneHtml(const SimResult& result, const PointCloudMap* map, const std::string& title,
+                            const std::vector<SceneHtmlStat>& extra);
+
+/// "%.2f" of v followed by unit (" m", " s", ...): the pages' number format.
+std::string fixed2(double v, const char* unit = "");
+
+}  // namespace torrt::cli
