@@ -313,7 +313,7 @@ int run(int argc, char** argv) {
   outputs.add(out::kScenePly, scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
   outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
-                                              wp_truth.clearance_m, traj_truth.clearance_m}));
+                                              wp_truth.clearance_m, traj_truth.clearance_m, {}, {}}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();

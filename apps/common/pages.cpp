@@ -59,6 +59,8 @@ std::string planSceneHtml(const PlanPage& p) {
       {"max speed / accel", fixed2(sm.max_speed_mps, " m/s") + " / " + fixed2(sm.max_accel_mps2, " m/s2")},
       {"planner", p.planner + ", " + std::to_string(res.iterations) + " iterations, seed " + std::to_string(res.seed)},
   };
+  s.zones = p.zones;
+  s.flights = p.flights;
   return sceneHtml(s);
 }
 

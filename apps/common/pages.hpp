@@ -22,10 +22,13 @@ struct PlanPage {
   const SmoothingResult* smoothing = nullptr;
   std::string planner;
   double rrt_clearance_m = 0.0, waypoint_clearance_m = 0.0, trajectory_clearance_m = 0.0;
+  std::vector<SceneHtmlZone> zones;       ///< keep-out zones of the run, local frame (drawn orange)
+  std::vector<SceneHtmlFlight> flights;   ///< check flights of the run, local frame (time slider)
 };
 
 /// scene.html: the map coloured by height, the RRT path red, the waypoints blue, the trajectory
-/// green (as in scene.ply), start and goal, and the plan's numbers.
+/// green (as in scene.ply), start and goal, the plan's numbers, and the run's keep-out zones and
+/// check flights if it has any.
 std::string planSceneHtml(const PlanPage& page);
 
 /// flight.html: the map (if any), the planned trajectory green, the flown path coloured by its
