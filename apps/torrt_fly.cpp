@@ -42,7 +42,7 @@ const char* kUsage =
 std::vector<FlagSpec> flags() {
   return {
       {"trajectory", "FILE", "trajectory.csv, or a directory containing it (required)"},
-      {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules"},
+      {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules, and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
       {"body-radius", "M", "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
@@ -319,17 +319,26 @@ int run(int argc, char** argv) {
   OutputSet outputs(out_dir);
   outputs.add(out::kFlightCsv, flightCsv(res));
   const std::vector<std::string> listed = outputNames("torrt_fly");
-  for (auto& [name, content] : flightPlots(res, map.get(), checker ? checker->safeDistance() : 0.0)) {
+  // The map the page and the plots draw: --map, else the plan folder's (display only, docs/viewer.md).
+  MapPtr view_map = map;
+  double view_s = checker ? checker->safeDistance() : 0.0;
+  std::vector<SceneHtmlStat> page_stats = {{"status", status}, {"map", args.str("map")}};
+  if (!map) {
+    const PlanFolderMap pm = planFolderMap(fs::path(traj_path).parent_path().string());
+    view_map = pm.map;
+    view_s = pm.safe_distance_m;
+    page_stats.back().value = pm.note;
+  }
+  for (auto& [name, content] : flightPlots(res, view_map.get(), view_s)) {
     if (std::find(listed.begin(), listed.end(), name) == listed.end())
       throw std::logic_error("flightPlots wrote " + name + ", which common/outputs.hpp does not list");
     files.push(name);
     outputs.add(name, std::move(content));
   }
-  std::vector<SceneHtmlStat> page_stats = {{"status", status}};
   if (checker)
     page_stats.push_back({"flown min clearance", fixed2(min_clearance_m, " m") + " (S " + fixed2(checker->safeDistance(), " m") +
                                                      ", body " + fixed2(body_radius_m, " m") + ")"});
-  outputs.add(out::kFlightHtml, flightSceneHtml(res, map.get(), "torrt_fly: " + traj_path, page_stats));
+  outputs.add(out::kFlightHtml, flightSceneHtml(res, view_map.get(), "torrt_fly: " + traj_path, page_stats));
   files.push(out::kFlightHtml);
   j.set("outputs", files);
   // Wall-clock numbers differ run to run: they live in this object only (last), so everything

@@ -1,8 +1,14 @@
 #include "common/pages.hpp"
 
+#include "torrt/core/error.hpp"
 #include "torrt/core/types.hpp"
+#include "torrt/io/files.hpp"
+#include "torrt/io/map_io.hpp"
+#include "torrt/map/scene_generator.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
 namespace torrt::cli {
 
@@ -24,7 +30,57 @@ SceneHtmlPolyline line(const std::string& name, Path points, std::uint8_t r, std
   return l;
 }
 
+/// The string value of "key" at or after `from` in JSON text written by torrt's writer ("" if
+/// absent); no escapes are decoded, so a value holding a quote or backslash is refused ("").
+std::string stringAfter(const std::string& json, const std::string& key, std::size_t from) {
+  const std::string k = "\"" + key + "\": \"";
+  const auto b = json.find(k, from);
+  if (b == std::string::npos) return "";
+  const auto e = json.find('"', b + k.size());
+  const std::string v = e == std::string::npos ? "" : json.substr(b + k.size(), e - b - k.size());
+  return v.find('\\') == std::string::npos ? v : "";
+}
+
+double numberAfter(const std::string& json, const std::string& key, std::size_t from) {
+  const std::string k = "\"" + key + "\": ";
+  const auto b = json.find(k, from);
+  if (b == std::string::npos) return 0.0;
+  return std::strtod(json.c_str() + b + k.size(), nullptr);
+}
+
 }  // namespace
+
+PlanFolderMap planFolderMap(const std::string& plan_dir) {
+  PlanFolderMap out;
+  const std::filesystem::path plan_json = std::filesystem::path(plan_dir.empty() ? "." : plan_dir) / "plan.json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(plan_json, ec)) {
+    out.note = "none (no --map and no plan.json beside the trajectory)";
+    return out;
+  }
+  std::string json;
+  try {
+    json = readTextFile(plan_json.string(), "plan.json");
+  } catch (const Error& e) {
+    out.note = std::string("none (") + e.what() + ")";
+    return out;
+  }
+  const auto map_at = json.find("\"map\": {"), analysis_at = json.find("\"analysis\": {");
+  const std::string source = map_at == std::string::npos ? "" : stringAfter(json, "source", map_at);
+  out.safe_distance_m = analysis_at == std::string::npos ? 0.0 : numberAfter(json, "safe_distance_m", analysis_at);
+  if (source.empty()) {
+    out.note = "none (" + plan_json.string() + " names no map source)";
+    return out;
+  }
+  try {
+    out.map = source == kDefaultMapName ? PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName)
+                                        : loadMap(source);
+    out.note = source + ", from " + plan_json.string() + " (display only: --map reports the clearance)";
+  } catch (const Error& e) {
+    out.note = "none (" + plan_json.string() + " names " + source + ": " + e.what() + ")";
+  }
+  return out;
+}
 
 std::string planSceneHtml(const PlanPage& p) {
   const PointCloudMap& map = *p.map;
@@ -97,7 +153,6 @@ std::string flightSceneHtml(const SimResult& result, const PointCloudMap* map, c
       {"max speed", fixed2(m.max_speed_mps, " m/s")},
       {"max tilt", fixed2(m.max_tilt_rad * 180.0 / kPi, " deg")},
   };
-  if (!map) s.stats.push_back({"map", "none (run torrt_fly with --map to draw it)"});
   s.stats.insert(s.stats.end(), extra.begin(), extra.end());
   return sceneHtml(s);
 }

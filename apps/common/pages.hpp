@@ -33,9 +33,22 @@ std::string planSceneHtml(const PlanPage& page);
 
 /// flight.html: the map (if any), the planned trajectory green, the flown path coloured by its
 /// tracking error and replayed by the time slider, start and goal, the flight's numbers and
-/// `extra` (e.g. the clearance report) after them. Positions of `result` are in the file frame.
+/// `extra` (e.g. which map, the clearance report) after them. Positions of `result` are in the
+/// file frame.
 std::string flightSceneHtml(const SimResult& result, const PointCloudMap* map, const std::string& title,
                             const std::vector<SceneHtmlStat>& extra);
+
+/// The map a torrt_plan output folder was planned on, for torrt_fly's page and plots when it is
+/// given no --map: plan.json's map source (the embedded campus is generated again; a file is
+/// loaded if it still exists) and its safe distance S. Display only: no clearance is computed
+/// from it. `map` is null if the folder has no plan.json or its map cannot be had; `note` says
+/// which map it is or why there is none.
+struct PlanFolderMap {
+  MapPtr map;
+  double safe_distance_m = 0.0;
+  std::string note;
+};
+PlanFolderMap planFolderMap(const std::string& plan_dir);
 
 /// "%.2f" of v followed by unit (" m", " s", ...): the pages' number format.
 std::string fixed2(double v, const char* unit = "");

@@ -146,8 +146,9 @@ TEST(FlyCli, FliesAndWritesEveryOutput) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"flight.csv", "flight.json", "flight.html", "top_view.svg", "side_view.svg", "tracking_error.svg"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
-  // Without --map the page says how to get the map into it.
-  EXPECT_NE(slurp(dir + "/flight.html").find("run torrt_fly with --map to draw it"), std::string::npos);
+  // Without --map and without a plan.json beside the trajectory the page says it has no map.
+  EXPECT_NE(slurp(dir + "/flight.html").find("none (no --map and no plan.json beside the trajectory)"), std::string::npos);
+  EXPECT_EQ(slurp(dir + "/top_view.svg").find("map height"), std::string::npos);
   const std::string csv = slurp(dir + "/flight.csv");
   EXPECT_EQ(csv.rfind("t_s,x_m,y_m,z_m,xd_m,yd_m,zd_m,", 0), 0u);
   EXPECT_NE(csv.find("F_N,Mx_Nm,My_Nm,Mz_Nm,f0_N"), std::string::npos);
@@ -337,6 +338,17 @@ TEST(FlyCli, ReadmePlanThenFlyChain) {
   const std::string page = slurp(dir + "/run/flight.html");
   EXPECT_NE(page.find("\"total\": 352663"), std::string::npos) << "flight.html without the campus map";
   EXPECT_NE(page.find("\"flown min clearance\""), std::string::npos);
+  // Without --map: the plan folder's map (the embedded campus, from plan.json) in the page and
+  // the plots, for display only; flight.json has no clearance report.
+  const RunResult bare = fly("--trajectory '" + dir + "/run' --out '" + dir + "/bare' --quiet", dir);
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  const std::string bare_page = slurp(dir + "/bare/flight.html");
+  EXPECT_NE(bare_page.find("\"total\": 352663"), std::string::npos) << "flight.html without the plan's map";
+  EXPECT_NE(bare_page.find("embedded:campus, from "), std::string::npos);
+  EXPECT_NE(bare_page.find("display only"), std::string::npos);
+  EXPECT_EQ(bare_page.find("flown min clearance"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/bare/side_view.svg").find("highest point within S"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/bare/flight.json").find("\"clearance\": null"), std::string::npos);
 }
 
 }  // namespace
