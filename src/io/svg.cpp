@@ -92,8 +92,16 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   if (o.raster) {
     const SvgRaster& r = *o.raster;
     validateRaster(r);
+    // The colours span the 1st to the 99th percentile of the cells, so that a few outliers do
+    // not flatten the ramp; cells beyond take the end colours.
+    std::vector<double> finite;
     for (double v : r.values)
-      if (std::isfinite(v)) r_lo = std::min(r_lo, v), r_hi = std::max(r_hi, v);
+      if (std::isfinite(v)) finite.push_back(v);
+    if (!finite.empty()) {
+      std::sort(finite.begin(), finite.end());
+      r_lo = finite[finite.size() / 100];
+      r_hi = finite[finite.size() - 1 - finite.size() / 100];
+    }
     if (r.nx > 0 && r.ny > 0) {
       x0 = std::min(x0, r.x0), x1 = std::max(x1, r.x0 + r.nx * r.cell_x);
       y0 = std::min(y0, r.y0), y1 = std::max(y1, r.y0 + r.ny * r.cell_y);
@@ -108,7 +116,11 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   const double mx = 0.05 * (x1 - x0), my = 0.05 * (y1 - y0);
   x0 -= mx, x1 += mx, y0 -= my, y1 += my;
 
-  const double left = 70, right = color_bar ? 100 : 20, top = 40, bottom = 55;
+  // The left margin fits the longest y tick label (about 7 px a character), e.g. UTM northings.
+  const double y_step = niceStep(y1 - y0, 6);
+  const std::size_t y_chars = std::max(tickLabel(y0, y_step).size(), tickLabel(y1, y_step).size());
+  const double left = std::max(70.0, 7.0 * static_cast<double>(y_chars) + 34.0), right = color_bar ? 100 : 20;
+  const double top = 40, bottom = 55;
   const double pw = o.width_px - left - right, ph = o.height_px - top - bottom;
   double sx = pw / (x1 - x0), sy = ph / (y1 - y0);
   if (o.equal_aspect) {

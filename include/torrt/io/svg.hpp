@@ -22,8 +22,8 @@ struct SvgSeries {
 };
 
 /// A grid of values drawn under the series, each cell coloured by its value on a light terrain
-/// ramp (32 levels between the smallest and the largest finite value), with a colour bar at the
-/// right. Horizontal runs of cells of one level are drawn as one rectangle.
+/// ramp (32 levels from the 1st to the 99th percentile of the finite values; cells beyond take
+/// the end colours), with a colour bar at the right. Horizontal runs of cells of one level are drawn as one rectangle.
 struct SvgRaster {
   double x0 = 0.0, y0 = 0.0;        ///< lower-left corner of cell (0, 0), data units
   double cell_x = 1.0, cell_y = 1.0;  ///< cell size, data units, > 0
