@@ -7,7 +7,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
       libsundials-dev libgtest-dev libgmock-dev libompl-dev libbenchmark-dev
       libproj-dev proj-data proj-bin nlohmann-json3-dev  # geo: CRS transforms, mission files
-      chromium)  # headless browser for test_viewer (scene.html)
+      chromium zlib1g-dev)  # headless browser for test_viewer (scene.html); zlib reads its screenshots
 if [[ "${1:-}" == "--with-fuzz" ]]; then
   pkgs+=(clang libclang-rt-14-dev)
 fi

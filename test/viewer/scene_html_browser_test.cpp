@@ -1,13 +1,17 @@
 // scene.html in a real browser: headless Chromium (software WebGL) opens the page from disk, the
 // page draws, reads its own pixels back and reports what it saw in #render-status, which the
-// test reads from --dump-dom. Chromium's network log shows every request the page made (there
-// must be none). A screenshot lands in <build>/test/viewer/ for a person to look at. The pages
-// torrt_plan and torrt_fly write for the README's first command are rendered the same way.
+// test reads from --dump-dom. The same render's screenshot (<build>/test/viewer/*.png, for a
+// person to look at too) is decoded and its pixels counted by the test. Chromium's network log
+// shows every request the page made (there must be none). The pages torrt_plan and torrt_fly
+// write for the README's first command are rendered the same way.
 #include "torrt/io/scene_html.hpp"
 
 #include "support/data.hpp"
 #include "support/process.hpp"
 #include "viewer/viewer_scenes.hpp"
+#if TORRT_HAVE_ZLIB
+#include "viewer/png_pixels.hpp"
+#endif
 
 #include <gtest/gtest.h>
 
@@ -74,20 +78,66 @@ std::vector<std::string> pageRequests(const std::string& net_log) {
   return urls;
 }
 
+/// What the screenshot shows, counted by the test itself from the PNG's pixels (not by the page).
+struct ScreenCount {
+  bool read = false;
+  std::string error;
+  long background = 0, first_line = 0, map = 0, flight = 0, total = 0;
+};
+
 struct RenderStatus {
   std::string status, errors, raw, dom, resources;
   long map_pixels = -1, flight_pixels = -1, other_pixels = -1;
   std::vector<long> line_pixels;
   std::vector<std::string> requests;  ///< from the network log
   bool net_log_written = false;
+  ScreenCount screen;
 };
 
-RenderStatus renderPage(const std::string& page) {
+/// The page's palette as the viewer documents it (src/io/scene_html_gl.js, _view.js).
+ScreenCount countScreenshot(const std::string& png, const std::vector<int>& first_line_rgb) {
+  ScreenCount c;
+#if TORRT_HAVE_ZLIB
+  const test::PngImage img = test::decodePng(test::slurp(png));
+  if (!img.error.empty()) {
+    c.error = png + ": " + img.error;
+    return c;
+  }
+  using test::Rgb;
+  const std::vector<test::ColorClass> classes = {
+      {{Rgb{21, 23, 28}}, 4},
+      {{Rgb{first_line_rgb[0], first_line_rgb[1], first_line_rgb[2]}}, 16},
+      {test::rampSamples({{48, 48, 106}, {42, 127, 168}, {79, 179, 154}, {200, 200, 106}, {240, 240, 224}}), 10},
+      {test::rampSamples({{40, 11, 84}, {150, 30, 130}, {235, 95, 50}, {250, 230, 40}}), 10}};
+  const std::vector<long> n = test::countPixels(img, classes);
+  c.read = true;
+  c.background = n[0];
+  c.first_line = n[1];
+  c.map = n[2];
+  c.flight = n[3];
+  c.total = static_cast<long>(img.width) * img.height;
+  std::printf("%s: %d x %d, background %ld, first line %ld, map %ld, flight %ld\n", png.c_str(), img.width, img.height,
+              c.background, c.first_line, c.map, c.flight);
+#else
+  (void)png;
+  (void)first_line_rgb;
+  c.error = "built without zlib: the screenshot's pixels are not counted";
+#endif
+  return c;
+}
+
+/// One headless render of `page`: its DOM (with #render-status), its network log and a
+/// screenshot at <build>/test/viewer/<shot>.png, whose pixels are counted with the colour of
+/// the page's first line (the red RRT path by default).
+RenderStatus renderPage(const std::string& page, const std::string& shot, const std::vector<int>& first_line_rgb = {255, 60, 60}) {
   const std::string net_log = test::tempDir("chromium_net") + "/net.json";
-  const test::CommandResult r = test::runCommand(chromium("--dump-dom", page, net_log));
+  const std::string png = outputDir() + "/" + shot + ".png";
+  fs::remove(png);
+  const test::CommandResult r = test::runCommand(chromium("--dump-dom --screenshot='" + png + "'", page, net_log));
   EXPECT_EQ(r.code, 0) << r.err;
   RenderStatus s;
   s.dom = r.out;
+  s.screen = countScreenshot(png, first_line_rgb);
   s.net_log_written = test::slurp(net_log).find("\"events\"") != std::string::npos;
   s.requests = pageRequests(net_log);
   std::smatch m;
@@ -123,8 +173,16 @@ TEST(SceneHtmlPage, ReferencesNoUrl) {
 }
 
 /// The page drew without script errors and loaded nothing, with at least min_map map pixels and
-/// min_line pixels of its first polyline (of `lines`).
+/// min_line pixels of its first polyline (of `lines`), both in its own count of its canvas and
+/// in the test's count of the screenshot (where the panel hides part of the canvas: half).
 void expectDrawn(const RenderStatus& s, long min_map, long min_line, std::size_t lines = 1) {
+  if (s.screen.read) {
+    EXPECT_GE(s.screen.map, min_map / 2) << "map pixels on screen";
+    EXPECT_GE(s.screen.first_line, min_line / 2) << "first-line pixels on screen";
+    EXPECT_GT(s.screen.background, s.screen.total / 4) << "the background should show around the scene";
+  } else {
+    std::printf("screenshot not counted: %s\n", s.screen.error.c_str());
+  }
   EXPECT_EQ(s.status, "ok") << s.raw;
   EXPECT_EQ(s.errors, "") << s.raw;
   EXPECT_EQ(s.resources, "") << "the page loaded resources: " << s.raw;
@@ -138,16 +196,20 @@ void expectDrawn(const RenderStatus& s, long min_map, long min_line, std::size_t
 TEST(SceneHtmlBrowser, DrawsTheMapAndTheRedPath) {
   TORRT_REQUIRE_CHROMIUM();
   // The view is 1000 x 557 pixels: the map covers a large part of it, the 5 px path a few thousand.
-  expectDrawn(renderPage(writePage(test::boxScene(), "box_scene")), 50'000, 1'000);
+  expectDrawn(renderPage(writePage(test::boxScene(), "box_scene"), "box_scene"), 50'000, 1'000);
 }
 
 TEST(SceneHtmlBrowser, EmptyMapDrawsNoMapPixels) {
   TORRT_REQUIRE_CHROMIUM();
   SceneHtml scene = test::boxScene();
   scene.map_points_m.clear();
-  const RenderStatus s = renderPage(writePage(scene, "no_map"));
+  const RenderStatus s = renderPage(writePage(scene, "no_map"), "no_map");
   expectDrawn(s, 0, 1'000);
   EXPECT_EQ(s.map_pixels, 0) << s.raw;
+  // On screen only the legend's height-ramp swatch (28 x 10 px) has map colours.
+  if (s.screen.read) {
+    EXPECT_LT(s.screen.map, 2'000);
+  }
 }
 
 TEST(SceneHtmlBrowser, DrawsZonesAndFlightsWithoutScriptErrors) {
@@ -156,7 +218,7 @@ TEST(SceneHtmlBrowser, DrawsZonesAndFlightsWithoutScriptErrors) {
   scene.title = "full <scene> & \"title\"";
   scene.polylines.front().name = "<b>red</b> & path";
   const std::string page = writePage(scene, "full_scene");
-  const RenderStatus s = renderPage(page);
+  const RenderStatus s = renderPage(page, "full_scene");
   expectDrawn(s, 20'000, 500);  // the zone's translucent walls tint part of the map
   EXPECT_GT(s.flight_pixels, 500) << "the flight should be drawn in its value colours: " << s.raw;
   EXPECT_GT(s.other_pixels, 500) << "the zone should add pixels of its own colour: " << s.raw;
@@ -164,14 +226,9 @@ TEST(SceneHtmlBrowser, DrawsZonesAndFlightsWithoutScriptErrors) {
   EXPECT_NE(s.dom.find("<title>full &lt;scene&gt; &amp; \"title\"</title>"), std::string::npos);
   EXPECT_NE(s.dom.find("&lt;b&gt;red&lt;/b&gt; &amp; path"), std::string::npos);
   EXPECT_EQ(s.dom.find("<b>red"), std::string::npos);
-
-  const std::string png = outputDir() + "/full_scene.png";
-  fs::remove(png);
-  const test::CommandResult r = test::runCommand(chromium("--screenshot='" + png + "'", page));
-  EXPECT_EQ(r.code, 0) << r.err;
-  const std::string bytes = test::slurp(png);
-  ASSERT_GT(bytes.size(), 8u) << "no screenshot at " << png;
-  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  if (s.screen.read) {
+    EXPECT_GT(s.screen.flight, 250) << "flight pixels on screen";
+  }
 }
 
 TEST(SceneHtmlBrowser, NetworkLogCatchesAPageThatLoadsSomething) {
@@ -201,15 +258,18 @@ TEST(SceneHtmlBrowser, PlanAndFlyPagesShowTheScene) {
       test::runCommand("'" + bin + "torrt_fly' --trajectory '" + dir + "' --map '" + dir + "/campus.ply' --quiet");
   ASSERT_EQ(fly.code, 0) << fly.err;
 
-  const RenderStatus scene = renderPage(dir + "/scene.html");
+  const RenderStatus scene = renderPage(dir + "/scene.html", "campus_scene");
   // Three lines: RRT path (red), waypoints (blue), trajectory (green).
   expectDrawn(scene, 50'000, 300, 3);  // the campus covers about a sixth of the view
   EXPECT_GT(scene.line_pixels[2], 300) << scene.raw;
   EXPECT_NE(scene.dom.find("RRT path length"), std::string::npos);
 
-  const RenderStatus flight = renderPage(dir + "/flight.html");
+  const RenderStatus flight = renderPage(dir + "/flight.html", "campus_flight", {40, 220, 40});
   expectDrawn(flight, 50'000, 0, 1);  // the planned line lies under the flown one
   EXPECT_GT(flight.flight_pixels, 500) << flight.raw;
+  if (flight.screen.read) {
+    EXPECT_GT(flight.screen.flight, 250) << "flight pixels on screen";
+  }
   EXPECT_NE(flight.dom.find("flown min clearance"), std::string::npos);
   EXPECT_NE(flight.dom.find("id=\"timebar\">"), std::string::npos) << "the time slider is hidden";
 }
