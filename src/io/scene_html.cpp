@@ -179,7 +179,7 @@ std::string sceneHtml(const SceneHtml& scene) {
   html += "</style>\n</head>\n<body>\n<canvas id=\"view\"></canvas>\n";
   html += "<div id=\"panel\"><h1 id=\"title\"></h1><div id=\"legend\"></div><table id=\"stats\"></table>"
           "<p id=\"help\">drag: orbit &middot; right-drag, shift-drag or two fingers: pan &middot; "
-          "wheel or pinch: zoom &middot; R: reset &middot; T: top view</p></div>\n";
+          "wheel or pinch: zoom &middot; R: reset &middot; T: top view &middot; H: hide this panel</p></div>\n";
   html += "<div id=\"timebar\" hidden><button id=\"play\" type=\"button\">play</button>"
           "<input id=\"time\" type=\"range\" min=\"0\" max=\"1000\" value=\"1000\"><span id=\"time-label\"></span>"
           "</div>\n";

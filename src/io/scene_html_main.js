@@ -11,7 +11,12 @@ function drawScene(gl, progs, scene, cam, replay) {
   gl.disable(gl.BLEND);
   gl.depthMask(true);
   const near = Math.max(cam.dist * 0.01, scene.radius * 1e-4), far = cam.dist + 4 * scene.radius;
-  const mvp = mat4Mul(mat4Perspective(FOV, w / h, near, far), mat4LookAt(cameraEye(cam), cam.target, [0, 0, 1]));
+  // The scene is centred in the part of the canvas right of the panel (a shift in clip space).
+  const panel = document.getElementById('panel');
+  const shift = panel.hidden ? 0 : Math.min((panel.offsetLeft + panel.offsetWidth) / Math.max(canvas.clientWidth, 1), 0.5);
+  const proj = mat4Perspective(FOV, w / h, near, far);
+  for (let c = 0; c < 4; ++c) proj[4 * c] += shift * proj[4 * c + 3];
+  const mvp = mat4Mul(proj, mat4LookAt(cameraEye(cam), cam.target, [0, 0, 1]));
 
   const pts = progs.points;
   gl.useProgram(pts.program);

@@ -63,8 +63,13 @@ function buildScene(gl, data) {
 }
 
 // ---- camera: orbit about a target, z up ----
+// The home view fits the scene's bounding sphere into the canvas right of the panel.
 function homeCamera(scene) {
-  return { target: [0, 0, 0], dist: 0.95 * scene.radius / Math.sin(FOV / 2), yaw: -Math.PI / 3, pitch: 0.6 };
+  const canvas = document.getElementById('view'), panel = document.getElementById('panel');
+  const h = Math.max(canvas.clientHeight, 1);
+  const free = Math.max(canvas.clientWidth - (panel.hidden ? 0 : panel.offsetLeft + panel.offsetWidth), 0.3 * h);
+  const half = Math.min(FOV / 2, Math.atan(Math.tan(FOV / 2) * free / h));
+  return { target: [0, 0, 0], dist: 0.95 * scene.radius / Math.sin(half), yaw: -Math.PI / 3, pitch: 0.6 };
 }
 
 function cameraEye(cam) {
@@ -128,6 +133,7 @@ function attachInput(canvas, cam, home, redraw) {
   window.addEventListener('keydown', (e) => {
     if (e.key === 'r' || e.key === 'R') Object.assign(cam, home());
     else if (e.key === 't' || e.key === 'T') cam.pitch = 1.55;
+    else if (e.key === 'h' || e.key === 'H') document.getElementById('panel').hidden = !document.getElementById('panel').hidden;
     else return;
     redraw();
   });
