@@ -207,7 +207,7 @@ std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& re
     };
     const SvgSeries wide_area = area("map: highest point within 3 S", wide, "#cdc3b4", 1.0);
     const SvgSeries ground = area("map: highest point within S", profile, "#8c7b66", 1.0);
-    SvgSeries band{"planned z +- S", {}, {}, "#2b4fc4", 0.0, false, "#2b4fc4", 0.18};
+    SvgSeries band{"planned z \u00b1 S", {}, {}, "#2b4fc4", 0.0, false, "#2b4fc4", 0.18};
     for (std::size_t i = 0; i < plan_side.x.size(); ++i) {
       band.x.push_back(plan_side.x[i]);
       band.y.push_back(plan_side.y[i] + safe_distance_m);

@@ -114,7 +114,7 @@ TEST(MapViews, FlightPlotsDrawTheMapWhenGiven) {
   EXPECT_EQ(plain[0].second.find("map height"), std::string::npos);
   EXPECT_NE(with_map[0].second.find("map height [m]"), std::string::npos);
   EXPECT_NE(with_map[1].second.find("highest point within S"), std::string::npos);
-  EXPECT_NE(with_map[1].second.find("planned z +- S"), std::string::npos);
+  EXPECT_NE(with_map[1].second.find("planned z \u00b1 S"), std::string::npos);
   EXPECT_EQ(countOf(with_map[1].second, "<polygon "), 3u);  // two profiles and the S band
   EXPECT_EQ(with_map[2].second, plain[2].second);            // the error plot has no map
   EXPECT_EQ(with_map, flightPlots(res, map.get(), 3.0));
