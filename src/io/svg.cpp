@@ -101,6 +101,7 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
       std::sort(finite.begin(), finite.end());
       r_lo = finite[finite.size() / 100];
       r_hi = finite[finite.size() - 1 - finite.size() / 100];
+      if (r_hi - r_lo < 1e-6 * std::max(1.0, std::abs(r_lo))) r_lo -= 0.5, r_hi += 0.5;  // one value: a 1-unit bar
     }
     if (r.nx > 0 && r.ny > 0) {
       x0 = std::min(x0, r.x0), x1 = std::max(x1, r.x0 + r.nx * r.cell_x);
@@ -147,7 +148,7 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
     const SvgRaster& r = *o.raster;
     const double span = std::max(r_hi - r_lo, 1e-12);
     const auto level = [&](double v) {
-      return std::clamp(static_cast<int>(std::floor((v - r_lo) / span * kRasterLevels)), 0, kRasterLevels - 1);
+      return static_cast<int>(std::clamp(std::floor((v - r_lo) / span * kRasterLevels), 0.0, kRasterLevels - 1.0));
     };
     out += "<g shape-rendering=\"crispEdges\">\n";
     for (int iy = 0; iy < r.ny; ++iy)

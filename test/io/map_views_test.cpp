@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -93,6 +94,11 @@ TEST(MapViews, RasterPlotHasTheColourBarAndIsDeterministic) {
   const std::size_t rects = countOf(a, "<rect ");
   EXPECT_GT(rects, 32u + 15u);
   EXPECT_LT(rects, 32u + 150u);
+  // A flat raster (one value, here a UTM-sized height) still gets a colour bar with ticks.
+  SvgPlotOptions flat = o;
+  std::fill(flat.raster->values.begin(), flat.raster->values.end(), 5403123.25);
+  const std::string f = svgLinePlot({s}, flat);
+  EXPECT_NE(f.find(">5403123.0</text>"), std::string::npos);
   o.raster->values.pop_back();
   EXPECT_THROW(svgLinePlot({s}, o), InvalidArgument);
 }
