@@ -355,8 +355,26 @@ int run(int argc, char** argv) {
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
   outputs.add(out::kScenePly, scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
+  // The flight check's last round, every 10th logged sample (50 Hz), on the page's time slider.
+  std::vector<SceneHtmlFlight> check_flights;
+  if (fc && !fc->rounds.empty()) {
+    for (const CheckFlight& f : fc->rounds.back().flights) {
+      SceneHtmlFlight h;
+      char name[96];
+      const auto r1 = [](double v) { return std::round(v * 10.0) / 10.0 + 0.0; };  // no "-0.0"
+      std::snprintf(name, sizeof name, "check wind %.1f,%.1f m/s seed %llu", r1(f.wind_w_mps.x()), r1(f.wind_w_mps.y()),
+                    static_cast<unsigned long long>(f.seed));
+      h.name = name;
+      for (std::size_t i = 0; i < f.t_s.size(); i += 10) {
+        h.t_s.push_back(f.t_s[i]);
+        h.position_m.push_back(f.flown_m[i]);
+        h.value.push_back(f.error_m[i]);
+      }
+      check_flights.push_back(std::move(h));
+    }
+  }
   outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
-                                              wp_truth.clearance_m, traj_truth.clearance_m, {}, {}}));
+                                              wp_truth.clearance_m, traj_truth.clearance_m, {}, check_flights}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();

@@ -73,12 +73,15 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
       for (const FlightSample& smp : r.log) {
         p.push_back(smp.state.p_w_m);
         t.push_back(smp.t_s);
+        f.error_m.push_back((smp.state.p_w_m - smp.desired.p_w_m).norm());
         const Vec3& q = p.back();
         if (q.x() < box.min_m.x() || q.x() > box.max_m.x() || q.y() < box.min_m.y() || q.y() > box.max_m.y())
           ++f.samples_outside_map;
         region.min_m = region.min_m.cwiseMin(q);
         region.max_m = region.max_m.cwiseMax(q);
       }
+      f.t_s = t;
+      f.flown_m = p;
       round.flights.push_back(f);
       flown.push_back(std::move(p));
       times.push_back(std::move(t));

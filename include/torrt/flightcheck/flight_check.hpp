@@ -84,6 +84,10 @@ struct CheckFlight {
   double rms_error_m = 0.0;
   double max_error_m = 0.0;
   std::size_t samples_outside_map = 0;  ///< beyond the scan's footprint: clearance unknown
+  /// The flown path: every logged sample (time, position, tracking error).
+  std::vector<double> t_s;
+  Path flown_m;
+  std::vector<double> error_m;
 };
 
 struct FlightCheckRound {
