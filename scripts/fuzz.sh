@@ -8,7 +8,7 @@ secs=${1:-60}
 build=${2:-$root/build-fuzz}
 bash "$root/scripts/install-deps.sh" --with-fuzz
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTORRT_BUILD_FUZZERS=ON \
-  -DTORRT_SANITIZE=ON -DTORRT_BUILD_TESTS=OFF -DTORRT_BUILD_APPS=ON -DTORRT_WITH_OMPL=OFF \
+  -DTORRT_SANITIZE=ON -DTORRT_BUILD_TESTS=OFF -DTORRT_BUILD_APPS=ON -DTORRT_WITH_OMPL=OFF -DTORRT_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" >/dev/null
 cmake --build "$build" -j "$(nproc)" --target fuzz_map_loader fuzz_config fuzz_trajectory_csv fuzz_las_reader
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -7,7 +7,8 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
       libsundials-dev libgtest-dev libgmock-dev libompl-dev libbenchmark-dev
       libproj-dev proj-data proj-bin nlohmann-json3-dev  # geo: CRS transforms, mission files
-      chromium)  # headless browser for test_viewer (scene.html)
+      chromium  # headless browser for test_viewer (scene.html)
+      pybind11-dev python3-dev python3-numpy python3-pytest)  # the Python bindings and their tests
 if [[ "${1:-}" == "--with-fuzz" ]]; then
   pkgs+=(clang libclang-rt-14-dev)
 fi

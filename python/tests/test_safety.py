@@ -1,0 +1,59 @@
+"""Every returned path and trajectory keeps the safe distance it reports: checked by numpy brute
+force over the map points (conftest.obstacle_distances), not by torrt."""
+import numpy as np
+import pytest
+
+import torrt
+from conftest import BOX_GOAL, BOX_START, obstacle_distances, polyline_clearance
+
+
+def check_polyline(points, path, airborne, safe, reported):
+    truth, tol = polyline_clearance(points, path, airborne)
+    # every sample (full3d: every point) of the path keeps S from the map
+    assert truth >= safe - 1e-6, f"the path comes within {truth} m of the map, S = {safe}"
+    # the reported clearance is the truth, within the oracle's tolerance
+    if np.isfinite(truth):
+        assert truth - tol - 1e-4 <= reported <= truth + 1e-4
+    else:  # nothing within the oracle's cap
+        assert reported >= 10.0 - tol
+
+
+@pytest.mark.parametrize("seed", [1])
+def test_campus_plans_are_safe(campus, seed):
+    points = campus.points
+    for _, start, goal in torrt.campus_presets():
+        r = torrt.plan(campus, start, goal, seed=seed)
+        assert r.solved
+        check_polyline(points, r.path, True, r.safe_distance_m, r.min_clearance_m)
+        traj = torrt.smooth(campus, r)
+        assert traj.certified
+        check_polyline(points, traj.waypoints, True, r.safe_distance_m, traj.waypoints_min_clearance_m)
+        rows = traj.sample()
+        d = obstacle_distances(points, rows[:, 1:4], True)
+        assert d.min() >= r.safe_distance_m - 1e-6
+        assert traj.min_clearance_m <= d.min() + 1e-6  # a lower bound of the sampled truth
+
+
+def test_full3d_plans_are_safe(box_map, box_points):
+    for seed in (1, 2, 3):
+        r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=seed)
+        assert r.solved
+        # the scene's inner wall blocks the straight line: the path must go around it
+        assert r.length_m > np.linalg.norm(np.subtract(BOX_GOAL, BOX_START)) + 1.0
+        check_polyline(box_points, r.path, False, 1.2, r.min_clearance_m)
+        traj = torrt.smooth(box_map, r, smoother="minsnap", max_speed=3.0)
+        check_polyline(box_points, traj.waypoints, False, 1.2, traj.waypoints_min_clearance_m)
+        d = obstacle_distances(box_points, traj.sample()[:, 1:4], False)
+        assert d.min() >= 1.2 - 1e-6
+
+
+def test_the_oracle_sees_obstacles(box_points):
+    # the brute force is not vacuous: a line through the inner wall is reported as touching it
+    exact, _ = polyline_clearance(box_points, np.array([BOX_START, BOX_GOAL]), False)
+    assert exact < 0.05
+    sampled, _ = polyline_clearance(box_points, np.array([BOX_START, BOX_GOAL]), True)
+    assert sampled < 0.05
+    # and the airborne rule counts the column under a point
+    pts = np.array([[0.0, 0.0, 10.0]])
+    assert np.isclose(obstacle_distances(pts, np.array([[3.0, 0.0, 5.0]]), True)[0], 3.0)
+    assert np.isclose(obstacle_distances(pts, np.array([[3.0, 0.0, 5.0]]), False)[0], np.hypot(3, 5))
