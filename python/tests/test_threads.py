@@ -117,7 +117,7 @@ def test_parallel_plans_on_one_map_give_the_results_they_give_alone(campus):
 
 def test_the_probe_sees_a_held_gil():
     # sum() over a range runs in C without releasing the GIL: the probe must say so
-    ran, _ = main_thread_runs_during(lambda: sum(range(10 ** 7)))
+    ran, _ = main_thread_runs_during(lambda: sum(range(4 * 10 ** 7)))
     assert not ran
     ran, _ = main_thread_runs_during(lambda: time.sleep(0.15))
     assert ran
