@@ -200,11 +200,26 @@ struct PyTrajectory {
   PathClearance waypoint_truth;
 };
 
+struct FlightClearance {
+  double safe_distance_m = 0.0;
+  double body_radius_m = 0.0;
+  double min_clearance_m = 0.0;
+  double min_clearance_t_s = 0.0;
+  Vec3 min_clearance_at{Vec3::Zero()};  ///< file frame
+  double planned_min_clearance_m = 0.0;
+  std::size_t samples_outside_map = 0;
+  std::size_t samples_above_ceiling = 0;
+};
+
 struct PyFlight {
   SimResult result;
   EnergyUse energy;
-  Vec3 offset{Vec3::Zero()};
+  Vec3 offset{Vec3::Zero()};  ///< log frame -> file frame
   double start_time_s = 0.0;
+  std::string status;         ///< torrt_fly's: the simulation's, or the first failure found
+  std::string message;
+  std::optional<FlightClearance> clearance;
+  std::optional<double> battery_wh;
 };
 
 py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rate_hz) {
@@ -420,7 +435,8 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
                std::uint64_t seed, double rate, double log_rate, double settle_time, const std::string& integrator,
                double rtol, double atol, bool restart_each_tick, double motor_time_constant, double mass_ratio,
                double inertia_ratio, double position_noise, double velocity_noise, double attitude_noise,
-               double rate_noise, bool paper_controller) {
+               double rate_noise, bool paper_controller, const PyMap* map, std::optional<double> safe_distance,
+               std::optional<double> body_radius, std::optional<double> battery_wh) {
   SimOptions sim;
   sim.controller_rate_hz = rate;
   if (!(log_rate > 0.0)) throw InvalidArgument("log_rate: must be positive, got " + formatNumber(log_rate));
@@ -449,8 +465,17 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
   sim.validate();
   plant.validate();
   ctl.validate();
+  const double body_radius_m = body_radius.value_or(plant.arm_length_m + PowerModel{}.rotor_radius_m);
+  if (!(body_radius_m >= 0.0) || body_radius_m > 100.0)
+    throw InvalidArgument("body_radius: '" + formatNumber(body_radius_m) + "' must be in [0, 100] m");
+  if (battery_wh && !(*battery_wh > 0.0))
+    throw InvalidArgument("battery_wh: '" + formatNumber(*battery_wh) + "' must be > 0");
+  if (safe_distance && !(*safe_distance > 0.0))
+    throw InvalidArgument("safe_distance: must be positive, got " + formatNumber(*safe_distance));
+  if (!map && (safe_distance || body_radius)) throw InvalidArgument("safe_distance and body_radius need map");
 
   PyFlight out;
+  out.battery_wh = battery_wh;
   std::unique_ptr<TrajectoryReference> ref;
   if (py::isinstance<PyTrajectory>(traj)) {
     const PyTrajectory& t = traj.cast<const PyTrajectory&>();
@@ -476,6 +501,17 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     ref = std::make_unique<SampledTrajectory>(std::move(rows));  // validates: InvalidArgument
   }
   out.start_time_s = ref->startTime();
+  // The map (optional), analysed before flying so a bad map fails fast, as in torrt_fly.
+  CheckerPtr checker;
+  if (map) {
+    AnalysisParams ap;
+    ap.seed = seed;
+    ap.safe_distance = safe_distance;
+    PyAnalysis an = runAnalysis(*map, ap);
+    if (!an.a.ok)
+      throw MapUnusable("map " + map->map->source() + " is unusable for the clearance report: " + an.a.failure);
+    checker = makeChecker(*map, an);
+  }
   py::gil_scoped_release release;
   out.result = simulateFlight(plant, ctl, *ref, sim);
   std::vector<double> log_t;
@@ -485,6 +521,65 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     log_f.push_back(s.rotor_thrust_N);
   }
   out.energy = integrateEnergy(PowerModel{}, log_t, log_f);
+
+  // torrt_fly's status: the simulation's failure, else the first of outside_known_map, collided,
+  // margin_violated, battery_exhausted that holds.
+  out.status = toString(out.result.status);
+  out.message = out.result.message;
+  bool failed = !out.result.ok();
+  auto fail = [&](const std::string& name, const std::string& why) {
+    if (failed) return;
+    failed = true;
+    out.status = name;
+    out.message = why;
+  };
+  if (checker && !out.result.log.empty()) {
+    const PointCloudMap& pm = *map->map;
+    const Vec3 to_local = out.offset - pm.offset();  // log frame -> the map's local frame
+    FlightClearance fc;
+    Path flown, planned;
+    std::vector<double> times;
+    const Aabb& box = pm.bounds();
+    const Aabb& cspace = checker->cspace();
+    Aabb region = cspace;
+    for (const FlightSample& s : out.result.log) {
+      flown.push_back(s.state.p_w_m + to_local);
+      planned.push_back(s.desired.p_w_m + to_local);
+      times.push_back(s.t_s);
+      for (const Vec3* p : {&flown.back(), &planned.back()}) {
+        region.min_m = region.min_m.cwiseMin(*p);
+        region.max_m = region.max_m.cwiseMax(*p);
+      }
+      const Vec3& p = flown.back();
+      if (p.x() < box.min_m.x() || p.x() > box.max_m.x() || p.y() < box.min_m.y() || p.y() > box.max_m.y())
+        ++fc.samples_outside_map;
+      if (p.z() > cspace.max_m.z()) ++fc.samples_above_ceiling;
+    }
+    const ClearanceIndex truth(pm, map->kind, region);
+    const PathClearance c = truth.path(flown);
+    const std::size_t j = std::min(c.segment + 1, times.size() - 1);
+    fc.safe_distance_m = checker->safeDistance();
+    fc.body_radius_m = body_radius_m;
+    fc.min_clearance_m = c.clearance_m;
+    fc.min_clearance_t_s = times[c.segment] + c.fraction * (times[j] - times[c.segment]);
+    fc.min_clearance_at = pm.toFile(c.at);
+    fc.planned_min_clearance_m = truth.path(planned).clearance_m;
+    const double s_m = fc.safe_distance_m, at_t = fc.min_clearance_t_s;
+    if (fc.samples_outside_map > 0)
+      fail("outside_known_map", std::to_string(fc.samples_outside_map) +
+                                    " flown samples are outside the scanned map's footprint: their clearance is unknown");
+    if (c.clearance_m < body_radius_m)
+      fail("collided", "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
+                           formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
+    if (c.clearance_m < s_m)
+      fail("margin_violated", "the flown path came within " + formatNumber(c.clearance_m) +
+                                  " m of the map, closer than the safe distance " + formatNumber(s_m) + " m, at t = " +
+                                  formatNumber(at_t) + " s");
+    out.clearance = fc;
+  }
+  if (battery_wh && chargeLeftWh(*battery_wh, out.energy) < 0.0)
+    fail("battery_exhausted", "the flight needs " + formatNumber(out.energy.energy_Wh) + " Wh, more than the battery's " +
+                                  formatNumber(*battery_wh) + " Wh");
   return out;
 }
 
@@ -819,10 +914,34 @@ PYBIND11_MODULE(_torrt, m) {
 
   // ---- fly
   py::class_<PyFlight>(m, "Flight", "A simulated flight from torrt.fly(). File frame, SI units.")
-      .def_property_readonly("ok", [](const PyFlight& s) { return s.result.ok(); })
-      .def_property_readonly("status", [](const PyFlight& s) { return toString(s.result.status); },
-                             "'completed', 'diverged' or 'integrator_failed'")
-      .def_property_readonly("message", [](const PyFlight& s) { return s.result.message; })
+      .def_property_readonly("ok", [](const PyFlight& s) { return s.status == "completed"; },
+                             "completed, and (with map / battery_wh) none of the failures below")
+      .def_property_readonly("status", [](const PyFlight& s) { return s.status; },
+                             "torrt_fly's status: 'completed', 'diverged', 'integrator_failed'; with map "
+                             "'outside_known_map', 'collided', 'margin_violated'; with battery_wh 'battery_exhausted'")
+      .def_property_readonly("message", [](const PyFlight& s) { return s.message; })
+      .def_property_readonly("simulation_status", [](const PyFlight& s) { return toString(s.result.status); },
+                             "the simulator's own status: 'completed', 'diverged' or 'integrator_failed'")
+      .def_property_readonly(
+          "clearance",
+          [](const PyFlight& s) -> py::object {
+            if (!s.clearance) return py::none();
+            const FlightClearance& c = *s.clearance;
+            py::dict d;
+            d["safe_distance_m"] = c.safe_distance_m;
+            d["body_radius_m"] = c.body_radius_m;
+            d["min_clearance_m"] = c.min_clearance_m;
+            d["min_clearance_t_s"] = c.min_clearance_t_s;
+            d["min_clearance_at_m"] = vecArray(c.min_clearance_at);
+            d["planned_min_clearance_m"] = c.planned_min_clearance_m;
+            d["margin_violated"] = c.min_clearance_m < c.safe_distance_m;
+            d["collided"] = c.min_clearance_m < c.body_radius_m;
+            d["samples_outside_map"] = c.samples_outside_map;
+            d["samples_above_ceiling"] = c.samples_above_ceiling;
+            return d;
+          },
+          "with map: torrt_fly's clearance report, the exact distance of the flown polyline from the map [m], "
+          "when [s] and where [m] it is closest (None without map)")
       .def_property_readonly("times", [](const PyFlight& s) {
         const auto& log = s.result.log;
         py::array_t<double> out(static_cast<py::ssize_t>(log.size()));
@@ -874,13 +993,19 @@ PYBIND11_MODULE(_torrt, m) {
         py::arg("restart_each_tick") = false, py::arg("motor_time_constant") = 0.0, py::arg("mass_ratio") = 1.0,
         py::arg("inertia_ratio") = 1.0, py::arg("position_noise") = 0.0, py::arg("velocity_noise") = 0.0,
         py::arg("attitude_noise") = 0.0, py::arg("rate_noise") = 0.0, py::arg("paper_controller") = false,
+        py::arg("map") = nullptr, py::arg("safe_distance") = py::none(), py::arg("body_radius") = py::none(),
+        py::arg("battery_wh") = py::none(),
         "Flies a trajectory with torrt_fly's simulated quadrotor (13-state model, CVODE, cascaded\n"
         "controller). trajectory: a Trajectory (flown exactly) or a (T, 10..12) array in the\n"
         "trajectory.csv columns (interpolated as torrt_fly does). Keywords are torrt_fly's flags:\n"
         "wind (vx, vy, vz) [m/s], gust_intensity [m/s], gust_time_constant [s], seed, rate (controller)\n"
         "[Hz], log_rate [Hz], settle_time [s], integrator 'adams'|'bdf', rtol, atol, motor_time_constant\n"
         "[s], mass_ratio, inertia_ratio, position_noise [m], velocity_noise [m/s], attitude_noise [rad],\n"
-        "rate_noise [rad/s], paper_controller. Divergence is a status. The GIL is released while flying.");
+        "rate_noise [rad/s], paper_controller, and for the clearance report map (a Map; its kind is the rule),\n"
+        "safe_distance [m] (None: from the map analysis, seeded by seed), body_radius [m] (None: arm +\n"
+        "rotor radius, 0.352 m) and battery_wh [Wh]. Failures are statuses, as torrt_fly's exit codes:\n"
+        "diverged, outside_known_map, collided, margin_violated, battery_exhausted. The GIL is released\n"
+        "while flying.");
 
   m.attr("__version__") = "0.1.0";
 }

@@ -204,3 +204,29 @@ def test_help_is_useful():
         assert len(f.__doc__) > 200
     assert "GIL" in torrt.plan.__doc__
     assert "[m]" in torrt.Map.from_points.__doc__
+
+
+def test_fly_reports_the_clearance_of_the_flown_path(campus, preset1):
+    from conftest import obstacle_distances
+    start, goal = preset1
+    r = torrt.plan(campus, start, goal)
+    traj = torrt.smooth(campus, r)
+    f = torrt.fly(traj, map=campus)
+    assert f.status == "completed" and f.ok and f.simulation_status == "completed"
+    c = f.clearance
+    assert c["safe_distance_m"] == r.safe_distance_m and np.isclose(c["body_radius_m"], 0.352)
+    assert not c["margin_violated"] and not c["collided"] and c["samples_outside_map"] == 0
+    # the exact clearance of the flown polyline: at most the brute-force distance of its samples
+    d = obstacle_distances(campus.points, f.positions, True)
+    assert c["min_clearance_m"] <= d.min() + 1e-6 and c["min_clearance_m"] >= d.min() - 0.1
+    assert f.times[0] <= c["min_clearance_t_s"] <= f.times[-1]
+    assert torrt.fly(traj).clearance is None
+    # each failure is torrt_fly's status, not an exception
+    tight = torrt.fly(traj, map=campus, safe_distance=c["min_clearance_m"] + 0.5)
+    assert tight.status == "margin_violated" and not tight.ok and "safe distance" in tight.message
+    fat = torrt.fly(traj, map=campus, body_radius=c["min_clearance_m"] + 0.5)
+    assert fat.status == "collided" and "body radius" in fat.message
+    poor = torrt.fly(traj, battery_wh=1e-3)
+    assert poor.status == "battery_exhausted" and poor.simulation_status == "completed"
+    with pytest.raises(torrt.InvalidArgument, match="need map"):
+        torrt.fly(traj, safe_distance=2.0)
