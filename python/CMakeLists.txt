@@ -7,8 +7,16 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter the bindings are built for")
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)  # else pybind11 would look for an interpreter of its own
+  find_package(pybind11 2.6 CONFIG)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "TORRT_BUILD_PYTHON needs, for ${Python3_EXECUTABLE}, its headers, numpy and "
+          "pybind11 (Debian: apt-get install python3-dev python3-numpy pybind11-dev; "
+          "scripts/install-deps.sh installs them); or configure with -DTORRT_BUILD_PYTHON=OFF. "
+          "Found: Python3 ${Python3_FOUND} (NumPy ${Python3_NumPy_FOUND}), pybind11 ${pybind11_FOUND}")
+endif()
 if(TORRT_BUILD_TESTS)
   # The tests need pytest in the same interpreter: fail here, loudly, rather than skip them.
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
@@ -83,6 +91,8 @@ if(TORRT_BUILD_TESTS)
   if(TARGET torrt_plan)
     list(APPEND torrt_py_env "TORRT_PLAN=$<TARGET_FILE:torrt_plan>")
     add_dependencies(torrt_python torrt_plan)  # the comparison tests run it
+  else()
+    list(APPEND torrt_py_env "TORRT_PLAN_MISSING=TORRT_BUILD_APPS is OFF")
   endif()
   set_tests_properties(python_pytest PROPERTIES ENVIRONMENT "${torrt_py_env}" TIMEOUT 600)
 endif()

@@ -12,6 +12,8 @@ import torrt
 
 
 def env_path(name):
+    if name == "TORRT_PLAN" and os.environ.get("TORRT_PLAN_MISSING"):
+        pytest.skip(f"torrt_plan is not built ({os.environ['TORRT_PLAN_MISSING']}): no comparison with it")
     value = os.environ.get(name)
     if not value:
         pytest.fail(f"${name} is not set: run these tests through ctest (python_pytest)")
