@@ -111,9 +111,18 @@ Path pathFromArray(const py::object& obj, const char* name, const Vec3& offset) 
   return path;
 }
 
-template <typename T>
-T require(const std::optional<T>& v, T def) {
-  return v ? *v : def;
+/// A non-negative integer keyword (seeds, budgets) as torrt_plan's u64 flags take it: a negative,
+/// fractional or too large value is an InvalidArgument naming the keyword, not a TypeError.
+std::uint64_t u64Arg(const py::object& v, const char* name) {
+  if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+    throw InvalidArgument(std::string(name) + ": expected a non-negative integer, got " +
+                          py::repr(v).cast<std::string>());
+  const unsigned long long x = PyLong_AsUnsignedLongLong(v.ptr());
+  if (x == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw InvalidArgument(std::string(name) + ": '" + py::str(v).cast<std::string>() + "' must be in [0, 2^64)");
+  }
+  return static_cast<std::uint64_t>(x);
 }
 
 // ---- the Python-side objects --------------------------------------------------------------
@@ -297,9 +306,11 @@ PyMap campusPy(const std::string& kind) {
 
 PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goal_obj, double goal_bias,
               std::optional<double> step_size, std::optional<double> safe_distance, double safe_ratio,
-              std::uint64_t seed, double max_time, std::uint64_t max_iterations, bool bidirectional,
+              const py::object& seed_obj, double max_time, const py::object& max_iterations_obj, bool bidirectional,
               int free_space_tries, int random_steps, std::optional<double> ceiling, double min_density) {
   PyPlan out;
+  const std::uint64_t seed = u64Arg(seed_obj, "seed");
+  const std::uint64_t max_iterations = u64Arg(max_iterations_obj, "max_iterations");
   out.start_file = toVec3(start_obj, "start");
   out.goal_file = toVec3(goal_obj, "goal");
   if ((out.start_file - out.goal_file).norm() < 1e-9)
@@ -402,9 +413,11 @@ PyTrajectory smoothImpl(std::shared_ptr<PlanContext> ctx, const Path& path, cons
 PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std::string& smoother, double max_speed,
                       double max_accel, std::optional<double> max_vertical_speed,
                       std::optional<double> max_vertical_accel, double sample_rate, const std::string& yaw,
-                      double fixed_yaw, std::optional<std::uint64_t> seed, std::optional<double> step_size,
+                      double fixed_yaw, const py::object& seed_obj, std::optional<double> step_size,
                       std::optional<double> safe_distance, double safe_ratio, std::optional<double> ceiling,
                       double min_density) {
+  std::optional<std::uint64_t> seed;
+  if (!seed_obj.is_none()) seed = u64Arg(seed_obj, "seed");
   if (py::isinstance<PyPlan>(path_or_plan)) {
     const PyPlan& plan = path_or_plan.cast<const PyPlan&>();
     if (plan.context->map.map != m.map) throw InvalidArgument("path: the plan was made on another map");
@@ -432,11 +445,12 @@ PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std:
 }
 
 PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_intensity, double gust_time_constant,
-               std::uint64_t seed, double rate, double log_rate, double settle_time, const std::string& integrator,
+               const py::object& seed_obj, double rate, double log_rate, double settle_time, const std::string& integrator,
                double rtol, double atol, bool restart_each_tick, double motor_time_constant, double mass_ratio,
                double inertia_ratio, double position_noise, double velocity_noise, double attitude_noise,
                double rate_noise, bool paper_controller, const PyMap* map, std::optional<double> safe_distance,
                std::optional<double> body_radius, std::optional<double> battery_wh) {
+  const std::uint64_t seed = u64Arg(seed_obj, "seed");
   SimOptions sim;
   sim.controller_rate_hz = rate;
   if (!(log_rate > 0.0)) throw InvalidArgument("log_rate: must be positive, got " + formatNumber(log_rate));
@@ -693,10 +707,10 @@ PYBIND11_MODULE(_torrt, m) {
           py::arg("p"), "Distance [m] from p (file frame) to the nearest map point (exact, kd-tree).")
       .def(
           "analyze",
-          [](const PyMap& s, std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
+          [](const PyMap& s, const py::object& seed, std::optional<double> step_size, std::optional<double> safe_distance,
              double safe_ratio, std::optional<double> ceiling, double min_density) {
             AnalysisParams p;
-            p.seed = seed;
+            p.seed = u64Arg(seed, "seed");
             p.step_size = step_size;
             p.safe_distance = safe_distance;
             p.safe_ratio = safe_ratio;

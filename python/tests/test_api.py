@@ -1,4 +1,6 @@
 """The documented API: loading every map format, analysis, plan, smooth, sample, fly."""
+import re
+
 import numpy as np
 import pytest
 
@@ -117,12 +119,12 @@ def test_plan_returns_a_solved_path_as_an_array(campus, preset1):
 
 
 def test_plan_keywords_are_torrt_plans_flags_with_its_defaults():
+    sig = torrt.plan.__doc__.splitlines()[0]
+    defaults = dict(re.findall(r"(\w+): [\w\[\]\.]+ = ([^,)]+)", sig))
+    assert defaults == {"goal_bias": "0.1", "step_size": "None", "safe_distance": "None", "safe_ratio": "0.6",
+                        "seed": "1", "max_time": "5.0", "max_iterations": "1000000", "bidirectional": "False",
+                        "free_space_tries": "10", "random_steps": "0", "ceiling": "None", "min_density": "0.25"}
     doc = torrt.plan.__doc__
-    for kw in ("goal_bias: float = 0.1", "step_size: Optional[float] = None", "safe_distance: Optional[float] = None",
-               "safe_ratio: float = 0.6", "seed: int = 1", "max_time: float = 5.0", "max_iterations: int = 1000000",
-               "bidirectional: bool = False", "free_space_tries: int = 10", "random_steps: int = 0",
-               "ceiling: Optional[float] = None", "min_density: float = 0.25"):
-        assert kw in doc, kw
     assert "[m]" in doc and "[s]" in doc  # units
 
 

@@ -135,6 +135,14 @@ def test_other_bad_input(box_map, tmp_path):
         torrt.fly(rows)
     with pytest.raises(torrt.InvalidArgument, match="trajectory"):
         torrt.fly(np.zeros((3, 5)))
+    for bad in (-1, 1.5, "7", 2 ** 64):
+        with pytest.raises(torrt.InvalidArgument, match="^seed"):
+            torrt.plan(box_map, BOX_START, BOX_GOAL, seed=bad)
+    with pytest.raises(torrt.InvalidArgument, match="^max_iterations"):
+        torrt.plan(box_map, BOX_START, BOX_GOAL, max_iterations=-5)
+    with pytest.raises(torrt.InvalidArgument, match="^seed"):
+        box_map.analyze(seed=-1)
+    assert torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2 ** 64 - 1).seed == 2 ** 64 - 1
     with pytest.raises(TypeError):
         torrt.plan(box_map, BOX_START, BOX_GOAL, 0.1)  # options are keywords only
     with pytest.raises(TypeError):
