@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -904,6 +905,32 @@ PYBIND11_MODULE(_torrt, m) {
            "ax_mps2, ay_mps2, az_mps2, yaw_rad, yaw_rate_radps): rows at t = k / rate_hz and one exactly at\n"
            "the end. rate_hz defaults to the sample_rate given to smooth() (100 Hz); formatted with '%.6f'\n"
            "the rows are torrt_plan's trajectory.csv.")
+      .def(
+          "trajectory_csv",
+          [](const PyTrajectory& s, std::optional<double> rate_hz) {
+            const double rate = rate_hz ? *rate_hz : s.options.sample_rate_hz;
+            if (!(rate > 0.0) || !std::isfinite(rate) || rate > 10000.0)
+              throw InvalidArgument("rate_hz: must be in (0, 10000], got " + formatNumber(rate));
+            py::gil_scoped_release release;
+            return trajectoryCsv(s.result.trajectory, rate, s.context->map.map->offset());
+          },
+          py::arg("rate_hz") = py::none(),
+          "The text of torrt_plan's trajectory.csv for this trajectory (the library's writer): sample()'s rows,\n"
+          "'%.6f', with the header. Write it with open(..., 'w').write(...).")
+      .def(
+          "path_csv",
+          [](const PyTrajectory& s) {
+            std::string out = "x_m,y_m,z_m\n";
+            char buf[128];
+            const Vec3 off = s.context->map.map->offset();
+            for (const Vec3& p : s.result.waypoints) {
+              const Vec3 q = p + off;
+              std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f\n", q.x(), q.y(), q.z());
+              out += buf;
+            }
+            return out;
+          },
+          "The text of torrt_plan's path.csv: the waypoints, '%.4f', with the header.")
       .def("__repr__", [](const PyTrajectory& s) {
         return "<torrt.Trajectory " + toString(s.options.kind) + " " + toString(s.result.status) + ": " +
                formatNumber(s.result.duration_s) + " s, " + std::to_string(s.result.waypoints.size()) + " waypoints>";

@@ -54,6 +54,8 @@ def test_campus_matches_torrt_plan(tmp_path, campus, preset1):
     assert path_csv(traj.waypoints) == cli_path
     assert trajectory_csv(traj, traj.sample()) == cli_traj
     assert len(cli_traj.splitlines()) > 100
+    # the writers the module offers give the same text
+    assert traj.path_csv() == cli_path and traj.trajectory_csv() == cli_traj
 
 
 def test_map_file_matches_torrt_plan_with_options(tmp_path, box_points):
@@ -71,6 +73,7 @@ def test_map_file_matches_torrt_plan_with_options(tmp_path, box_points):
                         fixed_yaw=0.5)
     assert path_csv(traj.waypoints) == cli_path
     assert trajectory_csv(traj, traj.sample()) == cli_traj
+    assert traj.path_csv() == cli_path and traj.trajectory_csv() == cli_traj
     # the same cloud handed over as an array plans the same
     a = torrt.Map.from_points(box_points, kind="full3d")
     assert np.array_equal(torrt.plan(a, BOX_START, BOX_GOAL, **opts).path, r.path)
