@@ -347,11 +347,22 @@ PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goa
 
   const PointCloudMap& map = *m.map;
   const Vec3 start = map.toLocal(out.start_file), goal = map.toLocal(out.goal_file);
+  // Ctrl-C (SIGINT in the main thread) stops the search: the stop condition takes the GIL every
+  // 256 iterations to let Python run its signal handlers, and the handler's exception is raised.
+  bool interrupted = false;
   {
+    std::size_t calls = 0;
+    const StopCondition stop = [&]() {
+      if (++calls % 256 != 0) return false;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) interrupted = true;
+      return interrupted;
+    };
     py::gil_scoped_release release;
     TargetRrt planner(ctx->checker, ro);
-    out.result = planner.solve(start, goal);
+    out.result = planner.solve(start, goal, stop);
   }
+  if (interrupted) throw py::error_already_set();
   const PlanResult& res = out.result;
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     const bool s = res.status == PlanStatus::InvalidStart;
@@ -850,7 +861,7 @@ PYBIND11_MODULE(_torrt, m) {
         "The map kind and cleaning come from the Map. No path within the budget is a status (solved is\n"
         "False), not an error. Raises InvalidArgument (bad option, start/goal not free, with why),\n"
         "MapUnusable (the analysis failed). The GIL is released while planning; several plans may run in\n"
-        "threads on one Map.");
+        "threads on one Map. Ctrl-C (KeyboardInterrupt) stops a plan in the main thread.");
 
   // ---- smooth
   py::class_<PyTrajectory>(m, "Trajectory",

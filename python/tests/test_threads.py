@@ -121,3 +121,16 @@ def test_the_probe_sees_a_held_gil():
     assert not ran
     ran, _ = main_thread_runs_during(lambda: time.sleep(0.15))
     assert ran
+
+
+def test_ctrl_c_stops_a_plan():
+    import os
+    import signal
+    m = enclosed_goal_map()
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        torrt.plan(m, (10, 20, 10), (50, 20, 12), step_size=2.0, safe_distance=1.2, max_time=30.0)
+    timer.join()
+    assert time.perf_counter() - t0 < 10.0  # long before the 30 s budget
