@@ -196,6 +196,7 @@ CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an) {
 
 struct PyPlan {
   std::shared_ptr<PlanContext> context;
+  RrtOptions rrt;  ///< what the plan ran with (a flight check re-plans with it)
   PlanResult result;
   Vec3 start_file{Vec3::Zero()}, goal_file{Vec3::Zero()};
   PathClearance truth;
@@ -204,6 +205,7 @@ struct PyPlan {
 
 struct PyTrajectory {
   std::shared_ptr<PlanContext> context;
+  std::optional<PyPlan> plan;  ///< the plan it smooths, when smooth() was given one
   SmoothingResult result;
   SmoothingOptions options;
   TrajectoryClearance truth;
@@ -305,6 +307,35 @@ PyMap campusPy(const std::string& kind) {
   return m;
 }
 
+/// Every edge re-certified from scratch, as torrt_plan does, then the exact clearance (no GIL needed).
+void finishPlan(PyPlan& out) {
+  const PlanResult& res = out.result;
+  const PlanContext& ctx = *out.context;
+  for (std::size_t i = 0; i + 1 < res.path.size(); ++i) {
+    const SegmentCheck sc = ctx.checker->checkSegment(res.path[i], res.path[i + 1]);
+    if (!sc.free)
+      throw InternalError("internal error: edge " + std::to_string(i) + " failed re-certification (" +
+                          toString(sc.reason) + ")");
+  }
+  const ClearanceIndex truth(*ctx.map.map, ctx.map.kind, ctx.checker->cspace());
+  out.truth = truth.path(res.path);
+  out.has_truth = true;
+}
+
+/// A smoothing result's checks and exact clearances, as torrt_plan makes them (no GIL needed).
+void finishTrajectory(PyTrajectory& out) {
+  const SmoothingResult& sm = out.result;
+  const PlanContext& ctx = *out.context;
+  if (sm.trajectory.empty()) return;  // a status (limits_unreachable, input_unsafe), as in torrt_plan
+  if (!sm.certified) throw InternalError("internal error: the smoother returned an uncertified trajectory");
+  for (std::size_t i = 0; i + 1 < sm.waypoints.size(); ++i)
+    if (!ctx.checker->checkSegment(sm.waypoints[i], sm.waypoints[i + 1]).free)
+      throw InternalError("internal error: smoothed waypoint edge " + std::to_string(i) + " failed re-certification");
+  const ClearanceIndex truth(*ctx.map.map, ctx.map.kind, ctx.checker->cspace());
+  out.waypoint_truth = truth.path(sm.waypoints);
+  out.truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
+}
+
 PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goal_obj, double goal_bias,
               std::optional<double> step_size, std::optional<double> safe_distance, double safe_ratio,
               const py::object& seed_obj, double max_time, const py::object& max_iterations_obj, bool bidirectional,
@@ -370,18 +401,10 @@ PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goa
     if (!map.offset().isZero()) msg += " (local frame; map offset " + formatVec(map.offset()) + ")";
     throw InvalidArgument(msg);
   }
+  out.rrt = ro;
   if (res.solved()) {
     py::gil_scoped_release release;
-    // Every edge re-certified from scratch, as torrt_plan does, then the exact clearance.
-    for (std::size_t i = 0; i + 1 < res.path.size(); ++i) {
-      const SegmentCheck sc = ctx->checker->checkSegment(res.path[i], res.path[i + 1]);
-      if (!sc.free)
-        throw InternalError("internal error: edge " + std::to_string(i) + " failed re-certification (" +
-                            toString(sc.reason) + ")");
-    }
-    const ClearanceIndex truth(map, m.kind, ctx->checker->cspace());
-    out.truth = truth.path(res.path);
-    out.has_truth = true;
+    finishPlan(out);
   }
   return out;
 }
@@ -410,15 +433,7 @@ PyTrajectory smoothImpl(std::shared_ptr<PlanContext> ctx, const Path& path, cons
   out.context = ctx;
   py::gil_scoped_release release;
   out.result = smoothPath(path, *ctx->checker, so);
-  const SmoothingResult& sm = out.result;
-  if (sm.trajectory.empty()) return out;  // a status (limits_unreachable, input_unsafe), as in torrt_plan
-  if (!sm.certified) throw InternalError("internal error: the smoother returned an uncertified trajectory");
-  for (std::size_t i = 0; i + 1 < sm.waypoints.size(); ++i)
-    if (!ctx->checker->checkSegment(sm.waypoints[i], sm.waypoints[i + 1]).free)
-      throw InternalError("internal error: smoothed waypoint edge " + std::to_string(i) + " failed re-certification");
-  const ClearanceIndex truth(*ctx->map.map, ctx->map.kind, ctx->checker->cspace());
-  out.waypoint_truth = truth.path(sm.waypoints);
-  out.truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
+  finishTrajectory(out);
   return out;
 }
 
@@ -437,8 +452,10 @@ PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std:
     if (step_size || safe_distance || ceiling)
       throw InvalidArgument("step_size, safe_distance, ceiling: given with a plan, whose analysis smooth() reuses; "
                             "pass plan.path to smooth under other parameters");
-    return smoothImpl(plan.context, plan.result.path, smoother, max_speed, max_accel, max_vertical_speed,
-                      max_vertical_accel, sample_rate, yaw, fixed_yaw, seed.value_or(plan.result.seed));
+    PyTrajectory t = smoothImpl(plan.context, plan.result.path, smoother, max_speed, max_accel, max_vertical_speed,
+                                max_vertical_accel, sample_rate, yaw, fixed_yaw, seed.value_or(plan.result.seed));
+    t.plan = plan;
+    return t;
   }
   const Path path = pathFromArray(path_or_plan, "path", m.map->offset());
   AnalysisParams ap;
@@ -606,6 +623,48 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
   if (battery_wh && chargeLeftWh(*battery_wh, out.energy) < 0.0)
     fail("battery_exhausted", "the flight needs " + formatNumber(out.energy.energy_Wh) + " Wh, more than the battery's " +
                                   formatNumber(*battery_wh) + " Wh");
+  return out;
+}
+
+struct PyFlightCheck {
+  FlightCheckResult result;
+  FlightCheckOptions options;
+  PyPlan plan;
+  PyTrajectory trajectory;
+};
+
+PyFlightCheck flightCheckPy(const PyTrajectory& traj, double wind_envelope, std::optional<double> gust_intensity,
+                            const py::object& directions_obj, const py::object& seeds_obj, const py::object& seed_obj) {
+  if (!traj.plan)
+    throw InvalidArgument("trajectory: a flight check re-plans, so it needs a trajectory smoothed from a PlanResult "
+                          "(torrt.smooth(map, plan))");
+  if (traj.result.trajectory.empty())
+    throw InvalidArgument("trajectory: empty (smoothing status " + toString(traj.result.status) + ")");
+  PyFlightCheck out;
+  WindEnvelope& e = out.options.envelope;
+  e.wind_mps = wind_envelope;
+  e.gust_intensity_mps = gust_intensity.value_or(0.3 * wind_envelope);
+  const std::uint64_t dirs = u64Arg(directions_obj, "envelope_directions"), seeds = u64Arg(seeds_obj, "envelope_seeds");
+  if (dirs < 1 || dirs > 360) throw InvalidArgument("envelope_directions: '" + std::to_string(dirs) + "' must be in [1, 360]");
+  if (seeds < 1 || seeds > 100) throw InvalidArgument("envelope_seeds: '" + std::to_string(seeds) + "' must be in [1, 100]");
+  e.directions = static_cast<int>(dirs);
+  e.seeds_per_direction = static_cast<int>(seeds);
+  e.seed = seed_obj.is_none() ? traj.plan->result.seed : u64Arg(seed_obj, "seed");
+  out.options.model.sample_rate_hz = traj.options.sample_rate_hz;
+  out.options.validate();
+  const PlanContext& ctx = *traj.context;
+  out.plan = *traj.plan;
+  out.trajectory = traj;
+  py::gil_scoped_release release;
+  out.result = flightCheck(traj.plan->result, traj.result, ctx.checker, *ctx.map.map, traj.plan->rrt, traj.options,
+                           out.options);
+  if (out.result.margin_m > 0.0) {  // re-planned: the returned path and trajectory, as torrt_plan writes them
+    out.plan.result = out.result.plan;
+    finishPlan(out.plan);
+    out.trajectory.result = out.result.smoothing;
+    out.trajectory.plan = out.plan;
+    finishTrajectory(out.trajectory);
+  }
   return out;
 }
 
@@ -1058,6 +1117,65 @@ PYBIND11_MODULE(_torrt, m) {
         "rotor radius, 0.352 m) and battery_wh [Wh]. Failures are statuses, as torrt_fly's exit codes:\n"
         "diverged, outside_known_map, collided, margin_violated, battery_exhausted. The GIL is released\n"
         "while flying.");
+
+  // ---- flight check
+  py::class_<PyFlightCheck>(m, "FlightCheck", "What torrt.flight_check() found. File frame, SI units.")
+      .def_property_readonly("passed", [](const PyFlightCheck& s) { return s.result.passed(); })
+      .def_property_readonly("status", [](const PyFlightCheck& s) { return toString(s.result.status); },
+                             "'passed', 'margin_limit', 'replan_failed' or 'flight_failed'")
+      .def_property_readonly("message", [](const PyFlightCheck& s) { return s.result.message; })
+      .def_property_readonly("margin_m", [](const PyFlightCheck& s) { return s.result.margin_m; },
+                             "the clearance margin beyond S the returned trajectory was certified with [m]")
+      .def_property_readonly("worst_clearance_m", [](const PyFlightCheck& s) { return s.result.worst_clearance_m; },
+                             "the smallest exact clearance of the returned trajectory's flights [m]")
+      .def_property_readonly("plan", [](const PyFlightCheck& s) { return s.plan; },
+                             "the returned path (the given plan unless re-planned)")
+      .def_property_readonly("trajectory", [](const PyFlightCheck& s) { return s.trajectory; },
+                             "the returned trajectory (torrt_plan --wind-envelope's path.csv and trajectory.csv)")
+      .def_property_readonly(
+          "rounds",
+          [](const PyFlightCheck& s) {
+            const Vec3 off = s.trajectory.context->map.map->offset();
+            py::list rounds;
+            for (const FlightCheckRound& r : s.result.rounds) {
+              py::list flights;
+              for (const CheckFlight& f : r.flights) {
+                py::dict d;
+                d["wind_mps"] = vecArray(f.wind_w_mps);
+                d["gust_seed"] = f.seed;
+                d["status"] = toString(f.status);
+                d["min_clearance_m"] = f.min_clearance_m;
+                d["min_clearance_t_s"] = f.min_clearance_t_s;
+                d["min_clearance_at_m"] = vecArray(f.min_clearance_at + off);
+                d["rms_error_m"] = f.rms_error_m;
+                d["max_error_m"] = f.max_error_m;
+                d["samples_outside_map"] = f.samples_outside_map;
+                flights.append(d);
+              }
+              py::dict d;
+              d["margin_m"] = r.margin_m;
+              d["worst_clearance_m"] = r.worst_clearance_m;
+              d["worst_error_m"] = r.worst_error_m;
+              d["flights"] = flights;
+              rounds.append(d);
+            }
+            return rounds;
+          },
+          "every round: its margin [m], worst clearance [m], worst tracking error [m] and flights")
+      .def("__repr__", [](const PyFlightCheck& s) {
+        return "<torrt.FlightCheck " + toString(s.result.status) + ": margin " + formatNumber(s.result.margin_m) +
+               " m, worst clearance " + formatNumber(s.result.worst_clearance_m) + " m>";
+      });
+
+  m.def("flight_check", &flightCheckPy, py::arg("trajectory"), py::kw_only(), py::arg("wind_envelope"),
+        py::arg("gust_intensity") = py::none(), py::arg("envelope_directions") = 8, py::arg("envelope_seeds") = 1,
+        py::arg("seed") = py::none(),
+        "torrt_plan --wind-envelope: flies a trajectory smoothed from a PlanResult in simulation with\n"
+        "wind_envelope [m/s] of mean wind from envelope_directions horizontal directions, with gusts\n"
+        "(gust_intensity [m/s] per axis, default 0.3 x wind_envelope; envelope_seeds gust seeds per\n"
+        "direction, from seed, default the plan's), measures each flight's exact clearance, and where\n"
+        "one misses S re-plans and re-smooths with a margin (docs/flight.md). A check that does not pass\n"
+        "is a status (torrt_plan's exit code 11), not an error. The GIL is released while it runs.");
 
   m.attr("__version__") = "0.1.0";
 }

@@ -77,3 +77,31 @@ def test_map_file_matches_torrt_plan_with_options(tmp_path, box_points):
     # the same cloud handed over as an array plans the same
     a = torrt.Map.from_points(box_points, kind="full3d")
     assert np.array_equal(torrt.plan(a, BOX_START, BOX_GOAL, **opts).path, r.path)
+
+
+def test_flight_check_matches_torrt_plan_wind_envelope(tmp_path, box_points):
+    import json
+    f = tmp_path / "box.xyz"
+    np.savetxt(f, box_points, fmt="%.17g")
+    out = tmp_path / "out"
+    cli_path, cli_traj = run_torrt_plan(out, [
+        "--map", str(f), "--map-kind", "full3d", "--start", "10,20,10", "--goal", "50,20,10", "--step-size", "2",
+        "--safe-dist", "1.2", "--seed", "5", "--smoother", "shortcut", "--wind-envelope", "8",
+        "--envelope-directions", "4"])
+    with open(out / "plan.json") as fh:
+        cli = json.load(fh)["flight_check"]
+    m = torrt.load_map(str(f), kind="full3d")
+    r = torrt.plan(m, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=5)
+    first = torrt.smooth(m, r, smoother="shortcut")
+    fc = torrt.flight_check(first, wind_envelope=8.0, envelope_directions=4)
+    assert fc.status == cli["status"] == "passed" and fc.passed
+    assert fc.margin_m == cli["margin_m"] > 0  # this case re-plans with a margin
+    assert len(fc.rounds) == len(cli["rounds"]) >= 2
+    assert fc.rounds[-1]["worst_clearance_m"] >= 1.2
+    # the returned path and trajectory are torrt_plan's files, and are certified
+    assert fc.trajectory.path_csv() == cli_path and fc.trajectory.trajectory_csv() == cli_traj
+    assert not np.array_equal(fc.trajectory.waypoints, first.waypoints)
+    assert fc.trajectory.certified and fc.plan.solved and fc.plan.min_clearance_m >= 1.2
+    # each flight's clearance is what torrt_plan measured
+    for a, b in zip(fc.rounds, cli["rounds"]):
+        assert [x["min_clearance_m"] for x in a["flights"]] == [x["min_clearance_m"] for x in b["flights"]]

@@ -147,3 +147,15 @@ def test_other_bad_input(box_map, tmp_path):
         torrt.plan(box_map, BOX_START, BOX_GOAL, 0.1)  # options are keywords only
     with pytest.raises(TypeError):
         torrt.plan(box_map, BOX_START, BOX_GOAL, no_such_option=1)
+
+
+def test_flight_check_needs_a_trajectory_smoothed_from_a_plan(box_map):
+    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2)
+    from_array = torrt.smooth(box_map, r.path, step_size=2.0, safe_distance=1.2)
+    with pytest.raises(torrt.InvalidArgument, match="PlanResult"):
+        torrt.flight_check(from_array, wind_envelope=5.0)
+    t = torrt.smooth(box_map, r)
+    with pytest.raises(torrt.InvalidArgument, match="envelope_directions"):
+        torrt.flight_check(t, wind_envelope=5.0, envelope_directions=0)
+    with pytest.raises(torrt.InvalidArgument):
+        torrt.flight_check(t, wind_envelope=-1.0)

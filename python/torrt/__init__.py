@@ -18,6 +18,7 @@ from ._torrt import (  # noqa: F401
     Analysis,
     Error,
     Flight,
+    FlightCheck,
     InternalError,
     InvalidArgument,
     IoError,
@@ -29,6 +30,7 @@ from ._torrt import (  # noqa: F401
     __version__,
     campus,
     campus_presets,
+    flight_check,
     fly,
     load_map,
     plan,
@@ -36,7 +38,7 @@ from ._torrt import (  # noqa: F401
 )
 
 __all__ = [
-    "Analysis", "Error", "Flight", "InternalError", "InvalidArgument", "IoError", "Map", "MapError",
-    "MapUnusable", "PlanResult", "Trajectory", "campus", "campus_presets", "fly", "load_map", "plan",
+    "Analysis", "Error", "Flight", "FlightCheck", "InternalError", "InvalidArgument", "IoError", "Map", "MapError",
+    "MapUnusable", "PlanResult", "Trajectory", "campus", "campus_presets", "flight_check", "fly", "load_map", "plan",
     "smooth",
 ]
