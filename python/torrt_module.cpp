@@ -688,6 +688,14 @@ py::dict cleaningDict(const CleaningReport& c) {
   return d;
 }
 
+/// A class of the package: named torrt.X (not torrt._torrt.X) in help(), reprs and signatures.
+template <typename T>
+py::class_<T> torrtClass(py::module_& m, const char* name, const char* doc) {
+  py::class_<T> c(m, name, doc);
+  c.attr("__module__") = "torrt";
+  return c;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_torrt, m) {
@@ -731,7 +739,7 @@ PYBIND11_MODULE(_torrt, m) {
   });
 
   // ---- Map
-  py::class_<PyMap>(m, "Map",
+  torrtClass<PyMap>(m, "Map",
                     "A cleaned point-cloud map with its kd-tree. Immutable: every method is safe to call from "
                     "several threads at once. Coordinates are the file's frame, metres.")
       .def_static("from_points", &fromPointsPy, py::arg("points"), py::arg("kind") = "airborne",
@@ -817,7 +825,7 @@ PYBIND11_MODULE(_torrt, m) {
       "The paper's test cases on the campus map (torrt_plan --preset N): a list of (id, start, goal) [m].");
 
   // ---- Analysis
-  py::class_<PyAnalysis>(m, "Analysis", "The map analysis (Algorithm 3). Lengths in metres, file frame.")
+  torrtClass<PyAnalysis>(m, "Analysis", "The map analysis (Algorithm 3). Lengths in metres, file frame.")
       .def_property_readonly("ok", [](const PyAnalysis& s) { return s.a.ok; }, "False: the map cannot be planned on")
       .def_property_readonly("failure", [](const PyAnalysis& s) { return s.a.failure; }, "why not, when not ok")
       .def_property_readonly("points", [](const PyAnalysis& s) { return s.a.points; })
@@ -859,7 +867,7 @@ PYBIND11_MODULE(_torrt, m) {
       });
 
   // ---- plan
-  py::class_<PyPlan>(m, "PlanResult", "What torrt.plan() found. Lengths in metres, file frame.")
+  torrtClass<PyPlan>(m, "PlanResult", "What torrt.plan() found. Lengths in metres, file frame.")
       .def_property_readonly("solved", [](const PyPlan& s) { return s.result.solved(); })
       .def_property_readonly("status", [](const PyPlan& s) { return toString(s.result.status); },
                              "'solved', 'timeout', 'iteration_limit'")
@@ -923,7 +931,7 @@ PYBIND11_MODULE(_torrt, m) {
         "threads on one Map. Ctrl-C (KeyboardInterrupt) stops a plan in the main thread.");
 
   // ---- smooth
-  py::class_<PyTrajectory>(m, "Trajectory",
+  torrtClass<PyTrajectory>(m, "Trajectory",
                            "A certified, time-parameterised trajectory from torrt.smooth(). File frame, SI units.")
       .def_property_readonly("ok", [](const PyTrajectory& s) { return s.result.ok(); })
       .def_property_readonly("status", [](const PyTrajectory& s) { return toString(s.result.status); },
@@ -1024,7 +1032,7 @@ PYBIND11_MODULE(_torrt, m) {
         "InvalidArgument for bad options. The GIL is released while smoothing.");
 
   // ---- fly
-  py::class_<PyFlight>(m, "Flight", "A simulated flight from torrt.fly(). File frame, SI units.")
+  torrtClass<PyFlight>(m, "Flight", "A simulated flight from torrt.fly(). File frame, SI units.")
       .def_property_readonly("ok", [](const PyFlight& s) { return s.status == "completed"; },
                              "completed, and (with map / battery_wh) none of the failures below")
       .def_property_readonly("status", [](const PyFlight& s) { return s.status; },
@@ -1119,7 +1127,7 @@ PYBIND11_MODULE(_torrt, m) {
         "while flying.");
 
   // ---- flight check
-  py::class_<PyFlightCheck>(m, "FlightCheck", "What torrt.flight_check() found. File frame, SI units.")
+  torrtClass<PyFlightCheck>(m, "FlightCheck", "What torrt.flight_check() found. File frame, SI units.")
       .def_property_readonly("passed", [](const PyFlightCheck& s) { return s.result.passed(); })
       .def_property_readonly("status", [](const PyFlightCheck& s) { return toString(s.result.status); },
                              "'passed', 'margin_limit', 'replan_failed' or 'flight_failed'")
