@@ -44,8 +44,11 @@ struct PointCloudMap::Impl {
 
 namespace {
 
-// A round offset for clouds in absolute projected coordinates: float keeps ~7 digits, so
-// coordinates beyond 1e5 m would lose centimetres (UTM northings: half a metre).
+// A round offset for clouds in absolute projected coordinates: float keeps ~7 digits, so a
+// coordinate of 85 km (RD New) would move by up to 4 mm and a UTM northing by up to 0.25 m.
+// Every axis whose coordinates reach beyond 1 km is shifted by its minimum rounded down to the
+// kilometre, so local coordinates stay within the map's extent + 1 km (float steps of 0.06 mm
+// at 1 km, 0.5 mm at 8 km).
 Vec3 chooseOffset(const std::vector<Vec3>& pts) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
@@ -55,7 +58,7 @@ Vec3 chooseOffset(const std::vector<Vec3>& pts) {
   }
   Vec3 off = Vec3::Zero();
   for (int a = 0; a < 3; ++a) {
-    if (std::max(std::abs(lo[a]), std::abs(hi[a])) > 1e5) off[a] = std::floor(lo[a] / 1000.0) * 1000.0;
+    if (std::max(std::abs(lo[a]), std::abs(hi[a])) > 1e3) off[a] = std::floor(lo[a] / 1000.0) * 1000.0;
   }
   return off;
 }

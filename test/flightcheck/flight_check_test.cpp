@@ -65,6 +65,30 @@ FlightModel sloppyModel() {
   return m;
 }
 
+/// Flat ground (80 x 40 m) and a 20 m wall along x at y = 22 from x0 to x1; S = 2 m, StepSize 4 m.
+struct WallScene {
+  MapPtr map;
+  MapAnalysis analysis;
+  CheckerPtr checker;
+};
+WallScene wallScene(double x0, double x1) {
+  std::vector<Vec3> pts;
+  for (double x = 0; x <= 80; x += 0.5)
+    for (double y = 0; y <= 40; y += 0.5) pts.emplace_back(x, y, 0.0);
+  for (double x = x0; x <= x1; x += 0.5)
+    for (double z = 0; z <= 20; z += 0.5) pts.emplace_back(x, 22.0, z);
+  WallScene w;
+  w.map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "wall");
+  AnalysisOptions ao;
+  ao.step_size_m = 4.0;
+  ao.safe_distance_m = 2.0;
+  ao.ceiling_m = 20.0;
+  w.analysis = analyzeMap(*w.map, ao);
+  EXPECT_TRUE(w.analysis.ok) << w.analysis.failure;
+  w.checker = makeKdTreeChecker(w.map, checkerOptions(w.analysis));
+  return w;
+}
+
 TEST(FlightCheck, CalmEnvelopePassesWithoutMarginAndMeasuresTheTruth) {
   const auto checker = test::campusChecker();
   const auto map = test::campusMap();
@@ -103,19 +127,10 @@ TEST(FlightCheck, AWeakTrackerGetsAMarginThatHoldsInOtherWinds) {
   // On a map whose wall the straight line grazes, a sloppy controller in 10 m/s wind flies
   // closer than S; the check re-plans with a margin until its flights keep S, and flights in
   // winds it never tried (other directions and seeds) keep S too, by brute force.
-  std::vector<Vec3> pts;
-  for (double x = 0; x <= 80; x += 0.5)
-    for (double y = 0; y <= 40; y += 0.5) pts.emplace_back(x, y, 0.0);  // ground
-  for (double x = 30; x <= 50; x += 0.5)
-    for (double z = 0; z <= 20; z += 0.5) pts.emplace_back(x, 22.0, z);  // a wall along x
-  const MapPtr map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "wall");
-  AnalysisOptions ao;
-  ao.step_size_m = 4.0;
-  ao.safe_distance_m = 2.0;
-  ao.ceiling_m = 20.0;
-  const MapAnalysis an = analyzeMap(*map, ao);
-  ASSERT_TRUE(an.ok) << an.failure;
-  const CheckerPtr checker = makeKdTreeChecker(map, checkerOptions(an));
+  const WallScene w = wallScene(30.0, 50.0);
+  const MapPtr& map = w.map;
+  const MapAnalysis& an = w.analysis;
+  const CheckerPtr& checker = w.checker;
   RrtOptions ro;
   ro.step_size_m = an.step_size_m;
   ro.seed = 2;
@@ -155,19 +170,10 @@ TEST(FlightCheck, AWeakTrackerGetsAMarginThatHoldsInOtherWinds) {
 TEST(FlightCheck, AnEndpointWithoutTheMarginIsSaidNotHidden) {
   // The start sits 2.05 m from the wall with S = 2: a margin above 0.05 m cannot hold there, and
   // the check says so instead of moving the start.
-  std::vector<Vec3> pts;
-  for (double x = 0; x <= 80; x += 0.5)
-    for (double y = 0; y <= 40; y += 0.5) pts.emplace_back(x, y, 0.0);
-  for (double x = 0; x <= 80; x += 0.5)
-    for (double z = 0; z <= 20; z += 0.5) pts.emplace_back(x, 22.0, z);
-  const MapPtr map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "wall");
-  AnalysisOptions ao;
-  ao.step_size_m = 4.0;
-  ao.safe_distance_m = 2.0;
-  ao.ceiling_m = 20.0;
-  const MapAnalysis an = analyzeMap(*map, ao);
-  ASSERT_TRUE(an.ok) << an.failure;
-  const CheckerPtr checker = makeKdTreeChecker(map, checkerOptions(an));
+  const WallScene w = wallScene(0.0, 80.0);
+  const MapPtr& map = w.map;
+  const MapAnalysis& an = w.analysis;
+  const CheckerPtr& checker = w.checker;
   RrtOptions ro;
   ro.step_size_m = an.step_size_m;
   const Vec3 start(5.0, 19.95, 8.0), goal(75.0, 19.95, 8.0);

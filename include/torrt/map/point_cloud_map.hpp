@@ -1,11 +1,13 @@
 #pragma once
 // PointCloudMap: the cleaned points of a scan, their bounds, and a kd-tree over them.
 //
-// Coordinates. Scans in absolute projected coordinates (UTM: ~5e6 m) lose precision in float, so a
-// map whose coordinates exceed 1e5 m in magnitude is shifted by a round offset on construction:
+// Coordinates. Scans in absolute projected coordinates (UTM: ~5e6 m, RD New: ~1e5 m) lose
+// precision in float, so on every axis whose coordinates exceed 1 km in magnitude the map is
+// shifted by a round offset on construction (the axis' minimum rounded down to the kilometre):
 // every point, bound and query of the library is then in the map's *local* frame,
-// p_local = p_file - offset(). toLocal()/toFile() convert; maps with smaller coordinates have a zero
-// offset, and both frames coincide.
+// p_local = p_file - offset(), kept in float within the map's extent + 1 km of the origin.
+// toLocal()/toFile() convert; maps within 1 km of their origin have a zero offset, and both
+// frames coincide.
 //
 // Thread safety: a constructed map is immutable; all queries are const and may run concurrently.
 #include "torrt/core/types.hpp"
