@@ -1,6 +1,7 @@
 // torrt_plan: map -> analysis -> certified target-oriented RRT -> path files.
 // Thin: parse, call the library, write. See README "torrt_plan" for flags, outputs, exit codes.
 #include "common/cli.hpp"
+#include "common/map_flags.hpp"
 #include "common/outputs.hpp"
 #include "common/pages.hpp"
 #include "common/report.hpp"
@@ -35,7 +36,7 @@ const char* kUsage =
 
 std::vector<FlagSpec> flags() {
   return {
-      {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap); default: embedded campus"},
+      {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap .las) or directory; repeat for tiles; default: embedded campus", true},
       {"start", "X,Y,Z", "start position [m]"},
       {"goal", "X,Y,Z", "goal position [m]"},
       {"preset", "N", "the paper's test case N = 1, 2, 3 on the embedded map"},
@@ -88,7 +89,9 @@ std::string pathCsv(const Path& path, const Vec3& offset) {
 }
 
 int run(int argc, char** argv) {
-  Args args("torrt_plan", flags());
+  std::vector<FlagSpec> specs = flags(), map_specs = mapReadFlags();
+  specs.insert(specs.begin() + 1, map_specs.begin(), map_specs.end());
+  Args args("torrt_plan", specs);
   args.parse(argc, argv);
   if (args.has("help")) {
     std::cout << helpText(kUsage, args);
@@ -180,6 +183,8 @@ int run(int argc, char** argv) {
   if (!analyze_only && (start_file - goal_file).norm() < 1e-9)
     throw UsageError("--start and --goal are the same point " + formatVec(start_file));
 
+  const MapReadOptions read_options = parseMapReadOptions(args, analyze_only ? std::vector<Vec3>{} : std::vector<Vec3>{start_file, goal_file}, embedded);
+
   // ---- map
   auto t0 = std::chrono::steady_clock::now();
   MapPtr map;
@@ -189,7 +194,7 @@ int run(int argc, char** argv) {
     map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    map = loadMap(args.str("map"), cleaning, &file_info);
+    map = loadMap(mapPaths(args), cleaning, read_options, &file_info);
     format = file_info.format;
   }
   const double load_s = secondsSince(t0);
@@ -206,14 +211,16 @@ int run(int argc, char** argv) {
 
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();
-  const MapAnalysis an = analyzeMap(*map, aopt);
+  MapAnalysis an = analyzeMap(*map, aopt);
+  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, {start_file, goal_file});
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 
   Json plan = Json::object();
   plan.set("torrt_version", "0.1.0");
   Json map_json = toJson(*map, kind, format);
-  if (!embedded) map_json.set("file", toJson(file_info));
+  setMapFrame(map_json, embedded ? nullptr : &file_info);
+  if (crop_json) map_json.set("crop", *crop_json);
   plan.set("map", map_json);
   plan.set("analysis", toJson(an, off));
   OutputSet outputs(out_dir);

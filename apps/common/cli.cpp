@@ -107,7 +107,7 @@ void Args::parse(int argc, char** argv) {
     }
     const FlagSpec* spec = find(a);
     if (!spec) throw UsageError("unknown flag '--" + shown(a) + "' (see --help)");
-    if (values_.count(a)) throw UsageError("--" + a + " given twice");
+    if (values_.count(a) && !spec->repeatable) throw UsageError("--" + a + " given twice");
     if (spec->value_name.empty()) {
       if (inline_value) throw UsageError("--" + a + " takes no value");
       values_[a] = "true";
@@ -116,7 +116,8 @@ void Args::parse(int argc, char** argv) {
         if (i + 1 >= argc) throw UsageError("--" + a + " needs a value " + spec->value_name);
         value = argv[++i];
       }
-      values_[a] = value;
+      if (spec->repeatable && value.find('\n') != std::string::npos) throw UsageError("--" + a + ": value holds a newline");
+      values_[a] = values_.count(a) ? values_[a] + "\n" + value : value;
     }
   }
 }
@@ -151,7 +152,8 @@ void Args::mergeConfigFile(const std::string& path) {
     const FlagSpec* spec = find(key);
     if (!spec || key == "config" || key == "help")
       throw IoError(path + ": line " + std::to_string(line_no) + ": unknown key '" + shown(key) + "'");
-    if (from_file.count(key)) throw IoError(path + ": line " + std::to_string(line_no) + ": key '" + key + "' repeated");
+    if (from_file.count(key) && !spec->repeatable)
+      throw IoError(path + ": line " + std::to_string(line_no) + ": key '" + key + "' repeated");
     if (spec->value_name.empty()) {
       if (value != "true" && value != "false")
         throw IoError(path + ": line " + std::to_string(line_no) + ": " + key + ": '" + shown(value) + "' is not true/false");
@@ -161,7 +163,7 @@ void Args::mergeConfigFile(const std::string& path) {
       }
       value = "true";
     }
-    from_file[key] = value;
+    from_file[key] = from_file.count(key) ? from_file[key] + "\n" + value : value;
   }
   for (const auto& [k, v] : from_file)
     if (!values_.count(k) && !v.empty()) values_[k] = v;  // the command line wins
@@ -194,6 +196,19 @@ std::uint64_t Args::u64(const std::string& name, std::uint64_t def) const {
   if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
     throw UsageError("--" + name + ": '" + shown(it->second) + "' is not a non-negative integer");
   return v;
+}
+
+std::vector<std::string> Args::all(const std::string& name) const {
+  std::vector<std::string> out;
+  auto it = values_.find(name);
+  if (it == values_.end()) return out;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t nl = it->second.find('\n', pos);
+    out.push_back(it->second.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos));
+    if (nl == std::string::npos) return out;
+    pos = nl + 1;
+  }
 }
 
 Vec3 Args::vec3(const std::string& name) const { return parseVec3(name, str(name)); }

@@ -27,18 +27,22 @@ struct FlagSpec {
   std::string name;       ///< without the leading "--"
   std::string value_name; ///< empty for a boolean switch
   std::string help;
+  bool repeatable = false; ///< may be given several times (command line, or several config lines)
 };
 
 class Args {
  public:
   Args(std::string program, std::vector<FlagSpec> specs);
-  /// Parses argv; throws UsageError on unknown flags, missing values, repeated flags.
+  /// Parses argv; throws UsageError on unknown flags, missing values, repeated flags (except
+  /// repeatable ones, whose values str() returns joined by '\n' and all() returns one by one).
   void parse(int argc, char** argv);
   /// Adds values from a config file for flags not given on the command line.
   void mergeConfigFile(const std::string& path);
 
   bool has(const std::string& name) const;
   std::string str(const std::string& name, const std::string& def = "") const;
+  /// Every value of a repeatable flag, in the order given (empty if not given).
+  std::vector<std::string> all(const std::string& name) const;
   double num(const std::string& name, double def) const;
   std::optional<double> optNum(const std::string& name) const;
   std::uint64_t u64(const std::string& name, std::uint64_t def) const;

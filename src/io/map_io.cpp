@@ -11,11 +11,14 @@
 
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -136,64 +139,258 @@ RawCloud read3dmap(const std::string& path, const std::string& data) {
   return out;
 }
 
-/// A LAS file as a RawCloud in metres: x, y scaled by the horizontal unit (not for geographic
-/// coordinates, which are angles), z by the vertical one.
-RawCloud readLasCloud(const std::string& path) {
-  LasCloud las = readLas(path);
+using ClassCounts = std::array<std::uint64_t, 256>;
+
+std::string classList(const ClassCounts& counts) {
+  std::string s;
+  for (int c = 0; c < 256; ++c)
+    if (const auto n = counts[static_cast<std::size_t>(c)]) s += (s.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(n);
+  return s;
+}
+
+std::string factorText(double f) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.12g", f);
+  return b;
+}
+
+bool sameFactor(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); }
+
+/// A LAS file as a RawCloud in file units (scaled by the caller): the unit factors are the
+/// file's where it states them, the options' where it does not.
+RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped) {
+  LasReadOptions lopt;
+  lopt.keep_classes = options.keep_classes;
+  lopt.drop_classes = options.drop_classes;
+  LasCloud las = readLas(path, lopt);
   RawCloud out;
   const LasCrs& crs = las.info.crs;
   out.format = las.info.format;
   out.crs = crs.epsg > 0 ? "EPSG:" + std::to_string(crs.epsg) : crs.wkt;
-  out.unit_to_m = crs.geographic ? 1.0 : crs.horizontal_unit_to_m;
-  out.vertical_unit_to_m = crs.vertical_unit_to_m;
   out.units_note = crs.units_note;
-  out.non_finite_dropped = las.non_finite_dropped;
-  std::string kept, dropped;
-  for (int c = 0; c < 256; ++c) {
-    const auto k = las.kept_by_class[static_cast<std::size_t>(c)], d = las.dropped_by_class[static_cast<std::size_t>(c)];
-    if (k) kept += (kept.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(k);
-    if (d) dropped += (dropped.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(d);
-    out.class_dropped += d;
+  double h = crs.horizontal_unit_to_m, v = crs.vertical_unit_to_m;
+  if (options.unit_to_m > 0) {
+    if (crs.geographic)
+      fail(path, "horizontal coordinates are geographic (angles, " + out.crs + "): a horizontal unit factor (" +
+                     factorText(options.unit_to_m) + " m) does not apply");
+    if (crs.horizontal_unit_stated && !sameFactor(h, options.unit_to_m))
+      fail(path, "the file states " + factorText(h) + " m per horizontal unit, the given unit is " +
+                     factorText(options.unit_to_m) + " m (the file's unit is used; drop the unit option or fix the file)");
+    if (!crs.horizontal_unit_stated) {
+      h = options.unit_to_m;
+      out.units_note += "; horizontal unit given: " + factorText(h) + " m";
+      if (!crs.vertical_unit_stated && options.vertical_unit_to_m <= 0) v = h;
+    }
   }
-  out.classes_note = "kept classes {" + kept + "}, dropped {" + dropped + "} (noise, 7 and 18, is dropped by default)";
+  if (options.vertical_unit_to_m > 0) {
+    if (crs.vertical_unit_stated && !sameFactor(v, options.vertical_unit_to_m))
+      fail(path, "the file states " + factorText(v) + " m per vertical unit, the given vertical unit is " +
+                     factorText(options.vertical_unit_to_m) + " m (the file's unit is used; drop the option or fix the file)");
+    if (!crs.vertical_unit_stated) {
+      v = options.vertical_unit_to_m;
+      out.units_note += "; vertical unit given: " + factorText(v) + " m";
+    }
+  }
+  out.unit_to_m = crs.geographic ? 1.0 : h;
+  out.vertical_unit_to_m = v;
+  out.non_finite_dropped = las.non_finite_dropped;
+  for (std::size_t c = 0; c < 256; ++c) {
+    kept[c] += las.kept_by_class[c];
+    dropped[c] += las.dropped_by_class[c];
+    out.class_dropped += las.dropped_by_class[c];
+  }
+  out.classes_note = "LAS";  // replaced by the totals in readPointCloudFiles
   out.points = std::move(las.points);
+  return out;
+}
+
+RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped) {
+  checkReadable(path);
+  const std::string ext = lower(fs::path(path).extension().string());
+  const std::uintmax_t size = fileSize(path);
+  if (size == 0) fail(path, "empty file");
+  RawCloud out;
+  if (ext == ".las") {
+    out = readLasCloud(path, options, kept, dropped);
+  } else {
+    if (ext == ".ply") out = map_format::readPly(path, readTextFile(path, "map"));
+    else if (ext == ".pcd") out = map_format::readPcd(path, readTextFile(path, "map"));
+    else if (ext == ".xyz" || ext == ".txt" || ext == ".csv") out = readXyz(path, readTextFile(path, "map"));
+    else if (ext == ".3dmap") out = read3dmap(path, readTextFile(path, "map"));
+    else if (ext == ".laz")
+      fail(path, "LAZ (compressed LAS) is not read: decompress it first, e.g. `laszip -i " + printable(path) +
+                     " -o out.las` or `pdal translate " + printable(path) + " out.las`");
+    else
+      fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv, .3dmap or .las)");
+    if (options.classes_requested)
+      fail(path, "a class filter was requested, but " + out.format + " files carry no classification (only .las does)");
+    if (options.unit_to_m > 0 || options.vertical_unit_to_m > 0) {
+      out.unit_to_m = options.unit_to_m > 0 ? options.unit_to_m : 1.0;
+      out.vertical_unit_to_m = options.vertical_unit_to_m > 0 ? options.vertical_unit_to_m : out.unit_to_m;
+      out.units_note = "the file states no unit; given: " + factorText(out.unit_to_m) + " m per horizontal unit, " +
+                       factorText(out.vertical_unit_to_m) + " m per vertical unit";
+    }
+  }
   if (out.unit_to_m != 1.0 || out.vertical_unit_to_m != 1.0)
     for (Vec3& p : out.points) {
       p.x() *= out.unit_to_m;
       p.y() *= out.unit_to_m;
       p.z() *= out.vertical_unit_to_m;
     }
+  if (!options.crop.empty()) {
+    const std::size_t before = out.points.size();
+    out.points.erase(std::remove_if(out.points.begin(), out.points.end(),
+                                    [&](const Vec3& p) { return !options.crop.contains(p); }),
+                     out.points.end());
+    out.crop_dropped = before - out.points.size();
+  }
+  out.files = {path};
   return out;
+}
+
+bool isMapExtension(const std::string& ext) {
+  for (const char* e : {".ply", ".pcd", ".xyz", ".txt", ".csv", ".3dmap", ".las", ".laz"})
+    if (ext == e) return true;
+  return false;
 }
 
 }  // namespace
 
-RawCloud readPointCloudFile(const std::string& path) {
-  checkReadable(path);
-  const std::string ext = lower(fs::path(path).extension().string());
-  const std::uintmax_t size = fileSize(path);
-  if (size == 0) fail(path, "empty file");
-  if (ext == ".ply") return map_format::readPly(path, readTextFile(path, "map"));
-  if (ext == ".pcd") return map_format::readPcd(path, readTextFile(path, "map"));
-  if (ext == ".xyz" || ext == ".txt" || ext == ".csv") return readXyz(path, readTextFile(path, "map"));
-  if (ext == ".3dmap") return read3dmap(path, readTextFile(path, "map"));
-  if (ext == ".las") return readLasCloud(path);
-  if (ext == ".laz")
-    fail(path, "LAZ (compressed LAS) is not read: decompress it first, e.g. `laszip -i " + printable(path) +
-                   " -o out.las` or `pdal translate " + printable(path) + " out.las`");
-  fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv, .3dmap or .las)");
+double parseUnitToM(const std::string& text, const std::string& what) {
+  const std::string t = lower(trimText(text));
+  if (t == "m") return 1.0;
+  if (t == "ft") return 0.3048;
+  if (t == "us-ft") return 1200.0 / 3937.0;
+  double v = 0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v) || v <= 0 || v > 1e7)
+    throw InvalidArgument(what + ": '" + printable(text) + "' is not m, ft, us-ft or a positive number of metres per unit");
+  return v;
+}
+
+std::vector<std::uint8_t> parseClassList(const std::string& text, const std::string& what) {
+  std::vector<std::uint8_t> out;
+  const std::string t = trimText(text);
+  if (lower(t) == "none") return out;
+  std::size_t pos = 0;
+  while (pos <= t.size()) {
+    std::size_t comma = t.find(',', pos);
+    if (comma == std::string::npos) comma = t.size();
+    const std::string item = trimText(t.substr(pos, comma - pos));
+    unsigned v = 0;
+    const auto r = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size() || v > 255)
+      throw InvalidArgument(what + ": '" + printable(item) + "' in '" + printable(text) +
+                            "' is not a class code 0-255 (give a list like 2,6,9 or none)");
+    out.push_back(static_cast<std::uint8_t>(v));
+    pos = comma + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> expandMapPaths(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const auto& p : paths) {
+    std::error_code ec;
+    if (!fs::is_directory(p, ec)) {
+      out.push_back(p);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(p, ec))
+      if (e.is_regular_file(ec) && isMapExtension(lower(e.path().extension().string()))) found.push_back(e.path().string());
+    if (ec) fail(p, "cannot list the directory: " + ec.message());
+    if (found.empty()) fail(p, "directory holds no map file (.ply .pcd .xyz .txt .csv .3dmap .las)");
+    std::sort(found.begin(), found.end());
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  if (out.empty()) throw IoError("no map file given");
+  return out;
+}
+
+Aabb cropPlanningBox(const Aabb& crop, double keep_m) {
+  Aabb box = crop;
+  box.min_m.x() += keep_m;
+  box.min_m.y() += keep_m;
+  box.max_m.x() -= keep_m;
+  box.max_m.y() -= keep_m;
+  return box;
+}
+
+Aabb cropBoxAround(const std::vector<Vec3>& points, double margin_m) {
+  Aabb box;
+  for (const Vec3& p : points) box.extend(p);
+  if (box.empty()) return box;
+  const double inf = std::numeric_limits<double>::infinity();
+  box.min_m = Vec3(box.min_m.x() - margin_m, box.min_m.y() - margin_m, -inf);
+  box.max_m = Vec3(box.max_m.x() + margin_m, box.max_m.y() + margin_m, inf);
+  return box;
+}
+
+RawCloud readPointCloudFile(const std::string& path) { return readPointCloudFile(path, MapReadOptions{}); }
+
+RawCloud readPointCloudFile(const std::string& path, const MapReadOptions& options) {
+  return readPointCloudFiles({path}, options);
+}
+
+RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapReadOptions& options) {
+  if (paths.empty()) throw IoError("no map file given");
+  ClassCounts kept{}, dropped{};
+  RawCloud all;
+  bool any_las = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    RawCloud one = readOne(paths[i], options, kept, dropped);
+    any_las = any_las || !one.classes_note.empty();
+    if (i == 0) {
+      all = std::move(one);
+      continue;
+    }
+    const std::string& first = paths[0];
+    if (!one.crs.empty() && !all.crs.empty() && one.crs != all.crs)
+      fail(paths[i], "CRS " + printable(one.crs) + " differs from " + printable(all.crs) + " of " + first +
+                         " (tiles must share one CRS)");
+    if (!sameFactor(one.unit_to_m, all.unit_to_m) || !sameFactor(one.vertical_unit_to_m, all.vertical_unit_to_m))
+      fail(paths[i], "units " + factorText(one.unit_to_m) + " / " + factorText(one.vertical_unit_to_m) +
+                         " m (horizontal / vertical) differ from " + factorText(all.unit_to_m) + " / " +
+                         factorText(all.vertical_unit_to_m) + " m of " + first + " (tiles must share their units)");
+    if (all.crs.empty()) all.crs = one.crs;
+    if (one.format != all.format) all.format = "mixed";
+    if (all.units_note.empty()) all.units_note = one.units_note;
+    all.non_finite_dropped += one.non_finite_dropped;
+    all.class_dropped += one.class_dropped;
+    all.crop_dropped += one.crop_dropped;
+    all.files.push_back(paths[i]);
+    all.points.insert(all.points.end(), one.points.begin(), one.points.end());
+  }
+  all.classes_requested = options.classes_requested;
+  if (any_las) {
+    all.classes_note = "kept classes {" + classList(kept) + "}, dropped {" + classList(dropped) + "} (" +
+                       (options.classes_requested ? std::string("class filter as requested")
+                                                  : std::string("noise, 7 and 18, is dropped by default")) +
+                       "); clearances are measured against the kept classes only";
+  }
+  return all;
 }
 
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
-  RawCloud raw = readPointCloudFile(path);
+  return loadMap(std::vector<std::string>{path}, cleaning, MapReadOptions{}, file_info);
+}
+
+MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
+               RawCloud* file_info) {
+  RawCloud raw = readPointCloudFiles(paths, options);
   if (file_info) {
     *file_info = raw;
     file_info->points.clear();
     file_info->points.shrink_to_fit();
   }
+  std::string source;
+  for (const auto& p : raw.files) source += (source.empty() ? "" : ", ") + p;
   if (raw.points.empty())
-    throw MapError(path + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
-  return PointCloudMap::fromPoints(std::move(raw.points), cleaning, path, raw.non_finite_dropped);
+    throw MapError(source + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped" +
+                   (raw.crop_dropped ? ", " + std::to_string(raw.crop_dropped) + " outside the crop box" : std::string()) +
+                   (raw.class_dropped ? ", " + std::to_string(raw.class_dropped) + " by class" : std::string()) + ")");
+  return PointCloudMap::fromPoints(std::move(raw.points), cleaning, source, raw.non_finite_dropped);
 }
 
 namespace {

@@ -42,9 +42,23 @@ Json toJson(const RawCloud& f) {
   if (!f.units_note.empty()) j.set("units_note", f.units_note);
   if (!f.classes_note.empty()) {
     j.set("class_dropped", f.class_dropped);
+    j.set("classes_requested", f.classes_requested);
     j.set("classes_note", f.classes_note);
   }
+  if (f.files.size() > 1) {
+    Json files = Json::array();
+    for (const auto& p : f.files) files.push(p);
+    j.set("files", files);
+  }
+  if (f.crop_dropped) j.set("crop_dropped", f.crop_dropped);
   return j;
+}
+
+void setMapFrame(Json& map_json, const RawCloud* f) {
+  map_json.set("crs", f && !f->crs.empty() ? Json(f->crs) : Json());
+  map_json.set("unit_to_m", f ? f->unit_to_m : 1.0);
+  map_json.set("vertical_unit_to_m", f ? f->vertical_unit_to_m : 1.0);
+  if (f) map_json.set("file", toJson(*f));
 }
 
 Json toJson(const CleaningOptions& o) {

@@ -1,9 +1,9 @@
 #pragma once
 // Map files. Formats, chosen by extension (case-insensitive):
-//   .ply  ASCII / binary little- and big-endian, float or double x, y, z (read by torrt from the bytes
-//         it validated: the file is read once)
-//   .pcd  ascii / binary / binary_compressed, float32 x, y, z (binary read by torrt, the others
-//         through PCL)
+//   .ply  ASCII / binary little- and big-endian, float, double or integer (char ... uint32, scale 1)
+//         x, y, z (read by torrt from the bytes it validated: the file is read once)
+//   .pcd  ascii / binary: float32, float64 or integer (TYPE I/U) x, y, z, read by torrt;
+//         binary_compressed: float32 x, y, z through PCL (other types are refused naming the field)
 //   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
 //                   '#' comments and one non-numeric header line allowed)
 //   .3dmap  Warframe voxel maps (Brewer & Sturtevant 2018): blocked voxel centres
@@ -15,6 +15,7 @@
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,16 +31,60 @@ struct RawCloud {
   std::string units_note;            ///< where the unit factors come from ("" for formats without metadata)
   std::size_t class_dropped = 0;     ///< LAS: points dropped by their classification
   std::string classes_note;          ///< LAS: which classes were dropped and kept
+  bool classes_requested = false;    ///< --classes / --drop-classes changed the default class filter
+  std::vector<std::string> files;    ///< the files read (several for tiles)
+  std::size_t crop_dropped = 0;      ///< points outside MapReadOptions::crop
 };
+
+/// How map files are read. The defaults read every file as it is (LAS noise classes dropped).
+struct MapReadOptions {
+  /// LAS classes to keep (empty: every class) and to drop (a class in both is dropped). Other
+  /// formats carry no classes: a request (classes_requested) on them is an error.
+  std::vector<std::uint8_t> keep_classes;
+  std::vector<std::uint8_t> drop_classes{7, 18};
+  bool classes_requested = false;    ///< the user changed keep/drop (recorded in reports)
+  /// Metres per horizontal / vertical file unit for files that state no unit (PLY, PCD, XYZ, .3dmap,
+  /// LAS without a unit key). A LAS file that states its unit keeps it; a given factor that
+  /// disagrees with it is an error naming the file and both factors. 0: not given (1).
+  double unit_to_m = 0.0;
+  double vertical_unit_to_m = 0.0;   ///< 0: the horizontal factor
+  /// Keep only points inside this box (file frame, metres, i.e. after the unit factors); empty:
+  /// every point.
+  Aabb crop;
+};
+
+/// Parses a unit: "m", "ft" (international foot, 0.3048 m), "us-ft" (US survey foot, 1200/3937 m)
+/// or a positive number of metres per unit. Throws InvalidArgument naming `what` and the value.
+double parseUnitToM(const std::string& text, const std::string& what);
+/// Parses a class list "2,6,9" (codes 0-255) or "none". Throws InvalidArgument naming `what`.
+std::vector<std::uint8_t> parseClassList(const std::string& text, const std::string& what);
+/// The map files named by `paths`: a file as given, a directory as its map files (known
+/// extensions, sorted by name; none is an error). Throws IoError.
+std::vector<std::string> expandMapPaths(const std::vector<std::string>& paths);
+
+/// A map cropped to `crop` (file frame, x and y only; every height is kept) is complete only away
+/// from the crop's edges: the box a planner may use is `crop` shrunk horizontally by S plus one
+/// height cell (`keep_m`), so every point within S of the box, and every height-raster cell such
+/// a point falls in, was loaded. Empty if the crop is narrower than 2 keep_m.
+Aabb cropPlanningBox(const Aabb& crop, double keep_m);
+/// The --crop-margin box: the horizontal box of `points` grown by margin_m, all heights.
+Aabb cropBoxAround(const std::vector<Vec3>& points, double margin_m);
 
 /// Reads the points of a map file. Throws IoError.
 RawCloud readPointCloudFile(const std::string& path);
+RawCloud readPointCloudFile(const std::string& path, const MapReadOptions& options);
+/// Reads tiles into one cloud, in the order given. Every file must state the same CRS and unit
+/// factors (a file that states no CRS agrees with any); else IoError naming both files.
+RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapReadOptions& options);
 
 /// Reads and cleans a map file: readPointCloudFile + PointCloudMap::fromPoints. If `file_info` is
 /// given, it receives what the file said about itself (the RawCloud without its points: format,
 /// CRS, unit factors, classes), for reports. Throws IoError (file problems) or MapError (no usable
 /// points).
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
+/// The same for tiles and read options (readPointCloudFiles); the map's source is the paths joined by ", ".
+MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
+               RawCloud* file_info = nullptr);
 
 /// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame

@@ -28,6 +28,10 @@ Json toJson(const PointCloudMap& map, MapKind kind, const std::string& format);
 Json toJson(const CleaningOptions& options);
 /// What a map file said about itself: format, CRS, unit factors (applied on load), classes.
 Json toJson(const RawCloud& file_info);
+/// Sets map.crs (EPSG code or WKT as the file states it; null if none), map.unit_to_m and
+/// map.vertical_unit_to_m (metres per file unit; the map's frame is file coordinates x these) and,
+/// for a file (file_info non-null), map.file = toJson(*file_info).
+void setMapFrame(Json& map_json, const RawCloud* file_info);
 Json toJson(const AnalysisOptions& options);
 /// The analysis, heights and the C-space in the file frame (local + offset).
 Json toJson(const MapAnalysis& analysis, const Vec3& offset);

@@ -1,0 +1,31 @@
+#pragma once
+// The map-reading flags every app that loads a survey shares: tiles (--map repeated or a
+// directory), LAS classes, units for formats without metadata, and the corridor crop.
+#include "common/cli.hpp"
+
+#include "torrt/analysis/map_analysis.hpp"
+#include "torrt/core/json.hpp"
+#include "torrt/io/map_io.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace torrt::cli {
+
+/// --classes, --drop-classes, --units, --vertical-units, --crop, --crop-margin.
+std::vector<FlagSpec> mapReadFlags();
+
+/// The read options those flags ask for. `corridor` (start, goal, ...; file frame) centres
+/// --crop-margin. Throws UsageError naming the flag and the value.
+MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& corridor, bool embedded_map);
+
+/// The map files of --map (files and directories, in the order given).
+std::vector<std::string> mapPaths(const Args& args);
+
+/// With a crop, the analysis' C-space is narrowed to cropPlanningBox (S plus one height cell
+/// inside the crop); throws UsageError if that box is empty or leaves out one of `corridor`.
+/// Returns the crop's JSON record (none without a crop).
+std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& map, const MapReadOptions& options,
+                    const std::vector<Vec3>& corridor);
+
+}  // namespace torrt::cli
