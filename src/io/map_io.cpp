@@ -256,6 +256,8 @@ bool isMapExtension(const std::string& ext) {
 
 }  // namespace
 
+std::vector<std::uint8_t> noiseClasses() { return LasReadOptions{}.drop_classes; }
+
 double parseUnitToM(const std::string& text, const std::string& what) {
   const std::string t = lower(trimText(text));
   if (t == "m") return 1.0;

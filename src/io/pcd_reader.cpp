@@ -8,16 +8,23 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <charconv>
 #include <cstring>
 
 namespace torrt::map_format {
 namespace {
 
-/// Where the float32 x, y, z of each point sit in a validated binary PCD body.
+/// Where x, y, z of each point sit in a validated PCD body, and their TYPE and SIZE.
 struct PcdLayout {
   std::size_t body = 0;
   unsigned long long points = 0, point_bytes = 0, axis[3] = {0, 0, 0};
+  std::size_t column[3] = {0, 0, 0};  ///< ascii: the value index of each axis in a row
+  char type[3] = {'F', 'F', 'F'};      ///< F, I or U
+  int size[3] = {4, 4, 4};
 };
 
 void validatePcd(const std::string& path, const std::string& data, std::string& format, PcdLayout& layout) {
@@ -73,8 +80,7 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     fail(path, "header: TYPE has " + std::to_string(types.size()) + " entries for " + std::to_string(fields.size()) + " FIELDS");
   unsigned long long point_bytes = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
-    // SIZE must fit TYPE, and x, y, z must be float32: PCL reads past the field otherwise
-    // (heap overflow found by fuzzing) or silently zeroes other types.
+    // SIZE must fit TYPE: PCL reads past the field otherwise (heap overflow found by fuzzing).
     const bool is_axis = fields[i] == "x" || fields[i] == "y" || fields[i] == "z";
     const bool ok_type = (types[i] == "F" && (sizes[i] == "4" || sizes[i] == "8")) ||
                          ((types[i] == "I" || types[i] == "U") &&
@@ -82,15 +88,19 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     if (!ok_type)
       fail(path, "header: field '" + printable(fields[i]) + "' has TYPE '" + printable(types[i]) + "' with SIZE '" +
                      printable(sizes[i]) + "'");
-    if (is_axis && (types[i] != "F" || sizes[i] != "4" || (i < counts.size() && counts[i] != "1")))
-      fail(path, "header: field " + fields[i] + " is TYPE " + printable(types[i]) + " SIZE " + printable(sizes[i]) +
-                     ": only float32 x, y, z are supported (convert, or use .xyz text)");
+    if (is_axis && i < counts.size() && counts[i] != "1")
+      fail(path, "header: field " + fields[i] + " has COUNT " + printable(counts[i]) + ": x, y, z must have COUNT 1");
     unsigned long long s = 0, c = 1;
     if (!parseCount(sizes[i], s) || (s != 1 && s != 2 && s != 4 && s != 8))
       fail(path, "header: SIZE of field '" + printable(fields[i]) + "' is '" + printable(sizes[i]) + "'");
     if (i < counts.size() && (!parseCount(counts[i], c) || c == 0 || c > 100000))
       fail(path, "header: COUNT of field '" + printable(fields[i]) + "' is '" + printable(counts[i]) + "'");
-    if (is_axis) layout.axis[fields[i][0] - 'x'] = point_bytes;
+    if (is_axis) {
+      const int a = fields[i][0] - 'x';
+      layout.axis[a] = point_bytes;
+      layout.type[a] = types[i][0];
+      layout.size[a] = static_cast<int>(s);
+    }
     point_bytes += s * c;
   }
   const std::size_t body = data.size() - h.body_offset;
@@ -124,11 +134,86 @@ void validatePcd(const std::string& path, const std::string& data, std::string& 
     for (std::size_t i = 0; i < fields.size(); ++i) {
       unsigned long long c = 1;
       if (i < counts.size()) parseCount(counts[i], c);
+      if (fields[i] == "x" || fields[i] == "y" || fields[i] == "z") layout.column[fields[i][0] - 'x'] = values;
       values += c;
       for (unsigned long long k = 0; k < c; ++k) names.push_back(fields[i]);
     }
     checkAsciiRows(path, data, h.body_offset, lineOf(data, h.body_offset), points, values, names);
   }
+}
+
+/// A binary value of TYPE F, I or U and SIZE `size` (little-endian, as PCL writes on every host
+/// torrt targets).
+double binaryValue(const char* p, char type, int size) {
+  if (type == 'F') {
+    if (size == 8) {
+      double d;
+      std::memcpy(&d, p, 8);
+      return d;
+    }
+    float f;
+    std::memcpy(&f, p, 4);
+    return static_cast<double>(f);
+  }
+  std::uint64_t u = 0;
+  for (int i = size - 1; i >= 0; --i) u = (u << 8) | static_cast<unsigned char>(p[i]);
+  if (type == 'U') return static_cast<double>(u);
+  const int shift = 64 - 8 * size;
+  return static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
+}
+
+/// An ascii body, from the rows validateAscii checked: each axis parsed as a double; an I / U
+/// axis must hold an integer within its SIZE.
+RawCloud readAsciiBody(const std::string& path, const std::string& data, const PcdLayout& layout) {
+  RawCloud out;
+  out.format = "pcd-ascii";
+  out.points.reserve(static_cast<std::size_t>(layout.points));
+  std::size_t pos = layout.body;
+  std::vector<std::pair<const char*, const char*>> tokens;
+  for (unsigned long long r = 0; r < layout.points && pos < data.size();) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    const char* q = data.data() + pos;
+    const char* end = data.data() + nl;
+    pos = nl + 1;
+    tokens.clear();
+    while (q < end) {
+      while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
+      const char* t = q;
+      while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
+      if (q > t) tokens.emplace_back(t, q);
+    }
+    if (tokens.empty()) continue;
+    ++r;
+    double c[3];
+    for (int a = 0; a < 3; ++a) {
+      const auto& [tb0, te] = tokens[layout.column[a]];
+      const char* tb = tb0 < te && *tb0 == '+' ? tb0 + 1 : tb0;
+      double v = 0;
+      if (layout.type[a] == 'F' && layout.size[a] == 4) {  // a float32 field: the float the text rounds to
+        float f = 0;
+        const auto res = std::from_chars(tb, te, f);
+        if (res.ec == std::errc::result_out_of_range) f = std::strtof(std::string(tb, te).c_str(), nullptr);
+        v = static_cast<double>(f);
+      } else {
+        const auto res = std::from_chars(tb, te, v);
+        if (res.ec == std::errc::result_out_of_range) v = std::strtod(std::string(tb, te).c_str(), nullptr);
+      }
+      if (layout.type[a] != 'F') {
+        const double span = std::ldexp(1.0, 8 * layout.size[a]);
+        const double lo = layout.type[a] == 'I' ? -span / 2 : 0.0, hi = layout.type[a] == 'I' ? span / 2 - 1 : span - 1;
+        if (!(v == std::floor(v) && v >= lo && v <= hi))
+          fail(path, "point " + std::to_string(r) + ": " + std::string(1, static_cast<char>('x' + a)) + " '" +
+                         printable(std::string(tb0, te)) + "' is not an integer of TYPE " + layout.type[a] + " SIZE " +
+                         std::to_string(layout.size[a]));
+      }
+      c[a] = v;
+    }
+    const Vec3 p(c[0], c[1], c[2]);
+    if (p.allFinite()) out.points.push_back(p);
+    else ++out.non_finite_dropped;
+  }
+  return out;
 }
 
 template <typename Cloud>
@@ -164,14 +249,21 @@ RawCloud readPcd(const std::string& path, const std::string& data) {
     out.points.reserve(static_cast<std::size_t>(layout.points));
     for (unsigned long long k = 0; k < layout.points; ++k) {
       const char* rec = data.data() + layout.body + k * layout.point_bytes;
-      float v[3];
-      for (int a = 0; a < 3; ++a) std::memcpy(&v[a], rec + layout.axis[a], sizeof(float));
+      double v[3];
+      for (int a = 0; a < 3; ++a) v[a] = binaryValue(rec + layout.axis[a], layout.type[a], layout.size[a]);
       const Vec3 q(v[0], v[1], v[2]);
       if (q.allFinite()) out.points.push_back(q);
       else ++out.non_finite_dropped;
     }
     return out;
   }
+  if (format == "ascii") return readAsciiBody(path, data, layout);
+  // binary_compressed through PCL, whose PointXYZ reader silently zeroes x, y, z of other types.
+  for (int a = 0; a < 3; ++a)
+    if (layout.type[a] != 'F' || layout.size[a] != 4)
+      fail(path, std::string("header: field ") + static_cast<char>('x' + a) + " is TYPE " + layout.type[a] + " SIZE " +
+                     std::to_string(layout.size[a]) + ": binary_compressed PCD is read only with float32 (F 4) x, y, z " +
+                     "(save it as binary or ascii)");
   pcl::PointCloud<pcl::PointXYZ> cloud;
   QuietPcl quiet;
   pcl::PCDReader reader;

@@ -12,7 +12,8 @@
 
 // PLY bodies are read here from the validated header, from the bytes already in memory (one read
 // of the file, no PCL): float or double x, y, z are copied bit for bit (byte-swapped for
-// big-endian), ASCII values are parsed as their declared type (float or double), correctly rounded.
+// big-endian), ASCII values are parsed as their declared type (float or double), correctly rounded;
+// integer x, y, z (char ... uint32) are read as their integer value (scale 1, offset 0).
 namespace torrt::map_format {
 namespace {
 
@@ -113,11 +114,6 @@ PlyLayout validatePly(const std::string& path, const std::string& data) {
   for (const char* axis : {"x", "y", "z"}) {
     const auto it = std::find(vertex->props.begin(), vertex->props.end(), axis);
     if (it == vertex->props.end()) fail(path, std::string("header: element vertex has no property '") + axis + "'");
-    // PCL's PointXYZ reader silently zeroes coordinates of any other type (found by fuzzing).
-    const std::string& t = vertex->types[static_cast<std::size_t>(it - vertex->props.begin())];
-    if (t != "float" && t != "float32" && t != "double" && t != "float64")
-      fail(path, std::string("header: property ") + axis + " is '" + printable(t) +
-                     "': only float or double x, y, z are supported (convert, or use .xyz text)");
   }
   if (vertex->count == 0) fail(path, "header: element vertex count is 0 (no points)");
   const std::size_t body = data.size() - h.body_offset;
@@ -188,9 +184,25 @@ double readDouble(const char* p, bool big_endian) {
   return d;
 }
 
-/// A coordinate of `bytes` bytes (4: float, 8: double).
-double readCoordinate(const char* p, int bytes, bool big_endian) {
-  return bytes == 8 ? readDouble(p, big_endian) : static_cast<double>(readFloat(p, big_endian));
+bool isFloatType(const std::string& t) { return t == "float" || t == "float32" || t == "double" || t == "float64"; }
+bool isSignedType(const std::string& t) {
+  return t == "char" || t == "int8" || t == "short" || t == "int16" || t == "int" || t == "int32";
+}
+
+/// A coordinate of PLY type `type` (size `bytes`): float, double, or an integer taken at its value.
+double readCoordinate(const char* p, const std::string& type, int bytes, bool big_endian) {
+  if (isFloatType(type)) return bytes == 8 ? readDouble(p, big_endian) : static_cast<double>(readFloat(p, big_endian));
+  const std::uint64_t u = readUnsigned(p, bytes, big_endian);
+  if (!isSignedType(type)) return static_cast<double>(u);
+  const int shift = 64 - 8 * bytes;  // sign-extend from `bytes` bytes
+  return static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
+}
+
+/// The range of a PLY integer type.
+void integerRange(const std::string& type, int bytes, double& lo, double& hi) {
+  const double span = std::ldexp(1.0, 8 * bytes);
+  lo = isSignedType(type) ? -span / 2 : 0.0;
+  hi = isSignedType(type) ? span / 2 - 1 : span - 1;
 }
 
 /// A validated ASCII number as float: correctly rounded; out of range gives +-inf or a
@@ -250,31 +262,38 @@ void readBinaryVertices(const std::string& path, const std::string& data, const 
   const Element& v = layout.elements[layout.vertex];
   std::size_t offset[3] = {0, 0, 0};
   int size[3] = {4, 4, 4};
+  std::string type[3] = {"float", "float", "float"};
   for (std::size_t k = 0, at = 0; k < v.props.size(); at += static_cast<std::size_t>(v.bytes[k]), ++k)
     if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") {
       offset[v.props[k][0] - 'x'] = at;
       size[v.props[k][0] - 'x'] = v.bytes[k];
+      type[v.props[k][0] - 'x'] = v.types[k];
     }
   const auto row = static_cast<std::size_t>(v.row_bytes);
   need(v.count * static_cast<std::uint64_t>(row));
   out.points.reserve(static_cast<std::size_t>(v.count));
   for (unsigned long long k = 0; k < v.count; ++k) {
     const char* rec = data.data() + pos + k * row;
-    keep(out, readCoordinate(rec + offset[0], size[0], big), readCoordinate(rec + offset[1], size[1], big),
-         readCoordinate(rec + offset[2], size[2], big));
+    keep(out, readCoordinate(rec + offset[0], type[0], size[0], big), readCoordinate(rec + offset[1], type[1], size[1], big),
+         readCoordinate(rec + offset[2], type[2], size[2], big));
   }
 }
 
-void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawCloud& out) {
+void readAsciiVertices(const std::string& path, const std::string& data, const PlyLayout& layout, RawCloud& out) {
   std::size_t pos = layout.body;
   for (std::size_t i = 0; i < layout.vertex; ++i) pos = skipAsciiRows(data, pos, layout.elements[i].count);
   const Element& v = layout.elements[layout.vertex];
   std::size_t column[3] = {0, 0, 0};
   bool wide[3] = {false, false, false};
+  bool integer[3] = {false, false, false};
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (std::size_t k = 0; k < v.props.size(); ++k)
     if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") {
-      column[v.props[k][0] - 'x'] = k;
-      wide[v.props[k][0] - 'x'] = v.bytes[k] == 8;
+      const int a = v.props[k][0] - 'x';
+      column[a] = k;
+      wide[a] = v.bytes[k] == 8;
+      integer[a] = !isFloatType(v.types[k]);
+      if (integer[a]) integerRange(v.types[k], v.bytes[k], lo[a], hi[a]);
     }
   out.points.reserve(static_cast<std::size_t>(v.count));
   std::vector<std::pair<const char*, const char*>> tokens;
@@ -296,7 +315,15 @@ void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawClou
     double c[3];
     for (int a = 0; a < 3; ++a) {
       const auto& [tb, te] = tokens[column[a]];
-      c[a] = wide[a] ? parseDouble(tb, te) : static_cast<double>(parseFloat(tb, te));
+      if (integer[a]) {
+        c[a] = parseDouble(tb, te);
+        if (!(c[a] == std::floor(c[a]) && c[a] >= lo[a] && c[a] <= hi[a]))
+          fail(path, "vertex " + std::to_string(r) + ": " +
+                         std::string(1, static_cast<char>('x' + a)) + " '" + printable(std::string(tb, te)) + "' is not an integer of its type (" +
+                         std::to_string(static_cast<long long>(lo[a])) + " to " + std::to_string(static_cast<long long>(hi[a])) + ")");
+      } else {
+        c[a] = wide[a] ? parseDouble(tb, te) : static_cast<double>(parseFloat(tb, te));
+      }
     }
     keep(out, c[0], c[1], c[2]);
   }
@@ -308,7 +335,7 @@ RawCloud readPly(const std::string& path, const std::string& data) {
   const PlyLayout layout = validatePly(path, data);
   RawCloud out;
   out.format = "ply-" + layout.format;
-  if (layout.format == "ascii") readAsciiVertices(data, layout, out);
+  if (layout.format == "ascii") readAsciiVertices(path, data, layout, out);
   else readBinaryVertices(path, data, layout, out);
   return out;
 }

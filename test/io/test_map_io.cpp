@@ -179,11 +179,13 @@ TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
     EXPECT_EQ(c.format, "pcd-binary");
     EXPECT_EQ(c.points.size() + c.non_finite_dropped, 2u);
   }
-  // Coordinates PCL would silently read as 0: rejected, not misread.
-  expectIoError(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
-                                        "POINTS 1\nDATA ascii\n1 2 3\n"), "only float32 x, y, z");
-  expectIoError(writeFile(dir, "i.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty int y\n"
-                                        "property int z\nend_header\n1 2 3\n"), "only float or double x, y, z");
+  // Coordinates PCL would silently read as 0 are read by torrt (test/io/survey_formats_test.cpp).
+  EXPECT_EQ(readPointCloudFile(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\n"
+                                                       "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")).points.at(0),
+            Vec3(1, 2, 3));
+  EXPECT_EQ(readPointCloudFile(writeFile(dir, "i.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
+                                                       "property int y\nproperty int z\nend_header\n1 2 3\n")).points.at(0),
+            Vec3(1, 2, 3));
 }
 
 TEST_F(MapIo, ExtremeCoordinatesAreAMapError) {

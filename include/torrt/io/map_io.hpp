@@ -36,12 +36,15 @@ struct RawCloud {
   std::size_t crop_dropped = 0;      ///< points outside MapReadOptions::crop
 };
 
+/// The ASPRS noise classes, dropped by default: low noise (7) and high noise (18).
+std::vector<std::uint8_t> noiseClasses();
+
 /// How map files are read. The defaults read every file as it is (LAS noise classes dropped).
 struct MapReadOptions {
   /// LAS classes to keep (empty: every class) and to drop (a class in both is dropped). Other
   /// formats carry no classes: a request (classes_requested) on them is an error.
   std::vector<std::uint8_t> keep_classes;
-  std::vector<std::uint8_t> drop_classes{7, 18};
+  std::vector<std::uint8_t> drop_classes = noiseClasses();
   bool classes_requested = false;    ///< the user changed keep/drop (recorded in reports)
   /// Metres per horizontal / vertical file unit for files that state no unit (PLY, PCD, XYZ, .3dmap,
   /// LAS without a unit key). A LAS file that states its unit keeps it; a given factor that
