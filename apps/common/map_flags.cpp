@@ -49,6 +49,7 @@ std::string formatted(double v) {
 
 MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& corridor, bool embedded_map) {
   MapReadOptions o;
+  o.progress = true;  // only on a terminal (MapReadOptions::progress)
   if (embedded_map)
     for (const auto& f : mapReadFlags())
       if (args.has(f.name)) throw UsageError("--" + f.name + ": applies to a --map file, not the embedded campus map");
@@ -114,7 +115,9 @@ std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& m
       .set("keep_beyond_planning_box_m", keep)
       .set("planning_box_m", Json::array({plan_file.min_m.x(), plan_file.min_m.y(), plan_file.max_m.x(), plan_file.max_m.y()}))
       .set("note", "points outside box_m were not loaded; the C-space is narrowed to planning_box_m, S plus one height "
-                   "cell inside it, so every point a path could come within S of was loaded");
+                   "cell inside it, so every point a path could come within S of was loaded: a reported clearance up "
+                   "to keep_beyond_planning_box_m is exact for the whole file, a larger one is exact for the loaded "
+                   "points and at least keep_beyond_planning_box_m for the whole file");
 }
 
 }  // namespace torrt::cli

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cctype>
 #include <charconv>
@@ -21,6 +22,8 @@
 #include <limits>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -340,8 +343,26 @@ RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapRea
   ClassCounts kept{}, dropped{};
   RawCloud all;
   bool any_las = false;
+  const bool show = options.progress && isatty(STDERR_FILENO);
+  const auto t0 = std::chrono::steady_clock::now();
+  bool shown = false;
+  std::size_t points = 0;
   for (std::size_t i = 0; i < paths.size(); ++i) {
-    RawCloud one = readOne(paths[i], options, kept, dropped);
+    RawCloud one;
+    try {
+      one = readOne(paths[i], options, kept, dropped);
+    } catch (...) {
+      if (shown) std::fprintf(stderr, "\n");  // the error goes on a line of its own
+      throw;
+    }
+    points += one.points.size();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (show && s > 1.0) {
+      std::fprintf(stderr, "\rreading map: %zu/%zu files, %.1f M points, %.1f s ", i + 1, paths.size(), points / 1e6, s);
+      std::fflush(stderr);
+      shown = true;
+    }
+    if (shown && i + 1 == paths.size()) std::fprintf(stderr, "\n");
     any_las = any_las || !one.classes_note.empty();
     if (i == 0) {
       all = std::move(one);

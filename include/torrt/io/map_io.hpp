@@ -54,6 +54,9 @@ struct MapReadOptions {
   /// Keep only points inside this box (file frame, metres, i.e. after the unit factors); empty:
   /// every point.
   Aabb crop;
+  /// Print a progress line on stderr, after each file, once the read has taken over 1 s, and only
+  /// when stderr is a terminal (never into logs or pipes).
+  bool progress = false;
 };
 
 /// Parses a unit: "m", "ft" (international foot, 0.3048 m), "us-ft" (US survey foot, 1200/3937 m)

@@ -1,0 +1,228 @@
+// torrt_plan on survey data: the corridor crop (brute force: a plan on the cropped map reports the
+// clearance the whole map gives its path), tiles from repeated --map or a directory or config
+// lines, units and the map.* frame fields, class requests, and the flags' one-line errors.
+#include "support/data.hpp"
+#include "support/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
+using torrt::test::slurp;
+
+torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
+
+struct P {
+  double x, y, z;
+};
+
+/// A 60 m x 30 m scene: a floor (z = 0) and a slab of two rows of pillars across the middle, with a gap.
+std::vector<P> scene() {
+  std::vector<P> pts;
+  for (double x = 0; x <= 60; x += 0.5)
+    for (double y = 0; y <= 30; y += 0.5) pts.push_back({x, y, 0});
+  for (double y = 0; y <= 30; y += 0.5) {
+    if (y > 13 && y < 17) continue;  // the gap
+    for (double z = 0.5; z <= 12; z += 0.5) {
+      pts.push_back({30, y, z});
+      pts.push_back({31, y, z});
+    }
+  }
+  return pts;
+}
+
+std::string xyz(const std::vector<P>& pts, double scale = 1.0) {
+  std::string s;
+  char b[96];
+  for (const P& p : pts) {
+    std::snprintf(b, sizeof b, "%.4f %.4f %.4f\n", p.x / scale, p.y / scale, p.z / scale);
+    s += b;
+  }
+  return s;
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+/// The number after `"key": ` at its first occurrence after `after`.
+double jsonNumber(const std::string& json, const std::string& key, const std::string& after = "") {
+  std::size_t from = after.empty() ? 0 : json.find("\"" + after + "\"");
+  EXPECT_NE(from, std::string::npos) << after;
+  const std::size_t at = json.find("\"" + key + "\": ", from);
+  EXPECT_NE(at, std::string::npos) << key;
+  std::size_t v = at + key.size() + 4;
+  if (json[v] == '[') ++v;  // an array: its first number
+  return std::stod(json.substr(v));
+}
+
+std::vector<P> pathCsv(const std::string& file) {
+  std::vector<P> out;
+  std::istringstream in(slurp(file));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    P p{};
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &p.x, &p.y, &p.z) == 3) out.push_back(p);
+  }
+  return out;
+}
+
+/// Brute force: the least distance from the polyline to any point.
+double clearance(const std::vector<P>& path, const std::vector<P>& pts) {
+  double best = 1e300;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const P a = path[i], b = path[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, len2 = dx * dx + dy * dy + dz * dz;
+    for (const P& q : pts) {
+      double t = len2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy + (q.z - a.z) * dz) / len2 : 0.0;
+      t = std::min(1.0, std::max(0.0, t));
+      const double ex = a.x + t * dx - q.x, ey = a.y + t * dy - q.y, ez = a.z + t * dz - q.z;
+      best = std::min(best, std::sqrt(ex * ex + ey * ey + ez * ez));
+    }
+  }
+  return best;
+}
+
+std::string lastErrorLine(const std::string& err) {
+  std::istringstream in(err);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("torrt_plan:", 0) == 0) last = line;
+  return last;
+}
+
+class SurveyPlan : public ::testing::Test {
+ protected:
+  std::string dir = torrt::test::tempDir("survey_plan");
+  std::vector<P> pts = scene();
+  std::string map = dir + "/scene.xyz";
+  void SetUp() override { write(map, xyz(pts)); }
+};
+
+TEST_F(SurveyPlan, CroppedPlanReportsTheClearanceOfTheWholeMap) {
+  // The corridor: start and goal near y = 15, the crop 8 m around them keeps y in [7, 23] only.
+  // The start is 1.3 m over the floor, so the path's clearance is below S + one cell, the range
+  // where a cropped map's clearance is exact.
+  const std::string common = " --map-kind full3d --start 5,15,1.3 --goal 55,15,4 --step-size 2 --safe-dist 1.2 --quiet";
+  const auto whole = plan("--map '" + map + "'" + common + " --out '" + dir + "/whole'");
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const auto cropped = plan("--map '" + map + "'" + common + " --crop-margin 8 --out '" + dir + "/crop'");
+  ASSERT_EQ(cropped.code, 0) << cropped.err;
+  const std::string j = slurp(dir + "/crop/plan.json");
+  EXPECT_LT(jsonNumber(j, "points"), 0.7 * double(pts.size()));  // the crop dropped points
+  EXPECT_NE(j.find("\"crop\""), std::string::npos);
+  const double keep = jsonNumber(j, "keep_beyond_planning_box_m");
+  EXPECT_NEAR(keep, 1.2 + 0.15, 1e-12);  // S + one height cell (S / 8)
+  const std::vector<P> path = pathCsv(dir + "/crop/path.csv");
+  ASSERT_GE(path.size(), 2u);
+  const double reported = jsonNumber(j, "min_clearance_m", "result");
+  const double truth = clearance(path, pts);  // against every point of the file, cropped or not
+  EXPECT_GE(reported, 1.2);
+  EXPECT_LT(reported, keep);  // within the exact range of a cropped map's clearance
+  EXPECT_NEAR(reported, truth, 2e-4);  // path.csv rounds to 0.1 mm
+  // The path stays inside the planning box: S + one cell inside the crop.
+  for (const P& p : path) {
+    EXPECT_GE(p.y, 15 - 8 + keep - 1e-3);
+    EXPECT_LE(p.y, 15 + 8 - keep + 1e-3);
+  }
+  // A start closer to the crop's edge than S + one cell: a one-line usage error.
+  const auto narrow = plan("--map '" + map + "'" + common + " --crop 4.5,0,60,30 --out '" + dir + "/narrow'");
+  EXPECT_EQ(narrow.code, 2);
+  EXPECT_NE(lastErrorLine(narrow.err).find("within S + one height cell (1.350 m) of the crop's edge"), std::string::npos) << narrow.err;
+  // An explicit box, and a path high over the floor: a clearance above S + one cell is exact
+  // against the loaded points; against the whole file it is at least S + one cell.
+  const auto box = plan("--map '" + map + "' --map-kind full3d --start 5,15,6 --goal 55,15,6 --step-size 2 --safe-dist 1.2 "
+                        "--quiet --crop 0,5,60,25 --out '" + dir + "/box'");
+  ASSERT_EQ(box.code, 0) << box.err;
+  const double box_reported = jsonNumber(slurp(dir + "/box/plan.json"), "min_clearance_m", "result");
+  const double box_truth = clearance(pathCsv(dir + "/box/path.csv"), pts);
+  EXPECT_LE(box_truth, box_reported + 2e-4);
+  EXPECT_GE(box_truth, std::min(box_reported, keep) - 2e-4);
+}
+
+TEST_F(SurveyPlan, TilesFromRepeatedMapADirectoryOrConfigLinesAreOneMap) {
+  fs::create_directories(dir + "/tiles");
+  std::vector<P> west, east;
+  for (const P& p : pts) (p.x < 30 ? west : east).push_back(p);
+  write(dir + "/tiles/w.xyz", xyz(west));
+  write(dir + "/tiles/e.xyz", xyz(east));
+  const std::string q = " --analyze-only --quiet";
+  const auto one = plan("--map '" + map + "'" + q + " --out '" + dir + "/one'");
+  const auto two = plan("--map '" + dir + "/tiles/w.xyz' --map '" + dir + "/tiles/e.xyz'" + q + " --out '" + dir + "/two'");
+  const auto d = plan("--map '" + dir + "/tiles'" + q + " --out '" + dir + "/dir'");
+  write(dir + "/c.yaml", "map: " + dir + "/tiles/w.xyz\nmap: " + dir + "/tiles/e.xyz\nanalyze-only: true\nquiet: true\n");
+  const auto cfg = plan("--config '" + dir + "/c.yaml' --out '" + dir + "/cfg'");
+  for (const auto* r : {&one, &two, &d, &cfg}) ASSERT_EQ(r->code, 0) << r->err;
+  const double n = jsonNumber(slurp(dir + "/one/analysis.json"), "points");
+  EXPECT_EQ(n, double(pts.size()));
+  for (const char* o : {"two", "dir", "cfg"}) {
+    const std::string j = slurp(dir + "/" + o + "/analysis.json");
+    EXPECT_EQ(jsonNumber(j, "points"), n) << o;
+    EXPECT_NE(j.find("\"files\""), std::string::npos) << o;
+    EXPECT_EQ(jsonNumber(j, "step_size_m"), jsonNumber(slurp(dir + "/one/analysis.json"), "step_size_m")) << o;
+  }
+  // --map stays single-valued for the other flags.
+  const auto twice = plan("--map '" + map + "' --quiet --analyze-only --units ft --units m --out '" + dir + "/x'");
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(lastErrorLine(twice.err).find("--units given twice"), std::string::npos) << twice.err;
+}
+
+TEST_F(SurveyPlan, UnitsScaleTheMapAndPlanJsonRecordsTheFrame) {
+  const std::string ft = dir + "/scene_ft.xyz";
+  write(ft, xyz(pts, 0.3048));  // the same scene in international feet
+  const auto r = plan("--map '" + ft + "' --units ft --analyze-only --quiet --out '" + dir + "/ft'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = slurp(dir + "/ft/analysis.json");
+  EXPECT_EQ(jsonNumber(j, "unit_to_m"), 0.3048);
+  EXPECT_EQ(jsonNumber(j, "vertical_unit_to_m"), 0.3048);
+  EXPECT_NE(j.find("\"crs\": null"), std::string::npos);
+  EXPECT_NEAR(jsonNumber(j, "max_m", "bounds"), 60.0, 1e-3);  // metres, not feet
+  // Every format records the frame, the embedded map too.
+  const auto e = plan("--analyze-only --quiet --out '" + dir + "/emb'");
+  ASSERT_EQ(e.code, 0) << e.err;
+  const std::string ej = slurp(dir + "/emb/analysis.json");
+  EXPECT_EQ(jsonNumber(ej, "unit_to_m"), 1.0);
+  EXPECT_NE(ej.find("\"crs\": null"), std::string::npos);
+}
+
+TEST_F(SurveyPlan, BadSurveyFlagsAreOneLineErrors) {
+  const std::string m = " --map '" + map + "' --analyze-only --quiet --out '" + dir + "/bad'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--units yard", "--units: 'yard' is not m, ft, us-ft"},
+      {"--vertical-units -2", "--vertical-units: '-2'"},
+      {"--classes 2,300", "--classes: '300' in '2,300' is not a class code"},
+      {"--classes none", "--classes: 'none' would keep no point"},
+      {"--crop 1,2,3", "--crop: '1,2,3' is not X0,Y0,X1,Y1"},
+      {"--crop 5,0,1,9", "is not X0,Y0,X1,Y1 with X0 < X1"},
+      {"--crop-margin 5", "--crop-margin: needs --start and --goal"},
+      {"--crop-margin -1 --start 1,1,1 --goal 2,2,2", "--crop-margin: '-1' must be > 0 m"},
+  };
+  for (const auto& [flags, needle] : cases) {
+    const auto r = plan(flags + m);
+    EXPECT_EQ(r.code, 2) << flags << ": " << r.err;
+    EXPECT_NE(lastErrorLine(r.err).find(needle), std::string::npos) << flags << ": " << r.err;
+  }
+  // A class request on a file without classes names the file (exit 3, a file problem).
+  const auto c = plan("--drop-classes 7" + m);
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_NE(lastErrorLine(c.err).find("scene.xyz: a class filter was requested, but xyz files carry no classification"),
+            std::string::npos) << c.err;
+  const auto emb = plan("--units ft --analyze-only --quiet --out '" + dir + "/e2'");
+  EXPECT_EQ(emb.code, 2);
+  EXPECT_NE(lastErrorLine(emb.err).find("--units: applies to a --map file"), std::string::npos) << emb.err;
+  // No progress line: stderr is not a terminal here.
+  const auto ok = plan("--map '" + map + "' --analyze-only --quiet --out '" + dir + "/ok'");
+  EXPECT_EQ(ok.err.find("reading map"), std::string::npos) << ok.err;
+}
+
+}  // namespace
