@@ -58,6 +58,10 @@ void setMapFrame(Json& map_json, const RawCloud* f) {
   map_json.set("crs", f && !f->crs.empty() ? Json(f->crs) : Json());
   map_json.set("unit_to_m", f ? f->unit_to_m : 1.0);
   map_json.set("vertical_unit_to_m", f ? f->vertical_unit_to_m : 1.0);
+  if (f && !f->classes_note.empty())
+    map_json.set("clearance_against", f->classes_requested
+                                          ? "the points of the LAS classes kept as requested (map.file.classes_note)"
+                                          : "the points of every LAS class but noise 7 and 18 (map.file.classes_note)");
   if (f) map_json.set("file", toJson(*f));
 }
 
