@@ -128,7 +128,8 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
       {"--start 230,120,45 --goal 150,30,900", 2, "outside the C-space"},
       {"--map '" + dir + "/missing.ply' --start 1,1,1 --goal 2,2,2", 3, "missing.ply: no such file"},
       {"--map '" + dir + "/trunc.ply' --start 1,1,1 --goal 2,2,2", 3, "truncated"},
-      {"--map '" + dir + "' --start 1,1,1 --goal 2,2,2", 3, "is a directory"},
+      // A directory is read as tiles: the first bad one is named.
+      {"--map '" + dir + "' --start 1,1,1 --goal 2,2,2", 3, "trunc.ply: truncated"},
       {"--map '" + dir + "/sparse.xyz' --start 1,1,5 --goal 100,100,5", 5, "lower bound"},
       {"--preset 2 --max-iterations 3 --goal-bias 0", 4, "no path"},
       {"--preset 1 --max-speed 0", 2, "max_speed"},
