@@ -183,7 +183,8 @@ int run(int argc, char** argv) {
   if (!analyze_only && (start_file - goal_file).norm() < 1e-9)
     throw UsageError("--start and --goal are the same point " + formatVec(start_file));
 
-  const MapReadOptions read_options = parseMapReadOptions(args, analyze_only ? std::vector<Vec3>{} : std::vector<Vec3>{start_file, goal_file}, embedded);
+  const std::vector<Vec3> corridor = analyze_only ? std::vector<Vec3>{} : std::vector<Vec3>{start_file, goal_file};
+  const MapReadOptions read_options = parseMapReadOptions(args, corridor, embedded);
 
   // ---- map
   auto t0 = std::chrono::steady_clock::now();
@@ -212,7 +213,7 @@ int run(int argc, char** argv) {
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();
   MapAnalysis an = analyzeMap(*map, aopt);
-  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, {start_file, goal_file});
+  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridor);
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 

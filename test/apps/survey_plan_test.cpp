@@ -226,3 +226,13 @@ TEST_F(SurveyPlan, BadSurveyFlagsAreOneLineErrors) {
 }
 
 }  // namespace
+
+TEST_F(SurveyPlan, AnalyzeOnlyWithACropNeedsNoStartOrGoal) {
+  const auto r = plan("--map '" + map + "' --crop 20,5,40,25 --analyze-only --quiet --out '" + dir + "/an'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = slurp(dir + "/an/analysis.json");
+  EXPECT_NE(j.find("\"crop_dropped\""), std::string::npos);
+  // The C-space's x range is the crop shrunk by S + one cell.
+  const double keep = jsonNumber(j, "keep_beyond_planning_box_m");
+  EXPECT_NEAR(jsonNumber(j, "planning_box_m"), 20 + keep, 1e-9);
+}
