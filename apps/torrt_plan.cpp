@@ -162,16 +162,22 @@ int run(int argc, char** argv) {
 
   // ---- map
   auto t0 = std::chrono::steady_clock::now();
-  MapPtr map;
+  // Three views of the scan (map/point_cloud_map.hpp, MapViews): `map` is the cleaned one the
+  // analysis reads; the checker certifies against `views.certified` with S + views.inflation_m;
+  // every reported clearance is measured against `views.as_read`.
+  MapViews views;
   std::string format;
   RawCloud file_info;  // what the map file said about itself: CRS, units, classes
   if (embedded) {
-    map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
+    std::vector<Vec3> campus;
+    for (const Vec3f& p : generateCampus()) campus.push_back(p.cast<double>());
+    views = makeMapViews(std::move(campus), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    map = loadMap(args.str("map"), cleaning, &file_info);
+    views = loadMapViews(args.str("map"), cleaning, &file_info);
     format = file_info.format;
   }
+  const MapPtr map = views.cleaned;
   const double load_s = secondsSince(t0);
 
   // Parameters that only make sense relative to the map.
@@ -221,7 +227,9 @@ int run(int argc, char** argv) {
   }
 
   // ---- plan (Algorithms 1, 2, 4)
-  auto checker = makeKdTreeChecker(map, checkerOptions(an));
+  CheckerOptions copt = checkerOptions(an);
+  copt.safe_distance_m += views.inflation_m;
+  auto checker = makeKdTreeChecker(views.certified, copt);
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
@@ -231,6 +239,13 @@ int run(int argc, char** argv) {
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
                                               res.status == PlanStatus::InvalidStart ? "--start" : "--goal");
     if (!off.isZero()) msg += " (local frame; map offset " + formatVec(off) + ")";
+    if (views.inflation_m > 0.0)
+    {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, " (against the voxel centroids: S %.3f m + %.3f m, the voxel diagonal of --voxel-size %s)",
+                    an.safe_distance_m, views.inflation_m, args.str("voxel-size").c_str());
+      msg += buf;
+    }
     throw UsageError(msg);
   }
   if (!res.solved()) {
@@ -270,7 +285,7 @@ int run(int argc, char** argv) {
 
   // Reported clearances are the truth under the map's rule (exact for the polylines; for the
   // trajectory, exact for its 100 Hz chords less their largest deviation from the curve).
-  const ClearanceIndex truth(*map, kind, checker->cspace());
+  const ClearanceIndex truth(*views.as_read, kind, checker->cspace());
   const PathClearance rrt_truth = truth.path(res.path);
   const PathClearance wp_truth = truth.path(waypoints);
   const TrajectoryClearance traj_truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
@@ -301,9 +316,25 @@ int run(int argc, char** argv) {
   plan.set("result", result);
   Json smoothing = toJson(sm);
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
+  // Against the voxel centroids the certificate holds S + inflation: less that, it bounds the
+  // clearance from the points as read.
+  if (views.inflation_m > 0.0) smoothing.set("certificate_min_clearance_m", sm.min_clearance_m - views.inflation_m);
   smoothing.set("trajectory_min_clearance_m", traj_truth.clearance_m);
   smoothing.set("trajectory_min_clearance_t_s", traj_truth.t_s);
   plan.set("smoothing", smoothing);
+  if (views.certified != views.as_read || views.cleaned != views.as_read) {
+    // Only with cleaning: the default plan.json stays as it is.
+    Json cert = Json::object();
+    cert.set("against", views.inflation_m > 0.0 ? "voxel centroids, S inflated by the voxel diagonal" : "the points as read");
+    cert.set("points", views.certified->size());
+    cert.set("safe_distance_m", an.safe_distance_m);
+    cert.set("inflation_m", views.inflation_m);
+    cert.set("checker_safe_distance_m", checker->safeDistance());
+    cert.set("outliers", cleaning.remove_outliers ? "removed from the analysis only; they stay obstacles" : "not removed");
+    cert.set("clearances_against", "the points as read");
+    cert.set("points_as_read", views.as_read->size());
+    plan.set("certificate", cert);
+  }
 
   outputs.add(out::kPathCsv, pathCsv(waypoints, off));
   outputs.add(out::kTrajectoryCsv, trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));

@@ -184,7 +184,8 @@ RawCloud readPointCloudFile(const std::string& path) {
   fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv, .3dmap or .las)");
 }
 
-MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
+namespace {
+RawCloud readForMap(const std::string& path, RawCloud* file_info) {
   RawCloud raw = readPointCloudFile(path);
   if (file_info) {
     *file_info = raw;
@@ -193,7 +194,18 @@ MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawClou
   }
   if (raw.points.empty())
     throw MapError(path + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
+  return raw;
+}
+}  // namespace
+
+MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
+  RawCloud raw = readForMap(path, file_info);
   return PointCloudMap::fromPoints(std::move(raw.points), cleaning, path, raw.non_finite_dropped);
+}
+
+MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
+  RawCloud raw = readForMap(path, file_info);
+  return makeMapViews(std::move(raw.points), cleaning, path, raw.non_finite_dropped);
 }
 
 namespace {

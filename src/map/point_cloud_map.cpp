@@ -182,6 +182,42 @@ MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOp
   return MapPtr(new PointCloudMap(std::move(impl)));
 }
 
+MapViews makeMapViews(std::vector<Vec3> points_file, const CleaningOptions& options, std::string source_name,
+                      std::size_t non_finite_dropped) {
+  options.validate();
+  CleaningOptions as_read;
+  as_read.drop_duplicates = options.drop_duplicates;
+  CleaningOptions certified = as_read;
+  certified.voxel_size_m = options.voxel_size_m;
+  const bool voxels = options.voxel_size_m > 0.0, outliers = options.remove_outliers;
+  MapViews v;
+  if (!voxels && !outliers) {
+    v.as_read = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+    v.certified = v.cleaned = v.as_read;
+    return v;
+  }
+  // Each view starts from the same file points, so all choose the same offset.
+  v.as_read = PointCloudMap::fromPoints(points_file, as_read, source_name, non_finite_dropped);
+  if (voxels && outliers) {
+    v.certified = PointCloudMap::fromPoints(points_file, certified, source_name, non_finite_dropped);
+    v.cleaned = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+  } else if (voxels) {
+    v.certified = v.cleaned = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+  } else {
+    v.certified = v.as_read;
+    v.cleaned = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+  }
+  if (voxels) {
+    // A point and its voxel's centroid lie in the same voxel: at most its diagonal apart. The
+    // centroid is rounded to float once more (half an ulp per coordinate): a few ulps of the
+    // largest local coordinate cover it.
+    const Aabb& b = v.as_read->bounds();
+    const double largest = std::max(b.min_m.cwiseAbs().maxCoeff(), b.max_m.cwiseAbs().maxCoeff());
+    v.inflation_m = std::sqrt(3.0) * (options.voxel_size_m + 4.0 * double(std::numeric_limits<float>::epsilon()) * largest);
+  }
+  return v;
+}
+
 std::size_t PointCloudMap::size() const { return impl_->points.size(); }
 const std::vector<Vec3f>& PointCloudMap::points() const { return impl_->points; }
 const Aabb& PointCloudMap::bounds() const { return impl_->bounds; }

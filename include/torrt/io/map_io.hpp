@@ -40,6 +40,8 @@ RawCloud readPointCloudFile(const std::string& path);
 /// CRS, unit factors, classes), for reports. Throws IoError (file problems) or MapError (no usable
 /// points).
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
+/// The same, as the three views of makeMapViews (as read, certified, cleaned).
+MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
 
 /// Binary little-endian PLY with float x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame

@@ -90,4 +90,28 @@ class PointCloudMap {
 
 using MapPtr = std::shared_ptr<const PointCloudMap>;
 
+/// One scan seen three ways, so that cleaning never weakens a certificate (docs/collision.md,
+/// "Cleaning and the certificate"). All three share the file frame offset.
+struct MapViews {
+  /// The points as read: non-finite points dropped, and exact duplicates unless kept (neither
+  /// moves an obstacle). Every clearance a report states is measured against it.
+  MapPtr as_read;
+  /// What the collision checker certifies against: as_read, voxel-downsampled if asked, with the
+  /// safe distance raised by inflation_m. Outlier removal never applies here: a removed point
+  /// cannot be proven to be noise, so it still counts as an obstacle.
+  MapPtr certified;
+  /// Fully cleaned (voxels, outliers): the analysis, the C-space, scene.ply and --export-map.
+  MapPtr cleaned;
+  /// The farthest a point of as_read can be from the nearest point of `certified`: a voxel's
+  /// full diagonal sqrt(3) v (the kept centroid stands for every point of its voxel) plus float
+  /// rounding; 0 without voxel downsampling. A path at least S + inflation_m from `certified` is
+  /// at least S from as_read (for the airborne columns too: a column moves with its point).
+  double inflation_m = 0.0;
+};
+
+/// Builds the three views of one scan (each shares the others' storage when cleaning leaves it
+/// unchanged: without voxels and outlier removal all three are one map).
+MapViews makeMapViews(std::vector<Vec3> points_file, const CleaningOptions& options, std::string source_name,
+                      std::size_t non_finite_dropped = 0);
+
 }  // namespace torrt

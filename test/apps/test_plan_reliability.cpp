@@ -1,0 +1,117 @@
+// torrt_plan against hostile maps and options: cleaning never weakens the certificate, exports
+// reload to the same map, one folder holds one run. Safety checks are brute force over the
+// points the test wrote (support/oracle.hpp), never the code under test.
+#include "support/data.hpp"
+#include "support/oracle.hpp"
+#include "support/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using torrt::MapKind;
+using torrt::Path;
+using torrt::Vec3;
+using torrt::Vec3f;
+using torrt::test::slurp;
+
+namespace {
+
+const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
+
+torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
+
+void writeXyz(const std::string& file, const std::vector<Vec3f>& pts) {
+  std::ofstream f(file);
+  char buf[96];
+  for (const auto& p : pts) {
+    std::snprintf(buf, sizeof buf, "%.4f %.4f %.4f\n", p.x(), p.y(), p.z());
+    f << buf;
+  }
+}
+
+/// The x, y, z columns of a torrt CSV (path.csv: the first three; trajectory.csv: 1..3).
+Path csvPoints(const std::string& text, int first_column) {
+  Path out;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    out.emplace_back(v.at(first_column), v.at(first_column + 1), v.at(first_column + 2));
+  }
+  return out;
+}
+
+/// The number after "key": in a JSON text (first occurrence).
+double jsonNumber(const std::string& json, const std::string& key) {
+  const auto p = json.find("\"" + key + "\": ");
+  if (p == std::string::npos) return std::nan("");
+  return std::stod(json.substr(p + key.size() + 4));
+}
+
+/// A flat floor z = 0, [0, 40] x [0, 20] every 0.5 m.
+std::vector<Vec3f> floorPoints() {
+  std::vector<Vec3f> pts;
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 40; ++j) pts.emplace_back(0.5f * i, 0.5f * j, 0.0f);
+  return pts;
+}
+
+/// Plans from (2, 9.5, 10) to (38, 9.5, 10) on `pts` (full3d, S = 2) with `extra` flags and checks
+/// path.csv, trajectory.csv and the reported clearances against every point written.
+void expectCertifiedAgainstPointsAsRead(const std::vector<Vec3f>& pts, const std::string& extra) {
+  const std::string dir = torrt::test::tempDir("clean");
+  writeXyz(dir + "/m.xyz", pts);
+  const auto r = plan("--map '" + dir + "/m.xyz' --map-kind full3d --safe-dist 2 --min-density 0.01 --ceiling 14 --start 2,9.5,10 "
+                      "--goal 38,9.5,10 --quiet " + extra + " --out '" + dir + "/o'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = slurp(dir + "/o/plan.json");
+  const Path path = csvPoints(slurp(dir + "/o/path.csv"), 0);
+  const Path traj = csvPoints(slurp(dir + "/o/trajectory.csv"), 1);
+  ASSERT_GE(path.size(), 2u);
+  const double path_truth = torrt::test::bruteMinClearance(pts, MapKind::Full3d, path, 0.005);
+  const double traj_truth = torrt::test::bruteMinClearance(pts, MapKind::Full3d, traj, 0.005);
+  // path.csv rounds to 0.1 mm: allow that much.
+  EXPECT_GE(path_truth, 2.0 - 2e-4) << extra;
+  EXPECT_GE(traj_truth, 2.0 - 2e-4) << extra;
+  EXPECT_NEAR(jsonNumber(json, "min_clearance_m"), path_truth, 2e-3) << extra;
+  EXPECT_LE(jsonNumber(json, "trajectory_min_clearance_m"), traj_truth + 2e-3) << extra;
+  EXPECT_LE(jsonNumber(json, "certificate_min_clearance_m"), traj_truth + 2e-3) << extra;
+  EXPECT_NE(json.find("\"certificate\""), std::string::npos);
+  if (extra.find("--voxel-size 2") != std::string::npos) {
+    EXPECT_NEAR(jsonNumber(json, "inflation_m"), std::sqrt(3.0) * 2, 1e-3);
+  }
+}
+
+}  // namespace
+
+// Voxel downsampling keeps one centroid per voxel. Here each obstacle voxel holds one point at the
+// corner facing the straight line and many at the far corner: the centroid is almost a diagonal
+// (sqrt(3) v = 3.46 m) away from the near point, so a checker on the centroids alone with S = 2 m
+// lets the straight line pass 0.5 m from it.
+TEST(PlanCleaning, VoxelCornersDoNotWeakenTheCertificate) {
+  std::vector<Vec3f> pts = floorPoints();
+  for (int cell = 8; cell < 12; ++cell) {
+    const float x0 = 2.0f * cell;
+    pts.emplace_back(x0, 10.0f, 10.0f);
+    for (int k = 0; k < 40; ++k) pts.emplace_back(x0 + 1.99f - 0.0005f * k, 11.99f - 0.0003f * k, 11.99f);
+  }
+  expectCertifiedAgainstPointsAsRead(pts, "--voxel-size 2");
+}
+
+// Statistical outlier removal drops an isolated point (a wire, a pole top): it still counts.
+TEST(PlanCleaning, RemovedOutliersStayObstacles) {
+  std::vector<Vec3f> pts = floorPoints();
+  pts.emplace_back(20.0f, 10.0f, 10.0f);
+  expectCertifiedAgainstPointsAsRead(pts, "--remove-outliers");
+  expectCertifiedAgainstPointsAsRead(pts, "--remove-outliers --voxel-size 1");
+}
