@@ -269,4 +269,74 @@ std::string pointsPly(const std::vector<Vec3f>& points, const std::string& comme
   return out;
 }
 
+namespace {
+std::string mapFileExtension(const std::string& file_name) { return lower(fs::path(file_name).extension().string()); }
+
+void putDouble(std::string& out, double d) {
+  char b[8];
+  std::memcpy(b, &d, 8);
+  out.append(b, 8);
+}
+
+/// The shortest text that reads back to exactly v.
+void putShortest(std::string& out, double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+void putShortest(std::string& out, float v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+}  // namespace
+
+bool isMapFileTextName(const std::string& file_name) {
+  const std::string ext = mapFileExtension(file_name);
+  return ext == ".ply" || ext == ".xyz" || ext == ".txt" || ext == ".csv";
+}
+
+std::string mapFileText(const PointCloudMap& map, const std::string& file_name, const std::string& note) {
+  const std::string ext = mapFileExtension(file_name);
+  if (!isMapFileTextName(file_name))
+    throw InvalidArgument("map file '" + printable(file_name) + "': extension '" + printable(ext) +
+                          "' is not written (expected .ply, .xyz, .txt or .csv)");
+  std::string single_line_note = note;
+  for (char& c : single_line_note)
+    if (c == '\n' || c == '\r') c = ' ';
+  const Vec3& off = map.offset();
+  // Without an offset the file frame is the local one: the floats are the coordinates.
+  const bool wide = !off.isZero();
+  std::string out;
+  if (ext == ".ply") {
+    out = "ply\nformat binary_little_endian 1.0\ncomment torrt map, file frame";
+    if (!single_line_note.empty()) out += "; " + single_line_note;
+    const char* type = wide ? "double" : "float";
+    out += "\nelement vertex " + std::to_string(map.size()) + "\nproperty " + type + " x\nproperty " + type +
+           " y\nproperty " + type + " z\nend_header\n";
+    out.reserve(out.size() + (wide ? 24 : 12) * map.size());
+    for (const auto& p : map.points()) {
+      if (wide) {
+        const Vec3 q = p.cast<double>() + off;  // exact: a float plus a round offset
+        putDouble(out, q.x()); putDouble(out, q.y()); putDouble(out, q.z());
+      } else {
+        putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
+      }
+    }
+    return out;
+  }
+  const char sep = ext == ".csv" ? ',' : ' ';
+  if (!single_line_note.empty()) out += "# torrt map, file frame; " + single_line_note + "\n";
+  out.reserve(out.size() + 32 * map.size());
+  for (const auto& p : map.points()) {
+    for (int a = 0; a < 3; ++a) {
+      if (a) out += sep;
+      if (off[a] != 0.0) putShortest(out, double(p[a]) + off[a]);
+      else putShortest(out, p[a]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 }  // namespace torrt

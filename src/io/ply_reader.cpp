@@ -11,8 +11,8 @@
 #include <cstring>
 
 // PLY bodies are read here from the validated header, from the bytes already in memory (one read
-// of the file, no PCL): float x, y, z are copied bit for bit (byte-swapped for big-endian), ASCII
-// values are parsed as float, correctly rounded.
+// of the file, no PCL): float or double x, y, z are copied bit for bit (byte-swapped for
+// big-endian), ASCII values are parsed as their declared type, correctly rounded.
 namespace torrt::map_format {
 namespace {
 
@@ -115,9 +115,9 @@ PlyLayout validatePly(const std::string& path, const std::string& data) {
     if (it == vertex->props.end()) fail(path, std::string("header: element vertex has no property '") + axis + "'");
     // PCL's PointXYZ reader silently zeroes coordinates of any other type (found by fuzzing).
     const std::string& t = vertex->types[static_cast<std::size_t>(it - vertex->props.begin())];
-    if (t != "float" && t != "float32")
+    if (t != "float" && t != "float32" && t != "double" && t != "float64")
       fail(path, std::string("header: property ") + axis + " is '" + printable(t) +
-                     "': only float x, y, z are supported (convert, or use .xyz text)");
+                     "': only float or double x, y, z are supported (convert, or use .xyz text)");
   }
   if (vertex->count == 0) fail(path, "header: element vertex count is 0 (no points)");
   const std::size_t body = data.size() - h.body_offset;
@@ -189,7 +189,25 @@ float parseFloat(const char* b, const char* e) {
   return v;
 }
 
-void keep(RawCloud& out, float x, float y, float z) {
+double readDouble(const char* p, bool big_endian) {
+  char b[8];
+  std::memcpy(b, p, 8);
+  if (big_endian) std::reverse(b, b + 8);
+  double d;
+  std::memcpy(&d, b, 8);
+  return d;
+}
+
+/// A validated ASCII number as double (correctly rounded; out of range gives +-inf or 0).
+double parseDoubleValue(const char* b, const char* e) {
+  if (b < e && *b == '+') ++b;
+  double v = 0.0;
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc::result_out_of_range) return std::strtod(std::string(b, e).c_str(), nullptr);
+  return v;
+}
+
+void keep(RawCloud& out, double x, double y, double z) {
   const Vec3 q(x, y, z);
   if (q.allFinite()) out.points.push_back(q);
   else ++out.non_finite_dropped;
@@ -226,14 +244,21 @@ void readBinaryVertices(const std::string& path, const std::string& data, const 
   }
   const Element& v = layout.elements[layout.vertex];
   std::size_t offset[3] = {0, 0, 0};
+  bool wide[3] = {false, false, false};  // double (8 bytes) rather than float
   for (std::size_t k = 0, at = 0; k < v.props.size(); at += static_cast<std::size_t>(v.bytes[k]), ++k)
-    if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") offset[v.props[k][0] - 'x'] = at;
+    if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") {
+      offset[v.props[k][0] - 'x'] = at;
+      wide[v.props[k][0] - 'x'] = v.bytes[k] == 8;
+    }
+  auto coord = [&](const char* rec, int a) {
+    return wide[a] ? readDouble(rec + offset[a], big) : double(readFloat(rec + offset[a], big));
+  };
   const auto row = static_cast<std::size_t>(v.row_bytes);
   need(v.count * static_cast<std::uint64_t>(row));
   out.points.reserve(static_cast<std::size_t>(v.count));
   for (unsigned long long k = 0; k < v.count; ++k) {
     const char* rec = data.data() + pos + k * row;
-    keep(out, readFloat(rec + offset[0], big), readFloat(rec + offset[1], big), readFloat(rec + offset[2], big));
+    keep(out, coord(rec, 0), coord(rec, 1), coord(rec, 2));
   }
 }
 
@@ -242,8 +267,12 @@ void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawClou
   for (std::size_t i = 0; i < layout.vertex; ++i) pos = skipAsciiRows(data, pos, layout.elements[i].count);
   const Element& v = layout.elements[layout.vertex];
   std::size_t column[3] = {0, 0, 0};
+  bool wide[3] = {false, false, false};
   for (std::size_t k = 0; k < v.props.size(); ++k)
-    if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") column[v.props[k][0] - 'x'] = k;
+    if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") {
+      column[v.props[k][0] - 'x'] = k;
+      wide[v.props[k][0] - 'x'] = v.bytes[k] == 8;
+    }
   out.points.reserve(static_cast<std::size_t>(v.count));
   std::vector<std::pair<const char*, const char*>> tokens;
   for (unsigned long long r = 0; r < v.count && pos < data.size();) {
@@ -261,8 +290,11 @@ void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawClou
     }
     if (tokens.empty()) continue;  // blank lines are not rows
     ++r;
-    float c[3];
-    for (int a = 0; a < 3; ++a) c[a] = parseFloat(tokens[column[a]].first, tokens[column[a]].second);
+    double c[3];
+    for (int a = 0; a < 3; ++a) {
+      const auto& [tb, te] = tokens[column[a]];
+      c[a] = wide[a] ? parseDoubleValue(tb, te) : double(parseFloat(tb, te));
+    }
     keep(out, c[0], c[1], c[2]);
   }
 }

@@ -5,6 +5,8 @@
 #include "support/oracle.hpp"
 #include "support/process.hpp"
 
+#include "torrt/io/map_io.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,6 +25,7 @@ using torrt::test::slurp;
 namespace {
 
 const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
+const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
 
 torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
 
@@ -114,4 +117,63 @@ TEST(PlanCleaning, RemovedOutliersStayObstacles) {
   pts.emplace_back(20.0f, 10.0f, 10.0f);
   expectCertifiedAgainstPointsAsRead(pts, "--remove-outliers");
   expectCertifiedAgainstPointsAsRead(pts, "--remove-outliers --voxel-size 1");
+}
+
+// UTM-sized coordinates (the map gets an offset): the exported map is in the file's frame and
+// reloads to the same points, whatever the case of its extension; flying against it reports what
+// flying against the original does.
+TEST(PlanExport, ExportedMapReloadsToTheSameMapInTheFileFrame) {
+  const std::string dir = torrt::test::tempDir("export");
+  std::vector<Vec3> pts;
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 40; ++j)
+      pts.emplace_back(480000.25 + 0.5 * i, 5426000.5 + 0.5 * j, 2.0 + ((i > 30 && i < 40 && j < 30) ? 6.0 : 0.0));
+  {
+    std::ofstream f(dir + "/utm.xyz");
+    char buf[128];
+    for (const auto& p : pts) {
+      std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f\n", p.x(), p.y(), p.z());
+      f << buf;
+    }
+  }
+  const std::string q = "--map '" + dir + "/utm.xyz' --start 480005,5426010,9 --goal 480035,5426010,9 --ceiling 20 --quiet";
+  ASSERT_EQ(plan(q + " --export-map M.PLY --out '" + dir + "/run'").code, 0);
+  ASSERT_EQ(plan(q + " --export-map '" + dir + "/m.XYZ' --out '" + dir + "/run2'").code, 0);
+  ASSERT_EQ(plan(q + " --export-map '" + dir + "/m.csv' --out '" + dir + "/run3'").code, 0);
+  ASSERT_EQ(slurp(dir + "/run/M.PLY").rfind("ply\n", 0), 0u);
+  const torrt::MapPtr original = torrt::loadMap(dir + "/utm.xyz");
+  ASSERT_FALSE(original->offset().isZero());
+  for (const std::string& file : {dir + "/run/M.PLY", dir + "/m.XYZ", dir + "/m.csv"}) {
+    const torrt::MapPtr back = torrt::loadMap(file);
+    ASSERT_EQ(back->size(), original->size()) << file;
+    EXPECT_EQ(back->offset(), original->offset()) << file;
+    for (std::size_t i = 0; i < original->size(); ++i)
+      ASSERT_EQ(back->points()[i], original->points()[i]) << file << " point " << i;
+  }
+  // plan -> export -> fly: the clearance against the exported map is the one against the original.
+  const std::string fly = "'" + kFly + "' --trajectory '" + dir + "/run' --quiet --map ";
+  ASSERT_EQ(torrt::test::runCommand(fly + "'" + dir + "/utm.xyz' --out '" + dir + "/f1'").code, 0);
+  ASSERT_EQ(torrt::test::runCommand(fly + "'" + dir + "/run/M.PLY' --out '" + dir + "/f2'").code, 0);
+  const double c1 = jsonNumber(slurp(dir + "/f1/flight.json"), "min_clearance_m");
+  const double c2 = jsonNumber(slurp(dir + "/f2/flight.json"), "min_clearance_m");
+  EXPECT_GT(c1, 3.0);
+  EXPECT_DOUBLE_EQ(c1, c2);
+}
+
+TEST(PlanExport, ExportNeverOverwritesAnOutputOrTheInput) {
+  const std::string dir = torrt::test::tempDir("export");
+  for (const char* name : {"plan.json", "path.csv", "trajectory.csv", "flight.csv", "scene.ply"}) {
+    const auto r = plan("--preset 1 --quiet --export-map " + std::string(name) + " --out '" + dir + "/o'");
+    EXPECT_EQ(r.code, 2) << name;
+    EXPECT_NE(r.err.find("--export-map"), std::string::npos) << r.err;
+    const auto r2 = plan("--preset 1 --quiet --export-map '" + dir + "/o/" + name + "' --out '" + dir + "/o'");
+    EXPECT_EQ(r2.code, 2) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/o"));
+  writeXyz(dir + "/in.xyz", floorPoints());
+  const auto r = plan("--map '" + dir + "/in.xyz' --analyze-only --quiet --min-density 0.01 --export-map '" + dir +
+                      "/in.xyz' --out '" + dir + "/o'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is the input map"), std::string::npos) << r.err;
+  EXPECT_EQ(plan("--preset 1 --quiet --export-map campus.obj --out '" + dir + "/o'").code, 2);
 }

@@ -181,8 +181,31 @@ TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
   // Coordinates PCL would silently read as 0: rejected, not misread.
   expectIoError(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                         "POINTS 1\nDATA ascii\n1 2 3\n"), "only float32 x, y, z");
-  expectIoError(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
-                                        "property double z\nend_header\n1 2 3\n"), "only float x, y, z");
+  expectIoError(writeFile(dir, "i.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty int y\n"
+                                        "property int z\nend_header\n1 2 3\n"), "only float or double x, y, z");
+}
+
+// Double coordinates (what --export-map writes for maps with an offset) keep UTM precision, in
+// ASCII and in both byte orders.
+TEST_F(MapIo, PlyDoubleCoordinates) {
+  const RawCloud a = readPointCloudFile(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\n"
+                                                                 "property double y\nproperty float z\nend_header\n"
+                                                                 "480000.123456 5426000.654321 2.5\n"));
+  ASSERT_EQ(a.points.size(), 1u);
+  EXPECT_EQ(a.points[0], Vec3(480000.123456, 5426000.654321, 2.5));
+  for (const bool big : {false, true}) {
+    std::string bytes = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                        " 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
+    for (const double v : {480000.123456, 5426000.654321, -3.25}) {
+      char b[8];
+      std::memcpy(b, &v, 8);
+      if (big) std::reverse(b, b + 8);
+      bytes.append(b, 8);
+    }
+    const RawCloud c = readPointCloudFile(writeFile(dir, big ? "be.ply" : "le.ply", bytes));
+    ASSERT_EQ(c.points.size(), 1u);
+    EXPECT_EQ(c.points[0], Vec3(480000.123456, 5426000.654321, -3.25)) << big;
+  }
 }
 
 TEST_F(MapIo, ExtremeCoordinatesAreAMapError) {

@@ -1,6 +1,6 @@
 #pragma once
 // Map files. Formats, chosen by extension (case-insensitive):
-//   .ply  ASCII / binary little- and big-endian, float x, y, z (read by torrt from the bytes
+//   .ply  ASCII / binary little- and big-endian, float or double x, y, z (read by torrt from the bytes
 //         it validated: the file is read once)
 //   .pcd  ascii / binary / binary_compressed, float32 x, y, z (binary read by torrt, the others
 //         through PCL)
@@ -51,6 +51,16 @@ struct ColoredPath {
   std::uint8_t r = 255, g = 0, b = 0;
 };
 std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1);
+
+/// A map file of `map`'s points in its file frame (the frame of path.csv) that loadMap reads back
+/// to the same points, chosen by the extension of `file_name` (case-insensitive): `.ply` binary
+/// little-endian with float x, y, z, or double where the map has an offset (UTM coordinates keep
+/// their precision); `.xyz` / `.txt` (space-separated) or `.csv` (comma-separated) text with the
+/// digits that read back to the same value. `note` (e.g. the CRS) goes into a comment line.
+/// Throws InvalidArgument for any other extension.
+std::string mapFileText(const PointCloudMap& map, const std::string& file_name, const std::string& note = "");
+/// True if mapFileText writes this file name's extension (.ply .xyz .txt .csv, any case).
+bool isMapFileTextName(const std::string& file_name);
 
 /// Writes an ASCII XYZ file of the points (file coordinates): used to export generated maps.
 std::string xyzText(const std::vector<Vec3f>& points, const Vec3& offset = Vec3::Zero());
