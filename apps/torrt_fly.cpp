@@ -334,7 +334,10 @@ int run(int argc, char** argv) {
   timing.set("total_wall_s", secondsSince(t_all));
   j.set("timing", timing);
   outputs.add(out::kFlightJson, j.dump());
+  const std::vector<std::string> written = outputs.names();
   outputs.commit();
+  // A flight replaces the flight files only: the plan it flew stays beside it.
+  removeStaleOutputs(out_dir, {"torrt_fly"}, written);
 
   if (!quiet) {
     std::printf("%s: %s\n", status.c_str(), message.c_str());

@@ -230,6 +230,10 @@ int run(int argc, char** argv) {
   plan.set("map", map_json);
   plan.set("analysis", toJson(an, off));
   OutputSet outputs(out_dir);
+  // plan.json and analysis.json both begin with the version, the map and its analysis: an output
+  // in --out that begins so belongs to this map and analysis (removeStaleOutputs keeps it).
+  std::string same_analysis = plan.dump();
+  same_analysis = same_analysis.substr(0, same_analysis.rfind("\n}")) + ",";
   if (!quiet) std::cout << analysisText(an, *map);
   // --export-map FILE: written at the end with the other outputs.
   std::optional<OutputSet> exported;
@@ -250,8 +254,14 @@ int run(int argc, char** argv) {
   if (analyze_only) {
     plan.set("status", "analyzed");
     outputs.add(out::kAnalysisJson, plan.dump());
+    // A plan of this map and analysis (and its flights) stays; any other run's files go.
+    std::vector<std::string> keep;
+    if (outputStartsWith(out_dir, out::kPlanJson, same_analysis))
+      for (const char* app : {"torrt_plan", "torrt_fly"})
+        for (const std::string& n : outputNames(app)) keep.push_back(n);
     outputs.commit();
     if (exported) exported->commit();
+    removeStaleOutputs(out_dir, {"torrt_plan", "torrt_fly"}, {out::kAnalysisJson}, keep);
     if (!quiet) std::cout << "wrote " << out_dir << "/" << out::kAnalysisJson << "\n";
     return kExitOk;
   }
@@ -383,8 +393,13 @@ int run(int argc, char** argv) {
   timing.set("total_s", secondsSince(t_all));
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());
+  // An analysis of this map and analysis stays; an older plan's files and every flight go.
+  std::vector<std::string> keep;
+  if (outputStartsWith(out_dir, out::kAnalysisJson, same_analysis)) keep.push_back(out::kAnalysisJson);
+  const std::vector<std::string> written = outputs.names();
   outputs.commit();
   if (exported) exported->commit();
+  removeStaleOutputs(out_dir, {"torrt_plan", "torrt_fly"}, written, keep);
 
   if (!quiet) {
     std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",

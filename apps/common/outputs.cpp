@@ -1,6 +1,10 @@
 #include "common/outputs.hpp"
 
+#include "torrt/core/error.hpp"
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 namespace torrt::cli {
 
@@ -48,6 +52,31 @@ std::string outputsHelp(const std::string& app) {
     s += left + f.meaning + "\n";
   }
   return s;
+}
+
+std::vector<std::string> removeStaleOutputs(const std::string& dir, const std::vector<std::string>& owned,
+                                            const std::vector<std::string>& written, const std::vector<std::string>& keep) {
+  namespace fs = std::filesystem;
+  auto listed = [](const std::vector<std::string>& v, const std::string& n) { return std::find(v.begin(), v.end(), n) != v.end(); };
+  std::vector<std::string> removed;
+  for (const auto& f : outputFiles()) {
+    if (!listed(owned, f.app) || listed(written, f.name) || listed(keep, f.name) || listed(removed, f.name)) continue;
+    const fs::path p = fs::path(dir) / f.name;
+    std::error_code ec;
+    if (!fs::is_regular_file(fs::symlink_status(p, ec))) continue;  // absent (or not a file torrt wrote)
+    if (!fs::remove(p, ec) || ec)
+      throw IoError("cannot remove the stale output '" + p.string() + "': " + ec.message());
+    removed.push_back(f.name);
+  }
+  return removed;
+}
+
+bool outputStartsWith(const std::string& dir, const std::string& name, const std::string& prefix) {
+  std::ifstream in(std::filesystem::path(dir) / name, std::ios::binary);
+  if (!in) return false;
+  std::string head(prefix.size(), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(prefix.size()));
+  return static_cast<std::size_t>(in.gcount()) == prefix.size() && head == prefix;
 }
 
 std::string wroteLine(const std::string& dir, const std::vector<std::string>& names) {

@@ -44,6 +44,19 @@ const std::vector<OutputFileInfo>& outputFiles();
 std::vector<std::string> outputNames(const std::string& app);
 /// The "outputs:" section of an app's --help.
 std::string outputsHelp(const std::string& app);
+/// One run per output directory (README "Outputs in DIR"). After a run committed `written` into
+/// `dir`, every output name of the apps in `owned` that it did not write is removed from `dir`,
+/// except the names in `keep` (outputs of the same run, still valid). Files whose names no app
+/// lists are never touched. torrt_plan owns the names of torrt_plan and torrt_fly (a plan and the
+/// flights of its trajectory are one run); torrt_fly owns its own. Returns the names removed;
+/// throws IoError naming the file if one cannot be removed.
+std::vector<std::string> removeStaleOutputs(const std::string& dir, const std::vector<std::string>& owned,
+                                            const std::vector<std::string>& written,
+                                            const std::vector<std::string>& keep = {});
+/// True if the file `dir`/`name` exists and starts with `prefix` (an output of the same map and
+/// analysis: plan.json and analysis.json both begin with the version, the map and the analysis).
+bool outputStartsWith(const std::string& dir, const std::string& name, const std::string& prefix);
+
 /// "DIR/{a, b, c}" for a summary line.
 std::string wroteLine(const std::string& dir, const std::vector<std::string>& names);
 

@@ -18,6 +18,12 @@ void OutputSet::add(const std::string& filename, std::string content) {
   files_.emplace_back(filename, std::move(content));
 }
 
+std::vector<std::string> OutputSet::names() const {
+  std::vector<std::string> n;
+  for (const auto& f : files_) n.push_back(f.first);
+  return n;
+}
+
 void OutputSet::commit() {
   std::error_code ec;
   fs::create_directories(dir_, ec);

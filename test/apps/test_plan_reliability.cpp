@@ -177,3 +177,44 @@ TEST(PlanExport, ExportNeverOverwritesAnOutputOrTheInput) {
   EXPECT_NE(r.err.find("is the input map"), std::string::npos) << r.err;
   EXPECT_EQ(plan("--preset 1 --quiet --export-map campus.obj --out '" + dir + "/o'").code, 2);
 }
+
+// One folder holds one run: a plan and the flights of its trajectory.
+TEST(PlanOutputs, ANewRunRemovesTheStaleOutputsOfAnOtherRunOnly) {
+  const std::string dir = torrt::test::tempDir("outs"), out = dir + "/o";
+  auto has = [&](const char* name) { return fs::exists(out + "/" + name); };
+  ASSERT_EQ(plan("--preset 1 --quiet --export-map campus.xyz --out '" + out + "'").code, 0);
+  std::ofstream(out + "/notes.txt") << "mine\n";
+  ASSERT_EQ(torrt::test::runCommand("'" + kFly + "' --trajectory '" + out + "' --quiet").code, 0);
+  for (const char* f : {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg", "plan.json"})
+    EXPECT_TRUE(has(f)) << f;
+  // A second flight replaces the flight files only.
+  ASSERT_EQ(torrt::test::runCommand("'" + kFly + "' --trajectory '" + out + "' --quiet --seed 2").code, 0);
+  EXPECT_TRUE(has("plan.json"));
+  EXPECT_TRUE(has("trajectory.csv"));
+  // An analysis of the same map and analysis belongs to the plan: both stay.
+  ASSERT_EQ(plan("--analyze-only --quiet --out '" + out + "'").code, 0);
+  EXPECT_TRUE(has("plan.json"));
+  EXPECT_TRUE(has("flight.json"));
+  EXPECT_TRUE(has("analysis.json"));
+  // A new plan: the older plan's flights go, the matching analysis stays.
+  ASSERT_EQ(plan("--preset 2 --quiet --out '" + out + "'").code, 0);
+  for (const char* f : {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg"})
+    EXPECT_FALSE(has(f)) << f;
+  EXPECT_TRUE(has("analysis.json"));
+  EXPECT_TRUE(has("path.csv"));
+  // An analysis of another map: the campus plan and analysis go.
+  writeXyz(dir + "/floor.xyz", floorPoints());
+  ASSERT_EQ(plan("--map '" + dir + "/floor.xyz' --analyze-only --quiet --min-density 0.01 --out '" + out + "'").code, 0);
+  for (const char* f : {"path.csv", "trajectory.csv", "plan.json", "scene.ply"}) EXPECT_FALSE(has(f)) << f;
+  EXPECT_NE(slurp(out + "/analysis.json").find("floor.xyz"), std::string::npos);
+  // ... and a plan of the campus removes that analysis.
+  ASSERT_EQ(plan("--preset 1 --quiet --out '" + out + "'").code, 0);
+  EXPECT_FALSE(has("analysis.json"));
+  // Never a file torrt does not write, nor an exported map.
+  EXPECT_EQ(slurp(out + "/notes.txt"), "mine\n");
+  EXPECT_TRUE(has("campus.xyz"));
+  // A failed run changes nothing.
+  ASSERT_EQ(torrt::test::runCommand("'" + kFly + "' --trajectory '" + out + "' --quiet").code, 0);
+  EXPECT_EQ(plan("--preset 1 --quiet --max-speed 0 --out '" + out + "'").code, 2);
+  EXPECT_TRUE(has("flight.json"));
+}

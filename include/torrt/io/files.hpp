@@ -16,6 +16,8 @@ class OutputSet {
   /// Throws IoError naming the file on failure (and removes the temporaries).
   void commit();
   const std::string& directory() const { return dir_; }
+  /// The file names added since the last commit(), in order.
+  std::vector<std::string> names() const;
 
  private:
   std::string dir_;
