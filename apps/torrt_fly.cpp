@@ -73,6 +73,12 @@ std::vector<FlagSpec> flags() {
 }
 
 
+/// The longest flight torrt_fly simulates [s], the fastest controller [Hz] and the most rows
+/// flight.csv (and the in-memory log, ~0.4 kB a row) may hold.
+constexpr double kMaxFlightS = 7200.0;
+constexpr double kMaxRateHz = 20000.0;
+constexpr double kMaxLogRows = 1e6;
+
 /// Wraps a library InvalidArgument from option validation as a usage error.
 template <typename F>
 void asUsage(F&& f) {
@@ -149,11 +155,33 @@ int run(int argc, char** argv) {
   if (!args.has("map") && (args.has("safe-dist") || args.has("map-kind")))
     throw UsageError("--safe-dist and --map-kind need --map");
 
+  // Bounds, checked before anything is simulated or allocated (docs/flight.md "Bounds"): no
+  // multirotor flies two hours on a charge, and the log must fit in memory.
+  if (sim.settle_time_s > kMaxFlightS)
+    throw UsageError("--settle-time: " + args.str("settle-time") + " s is above the " + formatNumber(kMaxFlightS) +
+                     " s a flight may last");
+  if (sim.controller_rate_hz > kMaxRateHz)
+    throw UsageError("--rate: " + args.str("rate") + " Hz is above " + formatNumber(kMaxRateHz) + " Hz");
+
   // ---- trajectory (IoError -> exit 3)
   const auto t_all = std::chrono::steady_clock::now();
   std::vector<FlatState> samples = readTrajectoryCsv(traj_path);
   const std::size_t rows = samples.size();
   const SampledTrajectory reference(std::move(samples));
+  {
+    const double span_s = reference.endTime() - reference.startTime();
+    const double flight_s = span_s + sim.settle_time_s;
+    if (flight_s > kMaxFlightS)
+      throw IoError(traj_path + ": t_s spans " + formatNumber(span_s) + " s (" + formatNumber(reference.startTime()) +
+                    " to " + formatNumber(reference.endTime()) + "): with --settle-time " + formatNumber(sim.settle_time_s) +
+                    " s the flight would last " + formatNumber(flight_s) + " s, more than the " + formatNumber(kMaxFlightS) +
+                    " s bound (t_s is in seconds: milliseconds?)");
+    const double log_rows = flight_s * sim.controller_rate_hz / sim.log_every_n_ticks;
+    if (log_rows > kMaxLogRows)
+      throw UsageError("--log-rate: " + formatNumber(sim.controller_rate_hz / sim.log_every_n_ticks) + " Hz over " +
+                       formatNumber(flight_s) + " s is " + formatNumber(std::ceil(log_rows)) + " flight.csv rows, more than " +
+                       formatNumber(kMaxLogRows) + ": lower --log-rate");
+  }
 
   // ---- map (optional), loaded before flying so a bad map fails fast
   MapPtr map;

@@ -38,6 +38,10 @@ int runMain(const char* program, int (*body)(int, char**), int argc, char** argv
   } catch (const std::bad_alloc&) {
     say("error", "out of memory");
     return kExitOutOfMemory;
+  } catch (const std::length_error& e) {
+    // A container asked for more elements than it can hold: memory exhaustion too.
+    say("error", (std::string("out of memory (") + e.what() + ")").c_str());
+    return kExitOutOfMemory;
   } catch (const std::exception& e) {
     say("internal error", e.what());
     return kExitInternal;
