@@ -35,7 +35,27 @@ std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3&
     return buf;
   }
   const PointCheck pc = checker.checkPoint(p);
-  if (pc.free()) return "";
+  if (pc.free()) {
+    // On the boundary of the free space no certified segment can leave p (each step certifies
+    // only clearance - S): refused with the boundary named, not planned into an iteration limit.
+    const double need = checker.safeDistance() + checker.minAdvance();
+    if (pc.clearance_m >= need) return "";
+    const double above_floor = p.z() - cs.min_m.z();
+    if (above_floor < checker.minAdvance()) {
+      std::snprintf(buf, sizeof buf,
+                    "%s (%.3f, %.3f, %.3f) is on the C-space floor z = %.3f m (%.4f m above it; clearance %.4f m): "
+                    "start and goal need clearance >= S + %.3f m = %.3f m to be certified; raise it by at least %.3f m",
+                    which.c_str(), p.x(), p.y(), p.z(), cs.min_m.z(), above_floor, pc.clearance_m, checker.minAdvance(),
+                    need, std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "%s (%.3f, %.3f, %.3f) is on the boundary of the free space: clearance %.4f m is less than S + %.3f m "
+                    "= %.3f m, the least a certified start or goal needs; move it at least %.3f m away from the map",
+                    which.c_str(), p.x(), p.y(), p.z(), pc.clearance_m, checker.minAdvance(), need,
+                    std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
+    }
+    return buf;
+  }
   if (pc.status == PointStatus::BelowSurface) {
     std::snprintf(buf, sizeof buf,
                   "%s (%.3f, %.3f, %.3f) is under the sampled surface (airborne map: inside a structure or below ground)",

@@ -6,8 +6,10 @@
 #include "torrt/smoothing/smoother.hpp"
 #include "torrt/trajectory/trajectory.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <sstream>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,17 @@ inline std::string num(double v) {
   os.precision(10);
   os << v;
   return os.str();
+}
+
+/// Why a trajectory longer than max_duration_s is refused. Its duration is stated when it is a
+/// plausible one; a time allocation that ran away (a segment too short or too sharp to time, e.g.
+/// one that starts on the boundary of the free space) is said so, not reported as 1e43 s.
+inline std::string tooLongWhy(double duration_s, double max_duration_s) {
+  const double plausible_s = std::max(10.0 * max_duration_s, 1e5);
+  if (std::isfinite(duration_s) && duration_s <= plausible_s)
+    return "meeting the limits needs " + num(duration_s) + " s > max_duration_s " + num(max_duration_s);
+  return "meeting the limits needs more than " + num(plausible_s) + " s > max_duration_s " + num(max_duration_s) +
+         ": the time allocation diverged (a segment too short or too sharp to time)";
 }
 
 /// What a curve smoother produced: a certified curve, or why not.

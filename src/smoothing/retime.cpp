@@ -64,7 +64,7 @@ bool settleCurve(Trajectory traj, const CollisionChecker& checker, double max_du
                  const std::string& piece_name, CurveOutcome& out, CurveCertificate* certificate) {
   if (traj.duration() > max_duration_s) {
     out.too_long = true;
-    out.why = "meeting the limits needs " + num(traj.duration()) + " s > max_duration_s " + num(max_duration_s);
+    out.why = tooLongWhy(traj.duration(), max_duration_s);
     return true;
   }
   const CurveCertificate cert = certifyTrajectory(traj, checker);

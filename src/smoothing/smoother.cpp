@@ -14,6 +14,7 @@
 namespace torrt {
 
 using detail::num;
+using detail::tooLongWhy;
 
 std::string toString(SmootherKind kind) {
   switch (kind) {
@@ -156,7 +157,7 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     fillStats(res, res.trajectory);
     res.message = message;
     if (res.duration_s > opt.max_duration_s)
-      tooLong("meeting the limits needs " + num(res.duration_s) + " s > max_duration_s " + num(opt.max_duration_s));
+      tooLong(tooLongWhy(res.duration_s, opt.max_duration_s));
   };
 
   if (opt.kind == SmootherKind::None || opt.kind == SmootherKind::Shortcut) {

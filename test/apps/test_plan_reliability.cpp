@@ -218,3 +218,37 @@ TEST(PlanOutputs, ANewRunRemovesTheStaleOutputsOfAnOtherRunOnly) {
   EXPECT_EQ(plan("--preset 1 --quiet --max-speed 0 --out '" + out + "'").code, 2);
   EXPECT_TRUE(has("flight.json"));
 }
+
+// Endpoints at or just above the C-space floor (ground + S on an airborne map): no certified
+// segment can leave them, so they are refused with the floor named, never planned into an
+// iteration limit or a runaway time allocation. A margin of S + minAdvance() plans, every seed.
+TEST(PlanEndpoints, OnTheCSpaceFloorRefusedJustAbovePlanned) {
+  const std::string dir = torrt::test::tempDir("floor");
+  std::vector<Vec3f> pts;
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 40; ++j) pts.emplace_back(0.5f * i, 0.5f * j, (i > 30 && i < 40 && j < 30) ? 8.0f : 0.0f);
+  writeXyz(dir + "/block.xyz", pts);
+  const std::string map = "--map '" + dir + "/block.xyz' --ceiling 20 --quiet --max-iterations 20000 ";
+  // S = 3 m from the analysis: the floor is z = 3; minAdvance = 0.01 S = 0.03 m.
+  for (const char* z : {"3", "3.001", "3.005", "3.029"}) {
+    const auto r = plan(map + "--start 5,10," + z + " --goal 35,10,6 --out '" + dir + "/never'");
+    EXPECT_EQ(r.code, 2) << z << ": " << r.err;
+    EXPECT_NE(r.err.find("--start (5.000, 10.000, " + std::string(z)), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is on the C-space floor z = 3.000 m"), std::string::npos) << r.err;
+    const auto g = plan(map + "--start 5,10,6 --goal 35,10," + z + " --out '" + dir + "/never'");
+    EXPECT_EQ(g.code, 2) << z;
+    EXPECT_NE(g.err.find("--goal"), std::string::npos) << g.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+  for (int seed = 1; seed <= 8; ++seed) {
+    const std::string out = dir + "/s" + std::to_string(seed);
+    const auto r = plan(map + "--start 5,10,3.031 --goal 35,10,3.031 --seed " + std::to_string(seed) + " --out '" + out + "'");
+    ASSERT_EQ(r.code, 0) << "seed " << seed << ": " << r.err;
+    const std::string json = slurp(out + "/plan.json");
+    const double duration = jsonNumber(json, "duration_s");
+    EXPECT_GT(duration, 30.0 / 5.0) << seed;  // at least the straight line at the speed limit
+    EXPECT_LT(duration, 600.0) << seed;
+    const Path traj = csvPoints(slurp(out + "/trajectory.csv"), 1);
+    EXPECT_GE(torrt::test::bruteMinClearance(pts, MapKind::Airborne, traj, 0.01), 3.0 - 2e-4) << seed;
+  }
+}

@@ -83,6 +83,10 @@ class CollisionChecker {
   CollisionChecker(std::shared_ptr<const DistanceBackend> backend, const CheckerOptions& options, MapPtr map = nullptr);
 
   double safeDistance() const { return safe_m_; }
+  /// The shortest step a segment march certifies [m] (min_advance_ratio x S). A point whose
+  /// clearance is below S + minAdvance() is free, but no certified segment can leave it in most
+  /// directions: planners refuse such endpoints (describeEndpointProblem).
+  double minAdvance() const { return min_advance_m_; }
   const Aabb& cspace() const;
   MapKind mapKind() const;
   const DistanceBackend& backend() const;

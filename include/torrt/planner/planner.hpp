@@ -45,7 +45,8 @@ class Planner {
 
 /// Validates a start or goal: returns an empty string if it is free, else a one-line reason
 /// naming `which` ("start"/"goal"), its coordinates, and why (out of range / distance to the
-/// nearest point / under the surface).
+/// nearest point / under the surface / on the boundary of the free space: clearance below
+/// S + checker.minAdvance(), e.g. on the C-space floor of an airborne map, ground + S).
 std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3& p, const std::string& which);
 
 }  // namespace torrt
