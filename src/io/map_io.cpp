@@ -67,6 +67,42 @@ bool parseDouble(const char*& p, const char* end, double& v) {
   return true;
 }
 
+/// A line written with decimal commas (a locale's "0,50;0,00;0,00", or "0,5 0,0 0,0") would be
+/// read as other numbers, with the commas as separators: refused, with what it looks like. The
+/// signs: ';' and ',' on one line; a whitespace-separated field with a comma between digits; a
+/// comma-separated field with a leading zero ("0,05" -> "05"), which no number is written with.
+std::string decimalCommaSign(const char* p, const char* end) {
+  const std::string line(p, end);
+  if (line.find(';') != std::string::npos && line.find(',') != std::string::npos)
+    return "';' separates the columns and ',' marks the decimals";
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::size_t fields_ws = 0;
+  bool comma_between_digits = false;
+  for (std::size_t i = 0; i < line.size();) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i >= line.size()) break;
+    const std::size_t b = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    ++fields_ws;
+    for (std::size_t k = b + 1; k + 1 < i; ++k)
+      if (line[k] == ',' && digit(line[k - 1]) && digit(line[k + 1])) comma_between_digits = true;
+  }
+  if (fields_ws >= 2 && comma_between_digits) return "spaces separate the columns and ',' marks the decimals";
+  std::size_t b = 0;
+  while (b <= line.size()) {
+    std::size_t e = line.find(',', b);
+    if (e == std::string::npos) e = line.size();
+    std::size_t q = b;
+    while (q < e && std::isspace(static_cast<unsigned char>(line[q]))) ++q;
+    if (q < e && (line[q] == '+' || line[q] == '-')) ++q;
+    if (e != line.size() || b != 0)  // a comma-separated field
+      if (q + 1 < e && line[q] == '0' && digit(line[q + 1]))
+        return "a comma-separated field '" + line.substr(b, e - b) + "' has a leading zero, as the decimals of a decimal comma do";
+    b = e + 1;
+  }
+  return "";
+}
+
 RawCloud readXyz(const std::string& path, const std::string& data) {
   RawCloud out;
   out.format = "xyz";
@@ -83,6 +119,10 @@ RawCloud readXyz(const std::string& path, const std::string& data) {
     const char* q = p;
     while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
     if (q == end || *q == '#' || *q == '/') continue;
+    if (const std::string sign = decimalCommaSign(q, end); !sign.empty())
+      fail(path, "line " + std::to_string(line_no) + ": '" + printable(std::string(q, end)) +
+                     "' looks like decimal commas (" + sign + "): torrt reads '.' as the decimal mark and ',' ';' " +
+                     "spaces as separators; convert the file (e.g. ',' -> '.' and ';' -> ' ')");
     double v[3];
     const char* cur = q;
     int got = 0;

@@ -252,3 +252,27 @@ TEST(PlanEndpoints, OnTheCSpaceFloorRefusedJustAbovePlanned) {
     EXPECT_GE(torrt::test::bruteMinClearance(pts, MapKind::Airborne, traj, 0.01), 3.0 - 2e-4) << seed;
   }
 }
+
+// A decimal-comma CSV (a locale's export) read as commas-as-separators loses the roof and plans
+// through it: it is refused instead.
+TEST(PlanMapText, DecimalCommaCsvIsRefusedNotPlannedThrough) {
+  const std::string dir = torrt::test::tempDir("dcomma");
+  {
+    std::ofstream f(dir + "/roof.csv");
+    f << "x;y;z\n";
+    for (int i = 0; i <= 80; ++i)
+      for (int j = 0; j <= 40; ++j) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.2f;%.2f;%.2f\n", 0.5 * i, 0.5 * j, (i > 30 && i < 50) ? 12.0 : 0.0);
+        std::string row = buf;
+        for (char& c : row)
+          if (c == '.') c = ',';
+        f << row;
+      }
+  }
+  const auto r = plan("--map '" + dir + "/roof.csv' --start 5,10,6 --goal 35,10,6 --ceiling 30 --quiet --out '" + dir +
+                      "/never'");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("roof.csv: line 2: '0,00;0,00;0,00' looks like decimal commas"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+}

@@ -106,6 +106,30 @@ TEST_F(MapIo, XyzVariants) {
                somePoints());
 }
 
+// Decimal commas would be read as other numbers ("0,50;0,00;0,00" as 0, 50, 0): refused, saying so.
+TEST_F(MapIo, DecimalCommasAreRefusedSayingSo) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"sc.csv", "x;y;z\n0,50;0,00;0,00\n1,5;2,5;3,0\n"},
+      {"ws.xyz", "0,5 0,0 0,0\n1,5 2,5 3,0\n"},
+      {"cc.csv", "0,50,0,00,0,00\n"},
+      {"neg.txt", "1,25,-0,05,3\n"},
+  };
+  for (const auto& [name, text] : cases) {
+    try {
+      readPointCloudFile(writeFile(dir, name, text));
+      ADD_FAILURE() << name << " was read";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("decimal commas"), std::string::npos) << what;
+      EXPECT_NE(what.find(name), std::string::npos) << what;
+      EXPECT_NE(what.find("line "), std::string::npos) << what;
+    }
+  }
+  // Commas as separators, with or without spaces, and decimal points stay fine.
+  expectPoints(readPointCloudFile(writeFile(dir, "ok.csv", "0, 0, 0\n1.0, 2.0, 3.0\n-4.5,2.25,10\n100,200,30\n")), somePoints());
+  expectPoints(readPointCloudFile(writeFile(dir, "ok.txt", "0;0;0\n1;2;3\n-4.5;2.25;10\n100;200;30\n")), somePoints());
+}
+
 TEST_F(MapIo, NonFiniteDroppedAndCounted) {
   const RawCloud c = readPointCloudFile(writeFile(dir, "n.xyz", "0 0 0\nnan 1 2\n1 2 3\ninf 0 0\n1e999 0 0\n"));
   EXPECT_EQ(c.points.size(), 2u);

@@ -5,7 +5,8 @@
 //   .pcd  ascii / binary / binary_compressed, float32 x, y, z (binary read by torrt, the others
 //         through PCL)
 //   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
-//                   '#' comments and one non-numeric header line allowed)
+//                   '#' comments and one non-numeric header line allowed; '.' is the decimal
+//                   mark: a line with decimal commas is refused, never misread)
 //   .3dmap  Warframe voxel maps (Brewer & Sturtevant 2018): blocked voxel centres
 //   .las    LAS 1.0-1.4, point formats 0-10 (io/las.hpp): scaled to metres by the file's units
 //           (GeoKeys or WKT), noise classes 7 and 18 dropped; LAZ is refused with how to decompress
