@@ -190,8 +190,10 @@ int run(int argc, char** argv) {
   std::optional<MapAnalysis> analysis;
   if (args.has("map")) {
     const auto t0 = std::chrono::steady_clock::now();
-    map = loadMap(args.str("map"));
+    RawCloud file_info;
+    map = loadMap(args.str("map"), {}, &file_info);
     AnalysisOptions aopt;
+    aopt.coordinate_step_m = file_info.coordinate_step_m;
     aopt.map_kind = kind;
     aopt.seed = seed;
     if (safe_dist) aopt.safe_distance_m = *safe_dist;

@@ -205,6 +205,7 @@ int run(int argc, char** argv) {
     format = file_info.format;
   }
   const MapPtr map = views.cleaned;
+  aopt.coordinate_step_m = file_info.coordinate_step_m;
   const double load_s = secondsSince(t0);
 
   // Parameters that only make sense relative to the map.

@@ -19,7 +19,9 @@ std::string analysisText(const MapAnalysis& a, const PointCloudMap& map) {
                 a.cspace.min_m.x() + o.x(), a.cspace.max_m.x() + o.x(), a.cspace.min_m.y() + o.y(),
                 a.cspace.max_m.y() + o.y(), a.cspace.min_m.z() + o.z(), a.cspace.max_m.z() + o.z(), a.ground_z_m + o.z(),
                 a.top_z_m + o.z());
-  return buf;
+  std::string text = buf;
+  for (const auto& w : a.warnings) text += "  warning: " + w + "\n";
+  return text;
 }
 
 }  // namespace torrt::cli

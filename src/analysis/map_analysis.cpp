@@ -53,6 +53,7 @@ void AnalysisOptions::validate() const {
   if (safe_distance_m && (!std::isfinite(*safe_distance_m) || !(*safe_distance_m > 0.0)))
     bad("safe_distance_m", *safe_distance_m, "must be > 0");
   if (ceiling_m && !std::isfinite(*ceiling_m)) bad("ceiling_m", *ceiling_m, "must be finite");
+  if (!std::isfinite(coordinate_step_m) || coordinate_step_m < 0.0) bad("coordinate_step_m", coordinate_step_m, "must be >= 0");
 }
 
 MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
@@ -148,12 +149,38 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   if (opt.ceiling_m) a.cspace.max_m.z() = *opt.ceiling_m - map.offset().z();
 
   a.ok = a.density_class != DensityClass::TooSparse;
-  if (!a.ok) {
+  // Lost float precision and implausible extents come first: they explain a density of 0.
+  const double step = opt.coordinate_step_m, s_m = a.safe_distance_m;
+  const double largest_extent = ext.maxCoeff();
+  char why[320];
+  if (step > kPrecisionErrorFraction * s_m) {
+    std::snprintf(why, sizeof why,
+                  "the file's float32 coordinates are %.3g m apart at its largest coordinate, more than %.2f x S = %.3g m "
+                  "(lost float precision: a wrong byte order, or coordinates too large for float32?)",
+                  step, kPrecisionErrorFraction, kPrecisionErrorFraction * s_m);
+    a.ok = false;
+    a.failure = why;
+  } else if (n >= 2 && largest_extent < kMinPlausibleExtentM) {
+    std::snprintf(why, sizeof why,
+                  "the map's extent %.3g x %.3g x %.3g m is implausible: all %zu points lie within %.0f mm "
+                  "(a wrong byte order or unit?)",
+                  ext.x(), ext.y(), ext.z(), n, kMinPlausibleExtentM * 1e3);
+    a.ok = false;
+    a.failure = why;
+  }
+  if (step > kPrecisionWarningFraction * s_m && step <= kPrecisionErrorFraction * s_m) {
+    std::snprintf(why, sizeof why,
+                  "lost float precision: the file's float32 coordinates are %.3g m apart at its largest coordinate "
+                  "(%.3f x S; an error above %.2f x S)",
+                  step, step / s_m, kPrecisionErrorFraction);
+    a.warnings.push_back(why);
+  }
+  if (a.failure.empty() && !a.ok) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "surface density %.3f pts/m^2 is at or below the lower bound %.3f pts/m^2",
                   a.density_ptsm2, opt.min_density_ptsm2);
     a.failure = buf;
-  } else if (a.cspace.max_m.z() <= a.cspace.min_m.z()) {
+  } else if (a.failure.empty() && a.cspace.max_m.z() <= a.cspace.min_m.z()) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "ceiling %.3f m is not above the C-space floor %.3f m",
                   a.cspace.max_m.z() + map.offset().z(), a.cspace.min_m.z() + map.offset().z());

@@ -208,7 +208,24 @@ RawCloud readLasCloud(const std::string& path) {
 
 }  // namespace
 
+namespace {
+RawCloud readByExtension(const std::string& path);
+}  // namespace
+
 RawCloud readPointCloudFile(const std::string& path) {
+  RawCloud c = readByExtension(path);
+  if (c.float32_coordinates) {
+    double largest = 0.0;
+    for (const Vec3& p : c.points) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    int e = 0;
+    std::frexp(largest, &e);  // largest = m 2^e, m in [0.5, 1): float32 steps there are 2^(e - 24)
+    c.coordinate_step_m = largest > 0.0 ? std::ldexp(1.0, e - 24) : 0.0;
+  }
+  return c;
+}
+
+namespace {
+RawCloud readByExtension(const std::string& path) {
   checkReadable(path);
   const std::string ext = lower(fs::path(path).extension().string());
   const std::uintmax_t size = fileSize(path);
@@ -223,6 +240,7 @@ RawCloud readPointCloudFile(const std::string& path) {
                    " -o out.las` or `pdal translate " + printable(path) + " out.las`");
   fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv, .3dmap or .las)");
 }
+}  // namespace
 
 namespace {
 RawCloud readForMap(const std::string& path, RawCloud* file_info) {

@@ -135,6 +135,7 @@ template <typename Cloud>
 RawCloud fromPcl(const Cloud& cloud, std::string format) {
   RawCloud out;
   out.format = std::move(format);
+  out.float32_coordinates = true;  // only float32 x, y, z are accepted
   out.points.reserve(cloud.size());
   for (const auto& p : cloud.points) {
     Vec3 v(p.x, p.y, p.z);
@@ -161,6 +162,7 @@ RawCloud readPcd(const std::string& path, const std::string& data) {
     // a binary body holding newline bytes after a well-formed header.
     RawCloud out;
     out.format = "pcd-binary";
+    out.float32_coordinates = true;
     out.points.reserve(static_cast<std::size_t>(layout.points));
     for (unsigned long long k = 0; k < layout.points; ++k) {
       const char* rec = data.data() + layout.body + k * layout.point_bytes;

@@ -305,6 +305,9 @@ RawCloud readPly(const std::string& path, const std::string& data) {
   const PlyLayout layout = validatePly(path, data);
   RawCloud out;
   out.format = "ply-" + layout.format;
+  const Element& v = layout.elements[layout.vertex];
+  for (std::size_t k = 0; k < v.props.size(); ++k)
+    if ((v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") && v.bytes[k] == 4) out.float32_coordinates = true;
   if (layout.format == "ascii") readAsciiVertices(data, layout, out);
   else readBinaryVertices(path, data, layout, out);
   return out;

@@ -44,6 +44,7 @@ Json toJson(const RawCloud& f) {
     j.set("class_dropped", f.class_dropped);
     j.set("classes_note", f.classes_note);
   }
+  if (f.float32_coordinates) j.set("float32_coordinate_step_m", f.coordinate_step_m);
   return j;
 }
 
@@ -68,6 +69,7 @@ Json toJson(const AnalysisOptions& o) {
       .set("min_samples", o.min_samples)
       .set("k_neighbours", o.k_neighbours)
       .set("density_radius_m", o.density_radius_m)
+      .set("coordinate_step_m", o.coordinate_step_m)
       .set("seed", o.seed);
 }
 
@@ -75,6 +77,11 @@ Json toJson(const MapAnalysis& a, const Vec3& offset) {
   Json j = Json::object();
   j.set("ok", a.ok);
   if (!a.ok) j.set("failure", a.failure);
+  if (!a.warnings.empty()) {
+    Json w = Json::array();
+    for (const auto& s : a.warnings) w.push(s);
+    j.set("warnings", w);
+  }
   j.set("points", a.points);
   j.set("samples", a.samples);
   j.set("seed", a.seed);

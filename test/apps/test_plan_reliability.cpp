@@ -276,3 +276,68 @@ TEST(PlanMapText, DecimalCommaCsvIsRefusedNotPlannedThrough) {
   EXPECT_NE(r.err.find("roof.csv: line 2: '0,00;0,00;0,00' looks like decimal commas"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/never"));
 }
+
+namespace {
+/// A binary float32 PLY of `pts` written little-endian, with the header saying `format`.
+void writeFloatPly(const std::string& file, const std::vector<Vec3>& pts, const std::string& format) {
+  std::ofstream f(file, std::ios::binary);
+  f << "ply\nformat " << format << " 1.0\nelement vertex " << pts.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const auto& p : pts)
+    for (int a = 0; a < 3; ++a) {
+      const float v = static_cast<float>(p[a]);
+      f.write(reinterpret_cast<const char*>(&v), 4);
+    }
+}
+std::vector<Vec3> floorAt(double x0, double y0) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 40; ++j) pts.emplace_back(x0 + 0.5 * i, y0 + 0.5 * j, (i > 30 && i < 40) ? 8.0 : 0.0);
+  return pts;
+}
+}  // namespace
+
+// A big-endian header on little-endian data makes every coordinate a denormal: the 9e-41 m map is
+// named implausible, not analysed as "extremely dense".
+TEST(PlanMapPrecision, ImplausibleExtentIsANamedError) {
+  const std::string dir = torrt::test::tempDir("prec");
+  writeFloatPly(dir + "/swapped.ply", floorAt(0, 0), "binary_big_endian");
+  const auto r = plan("--map '" + dir + "/swapped.ply' --analyze-only --quiet --out '" + dir + "/never'");
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("extent"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("implausible"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+  // The same bytes with the right header plan.
+  writeFloatPly(dir + "/right.ply", floorAt(0, 0), "binary_little_endian");
+  EXPECT_EQ(plan("--map '" + dir + "/right.ply' --analyze-only --quiet --out '" + dir + "/ok'").code, 0);
+}
+
+// float32 coordinates far from the origin are coarse: an error above S/4, a warning in plan.json
+// above S/100 (float32 UTM northings, 0.5 m steps, still plan with S = 3 m).
+TEST(PlanMapPrecision, LostFloatPrecisionIsNamed) {
+  const std::string dir = torrt::test::tempDir("prec");
+  writeFloatPly(dir + "/far.ply", floorAt(4.0e7, 4.0e7), "binary_little_endian");  // float32 steps of 4 m
+  const auto r = plan("--map '" + dir + "/far.ply' --start 40000005,40000010,6 --goal 40000035,40000010,6 --quiet --out '" +
+                      dir + "/never'");
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("float32 coordinates are 4 m apart"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+  writeFloatPly(dir + "/utm.ply", floorAt(480000.0, 5426000.0), "binary_little_endian");  // steps of 0.5 m
+  const auto ok = plan("--map '" + dir + "/utm.ply' --start 480005,5426010,14 --goal 480035,5426010,14 --ceiling 30 "
+                       "--quiet --out '" + dir + "/o'");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const std::string json = slurp(dir + "/o/plan.json");
+  EXPECT_NE(json.find("\"warnings\""), std::string::npos);
+  EXPECT_NE(json.find("lost float precision: the file's float32 coordinates are 0.5 m apart"), std::string::npos);
+  EXPECT_NEAR(jsonNumber(json, "float32_coordinate_step_m"), 0.5, 1e-12);
+}
+
+TEST(PlanMapPrecision, IsprsFloat32UtmMapsStillLoad) {
+  TORRT_REQUIRE_REAL_MAPS();
+  const std::string dir = torrt::test::tempDir("prec");
+  for (const char* name : {"CSite1_red1-utm.pcd", "CSite3_orig-utm.pcd"}) {
+    const auto r = plan("--map '" + torrt::test::dataFile(name) + "' --analyze-only --quiet --out '" + dir + "/" + name + "'");
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_NE(slurp(dir + "/" + name + "/analysis.json").find("lost float precision"), std::string::npos) << name;
+  }
+}

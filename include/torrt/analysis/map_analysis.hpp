@@ -28,6 +28,10 @@ struct AnalysisOptions {
   std::optional<double> ceiling_m;   ///< override the C-space top (absolute altitude, file frame)
   MapKind map_kind = MapKind::Airborne;
   std::uint64_t seed = 1;            ///< subsample seed
+  /// The file's coordinate resolution at its largest coordinate (RawCloud::coordinate_step_m; 0 =
+  /// exact): above kPrecisionErrorFraction x S the map is unusable, above kPrecisionWarningFraction
+  /// x S a warning is recorded.
+  double coordinate_step_m = 0.0;
   void validate() const;             ///< throws InvalidArgument naming the bad field
 };
 
@@ -35,9 +39,20 @@ struct SpacingStats {  ///< nearest-neighbour distances of the samples [m]
   double min_m = 0, median_m = 0, mean_m = 0, p90_m = 0, p99_m = 0, max_m = 0;
 };
 
+/// Lost float precision, as fractions of S: the file may place a point up to sqrt(3)/2 steps from
+/// where the scanner saw it, so a step above S/4 eats into the margin (an error: the map is
+/// unusable), and one above S/100 is worth knowing (a warning: float32 UTM files with 0.5 m steps
+/// and S = 3 m still plan).
+inline constexpr double kPrecisionErrorFraction = 0.25;
+inline constexpr double kPrecisionWarningFraction = 0.01;
+/// A map of two or more points whose largest extent is below this [m] is implausible (a wrong
+/// byte order or unit): an error.
+inline constexpr double kMinPlausibleExtentM = 1e-3;
+
 struct MapAnalysis {
   bool ok = false;                  ///< false: density below the lower bound (FAIL)
   std::string failure;              ///< why, when !ok
+  std::vector<std::string> warnings;  ///< what holds but is worth knowing (lost float precision)
   std::size_t points = 0;
   std::size_t samples = 0;
   double density_ptsm2 = 0.0;       ///< mean surface density

@@ -31,6 +31,11 @@ struct RawCloud {
   std::string units_note;            ///< where the unit factors come from ("" for formats without metadata)
   std::size_t class_dropped = 0;     ///< LAS: points dropped by their classification
   std::string classes_note;          ///< LAS: which classes were dropped and kept
+  bool float32_coordinates = false;  ///< PLY float / PCD F4: the file rounds coordinates to float32
+  /// float32 files: the spacing of float32 values at the largest coordinate magnitude, i.e. how far
+  /// apart the file can place two points there (0.5 m at a UTM northing of 5.4e6 m); 0 for files
+  /// with exact (text, double, scaled-integer) coordinates. MapAnalysis judges it against S.
+  double coordinate_step_m = 0.0;
 };
 
 /// Reads the points of a map file. Throws IoError.
