@@ -165,7 +165,7 @@ int run(int argc, char** argv) {
 
   // ---- trajectory (IoError -> exit 3)
   const auto t_all = std::chrono::steady_clock::now();
-  std::vector<FlatState> samples = readTrajectoryCsv(traj_path);
+  std::vector<FlatState> samples = withOrigin(args, "trajectory", [&] { return readTrajectoryCsv(traj_path); });
   const std::size_t rows = samples.size();
   const SampledTrajectory reference(std::move(samples));
   {
@@ -191,7 +191,7 @@ int run(int argc, char** argv) {
   if (args.has("map")) {
     const auto t0 = std::chrono::steady_clock::now();
     RawCloud file_info;
-    map = loadMap(args.str("map"), {}, &file_info);
+    map = withOrigin(args, "map", [&] { return loadMap(args.str("map"), {}, &file_info); });
     AnalysisOptions aopt;
     aopt.coordinate_step_m = file_info.coordinate_step_m;
     aopt.map_kind = kind;

@@ -71,6 +71,9 @@ std::vector<FlagSpec> flags() {
   };
 }
 
+/// The shortest --step-size / --safe-dist accepted [m].
+constexpr double kMinLengthM = 0.01;
+
 std::string pathCsv(const Path& path, const Vec3& offset) {
   std::string out = "x_m,y_m,z_m\n";
   char buf[128];
@@ -130,6 +133,15 @@ int run(int argc, char** argv) {
   aopt.ceiling_m = args.optNum("ceiling");
   aopt.min_density_ptsm2 = args.num("min-density", 0.25);
   aopt.validate();  // InvalidArgument -> exit 2, like a UsageError (runMain)
+  // Lengths below a centimetre are typos, not requests, like absurd speeds (docs/reliability.md):
+  // a 1e-6 m StepSize would certify with S = 0.6 um and never reach anything.
+  if (aopt.step_size_m && *aopt.step_size_m < kMinLengthM)
+    throw UsageError("--step-size: " + args.str("step-size") + " m is below " + formatNumber(kMinLengthM) + " m (S would be " +
+                     formatNumber(aopt.safe_distance_m.value_or(aopt.safe_ratio * *aopt.step_size_m)) + " m)");
+  if (aopt.safe_distance_m && *aopt.safe_distance_m < kMinLengthM)
+    throw UsageError("--safe-dist: " + args.str("safe-dist") + " m is below " + formatNumber(kMinLengthM) + " m");
+  if (cleaning.voxel_size_m > 0.0 && cleaning.voxel_size_m < 1e-3)
+    throw UsageError("--voxel-size: " + args.str("voxel-size") + " m is below 0.001 m");
   RrtOptions ropt;
   ropt.goal_bias = args.num("goal-bias", 0.1);
   ropt.seed = aopt.seed;
@@ -201,7 +213,7 @@ int run(int argc, char** argv) {
     views = makeMapViews(std::move(campus), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    views = loadMapViews(args.str("map"), cleaning, &file_info);
+    views = withOrigin(args, "map", [&] { return loadMapViews(args.str("map"), cleaning, &file_info); });
     format = file_info.format;
   }
   const MapPtr map = views.cleaned;

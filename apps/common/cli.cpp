@@ -17,6 +17,24 @@ namespace torrt::cli {
 namespace {
 std::string trim(const std::string& s) { return trimText(s); }
 std::string shown(const std::string& s) { return printableExcerpt(s, 60); }
+
+/// Where a config line's comment starts (npos if none): '#' at the start of the line or after a
+/// space or tab, outside quotes, as in YAML; "run#1" is part of a value.
+std::size_t commentAt(const std::string& line) {
+  char quote = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    const bool after_blank = i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t';
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if ((c == '"' || c == '\'') && (after_blank || line[i - 1] == ':')) {
+      quote = c;
+    } else if (c == '#' && after_blank) {
+      return i;
+    }
+  }
+  return std::string::npos;
+}
 }  // namespace
 
 int runMain(const char* program, int (*body)(int, char**), int argc, char** argv) {
@@ -132,14 +150,15 @@ void Args::mergeConfigFile(const std::string& path) {
   } catch (const IoError& e) {
     throw;  // mapped to the file exit code by main
   }
+  text = withoutBom(std::move(text));  // editors on Windows start UTF-8 files with one
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  std::map<std::string, std::string> from_file;
+  std::map<std::string, std::string> from_file, from_line;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find('\0') != std::string::npos) throw IoError(path + ": line " + std::to_string(line_no) + ": binary data");
-    const auto hash = line.find('#');
+    const auto hash = commentAt(line);
     if (hash != std::string::npos) line = line.substr(0, hash);
     line = trim(line);
     if (line.empty() || line == "---") continue;
@@ -166,12 +185,22 @@ void Args::mergeConfigFile(const std::string& path) {
       value = "true";
     }
     from_file[key] = value;
+    from_line[key] = path + " line " + std::to_string(line_no);
   }
   for (const auto& [k, v] : from_file)
-    if (!values_.count(k) && !v.empty()) values_[k] = v;  // the command line wins
+    if (!values_.count(k) && !v.empty()) {  // the command line wins
+      values_[k] = v;
+      origin_[k] = from_line[k];
+    }
 }
 
 bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string Args::originNote(const std::string& name) const {
+  const auto it = origin_.find(name);
+  if (it == origin_.end()) return "";
+  return " (--" + name + " from config " + it->second + "; a relative path is relative to the working directory)";
+}
 
 std::string Args::str(const std::string& name, const std::string& def) const {
   auto it = values_.find(name);

@@ -5,6 +5,7 @@
 // that maps exceptions to the exit codes of common/exit_codes.hpp.
 #include "common/exit_codes.hpp"
 
+#include "torrt/core/error.hpp"
 #include "torrt/core/types.hpp"
 #include "torrt/core/json.hpp"
 
@@ -46,6 +47,9 @@ class Args {
   /// The flag list of --help.
   std::string help() const;
   const std::string& program() const { return program_; }
+  /// Where a value came from, for errors about it: "" for the command line, else
+  /// " (--NAME from config FILE line N; a relative path is relative to the working directory)".
+  std::string originNote(const std::string& name) const;
   /// Every value given (command line or config), in flag order, for echoing into outputs.
   std::vector<std::pair<std::string, std::string>> given() const;
 
@@ -54,7 +58,21 @@ class Args {
   std::string program_;
   std::vector<FlagSpec> specs_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::string> origin_;  ///< config values: "FILE line N"
 };
+
+/// Runs `f` (a file load for the flag `name`) and adds args.originNote(name) to its IoError or
+/// MapError, so that an error about a path from the config file says so.
+template <typename F>
+auto withOrigin(const Args& args, const std::string& name, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const IoError& e) {
+    throw IoError(e.what() + args.originNote(name));
+  } catch (const MapError& e) {
+    throw MapError(e.what() + args.originNote(name));
+  }
+}
 
 /// Runs an app's body and maps every exception to its documented exit code, printing one line
 /// "<program>: error: <what>" on stderr: UsageError / InvalidArgument -> kExitUsage, IoError /

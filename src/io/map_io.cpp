@@ -232,7 +232,7 @@ RawCloud readByExtension(const std::string& path) {
   if (size == 0) fail(path, "empty file");
   if (ext == ".ply") return map_format::readPly(path, readTextFile(path, "map"));
   if (ext == ".pcd") return map_format::readPcd(path, readTextFile(path, "map"));
-  if (ext == ".xyz" || ext == ".txt" || ext == ".csv") return readXyz(path, readTextFile(path, "map"));
+  if (ext == ".xyz" || ext == ".txt" || ext == ".csv") return readXyz(path, withoutBom(readTextFile(path, "map")));
   if (ext == ".3dmap") return read3dmap(path, readTextFile(path, "map"));
   if (ext == ".las") return readLasCloud(path);
   if (ext == ".laz")

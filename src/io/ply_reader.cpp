@@ -55,6 +55,82 @@ struct PlyLayout {
   std::size_t body = 0;    // byte offset of the body
 };
 
+using Tokens = std::vector<std::pair<const char*, const char*>>;
+
+/// The whitespace-separated tokens of [q, end).
+void tokenize(const char* q, const char* end, Tokens& tokens) {
+  tokens.clear();
+  while (q < end) {
+    while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
+    const char* t = q;
+    while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
+    if (q > t) tokens.emplace_back(t, q);
+  }
+}
+
+/// For an ASCII row of element `e`: the token index of each property (a list's index is its
+/// count's), or the number of tokens the row needs (> tokens.size()) if it is short, or -1 for a
+/// list count that is not a non-negative integer at token `bad`.
+long long propertyColumns(const Element& e, const Tokens& tokens, std::vector<std::size_t>& column, std::size_t& bad) {
+  column.assign(e.props.size(), 0);
+  std::size_t t = 0;
+  for (std::size_t k = 0; k < e.props.size(); ++k) {
+    column[k] = t;
+    if (e.count_bytes[k] == 0) {
+      ++t;
+      continue;
+    }
+    if (t >= tokens.size()) return static_cast<long long>(t + 1);
+    unsigned long long n = 0;
+    const auto r = std::from_chars(tokens[t].first, tokens[t].second, n);
+    if (r.ec != std::errc() || r.ptr != tokens[t].second) {
+      bad = t;
+      return -1;
+    }
+    t += 1 + static_cast<std::size_t>(std::min<unsigned long long>(n, 1u << 30));
+  }
+  return static_cast<long long>(t);
+}
+
+std::string propertyList(const Element& e) {
+  std::string s;
+  for (std::size_t k = 0; k < e.props.size(); ++k)
+    s += (k ? ", " : "") + (e.count_bytes[k] ? "list " : std::string()) + e.props[k];
+  return s;
+}
+
+/// ASCII vertex rows with list properties: every row must hold exactly what its properties and
+/// list counts say, and numbers only.
+void checkAsciiListRows(const std::string& path, const std::string& data, std::size_t pos, const Element& e) {
+  Tokens tokens;
+  std::vector<std::size_t> column;
+  std::size_t line_no = lineOf(data, pos);
+  for (unsigned long long r = 0; r < e.count && pos < data.size(); ++line_no) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    tokenize(data.data() + pos, data.data() + nl, tokens);
+    pos = nl + 1;
+    if (tokens.empty()) continue;
+    ++r;
+    std::size_t bad = 0;
+    const long long need = propertyColumns(e, tokens, column, bad);
+    if (need < 0)
+      fail(path, "line " + std::to_string(line_no) + ": list count '" +
+                     printable(std::string(tokens[bad].first, tokens[bad].second)) + "' is not a non-negative integer");
+    if (static_cast<std::size_t>(need) != tokens.size())
+      fail(path, "line " + std::to_string(line_no) + ": " + std::to_string(tokens.size()) + " values, but the vertex " +
+                     "properties (" + propertyList(e) + ") with this row's list counts need " + std::to_string(need));
+    for (const auto& [b0, q] : tokens) {
+      double v;
+      const char* b = b0;
+      if (*b == '+') ++b;
+      const auto res = std::from_chars(b, q, v);
+      if (!((res.ec == std::errc() || res.ec == std::errc::result_out_of_range) && res.ptr == q))
+        fail(path, "line " + std::to_string(line_no) + ": '" + printable(std::string(b0, q)) + "' is not a number");
+    }
+  }
+}
+
 PlyLayout validatePly(const std::string& path, const std::string& data) {
   if (data.compare(0, 3, "ply") != 0) fail(path, "not a PLY file (first line is not 'ply')");
   Header h = readHeader(path, data, [](const std::string& l) { return l == "end_header"; }, "end_header");
@@ -109,7 +185,9 @@ PlyLayout validatePly(const std::string& path, const std::string& data) {
       layout.vertex = i;
     }
   if (!vertex) fail(path, "header: no 'element vertex'");
-  if (vertex->row_bytes < 0) fail(path, "header: element vertex has a list property (unsupported)");
+  if (vertex->row_bytes < 0 && format != "ascii")
+    fail(path, "header: binary element vertex has a list property (read in ASCII PLY only: convert the file, or drop "
+               "the list)");
   for (const char* axis : {"x", "y", "z"}) {
     const auto it = std::find(vertex->props.begin(), vertex->props.end(), axis);
     if (it == vertex->props.end()) fail(path, std::string("header: element vertex has no property '") + axis + "'");
@@ -136,7 +214,8 @@ PlyLayout validatePly(const std::string& path, const std::string& data) {
     std::size_t pos = h.body_offset;
     for (const auto& e : elements) {
       if (&e == vertex) {
-        checkAsciiRows(path, data, pos, lineOf(data, pos), e.count, e.props.size(), e.props);
+        if (e.row_bytes >= 0) checkAsciiRows(path, data, pos, lineOf(data, pos), e.count, e.props.size(), e.props);
+        else checkAsciiListRows(path, data, pos, e);
         break;
       }
       pos = skipAsciiRows(data, pos, e.count);
@@ -266,33 +345,28 @@ void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawClou
   std::size_t pos = layout.body;
   for (std::size_t i = 0; i < layout.vertex; ++i) pos = skipAsciiRows(data, pos, layout.elements[i].count);
   const Element& v = layout.elements[layout.vertex];
-  std::size_t column[3] = {0, 0, 0};
+  std::size_t prop[3] = {0, 0, 0};
   bool wide[3] = {false, false, false};
   for (std::size_t k = 0; k < v.props.size(); ++k)
     if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") {
-      column[v.props[k][0] - 'x'] = k;
+      prop[v.props[k][0] - 'x'] = k;
       wide[v.props[k][0] - 'x'] = v.bytes[k] == 8;
     }
   out.points.reserve(static_cast<std::size_t>(v.count));
-  std::vector<std::pair<const char*, const char*>> tokens;
+  Tokens tokens;
+  std::vector<std::size_t> column;
   for (unsigned long long r = 0; r < v.count && pos < data.size();) {
     std::size_t nl = data.find('\n', pos);
     if (nl == std::string::npos) nl = data.size();
-    const char* q = data.data() + pos;
-    const char* end = data.data() + nl;
+    tokenize(data.data() + pos, data.data() + nl, tokens);
     pos = nl + 1;
-    tokens.clear();
-    while (q < end) {
-      while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
-      const char* t = q;
-      while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
-      if (q > t) tokens.emplace_back(t, q);
-    }
     if (tokens.empty()) continue;  // blank lines are not rows
     ++r;
+    std::size_t bad = 0;
+    propertyColumns(v, tokens, column, bad);  // validated: the counts fit
     double c[3];
     for (int a = 0; a < 3; ++a) {
-      const auto& [tb, te] = tokens[column[a]];
+      const auto& [tb, te] = tokens[column[prop[a]]];
       c[a] = wide[a] ? parseDoubleValue(tb, te) : double(parseFloat(tb, te));
     }
     keep(out, c[0], c[1], c[2]);

@@ -51,7 +51,7 @@ std::string expectedHeader() {
 
 std::vector<FlatState> parseTrajectoryCsv(const std::string& text, const std::string& source) {
   const auto& names = trajectoryCsvColumns();
-  std::istringstream in(text);
+  std::istringstream in(withoutBom(text));
   std::string line;
   int line_no = 0;
   bool have_header = false;

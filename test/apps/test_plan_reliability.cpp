@@ -341,3 +341,35 @@ TEST(PlanMapPrecision, IsprsFloat32UtmMapsStillLoad) {
     EXPECT_NE(slurp(dir + "/" + name + "/analysis.json").find("lost float precision"), std::string::npos) << name;
   }
 }
+
+TEST(PlanConfig, HashInValuesBomAndWhereAValueCameFrom) {
+  const std::string dir = torrt::test::tempDir("cfg");
+  fs::create_directories(dir + "/run#1");
+  writeXyz(dir + "/run#1/floor.xyz", floorPoints());
+  // '#' inside a value is part of it; ' #' starts a comment; a UTF-8 BOM is skipped.
+  std::ofstream(dir + "/a.yaml") << "\xEF\xBB\xBF# site\nmap: " << dir << "/run#1/floor.xyz   # the floor\nmin_density: 0.01\n";
+  const auto r = plan("--config '" + dir + "/a.yaml' --analyze-only --quiet --out '" + dir + "/o'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir + "/o/analysis.json").find("run#1/floor.xyz"), std::string::npos);
+  // A BOM before a bad key is shown as such, not as '???'.
+  std::ofstream(dir + "/b.yaml") << "\xEF\xBB\xBF" << "stepsize: 3\n";
+  const auto b = plan("--config '" + dir + "/b.yaml' --analyze-only --quiet");
+  EXPECT_EQ(b.code, 3);
+  EXPECT_NE(b.err.find("unknown key 'stepsize'"), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find("???"), std::string::npos) << b.err;
+  // An error about a path from the config says it came from there.
+  std::ofstream(dir + "/c.yaml") << "seed: 2\nmap: relative/site.ply\n";
+  const auto c = plan("--config '" + dir + "/c.yaml' --analyze-only --quiet");
+  EXPECT_EQ(c.code, 3);
+  EXPECT_NE(c.err.find("relative/site.ply: no such file (--map from config " + dir + "/c.yaml line 2"), std::string::npos)
+      << c.err;
+}
+
+TEST(PlanOptions, MicroscopicLengthsAreTypos) {
+  for (const char* flag : {"--step-size 1e-6", "--safe-dist 0.001", "--voxel-size 1e-9"}) {
+    const auto r = plan(std::string("--preset 1 --quiet --out /nonexistent/never ") + flag);
+    EXPECT_EQ(r.code, 2) << flag << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(flag).substr(0, std::string(flag).find(' ')) + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is below"), std::string::npos) << r.err;
+  }
+}

@@ -6,6 +6,8 @@
 #include "torrt/io/svg.hpp"
 #include "torrt/io/files.hpp"
 
+#include "torrt/core/text.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -128,6 +130,25 @@ TEST_F(MapIo, DecimalCommasAreRefusedSayingSo) {
   // Commas as separators, with or without spaces, and decimal points stay fine.
   expectPoints(readPointCloudFile(writeFile(dir, "ok.csv", "0, 0, 0\n1.0, 2.0, 3.0\n-4.5,2.25,10\n100,200,30\n")), somePoints());
   expectPoints(readPointCloudFile(writeFile(dir, "ok.txt", "0;0;0\n1;2;3\n-4.5;2.25;10\n100;200;30\n")), somePoints());
+}
+
+// A vertex list property in ASCII PLY is read past (its count says how many values follow); a row
+// that does not fit says what the properties need. A UTF-8 BOM before a text map is skipped.
+TEST_F(MapIo, PlyAsciiVertexListsAndTextBom) {
+  const RawCloud c = readPointCloudFile(writeFile(dir, "l.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                                                 "property list uchar int n\nproperty float y\nproperty float z\n"
+                                                                 "end_header\n1 2 7 7 2 3\n4 0 5 6\n"));
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.points[0], Vec3(1, 2, 3));
+  EXPECT_EQ(c.points[1], Vec3(4, 5, 6));
+  expectIoError(writeFile(dir, "l2.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                         "property float z\nproperty list uchar int n\nend_header\n0 0 0 3 1 2\n"),
+                "line 9: 6 values, but the vertex properties (x, y, z, list n) with this row's list counts need 7");
+  expectIoError(writeFile(dir, "l3.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                                         "property float y\nproperty float z\nproperty list uchar int n\nend_header\n"),
+                "read in ASCII PLY only");
+  expectPoints(readPointCloudFile(writeFile(dir, "bom.xyz", "\xEF\xBB\xBF" "0 0 0\n1 2 3\n-4.5 2.25 10\n100 200 30\n")), somePoints());
+  EXPECT_EQ(printableExcerpt("\xEF\xBB\xBFkey\x01"), "<UTF-8 BOM>key?");
 }
 
 TEST_F(MapIo, NonFiniteDroppedAndCounted) {
@@ -328,9 +349,11 @@ TEST_F(MapIo, PlyElementsBeforeTheVerticesAreSkipped) {
   ASSERT_EQ(a.points.size(), 1u);
   EXPECT_EQ(a.points[0], Vec3f(0.1f, 2.5e3f, -1e-3f).cast<double>());
   EXPECT_EQ(a.non_finite_dropped, 1u);  // 1e50 is beyond float: +inf, dropped and counted
-  expectIoError(writeFile(dir, "vlist.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                            "property float z\nproperty list uchar int n\nend_header\n1 2 3 0\n"),
-                "list property");
+  // A vertex list property (here empty) is read past in ASCII (MapIo.PlyAsciiVertexListsAndTextBom).
+  const RawCloud vl = readPointCloudFile(writeFile(dir, "vlist.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                                   "property float y\nproperty float z\nproperty list uchar int n\nend_header\n1 2 3 0\n"));
+  ASSERT_EQ(vl.points.size(), 1u);
+  EXPECT_EQ(vl.points[0], Vec3(1, 2, 3));
 }
 
 TEST_F(MapIo, LoadMapReportsTheFormat) {
