@@ -2,6 +2,7 @@
 // Thin: parse, call the library, write. See docs/flight.md for the model, outputs and exit codes.
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
+#include "common/pages.hpp"
 
 #include "torrt/collision/checker_options.hpp"
 
@@ -41,7 +42,7 @@ const char* kUsage =
 std::vector<FlagSpec> flags() {
   return {
       {"trajectory", "FILE", "trajectory.csv, or a directory containing it (required)"},
-      {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules"},
+      {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules, and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
       {"body-radius", "M", "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
@@ -65,7 +66,8 @@ std::vector<FlagSpec> flags() {
       {"velocity-noise", "M/S", "sensor noise std on velocity [m/s] (default 0)"},
       {"attitude-noise", "RAD", "sensor noise std on attitude [rad] (default 0)"},
       {"rate-noise", "RAD/S", "sensor noise std on body rates [rad/s] (default 0)"},
-      {"paper-controller", "", "use eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z))"},
+      {"paper-controller", "", "use eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z), no disturbance observer)"},
+      {"observer-bandwidth", "RAD/S", "disturbance observer (integral action) poles [rad/s] (default 12; 0 = PD law alone)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"quiet", "", "no summary on stdout"},
       {"help", "", "this text"},
@@ -138,6 +140,7 @@ int run(int argc, char** argv) {
   plant.motor_time_constant_s = args.num("motor-time-constant", 0.0);
   ControllerOptions ctl;
   ctl.paper_exact = args.has("paper-controller");
+  ctl.observer_bandwidth_radps = args.num("observer-bandwidth", ctl.observer_bandwidth_radps);
   MapKind kind = MapKind::Airborne;
   asUsage([&] {
     if (args.has("map-kind")) kind = parseMapKind(args.str("map-kind"), "--map-kind");
@@ -348,12 +351,27 @@ int run(int argc, char** argv) {
   OutputSet outputs(out_dir);
   outputs.add(out::kFlightCsv, flightCsv(res));
   const std::vector<std::string> listed = outputNames("torrt_fly");
-  for (auto& [name, content] : flightPlots(res)) {
+  // The map the page and the plots draw: --map, else the plan folder's (display only, docs/viewer.md).
+  MapPtr view_map = map;
+  double view_s = checker ? checker->safeDistance() : 0.0;
+  std::vector<SceneHtmlStat> page_stats = {{"status", status}, {"map", args.str("map")}};
+  if (!map) {
+    const PlanFolderMap pm = planFolderMap(fs::path(traj_path).parent_path().string());
+    view_map = pm.map;
+    view_s = pm.safe_distance_m;
+    page_stats.back().value = pm.note;
+  }
+  for (auto& [name, content] : flightPlots(res, view_map.get(), view_s)) {
     if (std::find(listed.begin(), listed.end(), name) == listed.end())
       throw std::logic_error("flightPlots wrote " + name + ", which common/outputs.hpp does not list");
     files.push(name);
     outputs.add(name, std::move(content));
   }
+  if (checker)
+    page_stats.push_back({"flown min clearance", fixed2(min_clearance_m, " m") + " (S " + fixed2(checker->safeDistance(), " m") +
+                                                     ", body " + fixed2(body_radius_m, " m") + ")"});
+  outputs.add(out::kFlightHtml, flightSceneHtml(res, view_map.get(), "torrt_fly: " + traj_path, page_stats));
+  files.push(out::kFlightHtml);
   j.set("outputs", files);
   // Wall-clock numbers differ run to run: they live in this object only (last), so everything
   // else is byte-identical for the same inputs and seed.

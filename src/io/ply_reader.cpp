@@ -12,7 +12,7 @@
 
 // PLY bodies are read here from the validated header, from the bytes already in memory (one read
 // of the file, no PCL): float or double x, y, z are copied bit for bit (byte-swapped for
-// big-endian), ASCII values are parsed as their declared type, correctly rounded.
+// big-endian), ASCII values are parsed as their declared type (float or double), correctly rounded.
 namespace torrt::map_format {
 namespace {
 
@@ -258,6 +258,20 @@ float readFloat(const char* p, bool big_endian) {
   return f;
 }
 
+double readDouble(const char* p, bool big_endian) {
+  char b[8];
+  std::memcpy(b, p, 8);
+  if (big_endian) std::reverse(b, b + 8);
+  double d;
+  std::memcpy(&d, b, 8);
+  return d;
+}
+
+/// A coordinate of `bytes` bytes (4: float, 8: double).
+double readCoordinate(const char* p, int bytes, bool big_endian) {
+  return bytes == 8 ? readDouble(p, big_endian) : static_cast<double>(readFloat(p, big_endian));
+}
+
 /// A validated ASCII number as float: correctly rounded; out of range gives +-inf or a
 /// subnormal / 0, as strtof does.
 float parseFloat(const char* b, const char* e) {
@@ -268,17 +282,8 @@ float parseFloat(const char* b, const char* e) {
   return v;
 }
 
-double readDouble(const char* p, bool big_endian) {
-  char b[8];
-  std::memcpy(b, p, 8);
-  if (big_endian) std::reverse(b, b + 8);
-  double d;
-  std::memcpy(&d, b, 8);
-  return d;
-}
-
-/// A validated ASCII number as double (correctly rounded; out of range gives +-inf or 0).
-double parseDoubleValue(const char* b, const char* e) {
+/// The same as double (strtod on overflow).
+double parseDouble(const char* b, const char* e) {
   if (b < e && *b == '+') ++b;
   double v = 0.0;
   const auto r = std::from_chars(b, e, v);
@@ -323,21 +328,19 @@ void readBinaryVertices(const std::string& path, const std::string& data, const 
   }
   const Element& v = layout.elements[layout.vertex];
   std::size_t offset[3] = {0, 0, 0};
-  bool wide[3] = {false, false, false};  // double (8 bytes) rather than float
+  int size[3] = {4, 4, 4};
   for (std::size_t k = 0, at = 0; k < v.props.size(); at += static_cast<std::size_t>(v.bytes[k]), ++k)
     if (v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") {
       offset[v.props[k][0] - 'x'] = at;
-      wide[v.props[k][0] - 'x'] = v.bytes[k] == 8;
+      size[v.props[k][0] - 'x'] = v.bytes[k];
     }
-  auto coord = [&](const char* rec, int a) {
-    return wide[a] ? readDouble(rec + offset[a], big) : double(readFloat(rec + offset[a], big));
-  };
   const auto row = static_cast<std::size_t>(v.row_bytes);
   need(v.count * static_cast<std::uint64_t>(row));
   out.points.reserve(static_cast<std::size_t>(v.count));
   for (unsigned long long k = 0; k < v.count; ++k) {
     const char* rec = data.data() + pos + k * row;
-    keep(out, coord(rec, 0), coord(rec, 1), coord(rec, 2));
+    keep(out, readCoordinate(rec + offset[0], size[0], big), readCoordinate(rec + offset[1], size[1], big),
+         readCoordinate(rec + offset[2], size[2], big));
   }
 }
 
@@ -367,7 +370,7 @@ void readAsciiVertices(const std::string& data, const PlyLayout& layout, RawClou
     double c[3];
     for (int a = 0; a < 3; ++a) {
       const auto& [tb, te] = tokens[column[prop[a]]];
-      c[a] = wide[a] ? parseDoubleValue(tb, te) : double(parseFloat(tb, te));
+      c[a] = wide[a] ? parseDouble(tb, te) : static_cast<double>(parseFloat(tb, te));
     }
     keep(out, c[0], c[1], c[2]);
   }

@@ -144,8 +144,11 @@ TEST(FlyCli, FliesAndWritesEveryOutput) {
   // A torrt_plan-style directory as input: outputs go beside trajectory.csv by default.
   const RunResult r = fly("--trajectory '" + dir + "' --quiet", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg"})
+  for (const char* f : {"flight.csv", "flight.json", "flight.html", "top_view.svg", "side_view.svg", "tracking_error.svg"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  // Without --map and without a plan.json beside the trajectory the page says it has no map.
+  EXPECT_NE(slurp(dir + "/flight.html").find("none (no --map and no plan.json beside the trajectory)"), std::string::npos);
+  EXPECT_EQ(slurp(dir + "/top_view.svg").find("map height"), std::string::npos);
   const std::string csv = slurp(dir + "/flight.csv");
   EXPECT_EQ(csv.rfind("t_s,x_m,y_m,z_m,xd_m,yd_m,zd_m,", 0), 0u);
   EXPECT_NE(csv.find("F_N,Mx_Nm,My_Nm,Mz_Nm,f0_N"), std::string::npos);
@@ -166,8 +169,9 @@ TEST(FlyCli, SameSeedGivesByteIdenticalOutputs) {
                            "--position-noise 0.01 --seed 9 --quiet";
   ASSERT_EQ(fly(args, dir).code, 0);
   const std::string csv1 = slurp(dir + "/out/flight.csv"), json1 = slurp(dir + "/out/flight.json");
-  const std::string svg1 = slurp(dir + "/out/top_view.svg");
+  const std::string svg1 = slurp(dir + "/out/top_view.svg"), html1 = slurp(dir + "/out/flight.html");
   ASSERT_EQ(fly(args, dir).code, 0);
+  EXPECT_EQ(html1, slurp(dir + "/out/flight.html"));
   EXPECT_EQ(csv1, slurp(dir + "/out/flight.csv"));
   EXPECT_EQ(withoutTiming(json1), withoutTiming(slurp(dir + "/out/flight.json")));
   EXPECT_EQ(svg1, slurp(dir + "/out/top_view.svg"));
@@ -328,6 +332,23 @@ TEST(FlyCli, ReadmePlanThenFlyChain) {
   const std::string json = slurp(dir + "/run/flight.json");
   EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
+  // With --map the plots and the page show the map.
+  EXPECT_NE(slurp(dir + "/run/top_view.svg").find("map height [m]"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/run/side_view.svg").find("highest point within S"), std::string::npos);
+  const std::string page = slurp(dir + "/run/flight.html");
+  EXPECT_NE(page.find("\"total\": 352663"), std::string::npos) << "flight.html without the campus map";
+  EXPECT_NE(page.find("\"flown min clearance\""), std::string::npos);
+  // Without --map: the plan folder's map (the embedded campus, from plan.json) in the page and
+  // the plots, for display only; flight.json has no clearance report.
+  const RunResult bare = fly("--trajectory '" + dir + "/run' --out '" + dir + "/bare' --quiet", dir);
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  const std::string bare_page = slurp(dir + "/bare/flight.html");
+  EXPECT_NE(bare_page.find("\"total\": 352663"), std::string::npos) << "flight.html without the plan's map";
+  EXPECT_NE(bare_page.find("embedded:campus, from "), std::string::npos);
+  EXPECT_NE(bare_page.find("display only"), std::string::npos);
+  EXPECT_EQ(bare_page.find("flown min clearance"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/bare/side_view.svg").find("highest point within S"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/bare/flight.json").find("\"clearance\": null"), std::string::npos);
 }
 
 }  // namespace

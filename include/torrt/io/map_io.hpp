@@ -49,9 +49,10 @@ MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, Ra
 /// The same, as the three views of makeMapViews (as read, certified, cleaned).
 MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
 
-/// Binary little-endian PLY with float x,y,z and uchar red,green,blue: the map in grey and each
+/// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
-/// points are written in file coordinates (+ map offset).
+/// points are written in the map file's frame (+ map offset) as double, so UTM coordinates keep
+/// their precision and viewers show the scene where the map is; a header comment says so.
 struct ColoredPath {
   Path points;                       ///< local frame
   std::uint8_t r = 255, g = 0, b = 0;
