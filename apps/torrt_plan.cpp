@@ -71,11 +71,14 @@ std::vector<FlagSpec> flags() {
       {"out", "DIR", "output directory (default torrt_out)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"analyze-only", "", "print the map analysis, write DIR/analysis.json, stop"},
-      {"export-map", "FILE", "also write the (cleaned) map, .ply or .xyz; a bare name goes into --out"},
+      {"export-map", "FILE", "also write the (cleaned) map in the file's frame, .ply .xyz .txt .csv; a bare name goes into --out"},
       {"quiet", "", "no summary on stdout"},
       {"help", "", "this text"},
   };
 }
+
+/// The shortest --step-size / --safe-dist accepted [m].
+constexpr double kMinLengthM = 0.01;
 
 std::string pathCsv(const Path& path, const Vec3& offset) {
   std::string out = "x_m,y_m,z_m\n";
@@ -86,6 +89,27 @@ std::string pathCsv(const Path& path, const Vec3& offset) {
     out += buf;
   }
   return out;
+}
+
+/// --export-map FILE going into `dir`: a map format torrt reads, and never a name that would
+/// overwrite an output of this run or of a flight in --out, or the input map.
+void checkExportName(const std::string& name, const std::string& dir, const std::string& out_dir,
+                     const std::string& input_map) {
+  if (name.empty() || name == "." || name == "..")
+    throw UsageError("--export-map: '" + name + "' is not a file name");
+  if (!isMapFileTextName(name))
+    throw UsageError("--export-map: '" + name + "': the extension must be .ply, .xyz, .txt or .csv (any case)");
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target = fs::weakly_canonical(fs::absolute(fs::path(dir) / name, ec), ec);
+  const fs::path out = fs::weakly_canonical(fs::absolute(out_dir, ec), ec);
+  if (target.parent_path() == out)
+    for (const char* app : {"torrt_plan", "torrt_fly"})
+      for (const std::string& o : outputNames(app))
+        if (o == target.filename().string())
+          throw UsageError("--export-map: '" + name + "' would overwrite " + std::string(app) + "'s " + o + " in --out " + out_dir);
+  if (!input_map.empty() && fs::exists(input_map, ec) && fs::equivalent(input_map, target, ec))
+    throw UsageError("--export-map: '" + name + "' is the input map " + input_map);
 }
 
 int run(int argc, char** argv) {
@@ -117,6 +141,15 @@ int run(int argc, char** argv) {
   aopt.ceiling_m = args.optNum("ceiling");
   aopt.min_density_ptsm2 = args.num("min-density", 0.25);
   aopt.validate();  // InvalidArgument -> exit 2, like a UsageError (runMain)
+  // Lengths below a centimetre are typos, not requests, like absurd speeds (docs/reliability.md):
+  // a 1e-6 m StepSize would certify with S = 0.6 um and never reach anything.
+  if (aopt.step_size_m && *aopt.step_size_m < kMinLengthM)
+    throw UsageError("--step-size: " + args.str("step-size") + " m is below " + formatNumber(kMinLengthM) + " m (S would be " +
+                     formatNumber(aopt.safe_distance_m.value_or(aopt.safe_ratio * *aopt.step_size_m)) + " m)");
+  if (aopt.safe_distance_m && *aopt.safe_distance_m < kMinLengthM)
+    throw UsageError("--safe-dist: " + args.str("safe-dist") + " m is below " + formatNumber(kMinLengthM) + " m");
+  if (cleaning.voxel_size_m > 0.0 && cleaning.voxel_size_m < 1e-3)
+    throw UsageError("--voxel-size: " + args.str("voxel-size") + " m is below 0.001 m");
   RrtOptions ropt;
   ropt.goal_bias = args.num("goal-bias", 0.1);
   ropt.seed = aopt.seed;
@@ -183,21 +216,33 @@ int run(int argc, char** argv) {
   if (!analyze_only && (start_file - goal_file).norm() < 1e-9)
     throw UsageError("--start and --goal are the same point " + formatVec(start_file));
 
+  if (args.has("export-map")) {
+    const std::filesystem::path f(args.str("export-map"));
+    checkExportName(f.filename().string(), f.has_parent_path() ? f.parent_path().string() : out_dir, out_dir,
+                    embedded ? "" : args.str("map"));
+  }
   const std::vector<Vec3> corridor = analyze_only ? std::vector<Vec3>{} : std::vector<Vec3>{start_file, goal_file};
   const MapReadOptions read_options = parseMapReadOptions(args, corridor, embedded);
 
   // ---- map
   auto t0 = std::chrono::steady_clock::now();
-  MapPtr map;
+  // Three views of the scan (map/point_cloud_map.hpp, MapViews): `map` is the cleaned one the
+  // analysis reads; the checker certifies against `views.certified` with S + views.inflation_m;
+  // every reported clearance is measured against `views.as_read`.
+  MapViews views;
   std::string format;
   RawCloud file_info;  // what the map file said about itself: CRS, units, classes
   if (embedded) {
-    map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
+    std::vector<Vec3> campus;
+    for (const Vec3f& p : generateCampus()) campus.push_back(p.cast<double>());
+    views = makeMapViews(std::move(campus), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    map = loadMap(mapPaths(args), cleaning, read_options, &file_info);
+    views = withOrigin(args, "map", [&] { return loadMapViews(mapPaths(args), cleaning, read_options, &file_info); });
     format = file_info.format;
   }
+  const MapPtr map = views.cleaned;
+  aopt.coordinate_step_m = file_info.coordinate_step_m;
   const double load_s = secondsSince(t0);
 
   // Parameters that only make sense relative to the map.
@@ -225,15 +270,22 @@ int run(int argc, char** argv) {
   plan.set("map", map_json);
   plan.set("analysis", toJson(an, off));
   OutputSet outputs(out_dir);
+  // plan.json and analysis.json both begin with the version, the map and its analysis: an output
+  // in --out that begins so belongs to this map and analysis (removeStaleOutputs keeps it).
+  std::string same_analysis = plan.dump();
+  same_analysis = same_analysis.substr(0, same_analysis.rfind("\n}")) + ",";
   if (!quiet) std::cout << analysisText(an, *map);
   // --export-map FILE: written at the end with the other outputs.
   std::optional<OutputSet> exported;
   if (args.has("export-map")) {
     const std::filesystem::path f(args.str("export-map"));
     // A bare file name goes into the output directory, next to the plan.
-    exported.emplace(f.has_parent_path() ? f.parent_path().string() : out_dir);
-    if (f.extension() == ".ply") exported->add(f.filename().string(), pointsPly(map->points(), "generated by torrt_plan"));
-    else exported->add(f.filename().string(), xyzText(map->points(), off));
+    const std::string dir = f.has_parent_path() ? f.parent_path().string() : out_dir;
+    std::string note = "CRS " + (file_info.crs.empty() ? std::string("not stated by the source") : file_info.crs);
+    if (file_info.unit_to_m != 1.0 || file_info.vertical_unit_to_m != 1.0) note += ", file units scaled to metres";
+    note += "; exported by torrt_plan from " + (embedded ? std::string(kDefaultMapName) : args.str("map"));
+    exported.emplace(dir);
+    exported->add(f.filename().string(), mapFileText(*map, f.filename().string(), note));
   }
   if (!an.ok) {
     std::cerr << "torrt_plan: error: map " << map->source() << " is unusable: " << an.failure << "\n";
@@ -242,14 +294,22 @@ int run(int argc, char** argv) {
   if (analyze_only) {
     plan.set("status", "analyzed");
     outputs.add(out::kAnalysisJson, plan.dump());
+    // A plan of this map and analysis (and its flights) stays; any other run's files go.
+    std::vector<std::string> keep;
+    if (outputStartsWith(out_dir, out::kPlanJson, same_analysis))
+      for (const char* app : {"torrt_plan", "torrt_fly"})
+        for (const std::string& n : outputNames(app)) keep.push_back(n);
     outputs.commit();
     if (exported) exported->commit();
+    removeStaleOutputs(out_dir, {"torrt_plan", "torrt_fly"}, {out::kAnalysisJson}, keep);
     if (!quiet) std::cout << "wrote " << out_dir << "/" << out::kAnalysisJson << "\n";
     return kExitOk;
   }
 
   // ---- plan (Algorithms 1, 2, 4)
-  auto checker = makeKdTreeChecker(map, checkerOptions(an));
+  CheckerOptions copt = checkerOptions(an);
+  copt.safe_distance_m += views.inflation_m;
+  auto checker = makeKdTreeChecker(views.certified, copt);
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
@@ -259,6 +319,13 @@ int run(int argc, char** argv) {
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
                                               res.status == PlanStatus::InvalidStart ? "--start" : "--goal");
     if (!off.isZero()) msg += " (local frame; map offset " + formatVec(off) + ")";
+    if (views.inflation_m > 0.0)
+    {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, " (against the voxel centroids: S %.3f m + %.3f m, the voxel diagonal of --voxel-size %s)",
+                    an.safe_distance_m, views.inflation_m, args.str("voxel-size").c_str());
+      msg += buf;
+    }
     throw UsageError(msg);
   }
   if (!res.solved()) {
@@ -291,7 +358,7 @@ int run(int argc, char** argv) {
   // ---- flight check (--wind-envelope): fly the envelope; re-plan with a margin where a flight misses S
   std::optional<FlightCheckResult> fc;
   if (flight_check) {
-    fc = flightCheck(res, sm, checker, *map, ropt, sopt, fco);
+    fc = flightCheck(res, sm, checker, *views.as_read, ropt, sopt, fco);  // flown clearance: against the points as read
     if (fc->margin_m > 0.0) {
       res = fc->plan;
       sm = fc->smoothing;
@@ -307,7 +374,7 @@ int run(int argc, char** argv) {
 
   // Reported clearances are the truth under the map's rule (exact for the polylines; for the
   // trajectory, exact for its 100 Hz chords less their largest deviation from the curve).
-  const ClearanceIndex truth(*map, kind, checker->cspace());
+  const ClearanceIndex truth(*views.as_read, kind, checker->cspace());
   const PathClearance rrt_truth = truth.path(res.path);
   const PathClearance wp_truth = truth.path(waypoints);
   const TrajectoryClearance traj_truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
@@ -339,9 +406,25 @@ int run(int argc, char** argv) {
   plan.set("result", result);
   Json smoothing = toJson(sm);
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
+  // Against the voxel centroids the certificate holds S + inflation: less that, it bounds the
+  // clearance from the points as read.
+  if (views.inflation_m > 0.0) smoothing.set("certificate_min_clearance_m", sm.min_clearance_m - views.inflation_m);
   smoothing.set("trajectory_min_clearance_m", traj_truth.clearance_m);
   smoothing.set("trajectory_min_clearance_t_s", traj_truth.t_s);
   plan.set("smoothing", smoothing);
+  if (views.certified != views.as_read || views.cleaned != views.as_read) {
+    // Only with cleaning: the default plan.json stays as it is.
+    Json cert = Json::object();
+    cert.set("against", views.inflation_m > 0.0 ? "voxel centroids, S inflated by the voxel diagonal" : "the points as read");
+    cert.set("points", views.certified->size());
+    cert.set("safe_distance_m", an.safe_distance_m);
+    cert.set("inflation_m", views.inflation_m);
+    cert.set("checker_safe_distance_m", checker->safeDistance());
+    cert.set("outliers", cleaning.remove_outliers ? "removed from the analysis only; they stay obstacles" : "not removed");
+    cert.set("clearances_against", "the points as read");
+    cert.set("points_as_read", views.as_read->size());
+    plan.set("certificate", cert);
+  }
   // Still air: the flight and energy torrt_fly reports for this trajectory without wind.
   const FlightEstimate calm = estimateFlight(sm.trajectory, fco.model);
   plan.set("still_air_flight", Json::object()
@@ -394,8 +477,13 @@ int run(int argc, char** argv) {
   timing.set("total_s", secondsSince(t_all));
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());
+  // An analysis of this map and analysis stays; an older plan's files and every flight go.
+  std::vector<std::string> keep;
+  if (outputStartsWith(out_dir, out::kAnalysisJson, same_analysis)) keep.push_back(out::kAnalysisJson);
+  const std::vector<std::string> written = outputs.names();
   outputs.commit();
   if (exported) exported->commit();
+  removeStaleOutputs(out_dir, {"torrt_plan", "torrt_fly"}, written, keep);
   if (fc && !fc->passed()) {
     std::cerr << "torrt_plan: flight check " << toString(fc->status) << ": " << fc->message << " (outputs written; see "
               << out_dir << "/" << out::kPlanJson << " flight_check)\n";

@@ -73,6 +73,42 @@ bool parseDouble(const char*& p, const char* end, double& v) {
   return true;
 }
 
+/// A line written with decimal commas (a locale's "0,50;0,00;0,00", or "0,5 0,0 0,0") would be
+/// read as other numbers, with the commas as separators: refused, with what it looks like. The
+/// signs: ';' and ',' on one line; a whitespace-separated field with a comma between digits; a
+/// comma-separated field with a leading zero ("0,05" -> "05"), which no number is written with.
+std::string decimalCommaSign(const char* p, const char* end) {
+  const std::string line(p, end);
+  if (line.find(';') != std::string::npos && line.find(',') != std::string::npos)
+    return "';' separates the columns and ',' marks the decimals";
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::size_t fields_ws = 0;
+  bool comma_between_digits = false;
+  for (std::size_t i = 0; i < line.size();) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i >= line.size()) break;
+    const std::size_t b = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    ++fields_ws;
+    for (std::size_t k = b + 1; k + 1 < i; ++k)
+      if (line[k] == ',' && digit(line[k - 1]) && digit(line[k + 1])) comma_between_digits = true;
+  }
+  if (fields_ws >= 2 && comma_between_digits) return "spaces separate the columns and ',' marks the decimals";
+  std::size_t b = 0;
+  while (b <= line.size()) {
+    std::size_t e = line.find(',', b);
+    if (e == std::string::npos) e = line.size();
+    std::size_t q = b;
+    while (q < e && std::isspace(static_cast<unsigned char>(line[q]))) ++q;
+    if (q < e && (line[q] == '+' || line[q] == '-')) ++q;
+    if (e != line.size() || b != 0)  // a comma-separated field
+      if (q + 1 < e && line[q] == '0' && digit(line[q + 1]))
+        return "a comma-separated field '" + line.substr(b, e - b) + "' has a leading zero, as the decimals of a decimal comma do";
+    b = e + 1;
+  }
+  return "";
+}
+
 RawCloud readXyz(const std::string& path, const std::string& data) {
   RawCloud out;
   out.format = "xyz";
@@ -89,6 +125,10 @@ RawCloud readXyz(const std::string& path, const std::string& data) {
     const char* q = p;
     while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
     if (q == end || *q == '#' || *q == '/') continue;
+    if (const std::string sign = decimalCommaSign(q, end); !sign.empty())
+      fail(path, "line " + std::to_string(line_no) + ": '" + printable(std::string(q, end)) +
+                     "' looks like decimal commas (" + sign + "): torrt reads '.' as the decimal mark and ',' ';' " +
+                     "spaces as separators; convert the file (e.g. ',' -> '.' and ';' -> ' ')");
     double v[3];
     const char* cur = q;
     int got = 0;
@@ -218,7 +258,7 @@ RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCo
   } else {
     if (ext == ".ply") out = map_format::readPly(path, readTextFile(path, "map"));
     else if (ext == ".pcd") out = map_format::readPcd(path, readTextFile(path, "map"));
-    else if (ext == ".xyz" || ext == ".txt" || ext == ".csv") out = readXyz(path, readTextFile(path, "map"));
+    else if (ext == ".xyz" || ext == ".txt" || ext == ".csv") out = readXyz(path, withoutBom(readTextFile(path, "map")));
     else if (ext == ".3dmap") out = read3dmap(path, readTextFile(path, "map"));
     else if (ext == ".laz")
       fail(path, "LAZ (compressed LAS) is not read: decompress it first, e.g. `laszip -i " + printable(path) +
@@ -233,6 +273,15 @@ RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCo
       out.units_note = "the file states no unit; given: " + factorText(out.unit_to_m) + " m per horizontal unit, " +
                        factorText(out.vertical_unit_to_m) + " m per vertical unit";
     }
+  }
+  if (out.float32_coordinates) {
+    // The spacing of float32 values at the largest file coordinate, in metres.
+    double largest = 0.0;
+    for (const Vec3& p : out.points) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    int e = 0;
+    std::frexp(largest, &e);  // largest = m 2^e, m in [0.5, 1): float32 steps there are 2^(e - 24)
+    out.coordinate_step_m =
+        largest > 0.0 ? std::ldexp(1.0, e - 24) * std::max(out.unit_to_m, out.vertical_unit_to_m) : 0.0;
   }
   if (out.unit_to_m != 1.0 || out.vertical_unit_to_m != 1.0)
     for (Vec3& p : out.points) {
@@ -382,6 +431,8 @@ RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapRea
     all.non_finite_dropped += one.non_finite_dropped;
     all.class_dropped += one.class_dropped;
     all.crop_dropped += one.crop_dropped;
+    all.float32_coordinates = all.float32_coordinates || one.float32_coordinates;
+    all.coordinate_step_m = std::max(all.coordinate_step_m, one.coordinate_step_m);
     all.files.push_back(paths[i]);
     all.points.insert(all.points.end(), one.points.begin(), one.points.end());
   }
@@ -395,25 +446,47 @@ RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapRea
   return all;
 }
 
-MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
-  return loadMap(std::vector<std::string>{path}, cleaning, MapReadOptions{}, file_info);
-}
-
-MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
-               RawCloud* file_info) {
+namespace {
+/// The cloud of `paths` for a map, with its source name ("a, b" for tiles); throws MapError if no
+/// point is left.
+RawCloud readForMap(const std::vector<std::string>& paths, const MapReadOptions& options, RawCloud* file_info,
+                    std::string& source) {
   RawCloud raw = readPointCloudFiles(paths, options);
   if (file_info) {
     *file_info = raw;
     file_info->points.clear();
     file_info->points.shrink_to_fit();
   }
-  std::string source;
+  source.clear();
   for (const auto& p : raw.files) source += (source.empty() ? "" : ", ") + p;
   if (raw.points.empty())
     throw MapError(source + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped" +
                    (raw.crop_dropped ? ", " + std::to_string(raw.crop_dropped) + " outside the crop box" : std::string()) +
                    (raw.class_dropped ? ", " + std::to_string(raw.class_dropped) + " by class" : std::string()) + ")");
+  return raw;
+}
+}  // namespace
+
+MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
+  return loadMap(std::vector<std::string>{path}, cleaning, MapReadOptions{}, file_info);
+}
+
+MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
+               RawCloud* file_info) {
+  std::string source;
+  RawCloud raw = readForMap(paths, options, file_info, source);
   return PointCloudMap::fromPoints(std::move(raw.points), cleaning, source, raw.non_finite_dropped);
+}
+
+MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
+  return loadMapViews(std::vector<std::string>{path}, cleaning, MapReadOptions{}, file_info);
+}
+
+MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
+                      RawCloud* file_info) {
+  std::string source;
+  RawCloud raw = readForMap(paths, options, file_info, source);
+  return makeMapViews(std::move(raw.points), cleaning, source, raw.non_finite_dropped);
 }
 
 namespace {
@@ -476,6 +549,70 @@ std::string pointsPly(const std::vector<Vec3f>& points, const std::string& comme
   out.reserve(out.size() + 12 * points.size());
   for (const auto& p : points) {
     putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
+  }
+  return out;
+}
+
+namespace {
+std::string mapFileExtension(const std::string& file_name) { return lower(fs::path(file_name).extension().string()); }
+
+/// The shortest text that reads back to exactly v.
+void putShortest(std::string& out, double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+void putShortest(std::string& out, float v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+}  // namespace
+
+bool isMapFileTextName(const std::string& file_name) {
+  const std::string ext = mapFileExtension(file_name);
+  return ext == ".ply" || ext == ".xyz" || ext == ".txt" || ext == ".csv";
+}
+
+std::string mapFileText(const PointCloudMap& map, const std::string& file_name, const std::string& note) {
+  const std::string ext = mapFileExtension(file_name);
+  if (!isMapFileTextName(file_name))
+    throw InvalidArgument("map file '" + printable(file_name) + "': extension '" + printable(ext) +
+                          "' is not written (expected .ply, .xyz, .txt or .csv)");
+  std::string single_line_note = note;
+  for (char& c : single_line_note)
+    if (c == '\n' || c == '\r') c = ' ';
+  const Vec3& off = map.offset();
+  // Without an offset the file frame is the local one: the floats are the coordinates.
+  const bool wide = !off.isZero();
+  std::string out;
+  if (ext == ".ply") {
+    out = "ply\nformat binary_little_endian 1.0\ncomment torrt map, file frame";
+    if (!single_line_note.empty()) out += "; " + single_line_note;
+    const char* type = wide ? "double" : "float";
+    out += "\nelement vertex " + std::to_string(map.size()) + "\nproperty " + type + " x\nproperty " + type +
+           " y\nproperty " + type + " z\nend_header\n";
+    out.reserve(out.size() + (wide ? 24 : 12) * map.size());
+    for (const auto& p : map.points()) {
+      if (wide) {
+        const Vec3 q = p.cast<double>() + off;  // exact: a float plus a round offset
+        putDouble(out, q.x()); putDouble(out, q.y()); putDouble(out, q.z());
+      } else {
+        putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
+      }
+    }
+    return out;
+  }
+  const char sep = ext == ".csv" ? ',' : ' ';
+  if (!single_line_note.empty()) out += "# torrt map, file frame; " + single_line_note + "\n";
+  out.reserve(out.size() + 32 * map.size());
+  for (const auto& p : map.points()) {
+    for (int a = 0; a < 3; ++a) {
+      if (a) out += sep;
+      if (off[a] != 0.0) putShortest(out, double(p[a]) + off[a]);
+      else putShortest(out, p[a]);
+    }
+    out += '\n';
   }
   return out;
 }

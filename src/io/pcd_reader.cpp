@@ -25,6 +25,12 @@ struct PcdLayout {
   std::size_t column[3] = {0, 0, 0};  ///< ascii: the value index of each axis in a row
   char type[3] = {'F', 'F', 'F'};      ///< F, I or U
   int size[3] = {4, 4, 4};
+  /// True if an axis is float32: the file rounds coordinates to float32 (RawCloud::coordinate_step_m).
+  bool float32() const {
+    for (int a = 0; a < 3; ++a)
+      if (type[a] == 'F' && size[a] == 4) return true;
+    return false;
+  }
 };
 
 void validatePcd(const std::string& path, const std::string& data, std::string& format, PcdLayout& layout) {
@@ -167,6 +173,7 @@ double binaryValue(const char* p, char type, int size) {
 RawCloud readAsciiBody(const std::string& path, const std::string& data, const PcdLayout& layout) {
   RawCloud out;
   out.format = "pcd-ascii";
+  out.float32_coordinates = layout.float32();
   out.points.reserve(static_cast<std::size_t>(layout.points));
   std::size_t pos = layout.body;
   std::vector<std::pair<const char*, const char*>> tokens;
@@ -220,6 +227,7 @@ template <typename Cloud>
 RawCloud fromPcl(const Cloud& cloud, std::string format) {
   RawCloud out;
   out.format = std::move(format);
+  out.float32_coordinates = true;  // only float32 x, y, z are accepted
   out.points.reserve(cloud.size());
   for (const auto& p : cloud.points) {
     Vec3 v(p.x, p.y, p.z);
@@ -246,6 +254,7 @@ RawCloud readPcd(const std::string& path, const std::string& data) {
     // a binary body holding newline bytes after a well-formed header.
     RawCloud out;
     out.format = "pcd-binary";
+    out.float32_coordinates = layout.float32();
     out.points.reserve(static_cast<std::size_t>(layout.points));
     for (unsigned long long k = 0; k < layout.points; ++k) {
       const char* rec = data.data() + layout.body + k * layout.point_bytes;

@@ -5,7 +5,8 @@
 //   .pcd  ascii / binary: float32, float64 or integer (TYPE I/U) x, y, z, read by torrt;
 //         binary_compressed: float32 x, y, z through PCL (other types are refused naming the field)
 //   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
-//                   '#' comments and one non-numeric header line allowed)
+//                   '#' comments and one non-numeric header line allowed; '.' is the decimal
+//                   mark: a line with decimal commas is refused, never misread)
 //   .3dmap  Warframe voxel maps (Brewer & Sturtevant 2018): blocked voxel centres
 //   .las    LAS 1.0-1.4, point formats 0-10 (io/las.hpp): scaled to metres by the file's units
 //           (GeoKeys or WKT), noise classes 7 and 18 dropped; LAZ is refused with how to decompress
@@ -34,6 +35,11 @@ struct RawCloud {
   bool classes_requested = false;    ///< --classes / --drop-classes changed the default class filter
   std::vector<std::string> files;    ///< the files read (several for tiles)
   std::size_t crop_dropped = 0;      ///< points outside MapReadOptions::crop
+  bool float32_coordinates = false;  ///< PLY float / PCD F4: the file rounds coordinates to float32
+  /// float32 files: the spacing of float32 values at the largest coordinate magnitude, i.e. how far
+  /// apart the file can place two points there (0.5 m at a UTM northing of 5.4e6 m); 0 for files
+  /// with exact (text, double, scaled-integer) coordinates. MapAnalysis judges it against S.
+  double coordinate_step_m = 0.0;
 };
 
 /// The ASPRS noise classes, dropped by default: low noise (7) and high noise (18).
@@ -91,6 +97,10 @@ MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, Ra
 /// The same for tiles and read options (readPointCloudFiles); the map's source is the paths joined by ", ".
 MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
                RawCloud* file_info = nullptr);
+/// The same, as the three views of makeMapViews (as read, certified, cleaned).
+MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
+MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning,
+                      const MapReadOptions& options, RawCloud* file_info = nullptr);
 
 /// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
@@ -101,6 +111,16 @@ struct ColoredPath {
   std::uint8_t r = 255, g = 0, b = 0;
 };
 std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1);
+
+/// A map file of `map`'s points in its file frame (the frame of path.csv) that loadMap reads back
+/// to the same points, chosen by the extension of `file_name` (case-insensitive): `.ply` binary
+/// little-endian with float x, y, z, or double where the map has an offset (UTM coordinates keep
+/// their precision); `.xyz` / `.txt` (space-separated) or `.csv` (comma-separated) text with the
+/// digits that read back to the same value. `note` (e.g. the CRS) goes into a comment line.
+/// Throws InvalidArgument for any other extension.
+std::string mapFileText(const PointCloudMap& map, const std::string& file_name, const std::string& note = "");
+/// True if mapFileText writes this file name's extension (.ply .xyz .txt .csv, any case).
+bool isMapFileTextName(const std::string& file_name);
 
 /// Writes an ASCII XYZ file of the points (file coordinates): used to export generated maps.
 std::string xyzText(const std::vector<Vec3f>& points, const Vec3& offset = Vec3::Zero());
