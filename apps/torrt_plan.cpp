@@ -258,7 +258,7 @@ int run(int argc, char** argv) {
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();
   MapAnalysis an = analyzeMap(*map, aopt);
-  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridor);
+  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridor, views.inflation_m);
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 

@@ -90,11 +90,13 @@ MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& co
 }
 
 std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& map, const MapReadOptions& options,
-                    const std::vector<Vec3>& corridor) {
+                                   const std::vector<Vec3>& corridor, double inflation_m) {
   if (options.crop.empty() || !analysis.ok) return std::nullopt;
-  // The height raster's cell (collision/height_field.cpp: S / 8, at least 5 cm).
-  const double cell = std::max(0.05, analysis.safe_distance_m / 8.0);
-  const double keep = analysis.safe_distance_m + cell;
+  // The checker's safe distance and its height raster's cell (collision/height_field.cpp: S / 8,
+  // at least 5 cm).
+  const double s = analysis.safe_distance_m + inflation_m;
+  const double cell = std::max(0.05, s / 8.0);
+  const double keep = s + cell;
   const Aabb plan_file = cropPlanningBox(options.crop, keep);
   const std::string flag = "--crop/--crop-margin";
   if (plan_file.empty())
