@@ -45,7 +45,8 @@ std::vector<FlagSpec> flags() {
       {"seed", "N", "seed of the planner and the analysis subsample (default 1)"},
       {"max-time", "S", "planning time budget [s] (default 5)"},
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
-      {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
+      {"algorithm", "NAME", "auto (default: one target-oriented tree, the goal tree joins if it stalls) | one-tree | bidirectional | paper (Algorithms 1-2 as stated)"},
+      {"bidirectional", "", "the same as --algorithm bidirectional"},
       {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
       {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 50 with --bidirectional on an airborne map, else 1)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
@@ -58,6 +59,7 @@ std::vector<FlagSpec> flags() {
       {"fixed-yaw", "RAD", "yaw for --yaw fixed [rad] (default 0)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
+      {"bounds", "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX", "the C-space box [m] (default: a .3dmap's declared grid, else the points' footprint; x, y within the scan)"},
       {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
       {"remove-outliers", "", "statistical outlier removal (opt-in)"},
       {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
@@ -111,6 +113,7 @@ int run(int argc, char** argv) {
   aopt.safe_distance_m = args.optNum("safe-dist");
   aopt.safe_ratio = args.num("safe-ratio", 0.6);
   aopt.ceiling_m = args.optNum("ceiling");
+  if (args.has("bounds")) aopt.bounds_m = parseBox("bounds", args.str("bounds"));
   aopt.min_density_ptsm2 = args.num("min-density", 0.25);
   aopt.validate();  // InvalidArgument -> exit 2, like a UsageError (runMain)
   RrtOptions ropt;
@@ -118,7 +121,13 @@ int run(int argc, char** argv) {
   ropt.seed = aopt.seed;
   ropt.max_time_s = args.num("max-time", 5.0);
   ropt.max_iterations = args.u64("max-iterations", 1000000);
-  ropt.bidirectional = args.has("bidirectional");
+  RrtAlgorithm algorithm = parseRrtAlgorithm(args.str("algorithm", "auto"), "--algorithm");
+  if (args.has("bidirectional")) {
+    if (args.has("algorithm") && algorithm != RrtAlgorithm::Bidirectional)
+      throw UsageError("--bidirectional: contradicts --algorithm " + args.str("algorithm"));
+    algorithm = RrtAlgorithm::Bidirectional;
+  }
+  ropt = withAlgorithm(ropt, algorithm);
   {
     const std::uint64_t tries = args.u64("free-space-tries", static_cast<std::uint64_t>(ropt.free_space_tries));
     if (tries > 1000) throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
@@ -192,6 +201,14 @@ int run(int argc, char** argv) {
     format = file_info.format;
   }
   const double load_s = secondsSince(t0);
+  if (!aopt.bounds_m && file_info.declared_bounds) {
+    aopt.bounds_m = file_info.declared_bounds;  // a .3dmap's grid is known space
+    aopt.bounds_known_space = true;
+  }
+  if (aopt.bounds_m) {
+    const std::string why = boundsProblem(*map, *aopt.bounds_m, aopt.bounds_known_space, "--bounds");
+    if (!why.empty()) throw UsageError(why);
+  }
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -250,6 +267,7 @@ int run(int argc, char** argv) {
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
                                               res.status == PlanStatus::InvalidStart ? "--start" : "--goal");
     if (!off.isZero()) msg += " (local frame; map offset " + formatVec(off) + ")";
+    if (msg.find("outside the C-space") != std::string::npos) msg += "; --bounds (or --ceiling) sets the box";
     throw UsageError(msg);
   }
   if (!res.solved()) {
@@ -321,6 +339,7 @@ int run(int argc, char** argv) {
   plan.set("smoothing_status", toString(sm.status));
   Json result = toJson(res);
   result.set("planner", planner.name());
+  result.set("algorithm", Json::object().set("name", toString(algorithm)).set("why", algorithmNote(algorithm, ropt, res)));
   result.set("rrt_min_clearance_m", rrt_truth.clearance_m);
   result.set("smoothed_waypoints", waypoints.size());
   result.set("smoothed_path_length_m", pathLength(waypoints));

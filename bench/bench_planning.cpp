@@ -20,7 +20,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 double pct(const std::vector<double>& v, double q) { return nearestRankQuantile(v, q); }
 
 void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double ceiling_local, int n_queries, MapKind kind,
-            bool bidirectional) {
+            RrtAlgorithm algorithm) {
   CheckerOptions co = checkerOptions(an);  // S = 3 m (the analysis' override)
   co.map_kind = kind;
   if (std::isfinite(ceiling_local)) co.cspace.max_m.z() = ceiling_local;
@@ -32,11 +32,10 @@ void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double c
   int solved = 0, total = 0;
   for (const auto& q : queries) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      RrtOptions ro;
+      RrtOptions ro = withAlgorithm({}, algorithm);
       ro.step_size_m = 5.0;
       ro.seed = seed;
       ro.max_time_s = 2.0;
-      ro.bidirectional = bidirectional;
       TargetRrt rrt(checker, ro);
       const PlanResult r = rrt.solve(q.start, q.goal);
       ++total;
@@ -47,9 +46,9 @@ void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double c
       lengths.push_back(r.length_m / q.reference_length_m);
     }
   }
-  std::printf("  %-22s %-8s %-4s %3zu queries x 5 seeds (generated in %.1f s): solved %d/%d, time median %.2f ms p90 %.2f ms, "
+  std::printf("  %-22s %-8s %-13s %3zu queries x 5 seeds (generated in %.1f s): solved %d/%d, time median %.2f ms p90 %.2f ms, "
               "collision queries median %.0f p90 %.0f, length/grid-ref median %.2f\n",
-              name, toString(kind).c_str(), bidirectional ? "bi" : "uni", queries.size(), qgen, solved, total, pct(times, 0.5), pct(times, 0.9), pct(queries_made, 0.5),
+              name, toString(kind).c_str(), toString(algorithm).c_str(), queries.size(), qgen, solved, total, pct(times, 0.5), pct(times, 0.9), pct(queries_made, 0.5),
               pct(queries_made, 0.9), pct(lengths, 0.5));
 }
 }  // namespace
@@ -79,9 +78,10 @@ int main(int argc, char** argv) {
     std::printf("%s: %zu points, load+clean+index median %.3f s (3 runs), analysis %.3f s\n", file, map->size(),
                 pct(load, 0.5), ta);
     for (const MapKind kind : {MapKind::Airborne, MapKind::Full3d})
-      for (const bool bi : {false, true}) {
-        runSet("open", map, an, std::numeric_limits<double>::infinity(), 20, kind, bi);
-        runSet("low altitude (+14 m)", map, an, map->bounds().min_m.z() + 14.0, 20, kind, bi);
+      for (const RrtAlgorithm a : {RrtAlgorithm::OneTree, RrtAlgorithm::Bidirectional, RrtAlgorithm::Auto}) {
+        if (std::getenv("TORRT_BENCH_LOW_ONLY") == nullptr)
+          runSet("open", map, an, std::numeric_limits<double>::infinity(), 20, kind, a);
+        runSet("low altitude (+14 m)", map, an, map->bounds().min_m.z() + 14.0, 20, kind, a);
       }
   }
   return 0;

@@ -24,7 +24,9 @@ namespace {
 std::vector<PlannerSpec> allPlanners() {
   std::vector<PlannerSpec> v;
   for (double pg : {0.0, 0.1, 0.5}) v.push_back({"torrt p_g=" + fmt(pg), "torrt", pg, false, true});
-  v.push_back({"torrt bidir p_g=0.1", "torrt", 0.1, true, true});
+  v.push_back({"torrt bidir p_g=0.1", "torrt", 0.1, true, true, RrtAlgorithm::Bidirectional});
+  v.push_back({"torrt auto p_g=0.1", "torrt", 0.1, false, true, RrtAlgorithm::Auto});
+  v.push_back({"torrt paper p_g=0.1", "torrt", 0.1, false, true, RrtAlgorithm::Paper});
 #if TORRT_HAVE_OMPL
   for (const char* f : {"RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "BITstar"})
     for (bool ours : {true, false}) v.push_back({std::string(f) + (ours ? "/ours" : "/users"), f, 0, false, ours});
@@ -69,7 +71,7 @@ Run runTorrt(const BenchContext& ctx, const CheckerPtr& cc, const CheckerPtr& ve
   RrtOptions ro;
   ro.step_size_m = ctx.step_size_m;
   ro.goal_bias = spec.goal_bias;
-  ro.bidirectional = spec.bidirectional;
+  ro = withAlgorithm(ro, spec.bidirectional ? RrtAlgorithm::Bidirectional : spec.algorithm);
   ro.seed = seed;
   ro.max_time_s = ctx.max_time_s;
   TargetRrt rrt(cc, ro);

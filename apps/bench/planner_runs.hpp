@@ -18,6 +18,7 @@ struct PlannerSpec {
   double goal_bias = 0.1;
   bool bidirectional = false;
   bool ours = true;  // OMPL: certified adaptor (true) or "as users do" (false)
+  RrtAlgorithm algorithm = RrtAlgorithm::OneTree;  // torrt: the variant (bidirectional sets Bidirectional)
 };
 
 /// The planners a --planners list names; UsageError for an unknown name or an empty list.

@@ -85,6 +85,25 @@ Vec3 parseVec3(const std::string& flag, const std::string& text) {
   return Vec3(parseNumber(flag, parts[0]), parseNumber(flag, parts[1]), parseNumber(flag, parts[2]));
 }
 
+Aabb parseBox(const std::string& flag, const std::string& text) {
+  std::vector<double> v;
+  std::string cur;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i == text.size() || text[i] == ',') {
+      v.push_back(parseNumber(flag, cur));
+      cur.clear();
+    } else {
+      cur += text[i];
+    }
+  }
+  if (v.size() != 6)
+    throw UsageError("--" + flag + ": '" + shown(text) + "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (six comma-separated numbers)");
+  const Aabb b(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]));
+  if (!(b.min_m.array() < b.max_m.array()).all())
+    throw UsageError("--" + flag + ": '" + shown(text) + "' has a minimum that is not below its maximum");
+  return b;
+}
+
 Args::Args(std::string program, std::vector<FlagSpec> specs) : program_(std::move(program)), specs_(std::move(specs)) {}
 
 const FlagSpec* Args::find(const std::string& name) const {

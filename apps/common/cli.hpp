@@ -74,5 +74,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0);
 double parseNumber(const std::string& flag, const std::string& text);
 /// Parses "x,y,z".
 Vec3 parseVec3(const std::string& flag, const std::string& text);
+/// Parses "xmin,ymin,zmin,xmax,ymax,zmax" (min < max on every axis).
+Aabb parseBox(const std::string& flag, const std::string& text);
 
 }  // namespace torrt::cli

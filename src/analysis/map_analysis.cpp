@@ -53,6 +53,31 @@ void AnalysisOptions::validate() const {
   if (safe_distance_m && (!std::isfinite(*safe_distance_m) || !(*safe_distance_m > 0.0)))
     bad("safe_distance_m", *safe_distance_m, "must be > 0");
   if (ceiling_m && !std::isfinite(*ceiling_m)) bad("ceiling_m", *ceiling_m, "must be finite");
+  if (bounds_m && (!bounds_m->min_m.allFinite() || !bounds_m->max_m.allFinite() ||
+                   (bounds_m->min_m.array() > bounds_m->max_m.array()).any()))
+    throw InvalidArgument("bounds_m: must be finite with min <= max on every axis");
+}
+
+namespace {
+std::string boxText(const Aabb& b) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "[%.3f, %.3f] x [%.3f, %.3f] x [%.3f, %.3f]", b.min_m.x(), b.max_m.x(), b.min_m.y(),
+                b.max_m.y(), b.min_m.z(), b.max_m.z());
+  return buf;
+}
+}  // namespace
+
+std::string boundsProblem(const PointCloudMap& map, const Aabb& bounds_m, bool known_space, const std::string& flag) {
+  if (known_space) return "";
+  const Aabb fp(map.toFile(map.bounds().min_m), map.toFile(map.bounds().max_m));
+  constexpr double kTol = 1e-6;
+  const bool inside = bounds_m.min_m.x() >= fp.min_m.x() - kTol && bounds_m.min_m.y() >= fp.min_m.y() - kTol &&
+                      bounds_m.max_m.x() <= fp.max_m.x() + kTol && bounds_m.max_m.y() <= fp.max_m.y() + kTol;
+  if (inside) return "";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "[%.3f, %.3f] x [%.3f, %.3f]", fp.min_m.x(), fp.max_m.x(), fp.min_m.y(), fp.max_m.y());
+  return flag + ": the box " + boxText(bounds_m) + " extends past the scanned footprint " + buf +
+         " in x or y; beyond it the map is unknown, not free (the top may rise freely)";
 }
 
 MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
@@ -145,6 +170,14 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
                         opt.map_kind == MapKind::Airborne ? a.ground_z_m + a.safe_distance_m : b.min_m.z());
   a.cspace.max_m = Vec3(b.max_m.x(), b.max_m.y(),
                         opt.map_kind == MapKind::Airborne ? a.top_z_m + a.safe_distance_m + a.step_size_m : b.max_m.z());
+  if (opt.bounds_m) {
+    // A given box; on airborne maps the floor stays at least S over the ground.
+    const Aabb local(map.toLocal(opt.bounds_m->min_m), map.toLocal(opt.bounds_m->max_m));
+    const double floor_z = a.cspace.min_m.z();
+    a.cspace.min_m = local.min_m;
+    if (opt.map_kind == MapKind::Airborne) a.cspace.min_m.z() = std::max(local.min_m.z(), floor_z);
+    a.cspace.max_m = local.max_m;
+  }
   if (opt.ceiling_m) a.cspace.max_m.z() = *opt.ceiling_m - map.offset().z();
 
   a.ok = a.density_class != DensityClass::TooSparse;

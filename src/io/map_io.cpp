@@ -133,6 +133,7 @@ RawCloud read3dmap(const std::string& path, const std::string& data) {
     out.points.emplace_back(double(x), double(y), double(z));
   }
   if (!in.eof()) fail(path, "line " + std::to_string(line + 1) + ": non-numeric value");
+  out.declared_bounds = Aabb(Vec3::Zero(), Vec3(double(nx - 1), double(ny - 1), double(nz - 1)));
   return out;
 }
 

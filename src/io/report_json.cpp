@@ -106,6 +106,7 @@ Json toJson(const RrtOptions& o, MapKind kind) {
       .set("random_steps", o.randomSteps(kind))
       .set("free_space_tries", o.free_space_tries)
       .set("bidirectional", o.bidirectional)
+      .set("goal_tree_after", o.goal_tree_after)
       .set("max_iterations", o.max_iterations)
       .set("max_time_s", o.max_time_s)
       .set("seed", o.seed);
@@ -117,6 +118,7 @@ Json toJson(const PlanResult& r) {
   if (!r.message.empty()) j.set("message", r.message);
   j.set("iterations", r.iterations);
   j.set("tree_size", r.tree_size);
+  j.set("goal_tree_from_iteration", r.goal_tree_from_iteration);
   j.set("collision_queries", r.collision_queries);
   j.set("waypoints", r.path.size());
   j.set("path_length_m", r.length_m);

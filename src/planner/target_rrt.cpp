@@ -62,6 +62,48 @@ void RrtOptions::validate() const {
   if (free_space_tries < 0 || free_space_tries > 1000) bad("free_space_tries", free_space_tries, "must be in [0, 1000]");
 }
 
+std::string toString(RrtAlgorithm a) {
+  switch (a) {
+    case RrtAlgorithm::Auto: return "auto";
+    case RrtAlgorithm::OneTree: return "one-tree";
+    case RrtAlgorithm::Bidirectional: return "bidirectional";
+    case RrtAlgorithm::Paper: return "paper";
+  }
+  return "unknown";
+}
+
+RrtAlgorithm parseRrtAlgorithm(const std::string& s, const std::string& what) {
+  for (RrtAlgorithm a : {RrtAlgorithm::Auto, RrtAlgorithm::OneTree, RrtAlgorithm::Bidirectional, RrtAlgorithm::Paper})
+    if (s == toString(a)) return a;
+  throw InvalidArgument(what + ": '" + s + "' is not auto, one-tree, bidirectional or paper");
+}
+
+RrtOptions withAlgorithm(RrtOptions o, RrtAlgorithm a) {
+  o.bidirectional = a == RrtAlgorithm::Bidirectional;
+  o.goal_tree_after = a == RrtAlgorithm::Auto ? kAutoGoalTreeAfter : 0;
+  if (a == RrtAlgorithm::Paper) {
+    o.free_space_tries = 0;
+    o.greedy_steps = 1;
+    o.random_steps = 1;
+  }
+  return o;
+}
+
+std::string algorithmNote(RrtAlgorithm a, const RrtOptions& o, const PlanResult& r) {
+  switch (a) {
+    case RrtAlgorithm::Paper:
+      return "Algorithms 1-2 as stated: one tree, uniform samples, one StepSize per extension";
+    case RrtAlgorithm::OneTree: return "one target-oriented tree (asked for)";
+    case RrtAlgorithm::Bidirectional: return "start and goal trees from the first iteration (asked for)";
+    case RrtAlgorithm::Auto: break;
+  }
+  if (r.goal_tree_from_iteration > 0)
+    return "one target-oriented tree found no path in " + std::to_string(o.goal_tree_after) +
+           " iterations: the goal tree grew too from iteration " + std::to_string(r.goal_tree_from_iteration);
+  return "one target-oriented tree (the goal tree joins after " + std::to_string(o.goal_tree_after) +
+         " iterations without a path; not needed)";
+}
+
 TargetRrt::TargetRrt(CheckerPtr checker, RrtOptions options) : checker_(std::move(checker)), options_(options) {
   if (!checker_) throw InvalidArgument("checker: null");
   options_.validate();
@@ -81,6 +123,7 @@ class Search {
   Search(const CollisionChecker& checker, const RrtOptions& options, const StopCondition& stop)
       : cc_(checker), opt_(options), stop_(stop), rng_(options.seed), random_steps_(options.randomSteps(checker.mapKind())) {
     res_.seed = options.seed;
+    two_trees_ = options.bidirectional;
   }
 
   /// Algorithm 2: the direct way to the target if it is free, then grow the tree(s) until they
@@ -96,10 +139,12 @@ class Search {
     if (from_start_->connects(0, from_goal_->root())) return solvedWith({start, goal});
     a_ = &*from_start_;
     b_ = &*from_goal_;
+    if (two_trees_) res_.goal_tree_from_iteration = 1;
     for (std::size_t it = 0; it < opt_.max_iterations; ++it) {
       res_.iterations = it + 1;
       if ((it & 31) == 0 && outOfBudget()) return finish(res_.status);
-      std::optional<Path> path = opt_.bidirectional ? growTwoTrees() : growOneTree();
+      if (!two_trees_ && opt_.goal_tree_after > 0 && it == opt_.goal_tree_after) bringInGoalTree(it + 1);
+      std::optional<Path> path = two_trees_ ? growTwoTrees() : growOneTree();
       if (path) return solvedWith(std::move(*path));
     }
     res_.tree_size = treeSize();
@@ -142,6 +187,16 @@ class Search {
     }
     std::swap(a_, b_);
     return path;
+  }
+
+  /// The automatic mode's switch: from iteration `from` on, both trees grow (the start tree is
+  /// kept), with the two-tree extension toward random samples.
+  void bringInGoalTree(std::size_t from) {
+    two_trees_ = true;
+    res_.goal_tree_from_iteration = from;
+    random_steps_ = opt_.randomSteps(cc_.mapKind(), true);
+    a_ = &*from_start_;
+    b_ = &*from_goal_;
   }
 
   /// Tree b toward node `last` of tree a; the joined path (start first) if they meet.
@@ -206,7 +261,7 @@ class Search {
     p.push_back(from_goal_->root().p);
     return p;
   }
-  std::size_t treeSize() const { return from_start_->size() + (opt_.bidirectional ? from_goal_->size() : 0); }
+  std::size_t treeSize() const { return from_start_->size() + (two_trees_ ? from_goal_->size() : 0); }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
   PlanResult solvedWith(Path p) {
     res_.path = std::move(p);
@@ -226,7 +281,8 @@ class Search {
   const Clock::time_point t0_ = Clock::now();
   PlanResult res_;
   Rng rng_;
-  const int random_steps_;
+  int random_steps_;
+  bool two_trees_ = false;
   std::optional<RrtTree> from_start_, from_goal_;
   RrtTree* a_ = nullptr;  // the tree grown this iteration
   RrtTree* b_ = nullptr;  // the other one (its root is the target)

@@ -70,6 +70,33 @@ TEST(Analysis, StepSizeAndCSpaceRules) {
   EXPECT_FALSE(analyzeMap(*test::campusMap(), o).ok);
 }
 
+TEST(Analysis, GivenBoundsAreTheCSpaceWithinTheScannedFootprint) {
+  const MapPtr m = test::campusMap();
+  const Aabb fp(m->toFile(m->bounds().min_m), m->toFile(m->bounds().max_m));
+  AnalysisOptions o;
+  o.map_kind = MapKind::Full3d;
+  // Inside the footprint, with the top far above the map: accepted as given.
+  const Aabb inner(fp.min_m + Vec3(10, 10, 0), Vec3(fp.max_m.x() - 10, fp.max_m.y() - 10, fp.max_m.z() + 500));
+  EXPECT_EQ(boundsProblem(*m, inner, false, "--bounds"), "");
+  o.bounds_m = inner;
+  const MapAnalysis a = analyzeMap(*m, o);
+  EXPECT_EQ(m->toFile(a.cspace.min_m), inner.min_m);
+  EXPECT_EQ(m->toFile(a.cspace.max_m), inner.max_m);
+  // Past the footprint in x: refused, naming the box and the footprint; fine as known space.
+  const Aabb wide(fp.min_m - Vec3(5, 0, 0), fp.max_m);
+  const std::string why = boundsProblem(*m, wide, false, "--bounds");
+  EXPECT_NE(why.find("--bounds"), std::string::npos) << why;
+  EXPECT_NE(why.find("footprint"), std::string::npos) << why;
+  EXPECT_EQ(boundsProblem(*m, wide, true, "--bounds"), "");
+  // Airborne: the floor stays S over the ground whatever the box says.
+  o.map_kind = MapKind::Airborne;
+  o.bounds_m = Aabb(inner.min_m - Vec3(0, 0, 100), inner.max_m);
+  const MapAnalysis b = analyzeMap(*m, o);
+  EXPECT_NEAR(b.cspace.min_m.z(), b.ground_z_m + b.safe_distance_m, 1e-9);
+  o.bounds_m = Aabb(inner.max_m, inner.min_m);
+  EXPECT_THROW(analyzeMap(*m, o), InvalidArgument);
+}
+
 TEST(Analysis, SeededAndReproducible) {
   AnalysisOptions o;
   o.seed = 3;

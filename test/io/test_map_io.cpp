@@ -203,6 +203,11 @@ TEST_F(MapIo, Warframe3dmap) {
   const RawCloud c = readPointCloudFile(writeFile(dir, "w.3dmap", "voxel 10 10 10\n1 2 3\n4 5 6\n"));
   ASSERT_EQ(c.points.size(), 2u);
   EXPECT_EQ(c.points[1], Vec3(4, 5, 6));
+  ASSERT_TRUE(c.declared_bounds.has_value());  // the declared grid, not the blocked voxels' box
+  EXPECT_EQ(c.declared_bounds->min_m, Vec3(0, 0, 0));
+  EXPECT_EQ(c.declared_bounds->max_m, Vec3(9, 9, 9));
+  const RawCloud ply_like = readPointCloudFile(writeFile(dir, "w.xyz", "1 2 3\n4 5 6\n"));
+  EXPECT_FALSE(ply_like.declared_bounds.has_value());
   expectIoError(writeFile(dir, "w2.3dmap", "voxel 10 10 10\n1 2 30\n"), "outside the grid");
 }
 

@@ -141,6 +141,62 @@ TEST(Planner, GoalBiasComparisonAllSolve) {
   }
 }
 
+TEST(Planner, AutoBringsInTheGoalTreeAtAnIterationCountAndStaysDeterministic) {
+  auto cc = campusChecker();
+  const auto& q = campusPresets()[2];
+  RrtOptions o;
+  o.max_time_s = 300;  // outcomes must not depend on machine load
+  o.goal_tree_after = 3;  // small enough that the one tree has not reached the goal yet
+  int joined = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    o.seed = seed;
+    const PlanResult a = TargetRrt(cc, o).solve(q.start, q.goal);
+    const PlanResult b = TargetRrt(cc, o).solve(q.start, q.goal);
+    expectSafe(test::campusMap(), *cc, a, q.start, q.goal);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.goal_tree_from_iteration, b.goal_tree_from_iteration);
+    if (a.goal_tree_from_iteration > 0) {
+      ++joined;
+      EXPECT_EQ(a.goal_tree_from_iteration, o.goal_tree_after + 1);
+      EXPECT_GT(a.iterations, o.goal_tree_after);
+    } else {
+      EXPECT_LE(a.iterations, o.goal_tree_after);
+    }
+  }
+  EXPECT_GT(joined, 0) << "preset 3 needs more than 3 iterations for some seed";
+  // One tree to the end never brings it in; bidirectional has it from the first iteration.
+  const PlanResult one = TargetRrt(cc, withAlgorithm(o, RrtAlgorithm::OneTree)).solve(q.start, q.goal);
+  EXPECT_EQ(one.goal_tree_from_iteration, 0u);
+  const PlanResult bi = TargetRrt(cc, withAlgorithm(o, RrtAlgorithm::Bidirectional)).solve(q.start, q.goal);
+  EXPECT_EQ(bi.goal_tree_from_iteration, 1u);
+}
+
+TEST(Planner, AlgorithmVariantsSetTheirFields) {
+  RrtOptions base;
+  base.seed = 9;
+  base.goal_bias = 0.3;
+  const RrtOptions paper = withAlgorithm(base, RrtAlgorithm::Paper);
+  EXPECT_FALSE(paper.bidirectional);
+  EXPECT_EQ(paper.goal_tree_after, 0u);
+  EXPECT_EQ(paper.free_space_tries, 0);
+  EXPECT_EQ(paper.greedy_steps, 1);
+  EXPECT_EQ(paper.random_steps, 1);
+  EXPECT_EQ(paper.seed, 9u);
+  EXPECT_EQ(paper.goal_bias, 0.3);
+  EXPECT_EQ(withAlgorithm(base, RrtAlgorithm::Auto).goal_tree_after, kAutoGoalTreeAfter);
+  EXPECT_TRUE(withAlgorithm(base, RrtAlgorithm::Bidirectional).bidirectional);
+  for (RrtAlgorithm a : {RrtAlgorithm::Auto, RrtAlgorithm::OneTree, RrtAlgorithm::Bidirectional, RrtAlgorithm::Paper})
+    EXPECT_EQ(parseRrtAlgorithm(toString(a), "--algorithm"), a);
+  EXPECT_THROW(parseRrtAlgorithm("fast", "--algorithm"), InvalidArgument);
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    RrtOptions o = paper;
+    o.max_time_s = 300;
+    const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+    expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
+  }
+}
+
 TEST(Planner, SameSeedSamePath) {
   auto cc = campusChecker();
   const auto& q = campusPresets()[1];

@@ -26,6 +26,10 @@ struct AnalysisOptions {
   std::optional<double> step_size_m; ///< override SA
   std::optional<double> safe_distance_m;  ///< override S (metres)
   std::optional<double> ceiling_m;   ///< override the C-space top (absolute altitude, file frame)
+  /// Override the C-space box (file frame); --ceiling, if given, still sets its top. Unless
+  /// bounds_known_space, x and y must lie within the map's footprint (boundsProblem).
+  std::optional<Aabb> bounds_m;
+  bool bounds_known_space = false;   ///< the box is known space (a .3dmap's declared grid)
   MapKind map_kind = MapKind::Airborne;
   std::uint64_t seed = 1;            ///< subsample seed
   void validate() const;             ///< throws InvalidArgument naming the bad field
@@ -54,6 +58,12 @@ struct MapAnalysis {
   double analysis_time_s = 0.0;
   std::uint64_t seed = 0;
 };
+
+/// Why `bounds_m` (file frame) cannot be the C-space of `map`, or "" if it can: outside the
+/// scanned footprint a point cloud says nothing (unknown, not free), so the box may not extend
+/// past the points' x-y extent (unless known_space); the ceiling may rise freely. `flag` names
+/// the option in the message.
+std::string boundsProblem(const PointCloudMap& map, const Aabb& bounds_m, bool known_space, const std::string& flag);
 
 /// Runs Algorithm 3. Never throws for a sparse map: returns ok = false with the reason.
 MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& options);

@@ -15,6 +15,7 @@
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct RawCloud {
   std::string units_note;            ///< where the unit factors come from ("" for formats without metadata)
   std::size_t class_dropped = 0;     ///< LAS: points dropped by their classification
   std::string classes_note;          ///< LAS: which classes were dropped and kept
+  /// .3dmap: the declared voxel grid, voxel centres 0 .. N-1 per axis (file frame). Known space by
+  /// the format's definition (every voxel not listed is free), so it is the C-space of the map.
+  std::optional<Aabb> declared_bounds;
 };
 
 /// Reads the points of a map file. Throws IoError.

@@ -29,6 +29,8 @@ struct PlanResult {
   std::uint64_t collision_queries = 0;  ///< clearance queries made by this solve
   double planning_time_s = 0.0;
   std::uint64_t seed = 0;
+  /// The iteration from which the goal tree grew too (1 with `bidirectional`), 0 if it never did.
+  std::size_t goal_tree_from_iteration = 0;
   std::string message;                ///< human-readable reason for a non-solved status
   bool solved() const { return status == PlanStatus::Solved; }
 };
