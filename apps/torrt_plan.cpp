@@ -47,6 +47,8 @@ std::vector<FlagSpec> flags() {
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
       {"algorithm", "NAME", "auto (default: one target-oriented tree, the goal tree joins if it stalls) | one-tree | bidirectional | paper (Algorithms 1-2 as stated)"},
       {"bidirectional", "", "the same as --algorithm bidirectional"},
+      {"optimize-time", "S", "after the first path, keep shortening it for S s (restarts + shortcut passes; default 0: off)"},
+      {"optimize-rounds", "N", "with --optimize-time: at most N restarts (default 0 = as many as fit; a cap reached before the time makes the output deterministic)"},
       {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
       {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 50 with --bidirectional on an airborne map, else 1)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
@@ -128,6 +130,12 @@ int run(int argc, char** argv) {
     algorithm = RrtAlgorithm::Bidirectional;
   }
   ropt = withAlgorithm(ropt, algorithm);
+  AnytimeOptions anytime;
+  anytime.time_s = args.num("optimize-time", 0.0);
+  anytime.max_rounds = args.u64("optimize-rounds", 0);
+  const bool optimize = anytime.time_s > 0.0;
+  if (anytime.time_s < 0.0 || anytime.time_s > 3600.0)
+    throw UsageError("--optimize-time: '" + args.str("optimize-time") + "' must be in [0, 3600] s");
   {
     const std::uint64_t tries = args.u64("free-space-tries", static_cast<std::uint64_t>(ropt.free_space_tries));
     if (tries > 1000) throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
@@ -276,6 +284,14 @@ int run(int argc, char** argv) {
     return kExitNoResult;
   }
 
+  // ---- anytime shortening (--optimize-time): the shortest certified path of the restarts
+  std::optional<AnytimeResult> shortened;
+  if (optimize) {
+    shortened = shortenAnytime(checker, ropt, res, anytime);
+    res.path = shortened->path;
+    res.length_m = shortened->final_length_m;
+  }
+
   // ---- verify: every edge re-certified, and the clearance measured densely
   t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i + 1 < res.path.size(); ++i) {
@@ -346,6 +362,14 @@ int run(int argc, char** argv) {
   result.set("straight_line_m", (goal - start).norm());
   result.set("min_clearance_m", wp_truth.clearance_m);
   result.set("min_clearance_at_m", vecJson(map->toFile(wp_truth.at)));
+  if (shortened)
+    result.set("optimization", Json::object()
+                                   .set("time_budget_s", anytime.time_s)
+                                   .set("max_rounds", anytime.max_rounds)
+                                   .set("rounds", shortened->rounds)
+                                   .set("improvements", shortened->improvements)
+                                   .set("first_length_m", shortened->first_length_m)
+                                   .set("final_length_m", shortened->final_length_m));
   plan.set("result", result);
   Json smoothing = toJson(sm);
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
@@ -379,6 +403,10 @@ int run(int argc, char** argv) {
   timing.set("load_s", load_s);
   timing.set("analysis_s", analysis_s);
   timing.set("planning_time_s", res.planning_time_s);
+  if (shortened) {
+    timing.set("first_path_found_s", res.planning_time_s);
+    timing.set("final_path_found_s", res.planning_time_s + shortened->final_found_s);
+  }
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
   timing.set("total_s", secondsSince(t_all));

@@ -46,6 +46,7 @@
 #include "torrt/smoothing/min_snap.hpp"
 #include "torrt/smoothing/polyline.hpp"
 #include "torrt/smoothing/shortcut.hpp"
+#include "torrt/smoothing/anytime.hpp"
 #include "torrt/smoothing/smoother.hpp"
 #include "torrt/trajectory/flat_state.hpp"
 #include "torrt/trajectory/trajectory.hpp"

@@ -7,6 +7,7 @@
 #include "torrt/map/scene_generator.hpp"
 #include "torrt/planner/grid_search.hpp"
 #include "torrt/planner/target_rrt.hpp"
+#include "torrt/smoothing/anytime.hpp"
 
 #include <gtest/gtest.h>
 
@@ -195,6 +196,33 @@ TEST(Planner, AlgorithmVariantsSetTheirFields) {
     const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
     expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
   }
+}
+
+TEST(Planner, AnytimeShorteningKeepsTheShortestCertifiedPath) {
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    RrtOptions o = withAlgorithm({}, RrtAlgorithm::Auto);
+    o.max_time_s = 300;  // outcomes must not depend on machine load
+    const PlanResult first = TargetRrt(cc, o).solve(q.start, q.goal);
+    ASSERT_TRUE(first.solved());
+    AnytimeOptions ao;
+    ao.time_s = 300;
+    ao.max_rounds = 4;  // the round cap ends the run: deterministic
+    const AnytimeResult a = shortenAnytime(cc, o, first, ao), b = shortenAnytime(cc, o, first, ao);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.rounds, 4u);
+    EXPECT_NEAR(a.first_length_m, first.length_m, 1e-9);
+    EXPECT_LE(a.final_length_m, a.first_length_m + 1e-9);
+    EXPECT_NEAR(a.final_length_m, pathLength(a.path), 1e-9);
+    EXPECT_GE(a.final_length_m, (q.goal - q.start).norm() - 1e-9);
+    PlanResult as_plan = first;
+    as_plan.path = a.path;
+    as_plan.length_m = a.final_length_m;
+    expectSafe(test::campusMap(), *cc, as_plan, q.start, q.goal);  // brute force over every point
+  }
+  AnytimeOptions bad;
+  bad.time_s = 0;
+  EXPECT_THROW(bad.validate(), InvalidArgument);
 }
 
 TEST(Planner, SameSeedSamePath) {
