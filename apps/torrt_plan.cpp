@@ -209,14 +209,7 @@ int run(int argc, char** argv) {
     format = file_info.format;
   }
   const double load_s = secondsSince(t0);
-  if (!aopt.bounds_m && file_info.declared_bounds) {
-    aopt.bounds_m = file_info.declared_bounds;  // a .3dmap's grid is known space
-    aopt.bounds_known_space = true;
-  }
-  if (aopt.bounds_m) {
-    const std::string why = boundsProblem(*map, *aopt.bounds_m, aopt.bounds_known_space, "--bounds");
-    if (!why.empty()) throw UsageError(why);
-  }
+  applyMapBounds(aopt, file_info, *map);  // InvalidArgument -> exit 2
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -286,6 +279,7 @@ int run(int argc, char** argv) {
 
   // ---- anytime shortening (--optimize-time): the shortest certified path of the restarts
   std::optional<AnytimeResult> shortened;
+  const PlanResult first = res;
   if (optimize) {
     shortened = shortenAnytime(checker, ropt, res, anytime);
     res.path = shortened->path;
@@ -305,6 +299,12 @@ int run(int argc, char** argv) {
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
   SmoothingResult sm = smoothPath(res.path, *checker, sopt);
+  std::string optimized_smoothing = "ok";
+  if (shortened && sm.trajectory.empty()) {  // the smoother could not use the shortened path: the first one
+    optimized_smoothing = toString(sm.status) + " on the shortened path (" + sm.message + "): smoothed the first path";
+    res = first;
+    sm = smoothPath(res.path, *checker, sopt);
+  }
   if (sm.trajectory.empty()) {
     std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
     return kExitNoResult;
@@ -369,7 +369,8 @@ int run(int argc, char** argv) {
                                    .set("rounds", shortened->rounds)
                                    .set("improvements", shortened->improvements)
                                    .set("first_length_m", shortened->first_length_m)
-                                   .set("final_length_m", shortened->final_length_m));
+                                   .set("final_length_m", shortened->final_length_m)
+                                   .set("smoothing", optimized_smoothing));
   plan.set("result", result);
   Json smoothing = toJson(sm);
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical

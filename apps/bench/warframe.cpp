@@ -23,10 +23,12 @@ struct WarframeProblem {
 struct WarframeRun {
   std::string map;
   std::size_t problem = 0;
-  bool solved = false, certified = false;
+  bool solved = false, certified = false, voxel_checked = false;
   double time_s = kNaN, optimal = kNaN, raw = kNaN, smoothed = kNaN, straight = kNaN;
+  double first = kNaN;    // path.csv length without --optimize-time (the smoothed first path)
   std::string smoothing;  // smoothing status (or its message when not ok)
-  int solves = 0;         // successful solves (the first + anytime restarts)
+  std::string algorithm;  // which trees grew (algorithmNote)
+  std::size_t rounds = 0; // anytime restarts
   double total_time_s = kNaN;
 };
 
@@ -56,25 +58,37 @@ std::vector<WarframeProblem> readScenario(const std::string& path) {
   return out;
 }
 
-Vec3 voxelDims(const std::string& path) {
-  std::ifstream f(path);
-  std::string word;
-  double x = 0, y = 0, z = 0;
-  if (!(f >> word >> x >> y >> z) || word != "voxel" || !(x > 0 && y > 0 && z > 0))
-    throw IoError(path + ": line 1: expected 'voxel X Y Z'");
-  return {x, y, z};
+/// Independent of the checker: the smallest distance from the polyline to any voxel centre, by
+/// brute force over every voxel and every segment.
+double voxelClearance(const std::vector<Vec3f>& voxels, const Path& path) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec3 a = path[i], d = path[i + 1] - path[i];
+    const double dd = d.squaredNorm();
+    for (const Vec3f& vf : voxels) {
+      const Vec3 v = vf.cast<double>();
+      const double t = dd > 0 ? std::clamp((v - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * d - v).squaredNorm());
+    }
+  }
+  return std::sqrt(best);
 }
 
 struct WarframeInput {
   std::string dir;
   std::size_t problems = 50;
-  double safe_voxels = 0.9, step_voxels = 4, time_s = 1;
-  int smoothing_passes = 15;
-  int restarts = 10;
+  double safe_voxels = 0.9, time_s = 1, optimize_s = 1;
+  std::optional<double> step_voxels;  // default: from the analysis, as torrt_plan
+  RrtAlgorithm algorithm = RrtAlgorithm::Auto;
   std::uint64_t seed = 1;
   bool progress = true;
 };
 
+/// Every problem goes the way torrt_plan --map M --map-kind full3d --safe-dist S --max-time T
+/// [--optimize-time O] takes it: loadMap, the file's declared grid as the C-space
+/// (applyMapBounds), analyzeMap, the checker of the analysis, TargetRrt with the algorithm's
+/// options, shortenAnytime, smoothPath with the default smoothing options; path.csv's polyline is
+/// the smoother's waypoints.
 std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
   std::vector<std::string> maps;
   for (const auto& e : std::filesystem::directory_iterator(in.dir))
@@ -86,13 +100,18 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
   for (const auto& mp : maps) {
     const std::string scen = mp + ".3dscen";
     const auto problems = readScenario(scen);
-    const Vec3 dims = voxelDims(mp);
-    MapPtr map = loadMap(mp);
-    CheckerOptions co;  // the voxel grid itself, not an analysis: S in voxels, the grid as C-space
-    co.safe_distance_m = in.safe_voxels;
-    co.map_kind = MapKind::Full3d;
-    co.cspace = Aabb(Vec3::Zero(), dims - Vec3::Ones());
-    auto cc = makeKdTreeChecker(map, co);
+    RawCloud info;
+    MapPtr map = loadMap(mp, CleaningOptions{}, &info);
+    AnalysisOptions ao;
+    ao.map_kind = MapKind::Full3d;
+    ao.safe_distance_m = in.safe_voxels;
+    ao.step_size_m = in.step_voxels;
+    applyMapBounds(ao, info, *map);
+    const MapAnalysis an = analyzeMap(*map, ao);
+    if (!an.ok) throw MapError(mp + ": unusable: " + an.failure);
+    auto cc = makeKdTreeChecker(map, checkerOptions(an));
+    std::vector<Vec3f> voxels = map->points();
+    for (Vec3f& v : voxels) v = map->toFile(v.cast<double>()).cast<float>();
     // A seeded sample without replacement (partial Fisher-Yates).
     std::vector<std::size_t> idx(problems.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
@@ -107,40 +126,43 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
       r.problem = idx[k];
       r.optimal = pr.optimal;
       r.straight = (pr.goal - pr.start).norm();
-      // The first solve decides "solved within the budget"; then, anytime, further seeded
-      // solves (up to `restarts` in all, inside the same budget) each shortcut in passes, and
-      // the shortest certified result is kept: a shortcut cannot leave the homotopy class the
-      // RRT picked, a new tree can.
       const auto t0 = Clock::now();
-      for (int attempt = 0; attempt < in.restarts; ++attempt) {
-        const double left = in.time_s - since(t0);
-        if (left <= 0) break;
-        RrtOptions ro;
-        ro.step_size_m = in.step_voxels;
-        ro.bidirectional = true;
-        ro.seed = in.seed + k + 1000003ULL * static_cast<std::uint64_t>(attempt);
-        ro.max_time_s = left;
-        TargetRrt rrt(cc, ro);
-        const PlanResult res = rrt.solve(pr.start, pr.goal);
-        if (attempt == 0) r.time_s = since(t0);
-        if (!res.solved()) continue;
-        if (attempt == 0) {
-          r.solved = r.time_s <= in.time_s;
-          r.raw = res.length_m;
-          r.certified = certifiedPath(*cc, res.path);
-          r.smoothed = res.length_m;
-          r.smoothing = "ok";
-        }
-        ++r.solves;
+      RrtOptions ro = withAlgorithm({}, in.algorithm);
+      ro.step_size_m = an.step_size_m;
+      ro.seed = in.seed + k;
+      ro.max_time_s = in.time_s;
+      const Vec3 s = map->toLocal(pr.start), g = map->toLocal(pr.goal);
+      PlanResult res = TargetRrt(cc, ro).solve(s, g);
+      r.time_s = since(t0);
+      r.algorithm = algorithmNote(in.algorithm, ro, res);
+      if (res.solved()) {
+        r.raw = res.length_m;
         SmoothingOptions so;
-        so.shortcut.margin_m = 0.0;  // tight voxel corridors: the certified S is the only margin
-        so.shortcut.random_iterations = 300;
-        const ShortcutPasses sp = shortcutPasses(res.path, *cc, so, ro.seed, in.smoothing_passes);
-        if (attempt == 0 && !sp.first_error.empty()) r.smoothing = sp.first_error;
-        const Path& cur = sp.first_error.empty() ? sp.waypoints : res.path;
-        const double cur_len = sp.first_error.empty() ? sp.length_m : res.length_m;
-        if (certifiedPath(*cc, cur)) r.smoothed = std::min(r.smoothed, cur_len);
-        else r.certified = false;
+        so.shortcut.seed = ro.seed;
+        SmoothingResult sm = smoothPath(res.path, *cc, so);
+        r.smoothing = toString(sm.status);
+        r.solved = r.time_s <= in.time_s && !sm.trajectory.empty() && sm.certified;
+        r.first = pathLength(sm.waypoints);
+        if (in.optimize_s > 0) {
+          AnytimeOptions opt;
+          opt.time_s = in.optimize_s;
+          const AnytimeResult ar = shortenAnytime(cc, ro, res, opt);
+          r.rounds = ar.rounds;
+          SmoothingResult sm2 = smoothPath(ar.path, *cc, so);
+          // As torrt_plan: a shortened path the smoother cannot use falls back to the first path.
+          if (!sm2.trajectory.empty()) sm = std::move(sm2);
+          else r.smoothing = toString(sm2.status) + " on the shortened path: first path kept";
+        }
+        Path wp = sm.waypoints;
+        r.smoothed = pathLength(wp);
+        r.certified = certifiedPath(*cc, wp);
+        for (Vec3& p : wp) p = map->toFile(p);
+        r.voxel_checked = wp.size() >= 2 && (wp.front() - pr.start).norm() < 1e-9 &&
+                          (wp.back() - pr.goal).norm() < 1e-9 &&
+                          voxelClearance(voxels, wp) >= in.safe_voxels - 1e-6;
+        if (!r.voxel_checked) r.certified = false;
+      } else {
+        r.smoothing = toString(res.status);
       }
       r.total_time_s = since(t0);
       for (auto& ch : r.smoothing)
@@ -152,45 +174,52 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
   return runs;
 }
 
-std::string warframeTable(const std::vector<WarframeRun>& runs, double budget_s) {
+std::string warframeTable(const std::vector<WarframeRun>& runs, double budget_s, bool optimized) {
   std::map<std::string, std::vector<const WarframeRun*>> by;
   for (const auto& r : runs) {
     by[r.map].push_back(&r);
     by["all"].push_back(&r);
   }
-  std::string o =
-      "| map | problems | solved within " + fmt(budget_s) +
-      " s | time median / p90 [ms] | smoothed / optimum median (p90) | <= 1.02 x opt | raw / optimum median | "
-      "straight line / optimum median |\n|---|---|---|---|---|---|---|---|\n";
+  std::string o = "| map | problems | solved within " + fmt(budget_s) +
+                  " s | time median / p90 [ms] | path.csv / optimum median (p90) | " +
+                  (optimized ? "path.csv / optimum after --optimize-time, median (p90) | " : "") +
+                  "certified + voxel-checked | raw / optimum median | straight line / optimum median |\n|---|---|---|---|---|" +
+                  (optimized ? "---|" : "") + "---|---|---|\n";
   for (const auto& [name, v] : by) {
-    std::vector<double> t, ratio, raw, straight;
-    std::size_t solved = 0, good = 0;
+    std::vector<double> t, first, ratio, raw, straight;
+    std::size_t solved = 0, checked = 0;
     for (const auto* r : v) {
       straight.push_back(r->straight / r->optimal);
       if (!r->solved) continue;
       ++solved;
+      checked += r->certified && r->voxel_checked;
       t.push_back(r->time_s * 1e3);
+      first.push_back(r->first / r->optimal);
       ratio.push_back(r->smoothed / r->optimal);
       raw.push_back(r->raw / r->optimal);
-      good += r->smoothed <= 1.02 * r->optimal;
     }
-    char buf[512];
-    std::snprintf(buf, sizeof buf, "| %s | %zu | %zu (%.1f %%) | %s / %s | %s (%s) | %.1f %% | %s | %s |\n", name.c_str(),
+    char buf[768];
+    const std::string opt_col =
+        optimized ? fmt(interpolatedQuantile(ratio, 0.5), 4) + " (" + fmt(interpolatedQuantile(ratio, 0.9), 4) + ") | " : "";
+    std::snprintf(buf, sizeof buf, "| %s | %zu | %zu (%.1f %%) | %s / %s | %s (%s) | %s%zu / %zu | %s | %s |\n", name.c_str(),
                   v.size(), solved, 100.0 * double(solved) / double(v.size()), fmt(interpolatedQuantile(t, 0.5), 3).c_str(),
-                  fmt(interpolatedQuantile(t, 0.9), 3).c_str(), fmt(interpolatedQuantile(ratio, 0.5), 4).c_str(), fmt(interpolatedQuantile(ratio, 0.9), 4).c_str(),
-                  solved ? 100.0 * double(good) / double(solved) : 0.0, fmt(interpolatedQuantile(raw, 0.5), 4).c_str(),
-                  fmt(interpolatedQuantile(straight, 0.5), 4).c_str());
+                  fmt(interpolatedQuantile(t, 0.9), 3).c_str(), fmt(interpolatedQuantile(first, 0.5), 4).c_str(),
+                  fmt(interpolatedQuantile(first, 0.9), 4).c_str(), opt_col.c_str(), checked, solved,
+                  fmt(interpolatedQuantile(raw, 0.5), 4).c_str(), fmt(interpolatedQuantile(straight, 0.5), 4).c_str());
     o += buf;
   }
   return o;
 }
 
 std::string warframeCsv(const std::vector<WarframeRun>& runs) {
-  std::string csv = "map,problem,solved,certified,time_s,optimal,raw,smoothed,straight,smoothing,solves,total_time_s\n";
+  std::string csv =
+      "map,problem,solved,certified,time_s,optimal,raw,smoothed,straight,smoothing,first,voxel_checked,rounds,total_time_s,"
+      "algorithm\n";
   for (const auto& r : runs)
     csv += r.map + "," + std::to_string(r.problem) + "," + (r.solved ? "1" : "0") + "," + (r.certified ? "1" : "0") + "," +
            fmt(r.time_s, 6) + "," + fmt(r.optimal, 9) + "," + fmt(r.raw, 9) + "," + fmt(r.smoothed, 9) + "," +
-           fmt(r.straight, 9) + "," + r.smoothing + "," + std::to_string(r.solves) + "," + fmt(r.total_time_s, 6) + "\n";
+           fmt(r.straight, 9) + "," + r.smoothing + "," + fmt(r.first, 9) + "," + (r.voxel_checked ? "1" : "0") + "," +
+           std::to_string(r.rounds) + "," + fmt(r.total_time_s, 6) + "," + r.algorithm + "\n";
   return csv;
 }
 
@@ -208,14 +237,12 @@ int warframeMode(BenchRun& run) {
   wi.safe_voxels = args.num("warframe-safe-dist", 0.9);
   if (!(wi.safe_voxels >= std::sqrt(3.0) / 2 && wi.safe_voxels < 1.0))
     throw UsageError("--warframe-safe-dist: '" + args.str("warframe-safe-dist") + "' must be in [0.867, 1)");
-  wi.step_voxels = positiveFlag(args, "warframe-step", 4.0);
+  if (args.has("warframe-step")) wi.step_voxels = positiveFlag(args, "warframe-step", 1.0);
   wi.time_s = positiveFlag(args, "warframe-time", 1.0);
-  wi.smoothing_passes = static_cast<int>(args.u64("warframe-passes", 15));
-  wi.restarts = static_cast<int>(args.u64("warframe-restarts", 10));
-  if (wi.restarts < 1 || wi.restarts > 100000)
-    throw UsageError("--warframe-restarts: '" + args.str("warframe-restarts") + "' must be in [1, 100000]");
-  if (wi.smoothing_passes < 1 || wi.smoothing_passes > 100)
-    throw UsageError("--warframe-passes: '" + args.str("warframe-passes") + "' must be in [1, 100]");
+  wi.optimize_s = args.num("warframe-optimize", 1.0);
+  if (!(wi.optimize_s >= 0.0 && wi.optimize_s <= 3600.0))
+    throw UsageError("--warframe-optimize: '" + args.str("warframe-optimize") + "' must be in [0, 3600] s");
+  wi.algorithm = parseRrtAlgorithm(args.str("warframe-algorithm", "auto"), "--warframe-algorithm");
   wi.seed = run.seed;
   wi.progress = !run.quiet;
   const auto runs = runWarframe(wi);
@@ -223,11 +250,14 @@ int warframeMode(BenchRun& run) {
   for (const auto& r : runs) {
     Json j = Json::object();
     j.set("map", r.map).set("problem", r.problem).set("solved", r.solved).set("certified", r.certified);
-    j.set("time_s", r.time_s).set("optimal", r.optimal).set("raw", r.raw).set("smoothed", r.smoothed);
+    j.set("time_s", r.time_s).set("optimal", r.optimal).set("raw", r.raw).set("first", r.first).set("smoothed", r.smoothed);
+    j.set("voxel_checked", r.voxel_checked).set("rounds", r.rounds).set("algorithm", r.algorithm);
     jr.push(j);
   }
-  const std::string table = warframeTable(runs, wi.time_s);
-  run.root.set("mode", "warframe").set("safe_distance_voxels", wi.safe_voxels).set("step_voxels", wi.step_voxels);
+  const std::string table = warframeTable(runs, wi.time_s, wi.optimize_s > 0);
+  run.root.set("mode", "warframe").set("safe_distance_voxels", wi.safe_voxels);
+  if (wi.step_voxels) run.root.set("step_voxels", *wi.step_voxels);
+  run.root.set("algorithm", toString(wi.algorithm)).set("optimize_s", wi.optimize_s);
   run.root.set("budget_s", wi.time_s).set("runs", jr);
   run.outputs.add(cli::out::kWarframeCsv, warframeCsv(runs));
   return commitResults(run, cli::out::kWarframeMd, table);

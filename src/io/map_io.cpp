@@ -197,6 +197,16 @@ MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawClou
   return PointCloudMap::fromPoints(std::move(raw.points), cleaning, path, raw.non_finite_dropped);
 }
 
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map, const std::string& flag) {
+  if (!options.bounds_m && file_info.declared_bounds) {
+    options.bounds_m = file_info.declared_bounds;
+    options.bounds_known_space = true;
+  }
+  if (!options.bounds_m) return;
+  const std::string why = boundsProblem(map, *options.bounds_m, options.bounds_known_space, flag);
+  if (!why.empty()) throw InvalidArgument(why);
+}
+
 namespace {
 void putFloat(std::string& out, float f) {
   char b[4];

@@ -109,7 +109,7 @@ TEST(BenchCli, WarframeSampleIsSolvedAndNearTheOptimum) {
   const std::string dir = torrt::test::tempDir("bench_wf");
   fs::create_symlink(wf + "/Simple.3dmap", dir + "/Simple.3dmap");
   fs::create_symlink(wf + "/Simple.3dmap.3dscen", dir + "/Simple.3dmap.3dscen");
-  const CliRun r = bench("--warframe '" + dir + "' --problems 10 --quiet --out '" + dir + "/out'");
+  const CliRun r = bench("--warframe '" + dir + "' --problems 10 --warframe-optimize 0.1 --quiet --out '" + dir + "/out'");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(dir + "/out/warframe.csv");
   std::istringstream in(csv);
@@ -125,6 +125,8 @@ TEST(BenchCli, WarframeSampleIsSolvedAndNearTheOptimum) {
     if (f[2] != "1") continue;
     ++solved;
     EXPECT_EQ(f[3], "1") << "uncertified path: " << line;
+    ASSERT_GE(f.size(), 12u) << line;
+    EXPECT_EQ(f[11], "1") << "path closer than S to a voxel (brute force): " << line;
     const double optimal = std::stod(f[5]), smoothed = std::stod(f[7]), straight = std::stod(f[8]);
     EXPECT_GE(smoothed, straight - 1e-6) << line;  // no path beats the straight line
     EXPECT_LE(smoothed, 2.0 * optimal) << line;

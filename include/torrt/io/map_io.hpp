@@ -12,6 +12,7 @@
 // Headers are validated before anything is allocated: a header that claims more points than the
 // file can hold is rejected, so memory stays bounded by the real size of the file.
 // Every failure throws IoError with a one-line message naming the file, the field and the value.
+#include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
@@ -44,6 +45,13 @@ RawCloud readPointCloudFile(const std::string& path);
 /// CRS, unit factors, classes), for reports. Throws IoError (file problems) or MapError (no usable
 /// points).
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
+
+/// The C-space box the map means: a box already in `options` (--bounds) is kept; else a file
+/// that declares its grid (.3dmap) gives it, as known space. Then checks the box against the
+/// map's scanned footprint (boundsProblem) and throws InvalidArgument with the reason, naming
+/// `flag`, when a point cloud's box extends past it.
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map,
+                    const std::string& flag = "--bounds");
 
 /// Binary little-endian PLY with float x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame

@@ -7,6 +7,10 @@
 
 namespace torrt {
 
+/// Iterations the automatic mode gives the one tree before the goal tree joins (docs/planner.md).
+inline constexpr std::size_t kAutoGoalTreeAfter = 2000;
+
+/// The defaults are the automatic mode (RrtAlgorithm::Auto); withAlgorithm() sets the others.
 struct RrtOptions {
   double step_size_m = 5.0;             ///< STEER distance (paper: StepSize)
   double goal_bias = 0.1;               ///< p_g: probability that the sample is the target itself
@@ -21,7 +25,7 @@ struct RrtOptions {
   /// One tree only: after this many iterations without a path, also grow the goal tree (from the
   /// next iteration on, as with `bidirectional`; the start tree is kept). 0 = never (one tree to
   /// the end). Decided by the iteration count alone, so a seed gives the same path on any machine.
-  std::size_t goal_tree_after = 0;
+  std::size_t goal_tree_after = kAutoGoalTreeAfter;
   std::size_t max_iterations = 1000000; ///< iteration budget
   double max_time_s = 5.0;              ///< wall-time budget [s]
   std::uint64_t seed = 1;               ///< RNG seed (the planner owns its RNG)
@@ -44,8 +48,6 @@ enum class RrtAlgorithm {
 std::string toString(RrtAlgorithm a);
 /// "auto" | "one-tree" | "bidirectional" | "paper"; throws InvalidArgument naming `what` otherwise.
 RrtAlgorithm parseRrtAlgorithm(const std::string& s, const std::string& what);
-/// Iterations the automatic mode gives the one tree before the goal tree joins (docs/planner.md).
-inline constexpr std::size_t kAutoGoalTreeAfter = 2000;
 /// `base` with the fields that define `a` set (bidirectional, goal_tree_after, and for Paper
 /// free_space_tries = 0, greedy_steps = random_steps = 1); budgets, seed, step and p_g are kept.
 RrtOptions withAlgorithm(RrtOptions base, RrtAlgorithm a);
