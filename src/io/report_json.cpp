@@ -63,6 +63,8 @@ Json toJson(const AnalysisOptions& o) {
       .set("safe_distance_m", optional(o.safe_distance_m))
       .set("safe_ratio", o.safe_ratio)
       .set("ceiling_m", optional(o.ceiling_m))
+      .set("bounds_m", o.bounds_m ? aabbJson(*o.bounds_m, Vec3::Zero()) : Json())
+      .set("bounds_known_space", o.bounds_known_space)
       .set("min_density_ptsm2", o.min_density_ptsm2)
       .set("sample_fraction", o.sample_fraction)
       .set("min_samples", o.min_samples)

@@ -136,6 +136,13 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
       {"--preset 1 --ceiling -50", 5, "ceiling"},
       {"--preset 1 --seed -1", 2, "--seed"},
       {"--preset 1 --random-steps 1e9", 2, "--random-steps"},
+      {"--preset 1 --algorithm fast", 2, "--algorithm: 'fast'"},
+      {"--preset 1 --algorithm paper --bidirectional", 2, "--bidirectional: contradicts"},
+      {"--preset 1 --optimize-time -1", 2, "--optimize-time"},
+      {"--preset 1 --bounds 0,0,0,10,10", 2, "--bounds"},
+      {"--preset 1 --bounds 0,0,10,100,100,5", 2, "--bounds"},
+      {"--preset 1 --bounds -100,0,0,100,100,100", 2, "scanned footprint"},
+      {"--start 230,120,45 --goal 150,30,900", 2, "--bounds (or --ceiling) sets the box"},
   };
   for (const auto& c : cases) {
     const CliRun r = plan(c.args + " --out '" + out + "'");
@@ -145,6 +152,36 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
     EXPECT_FALSE(fs::exists(out)) << "no output may be left behind: " << c.args;
   }
   EXPECT_EQ(plan("--help").code, 0);
+}
+
+TEST(PlanCli, AlgorithmBoundsAndOptimizationAreRecorded) {
+  const std::string dir = torrt::test::tempDir("cli_alg");
+  // The paper's algorithm, a box inside the campus footprint with a high top, 3 restarts.
+  const CliRun r = plan("--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
+                        "--quiet --out '" + dir + "/a'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = slurp(dir + "/a/plan.json");
+  EXPECT_NE(j.find("\"name\": \"paper\""), std::string::npos) << j.substr(0, 2000);
+  EXPECT_NE(j.find("Algorithms 1-2 as stated"), std::string::npos);
+  EXPECT_NE(j.find("\"optimization\""), std::string::npos);
+  EXPECT_NE(j.find("\"rounds\": 3"), std::string::npos);
+  EXPECT_NE(j.find("\"final_path_found_s\""), std::string::npos);
+  EXPECT_NE(j.find("120"), std::string::npos);  // the box's top is the C-space's
+  // The round cap ends the run: the same bytes again.
+  const CliRun r2 = plan("--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
+                         "--quiet --out '" + dir + "/b'");
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  EXPECT_EQ(slurp(dir + "/a/path.csv"), slurp(dir + "/b/path.csv"));
+  EXPECT_EQ(slurp(dir + "/a/trajectory.csv"), slurp(dir + "/b/trajectory.csv"));
+  std::string jb = withoutTiming(slurp(dir + "/b/plan.json"));
+  const auto at = jb.find(dir + "/b");  // the --out echo is the only difference
+  ASSERT_NE(at, std::string::npos);
+  jb.replace(at, dir.size() + 2, dir + "/a");
+  EXPECT_EQ(withoutTiming(j), jb);
+  // The default records the automatic mode.
+  const CliRun d = plan("--preset 1 --quiet --out '" + dir + "/d'");
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_NE(slurp(dir + "/d/plan.json").find("\"name\": \"auto\""), std::string::npos);
 }
 
 TEST(PlanCli, RealMapInUtmCoordinates) {
