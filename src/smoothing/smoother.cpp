@@ -168,8 +168,7 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
 
   const detail::CurveOutcome co = opt.kind == SmootherKind::MinSnap ? detail::minSnapCurve(waypoints, checker, opt, res)
                                                                     : detail::bsplineCurve(waypoints, checker, opt, res);
-  if (co.too_long) return tooLong(co.why);
-  if (co.certified) {
+  if (co.certified && !co.too_long) {
     res.status = SmoothingStatus::Ok;
     res.trajectory = co.trajectory;
     // Min-snap: report the chamfered polyline it flies through (its repair points and splits
@@ -188,11 +187,13 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     res.message = toString(opt.kind) + " trajectory certified with " + std::to_string(res.repairs) + " repair(s)";
     return finish(res);
   }
-  // Repair budget exhausted: return the certified polyline instead, never the uncertified curve.
+  // Repair budget exhausted, or a curve whose time allocation diverged (too long to fly while the
+  // polyline is not: seen on paths that hug S in voxel corridors): return the certified polyline
+  // instead, never the uncertified curve. A polyline too long as well is LimitsUnreachable.
   res.status = SmoothingStatus::RepairFailed;
   res.fallback_used = true;
-  const std::string why =
-      co.why + "; gave up after " + std::to_string(res.repairs) + " repair(s), returned the polyline fallback";
+  const std::string why = co.why + (co.too_long ? "; the curve is too long to fly after " : "; gave up after ") +
+                          std::to_string(res.repairs) + " repair(s), returned the polyline fallback";
   usePolyline(why.c_str());
   return finish(res);
 }

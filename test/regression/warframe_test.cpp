@@ -129,3 +129,27 @@ TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
   }
   EXPECT_EQ(runs, 10);
 }
+
+// Simple, 57,76,54 -> 49,64,45, seed 2046: the min-snap time allocation of the shortcut path
+// diverges (the curve would need ~1e52 s). The smoother returns its certified polyline fallback
+// and torrt_plan writes it, instead of failing with "no trajectory".
+TEST(Warframe, DivergedMinSnapFallsBackToThePolyline) {
+  TORRT_REQUIRE_REAL_MAPS();
+  const std::string map = torrt::test::dataFile("warframe/Simple.3dmap");
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << "no warframe/Simple.3dmap in the data directory";
+  const std::string dir = torrt::test::tempDir("warframe_fallback");
+  const std::string cmd = "'" TORRT_BINARY_DIR "/apps/torrt_plan' --quiet --map '" + map +
+                          "' --map-kind full3d --safe-dist 0.9 --seed 2046 --start 57,76,54 --goal 49,64,45 --out '" +
+                          dir + "'";
+  const auto res = torrt::test::runCommand(cmd);
+  ASSERT_EQ(res.code, 0) << res.err;
+  const std::string plan = torrt::test::slurp(dir + "/plan.json");
+  EXPECT_NE(plan.find("\"smoothing_status\": \"repair_failed\""), std::string::npos) << plan.substr(plan.find("\"smoothing\""), 600);
+  EXPECT_NE(plan.find("returned the polyline fallback"), std::string::npos);
+  const std::vector<P3> path = readPathCsv(torrt::test::slurp(dir + "/path.csv"));
+  const Grid g = readGrid(map);
+  double closest = 1e300;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    for (const P3& v : g.blocked) closest = std::min(closest, segmentPointDistance(path[i], path[i + 1], v));
+  EXPECT_GE(closest, 0.9 - 2e-4);
+}
