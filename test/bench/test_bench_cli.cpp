@@ -54,7 +54,7 @@ TEST(BenchCli, PlannerComparisonWritesEveryOutput) {
   EXPECT_EQ(csv.rfind("set,planner,query,seed,status,solved,certified,time_s", 0), 0u);
   std::size_t rows = 0;
   for (char c : csv) rows += c == '\n';
-  EXPECT_GE(rows, 1u + 2u * 4u);  // header + 2 queries x (4 torrt variants [+ 2 OMPL])
+  EXPECT_GE(rows, 1u + 2u * 6u);  // header + 2 queries x (6 torrt variants [+ 2 OMPL])
   // torrt's own paths are certified by construction: every solved torrt row has certified = 1.
   std::istringstream in(csv);
   std::string line;
