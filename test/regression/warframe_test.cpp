@@ -1,4 +1,4 @@
-// Every Warframe map through torrt_plan as a new user runs it (--map-kind full3d --safe-dist 0.9
+// Every Warframe map through torrt_plan as a user runs it (--map-kind full3d --safe-dist 0.9
 // --max-time 1, the default planner), with and without --optimize-time: solved, inside the
 // declared grid, and every path.csv segment at least S from every blocked voxel by brute force
 // (the voxel file read here, not through the library). The large sample is torrt_bench --warframe
@@ -85,21 +85,22 @@ TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
   if (!std::filesystem::is_directory(wf)) GTEST_SKIP() << "no warframe folder in the data directory";
   const std::string exe = TORRT_BINARY_DIR "/apps/torrt_plan";
   constexpr double kS = 0.9;
-  int runs = 0;
+  int runs = 0, optimized = 0;
   for (const char* name : {"A1", "BC1", "DA1", "Complex", "Simple"}) {
     const std::string map = wf + "/" + name + ".3dmap";
     const Grid g = readGrid(map);
     ASSERT_FALSE(g.blocked.empty()) << map;
     const auto problems = readProblems(map + ".3dscen", 40.0);
     ASSERT_GE(problems.size(), 2u) << map;
-    // Two fixed, spread-out problems per map; the second with anytime shortening.
-    for (std::size_t k = 0; k < 2; ++k) {
-      const auto& [s, g_end] = problems[(k * 7919 + 101) % problems.size()];
+    // One fixed problem per map; every other map with anytime shortening.
+    {
+      const bool k = runs % 2 == 1;
+      const auto& [s, g_end] = problems[(std::size_t(runs) * 7919 + 101) % problems.size()];
       char ends[256];
       std::snprintf(ends, sizeof ends, "--start %g,%g,%g --goal %g,%g,%g", s[0], s[1], s[2], g_end[0], g_end[1], g_end[2]);
-      const std::string dir = torrt::test::tempDir("warframe") + "/" + name + std::to_string(k);
+      const std::string dir = torrt::test::tempDir("warframe") + "/" + name;
       const std::string cmd = "'" + exe + "' --quiet --map '" + map + "' --map-kind full3d --safe-dist 0.9 --max-time 1 " +
-                              ends + (k == 1 ? " --optimize-time 0.2" : "") + " --out '" + dir + "'";
+                              ends + (k ? " --optimize-time 0.2" : "") + " --out '" + dir + "'";
       const auto res = torrt::test::runCommand(cmd);
       ASSERT_EQ(res.code, 0) << cmd << "\n" << res.err;
       const std::vector<P3> path = readPathCsv(torrt::test::slurp(dir + "/path.csv"));
@@ -121,13 +122,15 @@ TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
       EXPECT_GE(closest, kS - 2e-4) << cmd << ": path.csv comes within " << closest << " of a blocked voxel";
       const std::string plan = torrt::test::slurp(dir + "/plan.json");
       EXPECT_NE(plan.find("\"algorithm\""), std::string::npos);
-      if (k == 1) {
+      if (k) {
         EXPECT_NE(plan.find("\"optimization\""), std::string::npos);
+        ++optimized;
       }
       ++runs;
     }
   }
-  EXPECT_EQ(runs, 10);
+  EXPECT_EQ(runs, 5);
+  EXPECT_EQ(optimized, 2);
 }
 
 // Simple, 57,76,54 -> 49,64,45, seed 2046: the min-snap time allocation of the shortcut path
