@@ -46,7 +46,10 @@ std::vector<FlagSpec> flags() {
       {"seed", "N", "seed of the planner and the analysis subsample (default 1)"},
       {"max-time", "S", "planning time budget [s] (default 5)"},
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
-      {"bidirectional", "", "also grow a tree from the goal (faster in clutter; default: the paper's one tree)"},
+      {"algorithm", "NAME", "auto (default: one target-oriented tree, the goal tree joins if it stalls) | one-tree | bidirectional | paper (Algorithms 1-2 as stated)"},
+      {"bidirectional", "", "the same as --algorithm bidirectional"},
+      {"optimize-time", "S", "after the first path, keep shortening it for S s (restarts + shortcut passes; default 0: off)"},
+      {"optimize-rounds", "N", "with --optimize-time: at most N restarts (default 0 = as many as fit; a cap reached before the time makes the output deterministic)"},
       {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
       {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 50 with --bidirectional on an airborne map, else 1)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
@@ -59,6 +62,7 @@ std::vector<FlagSpec> flags() {
       {"fixed-yaw", "RAD", "yaw for --yaw fixed [rad] (default 0)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
+      {"bounds", "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX", "the C-space box [m] (default: a .3dmap's declared grid, else the points' footprint; x, y within the scan)"},
       {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
       {"remove-outliers", "", "statistical outlier removal (opt-in)"},
       {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
@@ -136,6 +140,7 @@ int run(int argc, char** argv) {
   aopt.safe_distance_m = args.optNum("safe-dist");
   aopt.safe_ratio = args.num("safe-ratio", 0.6);
   aopt.ceiling_m = args.optNum("ceiling");
+  if (args.has("bounds")) aopt.bounds_m = parseBox("bounds", args.str("bounds"));
   aopt.min_density_ptsm2 = args.num("min-density", 0.25);
   aopt.validate();  // InvalidArgument -> exit 2, like a UsageError (runMain)
   // Lengths below a centimetre are typos, not requests, like absurd speeds (docs/reliability.md):
@@ -152,7 +157,19 @@ int run(int argc, char** argv) {
   ropt.seed = aopt.seed;
   ropt.max_time_s = args.num("max-time", 5.0);
   ropt.max_iterations = args.u64("max-iterations", 1000000);
-  ropt.bidirectional = args.has("bidirectional");
+  RrtAlgorithm algorithm = parseRrtAlgorithm(args.str("algorithm", "auto"), "--algorithm");
+  if (args.has("bidirectional")) {
+    if (args.has("algorithm") && algorithm != RrtAlgorithm::Bidirectional)
+      throw UsageError("--bidirectional: contradicts --algorithm " + args.str("algorithm"));
+    algorithm = RrtAlgorithm::Bidirectional;
+  }
+  ropt = withAlgorithm(ropt, algorithm);
+  AnytimeOptions anytime;
+  anytime.time_s = args.num("optimize-time", 0.0);
+  anytime.max_rounds = args.u64("optimize-rounds", 0);
+  const bool optimize = anytime.time_s > 0.0;
+  if (anytime.time_s < 0.0 || anytime.time_s > 3600.0)
+    throw UsageError("--optimize-time: '" + args.str("optimize-time") + "' must be in [0, 3600] s");
   {
     const std::uint64_t tries = args.u64("free-space-tries", static_cast<std::uint64_t>(ropt.free_space_tries));
     if (tries > 1000) throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
@@ -239,6 +256,7 @@ int run(int argc, char** argv) {
   const MapPtr map = views.cleaned;
   aopt.coordinate_step_m = file_info.coordinate_step_m;
   const double load_s = secondsSince(t0);
+  applyMapBounds(aopt, file_info, *map);  // InvalidArgument -> exit 2
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -319,12 +337,22 @@ int run(int argc, char** argv) {
                     an.safe_distance_m, views.inflation_m, args.str("voxel-size").c_str());
       msg += buf;
     }
+    if (msg.find("outside the C-space") != std::string::npos) msg += "; --bounds (or --ceiling) sets the box";
     throw UsageError(msg);
   }
   if (!res.solved()) {
     std::cerr << "torrt_plan: no path: " << res.message << " (" << res.iterations << " iterations, tree " << res.tree_size
               << " nodes, seed " << res.seed << ")\n";
     return kExitNoResult;
+  }
+
+  // ---- anytime shortening (--optimize-time): the shortest certified path of the restarts
+  std::optional<AnytimeResult> shortened;
+  const PlanResult first = res;
+  if (optimize) {
+    shortened = shortenAnytime(checker, ropt, res, anytime);
+    res.path = shortened->path;
+    res.length_m = shortened->final_length_m;
   }
 
   // ---- verify: every edge re-certified, and the clearance measured densely
@@ -340,6 +368,12 @@ int run(int argc, char** argv) {
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
   SmoothingResult sm = smoothPath(res.path, *checker, sopt);
+  std::string optimized_smoothing = "ok";
+  if (shortened && sm.trajectory.empty()) {  // the smoother could not use the shortened path: the first one
+    optimized_smoothing = toString(sm.status) + " on the shortened path (" + sm.message + "): smoothed the first path";
+    res = first;
+    sm = smoothPath(res.path, *checker, sopt);
+  }
   if (sm.trajectory.empty()) {
     std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
     return kExitNoResult;
@@ -390,12 +424,22 @@ int run(int argc, char** argv) {
   plan.set("smoothing_status", toString(sm.status));
   Json result = toJson(res);
   result.set("planner", planner.name());
+  result.set("algorithm", Json::object().set("name", toString(algorithm)).set("why", algorithmNote(algorithm, ropt, res)));
   result.set("rrt_min_clearance_m", rrt_truth.clearance_m);
   result.set("smoothed_waypoints", waypoints.size());
   result.set("smoothed_path_length_m", pathLength(waypoints));
   result.set("straight_line_m", (goal - start).norm());
   result.set("min_clearance_m", wp_truth.clearance_m);
   result.set("min_clearance_at_m", vecJson(map->toFile(wp_truth.at)));
+  if (shortened)
+    result.set("optimization", Json::object()
+                                   .set("time_budget_s", anytime.time_s)
+                                   .set("max_rounds", anytime.max_rounds)
+                                   .set("rounds", shortened->rounds)
+                                   .set("improvements", shortened->improvements)
+                                   .set("first_length_m", shortened->first_length_m)
+                                   .set("final_length_m", shortened->final_length_m)
+                                   .set("smoothing", optimized_smoothing));
   plan.set("result", result);
   Json smoothing = toJson(sm);
   smoothing.erase("smoothing_time_s");  // wall clock: in "timing", so the rest stays byte-identical
@@ -465,6 +509,10 @@ int run(int argc, char** argv) {
   timing.set("load_s", load_s);
   timing.set("analysis_s", analysis_s);
   timing.set("planning_time_s", res.planning_time_s);
+  if (shortened) {
+    timing.set("first_path_found_s", res.planning_time_s);
+    timing.set("final_path_found_s", res.planning_time_s + shortened->final_found_s);
+  }
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
   timing.set("total_s", secondsSince(t_all));

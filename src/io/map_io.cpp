@@ -173,6 +173,7 @@ RawCloud read3dmap(const std::string& path, const std::string& data) {
     out.points.emplace_back(double(x), double(y), double(z));
   }
   if (!in.eof()) fail(path, "line " + std::to_string(line + 1) + ": non-numeric value");
+  out.declared_bounds = Aabb(Vec3::Zero(), Vec3(double(nx - 1), double(ny - 1), double(nz - 1)));
   return out;
 }
 
@@ -264,6 +265,16 @@ MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawClou
 MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
   RawCloud raw = readForMap(path, file_info);
   return makeMapViews(std::move(raw.points), cleaning, path, raw.non_finite_dropped);
+}
+
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map, const std::string& flag) {
+  if (!options.bounds_m && file_info.declared_bounds) {
+    options.bounds_m = file_info.declared_bounds;
+    options.bounds_known_space = true;
+  }
+  if (!options.bounds_m) return;
+  const std::string why = boundsProblem(map, *options.bounds_m, options.bounds_known_space, flag);
+  if (!why.empty()) throw InvalidArgument(why);
 }
 
 namespace {

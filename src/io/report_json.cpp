@@ -64,6 +64,8 @@ Json toJson(const AnalysisOptions& o) {
       .set("safe_distance_m", optional(o.safe_distance_m))
       .set("safe_ratio", o.safe_ratio)
       .set("ceiling_m", optional(o.ceiling_m))
+      .set("bounds_m", o.bounds_m ? aabbJson(*o.bounds_m, Vec3::Zero()) : Json())
+      .set("bounds_known_space", o.bounds_known_space)
       .set("min_density_ptsm2", o.min_density_ptsm2)
       .set("sample_fraction", o.sample_fraction)
       .set("min_samples", o.min_samples)
@@ -113,6 +115,7 @@ Json toJson(const RrtOptions& o, MapKind kind) {
       .set("random_steps", o.randomSteps(kind))
       .set("free_space_tries", o.free_space_tries)
       .set("bidirectional", o.bidirectional)
+      .set("goal_tree_after", o.goal_tree_after)
       .set("max_iterations", o.max_iterations)
       .set("max_time_s", o.max_time_s)
       .set("seed", o.seed);
@@ -124,6 +127,7 @@ Json toJson(const PlanResult& r) {
   if (!r.message.empty()) j.set("message", r.message);
   j.set("iterations", r.iterations);
   j.set("tree_size", r.tree_size);
+  j.set("goal_tree_from_iteration", r.goal_tree_from_iteration);
   j.set("collision_queries", r.collision_queries);
   j.set("waypoints", r.path.size());
   j.set("path_length_m", r.length_m);

@@ -13,9 +13,11 @@
 // Headers are validated before anything is allocated: a header that claims more points than the
 // file can hold is rejected, so memory stays bounded by the real size of the file.
 // Every failure throws IoError with a one-line message naming the file, the field and the value.
+#include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,9 @@ struct RawCloud {
   /// apart the file can place two points there (0.5 m at a UTM northing of 5.4e6 m); 0 for files
   /// with exact (text, double, scaled-integer) coordinates. MapAnalysis judges it against S.
   double coordinate_step_m = 0.0;
+  /// .3dmap: the declared voxel grid, voxel centres 0 .. N-1 per axis (file frame). Known space by
+  /// the format's definition (every voxel not listed is free), so it is the C-space of the map.
+  std::optional<Aabb> declared_bounds;
 };
 
 /// Reads the points of a map file. Throws IoError.
@@ -48,6 +53,13 @@ RawCloud readPointCloudFile(const std::string& path);
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
 /// The same, as the three views of makeMapViews (as read, certified, cleaned).
 MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
+
+/// The C-space box the map means: a box already in `options` (--bounds) is kept; else a file
+/// that declares its grid (.3dmap) gives it, as known space. Then checks the box against the
+/// map's scanned footprint (boundsProblem) and throws InvalidArgument with the reason, naming
+/// `flag`, when a point cloud's box extends past it.
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map,
+                    const std::string& flag = "--bounds");
 
 /// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
