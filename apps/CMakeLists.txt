@@ -1,7 +1,9 @@
 # Thin command-line clients of the public API. Each apps/<name>.cpp becomes one executable;
-# apps/common/ is shared by all of them, apps/bench/ holds torrt_bench's comparisons.
+# apps/common/ is shared by all of them, apps/bench/ holds torrt_bench's comparisons,
+# apps/plan/ torrt_plan's geo-referenced missions.
 file(GLOB TORRT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/torrt_*.cpp)
 file(GLOB TORRT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+file(GLOB TORRT_PLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plan/*.cpp)
 file(GLOB TORRT_APP_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
 add_library(torrt_app_common STATIC ${TORRT_APP_COMMON})
 target_link_libraries(torrt_app_common PUBLIC torrt::torrt)
@@ -13,6 +15,9 @@ foreach(src ${TORRT_APP_SOURCES})
   target_link_libraries(${name} PRIVATE torrt_app_common)
   if(name STREQUAL "torrt_bench")
     target_sources(${name} PRIVATE ${TORRT_BENCH_SOURCES})
+  endif()
+  if(name STREQUAL "torrt_plan")
+    target_sources(${name} PRIVATE ${TORRT_PLAN_SOURCES})
   endif()
   if(name STREQUAL "torrt_bench" AND TARGET torrt_ompl)
     target_link_libraries(${name} PRIVATE torrt_ompl)

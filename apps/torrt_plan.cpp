@@ -3,6 +3,7 @@
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
 #include "common/report.hpp"
+#include "plan/mission_outputs.hpp"
 #include "torrt/analysis/path_clearance.hpp"
 #include "torrt/io/report_json.hpp"
 
@@ -83,7 +84,7 @@ std::string pathCsv(const Path& path, const Vec3& offset) {
 }
 
 int run(int argc, char** argv) {
-  Args args("torrt_plan", flags());
+  Args args("torrt_plan", withMissionFlags(flags()));
   args.parse(argc, argv);
   if (args.has("help")) {
     std::cout << helpText(kUsage, args);
@@ -141,6 +142,7 @@ int run(int argc, char** argv) {
     if (sopt.limits.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
     if (sopt.limits.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
   }
+  const MissionSettings mission_settings = parseMissionSettings(args);
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
   const bool embedded = !args.has("map");
@@ -169,10 +171,13 @@ int run(int argc, char** argv) {
     map = PointCloudMap::fromPoints(generateCampus(), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    map = loadMap(args.str("map"), cleaning, &file_info);
+    map = loadPlanMap(args.str("map"), cleaning, mission_settings, &file_info);
     format = file_info.format;
   }
   const double load_s = secondsSince(t0);
+  // A known CRS (--crs or the map file's) adds the mission files; --coords lonlat converts here.
+  std::optional<PlanMission> mission;
+  if (!analyze_only) mission = PlanMission::make(mission_settings, file_info, *map, start_file, goal_file);
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -222,6 +227,7 @@ int run(int argc, char** argv) {
 
   // ---- plan (Algorithms 1, 2, 4)
   auto checker = makeKdTreeChecker(map, checkerOptions(an));
+  if (mission) checker = mission->plannerChecker(checker);  // S + the mission's margin
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
@@ -320,6 +326,7 @@ int run(int argc, char** argv) {
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
   timing.set("total_s", secondsSince(t_all));
+  if (mission) mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m);
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());
   outputs.commit();
@@ -335,7 +342,10 @@ int run(int argc, char** argv) {
                 toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
                 sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
                 sm.smoothing_time_s * 1e3);
-    std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly}) << "\n";
+    std::vector<std::string> wrote = {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly};
+    if (mission)
+      for (const std::string& f : missionOutputNames()) wrote.push_back(f);
+    std::cout << "wrote " << wroteLine(out_dir, wrote) << "\n";
   }
   return kExitOk;
 }

@@ -13,6 +13,11 @@ inline constexpr const char* kTrajectoryCsv = "trajectory.csv";  ///< sampled tr
 inline constexpr const char* kPlanJson = "plan.json";            ///< map, analysis, parameters, result, timing
 inline constexpr const char* kScenePly = "scene.ply";            ///< map grey, RRT path red, waypoints blue, flown green
 inline constexpr const char* kAnalysisJson = "analysis.json";    ///< --analyze-only: the map and its analysis
+// torrt_plan, when the map's CRS is known (--crs or the map file): docs/missions.md
+inline constexpr const char* kMissionPlan = "mission.plan";            ///< QGroundControl plan (JSON)
+inline constexpr const char* kMissionWaypoints = "mission.waypoints";  ///< QGC WPL 110 text
+inline constexpr const char* kPathGeoJson = "path.geojson";            ///< RFC 7946 path, waypoints, zones
+inline constexpr const char* kPathKml = "path.kml";                    ///< KML 2.2 path, waypoints, zones
 // torrt_fly
 inline constexpr const char* kFlightCsv = "flight.csv";
 inline constexpr const char* kFlightJson = "flight.json";

@@ -1,0 +1,247 @@
+#include "plan/mission_outputs.hpp"
+
+#include "common/outputs.hpp"
+#include "torrt/core/error.hpp"
+#include "torrt/core/text.hpp"
+#include "torrt/io/report_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace torrt::cli {
+namespace {
+
+// Horizontal radii searched, in turn, for the ground below the start [m].
+constexpr double kHomeRadiiM[] = {1.0, 2.0, 4.0, 8.0, 16.0};
+
+std::string crsShown(const std::string& crs) { return printableExcerpt(crs, 60); }
+
+Json reportJson(const GeoTransformReport& r) {
+  Json j = Json::object();
+  j.set("source_crs", r.source_crs);
+  j.set("source_crs_name", r.source_crs_name);
+  j.set("target_crs", r.target_crs);
+  j.set("crs_unit_m", r.crs_unit_m);
+  j.set("horizontal_operation", r.horizontal_operation);
+  j.set("horizontal_definition", r.horizontal_definition);
+  j.set("horizontal_accuracy_m", r.horizontal_accuracy_m >= 0 ? Json(r.horizontal_accuracy_m) : Json());
+  j.set("horizontal_ballpark", r.horizontal_ballpark);
+  j.set("absolute_altitude", r.absolute_altitude);
+  j.set("vertical_operation", r.vertical_operation.empty() ? Json() : Json(r.vertical_operation));
+  j.set("vertical_accuracy_m", r.absolute_altitude && r.vertical_accuracy_m >= 0 ? Json(r.vertical_accuracy_m) : Json());
+  j.set("ellipsoid_operation", r.ellipsoid_operation.empty() ? Json() : Json(r.ellipsoid_operation));
+  j.set("ellipsoid_accuracy_m",
+        r.absolute_altitude && r.ellipsoid_accuracy_m >= 0 ? Json(r.ellipsoid_accuracy_m) : Json());
+  j.set("vertical_note", r.vertical_note);
+  return j;
+}
+
+// A GeoTransform, with PROJ's complaint turned into a one-line error naming where the CRS came from.
+GeoTransform transformOrThrow(const std::string& crs, const std::string& source, const Vec3& at) {
+  try {
+    return GeoTransform(crs, at);
+  } catch (const InvalidArgument& e) {
+    throw UsageError(source + ": CRS '" + crsShown(crs) + "' cannot be used: " + e.what());
+  }
+}
+
+// lon,lat,height given on the command line -> map metres.
+Vec3 fromGiven(const GeoTransform& t, const Vec3& given, const char* flag) {
+  if (!(std::fabs(given.x()) <= 180.0) || !(std::fabs(given.y()) <= 90.0))
+    throw UsageError(std::string(flag) + ": " + formatVec(given) +
+                     " is not lon,lat,alt (--coords lonlat: longitude in [-180, 180], latitude in [-90, 90])");
+  try {
+    return t.fromLonLat(LonLat{given.x(), given.y()}, given.z());
+  } catch (const InvalidArgument& e) {
+    throw UsageError(std::string(flag) + ": " + formatVec(given) + ": " + e.what());
+  }
+}
+
+// The map height of the surface below p (local frame): the highest map point at or below p
+// within the first radius of kHomeRadiiM that holds one.
+double groundBelow(const PointCloudMap& map, const Vec3& p_local) {
+  for (const double r : kHomeRadiiM) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const Vec3f& q : map.points()) {
+      const double dx = q.x() - p_local.x(), dy = q.y() - p_local.y();
+      if (dx * dx + dy * dy <= r * r && q.z() <= p_local.z()) best = std::max(best, double(q.z()));
+    }
+    if (std::isfinite(best)) return best;
+  }
+  throw UsageError("--start: no map point below the start within " + formatNumber(kHomeRadiiM[4]) +
+                   " m: home (the ground below the start) is unknown");
+}
+
+}  // namespace
+
+std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags) {
+  const std::vector<FlagSpec> mission = {
+      {"crs", "CRS", "the map's CRS: EPSG:N, EPSG:H+V, WKT or a PROJ string (default: the map file's, e.g. LAS); "
+                     "writes the mission files"},
+      {"map-offset", "X,Y,Z", "added to the map file's coordinates to give the CRS's (a file stored with a local offset)"},
+      {"coords", "KIND", "map (default: --start/--goal in the map's frame) or lonlat (lon,lat,alt: WGS84 degrees, "
+                         "alt a map height)"},
+      {"position-uncertainty", "M", "GNSS position uncertainty the exported legs keep on top of S [m] (default 2.5)"},
+      {"acceptance-radius", "M", "waypoint acceptance radius of the mission files [m], kept on top of S (default 1)"},
+      {"mission-end", "KIND", "land (default: land at the goal) or rtl (return to launch)"},
+      {"altitude-frame", "KIND", "relative (default: above home) or msl (only where the map's heights convert)"},
+      {"autopilot", "KIND", "px4 (default), ardupilot or generic: the mission's firmwareType"},
+  };
+  auto at = std::find_if(flags.begin(), flags.end(), [](const FlagSpec& f) { return f.name == "out"; });
+  flags.insert(at, mission.begin(), mission.end());
+  return flags;
+}
+
+MissionSettings parseMissionSettings(const Args& args) {
+  MissionSettings s;
+  s.crs = args.str("crs");
+  if (args.has("crs") && s.crs.empty()) throw UsageError("--crs: empty CRS");
+  if (args.has("map-offset")) s.map_offset = args.vec3("map-offset");
+  const std::string coords = args.str("coords", "map");
+  if (coords != "map" && coords != "lonlat") throw UsageError("--coords: '" + coords + "' is not map or lonlat");
+  s.lonlat = coords == "lonlat";
+  s.position_uncertainty_m = args.num("position-uncertainty", s.position_uncertainty_m);
+  if (s.position_uncertainty_m < 0 || s.position_uncertainty_m > 100)
+    throw UsageError("--position-uncertainty: " + args.str("position-uncertainty") + " m is not in [0, 100]");
+  s.acceptance_radius_m = args.num("acceptance-radius", s.acceptance_radius_m);
+  if (!(s.acceptance_radius_m > 0) || s.acceptance_radius_m > 100)
+    throw UsageError("--acceptance-radius: " + args.str("acceptance-radius") + " m is not in (0, 100]");
+  const std::string end = args.str("mission-end", "land");
+  if (end != "land" && end != "rtl") throw UsageError("--mission-end: '" + end + "' is not land or rtl");
+  s.end = end == "rtl" ? MissionEnd::ReturnToLaunch : MissionEnd::Land;
+  const std::string frame = args.str("altitude-frame", "relative");
+  if (frame != "relative" && frame != "msl") throw UsageError("--altitude-frame: '" + frame + "' is not relative or msl");
+  s.msl = frame == "msl";
+  const std::string ap = args.str("autopilot", "px4");
+  if (ap == "px4") s.autopilot = Autopilot::Px4;
+  else if (ap == "ardupilot") s.autopilot = Autopilot::ArduPilot;
+  else if (ap == "generic") s.autopilot = Autopilot::Generic;
+  else throw UsageError("--autopilot: '" + ap + "' is not px4, ardupilot or generic");
+  return s;
+}
+
+MapPtr loadPlanMap(const std::string& path, const CleaningOptions& cleaning, const MissionSettings& settings,
+                   RawCloud* file_info) {
+  if (!settings.map_offset) return loadMap(path, cleaning, file_info);
+  RawCloud raw = readPointCloudFile(path);
+  for (Vec3& p : raw.points) p += *settings.map_offset;
+  std::vector<Vec3> points = std::move(raw.points);
+  if (file_info) *file_info = raw;
+  if (points.empty())
+    throw MapError(path + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
+  return PointCloudMap::fromPoints(std::move(points), cleaning, path, raw.non_finite_dropped);
+}
+
+std::optional<PlanMission> PlanMission::make(const MissionSettings& settings, const RawCloud& file_info,
+                                             const PointCloudMap& map, Vec3& start_given, Vec3& goal_given) {
+  const bool from_flag = !settings.crs.empty();
+  const std::string crs = from_flag ? settings.crs : file_info.crs;
+  if (crs.empty()) {
+    if (settings.lonlat)
+      throw UsageError("--coords lonlat: the map's CRS is unknown (the map file states none): give --crs");
+    return std::nullopt;
+  }
+  const std::string source = from_flag ? "--crs" : "map " + printableExcerpt(map.source(), 200);
+  Json given = Json::object();
+  if (settings.lonlat) {
+    given.set("coords", "lonlat (longitude, latitude [deg], map height [m])");
+    given.set("start", vecJson(start_given));
+    given.set("goal", vecJson(goal_given));
+    // The operation is chosen at the start: find the start with the one chosen at the map's centre,
+    // then convert both ends with the start's.
+    const Aabb& b = map.bounds();
+    const GeoTransform centre = transformOrThrow(crs, source, map.toFile(0.5 * (b.min_m + b.max_m)));
+    const Vec3 start_guess = fromGiven(centre, start_given, "--start");
+    const GeoTransform at_start = transformOrThrow(crs, source, start_guess);
+    start_given = fromGiven(at_start, start_given, "--start");
+    goal_given = fromGiven(at_start, goal_given, "--goal");
+  }
+  PlanMission m(settings, transformOrThrow(crs, source, start_given));
+  m.crs_source_ = from_flag ? "--crs" : "map file";
+  m.given_ = given;
+  const GeoTransformReport& r = m.transform_.report();
+  m.accuracy_m_ = r.horizontal_accuracy_m > 0 ? r.horizontal_accuracy_m : 0.0;
+  m.margin_m_ = settings.position_uncertainty_m + settings.acceptance_radius_m + m.accuracy_m_;
+  return m;
+}
+
+CheckerPtr PlanMission::plannerChecker(const CheckerPtr& checker) const {
+  return std::make_shared<const CollisionChecker>(checker->inflated(margin_m_));
+}
+
+void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
+                        const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const {
+  const double required = safe_distance_m + margin_m_;
+  if (!(legs_clearance_m >= required))
+    throw std::runtime_error("mission legs keep " + formatNumber(legs_clearance_m) + " m, below the required " +
+                             formatNumber(required) + " m");
+  Mission mission;
+  for (const Vec3& p : waypoints) mission.waypoints_m.push_back(map.toFile(p));
+  mission.home_height_m = map.toFile(Vec3(0, 0, groundBelow(map, waypoints.front()))).z();
+  const double cruise = sm.duration_s > 0 ? sm.trajectory_length_m / sm.duration_s : sm.max_speed_mps;
+  mission.cruise_speed_mps = cruise > 0 ? cruise : 1.0;
+  mission.hover_speed_mps = mission.cruise_speed_mps;
+  mission.acceptance_radius_m = settings_.acceptance_radius_m;
+  mission.end = settings_.end;
+  mission.absolute_altitude = settings_.msl;
+  mission.autopilot = settings_.autopilot;
+  mission.name = "torrt mission: " + printableExcerpt(map.source(), 200);
+  const GeoMission g = georeference(mission, transform_);
+
+  outputs.add(out::kMissionPlan, qgcPlanJson(g));
+  outputs.add(out::kMissionWaypoints, qgcWplText(g));
+  outputs.add(out::kPathGeoJson, pathGeoJson(g));
+  outputs.add(out::kPathKml, pathKml(g));
+
+  const GeoTransformReport& r = transform_.report();
+  Json j = Json::object();
+  j.set("crs", r.source_crs);
+  j.set("crs_from", crs_source_);
+  if (settings_.map_offset) j.set("map_offset_m", vecJson(*settings_.map_offset));
+  if (given_.size()) j.set("given", given_);
+  j.set("transform", reportJson(r));
+  j.set("altitude_frame", g.altitude_frame == AltitudeFrame::Msl ? "msl" : "relative_to_home");
+  j.set("altitude_frame_requested", settings_.msl ? "msl" : "relative_to_home");
+  Json home = Json::object();
+  home.set("map_m", vecJson(map.toFile(Vec3(waypoints.front().x(), waypoints.front().y(), 0)) +
+                            Vec3(0, 0, mission.home_height_m)));
+  home.set("rule", "the highest map point at or below the start within 1 m horizontally (else 2, 4, 8, 16 m)");
+  home.set("lat_deg", g.home.ll.lat_deg);
+  home.set("lon_deg", g.home.ll.lon_deg);
+  home.set("alt_msl_m", std::isfinite(g.home.alt_msl_m) ? Json(g.home.alt_msl_m) : Json());
+  j.set("home", home);
+  Json margin = Json::object();
+  margin.set("safe_distance_m", safe_distance_m);
+  margin.set("position_uncertainty_m", settings_.position_uncertainty_m);
+  margin.set("acceptance_radius_m", settings_.acceptance_radius_m);
+  margin.set("transform_accuracy_m", accuracy_m_);
+  margin.set("required_clearance_m", required);
+  margin.set("legs_min_clearance_m", legs_clearance_m);
+  margin.set("rule",
+             "the planner and the exported legs keep S + position uncertainty + acceptance radius + the "
+             "operation's stated accuracy; a vehicle within its acceptance radius of a waypoint and within its "
+             "position uncertainty of its estimate keeps S from the map along every leg");
+  j.set("clearance", margin);
+  j.set("cruise_speed_mps", mission.cruise_speed_mps);
+  j.set("end", settings_.end == MissionEnd::Land ? "land" : "rtl");
+  j.set("waypoints", waypoints.size());
+  Json notes = Json::array();
+  for (const std::string& n : g.notes) notes.push(n);
+  if (r.horizontal_accuracy_m < 0)
+    notes.push("horizontal: PROJ states no accuracy for '" + r.horizontal_operation +
+               "': the margin holds none for it");
+  notes.push("takeoff (the climb from home to the start) and landing (the descent below the goal) or the "
+             "return to launch are flown by the autopilot outside the certified legs");
+  j.set("notes", notes);
+  Json files = Json::array();
+  for (const std::string& f : missionOutputNames()) files.push(f);
+  j.set("files", files);
+  plan.set("mission", j);
+}
+
+std::vector<std::string> missionOutputNames() {
+  return {out::kMissionPlan, out::kMissionWaypoints, out::kPathGeoJson, out::kPathKml};
+}
+
+}  // namespace torrt::cli

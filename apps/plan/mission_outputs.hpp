@@ -1,0 +1,83 @@
+#pragma once
+// torrt_plan's geo-referenced missions (docs/missions.md): the mission flags, the map's CRS (from
+// --crs or from the map file), start and goal given as WGS84, the margin the exported legs keep,
+// and the four mission files written next to path.csv.
+//
+// The margin. An autopilot flies the straight legs between the exported waypoints, calls a
+// waypoint reached anywhere within its acceptance radius r and turns toward the next one; the
+// leg it flies from there stays within r of the certified leg. Its position estimate is off by
+// up to the GNSS uncertainty u, and the lon/lat it was given by up to the accuracy a that PROJ
+// states for the operation. So the certified legs must keep S + r + u + a from the map for the
+// vehicle to keep S: when a CRS is known, torrt_plan plans with that inflated safe distance and
+// plan.json's "mission" object says so.
+#include "common/cli.hpp"
+
+#include "torrt/collision/collision_checker.hpp"
+#include "torrt/core/json.hpp"
+#include "torrt/geo/crs.hpp"
+#include "torrt/geo/mission.hpp"
+#include "torrt/io/files.hpp"
+#include "torrt/io/map_io.hpp"
+#include "torrt/smoothing/smoother.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace torrt::cli {
+
+/// The mission flags, appended to torrt_plan's own.
+std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags);
+
+struct MissionSettings {
+  std::string crs;                      ///< --crs (empty: the map file's, if it states one)
+  std::optional<Vec3> map_offset;       ///< --map-offset: added to the map file's coordinates
+  bool lonlat = false;                  ///< --coords lonlat: --start/--goal are lon,lat,map height
+  double position_uncertainty_m = 2.5;  ///< --position-uncertainty
+  double acceptance_radius_m = 1.0;     ///< --acceptance-radius
+  MissionEnd end = MissionEnd::Land;    ///< --mission-end land|rtl
+  bool msl = false;                     ///< --altitude-frame msl (only where the datum converts)
+  Autopilot autopilot = Autopilot::Px4; ///< --autopilot px4|ardupilot|generic
+};
+/// Parses and range-checks the mission flags; throws UsageError naming the flag.
+MissionSettings parseMissionSettings(const Args& args);
+
+/// loadMap, with --map-offset added to every point before the map is built.
+MapPtr loadPlanMap(const std::string& path, const CleaningOptions& cleaning, const MissionSettings& settings,
+                   RawCloud* file_info);
+
+/// The geo side of one torrt_plan run: exists when a CRS is known.
+class PlanMission {
+ public:
+  /// nullopt when neither --crs nor the map file gives a CRS (then --coords lonlat is a
+  /// UsageError). `start_given`/`goal_given` are the --start/--goal values as given; they are
+  /// converted to map metres (the map file's frame, after --map-offset) here. Throws UsageError
+  /// for a CRS PROJ cannot use.
+  static std::optional<PlanMission> make(const MissionSettings& settings, const RawCloud& file_info,
+                                         const PointCloudMap& map, Vec3& start_given, Vec3& goal_given);
+
+  /// S + margin_m() is the safe distance the planner and the exported legs keep.
+  double marginM() const { return margin_m_; }
+  /// The checker the planner uses: `checker` inflated by marginM().
+  CheckerPtr plannerChecker(const CheckerPtr& checker) const;
+
+  /// Adds mission.plan, mission.waypoints, path.geojson and path.kml to `outputs` and the
+  /// "mission" object to plan.json. `waypoints` are path.csv's vertices (local frame);
+  /// `legs_clearance_m` their exact clearance from the map; `safe_distance_m` the analysis' S.
+  void write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
+             const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const;
+
+ private:
+  PlanMission(const MissionSettings& s, GeoTransform t) : settings_(s), transform_(std::move(t)) {}
+  MissionSettings settings_;
+  GeoTransform transform_;
+  std::string crs_source_;  ///< "--crs" or "map file"
+  Json given_ = Json::object();  ///< --start/--goal as given, with --coords lonlat
+  double accuracy_m_ = 0.0;      ///< the operation's stated accuracy that enters the margin
+  double margin_m_ = 0.0;
+};
+
+/// The file names a mission run adds (for the summary line).
+std::vector<std::string> missionOutputNames();
+
+}  // namespace torrt::cli
