@@ -226,8 +226,8 @@ int run(int argc, char** argv) {
   }
 
   // ---- plan (Algorithms 1, 2, 4)
-  auto checker = makeKdTreeChecker(map, checkerOptions(an));
-  if (mission) checker = mission->plannerChecker(checker);  // S + the mission's margin
+  // A mission's checker: S + its margin, with the --geofence zones as obstacles.
+  auto checker = mission ? mission->plannerChecker(map, an, start_file, goal_file) : makeKdTreeChecker(map, checkerOptions(an));
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);

@@ -4,8 +4,11 @@
 #include "torrt/core/error.hpp"
 #include "torrt/core/text.hpp"
 #include "torrt/io/report_json.hpp"
+#include "torrt/collision/checker_options.hpp"
+#include "torrt/collision/zones.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <memory>
 
@@ -73,6 +76,21 @@ double groundBelow(const PointCloudMap& map, const Vec3& p_local) {
                    " m: home (the ground below the start) is unknown");
 }
 
+// The zones in the map's local frame, for the checker.
+std::vector<PrismZone> localZones(const std::vector<MapZone>& zones, const Vec3& offset) {
+  std::vector<PrismZone> out;
+  for (const MapZone& z : zones) {
+    PrismZone pz;
+    pz.inclusion = z.kind == ZoneKind::Inclusion;
+    for (const auto& v : z.ring_m) pz.ring_m.emplace_back(v.x() - offset.x(), v.y() - offset.y());
+    pz.min_z_m = z.min_alt_m - offset.z();
+    pz.max_z_m = z.max_alt_m - offset.z();
+    pz.name = z.name;
+    out.push_back(std::move(pz));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags) {
@@ -87,6 +105,8 @@ std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags) {
       {"mission-end", "KIND", "land (default: land at the goal) or rtl (return to launch)"},
       {"altitude-frame", "KIND", "relative (default: above home) or msl (only where the map's heights convert)"},
       {"autopilot", "KIND", "px4 (default), ardupilot or generic: the mission's firmwareType"},
+      {"geofence", "FILE", "GeoJSON keep-out/keep-in zones (Polygon/MultiPolygon; properties type, min_alt_m, "
+                           "max_alt_m, name): obstacles of the certified checker, and the mission's geoFence"},
   };
   auto at = std::find_if(flags.begin(), flags.end(), [](const FlagSpec& f) { return f.name == "out"; });
   flags.insert(at, mission.begin(), mission.end());
@@ -118,6 +138,8 @@ MissionSettings parseMissionSettings(const Args& args) {
   else if (ap == "ardupilot") s.autopilot = Autopilot::ArduPilot;
   else if (ap == "generic") s.autopilot = Autopilot::Generic;
   else throw UsageError("--autopilot: '" + ap + "' is not px4, ardupilot or generic");
+  s.geofence = args.str("geofence");
+  if (args.has("geofence") && s.geofence.empty()) throw UsageError("--geofence: empty file name");
   return s;
 }
 
@@ -140,6 +162,8 @@ std::optional<PlanMission> PlanMission::make(const MissionSettings& settings, co
   if (crs.empty()) {
     if (settings.lonlat)
       throw UsageError("--coords lonlat: the map's CRS is unknown (the map file states none): give --crs");
+    if (!settings.geofence.empty())
+      throw UsageError("--geofence: the map's CRS is unknown (the map file states none): give --crs");
     return std::nullopt;
   }
   const std::string source = from_flag ? "--crs" : "map " + printableExcerpt(map.source(), 200);
@@ -163,10 +187,39 @@ std::optional<PlanMission> PlanMission::make(const MissionSettings& settings, co
   const GeoTransformReport& r = m.transform_.report();
   m.accuracy_m_ = r.horizontal_accuracy_m > 0 ? r.horizontal_accuracy_m : 0.0;
   m.margin_m_ = settings.position_uncertainty_m + settings.acceptance_radius_m + m.accuracy_m_;
+  if (!settings.geofence.empty()) {
+    m.zones_ = readGeofenceGeoJson(readTextFile(settings.geofence, "geofence"), settings.geofence);
+    if (m.zones_.empty()) throw IoError(settings.geofence + ": no Polygon or MultiPolygon zone");
+    try {
+      m.map_zones_ = zonesToMap(m.zones_, m.transform_);
+    } catch (const InvalidArgument& e) {
+      throw IoError(settings.geofence + ": a zone does not convert to the map's CRS: " + e.what());
+    }
+  }
   return m;
 }
 
-CheckerPtr PlanMission::plannerChecker(const CheckerPtr& checker) const {
+CheckerPtr PlanMission::plannerChecker(const MapPtr& map, const MapAnalysis& analysis, const Vec3& start_m,
+                                       const Vec3& goal_m) const {
+  CheckerOptions options = checkerOptions(analysis);
+  options.zones = localZones(map_zones_, map->offset());
+  const double required = analysis.safe_distance_m + margin_m_;
+  for (const auto& [p, flag] : {std::pair<Vec3, const char*>{start_m, "--start"}, {goal_m, "--goal"}}) {
+    const ZoneProximity zp = zoneProximity(options.zones, map->toLocal(p));
+    if (zp.zone < 0 || zp.clearance_m >= required) continue;
+    const MapZone& z = map_zones_[static_cast<std::size_t>(zp.zone)];
+    const std::string zone = std::string(z.kind == ZoneKind::Inclusion ? "inclusion" : "exclusion") + " zone " +
+                             std::to_string(zp.zone) + (z.name.empty() ? "" : " '" + z.name + "'") + " of " +
+                             settings_.geofence;
+    if (zp.inside && z.kind == ZoneKind::Inclusion)
+      throw UsageError(std::string(flag) + " " + formatVec(p) + " is outside every inclusion zone of " +
+                       settings_.geofence);
+    if (zp.inside) throw UsageError(std::string(flag) + " " + formatVec(p) + " is inside " + zone);
+    throw UsageError(std::string(flag) + " " + formatVec(p) + " is " + formatNumber(zp.clearance_m) + " m from " +
+                     (z.kind == ZoneKind::Inclusion ? "the edge of " : "") + zone + ", closer than S + margin = " +
+                     formatNumber(required) + " m");
+  }
+  auto checker = makeKdTreeChecker(map, options);
   return std::make_shared<const CollisionChecker>(checker->inflated(margin_m_));
 }
 
@@ -187,6 +240,7 @@ void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map
   mission.absolute_altitude = settings_.msl;
   mission.autopilot = settings_.autopilot;
   mission.name = "torrt mission: " + printableExcerpt(map.source(), 200);
+  mission.zones = zones_;
   const GeoMission g = georeference(mission, transform_);
 
   outputs.add(out::kMissionPlan, qgcPlanJson(g));
@@ -223,6 +277,47 @@ void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map
              "operation's stated accuracy; a vehicle within its acceptance radius of a waypoint and within its "
              "position uncertainty of its estimate keeps S from the map along every leg");
   j.set("clearance", margin);
+  if (!zones_.empty()) {
+    // A lower bound on the distance of the legs and of the trajectory from the zones' forbidden
+    // set: sampled, less half the largest spacing (the distance is 1-Lipschitz).
+    const std::vector<PrismZone> local = localZones(map_zones_, map.offset());
+    constexpr double kSpacing = 0.01;
+    double legs = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+      const double len = (waypoints[i + 1] - waypoints[i]).norm();
+      const int n = std::max(1, static_cast<int>(std::ceil(len / kSpacing)));
+      for (int k = 0; k <= n; ++k)
+        legs = std::min(legs, zoneClearance(local, waypoints[i] + (waypoints[i + 1] - waypoints[i]) * (double(k) / n)));
+    }
+    legs -= 0.5 * kSpacing;
+    const std::vector<FlatState> samples = sm.trajectory.sample(0.01);
+    double traj = std::numeric_limits<double>::infinity(), gap = 0.0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      traj = std::min(traj, zoneClearance(local, samples[i].p_w_m));
+      if (i) gap = std::max(gap, (samples[i].p_w_m - samples[i - 1].p_w_m).norm());
+    }
+    traj -= 0.5 * gap;
+    Json zones = Json::array();
+    for (std::size_t i = 0; i < zones_.size(); ++i) {
+      Json z = Json::object();
+      z.set("index", i);
+      z.set("name", zones_[i].name);
+      z.set("type", zones_[i].kind == ZoneKind::Inclusion ? "inclusion" : "exclusion");
+      z.set("vertices", zones_[i].ring.size());
+      z.set("min_alt_m", zones_[i].min_alt_m);  // non-finite (unbounded) is written as null
+      z.set("max_alt_m", zones_[i].max_alt_m);
+      zones.push(z);
+    }
+    Json fence = Json::object();
+    fence.set("file", settings_.geofence);
+    fence.set("zones", zones);
+    fence.set("legs_min_clearance_m", legs);
+    fence.set("trajectory_min_clearance_m", traj);
+    fence.set("rule", "zones are obstacles of the certified checker: the legs and the trajectory keep S + margin "
+                  "outside every exclusion prism and inside the inclusion prisms; the clearances are lower bounds "
+                  "(sampled every 0.01 m on the legs and at 100 Hz on the trajectory, less half the spacing)");
+    j.set("geofence", fence);
+  }
   j.set("cruise_speed_mps", mission.cruise_speed_mps);
   j.set("end", settings_.end == MissionEnd::Land ? "land" : "rtl");
   j.set("waypoints", waypoints.size());

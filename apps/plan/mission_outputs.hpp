@@ -14,7 +14,9 @@
 
 #include "torrt/collision/collision_checker.hpp"
 #include "torrt/core/json.hpp"
+#include "torrt/analysis/map_analysis.hpp"
 #include "torrt/geo/crs.hpp"
+#include "torrt/geo/geofence.hpp"
 #include "torrt/geo/mission.hpp"
 #include "torrt/io/files.hpp"
 #include "torrt/io/map_io.hpp"
@@ -38,6 +40,7 @@ struct MissionSettings {
   MissionEnd end = MissionEnd::Land;    ///< --mission-end land|rtl
   bool msl = false;                     ///< --altitude-frame msl (only where the datum converts)
   Autopilot autopilot = Autopilot::Px4; ///< --autopilot px4|ardupilot|generic
+  std::string geofence;                 ///< --geofence FILE.geojson (needs a CRS)
 };
 /// Parses and range-checks the mission flags; throws UsageError naming the flag.
 MissionSettings parseMissionSettings(const Args& args);
@@ -58,8 +61,11 @@ class PlanMission {
 
   /// S + margin_m() is the safe distance the planner and the exported legs keep.
   double marginM() const { return margin_m_; }
-  /// The checker the planner uses: `checker` inflated by marginM().
-  CheckerPtr plannerChecker(const CheckerPtr& checker) const;
+  /// The checker the planner uses: the kd-tree checker of the analysis with the --geofence
+  /// zones as obstacles, inflated by marginM(). Throws UsageError naming the zone when the start
+  /// or the goal (map metres) is inside a zone or closer to it than S + marginM().
+  CheckerPtr plannerChecker(const MapPtr& map, const MapAnalysis& analysis, const Vec3& start_m,
+                            const Vec3& goal_m) const;
 
   /// Adds mission.plan, mission.waypoints, path.geojson and path.kml to `outputs` and the
   /// "mission" object to plan.json. `waypoints` are path.csv's vertices (local frame);
@@ -71,6 +77,8 @@ class PlanMission {
   PlanMission(const MissionSettings& s, GeoTransform t) : settings_(s), transform_(std::move(t)) {}
   MissionSettings settings_;
   GeoTransform transform_;
+  std::vector<GeoZone> zones_;    ///< --geofence, WGS84 (for the exports)
+  std::vector<MapZone> map_zones_;  ///< the same in map metres
   std::string crs_source_;  ///< "--crs" or "map file"
   Json given_ = Json::object();  ///< --start/--goal as given, with --coords lonlat
   double accuracy_m_ = 0.0;      ///< the operation's stated accuracy that enters the margin

@@ -9,6 +9,7 @@
 #include "torrt/collision/distance_backend.hpp"
 #include "torrt/collision/distance_grid_checker.hpp"
 #include "torrt/collision/octomap_checker.hpp"
+#include "torrt/collision/zones.hpp"
 #include "torrt/control/controller.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/json.hpp"

@@ -45,6 +45,7 @@ void CheckerOptions::validate() const {
     throw InvalidArgument("height_cell_m: " + std::to_string(height_cell_m) + " must be >= 0");
   if (!cspace.empty() && !(cspace.min_m.allFinite() && cspace.max_m.allFinite()))
     throw InvalidArgument("cspace: bounds must be finite");
+  for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate(i);
 }
 
 // What a checker and its inflated() views share.
@@ -103,14 +104,18 @@ double CollisionChecker::clearance(const Vec3& p) const {
   // Fast rejections: 0 is a valid lower bound for a point surely closer than S, and no search is made.
   if (surelyBlocked(p)) return 0.0;
   const double reject = sh.options.safe_distance_m;
-  if (sh.column_pyramid) return sh.heights->columnDistance(p, std::numeric_limits<double>::infinity(), reject);
-  return withColumns(sh.heights, p, sh.backend->distanceBound(p, reject));
+  const double map_c = sh.column_pyramid
+                           ? sh.heights->columnDistance(p, std::numeric_limits<double>::infinity(), reject)
+                           : withColumns(sh.heights, p, sh.backend->distanceBound(p, reject));
+  // The zones are obstacles too: the distance to a union is the smaller of the two.
+  return sh.options.zones.empty() ? map_c : std::min(map_c, zoneClearance(sh.options.zones, p));
 }
 
 double CollisionChecker::clearanceExact(const Vec3& p) const {
   const Shared& sh = *shared_;
   sh.clearance_queries.fetch_add(1, std::memory_order_relaxed);
-  return withColumns(sh.heights, p, sh.backend->tightestBound(p));
+  const double map_c = withColumns(sh.heights, p, sh.backend->tightestBound(p));
+  return sh.options.zones.empty() ? map_c : std::min(map_c, zoneClearance(sh.options.zones, p));
 }
 
 bool CollisionChecker::belowSurface(const Vec3& p) const { return shared_->heights && shared_->heights->below(p); }

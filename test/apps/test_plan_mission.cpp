@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -81,6 +82,69 @@ double groundBelow(const std::vector<torrt::Vec3f>& pts, const torrt::Vec3& p) {
   for (const auto& q : pts)
     if (std::hypot(q.x() - p.x(), q.y() - p.y()) <= 1.0 && q.z() <= p.z()) best = std::max(best, double(q.z()));
   return best;
+}
+
+
+// A GeoJSON FeatureCollection of one Polygon given in RD New, converted to lon/lat by cs2cs.
+std::string fenceGeoJson(const std::vector<torrt::Vec3>& rd_ring, const std::string& props, const std::string& dir) {
+  const std::vector<LatLon> ll = cs2csForward(rd_ring, dir);
+  std::ostringstream o;
+  o.precision(12);
+  o << "{\"type\": \"FeatureCollection\", \"features\": [{\"type\": \"Feature\", \"properties\": " << props
+    << ", \"geometry\": {\"type\": \"Polygon\", \"coordinates\": [[";
+  for (std::size_t i = 0; i <= ll.size(); ++i) {
+    const LatLon& p = ll[i % ll.size()];
+    o << (i ? ", " : "") << "[" << p.lon << ", " << p.lat << "]";
+  }
+  o << "]]}}]}\n";
+  return o.str();
+}
+
+// The distance from p to a vertical prism (polygon x [lo, hi]) or, with inside = true, to its
+// outside: the test's own geometry, independent of the library's.
+double prismDistance(const std::vector<torrt::Vec3>& ring, double lo, double hi, const torrt::Vec3& p, bool outside) {
+  bool in = false;
+  double edge = 1e300;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const auto &a = ring[i], &b = ring[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y())) in = !in;
+    const double ex = b.x() - a.x(), ey = b.y() - a.y();
+    const double t = std::clamp(((p.x() - a.x()) * ex + (p.y() - a.y()) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+    edge = std::min(edge, std::hypot(a.x() + t * ex - p.x(), a.y() + t * ey - p.y()));
+  }
+  const bool in_band = p.z() >= lo && p.z() <= hi;
+  if (outside) return (in && in_band) ? std::min({edge, p.z() - lo, hi - p.z()}) : 0.0;
+  const double dh = in ? 0.0 : edge, dv = std::max({0.0, lo - p.z(), p.z() - hi});
+  return std::hypot(dh, dv);
+}
+
+std::vector<torrt::Vec3> trajectoryPositions(const std::string& file) {
+  std::istringstream in(torrt::test::slurp(file));
+  std::string line;
+  std::getline(in, line);
+  std::vector<torrt::Vec3> out;
+  while (std::getline(in, line)) {
+    std::istringstream l(line);
+    std::string t, x, y, z;
+    std::getline(l, t, ',');
+    std::getline(l, x, ',');
+    std::getline(l, y, ',');
+    std::getline(l, z, ',');
+    out.emplace_back(std::stod(x), std::stod(y), std::stod(z));
+  }
+  return out;
+}
+
+// The smallest prism distance along the polyline (every 1 cm) less 5 mm: a lower bound.
+double legsDistance(const std::vector<torrt::Vec3>& path, const std::vector<torrt::Vec3>& ring, double lo, double hi,
+                    bool outside) {
+  double best = 1e300;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil((path[i + 1] - path[i]).norm() / 0.01)));
+    for (int k = 0; k <= n; ++k)
+      best = std::min(best, prismDistance(ring, lo, hi, path[i] + (path[i + 1] - path[i]) * (double(k) / n), outside));
+  }
+  return best - 0.005;
 }
 
 class PlanMission : public ::testing::Test {
@@ -278,6 +342,22 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
   EXPECT_EQ(near.code, 2) << "5 m above the ground is within S + margin = 6.5 m";
   EXPECT_NE(near.err.find("--start"), std::string::npos) << near.err;
 
+  // Geofence files: missing, and malformed, are file errors naming the file and the field.
+  const std::string geo_base = "--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
+                               "--start 85005,447005,10 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --out '" +
+                               dir + "/never' ";
+  const auto missing = plan(geo_base + "--geofence '" + dir + "/nofile.geojson'");
+  EXPECT_EQ(missing.code, 3) << missing.err;
+  EXPECT_NE(missing.err.find("nofile.geojson"), std::string::npos) << missing.err;
+  std::ofstream(dir + "/bad.geojson") << R"({"type": "Feature", "properties": {"type": "keepout"},
+    "geometry": {"type": "Polygon", "coordinates": [[[4.3, 52.0], [4.31, 52.0], [4.31, 52.01], [4.3, 52.0]]]}})";
+  const auto bad = plan(geo_base + "--geofence '" + dir + "/bad.geojson'");
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("bad.geojson: feature 0: field 'properties.type'"), std::string::npos) << bad.err;
+  const auto no_crs = plan(base + "--geofence '" + dir + "/bad.geojson' --out '" + dir + "/never'");
+  EXPECT_EQ(no_crs.code, 2);
+  EXPECT_NE(no_crs.err.find("--geofence: the map's CRS is unknown"), std::string::npos) << no_crs.err;
+
   struct Case {
     std::string args, says;
   };
@@ -300,4 +380,92 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir + "/never"));
+}
+
+TEST_F(PlanMission, KeepOutWallAcrossTheStraightLineIsKeptAtSPlusMargin) {
+  // Start and goal see each other (a straight 2-vertex path without the zone); a 60 m wall of
+  // a zone, 10 m thick, stands across the line, from the ground to 100 m.
+  const torrt::Vec3 start(84828, 447442, 28), goal(85048, 447612, 28);
+  const torrt::Vec3 mid = 0.5 * (start + goal), d = (goal - start).normalized(), n(-d.y(), d.x(), 0);
+  std::vector<torrt::Vec3> wall;
+  for (const auto& [a, b] : std::vector<std::pair<double, double>>{{-5, -30}, {5, -30}, {5, 30}, {-5, 30}})
+    wall.push_back(mid + a * d + b * n);
+  std::ofstream(dir_ + "/wall.geojson")
+      << fenceGeoJson(wall, "{\"name\": \"wall\", \"min_alt_m\": 0, \"max_alt_m\": 100}", dir_);
+  const std::string ends = "--start 84828,447442,28 --goal 85048,447612,28 --seed 1 ";
+  const auto open = plan(ahn3(ends + "--out '" + dir_ + "/open'"));
+  ASSERT_EQ(open.code, 0) << open.err;
+  ASSERT_EQ(readPathCsv(dir_ + "/open/path.csv").size(), 2u) << "without the zone the line is free";
+  EXPECT_LT(legsDistance(readPathCsv(dir_ + "/open/path.csv"), wall, 0, 100, false), 0.0) << "it crosses the wall";
+
+  const auto r = plan(ahn3(ends + "--geofence '" + dir_ + "/wall.geojson' --out '" + dir_ + "/fenced'"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json pj = json::parse(torrt::test::slurp(dir_ + "/fenced/plan.json"));
+  const double required = pj.at("mission").at("clearance").at("required_clearance_m").get<double>();
+  EXPECT_DOUBLE_EQ(required, 7.5);
+  const std::vector<torrt::Vec3> path = readPathCsv(dir_ + "/fenced/path.csv");
+  ASSERT_GE(path.size(), 3u);
+  EXPECT_GE(legsDistance(path, wall, 0, 100, false), required - 1e-3) << "legs, brute force";
+  double traj = 1e300;
+  for (const auto& p : trajectoryPositions(dir_ + "/fenced/trajectory.csv"))
+    traj = std::min(traj, prismDistance(wall, 0, 100, p, false));
+  EXPECT_GE(traj, required - 1e-3) << "trajectory samples, brute force";
+  const json& fence = pj.at("mission").at("geofence");
+  EXPECT_EQ(fence.at("zones").at(0).at("name"), "wall");
+  EXPECT_GE(fence.at("legs_min_clearance_m").get<double>(), required);
+  EXPECT_LE(fence.at("legs_min_clearance_m").get<double>(), legsDistance(path, wall, 0, 100, false) + 0.02);
+
+  // The fence travels with the mission: QGC [lat, lon] within 1 cm of the wall's corners.
+  const json qgc = json::parse(torrt::test::slurp(dir_ + "/fenced/mission.plan"));
+  const json& poly = qgc.at("geoFence").at("polygons").at(0);
+  EXPECT_EQ(poly.at("inclusion"), false);
+  const std::vector<LatLon> corners = cs2csForward(wall, dir_);
+  ASSERT_EQ(poly.at("polygon").size(), corners.size());
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    EXPECT_LT(metresApart(corners[i], poly.at("polygon")[i][0], poly.at("polygon")[i][1]), 0.01);
+  const json gj = json::parse(torrt::test::slurp(dir_ + "/fenced/path.geojson"));
+  EXPECT_EQ(gj.at("features").back().at("properties").at("role"), "zone");
+
+  // A start inside the zone, or too close to it, is a usage error naming the zone.
+  const std::string m = "--start " + std::to_string(mid.x()) + "," + std::to_string(mid.y()) + ",28 --goal 85048,447612,28 ";
+  const auto inside = plan(ahn3(m + "--geofence '" + dir_ + "/wall.geojson' --out '" + dir_ + "/never'"));
+  EXPECT_EQ(inside.code, 2);
+  EXPECT_NE(inside.err.find("--start"), std::string::npos) << inside.err;
+  EXPECT_NE(inside.err.find("inside exclusion zone 0 'wall'"), std::string::npos) << inside.err;
+  const torrt::Vec3 near = mid - (5 + 3) * d;  // 3 m from the wall's face, inside S + margin
+  const auto close = plan(ahn3("--start " + std::to_string(near.x()) + "," + std::to_string(near.y()) +
+                               ",28 --goal 85048,447612,28 --geofence '" + dir_ + "/wall.geojson' --out '" + dir_ +
+                               "/never'"));
+  EXPECT_EQ(close.code, 2);
+  EXPECT_NE(close.err.find("m from exclusion zone 0 'wall'"), std::string::npos) << close.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/never"));
+}
+
+TEST_F(PlanMission, KeepInZoneHoldsThePathInside) {
+  // A keep-in corridor around the straight line, 30 m wide, below 32 m: the path must stay
+  // S + margin inside its walls and under its top.
+  const torrt::Vec3 start(84828, 447442, 24), goal(85048, 447612, 24);
+  const torrt::Vec3 d = (goal - start).normalized(), n(-d.y(), d.x(), 0);
+  const std::vector<torrt::Vec3> corridor = {start - 15 * d - 15 * n, goal + 15 * d - 15 * n, goal + 15 * d + 15 * n,
+                                             start - 15 * d + 15 * n};
+  std::ofstream(dir_ + "/corridor.geojson")
+      << fenceGeoJson(corridor, "{\"type\": \"inclusion\", \"name\": \"corridor\", \"max_alt_m\": 32}", dir_);
+  const std::string fence = "--geofence '" + dir_ + "/corridor.geojson' --position-uncertainty 0.5 ";
+  const auto r = plan(ahn3(fence + "--start 84828,447442,24 --goal 85048,447612,24 --out '" + dir_ + "/in'"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json pj = json::parse(torrt::test::slurp(dir_ + "/in/plan.json"));
+  const double required = pj.at("mission").at("clearance").at("required_clearance_m").get<double>();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_GE(legsDistance(readPathCsv(dir_ + "/in/path.csv"), corridor, -inf, 32, true), required - 1e-3);
+  double traj = 1e300;
+  for (const auto& p : trajectoryPositions(dir_ + "/in/trajectory.csv"))
+    traj = std::min(traj, prismDistance(corridor, -inf, 32, p, true));
+  EXPECT_GE(traj, required - 1e-3);
+  EXPECT_EQ(json::parse(torrt::test::slurp(dir_ + "/in/mission.plan")).at("geoFence").at("polygons")[0].at("inclusion"),
+            true);
+  // A goal outside the corridor.
+  const auto out = plan(ahn3(fence + "--start 84828,447442,24 --goal 85048,447700,24 --out '" + dir_ + "/never'"));
+  EXPECT_EQ(out.code, 2);
+  EXPECT_NE(out.err.find("--goal"), std::string::npos) << out.err;
+  EXPECT_NE(out.err.find("outside every inclusion zone"), std::string::npos) << out.err;
 }

@@ -4,7 +4,8 @@
 //
 // The guarantee (docs/collision.md). Let O be the obstacle set: the backend's obstacles (the map
 // points, Full3d), or those together with the vertical column below each map point (Airborne:
-// the space under a sampled roof or ground is solid). Then
+// the space under a sampled roof or ground is solid), together with the forbidden set of the
+// options' zones (zones.hpp: inside an exclusion prism, outside the inclusion prisms). Then
 //   * clearance(p) <= dist(p, O)                 -- a certified lower bound, never an overestimate;
 //   * dist(., O) is 1-Lipschitz, so every x with |x - p| <= clearance(p) - S is also >= S from O;
 //   * checkSegment(a, b).free implies every point of [a, b] is in the C-space and >= S from O;
@@ -14,12 +15,14 @@
 // The obstacle model is a DistanceBackend (distance_backend.hpp): the factories below build the
 // map-based ones, and a user can supply their own.
 #include "torrt/collision/distance_backend.hpp"
+#include "torrt/collision/zones.hpp"
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace torrt {
 
@@ -59,6 +62,7 @@ struct CheckerOptions {
   Aabb cspace;                             ///< the C-space box, local frame; empty = the map bounds
   double min_advance_ratio = 0.01;         ///< segment stepping gives up (Uncertified) when a step < ratio * S
   double height_cell_m = 0.0;              ///< airborne surface grid cell; 0 = auto (S / 8, >= 0.05 m)
+  std::vector<PrismZone> zones;            ///< keep-out / keep-in prisms, local frame (zones.hpp); none by default
   void validate() const;                   ///< throws InvalidArgument naming the bad field
 };
 
