@@ -4,6 +4,7 @@
 #include "common/outputs.hpp"
 #include "common/report.hpp"
 #include "plan/mission_outputs.hpp"
+#include "plan/mission_route.hpp"
 #include "torrt/analysis/path_clearance.hpp"
 #include "torrt/io/report_json.hpp"
 
@@ -143,6 +144,7 @@ int run(int argc, char** argv) {
     if (sopt.limits.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
   }
   const MissionSettings mission_settings = parseMissionSettings(args);
+  const RouteSettings route_settings = parseRouteSettings(args);
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
   const bool embedded = !args.has("map");
@@ -178,6 +180,9 @@ int run(int argc, char** argv) {
   // A known CRS (--crs or the map file's) adds the mission files; --coords lonlat converts here.
   std::optional<PlanMission> mission;
   if (!analyze_only) mission = PlanMission::make(mission_settings, file_info, *map, start_file, goal_file);
+  // --waypoints / --return-home: the legs of a waypoint mission.
+  std::optional<MissionRoute> route;
+  if (!analyze_only) route = MissionRoute::make(route_settings, mission_settings.lonlat, mission ? &mission->transform() : nullptr);
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -231,7 +236,7 @@ int run(int argc, char** argv) {
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
-  const PlanResult res = planner.solve(start, goal);
+  const PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
@@ -257,7 +262,7 @@ int run(int argc, char** argv) {
   const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
-  const SmoothingResult sm = smoothPath(res.path, *checker, sopt);
+  const SmoothingResult sm = smoothPath(route ? route->legsPath() : res.path, *checker, route ? route->smoothing(sopt) : sopt);
   if (sm.trajectory.empty()) {
     std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
     return kExitNoResult;
@@ -267,6 +272,7 @@ int run(int argc, char** argv) {
     return kExitInternal;
   }
   const Path& waypoints = sm.waypoints;
+  if (route) route->requireStopsOn(waypoints);  // every stop is on path.csv, in order
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
     if (!checker->checkSegment(waypoints[i], waypoints[i + 1]).free) {
       std::cerr << "torrt_plan: internal error: smoothed waypoint edge " << i << " failed re-certification\n";
@@ -326,6 +332,7 @@ int run(int argc, char** argv) {
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
   timing.set("total_s", secondsSince(t_all));
+  if (route) plan.set("route", route->json(*map));
   if (mission) mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m);
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());

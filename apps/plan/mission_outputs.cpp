@@ -1,6 +1,7 @@
 #include "plan/mission_outputs.hpp"
 
 #include "common/outputs.hpp"
+#include "plan/mission_route.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/text.hpp"
 #include "torrt/io/report_json.hpp"
@@ -109,7 +110,9 @@ std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags) {
                            "max_alt_m, name): obstacles of the certified checker, and the mission's geoFence"},
   };
   auto at = std::find_if(flags.begin(), flags.end(), [](const FlagSpec& f) { return f.name == "out"; });
-  flags.insert(at, mission.begin(), mission.end());
+  at = flags.insert(at, mission.begin(), mission.end()) + static_cast<std::ptrdiff_t>(mission.size());
+  const std::vector<FlagSpec> route = routeFlags();
+  flags.insert(at, route.begin(), route.end());
   return flags;
 }
 

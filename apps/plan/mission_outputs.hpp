@@ -59,6 +59,7 @@ class PlanMission {
   static std::optional<PlanMission> make(const MissionSettings& settings, const RawCloud& file_info,
                                          const PointCloudMap& map, Vec3& start_given, Vec3& goal_given);
 
+  const GeoTransform& transform() const { return transform_; }
   /// S + margin_m() is the safe distance the planner and the exported legs keep.
   double marginM() const { return margin_m_; }
   /// The checker the planner uses: the kd-tree checker of the analysis with the --geofence

@@ -6,6 +6,7 @@
 #include "support/oracle.hpp"
 #include "support/process.hpp"
 
+#include "torrt/core/types.hpp"
 #include "torrt/io/map_io.hpp"
 
 #include <gtest/gtest.h>
@@ -468,4 +469,90 @@ TEST_F(PlanMission, KeepInZoneHoldsThePathInside) {
   EXPECT_EQ(out.code, 2);
   EXPECT_NE(out.err.find("--goal"), std::string::npos) << out.err;
   EXPECT_NE(out.err.find("outside every inclusion zone"), std::string::npos) << out.err;
+}
+
+TEST_F(PlanMission, WaypointMissionPassesEveryWaypointInOrder) {
+  const torrt::Vec3 start(84828, 447442, 28), goal(85048, 447612, 28);
+  const std::vector<torrt::Vec3> wps = {{84900, 447600, 26}, {85000, 447450, 26}, {84950, 447520, 27}};
+  std::ofstream(dir_ + "/wps.csv") << "x_m,y_m,z_m\n84900,447600,26\n# a comment\n85000,447450,26\n84950,447520,27\n";
+  const std::string ends = "--start 84828,447442,28 --goal 85048,447612,28 --waypoints '" + dir_ + "/wps.csv' ";
+
+  // Given order: path.csv holds start, the waypoints in file order, the goal (each as a vertex).
+  const auto r = plan(ahn3(ends + "--out '" + dir_ + "/given'"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<torrt::Vec3> path = readPathCsv(dir_ + "/given/path.csv");
+  std::vector<torrt::Vec3> stops = {start, wps[0], wps[1], wps[2], goal};
+  std::size_t at = 0;
+  for (const auto& s : stops) {
+    while (at < path.size() && (path[at] - s).norm() > 1e-4) ++at;
+    EXPECT_LT(at, path.size()) << "stop " << s.transpose() << " missing or out of order";
+  }
+  // The trajectory passes through every stop (within 1 cm of a 100 Hz chord), in time order.
+  const std::vector<torrt::Vec3> traj = trajectoryPositions(dir_ + "/given/trajectory.csv");
+  std::size_t k = 0;
+  for (const auto& s : stops) {
+    double best = 1e300;
+    std::size_t best_k = k;
+    for (std::size_t i = k; i + 1 < traj.size(); ++i) {
+      const torrt::Vec3 ab = traj[i + 1] - traj[i];
+      const double t = ab.squaredNorm() > 0 ? std::clamp((s - traj[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double dist = (traj[i] + t * ab - s).norm();
+      if (dist < best) {
+        best = dist;
+        best_k = i;
+      }
+    }
+    EXPECT_LT(best, 0.01) << "trajectory misses stop " << s.transpose();
+    k = best_k;
+  }
+  const json pj = json::parse(torrt::test::slurp(dir_ + "/given/plan.json"));
+  EXPECT_EQ(pj.at("route").at("legs").size(), 4u);
+  EXPECT_EQ(pj.at("route").at("waypoint_order"), json::array({1, 2, 3}));
+  EXPECT_EQ(pj.at("smoothing_status"), "ok");
+  const json qgc = json::parse(torrt::test::slurp(dir_ + "/given/mission.plan"));
+  EXPECT_EQ(qgc.at("mission").at("items").size(), path.size() + 1);
+
+  // --order shortest: the legs here are straight (open air), so the shortest order is the best
+  // of the 6 permutations by straight-line lengths, computed here.
+  const auto s = plan(ahn3(ends + "--order shortest --out '" + dir_ + "/shortest'"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  std::vector<std::size_t> perm = {0, 1, 2}, best;
+  double best_len = 1e300;
+  do {
+    double len = (wps[perm[0]] - start).norm() + (goal - wps[perm[2]]).norm();
+    for (int i = 0; i < 2; ++i) len += (wps[perm[i + 1]] - wps[perm[i]]).norm();
+    if (len < best_len) {
+      best_len = len;
+      best = perm;
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  const std::vector<torrt::Vec3> sp = readPathCsv(dir_ + "/shortest/path.csv");
+  ASSERT_EQ(sp.size(), 5u) << "straight legs";
+  for (int i = 0; i < 3; ++i) EXPECT_LT((sp[i + 1] - wps[best[i]]).norm(), 1e-4) << i;
+  EXPECT_NEAR(torrt::pathLength(sp), best_len, 1e-3);
+
+  // --return-home closes the loop and lands at the start.
+  const auto h = plan(ahn3(ends + "--return-home --out '" + dir_ + "/home'"));
+  ASSERT_EQ(h.code, 0) << h.err;
+  const std::vector<torrt::Vec3> hp = readPathCsv(dir_ + "/home/path.csv");
+  EXPECT_LT((hp.back() - start).norm(), 1e-4);
+  EXPECT_LT((hp[hp.size() - 2] - goal).norm(), 1e-4);
+  const json hq = json::parse(torrt::test::slurp(dir_ + "/home/mission.plan"));
+  const json& land = hq.at("mission").at("items").back();
+  EXPECT_EQ(land.at("command"), 21);
+  const std::vector<LatLon> home_ll = cs2csForward({start}, dir_);
+  EXPECT_LT(metresApart(home_ll[0], land.at("params")[4], land.at("params")[5]), 0.01);
+
+  // A waypoint in a building, and a malformed row, name the file, the waypoint or line.
+  std::ofstream(dir_ + "/bad_wp.csv") << "84900,447600,26\n84950,447520,1\n";
+  const auto in = plan(ahn3("--start 84828,447442,28 --goal 85048,447612,28 --waypoints '" + dir_ +
+                            "/bad_wp.csv' --out '" + dir_ + "/never'"));
+  EXPECT_EQ(in.code, 2) << in.err;
+  EXPECT_NE(in.err.find("bad_wp.csv: waypoint 2"), std::string::npos) << in.err;
+  std::ofstream(dir_ + "/bad_row.csv") << "84900,447600,26\n84950;447520\n";
+  const auto row = plan(ahn3("--start 84828,447442,28 --goal 85048,447612,28 --waypoints '" + dir_ +
+                             "/bad_row.csv' --out '" + dir_ + "/never'"));
+  EXPECT_EQ(row.code, 3) << row.err;
+  EXPECT_NE(row.err.find("bad_row.csv: line 2"), std::string::npos) << row.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/never"));
 }
