@@ -262,7 +262,7 @@ int run(int argc, char** argv) {
   const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
-  const SmoothingResult sm = smoothPath(route ? route->legsPath() : res.path, *checker, route ? route->smoothing(sopt) : sopt);
+  const SmoothingResult sm = route ? route->smooth(*checker, sopt) : smoothPath(res.path, *checker, sopt);
   if (sm.trajectory.empty()) {
     std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
     return kExitNoResult;

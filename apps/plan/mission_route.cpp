@@ -53,6 +53,7 @@ std::vector<FlagSpec> routeFlags() {
                             "map's frame, or lon,lat,alt with --coords lonlat)"},
       {"order", "KIND", "given (default) or shortest: reorder the waypoints to the shortest mission (exact up to 8)"},
       {"return-home", "", "fly back to the start after the goal (closes the loop)"},
+      {"stop-at-waypoints", "", "come to rest at every waypoint (default: fly through them)"},
   };
 }
 
@@ -65,6 +66,9 @@ RouteSettings parseRouteSettings(const Args& args) {
   s.shortest = order == "shortest";
   if (s.shortest && s.file.empty()) throw UsageError("--order shortest: needs --waypoints FILE");
   s.return_home = args.has("return-home");
+  s.stops = args.has("stop-at-waypoints");
+  if (s.stops && s.file.empty() && !s.return_home)
+    throw UsageError("--stop-at-waypoints: needs --waypoints FILE or --return-home");
   return s;
 }
 
@@ -214,6 +218,7 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
   legs_.clear();
   leg_lengths_m_.clear();
   legs_path_.clear();
+  leg_paths_.clear();
   for (std::size_t k = 0; k + 1 < seq.size(); ++k) {
     const Leg& l = leg(seq[k], seq[k + 1]);
     const PlanResult& r = l.res;
@@ -231,6 +236,7 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
     }
     legs_.push_back(r);
     leg_lengths_m_.push_back(l.length);
+    leg_paths_.push_back(l.path);
     stops_.push_back(node[seq[k]]);
     const std::size_t skip = all.path.empty() ? 0 : 1;  // the joint is the previous leg's end
     all.path.insert(all.path.end(), r.path.begin() + static_cast<std::ptrdiff_t>(skip), r.path.end());
@@ -243,10 +249,51 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
   return all;
 }
 
-SmoothingOptions MissionRoute::smoothing(SmoothingOptions options) const {
-  options.shortcut.margin_m = kNoShortcutMargin;
-  options.minsnap.corner_cut_m = 0.0;
-  return options;
+SmoothingResult MissionRoute::smooth(const CollisionChecker& checker, const SmoothingOptions& options) const {
+  SmoothingOptions o = options;
+  o.shortcut.margin_m = kNoShortcutMargin;  // the legs are shortcut already; a stop stays a vertex
+  o.minsnap.corner_cut_m = 0.0;
+  if (!settings_.stops) return smoothPath(legs_path_, checker, o);
+  SmoothingResult all;
+  all.status = SmoothingStatus::Ok;
+  all.kind = o.kind;
+  all.certified = true;
+  all.min_clearance_m = kInf;
+  all.seed = o.shortcut.seed;
+  std::vector<PolyPiece> pieces;
+  for (std::size_t k = 0; k < leg_paths_.size(); ++k) {
+    SmoothingResult r = smoothPath(leg_paths_[k], checker, o);
+    if (r.trajectory.empty()) {
+      r.message = "leg " + std::to_string(k) + ": " + r.message;
+      return r;
+    }
+    if (all.status == SmoothingStatus::Ok) all.status = r.status;
+    all.waypoints.insert(all.waypoints.end(), r.waypoints.begin() + (all.waypoints.empty() ? 0 : 1), r.waypoints.end());
+    pieces.insert(pieces.end(), r.trajectory.pieces().begin(), r.trajectory.pieces().end());
+    all.fallback_used = all.fallback_used || r.fallback_used;
+    all.certified = all.certified && r.certified;
+    all.length_before_m += r.length_before_m;
+    all.length_after_m += r.length_after_m;
+    all.duration_s += r.duration_s;
+    all.trajectory_length_m += r.trajectory_length_m;
+    all.max_speed_mps = std::max(all.max_speed_mps, r.max_speed_mps);
+    all.max_accel_mps2 = std::max(all.max_accel_mps2, r.max_accel_mps2);
+    all.max_vertical_speed_mps = std::max(all.max_vertical_speed_mps, r.max_vertical_speed_mps);
+    all.max_vertical_accel_mps2 = std::max(all.max_vertical_accel_mps2, r.max_vertical_accel_mps2);
+    all.min_clearance_m = std::min(all.min_clearance_m, r.min_clearance_m);
+    all.solver_iterations += r.solver_iterations;
+    all.solver_converged = all.solver_converged && r.solver_converged;
+    all.repairs += r.repairs;
+    all.greedy_shortcuts += r.greedy_shortcuts;
+    all.random_shortcuts += r.random_shortcuts;
+    all.clearance_queries += r.clearance_queries;
+    all.smoothing_time_s += r.smoothing_time_s;
+  }
+  // Each leg's trajectory starts and ends at rest at its stops, so the joined curve is continuous
+  // in every derivative the legs share (all zero at the joints).
+  all.trajectory = Trajectory(std::move(pieces), o.yaw_mode, o.fixed_yaw_rad);
+  all.message = std::to_string(leg_paths_.size()) + " legs smoothed on their own, at rest at every stop";
+  return all;
 }
 
 void MissionRoute::requireStopsOn(const Path& waypoints) const {
@@ -294,7 +341,9 @@ Json MissionRoute::json(const PointCloudMap& map) const {
     legs.push(l);
   }
   j.set("legs", legs);
-  j.set("smoothing", "one trajectory through every stop: no shortcut across a stop, no corner cut (pass-through)");
+  j.set("smoothing", settings_.stops ? "each leg smoothed on its own, at rest at every stop (--stop-at-waypoints)"
+                                     : "one trajectory through every stop: no shortcut across a stop, no corner "
+                                       "cut (pass-through)");
   return j;
 }
 

@@ -3,7 +3,7 @@
 // start and the goal (docs/missions.md, "Waypoint missions"). Each leg is planned by the same
 // certified planner and shortcut on its own, so every waypoint stays a vertex of path.csv; the
 // legs are then smoothed into one trajectory that passes through every waypoint (no shortcut
-// across a waypoint, no corner cut at one).
+// across a waypoint, no corner cut at one), or, with --stop-at-waypoints, that stops at each.
 #include "common/cli.hpp"
 
 #include "torrt/collision/collision_checker.hpp"
@@ -26,6 +26,7 @@ struct RouteSettings {
   std::string file;          ///< --waypoints FILE (CSV x_m,y_m,z_m, or lon,lat,alt with --coords lonlat)
   bool shortest = false;     ///< --order shortest (default: as given)
   bool return_home = false;  ///< --return-home: back to the start after the goal
+  bool stops = false;        ///< --stop-at-waypoints: come to rest at every waypoint
 };
 RouteSettings parseRouteSettings(const Args& args);
 
@@ -46,8 +47,10 @@ class MissionRoute {
 
   /// The legs, each shortcut on its own, joined: the path the smoother gets (every stop a vertex).
   const Path& legsPath() const { return legs_path_; }
-  /// `options` with no shortcut across the joins and no corner cut, so the waypoints stay vertices.
-  SmoothingOptions smoothing(SmoothingOptions options) const;
+  /// The route's trajectory: smoothPath over legsPath() with no shortcut across a stop and no
+  /// corner cut (the waypoints stay vertices and the curve passes through them), or, with
+  /// --stop-at-waypoints, each leg smoothed on its own (rest to rest) and the legs joined.
+  SmoothingResult smooth(const CollisionChecker& checker, const SmoothingOptions& options) const;
   /// Throws std::runtime_error (internal error) unless every stop lies on `waypoints`, in order.
   void requireStopsOn(const Path& waypoints) const;
   /// plan.json's "route": the stops in flight order, the order used and why, and the legs.
@@ -61,6 +64,7 @@ class MissionRoute {
   Path stops_;                  ///< local frame: start, waypoints in flight order, goal (, start)
   std::vector<PlanResult> legs_;
   std::vector<double> leg_lengths_m_;  ///< after shortcutting
+  std::vector<Path> leg_paths_;  ///< each leg after shortcutting
   Path legs_path_;
 };
 

@@ -531,6 +531,30 @@ TEST_F(PlanMission, WaypointMissionPassesEveryWaypointInOrder) {
   for (int i = 0; i < 3; ++i) EXPECT_LT((sp[i + 1] - wps[best[i]]).norm(), 1e-4) << i;
   EXPECT_NEAR(torrt::pathLength(sp), best_len, 1e-3);
 
+  // --stop-at-waypoints: the trajectory comes to rest at every waypoint (the row nearest to each).
+  const auto st = plan(ahn3(ends + "--stop-at-waypoints --out '" + dir_ + "/stops'"));
+  ASSERT_EQ(st.code, 0) << st.err;
+  {
+    std::istringstream in(torrt::test::slurp(dir_ + "/stops/trajectory.csv"));
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::vector<double>> rows;
+    while (std::getline(in, line)) {
+      std::replace(line.begin(), line.end(), ',', ' ');
+      std::istringstream l(line);
+      std::vector<double> v(7);
+      for (double& x : v) l >> x;
+      rows.push_back(v);
+    }
+    for (const auto& w : wps) {
+      const auto it = std::min_element(rows.begin(), rows.end(), [&](const auto& p, const auto& q) {
+        return (torrt::Vec3(p[1], p[2], p[3]) - w).norm() < (torrt::Vec3(q[1], q[2], q[3]) - w).norm();
+      });
+      EXPECT_LT((torrt::Vec3((*it)[1], (*it)[2], (*it)[3]) - w).norm(), 0.01) << w.transpose();
+      EXPECT_LT(torrt::Vec3((*it)[4], (*it)[5], (*it)[6]).norm(), 0.01) << "at rest at " << w.transpose();
+    }
+  }
+
   // --return-home closes the loop and lands at the start.
   const auto h = plan(ahn3(ends + "--return-home --out '" + dir_ + "/home'"));
   ASSERT_EQ(h.code, 0) << h.err;
