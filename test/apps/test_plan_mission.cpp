@@ -337,6 +337,13 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
   EXPECT_DOUBLE_EQ(gp.at("mission").at("clearance").at("required_clearance_m").get<double>(), 2.0 + 2.5 + 1.0 + 1.0);
   EXPECT_GE(gp.at("result").at("min_clearance_m").get<double>(), 6.5);
   EXPECT_EQ(gp.at("mission").at("home").at("map_m")[2], 0.0);
+  // Same inputs, same bytes, in every mission file.
+  const auto again = plan("--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
+                          "--start 85005,447005,10 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --quiet --out '" +
+                          dir + "/geo2'");
+  ASSERT_EQ(again.code, 0) << again.err;
+  for (const char* f : {"mission.plan", "mission.waypoints", "path.geojson", "path.kml", "path.csv"})
+    EXPECT_EQ(torrt::test::slurp(dir + "/geo/" + f), torrt::test::slurp(dir + "/geo2/" + f)) << f;
   const auto near = plan("--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
                          "--start 85005,447005,5 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --out '" + dir +
                          "/never'");
