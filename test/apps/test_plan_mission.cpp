@@ -16,7 +16,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
+#include <numeric>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -586,4 +588,79 @@ TEST_F(PlanMission, WaypointMissionPassesEveryWaypointInOrder) {
   EXPECT_EQ(row.code, 3) << row.err;
   EXPECT_NE(row.err.find("bad_row.csv: line 2"), std::string::npos) << row.err;
   EXPECT_FALSE(fs::exists(dir_ + "/never"));
+}
+
+TEST(PlanMissionRoute, MapFrameWaypointsWithoutCrsAndTheOrderHeuristicAboveEight) {
+  // Open ground (no CRS: no mission files, the route alone): 10 waypoints at 6 m, so every leg is
+  // straight and a mission's length is the sum of straight lines.
+  const std::string dir = torrt::test::tempDir("mission-route");
+  {
+    std::ofstream f(dir + "/ground.xyz");
+    for (int i = 0; i <= 120; ++i)
+      for (int j = 0; j <= 120; ++j) f << i * 0.5 << " " << j * 0.5 << " 0\n";
+  }
+  const std::vector<torrt::Vec3> wps = {{50, 10, 6}, {10, 50, 6}, {30, 30, 6}, {55, 55, 6}, {5, 20, 6},
+                                        {40, 5, 6},  {20, 40, 6}, {45, 35, 6}, {15, 10, 6}, {35, 50, 6}};
+  {
+    std::ofstream f(dir + "/wps.csv");
+    for (const auto& w : wps) f << w.x() << "," << w.y() << "," << w.z() << "\n";
+  }
+  const torrt::Vec3 start(3, 3, 6), goal(57, 3, 6);
+  const std::string base = "--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --ceiling 12 --safe-dist 2 "
+                           "--quiet --waypoints '" + dir + "/wps.csv' ";
+  const auto r = plan(base + "--order shortest --out '" + dir + "/o'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/o/mission.plan")) << "no CRS, no mission files";
+  const json pj = json::parse(torrt::test::slurp(dir + "/o/plan.json"));
+  const json& route = pj.at("route");
+  EXPECT_NE(route.at("order_rule").get<std::string>().find("heuristic"), std::string::npos);
+  std::vector<std::size_t> order;
+  for (const auto& k : route.at("waypoint_order")) order.push_back(k.get<std::size_t>() - 1);
+  ASSERT_EQ(order.size(), wps.size());
+  std::vector<std::size_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i) << "every waypoint once";
+  // path.csv visits them in that order.
+  const std::vector<torrt::Vec3> path = readPathCsv(dir + "/o/path.csv");
+  std::size_t at = 0;
+  for (const std::size_t k : order) {
+    while (at < path.size() && (path[at] - wps[k]).norm() > 1e-4) ++at;
+    EXPECT_LT(at, path.size()) << "waypoint " << k + 1;
+  }
+  // Its length against the file's order and against the optimum over all 10! orders.
+  const auto tour = [&](const std::vector<std::size_t>& o) {
+    double len = (wps[o.front()] - start).norm() + (goal - wps[o.back()]).norm();
+    for (std::size_t i = 0; i + 1 < o.size(); ++i) len += (wps[o[i + 1]] - wps[o[i]]).norm();
+    return len;
+  };
+  std::vector<std::size_t> perm(wps.size());
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  const double given = tour(perm);
+  double best = 1e300;
+  do best = std::min(best, tour(perm));
+  while (std::next_permutation(perm.begin(), perm.end()));
+  const double found = torrt::pathLength(path);
+  EXPECT_NEAR(found, tour(order), 1e-3);
+  EXPECT_LE(found, given + 1e-6);
+  EXPECT_GE(found, best - 1e-6);
+  std::cout << "order heuristic: " << found << " m, optimum " << best << " m (" << found / best
+            << "x), file order " << given << " m\n";
+
+  // Flag errors.
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--order fastest", "--order: 'fastest'"},
+           {"--order shortest --waypoints ''", "--waypoints: empty file name"},
+       }) {
+    const auto e = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 " + args + " --out '" + dir +
+                        "/never'");
+    EXPECT_EQ(e.code, 2) << args;
+    EXPECT_NE(e.err.find(says), std::string::npos) << args << "\n" << e.err;
+  }
+  const auto e1 = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --order shortest --out '" + dir + "/never'");
+  EXPECT_EQ(e1.code, 2);
+  EXPECT_NE(e1.err.find("--order shortest: needs --waypoints"), std::string::npos) << e1.err;
+  const auto e2 = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --stop-at-waypoints --out '" + dir + "/never'");
+  EXPECT_EQ(e2.code, 2);
+  EXPECT_NE(e2.err.find("--stop-at-waypoints: needs"), std::string::npos) << e2.err;
+  EXPECT_FALSE(fs::exists(dir + "/never"));
 }
