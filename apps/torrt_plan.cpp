@@ -2,6 +2,7 @@
 // Thin: parse, call the library, write. See README "torrt_plan" for flags, outputs, exit codes.
 #include "common/cli.hpp"
 #include "common/outputs.hpp"
+#include "common/pages.hpp"
 #include "common/report.hpp"
 #include "plan/mission_outputs.hpp"
 #include "plan/mission_route.hpp"
@@ -64,6 +65,10 @@ std::vector<FlagSpec> flags() {
       {"remove-outliers", "", "statistical outlier removal (opt-in)"},
       {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
       {"keep-duplicates", "", "do not drop exact duplicate points"},
+      {"wind-envelope", "V", "flight check: fly the trajectory in V m/s of wind from several directions and re-plan with a margin where a flight misses S (default 0: off)"},
+      {"gust-intensity", "G", "flight check: gust std per axis [m/s] (default 0.3 x --wind-envelope)"},
+      {"envelope-directions", "N", "flight check: wind directions, 360/N degrees apart (default 8)"},
+      {"envelope-seeds", "N", "flight check: gust seeds per direction (default 1)"},
       {"out", "DIR", "output directory (default torrt_out)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"analyze-only", "", "print the map analysis, write DIR/analysis.json, stop"},
@@ -145,6 +150,21 @@ int run(int argc, char** argv) {
   }
   const MissionSettings mission_settings = parseMissionSettings(args);
   const RouteSettings route_settings = parseRouteSettings(args);
+  FlightCheckOptions fco;
+  {
+    WindEnvelope& e = fco.envelope;
+    e.wind_mps = args.num("wind-envelope", 0.0);
+    e.gust_intensity_mps = args.num("gust-intensity", 0.3 * e.wind_mps);
+    const std::uint64_t dirs = args.u64("envelope-directions", 8), seeds = args.u64("envelope-seeds", 1);
+    if (dirs < 1 || dirs > 360) throw UsageError("--envelope-directions: '" + args.str("envelope-directions") + "' must be in [1, 360]");
+    if (seeds < 1 || seeds > 100) throw UsageError("--envelope-seeds: '" + args.str("envelope-seeds") + "' must be in [1, 100]");
+    e.directions = static_cast<int>(dirs);
+    e.seeds_per_direction = static_cast<int>(seeds);
+    e.seed = aopt.seed;
+    fco.model.sample_rate_hz = sopt.sample_rate_hz;
+    fco.validate();  // InvalidArgument -> exit 2
+  }
+  const bool flight_check = fco.envelope.wind_mps > 0.0 || fco.envelope.gust_intensity_mps > 0.0;
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
   const bool embedded = !args.has("map");
@@ -183,6 +203,8 @@ int run(int argc, char** argv) {
   // --waypoints / --return-home: the legs of a waypoint mission.
   std::optional<MissionRoute> route;
   if (!analyze_only) route = MissionRoute::make(route_settings, mission_settings.lonlat, mission ? &mission->transform() : nullptr);
+  if (route && flight_check)
+    throw UsageError("--wind-envelope: not with --waypoints or --return-home (the flight check re-plans start to goal and would drop the route)");
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -236,7 +258,7 @@ int run(int argc, char** argv) {
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
-  const PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
+  PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
@@ -262,7 +284,7 @@ int run(int argc, char** argv) {
   const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
-  const SmoothingResult sm = route ? route->smooth(*checker, sopt) : smoothPath(res.path, *checker, sopt);
+  SmoothingResult sm = route ? route->smooth(*checker, sopt) : smoothPath(res.path, *checker, sopt);
   if (sm.trajectory.empty()) {
     std::cerr << "torrt_plan: no trajectory: " << toString(sm.status) << ": " << sm.message << "\n";
     return kExitNoResult;
@@ -270,6 +292,15 @@ int run(int argc, char** argv) {
   if (!sm.certified) {
     std::cerr << "torrt_plan: internal error: the smoother returned an uncertified trajectory\n";
     return kExitInternal;
+  }
+  // ---- flight check (--wind-envelope): fly the envelope; re-plan with a margin where a flight misses S
+  std::optional<FlightCheckResult> fc;
+  if (flight_check) {
+    fc = flightCheck(res, sm, checker, *map, ropt, sopt, fco);
+    if (fc->margin_m > 0.0) {
+      res = fc->plan;
+      sm = fc->smoothing;
+    }
   }
   const Path& waypoints = sm.waypoints;
   if (route) route->requireStopsOn(waypoints);  // every stop is on path.csv, in order
@@ -298,6 +329,7 @@ int run(int argc, char** argv) {
   params.set("rrt", toJson(ropt, checker->mapKind()));
   params.set("cleaning", toJson(cleaning));
   params.set("smoothing", toJson(sopt));
+  if (flight_check) params.set("wind_envelope", toJson(fco.envelope));
   params.set("command_line", givenJson(args));
   plan.set("parameters", params);
   plan.set("status", toString(res.status));
@@ -316,6 +348,20 @@ int run(int argc, char** argv) {
   smoothing.set("trajectory_min_clearance_m", traj_truth.clearance_m);
   smoothing.set("trajectory_min_clearance_t_s", traj_truth.t_s);
   plan.set("smoothing", smoothing);
+  // Still air: the flight and energy torrt_fly reports for this trajectory without wind.
+  const FlightEstimate calm = estimateFlight(sm.trajectory, fco.model);
+  plan.set("still_air_flight", Json::object()
+                                   .set("status", toString(calm.flight.status))
+                                   .set("energy", toJson(calm.energy))
+                                   .set("rms_error_m", calm.flight.metrics.rms_position_error_m)
+                                   .set("power_model", toJson(fco.model.power)));
+  if (fc) {
+    Json j = toJson(*fc, off);
+    j.set("note", "flown in simulation with torrt's vehicle and controller model; a real autopilot tracks differently");
+    plan.set("flight_check", j);
+  } else {
+    plan.set("flight_check", Json::object().set("status", "not_flight_checked").set("note", "no --wind-envelope given: the trajectory was not flown before it was written"));
+  }
 
   outputs.add(out::kPathCsv, pathCsv(waypoints, off));
   outputs.add(out::kTrajectoryCsv, trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
@@ -323,6 +369,8 @@ int run(int argc, char** argv) {
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
   outputs.add(out::kScenePly, scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
+  outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
+                                              wp_truth.clearance_m, traj_truth.clearance_m, {}, {}}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();
@@ -338,6 +386,11 @@ int run(int argc, char** argv) {
   outputs.add(out::kPlanJson, plan.dump());
   outputs.commit();
   if (exported) exported->commit();
+  if (fc && !fc->passed()) {
+    std::cerr << "torrt_plan: flight check " << toString(fc->status) << ": " << fc->message << " (outputs written; see "
+              << out_dir << "/" << out::kPlanJson << " flight_check)\n";
+    return kExitRetryLimit;
+  }
 
   if (!quiet) {
     std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",
@@ -349,7 +402,10 @@ int run(int argc, char** argv) {
                 toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
                 sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
                 sm.smoothing_time_s * 1e3);
-    std::vector<std::string> wrote = {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly};
+    if (fc) std::printf("flight check: %s\n", fc->message.c_str());
+    std::printf("still air: %.2f Wh over %.1f s (mean %.0f W)\n", calm.energy.energy_Wh, calm.energy.duration_s,
+                calm.energy.mean_power_W);
+    std::vector<std::string> wrote = {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly, out::kSceneHtml};
     if (mission)
       for (const std::string& f : missionOutputNames()) wrote.push_back(f);
     std::cout << "wrote " << wroteLine(out_dir, wrote) << "\n";
