@@ -395,7 +395,7 @@ int run(int argc, char** argv) {
   if (!quiet) {
     std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",
                 res.planning_time_s * 1e3, res.path.size(), res.length_m, (goal - start).norm(), wp_truth.clearance_m,
-                an.safe_distance_m);
+                checker->safeDistance());  // S, or S + the mission's margin
     std::printf("  %zu iterations, tree %zu nodes, %llu collision queries, seed %llu\n", res.iterations, res.tree_size,
                 static_cast<unsigned long long>(res.collision_queries), static_cast<unsigned long long>(res.seed));
     std::printf("%s: %s, %zu waypoints, %.1f m, trajectory %.1f s / %.1f m, max %.2f m/s %.2f m/s^2, min clearance %.2f m (%.1f ms)\n",

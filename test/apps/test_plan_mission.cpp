@@ -339,6 +339,34 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
   EXPECT_DOUBLE_EQ(gp.at("mission").at("clearance").at("required_clearance_m").get<double>(), 2.0 + 2.5 + 1.0 + 1.0);
   EXPECT_GE(gp.at("result").at("min_clearance_m").get<double>(), 6.5);
   EXPECT_EQ(gp.at("mission").at("home").at("map_m")[2], 0.0);
+  // Where the datum converts (UTM 31N + EGM96 heights, whose grid proj-data ships) and
+  // --altitude-frame msl asks: MAV frame 0 with the EGM96 heights, home's altitude known, GeoJSON
+  // with ellipsoid heights (against cs2cs) and KML absolute.
+  if (haveCs2cs()) {
+    const auto msl = plan("--map '" + dir + "/ground.xyz' --map-offset 500000,5760000,40 --crs EPSG:32631+5773 "
+                          "--altitude-frame msl --start 500005,5760005,50 --goal 500035,5760035,50 --ceiling 60 "
+                          "--safe-dist 2 --position-uncertainty 0.5 --quiet --out '" + dir + "/msl'");
+    ASSERT_EQ(msl.code, 0) << msl.err;
+    const json mp = json::parse(torrt::test::slurp(dir + "/msl/mission.plan"));
+    EXPECT_EQ(mp.at("mission").at("plannedHomePosition")[2], 40.0);
+    EXPECT_EQ(mp.at("mission").at("globalPlanAltitudeMode"), 2);
+    const json& first = mp.at("mission").at("items").at(0);
+    EXPECT_EQ(first.at("frame"), 0);
+    EXPECT_EQ(first.at("params")[6], 50.0);
+    EXPECT_EQ(json::parse(torrt::test::slurp(dir + "/msl/plan.json")).at("mission").at("altitude_frame"), "msl");
+    std::ofstream(dir + "/utm.txt") << "500005 5760005 50\n";
+    const auto ell = torrt::test::runCommand("cs2cs -f %.11f EPSG:32631+5773 EPSG:4979 < '" + dir + "/utm.txt'");
+    ASSERT_EQ(ell.code, 0) << ell.err;
+    double lat = 0, lon = 0, h = 0;
+    std::istringstream(ell.out) >> lat >> lon >> h;
+    const json gj = json::parse(torrt::test::slurp(dir + "/msl/path.geojson"));
+    const json& p0 = gj.at("features").at(0).at("geometry").at("coordinates").at(0);
+    ASSERT_EQ(p0.size(), 3u);
+    EXPECT_NEAR(p0[2].get<double>(), h, 0.01) << "ellipsoid height";
+    EXPECT_LT(metresApart(LatLon{lat, lon}, p0[1], p0[0]), 0.01);
+    EXPECT_NE(torrt::test::slurp(dir + "/msl/path.kml").find("<altitudeMode>absolute</altitudeMode>"), std::string::npos);
+  }
+
   // Same inputs, same bytes, in every mission file.
   const auto again = plan("--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
                           "--start 85005,447005,10 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --quiet --out '" +
