@@ -205,6 +205,8 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
                     "the lengths of the shortcut legs planned between every pair";
     }
     for (std::size_t k = 0; k < n; ++k) order_[k] = best[k] - 1;
+  } else if (settings_.shortest) {
+    order_rule_ = "shortest: a single waypoint has one order";
   }
 
   std::vector<std::size_t> seq{0};
