@@ -4,6 +4,8 @@
 #include "common/outputs.hpp"
 #include "common/pages.hpp"
 #include "common/report.hpp"
+#include "plan/mission_outputs.hpp"
+#include "plan/mission_route.hpp"
 #include "torrt/analysis/path_clearance.hpp"
 #include "torrt/io/report_json.hpp"
 
@@ -116,7 +118,7 @@ void checkExportName(const std::string& name, const std::string& dir, const std:
 }
 
 int run(int argc, char** argv) {
-  Args args("torrt_plan", flags());
+  Args args("torrt_plan", withMissionFlags(flags()));
   args.parse(argc, argv);
   if (args.has("help")) {
     std::cout << helpText(kUsage, args);
@@ -196,6 +198,8 @@ int run(int argc, char** argv) {
     if (sopt.limits.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
     if (sopt.limits.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
   }
+  const MissionSettings mission_settings = parseMissionSettings(args);
+  const RouteSettings route_settings = parseRouteSettings(args);
   FlightCheckOptions fco;
   {
     WindEnvelope& e = fco.envelope;
@@ -250,13 +254,23 @@ int run(int argc, char** argv) {
     views = makeMapViews(std::move(campus), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    views = withOrigin(args, "map", [&] { return loadMapViews(args.str("map"), cleaning, &file_info); });
+    views = withOrigin(args, "map", [&] { return loadPlanMapViews(args.str("map"), cleaning, mission_settings, &file_info); });
     format = file_info.format;
   }
   const MapPtr map = views.cleaned;
   aopt.coordinate_step_m = file_info.coordinate_step_m;
   const double load_s = secondsSince(t0);
   applyMapBounds(aopt, file_info, *map);  // InvalidArgument -> exit 2
+  // A known CRS (--crs or the map file's) adds the mission files; --coords lonlat converts here.
+  std::optional<PlanMission> mission;
+  if (!analyze_only) mission = PlanMission::make(mission_settings, file_info, *map, start_file, goal_file);
+  // --waypoints / --return-home: the legs of a waypoint mission.
+  std::optional<MissionRoute> route;
+  if (!analyze_only) route = MissionRoute::make(route_settings, mission_settings.lonlat, mission ? &mission->transform() : nullptr);
+  if (route && flight_check)
+    throw UsageError("--wind-envelope: not with --waypoints or --return-home (the flight check re-plans start to goal and would drop the route)");
+  if (route && optimize)
+    throw UsageError("--optimize-time: not with --waypoints or --return-home (the restarts plan start to goal and would drop the route)");
 
   // Parameters that only make sense relative to the map.
   const double diag = map->bounds().size().norm();
@@ -318,13 +332,16 @@ int run(int argc, char** argv) {
   }
 
   // ---- plan (Algorithms 1, 2, 4)
+  // The checker certifies against views.certified with S + views.inflation_m; a mission adds its
+  // margin and the --geofence zones as obstacles.
   CheckerOptions copt = checkerOptions(an);
   copt.safe_distance_m += views.inflation_m;
-  auto checker = makeKdTreeChecker(views.certified, copt);
+  auto checker = mission ? mission->plannerChecker(views.certified, copt, start_file, goal_file)
+                         : makeKdTreeChecker(views.certified, copt);
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
-  PlanResult res = planner.solve(start, goal);
+  PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.
     std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
@@ -367,7 +384,7 @@ int run(int argc, char** argv) {
   const double verify_s = secondsSince(t0);
 
   // ---- smoothing (shortcut / B-spline / min-snap), certified along the continuous curve
-  SmoothingResult sm = smoothPath(res.path, *checker, sopt);
+  SmoothingResult sm = route ? route->smooth(*checker, sopt) : smoothPath(res.path, *checker, sopt);
   std::string optimized_smoothing = "ok";
   if (shortened && sm.trajectory.empty()) {  // the smoother could not use the shortened path: the first one
     optimized_smoothing = toString(sm.status) + " on the shortened path (" + sm.message + "): smoothed the first path";
@@ -392,6 +409,7 @@ int run(int argc, char** argv) {
     }
   }
   const Path& waypoints = sm.waypoints;
+  if (route) route->requireStopsOn(waypoints);  // every stop is on path.csv, in order
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
     if (!checker->checkSegment(waypoints[i], waypoints[i + 1]).free) {
       std::cerr << "torrt_plan: internal error: smoothed waypoint edge " << i << " failed re-certification\n";
@@ -516,6 +534,8 @@ int run(int argc, char** argv) {
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
   timing.set("total_s", secondsSince(t_all));
+  if (route) plan.set("route", route->json(*map));
+  if (mission) mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m);
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());
   // An analysis of this map and analysis stays; an older plan's files and every flight go.
@@ -534,7 +554,7 @@ int run(int argc, char** argv) {
   if (!quiet) {
     std::printf("solved in %.2f ms: %zu waypoints, %.1f m (straight line %.1f m), min clearance %.2f m >= S %.2f m\n",
                 res.planning_time_s * 1e3, res.path.size(), res.length_m, (goal - start).norm(), wp_truth.clearance_m,
-                an.safe_distance_m);
+                checker->safeDistance());  // S, or S + the mission's margin
     std::printf("  %zu iterations, tree %zu nodes, %llu collision queries, seed %llu\n", res.iterations, res.tree_size,
                 static_cast<unsigned long long>(res.collision_queries), static_cast<unsigned long long>(res.seed));
     std::printf("%s: %s, %zu waypoints, %.1f m, trajectory %.1f s / %.1f m, max %.2f m/s %.2f m/s^2, min clearance %.2f m (%.1f ms)\n",
@@ -544,7 +564,10 @@ int run(int argc, char** argv) {
     if (fc) std::printf("flight check: %s\n", fc->message.c_str());
     std::printf("still air: %.2f Wh over %.1f s (mean %.0f W)\n", calm.energy.energy_Wh, calm.energy.duration_s,
                 calm.energy.mean_power_W);
-    std::cout << "wrote " << wroteLine(out_dir, {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly, out::kSceneHtml}) << "\n";
+    std::vector<std::string> wrote = {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly, out::kSceneHtml};
+    if (mission)
+      for (const std::string& f : missionOutputNames()) wrote.push_back(f);
+    std::cout << "wrote " << wroteLine(out_dir, wrote) << "\n";
   }
   return kExitOk;
 }
