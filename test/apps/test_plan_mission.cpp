@@ -679,6 +679,7 @@ TEST(PlanMissionRoute, MapFrameWaypointsWithoutCrsAndTheOrderHeuristicAboveEight
            {"--order fastest", "--order: 'fastest'"},
            {"--order shortest --waypoints ''", "--waypoints: empty file name"},
            {"--return-home --wind-envelope 3", "--wind-envelope: not with --waypoints or --return-home"},
+           {"--return-home --optimize-time 1", "--optimize-time: not with --waypoints or --return-home"},
        }) {
     const auto e = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 " + args + " --out '" + dir +
                         "/never'");
