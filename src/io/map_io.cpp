@@ -179,6 +179,7 @@ RawCloud read3dmap(const std::string& path, const std::string& data) {
     out.points.emplace_back(double(x), double(y), double(z));
   }
   if (!in.eof()) fail(path, "line " + std::to_string(line + 1) + ": non-numeric value");
+  out.declared_bounds = Aabb(Vec3::Zero(), Vec3(double(nx - 1), double(ny - 1), double(nz - 1)));
   return out;
 }
 
@@ -487,6 +488,16 @@ MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptio
   std::string source;
   RawCloud raw = readForMap(paths, options, file_info, source);
   return makeMapViews(std::move(raw.points), cleaning, source, raw.non_finite_dropped);
+}
+
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map, const std::string& flag) {
+  if (!options.bounds_m && file_info.declared_bounds) {
+    options.bounds_m = file_info.declared_bounds;
+    options.bounds_known_space = true;
+  }
+  if (!options.bounds_m) return;
+  const std::string why = boundsProblem(map, *options.bounds_m, options.bounds_known_space, flag);
+  if (!why.empty()) throw InvalidArgument(why);
 }
 
 namespace {

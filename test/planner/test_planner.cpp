@@ -7,6 +7,7 @@
 #include "torrt/map/scene_generator.hpp"
 #include "torrt/planner/grid_search.hpp"
 #include "torrt/planner/target_rrt.hpp"
+#include "torrt/smoothing/anytime.hpp"
 
 #include <gtest/gtest.h>
 
@@ -139,6 +140,89 @@ TEST(Planner, GoalBiasComparisonAllSolve) {
       EXPECT_TRUE(r.solved()) << "p_g " << pg << " seed " << seed;
     }
   }
+}
+
+TEST(Planner, AutoBringsInTheGoalTreeAtAnIterationCountAndStaysDeterministic) {
+  auto cc = campusChecker();
+  const auto& q = campusPresets()[2];
+  RrtOptions o;
+  o.max_time_s = 300;  // outcomes must not depend on machine load
+  o.goal_tree_after = 3;  // small enough that the one tree has not reached the goal yet
+  int joined = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    o.seed = seed;
+    const PlanResult a = TargetRrt(cc, o).solve(q.start, q.goal);
+    const PlanResult b = TargetRrt(cc, o).solve(q.start, q.goal);
+    expectSafe(test::campusMap(), *cc, a, q.start, q.goal);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.goal_tree_from_iteration, b.goal_tree_from_iteration);
+    if (a.goal_tree_from_iteration > 0) {
+      ++joined;
+      EXPECT_EQ(a.goal_tree_from_iteration, o.goal_tree_after + 1);
+      EXPECT_GT(a.iterations, o.goal_tree_after);
+    } else {
+      EXPECT_LE(a.iterations, o.goal_tree_after);
+    }
+  }
+  EXPECT_GT(joined, 0) << "preset 3 needs more than 3 iterations for some seed";
+  // One tree to the end never brings it in; bidirectional has it from the first iteration.
+  const PlanResult one = TargetRrt(cc, withAlgorithm(o, RrtAlgorithm::OneTree)).solve(q.start, q.goal);
+  EXPECT_EQ(one.goal_tree_from_iteration, 0u);
+  const PlanResult bi = TargetRrt(cc, withAlgorithm(o, RrtAlgorithm::Bidirectional)).solve(q.start, q.goal);
+  EXPECT_EQ(bi.goal_tree_from_iteration, 1u);
+}
+
+TEST(Planner, AlgorithmVariantsSetTheirFields) {
+  RrtOptions base;
+  base.seed = 9;
+  base.goal_bias = 0.3;
+  const RrtOptions paper = withAlgorithm(base, RrtAlgorithm::Paper);
+  EXPECT_FALSE(paper.bidirectional);
+  EXPECT_EQ(paper.goal_tree_after, 0u);
+  EXPECT_EQ(paper.free_space_tries, 0);
+  EXPECT_EQ(paper.greedy_steps, 1);
+  EXPECT_EQ(paper.random_steps, 1);
+  EXPECT_EQ(paper.seed, 9u);
+  EXPECT_EQ(paper.goal_bias, 0.3);
+  EXPECT_EQ(withAlgorithm(base, RrtAlgorithm::Auto).goal_tree_after, kAutoGoalTreeAfter);
+  EXPECT_TRUE(withAlgorithm(base, RrtAlgorithm::Bidirectional).bidirectional);
+  for (RrtAlgorithm a : {RrtAlgorithm::Auto, RrtAlgorithm::OneTree, RrtAlgorithm::Bidirectional, RrtAlgorithm::Paper})
+    EXPECT_EQ(parseRrtAlgorithm(toString(a), "--algorithm"), a);
+  EXPECT_THROW(parseRrtAlgorithm("fast", "--algorithm"), InvalidArgument);
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    RrtOptions o = paper;
+    o.max_time_s = 300;
+    const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+    expectSafe(test::campusMap(), *cc, r, q.start, q.goal);
+  }
+}
+
+TEST(Planner, AnytimeShorteningKeepsTheShortestCertifiedPath) {
+  auto cc = campusChecker();
+  for (const auto& q : campusPresets()) {
+    RrtOptions o = withAlgorithm({}, RrtAlgorithm::Auto);
+    o.max_time_s = 300;  // outcomes must not depend on machine load
+    const PlanResult first = TargetRrt(cc, o).solve(q.start, q.goal);
+    ASSERT_TRUE(first.solved());
+    AnytimeOptions ao;
+    ao.time_s = 300;
+    ao.max_rounds = 4;  // the round cap ends the run: deterministic
+    const AnytimeResult a = shortenAnytime(cc, o, first, ao), b = shortenAnytime(cc, o, first, ao);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.rounds, 4u);
+    EXPECT_NEAR(a.first_length_m, first.length_m, 1e-9);
+    EXPECT_LE(a.final_length_m, a.first_length_m + 1e-9);
+    EXPECT_NEAR(a.final_length_m, pathLength(a.path), 1e-9);
+    EXPECT_GE(a.final_length_m, (q.goal - q.start).norm() - 1e-9);
+    PlanResult as_plan = first;
+    as_plan.path = a.path;
+    as_plan.length_m = a.final_length_m;
+    expectSafe(test::campusMap(), *cc, as_plan, q.start, q.goal);  // brute force over every point
+  }
+  AnytimeOptions bad;
+  bad.time_s = 0;
+  EXPECT_THROW(bad.validate(), InvalidArgument);
 }
 
 TEST(Planner, SameSeedSamePath) {

@@ -13,10 +13,12 @@
 // Headers are validated before anything is allocated: a header that claims more points than the
 // file can hold is rejected, so memory stays bounded by the real size of the file.
 // Every failure throws IoError with a one-line message naming the file, the field and the value.
+#include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/types.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,9 @@ struct RawCloud {
   /// apart the file can place two points there (0.5 m at a UTM northing of 5.4e6 m); 0 for files
   /// with exact (text, double, scaled-integer) coordinates. MapAnalysis judges it against S.
   double coordinate_step_m = 0.0;
+  /// .3dmap: the declared voxel grid, voxel centres 0 .. N-1 per axis (file frame). Known space by
+  /// the format's definition (every voxel not listed is free), so it is the C-space of the map.
+  std::optional<Aabb> declared_bounds;
 };
 
 /// The ASPRS noise classes, dropped by default: low noise (7) and high noise (18).
@@ -101,6 +106,13 @@ MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cle
 MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning = {}, RawCloud* file_info = nullptr);
 MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning,
                       const MapReadOptions& options, RawCloud* file_info = nullptr);
+
+/// The C-space box the map means: a box already in `options` (--bounds) is kept; else a file
+/// that declares its grid (.3dmap) gives it, as known space. Then checks the box against the
+/// map's scanned footprint (boundsProblem) and throws InvalidArgument with the reason, naming
+/// `flag`, when a point cloud's box extends past it.
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map,
+                    const std::string& flag = "--bounds");
 
 /// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
