@@ -32,7 +32,7 @@ const char* kUsage =
     "usage: torrt_plan [--map FILE] --start X,Y,Z --goal X,Y,Z [options]\n"
     "       torrt_plan --preset 1|2|3 [options]          (the embedded campus map)\n"
     "       torrt_plan [--map FILE] --analyze-only [options]\n"
-    "Plans a collision-free path on a point-cloud map (PLY, PCD, XYZ/TXT/CSV, .3dmap).\n"
+    "Plans a collision-free path on a point-cloud map (PLY, PCD, LAS, XYZ/TXT/CSV, .3dmap).\n"
     "Without --map the embedded campus map is used. Coordinates are in the map file's frame.\n\n"
     "options:\n";
 
