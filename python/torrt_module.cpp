@@ -128,6 +128,10 @@ std::uint64_t u64Arg(const py::object& v, const char* name) {
 
 // ---- the Python-side objects --------------------------------------------------------------
 struct PyMap {
+  /// The scan as read, certified against and cleaned (MapViews, as torrt_plan keeps them): the
+  /// analysis reads `map` (= views.cleaned), the checker certifies against views.certified with
+  /// S + views.inflation_m, and every clearance reported is against views.as_read.
+  MapViews views;
   MapPtr map;
   MapKind kind = MapKind::Airborne;
   std::string format;
@@ -191,7 +195,9 @@ struct PlanContext {
 CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an) {
   if (!an.a.ok) throw MapUnusable("map " + m.map->source() + " is unusable: " + an.a.failure);
   py::gil_scoped_release release;
-  return makeKdTreeChecker(m.map, checkerOptions(an.a));
+  CheckerOptions options = checkerOptions(an.a);
+  options.safe_distance_m += m.views.inflation_m;
+  return makeKdTreeChecker(m.views.certified, options);
 }
 
 struct PyPlan {
@@ -267,7 +273,8 @@ PyMap loadMapPy(const std::string& path, const std::string& kind, bool remove_ou
   if (!(voxel_size >= 0.0)) throw InvalidArgument("voxel_size: must be >= 0, got " + formatNumber(voxel_size));
   c.validate();
   py::gil_scoped_release release;
-  m.map = loadMap(path, c, &m.info);
+  m.views = loadMapViews(path, c, &m.info);
+  m.map = m.views.cleaned;
   m.format = m.info.format;
   return m;
 }
@@ -294,7 +301,8 @@ PyMap fromPointsPy(const py::object& points, const std::string& kind, const std:
   py::gil_scoped_release release;  // `a` keeps the buffer alive
   std::vector<Vec3> pts(static_cast<std::size_t>(r.shape(0)));
   for (py::ssize_t i = 0; i < r.shape(0); ++i) pts[static_cast<std::size_t>(i)] = Vec3(r(i, 0), r(i, 1), r(i, 2));
-  m.map = PointCloudMap::fromPoints(std::move(pts), c, name);
+  m.views = makeMapViews(std::move(pts), c, name);
+  m.map = m.views.cleaned;
   return m;
 }
 
@@ -304,6 +312,7 @@ PyMap campusPy(const std::string& kind) {
   m.format = "generated";
   py::gil_scoped_release release;
   m.map = PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName);
+  m.views.as_read = m.views.certified = m.views.cleaned = m.map;
   return m;
 }
 
@@ -317,7 +326,7 @@ void finishPlan(PyPlan& out) {
       throw InternalError("internal error: edge " + std::to_string(i) + " failed re-certification (" +
                           toString(sc.reason) + ")");
   }
-  const ClearanceIndex truth(*ctx.map.map, ctx.map.kind, ctx.checker->cspace());
+  const ClearanceIndex truth(*ctx.map.views.as_read, ctx.map.kind, ctx.checker->cspace());
   out.truth = truth.path(res.path);
   out.has_truth = true;
 }
@@ -331,7 +340,7 @@ void finishTrajectory(PyTrajectory& out) {
   for (std::size_t i = 0; i + 1 < sm.waypoints.size(); ++i)
     if (!ctx.checker->checkSegment(sm.waypoints[i], sm.waypoints[i + 1]).free)
       throw InternalError("internal error: smoothed waypoint edge " + std::to_string(i) + " failed re-certification");
-  const ClearanceIndex truth(*ctx.map.map, ctx.map.kind, ctx.checker->cspace());
+  const ClearanceIndex truth(*ctx.map.views.as_read, ctx.map.kind, ctx.checker->cspace());
   out.waypoint_truth = truth.path(sm.waypoints);
   out.truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
 }
@@ -577,7 +586,7 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     out.message = why;
   };
   if (checker && !out.result.log.empty()) {
-    const PointCloudMap& pm = *map->map;
+    const PointCloudMap& pm = *map->views.as_read;  // clearances against the points as read
     const Vec3 to_local = out.offset - pm.offset();  // log frame -> the map's local frame
     FlightClearance fc;
     Path flown, planned;

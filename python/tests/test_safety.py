@@ -57,3 +57,26 @@ def test_the_oracle_sees_obstacles(box_points):
     pts = np.array([[0.0, 0.0, 10.0]])
     assert np.isclose(obstacle_distances(pts, np.array([[3.0, 0.0, 5.0]]), True)[0], 3.0)
     assert np.isclose(obstacle_distances(pts, np.array([[3.0, 0.0, 5.0]]), False)[0], np.hypot(3, 5))
+
+
+def test_voxel_cleaning_keeps_the_certificate_against_the_points_as_read():
+    # Each obstacle voxel (2 m) holds one point at the corner facing the straight line and many at
+    # the far corner: its centroid lies almost a voxel diagonal (3.46 m) from the near point, so a
+    # checker on the centroids alone with S = 2 m would let the straight line pass 0.5 m from it.
+    floor = [(x, y, 0.0) for x in np.arange(0.0, 40.01, 0.5) for y in np.arange(0.0, 20.01, 0.5)]
+    obstacles = []
+    for cell in range(8, 12):
+        x0 = 2.0 * cell
+        obstacles.append((x0, 10.0, 10.0))
+        obstacles += [(x0 + 1.99 - 0.0005 * k, 11.99 - 0.0003 * k, 11.99) for k in range(40)]
+    points = np.array(floor + obstacles, dtype=float)
+    start, goal = (2.0, 9.5, 10.0), (38.0, 9.5, 10.0)
+    plain = torrt.Map.from_points(points, kind="full3d")
+    cleaned = torrt.Map.from_points(points, kind="full3d", voxel_size=2.0)
+    for m in (plain, cleaned):
+        r = torrt.plan(m, start, goal, safe_distance=2.0, ceiling=14.0, min_density=0.01, seed=1)
+        assert r.solved, r.message
+        check_polyline(points, r.path, False, 2.0, r.min_clearance_m)
+        traj = torrt.smooth(m, r)
+        d = obstacle_distances(points, traj.sample()[:, 1:4], False)
+        assert d.min() >= 2.0 - 1e-6
