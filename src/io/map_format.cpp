@@ -118,4 +118,15 @@ std::size_t lineOf(const std::string& data, std::size_t pos) {
   return static_cast<std::size_t>(std::count(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(pos), '\n')) + 1;
 }
 
+/// The whitespace-separated tokens of [q, end).
+void tokenize(const char* q, const char* end, Tokens& tokens) {
+  tokens.clear();
+  while (q < end) {
+    while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
+    const char* t = q;
+    while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
+    if (q > t) tokens.emplace_back(t, q);
+  }
+}
+
 }  // namespace torrt::map_format

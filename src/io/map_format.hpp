@@ -4,6 +4,7 @@
 #include "torrt/io/map_io.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace torrt::map_format {
@@ -24,6 +25,9 @@ Header readHeader(const std::string& path, const std::string& data, bool (*is_la
 /// Printable ASCII only, and every keyword of `once` at most once.
 void requireCanonical(const std::string& path, const Header& h, const std::vector<std::string>& once);
 std::vector<std::string> words(const std::string& line);
+/// The whitespace-separated tokens of [q, end), as [begin, end) pointer pairs (no copies).
+using Tokens = std::vector<std::pair<const char*, const char*>>;
+void tokenize(const char* q, const char* end, Tokens& tokens);
 bool parseCount(const std::string& s, unsigned long long& out);
 /// Non-blank lines from byte `from` on.
 std::size_t countDataLines(const std::string& data, std::size_t from);

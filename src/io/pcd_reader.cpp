@@ -176,20 +176,14 @@ RawCloud readAsciiBody(const std::string& path, const std::string& data, const P
   out.float32_coordinates = layout.float32();
   out.points.reserve(static_cast<std::size_t>(layout.points));
   std::size_t pos = layout.body;
-  std::vector<std::pair<const char*, const char*>> tokens;
+  Tokens tokens;
   for (unsigned long long r = 0; r < layout.points && pos < data.size();) {
     std::size_t nl = data.find('\n', pos);
     if (nl == std::string::npos) nl = data.size();
     const char* q = data.data() + pos;
     const char* end = data.data() + nl;
     pos = nl + 1;
-    tokens.clear();
-    while (q < end) {
-      while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
-      const char* t = q;
-      while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
-      if (q > t) tokens.emplace_back(t, q);
-    }
+    tokenize(q, end, tokens);
     if (tokens.empty()) continue;
     ++r;
     double c[3];

@@ -56,18 +56,6 @@ struct PlyLayout {
   std::size_t body = 0;    // byte offset of the body
 };
 
-using Tokens = std::vector<std::pair<const char*, const char*>>;
-
-/// The whitespace-separated tokens of [q, end).
-void tokenize(const char* q, const char* end, Tokens& tokens) {
-  tokens.clear();
-  while (q < end) {
-    while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
-    const char* t = q;
-    while (q < end && !std::isspace(static_cast<unsigned char>(*q))) ++q;
-    if (q > t) tokens.emplace_back(t, q);
-  }
-}
 
 /// For an ASCII row of element `e`: the token index of each property (a list's index is its
 /// count's), or the number of tokens the row needs (> tokens.size()) if it is short, or -1 for a
