@@ -46,8 +46,6 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
   const SampledTrajectory reference = referenceOf(trajectory, o.model.sample_rate_hz);
   const WindEnvelope& e = o.envelope;
   FlightCheckRound round;
-  std::vector<Path> flown;
-  std::vector<std::vector<double>> times;
   Aabb region = cspace;
   std::uint64_t k = 0;
   for (int d = 0; d < e.directions; ++d) {
@@ -67,24 +65,18 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
       f.message = r.message;
       f.rms_error_m = r.metrics.rms_position_error_m;
       f.max_error_m = r.metrics.max_position_error_m;
-      Path p;
-      std::vector<double> t;
       const Aabb& box = map.bounds();
       for (const FlightSample& smp : r.log) {
-        p.push_back(smp.state.p_w_m);
-        t.push_back(smp.t_s);
+        f.flown_m.push_back(smp.state.p_w_m);
+        f.t_s.push_back(smp.t_s);
         f.error_m.push_back((smp.state.p_w_m - smp.desired.p_w_m).norm());
-        const Vec3& q = p.back();
+        const Vec3& q = f.flown_m.back();
         if (q.x() < box.min_m.x() || q.x() > box.max_m.x() || q.y() < box.min_m.y() || q.y() > box.max_m.y())
           ++f.samples_outside_map;
         region.min_m = region.min_m.cwiseMin(q);
         region.max_m = region.max_m.cwiseMax(q);
       }
-      f.t_s = t;
-      f.flown_m = p;
-      round.flights.push_back(f);
-      flown.push_back(std::move(p));
-      times.push_back(std::move(t));
+      round.flights.push_back(std::move(f));
     }
   }
   // One index for every flight of the round: the C-space grown to hold all of them.
@@ -92,11 +84,11 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
   round.worst_clearance_m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < round.flights.size(); ++i) {
     CheckFlight& f = round.flights[i];
-    if (flown[i].empty()) continue;
-    const PathClearance c = truth.path(flown[i]);
-    const std::size_t j = std::min(c.segment + 1, times[i].size() - 1);
+    if (f.flown_m.empty()) continue;
+    const PathClearance c = truth.path(f.flown_m);
+    const std::size_t j = std::min(c.segment + 1, f.t_s.size() - 1);
     f.min_clearance_m = c.clearance_m;
-    f.min_clearance_t_s = times[i][c.segment] + c.fraction * (times[i][j] - times[i][c.segment]);
+    f.min_clearance_t_s = f.t_s[c.segment] + c.fraction * (f.t_s[j] - f.t_s[c.segment]);
     f.min_clearance_at = c.at;
     round.worst_clearance_m = std::min(round.worst_clearance_m, f.min_clearance_m);
     round.worst_error_m = std::max(round.worst_error_m, f.max_error_m);
