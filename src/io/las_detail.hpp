@@ -2,6 +2,9 @@
 // Internals of the LAS reader (include/torrt/io/las.hpp), shared by src/io/las_*.cpp and the tests.
 #include "torrt/io/las.hpp"
 
+#include "io/mapped_file.hpp"
+
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -32,22 +35,20 @@ std::string fixedString(const std::uint8_t* p, std::size_t n);
 /// Throws IoError("<path>: <what>").
 [[noreturn]] void fail(const std::string& path, const std::string& what);
 
-/// A read-only view of a whole file: memory-mapped where possible. Not copyable.
-class MappedFile {
- public:
-  /// Throws IoError naming the file. populate: read the whole file in now (one pass over the
-  /// point block follows), rather than page by page on first access.
-  MappedFile(const std::string& path, bool populate);
-  ~MappedFile();
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  const std::uint8_t* data() const { return data_; }
-  std::size_t size() const { return size_; }
+using io_detail::MappedFile;
 
- private:
-  const std::uint8_t* data_ = nullptr;
-  std::size_t size_ = 0;
+/// Receives the points of the kept classes, in file units and frame; `finite` is false for a
+/// point whose scaled coordinates overflow.
+class LasPointSink {
+ public:
+  virtual ~LasPointSink() = default;
+  virtual void add(const Vec3& p, std::uint8_t point_class, bool finite) = 0;
 };
+
+/// One pass over the point block of a validated file (header `h`, from parseLasStructure): the
+/// points of the classes `options` keeps go to `sink`, the others are counted by class.
+void decodeLasPoints(const std::uint8_t* file_data, const LasHeader& h, const LasReadOptions& options,
+                     std::array<std::uint64_t, 256>& dropped_by_class, LasPointSink& sink);
 
 /// Validates the public header, the VLR and EVLR headers and the point block's extent of a LAS
 /// file of `size` bytes at `data`; rejects LAZ. Fills everything but info.crs.

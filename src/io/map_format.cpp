@@ -14,7 +14,7 @@ void fail(const std::string& path, const std::string& what) { throw IoError(path
 
 std::string printable(const std::string& s) { return printableExcerpt(s, 40); }
 
-Header readHeader(const std::string& path, const std::string& data, bool (*is_last)(const std::string&),
+Header readHeader(const std::string& path, std::string_view data, bool (*is_last)(const std::string&),
                   const std::string& expected) {
   Header h;
   std::size_t pos = 0;
@@ -22,7 +22,7 @@ Header readHeader(const std::string& path, const std::string& data, bool (*is_la
   while (pos < limit) {
     std::size_t nl = data.find('\n', pos);
     if (nl == std::string::npos || nl > limit) break;
-    std::string line = data.substr(pos, nl - pos);
+    std::string line(data.substr(pos, nl - pos));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     h.lines.push_back(line);
     pos = nl + 1;
@@ -64,7 +64,7 @@ bool parseCount(const std::string& s, unsigned long long& out) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-std::size_t countDataLines(const std::string& data, std::size_t from) {
+std::size_t countDataLines(std::string_view data, std::size_t from) {
   std::size_t n = 0;
   bool content = false;
   for (std::size_t i = from; i < data.size(); ++i) {
@@ -79,7 +79,7 @@ std::size_t countDataLines(const std::string& data, std::size_t from) {
   return n + content;
 }
 
-std::size_t checkAsciiRows(const std::string& path, const std::string& data, std::size_t pos, std::size_t first_line,
+std::size_t checkAsciiRows(const std::string& path, std::string_view data, std::size_t pos, std::size_t first_line,
                            unsigned long long rows, std::size_t fields, const std::vector<std::string>& names) {
   std::size_t line_no = first_line;
   for (unsigned long long r = 0; r < rows && pos < data.size(); ++line_no) {
@@ -114,7 +114,7 @@ std::size_t checkAsciiRows(const std::string& path, const std::string& data, std
   return pos;
 }
 
-std::size_t lineOf(const std::string& data, std::size_t pos) {
+std::size_t lineOf(std::string_view data, std::size_t pos) {
   return static_cast<std::size_t>(std::count(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(pos), '\n')) + 1;
 }
 

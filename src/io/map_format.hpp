@@ -4,6 +4,7 @@
 #include "torrt/io/map_io.hpp"
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -20,7 +21,7 @@ struct Header {
 };
 /// Reads header lines (within the first MiB) up to the line `is_last` accepts; throws naming
 /// `expected` if there is none.
-Header readHeader(const std::string& path, const std::string& data, bool (*is_last)(const std::string&),
+Header readHeader(const std::string& path, std::string_view data, bool (*is_last)(const std::string&),
                   const std::string& expected);
 /// Printable ASCII only, and every keyword of `once` at most once.
 void requireCanonical(const std::string& path, const Header& h, const std::vector<std::string>& once);
@@ -30,17 +31,29 @@ using Tokens = std::vector<std::pair<const char*, const char*>>;
 void tokenize(const char* q, const char* end, Tokens& tokens);
 bool parseCount(const std::string& s, unsigned long long& out);
 /// Non-blank lines from byte `from` on.
-std::size_t countDataLines(const std::string& data, std::size_t from);
+std::size_t countDataLines(std::string_view data, std::size_t from);
 /// Checks `rows` data lines from `pos` on: each must hold exactly `fields` numbers (nan/inf are
 /// numbers here; they are dropped and counted later). Returns the position after the last row.
-std::size_t checkAsciiRows(const std::string& path, const std::string& data, std::size_t pos, std::size_t first_line,
+std::size_t checkAsciiRows(const std::string& path, std::string_view data, std::size_t pos, std::size_t first_line,
                            unsigned long long rows, std::size_t fields, const std::vector<std::string>& names);
 /// 1-based line number of byte `pos`.
-std::size_t lineOf(const std::string& data, std::size_t pos);
+std::size_t lineOf(std::string_view data, std::size_t pos);
 
-/// A whole .ply file already in memory: validated, then its vertices read from the same bytes.
-RawCloud readPly(const std::string& path, const std::string& data);
-/// A whole .pcd file already in memory (ascii and binary_compressed bodies go through PCL).
-RawCloud readPcd(const std::string& path, const std::string& data);
+/// Where a reader puts the points it decodes: in file units and frame, finite or not (the caller
+/// converts, filters and counts). begin() comes once, before the first point: `declared` is the
+/// number of points the header states (a capacity hint), `rereadable` that they are decoded
+/// straight from the file's binary body, so that reading the file once more is cheap.
+class PointSink {
+ public:
+  virtual ~PointSink() = default;
+  virtual void begin(std::size_t declared, bool rereadable) = 0;
+  virtual void add(double x, double y, double z) = 0;
+};
+
+/// A whole .ply file in memory: validated, then its vertices decoded from the same bytes into
+/// `sink`. The RawCloud returned describes the file (format, float32); its points stay empty.
+RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink);
+/// The same for a .pcd file (a binary_compressed body goes through PCL).
+RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink);
 
 }  // namespace torrt::map_format

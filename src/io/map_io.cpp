@@ -3,6 +3,8 @@
 #include "torrt/io/las.hpp"
 
 #include "map_format.hpp"
+#include "io/las_detail.hpp"
+#include "io/mapped_file.hpp"
 
 #include "torrt/core/text.hpp"
 
@@ -37,6 +39,7 @@ std::string lower(std::string s) {
 
 using map_format::fail;
 using map_format::printable;
+using map_format::PointSink;
 
 void checkReadable(const std::string& path) {
   std::error_code ec;
@@ -109,9 +112,10 @@ std::string decimalCommaSign(const char* p, const char* end) {
   return "";
 }
 
-RawCloud readXyz(const std::string& path, const std::string& data) {
+RawCloud readXyz(const std::string& path, std::string_view data, PointSink& sink) {
   RawCloud out;
   out.format = "xyz";
+  sink.begin(0, false);
   std::size_t pos = 0, line_no = 0;
   bool header_allowed = true;
   while (pos < data.size()) {
@@ -151,17 +155,16 @@ RawCloud readXyz(const std::string& path, const std::string& data) {
         fail(path, "line " + std::to_string(line_no) + ": non-numeric value '" + printable(std::string(cur, end)) + "'");
     }
     header_allowed = false;
-    Vec3 pt(v[0], v[1], v[2]);
-    if (pt.allFinite()) out.points.push_back(pt);
-    else ++out.non_finite_dropped;
+    sink.add(v[0], v[1], v[2]);
   }
   return out;
 }
 
-RawCloud read3dmap(const std::string& path, const std::string& data) {
+RawCloud read3dmap(const std::string& path, std::string_view data, PointSink& sink) {
   RawCloud out;
   out.format = "3dmap";
-  std::istringstream in(data);
+  sink.begin(0, false);
+  std::istringstream in{std::string(data)};
   std::string tag;
   long long nx = 0, ny = 0, nz = 0;
   if (!(in >> tag >> nx >> ny >> nz) || tag != "voxel")
@@ -176,7 +179,7 @@ RawCloud read3dmap(const std::string& path, const std::string& data) {
     if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz)
       fail(path, "line " + std::to_string(line) + ": voxel (" + std::to_string(x) + "," + std::to_string(y) + "," +
                      std::to_string(z) + ") outside the grid");
-    out.points.emplace_back(double(x), double(y), double(z));
+    sink.add(double(x), double(y), double(z));
   }
   if (!in.eof()) fail(path, "line " + std::to_string(line + 1) + ": non-numeric value");
   out.declared_bounds = Aabb(Vec3::Zero(), Vec3(double(nx - 1), double(ny - 1), double(nz - 1)));
@@ -200,16 +203,53 @@ std::string factorText(double f) {
 
 bool sameFactor(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); }
 
-/// A LAS file as a RawCloud in file units (scaled by the caller): the unit factors are the
-/// file's where it states them, the options' where it does not.
-RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped) {
+/// Between a reader and the points' destination: the unit factors, the finite check and the
+/// crop, counting what each drops, and the largest finite file coordinate (for the float32 step).
+class FileFilter final : public PointSink {
+ public:
+  FileFilter(PointSink& next, const Aabb& crop) : next_(next), crop_(crop) {}
+  void setUnits(double horizontal, double vertical) {
+    h_ = horizontal;
+    v_ = vertical;
+  }
+  void begin(std::size_t declared, bool rereadable) override { next_.begin(declared, rereadable); }
+  void add(double x, double y, double z) override {
+    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
+      ++non_finite;
+      return;
+    }
+    largest = std::max(largest, std::max(std::abs(x), std::max(std::abs(y), std::abs(z))));
+    const Vec3 p(x * h_, y * h_, z * v_);
+    if (!crop_.empty() && !crop_.contains(p)) {
+      ++crop_dropped;
+      return;
+    }
+    ++kept;
+    next_.add(p.x(), p.y(), p.z());
+  }
+
+  std::size_t non_finite = 0, crop_dropped = 0, kept = 0;
+  double largest = 0.0;  ///< file units
+
+ private:
+  PointSink& next_;
+  const Aabb& crop_;
+  double h_ = 1.0, v_ = 1.0;
+};
+
+/// A LAS file: the unit factors are the file's where it states them, the options' where it does
+/// not; its points go through `filter` (which applies them).
+RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped,
+                      FileFilter& filter) {
   LasReadOptions lopt;
   lopt.keep_classes = options.keep_classes;
   lopt.drop_classes = options.drop_classes;
-  LasCloud las = readLas(path, lopt);
+  const io_detail::MappedFile file(path, true, "LAS");
+  LasInfo info = las_detail::parseLasStructure(path, file.data(), file.size());
+  info.crs = las_detail::parseLasCrs(path, file.data(), info);
   RawCloud out;
-  const LasCrs& crs = las.info.crs;
-  out.format = las.info.format;
+  const LasCrs& crs = info.crs;
+  out.format = info.format;
   out.crs = crs.epsg > 0 ? "EPSG:" + std::to_string(crs.epsg) : crs.wkt;
   out.units_note = crs.units_note;
   double h = crs.horizontal_unit_to_m, v = crs.vertical_unit_to_m;
@@ -237,65 +277,74 @@ RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, Cl
   }
   out.unit_to_m = crs.geographic ? 1.0 : h;
   out.vertical_unit_to_m = v;
-  out.non_finite_dropped = las.non_finite_dropped;
+  filter.setUnits(out.unit_to_m, out.vertical_unit_to_m);
+  filter.begin(static_cast<std::size_t>(info.header.point_count), true);
+  struct Counted final : las_detail::LasPointSink {
+    Counted(FileFilter& f, ClassCounts& k) : filter(f), kept(k) {}
+    void add(const Vec3& p, std::uint8_t c, bool finite) override {
+      if (finite) ++kept[c];
+      filter.add(p.x(), p.y(), p.z());
+    }
+    FileFilter& filter;
+    ClassCounts& kept;
+  } counted(filter, kept);
+  ClassCounts dropped_here{};
+  las_detail::decodeLasPoints(file.data(), info.header, lopt, dropped_here, counted);
   for (std::size_t c = 0; c < 256; ++c) {
-    kept[c] += las.kept_by_class[c];
-    dropped[c] += las.dropped_by_class[c];
-    out.class_dropped += las.dropped_by_class[c];
+    dropped[c] += dropped_here[c];
+    out.class_dropped += dropped_here[c];
   }
   out.classes_note = "LAS";  // replaced by the totals in readPointCloudFiles
-  out.points = std::move(las.points);
   return out;
 }
 
-RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped) {
+/// One file's points into `sink` (metres, finite, cropped); returns what the file says about
+/// itself and what was dropped (its points stay empty).
+RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped,
+                 PointSink& sink) {
   checkReadable(path);
   const std::string ext = lower(fs::path(path).extension().string());
   const std::uintmax_t size = fileSize(path);
   if (size == 0) fail(path, "empty file");
   RawCloud out;
+  FileFilter filter(sink, options.crop);
   if (ext == ".las") {
-    out = readLasCloud(path, options, kept, dropped);
+    out = readLasCloud(path, options, kept, dropped, filter);
   } else {
-    if (ext == ".ply") out = map_format::readPly(path, readTextFile(path, "map"));
-    else if (ext == ".pcd") out = map_format::readPcd(path, readTextFile(path, "map"));
-    else if (ext == ".xyz" || ext == ".txt" || ext == ".csv") out = readXyz(path, withoutBom(readTextFile(path, "map")));
-    else if (ext == ".3dmap") out = read3dmap(path, readTextFile(path, "map"));
-    else if (ext == ".laz")
+    if (ext == ".laz")
       fail(path, "LAZ (compressed LAS) is not read: decompress it first, e.g. `laszip -i " + printable(path) +
                      " -o out.las` or `pdal translate " + printable(path) + " out.las`");
-    else
+    if (ext != ".ply" && ext != ".pcd" && ext != ".xyz" && ext != ".txt" && ext != ".csv" && ext != ".3dmap")
       fail(path, "unknown extension '" + printable(ext) + "' (expected .ply, .pcd, .xyz, .txt, .csv, .3dmap or .las)");
-    if (options.classes_requested)
-      fail(path, "a class filter was requested, but " + out.format + " files carry no classification (only .las does)");
     if (options.unit_to_m > 0 || options.vertical_unit_to_m > 0) {
       out.unit_to_m = options.unit_to_m > 0 ? options.unit_to_m : 1.0;
       out.vertical_unit_to_m = options.vertical_unit_to_m > 0 ? options.vertical_unit_to_m : out.unit_to_m;
+    }
+    filter.setUnits(out.unit_to_m, out.vertical_unit_to_m);
+    const io_detail::MappedFile file(path, false);
+    const std::string_view data = file.view();
+    RawCloud read;
+    if (ext == ".ply") read = map_format::readPly(path, data, filter);
+    else if (ext == ".pcd") read = map_format::readPcd(path, data, filter);
+    else if (ext == ".3dmap") read = read3dmap(path, data, filter);
+    else read = readXyz(path, data.substr(data.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0), filter);  // without a BOM
+    read.unit_to_m = out.unit_to_m;
+    read.vertical_unit_to_m = out.vertical_unit_to_m;
+    out = std::move(read);
+    if (options.classes_requested)
+      fail(path, "a class filter was requested, but " + out.format + " files carry no classification (only .las does)");
+    if (options.unit_to_m > 0 || options.vertical_unit_to_m > 0)
       out.units_note = "the file states no unit; given: " + factorText(out.unit_to_m) + " m per horizontal unit, " +
                        factorText(out.vertical_unit_to_m) + " m per vertical unit";
-    }
   }
+  out.non_finite_dropped = filter.non_finite;
+  out.crop_dropped = filter.crop_dropped;
   if (out.float32_coordinates) {
     // The spacing of float32 values at the largest file coordinate, in metres.
-    double largest = 0.0;
-    for (const Vec3& p : out.points) largest = std::max(largest, p.cwiseAbs().maxCoeff());
     int e = 0;
-    std::frexp(largest, &e);  // largest = m 2^e, m in [0.5, 1): float32 steps there are 2^(e - 24)
+    std::frexp(filter.largest, &e);  // largest = m 2^e, m in [0.5, 1): float32 steps there are 2^(e - 24)
     out.coordinate_step_m =
-        largest > 0.0 ? std::ldexp(1.0, e - 24) * std::max(out.unit_to_m, out.vertical_unit_to_m) : 0.0;
-  }
-  if (out.unit_to_m != 1.0 || out.vertical_unit_to_m != 1.0)
-    for (Vec3& p : out.points) {
-      p.x() *= out.unit_to_m;
-      p.y() *= out.unit_to_m;
-      p.z() *= out.vertical_unit_to_m;
-    }
-  if (!options.crop.empty()) {
-    const std::size_t before = out.points.size();
-    out.points.erase(std::remove_if(out.points.begin(), out.points.end(),
-                                    [&](const Vec3& p) { return !options.crop.contains(p); }),
-                     out.points.end());
-    out.crop_dropped = before - out.points.size();
+        filter.largest > 0.0 ? std::ldexp(1.0, e - 24) * std::max(out.unit_to_m, out.vertical_unit_to_m) : 0.0;
   }
   out.files = {path};
   return out;
@@ -388,7 +437,11 @@ RawCloud readPointCloudFile(const std::string& path, const MapReadOptions& optio
   return readPointCloudFiles({path}, options);
 }
 
-RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapReadOptions& options) {
+namespace {
+
+/// Every file of `paths` into `sink`, in order; what they say about themselves, merged (tiles
+/// must agree on CRS and units), with the points left empty.
+RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& options, PointSink& sink) {
   if (paths.empty()) throw IoError("no map file given");
   ClassCounts kept{}, dropped{};
   RawCloud all;
@@ -397,15 +450,25 @@ RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapRea
   const auto t0 = std::chrono::steady_clock::now();
   bool shown = false;
   std::size_t points = 0;
+  struct Counting final : PointSink {
+    explicit Counting(PointSink& n) : next(n) {}
+    void begin(std::size_t declared, bool rereadable) override { next.begin(declared, rereadable); }
+    void add(double x, double y, double z) override {
+      ++count;
+      next.add(x, y, z);
+    }
+    PointSink& next;
+    std::size_t count = 0;
+  } counting(sink);
   for (std::size_t i = 0; i < paths.size(); ++i) {
     RawCloud one;
     try {
-      one = readOne(paths[i], options, kept, dropped);
+      one = readOne(paths[i], options, kept, dropped, counting);
     } catch (...) {
       if (shown) std::fprintf(stderr, "\n");  // the error goes on a line of its own
       throw;
     }
-    points += one.points.size();
+    points = counting.count;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (show && s > 1.0) {
       std::fprintf(stderr, "\rreading map: %zu/%zu files, %.1f M points, %.1f s ", i + 1, paths.size(), points / 1e6, s);
@@ -435,7 +498,6 @@ RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapRea
     all.float32_coordinates = all.float32_coordinates || one.float32_coordinates;
     all.coordinate_step_m = std::max(all.coordinate_step_m, one.coordinate_step_m);
     all.files.push_back(paths[i]);
-    all.points.insert(all.points.end(), one.points.begin(), one.points.end());
   }
   all.classes_requested = options.classes_requested;
   if (any_las) {
@@ -447,26 +509,113 @@ RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapRea
   return all;
 }
 
-namespace {
-/// The cloud of `paths` for a map, with its source name ("a, b" for tiles); throws MapError if no
-/// point is left.
-RawCloud readForMap(const std::vector<std::string>& paths, const MapReadOptions& options, RawCloud* file_info,
-                    std::string& source) {
-  RawCloud raw = readPointCloudFiles(paths, options);
-  if (file_info) {
-    *file_info = raw;
-    file_info->points.clear();
-    file_info->points.shrink_to_fit();
+/// Into a vector of double points.
+class VectorSink final : public PointSink {
+ public:
+  explicit VectorSink(std::vector<Vec3>& out) : out_(out) {}
+  void begin(std::size_t declared, bool) override { out_.reserve(out_.size() + declared); }
+  void add(double x, double y, double z) override { out_.emplace_back(x, y, z); }
+
+ private:
+  std::vector<Vec3>& out_;
+};
+
+/// The first of a map's two passes: the bounds of the points, file by file. A file whose points
+/// come from a text body is kept here as read (parsing it again would cost more than the copy);
+/// a binary body is decoded again in the second pass.
+class BoundsPass final : public PointSink {
+ public:
+  struct File {
+    bool reread = false;
+    std::vector<Vec3> points;  ///< the text files' points
+  };
+  void begin(std::size_t declared, bool rereadable) override {
+    files.emplace_back();
+    files.back().reread = rereadable;
+    if (!rereadable) files.back().points.reserve(declared);
   }
-  source.clear();
-  for (const auto& p : raw.files) source += (source.empty() ? "" : ", ") + p;
-  if (raw.points.empty())
-    throw MapError(source + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped" +
-                   (raw.crop_dropped ? ", " + std::to_string(raw.crop_dropped) + " outside the crop box" : std::string()) +
-                   (raw.class_dropped ? ", " + std::to_string(raw.class_dropped) + " by class" : std::string()) + ")");
-  return raw;
+  void add(double x, double y, double z) override {
+    const Vec3 p(x, y, z);
+    bounds.extend(p);
+    if (!files.back().reread) files.back().points.push_back(p);
+  }
+  Aabb bounds;
+  std::vector<File> files;
+};
+
+/// The second pass: local float points (p_file - offset), each checked to lie within float's
+/// reach of the origin.
+class LocalPass final : public PointSink {
+ public:
+  LocalPass(std::vector<Vec3f>& out, const Vec3& offset, const std::string& source)
+      : out_(out), offset_(offset), source_(source) {}
+  void begin(std::size_t declared, bool) override { out_.reserve(out_.size() + declared); }
+  void add(double x, double y, double z) override {
+    const Vec3 p(x, y, z);
+    const Vec3 l = p - offset_;
+    if (l.cwiseAbs().maxCoeff() > kMaxLocalCoordinateM)
+      throw MapError(source_ + ": point " + std::to_string(out_.size()) + " (" + formatVec(p) +
+                     ") is more than 1e7 m from the rest of the map (extreme coordinates)");
+    out_.push_back(l.cast<float>());
+  }
+
+ private:
+  std::vector<Vec3f>& out_;
+  const Vec3& offset_;
+  const std::string& source_;
+};
+
+std::string sourceName(const std::vector<std::string>& files) {
+  std::string source;
+  for (const auto& p : files) source += (source.empty() ? "" : ", ") + p;
+  return source;
 }
+
+/// A map's points in its local frame, read in two passes (bounds, then float conversion) so that
+/// no double copy of a binary file's points is ever held; throws MapError if no point is left.
+struct LocalCloud {
+  std::vector<Vec3f> points;
+  Vec3 offset{Vec3::Zero()};
+  RawCloud info;  ///< the file's own description, points empty
+  std::string source;
+};
+
+LocalCloud readLocal(const std::vector<std::string>& paths, const MapReadOptions& options) {
+  LocalCloud c;
+  BoundsPass bounds;
+  c.info = readInto(paths, options, bounds);
+  c.source = sourceName(c.info.files);
+  if (bounds.bounds.empty())
+    throw MapError(c.source + ": no usable points (" + std::to_string(c.info.non_finite_dropped) + " non-finite dropped" +
+                   (c.info.crop_dropped ? ", " + std::to_string(c.info.crop_dropped) + " outside the crop box" : std::string()) +
+                   (c.info.class_dropped ? ", " + std::to_string(c.info.class_dropped) + " by class" : std::string()) + ")");
+  c.offset = chooseMapOffset(bounds.bounds);
+  LocalPass local(c.points, c.offset, c.source);
+  MapReadOptions quiet = options;
+  quiet.progress = false;
+  for (std::size_t i = 0; i < bounds.files.size(); ++i) {
+    BoundsPass::File& f = bounds.files[i];
+    if (f.reread) {
+      ClassCounts kept{}, dropped{};
+      readOne(paths[i], quiet, kept, dropped, local);
+      continue;
+    }
+    local.begin(f.points.size(), false);
+    for (const Vec3& p : f.points) local.add(p.x(), p.y(), p.z());
+    std::vector<Vec3>().swap(f.points);
+  }
+  return c;
+}
+
 }  // namespace
+
+RawCloud readPointCloudFiles(const std::vector<std::string>& paths, const MapReadOptions& options) {
+  std::vector<Vec3> points;
+  VectorSink sink(points);
+  RawCloud all = readInto(paths, options, sink);
+  all.points = std::move(points);
+  return all;
+}
 
 MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
   return loadMap(std::vector<std::string>{path}, cleaning, MapReadOptions{}, file_info);
@@ -474,9 +623,10 @@ MapPtr loadMap(const std::string& path, const CleaningOptions& cleaning, RawClou
 
 MapPtr loadMap(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
                RawCloud* file_info) {
-  std::string source;
-  RawCloud raw = readForMap(paths, options, file_info, source);
-  return PointCloudMap::fromPoints(std::move(raw.points), cleaning, source, raw.non_finite_dropped);
+  cleaning.validate();
+  LocalCloud c = readLocal(paths, options);
+  if (file_info) *file_info = c.info;
+  return PointCloudMap::fromLocalPoints(std::move(c.points), c.offset, cleaning, c.source, c.info.non_finite_dropped);
 }
 
 MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning, RawCloud* file_info) {
@@ -485,9 +635,10 @@ MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning, 
 
 MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
                       RawCloud* file_info) {
-  std::string source;
-  RawCloud raw = readForMap(paths, options, file_info, source);
-  return makeMapViews(std::move(raw.points), cleaning, source, raw.non_finite_dropped);
+  cleaning.validate();
+  LocalCloud c = readLocal(paths, options);
+  if (file_info) *file_info = c.info;
+  return makeMapViews(std::move(c.points), c.offset, cleaning, c.source, c.info.non_finite_dropped);
 }
 
 void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map, const std::string& flag) {

@@ -33,7 +33,7 @@ struct PcdLayout {
   }
 };
 
-void validatePcd(const std::string& path, const std::string& data, std::string& format, PcdLayout& layout) {
+void validatePcd(const std::string& path, std::string_view data, std::string& format, PcdLayout& layout) {
   Header h = readHeader(path, data, [](const std::string& l) { return l.rfind("DATA", 0) == 0; }, "DATA");
   requireCanonical(path, h, {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS"});
   std::vector<std::string> fields, sizes, counts, types;
@@ -170,11 +170,11 @@ double binaryValue(const char* p, char type, int size) {
 
 /// An ascii body, from the rows validateAscii checked: each axis parsed as a double; an I / U
 /// axis must hold an integer within its SIZE.
-RawCloud readAsciiBody(const std::string& path, const std::string& data, const PcdLayout& layout) {
+RawCloud readAsciiBody(const std::string& path, std::string_view data, const PcdLayout& layout, PointSink& sink) {
   RawCloud out;
   out.format = "pcd-ascii";
   out.float32_coordinates = layout.float32();
-  out.points.reserve(static_cast<std::size_t>(layout.points));
+  sink.begin(static_cast<std::size_t>(layout.points), false);
   std::size_t pos = layout.body;
   Tokens tokens;
   for (unsigned long long r = 0; r < layout.points && pos < data.size();) {
@@ -210,24 +210,18 @@ RawCloud readAsciiBody(const std::string& path, const std::string& data, const P
       }
       c[a] = v;
     }
-    const Vec3 p(c[0], c[1], c[2]);
-    if (p.allFinite()) out.points.push_back(p);
-    else ++out.non_finite_dropped;
+    sink.add(c[0], c[1], c[2]);
   }
   return out;
 }
 
 template <typename Cloud>
-RawCloud fromPcl(const Cloud& cloud, std::string format) {
+RawCloud fromPcl(const Cloud& cloud, std::string format, PointSink& sink) {
   RawCloud out;
   out.format = std::move(format);
   out.float32_coordinates = true;  // only float32 x, y, z are accepted
-  out.points.reserve(cloud.size());
-  for (const auto& p : cloud.points) {
-    Vec3 v(p.x, p.y, p.z);
-    if (v.allFinite()) out.points.push_back(v);
-    else ++out.non_finite_dropped;
-  }
+  sink.begin(cloud.size(), false);
+  for (const auto& p : cloud.points) sink.add(p.x, p.y, p.z);
   return out;
 }
 
@@ -239,7 +233,7 @@ struct QuietPcl {  // PCL prints its own errors to stderr: we report ours instea
 
 }  // namespace
 
-RawCloud readPcd(const std::string& path, const std::string& data) {
+RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink) {
   std::string format;
   PcdLayout layout;
   validatePcd(path, data, format, layout);
@@ -249,18 +243,16 @@ RawCloud readPcd(const std::string& path, const std::string& data) {
     RawCloud out;
     out.format = "pcd-binary";
     out.float32_coordinates = layout.float32();
-    out.points.reserve(static_cast<std::size_t>(layout.points));
+    sink.begin(static_cast<std::size_t>(layout.points), true);
     for (unsigned long long k = 0; k < layout.points; ++k) {
       const char* rec = data.data() + layout.body + k * layout.point_bytes;
       double v[3];
       for (int a = 0; a < 3; ++a) v[a] = binaryValue(rec + layout.axis[a], layout.type[a], layout.size[a]);
-      const Vec3 q(v[0], v[1], v[2]);
-      if (q.allFinite()) out.points.push_back(q);
-      else ++out.non_finite_dropped;
+      sink.add(v[0], v[1], v[2]);
     }
     return out;
   }
-  if (format == "ascii") return readAsciiBody(path, data, layout);
+  if (format == "ascii") return readAsciiBody(path, data, layout, sink);
   // binary_compressed through PCL, whose PointXYZ reader silently zeroes x, y, z of other types.
   for (int a = 0; a < 3; ++a)
     if (layout.type[a] != 'F' || layout.size[a] != 4)
@@ -271,7 +263,7 @@ RawCloud readPcd(const std::string& path, const std::string& data) {
   QuietPcl quiet;
   pcl::PCDReader reader;
   if (reader.read(path, cloud) < 0) fail(path, "PCL could not parse the PCD body (corrupted or non-numeric data)");
-  return fromPcl(cloud, "pcd-" + format);
+  return fromPcl(cloud, "pcd-" + format, sink);
 }
 
 }  // namespace torrt::map_format

@@ -18,7 +18,7 @@ namespace torrt::map_format {
 namespace {
 
 /// The position after `rows` non-blank lines from `pos`.
-std::size_t skipAsciiRows(const std::string& data, std::size_t pos, unsigned long long rows) {
+std::size_t skipAsciiRows(std::string_view data, std::size_t pos, unsigned long long rows) {
   for (unsigned long long r = 0; r < rows && pos < data.size();) {
     std::size_t nl = data.find('\n', pos);
     if (nl == std::string::npos) nl = data.size();
@@ -90,7 +90,7 @@ std::string propertyList(const Element& e) {
 
 /// ASCII vertex rows with list properties: every row must hold exactly what its properties and
 /// list counts say, and numbers only.
-void checkAsciiListRows(const std::string& path, const std::string& data, std::size_t pos, const Element& e) {
+void checkAsciiListRows(const std::string& path, std::string_view data, std::size_t pos, const Element& e) {
   Tokens tokens;
   std::vector<std::size_t> column;
   std::size_t line_no = lineOf(data, pos);
@@ -120,7 +120,7 @@ void checkAsciiListRows(const std::string& path, const std::string& data, std::s
   }
 }
 
-PlyLayout validatePly(const std::string& path, const std::string& data) {
+PlyLayout validatePly(const std::string& path, std::string_view data) {
   if (data.compare(0, 3, "ply") != 0) fail(path, "not a PLY file (first line is not 'ply')");
   Header h = readHeader(path, data, [](const std::string& l) { return l == "end_header"; }, "end_header");
   requireCanonical(path, h, {"format"});
@@ -291,13 +291,7 @@ double parseDouble(const char* b, const char* e) {
   return v;
 }
 
-void keep(RawCloud& out, double x, double y, double z) {
-  const Vec3 q(x, y, z);
-  if (q.allFinite()) out.points.push_back(q);
-  else ++out.non_finite_dropped;
-}
-
-void readBinaryVertices(const std::string& path, const std::string& data, const PlyLayout& layout, RawCloud& out) {
+void readBinaryVertices(const std::string& path, std::string_view data, const PlyLayout& layout, PointSink& out) {
   const bool big = layout.format == "binary_big_endian";
   std::size_t pos = layout.body;
   auto need = [&](std::uint64_t bytes) {
@@ -338,15 +332,15 @@ void readBinaryVertices(const std::string& path, const std::string& data, const 
     }
   const auto row = static_cast<std::size_t>(v.row_bytes);
   need(v.count * static_cast<std::uint64_t>(row));
-  out.points.reserve(static_cast<std::size_t>(v.count));
+  out.begin(static_cast<std::size_t>(v.count), true);
   for (unsigned long long k = 0; k < v.count; ++k) {
     const char* rec = data.data() + pos + k * row;
-    keep(out, readCoordinate(rec + offset[0], type[0], size[0], big), readCoordinate(rec + offset[1], type[1], size[1], big),
+    out.add(readCoordinate(rec + offset[0], type[0], size[0], big), readCoordinate(rec + offset[1], type[1], size[1], big),
          readCoordinate(rec + offset[2], type[2], size[2], big));
   }
 }
 
-void readAsciiVertices(const std::string& path, const std::string& data, const PlyLayout& layout, RawCloud& out) {
+void readAsciiVertices(const std::string& path, std::string_view data, const PlyLayout& layout, PointSink& out) {
   std::size_t pos = layout.body;
   for (std::size_t i = 0; i < layout.vertex; ++i) pos = skipAsciiRows(data, pos, layout.elements[i].count);
   const Element& v = layout.elements[layout.vertex];
@@ -362,7 +356,7 @@ void readAsciiVertices(const std::string& path, const std::string& data, const P
       integer[a] = !isFloatType(v.types[k]);
       if (integer[a]) integerRange(v.types[k], v.bytes[k], lo[a], hi[a]);
     }
-  out.points.reserve(static_cast<std::size_t>(v.count));
+  out.begin(static_cast<std::size_t>(v.count), false);
   Tokens tokens;
   std::vector<std::size_t> column;
   for (unsigned long long r = 0; r < v.count && pos < data.size();) {
@@ -387,13 +381,13 @@ void readAsciiVertices(const std::string& path, const std::string& data, const P
         c[a] = wide[a] ? parseDouble(tb, te) : static_cast<double>(parseFloat(tb, te));
       }
     }
-    keep(out, c[0], c[1], c[2]);
+    out.add(c[0], c[1], c[2]);
   }
 }
 
 }  // namespace
 
-RawCloud readPly(const std::string& path, const std::string& data) {
+RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink) {
   const PlyLayout layout = validatePly(path, data);
   RawCloud out;
   out.format = "ply-" + layout.format;
@@ -401,8 +395,8 @@ RawCloud readPly(const std::string& path, const std::string& data) {
   for (std::size_t k = 0; k < v.props.size(); ++k)
     if ((v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") && v.bytes[k] == 4 && isFloatType(v.types[k]))
       out.float32_coordinates = true;
-  if (layout.format == "ascii") readAsciiVertices(path, data, layout, out);
-  else readBinaryVertices(path, data, layout, out);
+  if (layout.format == "ascii") readAsciiVertices(path, data, layout, sink);
+  else readBinaryVertices(path, data, layout, sink);
   return out;
 }
 

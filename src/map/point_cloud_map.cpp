@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <unordered_map>
 
 namespace torrt {
@@ -38,8 +40,23 @@ struct PointCloudMap::Impl {
   Vec3 offset{Vec3::Zero()};
   CleaningReport report;
   std::string source;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree{false};  // unsorted results are enough for k=1 and counts
+
+  /// The kd-tree, built on first use.
+  const pcl::KdTreeFLANN<pcl::PointXYZ>& kdtree() const {
+    std::call_once(tree_once, [this] {
+      auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+      cloud->resize(points.size());
+      for (std::size_t i = 0; i < points.size(); ++i) (*cloud)[i] = pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z());
+      auto t = std::make_unique<pcl::KdTreeFLANN<pcl::PointXYZ>>(false);  // unsorted: enough for k=1 and counts
+      t->setInputCloud(cloud);
+      tree = std::move(t);
+    });
+    return *tree;
+  }
+
+ private:
+  mutable std::once_flag tree_once;
+  mutable std::unique_ptr<pcl::KdTreeFLANN<pcl::PointXYZ>> tree;
 };
 
 namespace {
@@ -49,18 +66,37 @@ namespace {
 // Every axis whose coordinates reach beyond 1 km is shifted by its minimum rounded down to the
 // kilometre, so local coordinates stay within the map's extent + 1 km (float steps of 0.06 mm
 // at 1 km, 0.5 mm at 8 km).
-Vec3 chooseOffset(const std::vector<Vec3>& pts) {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 hi = -lo;
-  for (const auto& p : pts) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+Vec3 offsetOf(const Vec3& lo, const Vec3& hi) {
   Vec3 off = Vec3::Zero();
   for (int a = 0; a < 3; ++a) {
     if (std::max(std::abs(lo[a]), std::abs(hi[a])) > 1e3) off[a] = std::floor(lo[a] / 1000.0) * 1000.0;
   }
   return off;
+}
+
+/// The finite points of points_file in the local frame; counts the non-finite ones into
+/// non_finite_dropped. Throws MapError if none is left or a point is extreme.
+std::vector<Vec3f> localPoints(std::vector<Vec3> points_file, const std::string& source, std::size_t& non_finite_dropped,
+                               Vec3& offset) {
+  const auto finite_end = std::remove_if(points_file.begin(), points_file.end(),
+                                         [](const Vec3& p) { return !p.allFinite(); });
+  non_finite_dropped += static_cast<std::size_t>(points_file.end() - finite_end);
+  points_file.erase(finite_end, points_file.end());
+  if (points_file.empty())
+    throw MapError(source + ": no usable points (" + std::to_string(non_finite_dropped) + " non-finite dropped)");
+  Aabb box;
+  for (const auto& p : points_file) box.extend(p);
+  offset = chooseMapOffset(box);
+  std::vector<Vec3f> pts;
+  pts.reserve(points_file.size());
+  for (std::size_t i = 0; i < points_file.size(); ++i) {
+    const Vec3 l = points_file[i] - offset;
+    if (l.cwiseAbs().maxCoeff() > kMaxLocalCoordinateM)
+      throw MapError(source + ": point " + std::to_string(i) + " (" + formatVec(points_file[i]) +
+                     ") is more than 1e7 m from the rest of the map (extreme coordinates)");
+    pts.push_back(l.cast<float>());
+  }
+  return pts;
 }
 
 /// Drops every exact duplicate (bitwise equal coordinates) but the first, keeping the file order
@@ -131,6 +167,8 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
 
 }  // namespace
 
+Vec3 chooseMapOffset(const Aabb& bounds_file) { return offsetOf(bounds_file.min_m, bounds_file.max_m); }
+
 PointCloudMap::PointCloudMap(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 PointCloudMap::~PointCloudMap() = default;
 
@@ -145,33 +183,22 @@ MapPtr PointCloudMap::fromPoints(const std::vector<Vec3f>& points_file, const Cl
 MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOptions& options,
                                  std::string source_name, std::size_t non_finite_dropped) {
   options.validate();
+  Vec3 offset;
+  std::vector<Vec3f> pts = localPoints(std::move(points_file), source_name, non_finite_dropped, offset);
+  return fromLocalPoints(std::move(pts), offset, options, std::move(source_name), non_finite_dropped);
+}
+
+MapPtr PointCloudMap::fromLocalPoints(std::vector<Vec3f> pts, const Vec3& offset, const CleaningOptions& options,
+                                      std::string source_name, std::size_t non_finite_dropped) {
+  options.validate();
   auto impl = std::make_unique<Impl>();
   impl->source = std::move(source_name);
+  impl->offset = offset;
   CleaningReport& rep = impl->report;
   rep.non_finite_dropped = non_finite_dropped;
-  // Non-finite points never reach the index.
-  const auto finite_end = std::remove_if(points_file.begin(), points_file.end(),
-                                         [](const Vec3& p) { return !p.allFinite(); });
-  rep.non_finite_dropped += static_cast<std::size_t>(points_file.end() - finite_end);
-  points_file.erase(finite_end, points_file.end());
-  rep.points_read = points_file.size() + rep.non_finite_dropped;
-  if (points_file.empty())
-    throw MapError(impl->source + ": no usable points (" + std::to_string(rep.non_finite_dropped) +
-                   " non-finite dropped)");
-
-  impl->offset = chooseOffset(points_file);
-  // Float storage (like PCL): local coordinates must stay well inside its range and precision.
-  for (std::size_t i = 0; i < points_file.size(); ++i) {
-    const Vec3 l = points_file[i] - impl->offset;
-    if (l.cwiseAbs().maxCoeff() > 1e7)
-      throw MapError(impl->source + ": point " + std::to_string(i) + " (" + formatVec(points_file[i]) +
-                     ") is more than 1e7 m from the rest of the map (extreme coordinates)");
-  }
-  std::vector<Vec3f> pts;
-  pts.reserve(points_file.size());
-  for (const auto& p : points_file) pts.push_back((p - impl->offset).cast<float>());
-  std::vector<Vec3>().swap(points_file);
-
+  rep.points_read = pts.size() + non_finite_dropped;
+  if (pts.empty())
+    throw MapError(impl->source + ": no usable points (" + std::to_string(non_finite_dropped) + " non-finite dropped)");
   if (options.drop_duplicates) {
     rep.duplicates_dropped = dropExactDuplicates(pts);
   }
@@ -180,34 +207,37 @@ MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOp
     pts = voxelDownsample(pts, options.voxel_size_m);
     rep.voxel_merged = before - pts.size();
   }
-
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->resize(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) (*cloud)[i] = pcl::PointXYZ(pts[i].x(), pts[i].y(), pts[i].z());
-
   if (options.remove_outliers && pts.size() > static_cast<std::size_t>(options.outlier_neighbours) + 1) {
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    cloud->resize(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) (*cloud)[i] = pcl::PointXYZ(pts[i].x(), pts[i].y(), pts[i].z());
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
     sor.setInputCloud(cloud);
     sor.setMeanK(options.outlier_neighbours);
     sor.setStddevMulThresh(options.outlier_std_ratio);
-    auto kept = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    sor.filter(*kept);
-    rep.outliers_dropped = cloud->size() - kept->size();
-    cloud = kept;
-    pts.resize(cloud->size());
-    for (std::size_t i = 0; i < cloud->size(); ++i) pts[i] = Vec3f((*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z);
+    pcl::PointCloud<pcl::PointXYZ> kept;
+    sor.filter(kept);
+    rep.outliers_dropped = cloud->size() - kept.size();
+    pts.resize(kept.size());
+    for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = Vec3f(kept[i].x, kept[i].y, kept[i].z);
   }
   if (pts.empty()) throw MapError(impl->source + ": no usable points left after cleaning");
 
   rep.points_kept = pts.size();
   for (const auto& p : pts) impl->bounds.extend(p.cast<double>());
   impl->points = std::move(pts);
-  impl->cloud = cloud;
-  impl->tree.setInputCloud(cloud);
   return MapPtr(new PointCloudMap(std::move(impl)));
 }
 
 MapViews makeMapViews(std::vector<Vec3> points_file, const CleaningOptions& options, std::string source_name,
+                      std::size_t non_finite_dropped) {
+  options.validate();
+  Vec3 offset;
+  std::vector<Vec3f> pts = localPoints(std::move(points_file), source_name, non_finite_dropped, offset);
+  return makeMapViews(std::move(pts), offset, options, std::move(source_name), non_finite_dropped);
+}
+
+MapViews makeMapViews(std::vector<Vec3f> pts, const Vec3& offset, const CleaningOptions& options, std::string source_name,
                       std::size_t non_finite_dropped) {
   options.validate();
   CleaningOptions as_read;
@@ -216,21 +246,23 @@ MapViews makeMapViews(std::vector<Vec3> points_file, const CleaningOptions& opti
   certified.voxel_size_m = options.voxel_size_m;
   const bool voxels = options.voxel_size_m > 0.0, outliers = options.remove_outliers;
   MapViews v;
+  const auto make = [&](std::vector<Vec3f> p, const CleaningOptions& o) {
+    return PointCloudMap::fromLocalPoints(std::move(p), offset, o, source_name, non_finite_dropped);
+  };
   if (!voxels && !outliers) {
-    v.as_read = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+    v.as_read = make(std::move(pts), options);
     v.certified = v.cleaned = v.as_read;
     return v;
   }
-  // Each view starts from the same file points, so all choose the same offset.
-  v.as_read = PointCloudMap::fromPoints(points_file, as_read, source_name, non_finite_dropped);
+  v.as_read = make(pts, as_read);
   if (voxels && outliers) {
-    v.certified = PointCloudMap::fromPoints(points_file, certified, source_name, non_finite_dropped);
-    v.cleaned = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+    v.certified = make(pts, certified);
+    v.cleaned = make(std::move(pts), options);
   } else if (voxels) {
-    v.certified = v.cleaned = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+    v.certified = v.cleaned = make(std::move(pts), options);
   } else {
     v.certified = v.as_read;
-    v.cleaned = PointCloudMap::fromPoints(std::move(points_file), options, std::move(source_name), non_finite_dropped);
+    v.cleaned = make(std::move(pts), options);
   }
   if (voxels) {
     // A point and its voxel's centroid lie in the same voxel: at most its diagonal apart. The
@@ -263,7 +295,7 @@ double PointCloudMap::nearestDistance(const Vec3& p, std::size_t* index) const {
   pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   pcl::Indices idx(1);
   std::vector<float> d2(1);
-  if (impl_->tree.nearestKSearch(q, 1, idx, d2) < 1) return std::numeric_limits<double>::infinity();
+  if (impl_->kdtree().nearestKSearch(q, 1, idx, d2) < 1) return std::numeric_limits<double>::infinity();
   if (index) *index = static_cast<std::size_t>(idx[0]);
   // Recompute in double: FLANN's float distance is only used to find the point.
   return (impl_->points[static_cast<std::size_t>(idx[0])].cast<double>() - p).norm();
@@ -273,7 +305,7 @@ void PointCloudMap::knn(const Vec3& p, int k, std::vector<int>& indices, std::ve
   checkQuery(p);
   if (k < 1) throw InvalidArgument("knn: k = " + std::to_string(k) + " must be >= 1");
   pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  pcl::KdTreeFLANN<pcl::PointXYZ> const& tree = impl_->tree;
+  const pcl::KdTreeFLANN<pcl::PointXYZ>& tree = impl_->kdtree();
   pcl::Indices idx;
   tree.nearestKSearch(q, k, idx, sq_dists);
   indices.assign(idx.begin(), idx.end());
@@ -297,7 +329,7 @@ std::size_t PointCloudMap::radiusCount(const Vec3& p, double radius_m) const {
   pcl::PointXYZ q(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   pcl::Indices idx;
   std::vector<float> d2;
-  return static_cast<std::size_t>(impl_->tree.radiusSearch(q, radius_m, idx, d2));
+  return static_cast<std::size_t>(impl_->kdtree().radiusSearch(q, radius_m, idx, d2));
 }
 
 }  // namespace torrt

@@ -50,6 +50,15 @@ struct CleaningReport {
   std::size_t points_kept = 0;
 };
 
+/// How far from the local origin a map point may lie [m]: float keeps such points, and their
+/// distances, to a few tenths of a metre at worst (farther points are extreme coordinates, not a map).
+inline constexpr double kMaxLocalCoordinateM = 1e7;
+
+/// The map offset (file frame minus local frame) of points whose file-frame bounding box is
+/// `bounds_file`: on each axis reaching beyond 1 km, the minimum rounded down to the kilometre;
+/// 0 on the others.
+Vec3 chooseMapOffset(const Aabb& bounds_file);
+
 class PointCloudMap {
  public:
   /// Builds a map from points in file coordinates. `non_finite_dropped` is what the loader
@@ -59,6 +68,13 @@ class PointCloudMap {
                                                          const CleaningOptions& options,
                                                          std::string source_name,
                                                          std::size_t non_finite_dropped = 0);
+  /// Builds a map from points already in its local frame: p_file = points_local[i] + offset, with
+  /// `offset` from chooseMapOffset over the file points, each finite and within
+  /// kMaxLocalCoordinateM of the origin. For loaders that convert while they read, so that no
+  /// double copy of a large cloud is held. Throws MapError if no point is left.
+  static std::shared_ptr<const PointCloudMap> fromLocalPoints(std::vector<Vec3f> points_local, const Vec3& offset,
+                                                              const CleaningOptions& options, std::string source_name,
+                                                              std::size_t non_finite_dropped = 0);
   /// Same, from float points (convenience for generators and tests).
   static std::shared_ptr<const PointCloudMap> fromPoints(const std::vector<Vec3f>& points_file,
                                                          const CleaningOptions& options,
@@ -77,6 +93,9 @@ class PointCloudMap {
   const CleaningReport& cleaning() const;
   const std::string& source() const;
 
+  /// The queries below use a kd-tree over the points, built on the first query (once, thread-safe):
+  /// a map that is never asked (an airborne plan, which answers from its height pyramid) never
+  /// pays for it.
   /// Distance to the nearest map point [m] (exact, kd-tree). `index` receives its index if given.
   double nearestDistance(const Vec3& p, std::size_t* index = nullptr) const;
   /// The k nearest points: indices and *squared* distances, nearest first.
@@ -115,5 +134,8 @@ struct MapViews {
 /// unchanged: without voxels and outlier removal all three are one map).
 MapViews makeMapViews(std::vector<Vec3> points_file, const CleaningOptions& options, std::string source_name,
                       std::size_t non_finite_dropped = 0);
+/// The same from points already in the local frame (PointCloudMap::fromLocalPoints).
+MapViews makeMapViews(std::vector<Vec3f> points_local, const Vec3& offset, const CleaningOptions& options,
+                      std::string source_name, std::size_t non_finite_dropped = 0);
 
 }  // namespace torrt
