@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <thread>
+#include <unordered_map>
 
 namespace torrt {
 
@@ -39,6 +41,120 @@ namespace {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%g", v);
   throw InvalidArgument(field + ": " + buf + " " + why);
+}
+
+/// The first m indices of a seeded partial Fisher-Yates shuffle of 0 .. n-1, without the n-long
+/// array: only the positions a swap touched are stored.
+std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64_t seed) {
+  std::unordered_map<std::size_t, std::size_t> moved;
+  moved.reserve(2 * m);
+  const auto at = [&](std::size_t i) {
+    const auto it = moved.find(i);
+    return it == moved.end() ? i : it->second;
+  };
+  Rng rng(seed);
+  std::vector<std::size_t> out(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t j = i + static_cast<std::size_t>(rng.below(n - i));
+    const std::size_t vi = at(i), vj = at(j);
+    moved[j] = vi;
+    out[i] = vj;  // position i is never read again
+  }
+  return out;
+}
+
+/// FINDNN and FINDNR of every sample in one pass over the points: each sample is listed in the
+/// cells of a horizontal grid that its disc of radius r meets, and each point is compared with
+/// the samples of its cell only. Distances are squared float distances summed x, y, z, as the
+/// kd-tree computes them, with the kd-tree's strict "< r^2" for the count; the nearest other
+/// point is found here when it is closer than r (nn_d2 stays infinite otherwise).
+struct SampleStats {
+  std::vector<float> nn_d2;          ///< per sample: squared distance to the nearest other point
+  std::vector<std::uint32_t> count;  ///< per sample: points (itself included) closer than r
+};
+
+SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r) {
+  const std::size_t m = samples.size();
+  // Cells of 2r (a disc meets at most 2 x 2 of them), coarser where there would be over ~4 M.
+  const Vec3 ext = bounds.size();
+  const double cell = std::max({2.0 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
+  const long nx = static_cast<long>(std::floor(ext.x() / cell)) + 1, ny = static_cast<long>(std::floor(ext.y() / cell)) + 1;
+  const double x0 = bounds.min_m.x(), y0 = bounds.min_m.y();
+  const auto cx = [&](double x) { return std::clamp(static_cast<long>(std::floor((x - x0) / cell)), 0L, nx - 1); };
+  const auto cy = [&](double y) { return std::clamp(static_cast<long>(std::floor((y - y0) / cell)), 0L, ny - 1); };
+  // A margin beyond r: a point whose float distance rounds below r^2 is never outside the cells listed.
+  const double reach = r * (1.0 + 1e-4) + 1e-6;
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0);
+  const auto forCells = [&](const Vec3f& p, auto&& f) {
+    for (long j = cy(p.y() - reach); j <= cy(p.y() + reach); ++j)
+      for (long i = cx(p.x() - reach); i <= cx(p.x() + reach); ++i) f(static_cast<std::size_t>(j * nx + i));
+  };
+  for (std::size_t s = 0; s < m; ++s) forCells(pts[samples[s]], [&](std::size_t c) { ++start[c + 1]; });
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> listed(start.back());
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t s = 0; s < m; ++s)
+      forCells(pts[samples[s]], [&](std::size_t c) { listed[fill[c]++] = static_cast<std::uint32_t>(s); });
+  }
+  const float r2 = static_cast<float>(r * r);
+  // Both cores where the map is large: each thread keeps its own minima and counts over its
+  // share of the points, merged afterwards (min and sum: the same result for any split).
+  const std::size_t n = pts.size();
+  const unsigned threads = n >= 200000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+  std::vector<SampleStats> part(threads);
+  const auto work = [&](unsigned t) {
+    SampleStats& st = part[t];
+    st.nn_d2.assign(m, std::numeric_limits<float>::infinity());
+    st.count.assign(m, 0);
+    const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+    for (std::size_t k = lo; k < hi; ++k) {
+      const Vec3f& p = pts[k];
+      const std::size_t c = static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x()));
+      for (std::uint32_t e = start[c]; e < start[c + 1]; ++e) {
+        const std::uint32_t s = listed[e];
+        const Vec3f& q = pts[samples[s]];
+        float d2 = 0.0f;
+        const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
+        d2 += dx * dx;
+        d2 += dy * dy;
+        d2 += dz * dz;
+        if (d2 < r2) ++st.count[s];
+        if (k != samples[s] && d2 < st.nn_d2[s]) st.nn_d2[s] = d2;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  SampleStats out = std::move(part[0]);
+  for (unsigned t = 1; t < threads; ++t)
+    for (std::size_t s = 0; s < m; ++s) {
+      out.nn_d2[s] = std::min(out.nn_d2[s], part[t].nn_d2[s]);
+      out.count[s] += part[t].count[s];
+    }
+  for (std::size_t s = 0; s < m; ++s)
+    if (!(out.nn_d2[s] < r2)) out.nn_d2[s] = std::numeric_limits<float>::infinity();  // not found within r
+  return out;
+}
+
+/// nearestRankQuantile of the heights, on a float copy (4 bytes a point instead of 8); the
+/// quantiles asked for in increasing order, each selection on what lies above the last.
+std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, const std::vector<double>& qs) {
+  std::vector<float> zs(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) zs[i] = pts[i].z();
+  std::vector<double> out;
+  std::size_t from = 0;
+  for (double q : qs) {
+    const std::size_t k = std::min(zs.size() - 1, static_cast<std::size_t>(q * double(zs.size() - 1) + 0.5));
+    if (k >= from) {
+      std::nth_element(zs.begin() + static_cast<std::ptrdiff_t>(from), zs.begin() + static_cast<std::ptrdiff_t>(k), zs.end());
+      from = k;
+    }
+    out.push_back(static_cast<double>(zs[k]));
+  }
+  return out;
 }
 
 }  // namespace
@@ -94,29 +210,33 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   // Seeded 1 % subsample (partial Fisher-Yates), at least min_samples.
   std::size_t m = static_cast<std::size_t>(std::ceil(opt.sample_fraction * double(n)));
   m = std::min(n, std::max(m, opt.min_samples));
-  std::vector<std::size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), std::size_t{0});
-  Rng rng(opt.seed);
-  for (std::size_t i = 0; i < m; ++i) std::swap(idx[i], idx[i + rng.below(n - i)]);
-  idx.resize(m);
+  const std::vector<std::size_t> idx = sampleIndices(n, m, opt.seed);
   a.samples = m;
 
-  // FINDNN -> the smallest distance to another point; FINDNR -> count within r.
+  // FINDNN -> the smallest distance to another point; FINDNR -> count within r. One pass over
+  // the points answers both for every sample within r (no kd-tree: the map never builds one).
+  const SampleStats st = sampleStats(pts, map.bounds(), idx, opt.density_radius_m);
   std::vector<double> nn_d, dens;
   nn_d.reserve(m);
   dens.reserve(m);
-  std::vector<int> ki;
-  std::vector<float> kd;
+  // Samples with no other point within r: passes with a reach 4 times longer, for them alone.
+  std::vector<float> nn_d2 = st.nn_d2;
+  const double diag = map.bounds().size().norm();
+  for (double reach = 4.0 * opt.density_radius_m;; reach *= 4.0) {
+    std::vector<std::size_t> left, where;
+    for (std::size_t j = 0; j < m; ++j)
+      if (!std::isfinite(nn_d2[j])) left.push_back(idx[j]), where.push_back(j);
+    if (left.empty() || n < 2) break;
+    const SampleStats far = sampleStats(pts, map.bounds(), left, reach);
+    for (std::size_t e = 0; e < left.size(); ++e) nn_d2[where[e]] = far.nn_d2[e];
+    if (reach > 2.0 * diag + 1.0) break;  // every point was within reach
+  }
   const double area = M_PI * opt.density_radius_m * opt.density_radius_m;
-  for (std::size_t s : idx) {
-    const Vec3 p = pts[s].cast<double>();
-    map.knn(p, std::min<int>(opt.k_neighbours + 1, static_cast<int>(n)), ki, kd);
-    double dmin = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < ki.size(); ++j)
-      if (static_cast<std::size_t>(ki[j]) != s) dmin = std::min(dmin, std::sqrt(double(kd[j])));
+  for (std::size_t j = 0; j < m; ++j) {
+    const double dmin = std::sqrt(double(nn_d2[j]));
     if (std::isfinite(dmin)) nn_d.push_back(dmin);
     // The sample itself is in the count; (count - 1) / (pi r^2) is unbiased for a surface.
-    const std::size_t c = map.radiusCount(p, opt.density_radius_m);
+    const std::size_t c = st.count[j];
     dens.push_back(double(c > 0 ? c - 1 : 0) / area);
   }
   double mean = 0, var = 0;
@@ -160,11 +280,9 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   // ignoring gross low outliers) to, on airborne maps, a ceiling over the tallest structure (the
   // 99.99 % quantile, ignoring isolated high outliers) plus S and one StepSize of room;
   // on full-3D maps, the map's own z extent.
-  std::vector<double> zs;
-  zs.reserve(n);
-  for (const auto& p : pts) zs.push_back(p.z());
-  a.ground_z_m = nearestRankQuantile(zs, 0.001);
-  a.top_z_m = nearestRankQuantile(zs, 0.9999);
+  const std::vector<double> zq = heightQuantiles(pts, {0.001, 0.9999});
+  a.ground_z_m = zq[0];
+  a.top_z_m = zq[1];
   const Aabb& b = map.bounds();
   // On airborne maps nothing within S of the ground is free: the floor starts there.
   a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(),
