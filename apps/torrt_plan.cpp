@@ -426,7 +426,12 @@ int run(int argc, char** argv) {
 
   // Reported clearances are the truth under the map's rule (exact for the polylines; for the
   // trajectory, exact for its 100 Hz chords less their largest deviation from the curve).
-  const ClearanceIndex truth(*views.as_read, kind, checker->cspace());
+  // The index covers the reported polylines only (and every point within its cap of them).
+  Aabb reported;
+  for (const Vec3& q : res.path) reported.extend(q);
+  for (const Vec3& q : waypoints) reported.extend(q);
+  for (const FlatState& f : sm.trajectory.sample(0.01)) reported.extend(f.p_w_m);
+  const ClearanceIndex truth(*views.as_read, kind, reported);
   const PathClearance rrt_truth = truth.path(res.path);
   const PathClearance wp_truth = truth.path(waypoints);
   const TrajectoryClearance traj_truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);

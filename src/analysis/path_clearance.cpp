@@ -60,23 +60,21 @@ void columnCandidate(const Vec3& a, const Vec3& d, const Vec3& q, Closest& best)
   if (hi < 1.0) pointCandidate(a, d, q, std::max(0.0, hi), 1.0, best);
 }
 
+/// The points of a box, sorted into a horizontal grid of cells (a count pass, then a fill pass:
+/// one float copy of the points kept, 12 bytes each, and the cell starts).
 class Grid {
  public:
   Grid(const std::vector<Vec3f>& pts, const Aabb& box, double cell) : cell_(cell), x0_(box.min_m.x()), y0_(box.min_m.y()) {
     nx_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().x() / cell)) + 1);
     ny_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().y() / cell)) + 1);
-    std::vector<std::size_t> count(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
-    std::vector<std::size_t> cell_of;
-    for (const Vec3f& p : pts) {
-      if (!box.contains(p.cast<double>())) continue;
-      cell_of.push_back(index(p.x(), p.y()));
-      kept_.push_back(p.cast<double>());
-      ++count[cell_of.back() + 1];
-    }
-    for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-    start_ = count;
-    order_.resize(kept_.size());
-    for (std::size_t i = 0; i < kept_.size(); ++i) order_[count[cell_of[i]]++] = i;
+    start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+    for (const Vec3f& p : pts)
+      if (box.contains(p.cast<double>())) ++start_[index(p.x(), p.y()) + 1];
+    for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+    kept_.resize(start_.back());
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (const Vec3f& p : pts)
+      if (box.contains(p.cast<double>())) kept_[fill[index(p.x(), p.y())]++] = p;
   }
 
   /// Calls f(q) for every kept point whose cell meets [x0, x1] x [y0, y1].
@@ -86,7 +84,7 @@ class Grid {
     for (long j = j0; j <= j1; ++j)
       for (long i = i0; i <= i1; ++i) {
         const std::size_t c = static_cast<std::size_t>(j * nx_ + i);
-        for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) f(kept_[order_[k]]);
+        for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) f(kept_[k].cast<double>());
       }
   }
 
@@ -97,8 +95,8 @@ class Grid {
 
   double cell_, x0_, y0_;
   long nx_ = 1, ny_ = 1;
-  std::vector<Vec3> kept_;
-  std::vector<std::size_t> start_, order_;
+  std::vector<Vec3f> kept_;
+  std::vector<std::size_t> start_;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "map_format.hpp"
 #include "io/las_detail.hpp"
 #include "io/mapped_file.hpp"
+#include "io/scene_html_data.hpp"
 
 #include "torrt/core/text.hpp"
 
@@ -664,7 +665,8 @@ void putDouble(std::string& out, double d) {
 }
 }  // namespace
 
-std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m) {
+std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m,
+                     std::size_t max_map_points) {
   std::vector<std::pair<Vec3, const ColoredPath*>> path_pts;
   for (const auto& cp : paths) {
     for (std::size_t i = 0; i + 1 < cp.points.size(); ++i) {
@@ -677,17 +679,27 @@ std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& p
   const Vec3& off = map.offset();
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n"
                     "comment x, y, z are double, in the map file's frame: nothing to add\n";
-  out += "element vertex " + std::to_string(map.size() + path_pts.size()) +
+  std::vector<Vec3f> decimated;
+  if (map.size() > max_map_points) {
+    const scene_html::DecimatedCloud d = scene_html::decimate(map.points(), max_map_points);
+    char note[160];
+    std::snprintf(note, sizeof note, "comment map decimated: %zu of %zu points, the first of each %.3f m voxel\n",
+                  d.points_m.size(), map.size(), d.spacing_m);
+    out += note;
+    decimated = d.points_m;
+  }
+  const std::vector<Vec3f>& grey = map.size() > max_map_points ? decimated : map.points();
+  out += "element vertex " + std::to_string(grey.size() + path_pts.size()) +
          "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
          "property uchar blue\nend_header\n";
-  out.reserve(out.size() + 27 * (map.size() + path_pts.size()));
+  out.reserve(out.size() + 27 * (grey.size() + path_pts.size()));
   const auto put = [&out](const Vec3& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
     for (int a = 0; a < 3; ++a) putDouble(out, q[a]);
     out.push_back(static_cast<char>(r));
     out.push_back(static_cast<char>(g));
     out.push_back(static_cast<char>(b));
   };
-  for (const auto& p : map.points()) put(p.cast<double>() + off, 150, 150, 150);
+  for (const auto& p : grey) put(p.cast<double>() + off, 150, 150, 150);
   for (const auto& [p, cp] : path_pts) put(p + off, cp->r, cp->g, cp->b);
   return out;
 }

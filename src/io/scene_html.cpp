@@ -17,6 +17,8 @@ void requireFinite(const Vec3& p, const std::string& what) {
   if (!p.allFinite()) throw InvalidArgument("sceneHtml: " + what + " has a non-finite coordinate");
 }
 
+const std::vector<Vec3f>& mapPoints(const SceneHtml& s) { return s.map_points_ref ? *s.map_points_ref : s.map_points_m; }
+
 void validate(const SceneHtml& s) {
   if (s.max_map_points == 0) throw InvalidArgument("sceneHtml: max_map_points is 0");
   requireFinite(s.map_offset_m, "map_offset_m");
@@ -113,7 +115,7 @@ Json mapJson(const SceneHtml& s, const scene_html::DecimatedCloud& cloud, const 
   const auto [z_lo, z_hi] = heightRange(cloud.points_m, origin.z());
   return Json::object()
       .set("count", cloud.points_m.size())
-      .set("total", s.map_points_m.size())
+      .set("total", mapPoints(s).size())
       .set("spacing_m", cloud.spacing_m)
       .set("lo", vecJson(q.lo_m))
       .set("step", vecJson(q.step_m))
@@ -162,7 +164,7 @@ std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::si
 
 std::string sceneHtml(const SceneHtml& scene) {
   validate(scene);
-  const scene_html::DecimatedCloud cloud = scene_html::decimate(scene.map_points_m, scene.max_map_points);
+  const scene_html::DecimatedCloud cloud = scene_html::decimate(mapPoints(scene), scene.max_map_points);
   const Vec3 origin = displayOrigin(scene, cloud.points_m);
   Json data = Json::object()
                   .set("title", scene.title)

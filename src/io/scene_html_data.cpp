@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 namespace torrt::scene_html {
 
@@ -42,18 +43,56 @@ class CellSet {
   std::size_t size_ = 0;
 };
 
-/// Number of distinct cells of size s among pts, counting stops once it exceeds stop_above (cell
-/// indices fit 21 bits per axis). With kept, the first point of each cell is appended to it.
-std::size_t cellCount(const std::vector<Vec3f>& pts, const Vec3& lo, double s, std::size_t stop_above,
-                      std::vector<Vec3f>* kept) {
-  CellSet cells(std::min(pts.size(), stop_above + 1));
-  for (const Vec3f& p : pts) {
-    std::uint64_t key = 0;
-    for (int a = 0; a < 3; ++a) {
-      const auto c = static_cast<std::uint64_t>(std::floor((static_cast<double>(p[a]) - lo[a]) / s));
-      key = (key << 21) | (c & 0x1FFFFF);
+/// Which cells of a grid hold a point: a dense bitmap where the grid is small enough (a bit a
+/// cell), else the open-addressing set.
+class CellMarks {
+ public:
+  CellMarks(const std::uint64_t dims[3], std::size_t max_size) {
+    const double cells = double(dims[0]) * double(dims[1]) * double(dims[2]);
+    if (cells <= double(kMaxBitmapCells)) {
+      bits_.assign(static_cast<std::size_t>(cells / 64.0) + 1, 0);
+      dims_[0] = dims[0];
+      dims_[1] = dims[1];
+    } else {
+      set_.emplace(max_size);
     }
-    if (!cells.insert(key)) continue;
+  }
+  /// Marks cell (i, j, k); returns whether it was new.
+  bool insert(std::uint64_t i, std::uint64_t j, std::uint64_t k) {
+    if (set_) return set_->insert((((i << 21) | (j & 0x1FFFFF)) << 21) | (k & 0x1FFFFF));
+    const std::uint64_t c = (k * dims_[1] + j) * dims_[0] + i;
+    std::uint64_t& word = bits_[c >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (c & 63);
+    if (word & bit) return false;
+    word |= bit;
+    ++size_;
+    return true;
+  }
+  std::size_t size() const { return set_ ? set_->size() : size_; }
+
+ private:
+  static constexpr std::uint64_t kMaxBitmapCells = std::uint64_t{1} << 28;  // 32 MiB
+  std::vector<std::uint64_t> bits_;
+  std::uint64_t dims_[2] = {1, 1};
+  std::size_t size_ = 0;
+  std::optional<CellSet> set_;
+};
+
+/// Number of distinct cells of size s among every `stride`-th point of pts, counting stops once it
+/// exceeds stop_above (cell indices fit 21 bits per axis). With kept, the first point of each cell
+/// is appended to it. Every point lies in the box from lo of extent ext, so (p - lo) / s >= 0 and
+/// its integer part is its floor.
+std::size_t cellCount(const std::vector<Vec3f>& pts, const Vec3& lo, const Vec3& ext, double s, std::size_t stop_above,
+                      std::size_t stride, std::vector<Vec3f>* kept) {
+  std::uint64_t dims[3];
+  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::uint64_t>(ext[a] / s) + 1;
+  CellMarks cells(dims, std::min(pts.size() / stride + 1, stop_above + 1));
+  for (std::size_t n = 0; n < pts.size(); n += stride) {
+    const Vec3f& p = pts[n];
+    std::uint64_t c[3];
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::min(static_cast<std::uint64_t>((static_cast<double>(p[a]) - lo[a]) / s), dims[a] - 1);
+    if (!cells.insert(c[0], c[1], c[2])) continue;
     if (kept) kept->push_back(p);
     if (cells.size() > stop_above) break;  // this size is too fine: no need to count further
   }
@@ -82,9 +121,14 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
   }
   // Cell indices must fit 21 bits per axis: the cell is at least ext_max / 2^20.
   double s = std::max(std::sqrt(area / static_cast<double>(max_points)), ext_max / 1048576.0);
-  while (cellCount(points, box.min_m, s, max_points, nullptr) > max_points) s *= 1.1;
+  // A size at which a subset (every stride-th point) has too many cells is too fine for all of
+  // them: the subset skips those sizes cheaply, the whole cloud checks the rest.
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / (4 * max_points));
+  if (stride > 1)
+    while (cellCount(points, box.min_m, ext, s, max_points, stride, nullptr) > max_points) s *= 1.1;
+  while (cellCount(points, box.min_m, ext, s, max_points, 1, nullptr) > max_points) s *= 1.1;
   out.points_m.reserve(max_points);
-  cellCount(points, box.min_m, s, max_points, &out.points_m);
+  cellCount(points, box.min_m, ext, s, max_points, 1, &out.points_m);
   out.spacing_m = s;
   return out;
 }

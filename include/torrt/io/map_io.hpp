@@ -117,12 +117,17 @@ void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const P
 /// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
 /// points are written in the map file's frame (+ map offset) as double, so UTM coordinates keep
-/// their precision and viewers show the scene where the map is; a header comment says so.
+/// their precision and viewers show the scene where the map is; a header comment says so. A map
+/// of more than max_map_points points is written decimated (decimateScenePoints: the first point
+/// of each cell of the finest voxel grid that keeps at most that many), and a header comment
+/// says how many of how many points on which grid.
 struct ColoredPath {
   Path points;                       ///< local frame
   std::uint8_t r = 255, g = 0, b = 0;
 };
-std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1);
+inline constexpr std::size_t kScenePlyMaxMapPoints = 2000000;
+std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1,
+                     std::size_t max_map_points = kScenePlyMaxMapPoints);
 
 /// A map file of `map`'s points in its file frame (the frame of path.csv) that loadMap reads back
 /// to the same points, chosen by the extension of `file_name` (case-insensitive): `.ply` binary

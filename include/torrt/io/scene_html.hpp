@@ -61,6 +61,9 @@ struct SceneHtmlStat {
 struct SceneHtml {
   std::string title = "torrt scene";
   std::vector<Vec3f> map_points_m;   ///< local frame
+  /// When set, the map points instead of map_points_m (a large map's points without a copy); it
+  /// must outlive sceneHtml().
+  const std::vector<Vec3f>* map_points_ref = nullptr;
   Vec3 map_offset_m = Vec3::Zero();  ///< file frame minus local frame (reported, not applied)
   std::vector<SceneHtmlPolyline> polylines;
   std::optional<Vec3> start_m;
