@@ -72,14 +72,17 @@ def test_planning_releases_the_gil():
 
 
 def test_loading_releases_the_gil(tmp_path, campus):
-    pts = campus.points.astype("<f4")
+    # Sixteen copies side by side: a load long enough to watch (a single campus loads in ~15 ms).
+    base = campus.points
+    width = float(base[:, 0].max() - base[:, 0].min()) + 1.0
+    pts = np.concatenate([base + np.array([i * width, 0.0, 0.0]) for i in range(16)]).astype("<f4")
     f = tmp_path / "campus.ply"
     with open(f, "wb") as out:
         out.write(f"ply\nformat binary_little_endian 1.0\nelement vertex {len(pts)}\n"
                   "property float x\nproperty float y\nproperty float z\nend_header\n".encode())
         out.write(pts.tobytes())
     ran, m = main_thread_runs_during(lambda: torrt.load_map(str(f)), 0.05)
-    assert len(m) == len(campus)
+    assert len(m) == 16 * len(campus)
     assert ran
 
 

@@ -75,19 +75,33 @@ struct SampleStats {
 
 SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r) {
   const std::size_t m = samples.size();
-  // Cells of 2r (a disc meets at most 2 x 2 of them), coarser where there would be over ~4 M.
+  // Cells of r / 2 (a point then meets ~3 sample discs on a surface), coarser where there would be
+  // over ~4 M.
   const Vec3 ext = bounds.size();
-  const double cell = std::max({2.0 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
+  const double cell = std::max({0.5 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
   const long nx = static_cast<long>(std::floor(ext.x() / cell)) + 1, ny = static_cast<long>(std::floor(ext.y() / cell)) + 1;
-  const double x0 = bounds.min_m.x(), y0 = bounds.min_m.y();
-  const auto cx = [&](double x) { return std::clamp(static_cast<long>(std::floor((x - x0) / cell)), 0L, nx - 1); };
-  const auto cy = [&](double y) { return std::clamp(static_cast<long>(std::floor((y - y0) / cell)), 0L, ny - 1); };
+  const double x0 = bounds.min_m.x(), y0 = bounds.min_m.y(), inv = 1.0 / cell;
+  // Any non-decreasing map from a coordinate to its cell lists every point near a sample: the
+  // integer part, clamped (below x0 it is 0 either way).
+  const auto cx = [&](double x) { return std::clamp(static_cast<long>((x - x0) * inv), 0L, nx - 1); };
+  const auto cy = [&](double y) { return std::clamp(static_cast<long>((y - y0) * inv), 0L, ny - 1); };
   // A margin beyond r: a point whose float distance rounds below r^2 is never outside the cells listed.
   const double reach = r * (1.0 + 1e-4) + 1e-6;
   std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0);
+  // The cells whose square meets the disc of radius `reach` around p.
   const auto forCells = [&](const Vec3f& p, auto&& f) {
-    for (long j = cy(p.y() - reach); j <= cy(p.y() + reach); ++j)
-      for (long i = cx(p.x() - reach); i <= cx(p.x() + reach); ++i) f(static_cast<std::size_t>(j * nx + i));
+    const double px = p.x(), py = p.y(), reach2 = reach * reach;
+    for (long j = cy(py - reach); j <= cy(py + reach); ++j) {
+      const double ylo = y0 + double(j) * cell, yhi = ylo + cell;
+      const double dy = py < ylo ? ylo - py : (py > yhi ? py - yhi : 0.0);
+      for (long i = cx(px - reach); i <= cx(px + reach); ++i) {
+        const double xlo = x0 + double(i) * cell, xhi = xlo + cell;
+        const double dx = px < xlo ? xlo - px : (px > xhi ? px - xhi : 0.0);
+        // Edge cells reach on to the grid's border (points there are clamped into them).
+        const bool edge = i == 0 || j == 0 || i == nx - 1 || j == ny - 1;
+        if (edge || dx * dx + dy * dy <= reach2) f(static_cast<std::size_t>(j * nx + i));
+      }
+    }
   };
   for (std::size_t s = 0; s < m; ++s) forCells(pts[samples[s]], [&](std::size_t c) { ++start[c + 1]; });
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
@@ -98,6 +112,8 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
       forCells(pts[samples[s]], [&](std::size_t c) { listed[fill[c]++] = static_cast<std::uint32_t>(s); });
   }
   const float r2 = static_cast<float>(r * r);
+  std::vector<Vec3f> where(m);  // the samples' coordinates, contiguous
+  for (std::size_t t = 0; t < m; ++t) where[t] = pts[samples[t]];
   // Both cores where the map is large: each thread keeps its own minima and counts over its
   // share of the points, merged afterwards (min and sum: the same result for any split).
   const std::size_t n = pts.size();
@@ -113,7 +129,7 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
       const std::size_t c = static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x()));
       for (std::uint32_t e = start[c]; e < start[c + 1]; ++e) {
         const std::uint32_t s = listed[e];
-        const Vec3f& q = pts[samples[s]];
+        const Vec3f& q = where[s];
         float d2 = 0.0f;
         const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
         d2 += dx * dx;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace torrt {
 
@@ -33,9 +34,12 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
     return l;
   };
   Level l0 = make(nx_, ny_, cell_, 2);
+  // The map's points lie within its bounds, so the quotients are >= 0 and their integer part is
+  // the floor (std::floor is a library call on baseline x86-64).
+  const auto cellOf = [](double q, int n) { return q >= 0.0 ? std::min(static_cast<int>(q), n - 1) : 0; };
   for (const auto& p : points) {
-    const int i = std::clamp(static_cast<int>(std::floor((p.x() - x0_) / cell_)), 0, nx_ - 1);
-    const int j = std::clamp(static_cast<int>(std::floor((p.y() - y0_) / cell_)), 0, ny_ - 1);
+    const int i = cellOf((p.x() - x0_) / cell_, nx_);
+    const int j = cellOf((p.y() - y0_) / cell_, ny_);
     float& t = l0.top[l0.index(i, j)];
     t = std::max(t, p.z());
   }
@@ -68,18 +72,29 @@ void HeightField::prepareSurelyWithin(double s) {
   for (int j = 0; j < L.ny; ++j)
     for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] = L.at(i, j);
   const int r = static_cast<int>(std::ceil(s / L.span));
-  for (int dj = -r; dj <= r; ++dj)
-    for (int di = -r; di <= r; ++di) {
-      const double dmax = L.span * std::hypot(std::abs(di) + 1.0, std::abs(dj) + 1.0);
-      if (!(dmax < s)) continue;
-      const float lift = static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01);
-      const int i_lo = std::max(0, -di), i_hi = std::min(L.nx, L.nx - di);
-      for (int j = std::max(0, -dj); j < std::min(L.ny, L.ny - dj); ++j) {
-        float* out = within_.data() + static_cast<std::size_t>(j) * nx;
-        const float* in = rows.data() + static_cast<std::size_t>(j + dj) * nx + di;
-        for (int i = i_lo; i < i_hi; ++i) out[i] = std::max(out[i], in[i] + lift);
+  // Rows split between two threads on large rasters: each output row is written by one only.
+  const auto band = [&](int row_lo, int row_hi) {
+    for (int dj = -r; dj <= r; ++dj)
+      for (int di = -r; di <= r; ++di) {
+        const double dmax = L.span * std::hypot(std::abs(di) + 1.0, std::abs(dj) + 1.0);
+        if (!(dmax < s)) continue;
+        const float lift = static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01);
+        const int i_lo = std::max(0, -di), i_hi = std::min(L.nx, L.nx - di);
+        for (int j = std::max(row_lo, -dj); j < std::min(row_hi, L.ny - dj); ++j) {
+          float* out = within_.data() + static_cast<std::size_t>(j) * nx;
+          const float* in = rows.data() + static_cast<std::size_t>(j + dj) * nx + di;
+          for (int i = i_lo; i < i_hi; ++i) out[i] = std::max(out[i], in[i] + lift);
+        }
       }
-    }
+  };
+  const bool two = within_.size() >= (1u << 20) && std::thread::hardware_concurrency() >= 2;
+  if (!two) {
+    band(0, L.ny);
+    return;
+  }
+  std::thread other(band, L.ny / 2, L.ny);
+  band(0, L.ny / 2);
+  other.join();
 }
 
 std::optional<HeightField> HeightField::forChecker(const PointCloudMap& map, const CheckerOptions& opt) {

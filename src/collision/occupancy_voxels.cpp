@@ -21,7 +21,8 @@ OccupancyVoxels::OccupancyVoxels(const PointCloudMap& map, MapKind kind, double 
   occ_.assign(static_cast<std::size_t>(cells), 0);
   const std::size_t nx = static_cast<std::size_t>(n_[0]), ny = static_cast<std::size_t>(n_[1]);
   auto cell = [&](float v, int a) {  // occupied()'s index, clamped into the grid
-    return static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor((double(v) - origin_[a]) * inv_h_)), 0, n_[a] - 1));
+    const double q = (double(v) - origin_[a]) * inv_h_;  // >= 0 inside the bounds: the integer part is the floor
+    return static_cast<std::size_t>(q >= 0.0 ? std::min(static_cast<int>(q), n_[a] - 1) : 0);
   };
   if (kind == MapKind::Full3d) {
     for (const auto& q : map.points()) occ_[(cell(q.z(), 2) * ny + cell(q.y(), 1)) * nx + cell(q.x(), 0)] = 1;

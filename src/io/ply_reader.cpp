@@ -333,6 +333,17 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
   const auto row = static_cast<std::size_t>(v.row_bytes);
   need(v.count * static_cast<std::uint64_t>(row));
   out.begin(static_cast<std::size_t>(v.count), true);
+  const bool plain_float = !big && size[0] == 4 && size[1] == 4 && size[2] == 4 && isFloatType(type[0]) &&
+                           isFloatType(type[1]) && isFloatType(type[2]);
+  if (plain_float) {  // the common layout: no per-value type dispatch
+    for (unsigned long long k = 0; k < v.count; ++k) {
+      const char* rec = data.data() + pos + k * row;
+      float c[3];
+      for (int a = 0; a < 3; ++a) std::memcpy(&c[a], rec + offset[a], 4);
+      out.add(c[0], c[1], c[2]);
+    }
+    return;
+  }
   for (unsigned long long k = 0; k < v.count; ++k) {
     const char* rec = data.data() + pos + k * row;
     out.add(readCoordinate(rec + offset[0], type[0], size[0], big), readCoordinate(rec + offset[1], type[1], size[1], big),

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <optional>
+#include <thread>
 
 namespace torrt::scene_html {
 
@@ -43,71 +43,107 @@ class CellSet {
   std::size_t size_ = 0;
 };
 
-/// Which cells of a grid hold a point: a dense bitmap where the grid is small enough (a bit a
-/// cell), else the open-addressing set.
-class CellMarks {
- public:
-  CellMarks(const std::uint64_t dims[3], std::size_t max_size) {
-    const double cells = double(dims[0]) * double(dims[1]) * double(dims[2]);
-    if (cells <= double(kMaxBitmapCells)) {
-      bits_.assign(static_cast<std::size_t>(cells / 64.0) + 1, 0);
-      dims_[0] = dims[0];
-      dims_[1] = dims[1];
-    } else {
-      set_.emplace(max_size);
+/// Number of distinct cells of size s among every stride-th point of pts, counting stops once it exceeds stop_above (cell
+/// indices fit 21 bits per axis). With kept, the first point of each cell is appended to it. For
+/// grids too large for a bitmap.
+std::size_t cellCountSparse(const std::vector<Vec3f>& pts, std::size_t stride, const Vec3& lo, double s,
+                            std::size_t stop_above, std::vector<Vec3f>* kept) {
+  CellSet cells(std::min(pts.size() / stride + 1, stop_above + 1));
+  for (std::size_t k = 0; k < pts.size(); k += stride) {
+    const Vec3f& p = pts[k];
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+      const auto c = static_cast<std::uint64_t>((static_cast<double>(p[a]) - lo[a]) / s);  // >= 0: the floor
+      key = (key << 21) | (c & 0x1FFFFF);
     }
-  }
-  /// Marks cell (i, j, k); returns whether it was new.
-  bool insert(std::uint64_t i, std::uint64_t j, std::uint64_t k) {
-    if (set_) return set_->insert((((i << 21) | (j & 0x1FFFFF)) << 21) | (k & 0x1FFFFF));
-    const std::uint64_t c = (k * dims_[1] + j) * dims_[0] + i;
-    std::uint64_t& word = bits_[c >> 6];
-    const std::uint64_t bit = std::uint64_t{1} << (c & 63);
-    if (word & bit) return false;
-    word |= bit;
-    ++size_;
-    return true;
-  }
-  std::size_t size() const { return set_ ? set_->size() : size_; }
-
- private:
-  static constexpr std::uint64_t kMaxBitmapCells = std::uint64_t{1} << 28;  // 32 MiB
-  std::vector<std::uint64_t> bits_;
-  std::uint64_t dims_[2] = {1, 1};
-  std::size_t size_ = 0;
-  std::optional<CellSet> set_;
-};
-
-/// Number of distinct cells of size s among every `stride`-th point of pts, counting stops once it
-/// exceeds stop_above (cell indices fit 21 bits per axis). With kept, the first point of each cell
-/// is appended to it. Every point lies in the box from lo of extent ext, so (p - lo) / s >= 0 and
-/// its integer part is its floor.
-std::size_t cellCount(const std::vector<Vec3f>& pts, const Vec3& lo, const Vec3& ext, double s, std::size_t stop_above,
-                      std::size_t stride, std::vector<Vec3f>* kept) {
-  std::uint64_t dims[3];
-  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::uint64_t>(ext[a] / s) + 1;
-  CellMarks cells(dims, std::min(pts.size() / stride + 1, stop_above + 1));
-  for (std::size_t n = 0; n < pts.size(); n += stride) {
-    const Vec3f& p = pts[n];
-    std::uint64_t c[3];
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::min(static_cast<std::uint64_t>((static_cast<double>(p[a]) - lo[a]) / s), dims[a] - 1);
-    if (!cells.insert(c[0], c[1], c[2])) continue;
+    if (!cells.insert(key)) continue;
     if (kept) kept->push_back(p);
     if (cells.size() > stop_above) break;  // this size is too fine: no need to count further
   }
   return cells.size();
 }
 
+/// A cubic grid of cell s over the box from lo of extent ext, small enough for a bitmap (a bit
+/// a cell), marked by several threads at once: each marks its share of the points in its own
+/// bitmap; a union gives the count, and the first point of a cell in input order is the first of
+/// the earliest share that marked it.
+class DenseCells {
+ public:
+  static constexpr double kMaxCells = double(std::uint64_t{1} << 28);  // 32 MiB a bitmap
+  DenseCells(const Vec3& lo, const Vec3& ext, double s) : lo_(lo), inv_(1.0 / s) {
+    for (int a = 0; a < 3; ++a) dims_[a] = static_cast<std::uint64_t>(ext[a] * inv_) + 1;
+  }
+  static double cells(const Vec3& ext, double s) {
+    return (std::floor(ext.x() / s) + 2) * (std::floor(ext.y() / s) + 2) * (std::floor(ext.z() / s) + 2);
+  }
+  /// Over every stride-th point of pts.
+  std::size_t count(const std::vector<Vec3f>& pts, std::size_t stride) const { return run(pts, stride, nullptr); }
+  std::size_t collect(const std::vector<Vec3f>& pts, std::size_t stride, std::vector<Vec3f>& kept) const {
+    return run(pts, stride, &kept);
+  }
+
+ private:
+  std::uint64_t cell(const Vec3f& p) const {
+    std::uint64_t c[3];
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::min(static_cast<std::uint64_t>(static_cast<std::int64_t>((static_cast<double>(p[a]) - lo_[a]) * inv_)),
+                      dims_[a] - 1);  // >= 0: inside the box
+    return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
+  }
+
+  std::size_t run(const std::vector<Vec3f>& pts, std::size_t stride, std::vector<Vec3f>* kept) const {
+    const std::size_t words = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2] / 64 + 1);
+    const unsigned threads = pts.size() >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+    std::vector<std::vector<std::uint64_t>> bits(threads);
+    std::vector<std::vector<Vec3f>> firsts(threads);
+    const auto work = [&](unsigned t) {
+      std::vector<std::uint64_t>& b = bits[t];
+      b.assign(words, 0);
+      const std::size_t rows = (pts.size() + stride - 1) / stride;
+      const std::size_t from = rows * t / threads * stride, to = std::min(pts.size(), rows * (t + 1) / threads * stride);
+      for (std::size_t k = from; k < to; k += stride) {
+        const std::uint64_t c = cell(pts[k]);
+        std::uint64_t& w = b[c >> 6];
+        const std::uint64_t bit = std::uint64_t{1} << (c & 63);
+        if (kept && !(w & bit)) firsts[t].push_back(pts[k]);
+        w |= bit;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+    std::vector<std::uint64_t>& all = bits[0];
+    if (kept) kept->insert(kept->end(), firsts[0].begin(), firsts[0].end());
+    for (unsigned t = 1; t < threads; ++t) {
+      if (kept)
+        for (const Vec3f& p : firsts[t]) {
+          const std::uint64_t c = cell(p);
+          if (!(all[c >> 6] & (std::uint64_t{1} << (c & 63)))) kept->push_back(p);
+        }
+      for (std::size_t w = 0; w < words; ++w) all[w] |= bits[t][w];
+    }
+    std::size_t n = 0;
+    for (std::uint64_t w : all) n += static_cast<std::size_t>(__builtin_popcountll(w));
+    return n;
+  }
+
+  Vec3 lo_;
+  double inv_;
+  std::uint64_t dims_[3];
+};
+
 }  // namespace
 
 DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points) {
   if (max_points == 0) throw InvalidArgument("decimateScenePoints: max_points is 0");
-  Aabb box;
-  for (const Vec3f& p : points) {
+  for (const Vec3f& p : points)
     if (!p.allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");
-    box.extend(p.cast<double>());
-  }
+  // A cloud of more than 4 x max_points is thinned to every stride-th point first: the voxels a
+  // viewer sees are the same few-cm-apart surfaces either way, for a fraction of the passes.
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / (4 * max_points));
+  Aabb box;
+  for (std::size_t k = 0; k < points.size(); k += stride) box.extend(points[k].cast<double>());
   const Vec3 ext = box.size();
   const double ext_max = std::max(ext.maxCoeff(), 1e-3);
   const double n = static_cast<double>(std::max<std::size_t>(points.size(), 1));
@@ -121,14 +157,23 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
   }
   // Cell indices must fit 21 bits per axis: the cell is at least ext_max / 2^20.
   double s = std::max(std::sqrt(area / static_cast<double>(max_points)), ext_max / 1048576.0);
-  // A size at which a subset (every stride-th point) has too many cells is too fine for all of
-  // them: the subset skips those sizes cheaply, the whole cloud checks the rest.
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / (4 * max_points));
-  if (stride > 1)
-    while (cellCount(points, box.min_m, ext, s, max_points, stride, nullptr) > max_points) s *= 1.1;
-  while (cellCount(points, box.min_m, ext, s, max_points, 1, nullptr) > max_points) s *= 1.1;
+  while (DenseCells::cells(ext, s) <= DenseCells::kMaxCells) {
+    // Exact counts on a bitmap: from a count above the budget, the size grows by what a surface
+    // would need (the count falls with its square), and at least 10 %.
+    const DenseCells grid(box.min_m, ext, s);
+    const std::size_t c = grid.count(points, stride);
+    if (c <= max_points) {
+      out.points_m.reserve(c);
+      grid.collect(points, stride, out.points_m);
+      out.spacing_m = s;
+      return out;
+    }
+    s *= std::max(1.1, 1.05 * std::sqrt(double(c) / double(max_points)));
+  }
+  // A grid too large for a bitmap: a set of the cells met, sizes growing by 10 %.
+  while (cellCountSparse(points, stride, box.min_m, s, max_points, nullptr) > max_points) s *= 1.1;
   out.points_m.reserve(max_points);
-  cellCount(points, box.min_m, ext, s, max_points, 1, &out.points_m);
+  cellCountSparse(points, stride, box.min_m, s, max_points, &out.points_m);
   out.spacing_m = s;
   return out;
 }

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <unordered_map>
 
 namespace torrt {
@@ -99,41 +100,67 @@ std::vector<Vec3f> localPoints(std::vector<Vec3> points_file, const std::string&
   return pts;
 }
 
+std::uint64_t pointHash(const Vec3f& p) {
+  std::uint32_t b[3];
+  std::memcpy(b, p.data(), 3 * sizeof(float));
+  std::uint64_t h = b[0] * 0x9E3779B97F4A7C15ULL;
+  h ^= b[1] + 0x7F4A7C159E3779B9ULL + (h << 6) + (h >> 2);
+  h ^= b[2] + 0x94D049BB133111EBULL + (h << 6) + (h >> 2);
+  h ^= h >> 29;
+  return h;
+}
+
+bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(float)) == 0; }
+
 /// Drops every exact duplicate (bitwise equal coordinates) but the first, keeping the file order
-/// of the rest; returns how many were dropped. An open-addressing table of indices (4 bytes a slot,
-/// at most half full) instead of a node-based map: one pass, no allocation per point.
+/// of the rest; returns how many were dropped. Open-addressing tables of indices (4 bytes a slot,
+/// at most half full) instead of a node-based map: no allocation per point. On large maps two
+/// threads share the work by the hash's top bit, each with its own table and each in file order,
+/// so the first of every set of duplicates is the one kept either way.
 std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   const std::size_t n = pts.size();
   if (n < 2) return 0;
   if (n >= std::numeric_limits<std::uint32_t>::max())
     throw MapError("map has " + std::to_string(n) + " points, more than the duplicate filter indexes");
-  std::size_t cap = 1;
-  while (cap < 2 * n) cap <<= 1;
-  const std::size_t mask = cap - 1;
-  std::vector<std::uint32_t> slot(cap, 0);  // 0 = empty, else 1 + index of a kept point
-  const auto bits = [](const Vec3f& p, std::uint32_t b[3]) { std::memcpy(b, p.data(), 3 * sizeof(float)); };
-  std::size_t w = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t b[3];
-    bits(pts[i], b);
-    std::uint64_t h = b[0] * 0x9E3779B97F4A7C15ULL;
-    h ^= b[1] + 0x7F4A7C159E3779B9ULL + (h << 6) + (h >> 2);
-    h ^= b[2] + 0x94D049BB133111EBULL + (h << 6) + (h >> 2);
-    h ^= h >> 29;
-    std::size_t k = static_cast<std::size_t>(h) & mask;
-    bool duplicate = false;
-    for (; slot[k] != 0; k = (k + 1) & mask) {
-      std::uint32_t c[3];
-      bits(pts[slot[k] - 1], c);
-      if (c[0] == b[0] && c[1] == b[1] && c[2] == b[2]) {
-        duplicate = true;
-        break;
-      }
-    }
-    if (duplicate) continue;
-    pts[w] = pts[i];  // w <= i: the kept points stay compacted at the front
-    slot[k] = static_cast<std::uint32_t>(++w);
+  const unsigned threads = n >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+  std::size_t share[2] = {n, 0};
+  if (threads == 2) {
+    share[0] = 0;
+    for (const Vec3f& p : pts) ++share[pointHash(p) >> 63];
+    share[1] = n - share[0];
   }
+  std::vector<std::uint8_t> duplicate(n, 0);
+  const auto work = [&](unsigned t) {
+    std::size_t cap = 1;
+    while (cap < 2 * share[t]) cap <<= 1;
+    const std::size_t mask = cap - 1;
+    std::vector<std::uint32_t> slot(cap, 0);  // 0 = empty, else 1 + index of a kept point
+    constexpr std::size_t kAhead = 16;        // prefetch the slot of the point this far ahead
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + kAhead < n) {
+        const std::uint64_t ha = pointHash(pts[i + kAhead]);
+        if (threads == 1 || (ha >> 63) == t) __builtin_prefetch(&slot[static_cast<std::size_t>(ha) & mask]);
+      }
+      const std::uint64_t h = pointHash(pts[i]);
+      if (threads == 2 && (h >> 63) != t) continue;
+      std::size_t k = static_cast<std::size_t>(h) & mask;
+      bool dup = false;
+      for (; slot[k] != 0; k = (k + 1) & mask)
+        if (sameBits(pts[slot[k] - 1], pts[i])) {
+          dup = true;
+          break;
+        }
+      if (dup) duplicate[i] = 1;
+      else slot[k] = static_cast<std::uint32_t>(i + 1);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!duplicate[i]) pts[w++] = pts[i];  // w <= i: the kept points stay compacted at the front
   const std::size_t dropped = n - w;
   pts.resize(w);
   return dropped;

@@ -75,10 +75,11 @@ struct SceneHtml {
 };
 
 /// The map points the page embeds: all of them if there are at most max_points, else one point
-/// per cell of the finest cubic voxel grid (sizes growing by 10 % from the spacing that a surface
-/// of max_points would have) that keeps at most max_points. The first point of each cell in input
-/// order is kept, and kept points stay in input order, so the result depends on the input only.
-/// Throws InvalidArgument if max_points is 0.
+/// per cell of a cubic voxel grid that keeps at most max_points: the size starts at the spacing
+/// a surface of max_points would have and grows, from each exact count above the budget, by what
+/// a surface would need (at least 10 %). The first point of each cell in input order is kept, and
+/// kept points stay in input order, so the result depends on the input only (not on the threads
+/// that count). Throws InvalidArgument if max_points is 0.
 std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::size_t max_points);
 
 /// The whole HTML page. Throws InvalidArgument on malformed input (a flight whose arrays differ
