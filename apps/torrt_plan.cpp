@@ -343,8 +343,10 @@ int run(int argc, char** argv) {
   // margin and the --geofence zones as obstacles.
   CheckerOptions copt = checkerOptions(an);
   copt.safe_distance_m += views.inflation_m;
+  t0 = std::chrono::steady_clock::now();
   auto checker = mission ? mission->plannerChecker(views.certified, copt, start_file, goal_file)
                          : makeKdTreeChecker(views.certified, copt);
+  const double checker_s = secondsSince(t0);
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
@@ -431,10 +433,12 @@ int run(int argc, char** argv) {
   for (const Vec3& q : res.path) reported.extend(q);
   for (const Vec3& q : waypoints) reported.extend(q);
   for (const FlatState& f : sm.trajectory.sample(0.01)) reported.extend(f.p_w_m);
+  t0 = std::chrono::steady_clock::now();
   const ClearanceIndex truth(*views.as_read, kind, reported);
   const PathClearance rrt_truth = truth.path(res.path);
   const PathClearance wp_truth = truth.path(waypoints);
   const TrajectoryClearance traj_truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
+  const double clearance_s = secondsSince(t0);
 
   Json params = Json::object();
   params.set("start_m", vecJson(start_file));
@@ -511,7 +515,9 @@ int run(int argc, char** argv) {
   outputs.add(out::kTrajectoryCsv, trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
   Path flown;
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
-  outputs.add(out::kScenePly, scenePly(*map, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
+  t0 = std::chrono::steady_clock::now();
+  const SceneCloud cloud = decimateScene(map->points());
+  outputs.add(out::kScenePly, scenePly(*map, cloud, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
   // The flight check's last round, every 10th logged sample (50 Hz), on the page's time slider.
   std::vector<SceneHtmlFlight> check_flights;
@@ -531,7 +537,7 @@ int run(int argc, char** argv) {
       check_flights.push_back(std::move(h));
     }
   }
-  outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
+  outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &cloud, &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
                                               wp_truth.clearance_m, traj_truth.clearance_m, {}, check_flights}));
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
@@ -543,8 +549,11 @@ int run(int argc, char** argv) {
     timing.set("first_path_found_s", res.planning_time_s);
     timing.set("final_path_found_s", res.planning_time_s + shortened->final_found_s);
   }
+  timing.set("checker_s", checker_s);
   timing.set("verify_s", verify_s);
   timing.set("smoothing_time_s", sm.smoothing_time_s);
+  timing.set("clearance_report_s", clearance_s);
+  timing.set("scene_outputs_s", secondsSince(t0));
   timing.set("total_s", secondsSince(t_all));
   if (route) plan.set("route", route->json(*map));
   if (mission) mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m);

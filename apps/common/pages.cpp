@@ -88,7 +88,8 @@ std::string planSceneHtml(const PlanPage& p) {
   const SmoothingResult& sm = *p.smoothing;
   SceneHtml s;
   s.title = "torrt_plan: " + map.source();
-  s.map_points_ref = &map.points();
+  s.map_cloud = p.cloud;
+  if (!p.cloud) s.map_points_m = map.points();
   s.map_offset_m = map.offset();
   Path traj;
   for (const FlatState& f : sm.trajectory.sample(0.05)) traj.push_back(f.p_w_m);
@@ -123,10 +124,12 @@ std::string planSceneHtml(const PlanPage& p) {
 std::string flightSceneHtml(const SimResult& result, const PointCloudMap* map, const std::string& title,
                             const std::vector<SceneHtmlStat>& extra) {
   SceneHtml s;
+  SceneCloud cloud;
   s.title = title;
   const auto local = [&](const Vec3& p) { return map ? map->toLocal(p) : p; };
   if (map) {
-    s.map_points_ref = &map->points();
+    cloud = decimateScene(map->points(), s.max_map_points);
+    s.map_cloud = &cloud;
     s.map_offset_m = map->offset();
   }
   Path planned;

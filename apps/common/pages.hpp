@@ -17,6 +17,7 @@ namespace torrt::cli {
 /// One plan as torrt_plan reports it (local frame, clearances exact under the map's rule).
 struct PlanPage {
   const PointCloudMap* map = nullptr;
+  const SceneCloud* cloud = nullptr;  ///< the map's points as decimateScene gives them (shared with scene.ply)
   const MapAnalysis* analysis = nullptr;
   const PlanResult* plan = nullptr;
   const SmoothingResult* smoothing = nullptr;

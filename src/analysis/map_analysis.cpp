@@ -105,38 +105,50 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   };
   for (std::size_t s = 0; s < m; ++s) forCells(pts[samples[s]], [&](std::size_t c) { ++start[c + 1]; });
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  std::vector<std::uint32_t> listed(start.back());
+  // Each cell's samples side by side (coordinates and point index), so a point reads one run
+  // of memory; the minima and counts are kept per entry too and summed per sample at the end (a
+  // point lies in one cell, so it meets each sample through one entry at most).
+  struct Entry {
+    Vec3f q;
+    std::uint32_t point;
+  };
+  std::vector<Entry> listed(start.back());
+  std::vector<std::uint32_t> slot(start.back());
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::size_t s = 0; s < m; ++s)
-      forCells(pts[samples[s]], [&](std::size_t c) { listed[fill[c]++] = static_cast<std::uint32_t>(s); });
+      forCells(pts[samples[s]], [&](std::size_t c) {
+        slot[fill[c]] = static_cast<std::uint32_t>(s);
+        listed[fill[c]++] = {pts[samples[s]], static_cast<std::uint32_t>(samples[s])};
+      });
   }
   const float r2 = static_cast<float>(r * r);
-  std::vector<Vec3f> where(m);  // the samples' coordinates, contiguous
-  for (std::size_t t = 0; t < m; ++t) where[t] = pts[samples[t]];
   // Both cores where the map is large: each thread keeps its own minima and counts over its
   // share of the points, merged afterwards (min and sum: the same result for any split).
   const std::size_t n = pts.size();
   const unsigned threads = n >= 200000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
-  std::vector<SampleStats> part(threads);
+  std::vector<std::vector<float>> nn(threads);
+  std::vector<std::vector<std::uint32_t>> count(threads);
   const auto work = [&](unsigned t) {
-    SampleStats& st = part[t];
-    st.nn_d2.assign(m, std::numeric_limits<float>::infinity());
-    st.count.assign(m, 0);
+    std::vector<float>& near = nn[t];
+    std::vector<std::uint32_t>& within = count[t];
+    near.assign(listed.size(), std::numeric_limits<float>::infinity());
+    within.assign(listed.size(), 0);
     const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
     for (std::size_t k = lo; k < hi; ++k) {
       const Vec3f& p = pts[k];
       const std::size_t c = static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x()));
       for (std::uint32_t e = start[c]; e < start[c + 1]; ++e) {
-        const std::uint32_t s = listed[e];
-        const Vec3f& q = where[s];
+        const Entry& en = listed[e];
         float d2 = 0.0f;
-        const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
+        const float dx = en.q.x() - p.x(), dy = en.q.y() - p.y(), dz = en.q.z() - p.z();
         d2 += dx * dx;
         d2 += dy * dy;
         d2 += dz * dz;
-        if (d2 < r2) ++st.count[s];
-        if (k != samples[s] && d2 < st.nn_d2[s]) st.nn_d2[s] = d2;
+        // Branch-free: about half the entries fall inside r, unpredictably.
+        within[e] += d2 < r2 ? 1u : 0u;
+        const float other = k != en.point ? d2 : std::numeric_limits<float>::infinity();
+        near[e] = std::min(near[e], other);
       }
     }
   };
@@ -144,31 +156,52 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
   work(0);
   for (auto& th : pool) th.join();
-  SampleStats out = std::move(part[0]);
-  for (unsigned t = 1; t < threads; ++t)
-    for (std::size_t s = 0; s < m; ++s) {
-      out.nn_d2[s] = std::min(out.nn_d2[s], part[t].nn_d2[s]);
-      out.count[s] += part[t].count[s];
+  SampleStats out;
+  out.nn_d2.assign(m, std::numeric_limits<float>::infinity());
+  out.count.assign(m, 0);
+  for (unsigned t = 0; t < threads; ++t)
+    for (std::size_t e = 0; e < listed.size(); ++e) {
+      out.nn_d2[slot[e]] = std::min(out.nn_d2[slot[e]], nn[t][e]);
+      out.count[slot[e]] += count[t][e];
     }
   for (std::size_t s = 0; s < m; ++s)
     if (!(out.nn_d2[s] < r2)) out.nn_d2[s] = std::numeric_limits<float>::infinity();  // not found within r
   return out;
 }
 
-/// nearestRankQuantile of the heights, on a float copy (4 bytes a point instead of 8); the
-/// quantiles asked for in increasing order, each selection on what lies above the last.
-std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, const std::vector<double>& qs) {
-  std::vector<float> zs(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) zs[i] = pts[i].z();
-  std::vector<double> out;
-  std::size_t from = 0;
+/// nearestRankQuantile of the heights, exactly, without a copy of them: a histogram of 2^16 bins
+/// over [z_lo, z_hi] finds the bin of each rank, and a second pass selects within those bins.
+std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, double z_lo, double z_hi, const std::vector<double>& qs) {
+  constexpr std::size_t kBins = 1 << 16;
+  const double inv = z_hi > z_lo ? double(kBins) / (z_hi - z_lo) : 0.0;
+  // Non-decreasing in z, so bins hold consecutive ranks.
+  const auto bin = [&](float z) {
+    const double u = (double(z) - z_lo) * inv;
+    return u > 0.0 ? std::min(kBins - 1, static_cast<std::size_t>(u)) : std::size_t{0};
+  };
+  std::vector<std::size_t> count(kBins, 0);
+  for (const Vec3f& p : pts) ++count[bin(p.z())];
+  const std::size_t n = pts.size();
+  std::vector<std::size_t> want_bin, want_rank;  // per quantile: its bin and its rank within it
   for (double q : qs) {
-    const std::size_t k = std::min(zs.size() - 1, static_cast<std::size_t>(q * double(zs.size() - 1) + 0.5));
-    if (k >= from) {
-      std::nth_element(zs.begin() + static_cast<std::ptrdiff_t>(from), zs.begin() + static_cast<std::ptrdiff_t>(k), zs.end());
-      from = k;
-    }
-    out.push_back(static_cast<double>(zs[k]));
+    const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q * double(n - 1) + 0.5));
+    std::size_t below = 0, b = 0;
+    while (below + count[b] <= k) below += count[b++];
+    want_bin.push_back(b);
+    want_rank.push_back(k - below);
+  }
+  std::vector<std::vector<float>> in(qs.size());
+  for (std::size_t w = 0; w < qs.size(); ++w) in[w].reserve(count[want_bin[w]]);
+  for (const Vec3f& p : pts) {
+    const std::size_t b = bin(p.z());
+    for (std::size_t w = 0; w < qs.size(); ++w)
+      if (b == want_bin[w]) in[w].push_back(p.z());
+  }
+  std::vector<double> out;
+  for (std::size_t w = 0; w < qs.size(); ++w) {
+    std::vector<float>& v = in[w];
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(want_rank[w]), v.end());
+    out.push_back(static_cast<double>(v[want_rank[w]]));
   }
   return out;
 }
@@ -296,7 +329,7 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   // ignoring gross low outliers) to, on airborne maps, a ceiling over the tallest structure (the
   // 99.99 % quantile, ignoring isolated high outliers) plus S and one StepSize of room;
   // on full-3D maps, the map's own z extent.
-  const std::vector<double> zq = heightQuantiles(pts, {0.001, 0.9999});
+  const std::vector<double> zq = heightQuantiles(pts, map.bounds().min_m.z(), map.bounds().max_m.z(), {0.001, 0.9999});
   a.ground_z_m = zq[0];
   a.top_z_m = zq[1];
   const Aabb& b = map.bounds();

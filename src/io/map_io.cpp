@@ -5,7 +5,6 @@
 #include "map_format.hpp"
 #include "io/las_detail.hpp"
 #include "io/mapped_file.hpp"
-#include "io/scene_html_data.hpp"
 
 #include "torrt/core/text.hpp"
 
@@ -667,6 +666,11 @@ void putDouble(std::string& out, double d) {
 
 std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m,
                      std::size_t max_map_points) {
+  return scenePly(map, decimateScene(map.points(), max_map_points), paths, path_spacing_m);
+}
+
+std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const std::vector<ColoredPath>& paths,
+                     double path_spacing_m) {
   std::vector<std::pair<Vec3, const ColoredPath*>> path_pts;
   for (const auto& cp : paths) {
     for (std::size_t i = 0; i + 1 < cp.points.size(); ++i) {
@@ -679,16 +683,13 @@ std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& p
   const Vec3& off = map.offset();
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n"
                     "comment x, y, z are double, in the map file's frame: nothing to add\n";
-  std::vector<Vec3f> decimated;
-  if (map.size() > max_map_points) {
-    const scene_html::DecimatedCloud d = scene_html::decimate(map.points(), max_map_points);
+  const std::vector<Vec3f>& grey = cloud.points_m;
+  if (grey.size() < cloud.total) {
     char note[160];
     std::snprintf(note, sizeof note, "comment map decimated: %zu of %zu points, the first of each %.3f m voxel\n",
-                  d.points_m.size(), map.size(), d.spacing_m);
+                  grey.size(), cloud.total, cloud.spacing_m);
     out += note;
-    decimated = d.points_m;
   }
-  const std::vector<Vec3f>& grey = map.size() > max_map_points ? decimated : map.points();
   out += "element vertex " + std::to_string(grey.size() + path_pts.size()) +
          "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
          "property uchar blue\nend_header\n";

@@ -7,6 +7,7 @@
 #include "torrt/io/report_json.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 
 namespace torrt {
@@ -16,8 +17,6 @@ namespace {
 void requireFinite(const Vec3& p, const std::string& what) {
   if (!p.allFinite()) throw InvalidArgument("sceneHtml: " + what + " has a non-finite coordinate");
 }
-
-const std::vector<Vec3f>& mapPoints(const SceneHtml& s) { return s.map_points_ref ? *s.map_points_ref : s.map_points_m; }
 
 void validate(const SceneHtml& s) {
   if (s.max_map_points == 0) throw InvalidArgument("sceneHtml: max_map_points is 0");
@@ -110,12 +109,12 @@ std::pair<double, double> heightRange(const std::vector<Vec3f>& pts, double orig
   return {z_lo - origin_z, z_hi - origin_z};
 }
 
-Json mapJson(const SceneHtml& s, const scene_html::DecimatedCloud& cloud, const Vec3& origin) {
+Json mapJson(const SceneCloud& cloud, const Vec3& origin) {
   const scene_html::QuantisedCloud q = scene_html::quantise(cloud.points_m, origin);
   const auto [z_lo, z_hi] = heightRange(cloud.points_m, origin.z());
   return Json::object()
       .set("count", cloud.points_m.size())
-      .set("total", mapPoints(s).size())
+      .set("total", cloud.total)
       .set("spacing_m", cloud.spacing_m)
       .set("lo", vecJson(q.lo_m))
       .set("step", vecJson(q.step_m))
@@ -162,15 +161,26 @@ std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::si
   return scene_html::decimate(points, max_points).points_m;
 }
 
+SceneCloud decimateScene(const std::vector<Vec3f>& points, std::size_t max_points) {
+  scene_html::DecimatedCloud d = scene_html::decimate(points, max_points);
+  SceneCloud c;
+  c.points_m = std::move(d.points_m);
+  c.spacing_m = d.spacing_m;
+  c.total = points.size();
+  return c;
+}
+
 std::string sceneHtml(const SceneHtml& scene) {
   validate(scene);
-  const scene_html::DecimatedCloud cloud = scene_html::decimate(mapPoints(scene), scene.max_map_points);
+  std::optional<SceneCloud> own;
+  if (!scene.map_cloud) own = decimateScene(scene.map_points_m, scene.max_map_points);
+  const SceneCloud& cloud = scene.map_cloud ? *scene.map_cloud : *own;
   const Vec3 origin = displayOrigin(scene, cloud.points_m);
   Json data = Json::object()
                   .set("title", scene.title)
                   .set("origin_local", vecJson(origin))
                   .set("map_offset", vecJson(scene.map_offset_m))
-                  .set("map", mapJson(scene, cloud, origin))
+                  .set("map", mapJson(cloud, origin))
                   .set("overlays", overlaysJson(scene, origin));
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";

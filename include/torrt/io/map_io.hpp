@@ -15,6 +15,7 @@
 // Every failure throws IoError with a one-line message naming the file, the field and the value.
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/types.hpp"
+#include "torrt/io/scene_html.hpp"
 #include "torrt/map/point_cloud_map.hpp"
 
 #include <cstdint>
@@ -117,17 +118,20 @@ void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const P
 /// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
 /// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
 /// points are written in the map file's frame (+ map offset) as double, so UTM coordinates keep
-/// their precision and viewers show the scene where the map is; a header comment says so. A map
-/// of more than max_map_points points is written decimated (decimateScenePoints: the first point
-/// of each cell of the finest voxel grid that keeps at most that many), and a header comment
-/// says how many of how many points on which grid.
+/// their precision and viewers show the scene where the map is; a header comment says so. The
+/// map's points are those of scene.html: all of them up to max_map_points, else decimateScene's
+/// (the first point of each cell of a voxel grid that keeps at most that many), and then a
+/// header comment says how many of how many points on which grid.
 struct ColoredPath {
   Path points;                       ///< local frame
   std::uint8_t r = 255, g = 0, b = 0;
 };
-inline constexpr std::size_t kScenePlyMaxMapPoints = 2000000;
 std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1,
-                     std::size_t max_map_points = kScenePlyMaxMapPoints);
+                     std::size_t max_map_points = kSceneHtmlMaxMapPoints);
+/// The same with the map's points already decimated (decimateScene of map.points()), shared
+/// with scene.html.
+std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const std::vector<ColoredPath>& paths,
+                     double path_spacing_m = 0.1);
 
 /// A map file of `map`'s points in its file frame (the frame of path.csv) that loadMap reads back
 /// to the same points, chosen by the extension of `file_name` (case-insensitive): `.ply` binary

@@ -57,13 +57,23 @@ struct SceneHtmlStat {
   std::string value;
 };
 
+/// Map points as a scene shows them: decimated to a budget (decimateScene), with the cell size
+/// that produced them (the typical spacing, which sets the on-screen point size) and the number
+/// of points they stand for.
+struct SceneCloud {
+  std::vector<Vec3f> points_m;  ///< local frame
+  double spacing_m = 1.0;
+  std::size_t total = 0;        ///< points of the map they were taken from
+};
+
 /// Everything the page shows; plain data in the map's local frame.
 struct SceneHtml {
   std::string title = "torrt scene";
   std::vector<Vec3f> map_points_m;   ///< local frame
-  /// When set, the map points instead of map_points_m (a large map's points without a copy); it
-  /// must outlive sceneHtml().
-  const std::vector<Vec3f>* map_points_ref = nullptr;
+  /// When set, the map as already decimated (decimateScene) instead of map_points_m, so that a
+  /// large map is neither copied nor decimated twice (scene.ply shares it); it must outlive
+  /// sceneHtml().
+  const SceneCloud* map_cloud = nullptr;
   Vec3 map_offset_m = Vec3::Zero();  ///< file frame minus local frame (reported, not applied)
   std::vector<SceneHtmlPolyline> polylines;
   std::optional<Vec3> start_m;
@@ -81,6 +91,8 @@ struct SceneHtml {
 /// kept points stay in input order, so the result depends on the input only (not on the threads
 /// that count). Throws InvalidArgument if max_points is 0.
 std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::size_t max_points);
+/// The same with its spacing and total (SceneHtml::map_cloud, scenePly).
+SceneCloud decimateScene(const std::vector<Vec3f>& points, std::size_t max_points = kSceneHtmlMaxMapPoints);
 
 /// The whole HTML page. Throws InvalidArgument on malformed input (a flight whose arrays differ
 /// in length or whose times decrease, a zone with fewer than 3 vertices or z_max_m < z_min_m,
