@@ -98,9 +98,10 @@ std::string pathCsv(const Path& path, const Vec3& offset) {
 }
 
 /// --export-map FILE going into `dir`: a map format torrt reads, and never a name that would
-/// overwrite an output of this run or of a flight in --out, or the input map.
+/// overwrite an output of this run or of a flight in --out, or one of the input map files (every
+/// tile, directories expanded).
 void checkExportName(const std::string& name, const std::string& dir, const std::string& out_dir,
-                     const std::string& input_map) {
+                     const std::vector<std::string>& input_maps) {
   if (name.empty() || name == "." || name == "..")
     throw UsageError("--export-map: '" + name + "' is not a file name");
   if (!isMapFileTextName(name))
@@ -114,8 +115,9 @@ void checkExportName(const std::string& name, const std::string& dir, const std:
       for (const std::string& o : outputNames(app))
         if (o == target.filename().string())
           throw UsageError("--export-map: '" + name + "' would overwrite " + std::string(app) + "'s " + o + " in --out " + out_dir);
-  if (!input_map.empty() && fs::exists(input_map, ec) && fs::equivalent(input_map, target, ec))
-    throw UsageError("--export-map: '" + name + "' is the input map " + input_map);
+  for (const std::string& input : input_maps)
+    if (fs::exists(input, ec) && fs::equivalent(input, target, ec))
+      throw UsageError("--export-map: '" + name + "' is the input map " + input);
 }
 
 int run(int argc, char** argv) {
@@ -240,10 +242,24 @@ int run(int argc, char** argv) {
   if (args.has("export-map")) {
     const std::filesystem::path f(args.str("export-map"));
     checkExportName(f.filename().string(), f.has_parent_path() ? f.parent_path().string() : out_dir, out_dir,
-                    embedded ? "" : args.str("map"));
+                    embedded ? std::vector<std::string>{} : withOrigin(args, "map", [&] { return mapPaths(args); }));
   }
-  const std::vector<Vec3> corridor = analyze_only ? std::vector<Vec3>{} : std::vector<Vec3>{start_file, goal_file};
-  const MapReadOptions read_options = parseMapReadOptions(args, corridor, embedded);
+  // --waypoints / --return-home: the legs of a waypoint mission. Map-frame waypoints are read here,
+  // before the map, so that they centre --crop-margin with the start and the goal (home is the
+  // start); lon/lat ones convert only with the map's CRS, after the map is loaded.
+  std::optional<MissionRoute> route;
+  if (!analyze_only && !mission_settings.lonlat) route = MissionRoute::make(route_settings, false, nullptr);
+  if (mission_settings.lonlat && args.has("crop-margin"))
+    throw UsageError("--crop-margin: not with --coords lonlat (the lon/lat points convert to the map's frame only after "
+                     "the map is loaded); give --crop X0,Y0,X1,Y1 in the map's frame");
+  const auto corridorOf = [&] {
+    std::vector<Vec3> c;
+    if (analyze_only) return c;
+    c = {start_file, goal_file};
+    if (route) c.insert(c.end(), route->waypointsFileFrame().begin(), route->waypointsFileFrame().end());
+    return c;
+  };
+  const MapReadOptions read_options = parseMapReadOptions(args, corridorOf(), embedded);
 
   // ---- map
   auto t0 = std::chrono::steady_clock::now();
@@ -269,9 +285,7 @@ int run(int argc, char** argv) {
   // A known CRS (--crs or the map file's) adds the mission files; --coords lonlat converts here.
   std::optional<PlanMission> mission;
   if (!analyze_only) mission = PlanMission::make(mission_settings, file_info, *map, start_file, goal_file);
-  // --waypoints / --return-home: the legs of a waypoint mission.
-  std::optional<MissionRoute> route;
-  if (!analyze_only) route = MissionRoute::make(route_settings, mission_settings.lonlat, mission ? &mission->transform() : nullptr);
+  if (!analyze_only && mission_settings.lonlat) route = MissionRoute::make(route_settings, true, &mission->transform());
   if (route && flight_check)
     throw UsageError("--wind-envelope: not with --waypoints or --return-home (the flight check re-plans start to goal and would drop the route)");
   if (route && optimize)
@@ -290,7 +304,8 @@ int run(int argc, char** argv) {
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();
   MapAnalysis an = analyzeMap(*map, aopt);
-  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridor, views.inflation_m);
+  // The corridor in the file frame (--coords lonlat converted by now): start, goal, waypoints.
+  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridorOf(), views.inflation_m);
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 
@@ -315,7 +330,8 @@ int run(int argc, char** argv) {
     const std::string dir = f.has_parent_path() ? f.parent_path().string() : out_dir;
     std::string note = "CRS " + (file_info.crs.empty() ? std::string("not stated by the source") : file_info.crs);
     if (file_info.unit_to_m != 1.0 || file_info.vertical_unit_to_m != 1.0) note += ", file units scaled to metres";
-    note += "; exported by torrt_plan from " + (embedded ? std::string(kDefaultMapName) : args.str("map"));
+    note += "; exported by torrt_plan from " + map->source();  // the files joined by ", "
+
     exported.emplace(dir);
     exported->add(f.filename().string(), mapFileText(*map, f.filename().string(), note));
   }

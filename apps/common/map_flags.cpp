@@ -9,15 +9,22 @@
 
 namespace torrt::cli {
 
-std::vector<FlagSpec> mapReadFlags() {
-  return {
+std::vector<FlagSpec> mapReadFlags(bool crop_margin, const std::string& corridor_what) {
+  std::vector<FlagSpec> f = {
       {"classes", "LIST", "LAS: keep only these classes, e.g. 2,6 (default: every class but noise 7, 18)"},
       {"drop-classes", "LIST", "LAS: drop these classes instead of 7,18 (none: drop nothing)"},
       {"units", "U", "m | ft | us-ft | metres per unit, for files that state no unit (PLY, PCD, XYZ; default m)"},
       {"vertical-units", "U", "the same for z (default: --units)"},
       {"crop", "X0,Y0,X1,Y1", "load only the points in this horizontal box (map frame, every height)"},
-      {"crop-margin", "M", "load only the points within M metres (horizontally) of the start/goal box"},
   };
+  if (crop_margin)
+    f.push_back({"crop-margin", "M", "load only the points within M metres (horizontally) of " + corridor_what});
+  return f;
+}
+
+void rejectMapReadFlags(const Args& args, const std::string& why) {
+  for (const auto& f : mapReadFlags())
+    if (args.has(f.name)) throw UsageError("--" + f.name + ": " + why);
 }
 
 std::vector<std::string> mapPaths(const Args& args) { return expandMapPaths(args.all("map")); }
@@ -50,9 +57,7 @@ std::string formatted(double v) {
 MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& corridor, bool embedded_map) {
   MapReadOptions o;
   o.progress = true;  // only on a terminal (MapReadOptions::progress)
-  if (embedded_map)
-    for (const auto& f : mapReadFlags())
-      if (args.has(f.name)) throw UsageError("--" + f.name + ": applies to a --map file, not the embedded campus map");
+  if (embedded_map) rejectMapReadFlags(args, "applies to a --map file, not the embedded campus map");
   if (args.has("classes")) {
     o.keep_classes = classFlag(args, "classes");
     if (o.keep_classes.empty()) throw UsageError("--classes: 'none' would keep no point");

@@ -12,11 +12,15 @@
 
 namespace torrt::cli {
 
-/// --classes, --drop-classes, --units, --vertical-units, --crop, --crop-margin.
-std::vector<FlagSpec> mapReadFlags();
+/// --classes, --drop-classes, --units, --vertical-units, --crop, and --crop-margin where the app
+/// has a corridor to centre it (`crop_margin`; `corridor_what` names it in the flag's help).
+std::vector<FlagSpec> mapReadFlags(bool crop_margin = true, const std::string& corridor_what = "the start/goal box");
 
-/// The read options those flags ask for. `corridor` (start, goal, ...; file frame) centres
-/// --crop-margin. Throws UsageError naming the flag and the value.
+/// Throws UsageError "--FLAG: `why`" for the first of mapReadFlags() given (e.g. without --map).
+void rejectMapReadFlags(const Args& args, const std::string& why);
+
+/// The read options those flags ask for. `corridor` (start, goal, waypoints, or a trajectory's
+/// samples; file frame) centres --crop-margin. Throws UsageError naming the flag and the value.
 MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& corridor, bool embedded_map);
 
 /// The map files of --map (files and directories, in the order given).

@@ -45,6 +45,9 @@ class MissionRoute {
   PlanResult solve(Planner& planner, const CollisionChecker& checker, const PointCloudMap& map, const Vec3& start,
                    const Vec3& goal, const ShortcutOptions& shortcut);
 
+  /// The file's waypoints in map metres (file frame), in file order (none for --return-home alone).
+  const std::vector<Vec3>& waypointsFileFrame() const { return given_m_; }
+
   /// The legs, each shortcut on its own, joined: the path the smoother gets (every stop a vertex).
   const Path& legsPath() const { return legs_path_; }
   /// The route's trajectory: smoothPath over legsPath() with no shortcut across a stop and no
