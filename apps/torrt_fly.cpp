@@ -1,6 +1,7 @@
 // torrt_fly: trajectory.csv -> closed-loop quadrotor simulation (paper section 6) -> flight files.
 // Thin: parse, call the library, write. See docs/flight.md for the model, outputs and exit codes.
 #include "common/cli.hpp"
+#include "common/map_flags.hpp"
 #include "common/outputs.hpp"
 #include "common/pages.hpp"
 
@@ -42,7 +43,7 @@ const char* kUsage =
 std::vector<FlagSpec> flags() {
   return {
       {"trajectory", "FILE", "trajectory.csv, or a directory containing it (required)"},
-      {"map", "FILE", "map file: report the clearance of the flown path under the planner's rules, and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)"},
+      {"map", "FILE", "map file or directory (repeat for tiles): report the clearance of the flown path under the planner's rules, and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)", true},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
       {"body-radius", "M", "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
@@ -92,7 +93,9 @@ void asUsage(F&& f) {
 }
 
 int run(int argc, char** argv) {
-  Args args("torrt_fly", flags());
+  std::vector<FlagSpec> specs = flags(), map_specs = mapReadFlags(true, "the trajectory's samples");
+  specs.insert(specs.begin() + 2, map_specs.begin(), map_specs.end());
+  Args args("torrt_fly", specs);
   args.parse(argc, argv);
   if (args.has("help")) {
     std::cout << helpText(kUsage, args);
@@ -157,6 +160,7 @@ int run(int argc, char** argv) {
   if (safe_dist && !(*safe_dist > 0.0)) throw UsageError("--safe-dist: must be positive, got " + args.str("safe-dist"));
   if (!args.has("map") && (args.has("safe-dist") || args.has("map-kind")))
     throw UsageError("--safe-dist and --map-kind need --map");
+  if (!args.has("map")) rejectMapReadFlags(args, "needs --map");
 
   // Bounds, checked before anything is simulated or allocated (docs/flight.md "Bounds"): no
   // multirotor flies two hours on a charge, and the log must fit in memory.
@@ -170,6 +174,10 @@ int run(int argc, char** argv) {
   const auto t_all = std::chrono::steady_clock::now();
   std::vector<FlatState> samples = withOrigin(args, "trajectory", [&] { return readTrajectoryCsv(traj_path); });
   const std::size_t rows = samples.size();
+  // The corridor of --crop-margin: the trajectory's samples (file frame).
+  std::vector<Vec3> corridor;
+  for (const FlatState& f : samples) corridor.push_back(f.p_w_m);
+  const MapReadOptions read_options = args.has("map") ? parseMapReadOptions(args, corridor, false) : MapReadOptions{};
   const SampledTrajectory reference(std::move(samples));
   {
     const double span_s = reference.endTime() - reference.startTime();
@@ -191,10 +199,11 @@ int run(int argc, char** argv) {
   CheckerPtr checker;
   double load_s = 0.0;
   std::optional<MapAnalysis> analysis;
+  Json map_json;  // flight.json's "map" (null without --map): what was read, as plan.json records it
   if (args.has("map")) {
     const auto t0 = std::chrono::steady_clock::now();
     RawCloud file_info;
-    map = withOrigin(args, "map", [&] { return loadMap(args.str("map"), {}, &file_info); });
+    map = withOrigin(args, "map", [&] { return loadMap(mapPaths(args), {}, read_options, &file_info); });
     AnalysisOptions aopt;
     aopt.coordinate_step_m = file_info.coordinate_step_m;
     aopt.map_kind = kind;
@@ -206,6 +215,11 @@ int run(int argc, char** argv) {
                 << analysis->failure << "\n";
       return kExitMapUnusable;
     }
+    // With a crop the C-space (and the known footprint below) is the crop's planning box.
+    const std::optional<Json> crop_json = restrictToCrop(*analysis, *map, read_options, corridor);
+    map_json = toJson(*map, kind, file_info.format);
+    setMapFrame(map_json, &file_info);
+    if (crop_json) map_json.set("crop", *crop_json);
     checker = makeKdTreeChecker(map, checkerOptions(*analysis));
     load_s = secondsSince(t0);
   }
@@ -234,8 +248,14 @@ int run(int argc, char** argv) {
     std::vector<double> times;
     std::size_t outside_map = 0, above_ceiling = 0;
     double max_above_ceiling = 0.0;
-    const Aabb& box = map->bounds();
     const Aabb& cspace = checker->cspace();
+    Aabb box = map->bounds();  // the known footprint: the scan's, within the crop's planning box
+    if (!read_options.crop.empty()) {
+      box.min_m.x() = std::max(box.min_m.x(), cspace.min_m.x());
+      box.min_m.y() = std::max(box.min_m.y(), cspace.min_m.y());
+      box.max_m.x() = std::min(box.max_m.x(), cspace.max_m.x());
+      box.max_m.y() = std::min(box.max_m.y(), cspace.max_m.y());
+    }
     Aabb region = cspace;
     for (const FlightSample& s : res.log) {
       flown.push_back(map->toLocal(s.state.p_w_m));
@@ -261,7 +281,7 @@ int run(int argc, char** argv) {
     const double at_t = times[c.segment] + c.fraction * (times[j] - times[c.segment]);
     const double s_m = checker->safeDistance();
     clearance = Json::object();
-    clearance.set("map", args.str("map"));
+    clearance.set("map", map->source());
     clearance.set("map_kind", toString(kind));
     clearance.set("safe_distance_m", s_m);
     clearance.set("body_radius_m", body_radius_m);
@@ -277,7 +297,8 @@ int run(int argc, char** argv) {
     clearance.set("method", "exact distance of the flown polyline (logged samples) under the map's rule");
     if (outside_map > 0)
       fail(kExitOutsideKnownMap, "outside_known_map",
-           std::to_string(outside_map) + " flown samples are outside the scanned map's footprint: their clearance is unknown");
+           std::to_string(outside_map) + " flown samples are outside the scanned map's footprint" +
+               (read_options.crop.empty() ? "" : " or the crop's planning box") + ": their clearance is unknown");
     if (c.clearance_m < body_radius_m)
       fail(kExitCollided, "collided", "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
                                           formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
@@ -342,6 +363,7 @@ int run(int argc, char** argv) {
   s.set("rhs_evaluations", res.rhs_evaluations);
   j.set("simulation", s);
   j.set("metrics", toJson(res.metrics));
+  j.set("map", map_json);
   j.set("clearance", clearance);
   j.set("energy", ej);
   Json files = Json::array();
@@ -354,7 +376,7 @@ int run(int argc, char** argv) {
   // The map the page and the plots draw: --map, else the plan folder's (display only, docs/viewer.md).
   MapPtr view_map = map;
   double view_s = checker ? checker->safeDistance() : 0.0;
-  std::vector<SceneHtmlStat> page_stats = {{"status", status}, {"map", args.str("map")}};
+  std::vector<SceneHtmlStat> page_stats = {{"status", status}, {"map", map ? map->source() : std::string()}};
   if (!map) {
     const PlanFolderMap pm = planFolderMap(fs::path(traj_path).parent_path().string());
     view_map = pm.map;

@@ -1,0 +1,218 @@
+// torrt_fly's survey map flags (common/map_flags): units, tiles (repeated --map or a directory),
+// the corridor crop around the trajectory, flight.json's "map" record, and one-line errors.
+// The flown clearance is checked against brute force over every point of the file.
+#include "support/data.hpp"
+#include "support/process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
+using torrt::test::slurp;
+
+torrt::test::CommandResult fly(const std::string& args) { return torrt::test::runCommand("'" + kFly + "' " + args); }
+
+struct P {
+  double x, y, z;
+};
+
+/// A 60 m x 30 m floor (z = 0) and two rows of pillars across x = 30..31 with a gap at y in (13, 17).
+std::vector<P> scene() {
+  std::vector<P> pts;
+  for (double x = 0; x <= 60; x += 0.5)
+    for (double y = 0; y <= 30; y += 0.5) pts.push_back({x, y, 0});
+  for (double y = 0; y <= 30; y += 0.5) {
+    if (y > 13 && y < 17) continue;
+    for (double z = 0.5; z <= 12; z += 0.5) {
+      pts.push_back({30, y, z});
+      pts.push_back({31, y, z});
+    }
+  }
+  return pts;
+}
+
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) {
+  std::string s;
+  char b[96];
+  for (const P& p : pts) {
+    std::snprintf(b, sizeof b, "%.5f %.5f %.5f\n", p.x / metres_per_unit, p.y / metres_per_unit, p.z / metres_per_unit);
+    s += b;
+  }
+  return s;
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+/// A rest-to-rest quintic from a to b over T s at 50 Hz, in trajectory.csv's format.
+std::string quinticCsv(double T, const P& a, const P& b) {
+  std::string s = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps\n";
+  const int n = static_cast<int>(std::lround(T * 50.0));
+  char buf[512];
+  for (int i = 0; i <= n; ++i) {
+    const double t = T * i / n, u = t / T;
+    const double S = 10 * std::pow(u, 3) - 15 * std::pow(u, 4) + 6 * std::pow(u, 5);
+    const double Sd = (30 * u * u - 60 * std::pow(u, 3) + 30 * std::pow(u, 4)) / T;
+    const double Sdd = (60 * u - 180 * u * u + 120 * std::pow(u, 3)) / (T * T);
+    const double d[3] = {b.x - a.x, b.y - a.y, b.z - a.z};
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,0,0\n", t, a.x + d[0] * S,
+                  a.y + d[1] * S, a.z + d[2] * S, d[0] * Sd, d[1] * Sd, d[2] * Sd, d[0] * Sdd, d[1] * Sdd, d[2] * Sdd);
+    s += buf;
+  }
+  return s;
+}
+
+/// flight.csv's flown positions (columns x_m, y_m, z_m after t_s).
+std::vector<P> flown(const std::string& file) {
+  std::vector<P> out;
+  std::istringstream in(slurp(file));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    P p{};
+    double t = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &p.x, &p.y, &p.z) == 4) out.push_back(p);
+  }
+  return out;
+}
+
+/// Brute force: the least distance from the polyline to any point (full3d: the points only).
+double clearance(const std::vector<P>& path, const std::vector<P>& pts) {
+  double best = 1e300;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const P a = path[i], b = path[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, len2 = dx * dx + dy * dy + dz * dz;
+    for (const P& q : pts) {
+      double t = len2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy + (q.z - a.z) * dz) / len2 : 0.0;
+      t = std::min(1.0, std::max(0.0, t));
+      const double ex = a.x + t * dx - q.x, ey = a.y + t * dy - q.y, ez = a.z + t * dz - q.z;
+      best = std::min(best, ex * ex + ey * ey + ez * ez);
+    }
+  }
+  return std::sqrt(best);
+}
+
+std::string lastErrorLine(const std::string& err) {
+  std::istringstream in(err);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("torrt_fly:", 0) == 0) last = line;
+  return last;
+}
+
+class FlyMapFlags : public ::testing::Test {
+ protected:
+  std::string dir = torrt::test::tempDir("fly_map_flags");
+  std::vector<P> pts = scene();
+  std::string map = dir + "/scene.xyz", traj = dir + "/trajectory.csv";
+  // Through the gap, 1.3 m over the floor: the floor is the closest point.
+  const std::string common = " --map-kind full3d --safe-dist 1.2 --quiet";
+  void SetUp() override {
+    write(map, xyz(pts));
+    write(traj, quinticCsv(12.0, {5, 15, 1.3}, {55, 15, 1.3}));
+  }
+  json flight(const std::string& maps, const std::string& out, const std::string& extra = "") {
+    const auto r = fly("--trajectory '" + traj + "' " + maps + common + extra + " --out '" + dir + "/" + out + "'");
+    EXPECT_EQ(r.code, 0) << maps << extra << ": " << r.err;
+    return json::parse(slurp(dir + "/" + out + "/flight.json"));
+  }
+};
+
+TEST_F(FlyMapFlags, FeetTilesAndACropGiveTheMetreMapsClearance) {
+  const json whole = flight("--map '" + map + "'", "whole");
+  const double c = whole.at("clearance").at("min_clearance_m").get<double>();
+  const double truth = clearance(flown(dir + "/whole/flight.csv"), pts);
+  EXPECT_NEAR(c, truth, 2e-6);  // flight.csv rounds to 1 um
+  EXPECT_LT(c, 1.35);           // within S + one height cell: a crop's clearance is exact here
+  EXPECT_EQ(whole.at("map").at("unit_to_m").get<double>(), 1.0);
+  EXPECT_TRUE(whole.at("map").at("crs").is_null());
+  EXPECT_EQ(whole.at("map").at("points").get<double>(), double(pts.size()));
+
+  // The same scene in international feet, read with --units ft: metres again.
+  write(dir + "/scene_ft.xyz", xyz(pts, 0.3048));
+  const json ft = flight("--map '" + dir + "/scene_ft.xyz' --units ft", "ft");
+  EXPECT_NEAR(ft.at("clearance").at("min_clearance_m").get<double>(), c, 1e-5);  // 1e-5 ft rounding
+  EXPECT_EQ(ft.at("map").at("unit_to_m").get<double>(), 0.3048);
+  EXPECT_EQ(ft.at("map").at("vertical_unit_to_m").get<double>(), 0.3048);
+  EXPECT_NEAR(ft.at("map").at("bounds").at("max_m")[0].get<double>(), 60.0, 1e-5);
+  // Without --units the feet file reads 3.28 times too large.
+  const json ft_raw = flight("--map '" + dir + "/scene_ft.xyz'", "ft_raw");
+  EXPECT_NEAR(ft_raw.at("map").at("bounds").at("max_m")[0].get<double>(), 60.0 / 0.3048, 1e-4);
+
+  // Two tiles, as repeated --map or as a directory: the merged file's numbers.
+  fs::create_directories(dir + "/tiles");
+  std::vector<P> west, east;
+  for (const P& p : pts) (p.x < 30 ? west : east).push_back(p);
+  write(dir + "/tiles/w.xyz", xyz(west));
+  write(dir + "/tiles/e.xyz", xyz(east));
+  for (const auto& [maps, out] : std::vector<std::pair<std::string, std::string>>{
+           {"--map '" + dir + "/tiles/w.xyz' --map '" + dir + "/tiles/e.xyz'", "two"}, {"--map '" + dir + "/tiles'", "dir"}}) {
+    const json t = flight(maps, out);
+    EXPECT_EQ(t.at("clearance").at("min_clearance_m").get<double>(), c) << out;
+    EXPECT_EQ(t.at("clearance").at("planned_min_clearance_m").get<double>(),
+              whole.at("clearance").at("planned_min_clearance_m").get<double>()) << out;
+    EXPECT_EQ(t.at("map").at("points").get<double>(), double(pts.size())) << out;
+    EXPECT_EQ(t.at("map").at("file").at("files").size(), 2u) << out;
+    EXPECT_EQ(t.at("clearance").at("map").get<std::string>().find('\n'), std::string::npos) << out;
+  }
+
+  // --crop-margin around the trajectory's samples: fewer points, the crop recorded, the same
+  // clearance (below S + one cell it is exact for the whole file).
+  const json crop = flight("--map '" + map + "'", "crop", " --crop-margin 5");
+  EXPECT_LT(crop.at("map").at("points").get<double>(), 0.6 * double(pts.size()));
+  const json& box = crop.at("map").at("crop").at("box_m");
+  EXPECT_DOUBLE_EQ(box[1].get<double>(), 15 - 5.0);
+  EXPECT_DOUBLE_EQ(box[3].get<double>(), 15 + 5.0);
+  EXPECT_NEAR(crop.at("map").at("crop").at("keep_beyond_planning_box_m").get<double>(), 1.2 + 0.15, 1e-12);
+  EXPECT_EQ(crop.at("clearance").at("min_clearance_m").get<double>(), c);
+  EXPECT_EQ(crop.at("clearance").at("samples_outside_map").get<double>(), 0.0);
+
+  // Without --map flight.json says so.
+  const auto bare = fly("--trajectory '" + traj + "' --quiet --out '" + dir + "/bare'");
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  EXPECT_TRUE(json::parse(slurp(dir + "/bare/flight.json")).at("map").is_null());
+}
+
+TEST_F(FlyMapFlags, BadMapFlagsAreOneLineErrors) {
+  const std::string m = "--trajectory '" + traj + "' --map '" + map + "' --quiet --out '" + dir + "/bad'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" --units yard", "--units: 'yard' is not m, ft, us-ft"},
+      {" --vertical-units -2", "--vertical-units: '-2'"},
+      {" --classes 2,300", "--classes: '300' in '2,300' is not a class code"},
+      {" --crop 1,2,3", "--crop: '1,2,3' is not X0,Y0,X1,Y1"},
+      {" --crop 0,0,60,30 --crop-margin 5", "--crop and --crop-margin: give one of them"},
+      {" --crop-margin -1", "--crop-margin: '-1' must be > 0 m"},
+      // The trajectory runs along y = 15 from x = 5: a 0.5 m margin is narrower than S + one cell
+      // on each side, and a crop from x = 6 leaves the start out.
+      {" --safe-dist 1.2 --crop-margin 0.5", "--crop/--crop-margin: the crop is narrower than 2 x (S + one height cell)"},
+      {" --safe-dist 1.2 --crop 6,0,60,30", "--crop/--crop-margin: 5,15,1.3 is within S + one height cell"},
+  };
+  for (const auto& [flags, needle] : cases) {
+    const auto r = fly(m + flags);
+    EXPECT_EQ(r.code, 2) << flags << ": " << r.err;
+    EXPECT_NE(lastErrorLine(r.err).find(needle), std::string::npos) << flags << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/bad")) << flags;
+  }
+  // The map flags need a map.
+  const auto no_map = fly("--trajectory '" + traj + "' --units ft --quiet --out '" + dir + "/bad'");
+  EXPECT_EQ(no_map.code, 2) << no_map.err;
+  EXPECT_NE(lastErrorLine(no_map.err).find("--units: needs --map"), std::string::npos) << no_map.err;
+  // A class request on a file without classes names the file (exit 3).
+  const auto cls = fly(m + " --drop-classes 7");
+  EXPECT_EQ(cls.code, 3) << cls.err;
+  EXPECT_NE(lastErrorLine(cls.err).find("scene.xyz: a class filter was requested"), std::string::npos) << cls.err;
+}
+
+}  // namespace
