@@ -5,9 +5,11 @@
 #include "bench/planner_runs.hpp"
 
 #include "common/cli.hpp"
+#include "common/map_flags.hpp"
 #include "common/outputs.hpp"
 
 #include "torrt/collision/checker_options.hpp"
+#include "torrt/io/report_json.hpp"
 #include "torrt/torrt.hpp"
 
 #if TORRT_HAVE_OMPL
@@ -31,7 +33,7 @@ const char* kUsage =
 
 std::vector<FlagSpec> flags() {
   return {
-      {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap)"},
+      {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap .las) or directory; repeat for tiles", true},
       {"map-kind", "KIND", "airborne (default) or full3d"},
       {"queries", "N", "queries per set, feasibleQueries with ends >= 100 m apart (default 20)"},
       {"runs-per-query", "N", "runs of every planner on every query (torrt seeds seed + q + 1000 r; default 1)"},
@@ -131,7 +133,10 @@ MapModeOptions parseMapModeOptions(const Args& args, std::uint64_t seed) {
 namespace {
 
 int run(int argc, char** argv) {
-  Args args("torrt_bench", flags());
+  // The map flags but --crop-margin: the queries span the whole C-space, there is no corridor.
+  std::vector<FlagSpec> specs = flags(), map_specs = mapReadFlags(false);
+  specs.insert(specs.begin() + 1, map_specs.begin(), map_specs.end());
+  Args args("torrt_bench", specs);
   args.parse(argc, argv);
   if (args.has("help")) {
     std::cout << helpText(kUsage, args);
@@ -150,17 +155,22 @@ int run(int argc, char** argv) {
   root.set("arguments", givenJson(args));
   root.set("seed", seed);
   BenchRun bench{args, seed, quiet, outputs, root};
-  if (args.has("warframe")) return warframeMode(bench);
+  if (args.has("warframe")) {
+    rejectMapReadFlags(args, "applies to --map, not --warframe");
+    return warframeMode(bench);
+  }
 
   if (!args.has("map")) throw UsageError("--map FILE (or --warframe DIR) is required; see --help");
   MapModeOptions options = parseMapModeOptions(args, seed);
   BenchContext& ctx = options.ctx;
+  const MapReadOptions read_options = parseMapReadOptions(args, {}, false);
 
   // ---- map, analysis (C-space), the common checker options
   BenchMap bm;
   const double rss0 = residentBytes();
   const auto t0 = Clock::now();
-  bm.map = ctx.map = loadMap(args.str("map"));
+  RawCloud file_info;
+  bm.map = ctx.map = withOrigin(args, "map", [&] { return loadMap(mapPaths(args), {}, read_options, &file_info); });
   bm.load_s = since(t0);
   bm.memory_mb = (residentBytes() - rss0) / 1e6;
   AnalysisOptions ao;
@@ -168,15 +178,20 @@ int run(int argc, char** argv) {
   ao.seed = seed;
   ao.step_size_m = ctx.step_size_m;
   ao.safe_distance_m = ctx.safe_distance_m;
-  const MapAnalysis an = analyzeMap(*ctx.map, ao);
+  MapAnalysis an = analyzeMap(*ctx.map, ao);
   if (!an.ok) {
     std::cerr << "torrt_bench: error: map " << ctx.map->source() << " is unusable: " << an.failure << "\n";
     return kExitMapUnusable;
   }
+  // With --crop the queries and the planners keep to the crop's planning box (S plus one height
+  // cell inside it), where the cropped map is the whole file's.
+  const std::optional<Json> crop_json = restrictToCrop(an, *ctx.map, read_options, {});
   bm.options = checkerOptions(an);
   Json jmap = Json::object();
-  jmap.set("file", args.str("map")).set("points", ctx.map->size()).set("kind", toString(options.kind));
+  jmap.set("source", ctx.map->source()).set("points", ctx.map->size()).set("kind", toString(options.kind));
   jmap.set("load_s", bm.load_s).set("step_size_m", ctx.step_size_m).set("safe_distance_m", ctx.safe_distance_m);
+  setMapFrame(jmap, &file_info);
+  if (crop_json) jmap.set("crop", *crop_json);
   root.set("map", jmap);
   if (!quiet)
     std::cout << ctx.map->source() << ": " << ctx.map->size() << " points, loaded in " << fmt(bm.load_s, 3) << " s; S = "

@@ -126,6 +126,14 @@ std::string summaryTable(const std::vector<Summary>& sums) {
   return o;
 }
 
+/// The chart titles' map: the file (or directory) names of --map, joined by ", ".
+std::string mapFileNames(const cli::Args& args) {
+  std::string names;
+  for (const std::string& m : args.all("map"))
+    names += (names.empty() ? "" : ", ") + std::filesystem::path(m).filename().string();
+  return names;
+}
+
 std::string colorOf(const std::string& planner) {
   if (planner.rfind("torrt", 0) == 0) return "#2ca02c";
   if (planner.find("/ours") != std::string::npos) return "#1f77b4";
@@ -262,7 +270,7 @@ int plannersMode(BenchRun& run, const MapModeOptions& o, const BenchMap& bm) {
       }
     SvgBarChartOptions chart;
     chart.title = "median time to first solution, " + qs.name + " set, " +
-                  std::filesystem::path(run.args.str("map")).filename().string() + " (log scale)";
+                  mapFileNames(run.args) + " (log scale)";
     chart.unit = "ms";
     run.outputs.add(cli::out::timeChartSvg(qs.name), svgLogBarChart(bars, chart));
   }
