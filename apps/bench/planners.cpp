@@ -129,8 +129,11 @@ std::string summaryTable(const std::vector<Summary>& sums) {
 /// The chart titles' map: the file (or directory) names of --map, joined by ", ".
 std::string mapFileNames(const cli::Args& args) {
   std::string names;
-  for (const std::string& m : args.all("map"))
-    names += (names.empty() ? "" : ", ") + std::filesystem::path(m).filename().string();
+  for (const std::string& m : args.all("map")) {
+    const std::filesystem::path p = std::filesystem::path(m).lexically_normal();
+    const std::string name = p.has_filename() ? p.filename().string() : p.parent_path().filename().string();
+    names += (names.empty() ? "" : ", ") + name;
+  }
   return names;
 }
 
