@@ -113,51 +113,79 @@ std::uint64_t pointHash(const Vec3f& p) {
 bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(float)) == 0; }
 
 /// Drops every exact duplicate (bitwise equal coordinates) but the first, keeping the file order
-/// of the rest; returns how many were dropped. Open-addressing tables of indices (4 bytes a slot,
-/// at most half full) instead of a node-based map: no allocation per point. On large maps two
-/// threads share the work by the hash's top bit, each with its own table and each in file order,
-/// so the first of every set of duplicates is the one kept either way.
+/// of the rest; returns how many were dropped. Cache-sized work instead of one table as large as
+/// the map: the points are partitioned by the top bits of their hash into buckets of a few
+/// thousand (a tag of other hash bits and the index, 8 bytes a point, in file order within each
+/// bucket), and each bucket is filtered with a small open-addressing table; a point is compared
+/// with another only when their tags match. Two threads share the partitioning (each half of the
+/// points, its own counts) and the buckets.
 std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   const std::size_t n = pts.size();
   if (n < 2) return 0;
   if (n >= std::numeric_limits<std::uint32_t>::max())
     throw MapError("map has " + std::to_string(n) + " points, more than the duplicate filter indexes");
+  int bits = 0;
+  while ((n >> bits) > 8192 && bits < 16) ++bits;
+  const std::size_t buckets = std::size_t{1} << bits;
+  const auto bucketOf = [bits](std::uint64_t h) { return bits ? static_cast<std::size_t>(h >> (64 - bits)) : std::size_t{0}; };
   const unsigned threads = n >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
-  std::size_t share[2] = {n, 0};
-  if (threads == 2) {
-    share[0] = 0;
-    for (const Vec3f& p : pts) ++share[pointHash(p) >> 63];
-    share[1] = n - share[0];
-  }
-  std::vector<std::uint8_t> duplicate(n, 0);
-  const auto work = [&](unsigned t) {
-    std::size_t cap = 1;
-    while (cap < 2 * share[t]) cap <<= 1;
-    const std::size_t mask = cap - 1;
-    std::vector<std::uint32_t> slot(cap, 0);  // 0 = empty, else 1 + index of a kept point
-    constexpr std::size_t kAhead = 16;        // prefetch the slot of the point this far ahead
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i + kAhead < n) {
-        const std::uint64_t ha = pointHash(pts[i + kAhead]);
-        if (threads == 1 || (ha >> 63) == t) __builtin_prefetch(&slot[static_cast<std::size_t>(ha) & mask]);
-      }
-      const std::uint64_t h = pointHash(pts[i]);
-      if (threads == 2 && (h >> 63) != t) continue;
-      std::size_t k = static_cast<std::size_t>(h) & mask;
-      bool dup = false;
-      for (; slot[k] != 0; k = (k + 1) & mask)
-        if (sameBits(pts[slot[k] - 1], pts[i])) {
-          dup = true;
-          break;
-        }
-      if (dup) duplicate[i] = 1;
-      else slot[k] = static_cast<std::uint32_t>(i + 1);
-    }
+  const auto parallel = [threads](auto&& f) {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(f, t);
+    f(0u);
+    for (auto& th : pool) th.join();
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool) th.join();
+  // Counts per thread and bucket; thread t's entries of bucket b follow those of threads < t.
+  std::vector<std::vector<std::uint32_t>> at(threads, std::vector<std::uint32_t>(buckets, 0));
+  parallel([&](unsigned t) {
+    for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) ++at[t][bucketOf(pointHash(pts[i]))];
+  });
+  std::vector<std::uint32_t> start(buckets + 1, 0);
+  for (std::size_t b = 0, sum = 0; b < buckets; ++b) {
+    start[b] = static_cast<std::uint32_t>(sum);
+    for (unsigned t = 0; t < threads; ++t) {
+      const std::uint32_t c = at[t][b];
+      at[t][b] = static_cast<std::uint32_t>(sum);
+      sum += c;
+    }
+  }
+  start[buckets] = static_cast<std::uint32_t>(n);
+  struct Entry {
+    std::uint32_t tag, index;
+  };
+  std::vector<Entry> entries(n);
+  parallel([&](unsigned t) {
+    std::vector<std::uint32_t>& fill = at[t];
+    for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) {
+      const std::uint64_t h = pointHash(pts[i]);
+      entries[fill[bucketOf(h)]++] = {static_cast<std::uint32_t>(h >> 16), static_cast<std::uint32_t>(i)};
+    }
+  });
+  std::vector<std::uint8_t> duplicate(n, 0);
+  parallel([&](unsigned t) {
+    std::vector<std::uint32_t> slot;  // 0 = empty, else 1 + position in the bucket
+    for (std::size_t b = buckets * t / threads; b < buckets * (t + 1) / threads; ++b) {
+      const Entry* e = entries.data() + start[b];
+      const std::size_t m = start[b + 1] - start[b];
+      std::size_t cap = 16;
+      while (cap < 2 * m) cap <<= 1;
+      const std::size_t mask = cap - 1;
+      slot.assign(cap, 0);
+      for (std::size_t j = 0; j < m; ++j) {
+        std::size_t k = e[j].tag & mask;
+        bool dup = false;
+        for (; slot[k] != 0; k = (k + 1) & mask) {
+          const Entry& o = e[slot[k] - 1];
+          if (o.tag == e[j].tag && sameBits(pts[o.index], pts[e[j].index])) {
+            dup = true;
+            break;
+          }
+        }
+        if (dup) duplicate[e[j].index] = 1;
+        else slot[k] = static_cast<std::uint32_t>(j + 1);
+      }
+    }
+  });
   std::size_t w = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (!duplicate[i]) pts[w++] = pts[i];  // w <= i: the kept points stay compacted at the front
