@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <optional>
 #include <cstdio>
 #include <iostream>
@@ -354,6 +355,10 @@ int run(int argc, char** argv) {
     return kExitOk;
   }
 
+  // The scene outputs' decimation of the map needs nothing but the map: it runs beside the
+  // planning (its result does not depend on when it runs).
+  std::future<SceneCloud> scene_cloud = std::async(std::launch::async, [map] { return decimateScene(map->points()); });
+
   // ---- plan (Algorithms 1, 2, 4)
   // The checker certifies against views.certified with S + views.inflation_m; a mission adds its
   // margin and the --geofence zones as obstacles.
@@ -532,7 +537,7 @@ int run(int argc, char** argv) {
   Path flown;
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
   t0 = std::chrono::steady_clock::now();
-  const SceneCloud cloud = decimateScene(map->points());
+  const SceneCloud cloud = scene_cloud.get();
   outputs.add(out::kScenePly, scenePly(*map, cloud, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                            ColoredPath{flown, 40, 220, 40}}));
   // The flight check's last round, every 10th logged sample (50 Hz), on the page's time slider.

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <thread>
 
 namespace torrt {
 
@@ -70,14 +71,29 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const DistanceBackend> backen
   sh->backend = std::move(backend);
   sh->options = options;
   sh->cspace = options.cspace.empty() ? map->bounds() : options.cspace;
+  const bool search = map && sh->backend->cost() == BackendCost::Search;
+  // The occupancy voxels and the surface raster are independent: on a large map the voxels are
+  // built on a thread of their own meanwhile.
+  std::thread voxel_thread;
+  const auto build_voxels = [&] { sh->voxels.emplace(*map, options.map_kind, options.safe_distance_m); };
+  if (search) {
+    if (map->size() >= 1000000) voxel_thread = std::thread(build_voxels);
+    else build_voxels();
+  }
+  struct Join {
+    std::thread& t;
+    ~Join() {
+      if (t.joinable()) t.join();
+    }
+  } join{voxel_thread};
   if (map) sh->heights = HeightField::forChecker(*map, options);
-  if (map && sh->backend->cost() == BackendCost::Search) {
+  if (search) {
     // A search is costly: one-lookup rejections first, and on airborne maps the surface pyramid
     // (it bounds the distance to the columns, which hold the points, several times faster).
     if (sh->heights) sh->heights->prepareSurelyWithin(options.safe_distance_m);
-    sh->voxels.emplace(*map, options.map_kind, options.safe_distance_m);
     sh->column_pyramid = sh->heights.has_value();
   }
+  if (voxel_thread.joinable()) voxel_thread.join();
   shared_ = std::move(sh);
   safe_m_ = options.safe_distance_m;
   min_advance_m_ = options.min_advance_ratio * options.safe_distance_m;
