@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace torrt {
@@ -67,14 +68,39 @@ class Grid {
   Grid(const std::vector<Vec3f>& pts, const Aabb& box, double cell) : cell_(cell), x0_(box.min_m.x()), y0_(box.min_m.y()) {
     nx_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().x() / cell)) + 1);
     ny_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().y() / cell)) + 1);
-    start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
-    for (const Vec3f& p : pts)
-      if (box.contains(p.cast<double>())) ++start_[index(p.x(), p.y()) + 1];
-    for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
-    kept_.resize(start_.back());
-    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
-    for (const Vec3f& p : pts)
-      if (box.contains(p.cast<double>())) kept_[fill[index(p.x(), p.y())]++] = p;
+    const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
+    // Two threads on large maps, each over half of the points with its own counts; within a cell
+    // the first half's points come first, so the order is the points' order either way.
+    const std::size_t n = pts.size();
+    const unsigned threads = n >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+    std::vector<std::vector<std::uint32_t>> at(threads);
+    const auto parallel = [threads](auto&& f) {
+      std::vector<std::thread> pool;
+      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(f, t);
+      f(0u);
+      for (auto& th : pool) th.join();
+    };
+    parallel([&](unsigned t) {
+      at[t].assign(cells, 0);
+      for (std::size_t k = n * t / threads; k < n * (t + 1) / threads; ++k)
+        if (box.contains(pts[k].cast<double>())) ++at[t][index(pts[k].x(), pts[k].y())];
+    });
+    start_.assign(cells + 1, 0);
+    std::size_t sum = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      start_[c] = sum;
+      for (unsigned t = 0; t < threads; ++t) {
+        const std::uint32_t m = at[t][c];
+        at[t][c] = static_cast<std::uint32_t>(sum);
+        sum += m;
+      }
+    }
+    start_[cells] = sum;
+    kept_.resize(sum);
+    parallel([&](unsigned t) {
+      for (std::size_t k = n * t / threads; k < n * (t + 1) / threads; ++k)
+        if (box.contains(pts[k].cast<double>())) kept_[at[t][index(pts[k].x(), pts[k].y())]++] = pts[k];
+    });
   }
 
   /// Calls f(q) for every kept point whose cell meets [x0, x1] x [y0, y1].

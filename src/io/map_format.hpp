@@ -48,6 +48,10 @@ class PointSink {
   virtual ~PointSink() = default;
   virtual void begin(std::size_t declared, bool rereadable) = 0;
   virtual void add(double x, double y, double z) = 0;
+  /// n points at once, x y z after each other (one call instead of n for the binary readers).
+  virtual void addBlock(const double* xyz, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  }
 };
 
 /// A whole .ply file in memory: validated, then its vertices decoded from the same bytes into

@@ -227,6 +227,27 @@ class FileFilter final : public PointSink {
     ++kept;
     next_.add(p.x(), p.y(), p.z());
   }
+  void addBlock(const double* xyz, std::size_t n) override {
+    buf_.resize(3 * n);
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+      if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
+        ++non_finite;
+        continue;
+      }
+      largest = std::max(largest, std::max(std::abs(x), std::max(std::abs(y), std::abs(z))));
+      const Vec3 p(x * h_, y * h_, z * v_);
+      if (!crop_.empty() && !crop_.contains(p)) {
+        ++crop_dropped;
+        continue;
+      }
+      buf_[3 * m] = p.x(), buf_[3 * m + 1] = p.y(), buf_[3 * m + 2] = p.z();
+      ++m;
+    }
+    kept += m;
+    next_.addBlock(buf_.data(), m);
+  }
 
   std::size_t non_finite = 0, crop_dropped = 0, kept = 0;
   double largest = 0.0;  ///< file units
@@ -235,6 +256,7 @@ class FileFilter final : public PointSink {
   PointSink& next_;
   const Aabb& crop_;
   double h_ = 1.0, v_ = 1.0;
+  std::vector<double> buf_;
 };
 
 /// A LAS file: the unit factors are the file's where it states them, the options' where it does
@@ -457,6 +479,10 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
       ++count;
       next.add(x, y, z);
     }
+    void addBlock(const double* xyz, std::size_t n) override {
+      count += n;
+      next.addBlock(xyz, n);
+    }
     PointSink& next;
     std::size_t count = 0;
   } counting(sink);
@@ -539,6 +565,21 @@ class BoundsPass final : public PointSink {
     bounds.extend(p);
     if (!files.back().reread) files.back().points.push_back(p);
   }
+  void addBlock(const double* xyz, std::size_t n) override {
+    if (!files.back().reread) {
+      PointSink::addBlock(xyz, n);
+      return;
+    }
+    if (n == 0) return;
+    Vec3 lo(xyz[0], xyz[1], xyz[2]), hi = lo;
+    for (std::size_t i = 1; i < n; ++i) {
+      const Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    bounds.extend(lo);
+    bounds.extend(hi);
+  }
   Aabb bounds;
   std::vector<File> files;
 };
@@ -557,6 +598,9 @@ class LocalPass final : public PointSink {
       throw MapError(source_ + ": point " + std::to_string(out_.size()) + " (" + formatVec(p) +
                      ") is more than 1e7 m from the rest of the map (extreme coordinates)");
     out_.push_back(l.cast<float>());
+  }
+  void addBlock(const double* xyz, std::size_t n) override {
+    for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);  // LocalPass::add, inlined
   }
 
  private:

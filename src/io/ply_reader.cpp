@@ -335,12 +335,20 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
   out.begin(static_cast<std::size_t>(v.count), true);
   const bool plain_float = !big && size[0] == 4 && size[1] == 4 && size[2] == 4 && isFloatType(type[0]) &&
                            isFloatType(type[1]) && isFloatType(type[2]);
-  if (plain_float) {  // the common layout: no per-value type dispatch
-    for (unsigned long long k = 0; k < v.count; ++k) {
-      const char* rec = data.data() + pos + k * row;
-      float c[3];
-      for (int a = 0; a < 3; ++a) std::memcpy(&c[a], rec + offset[a], 4);
-      out.add(c[0], c[1], c[2]);
+  if (plain_float) {  // the common layout: no per-value type dispatch, blocks of points
+    constexpr std::size_t kBlock = 1024;
+    double block[3 * kBlock];
+    for (unsigned long long k0 = 0; k0 < v.count; k0 += kBlock) {
+      const std::size_t m = static_cast<std::size_t>(std::min<unsigned long long>(kBlock, v.count - k0));
+      for (std::size_t k = 0; k < m; ++k) {
+        const char* rec = data.data() + pos + (k0 + k) * row;
+        for (int a = 0; a < 3; ++a) {
+          float c;
+          std::memcpy(&c, rec + offset[a], 4);
+          block[3 * k + static_cast<std::size_t>(a)] = c;
+        }
+      }
+      out.addBlock(block, m);
     }
     return;
   }
