@@ -449,6 +449,8 @@ int run(int argc, char** argv) {
 
   // Reported clearances are the truth under the map's rule (exact for the polylines; for the
   // trajectory, exact for its 100 Hz chords less their largest deviation from the curve).
+  // The still-air flight (below) only reads the trajectory: it is flown meanwhile.
+  std::future<FlightEstimate> calm_flight = std::async(std::launch::async, [&] { return estimateFlight(sm.trajectory, fco.model); });
   // The index covers the reported polylines only (and every point within its cap of them).
   Aabb reported;
   for (const Vec3& q : res.path) reported.extend(q);
@@ -518,7 +520,7 @@ int run(int argc, char** argv) {
     plan.set("certificate", cert);
   }
   // Still air: the flight and energy torrt_fly reports for this trajectory without wind.
-  const FlightEstimate calm = estimateFlight(sm.trajectory, fco.model);
+  const FlightEstimate calm = calm_flight.get();
   plan.set("still_air_flight", Json::object()
                                    .set("status", toString(calm.flight.status))
                                    .set("energy", toJson(calm.energy))
@@ -538,8 +540,10 @@ int run(int argc, char** argv) {
   for (const auto& smp : sm.trajectory.sample(0.05)) flown.push_back(smp.p_w_m);
   t0 = std::chrono::steady_clock::now();
   const SceneCloud cloud = scene_cloud.get();
-  outputs.add(out::kScenePly, scenePly(*map, cloud, {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
-                                           ColoredPath{flown, 40, 220, 40}}));
+  // scene.ply is written on a thread of its own while scene.html is (both only read).
+  const std::vector<ColoredPath> scene_paths = {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
+                                                ColoredPath{flown, 40, 220, 40}};
+  std::future<std::string> scene_ply = std::async(std::launch::async, [&] { return scenePly(*map, cloud, scene_paths); });
   // The flight check's last round, every 10th logged sample (50 Hz), on the page's time slider.
   std::vector<SceneHtmlFlight> check_flights;
   if (fc && !fc->rounds.empty()) {
@@ -560,6 +564,7 @@ int run(int argc, char** argv) {
   }
   outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &cloud, &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
                                               wp_truth.clearance_m, traj_truth.clearance_m, {}, check_flights}));
+  outputs.add(out::kScenePly, scene_ply.get());
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();

@@ -77,6 +77,16 @@ std::string jsonEscape(const std::string& s) {
   out.reserve(s.size());
   char buf[8];
   for (std::size_t i = 0; i < s.size();) {
+    // Runs of plain printable ASCII (all of a base64 array, most of any text) go in one append.
+    std::size_t j = i;
+    while (j < s.size() && static_cast<unsigned char>(s[j]) >= 0x20 && static_cast<unsigned char>(s[j]) < 0x80 &&
+           s[j] != '"' && s[j] != '\\')
+      ++j;
+    if (j > i) {
+      out.append(s, i, j - i);
+      i = j;
+      continue;
+    }
     const unsigned char c = static_cast<unsigned char>(s[i]);
     switch (c) {
       case '"': out += "\\\""; ++i; continue;
