@@ -31,7 +31,7 @@ if(NOT TARGET MPI::MPI_C)
   # We never call VTK; an empty stand-in satisfies the imported target's link interface.
   add_library(MPI::MPI_C INTERFACE IMPORTED)
 endif()
-# Only the PCL components we use: keeps the configure step and link line small.
+# The PCL components torrt uses (io only for bench_scale's PCL baseline; libtorrt does not link it).
 find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search filters)
 find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)

@@ -172,8 +172,8 @@ int main(int argc, char** argv) {
   }
   const Cloud c = readAhn(src);
   fs::create_directories("bench_scale_data");
-  std::printf("%-6s %11s %9s | %-30s | %-30s | %-30s\n", "tiles", "points", "file MB", "torrt_plan plan: s, pts/s, B/pt",
-              "torrt_plan --analyze-only", "PCL loadPLYFile + KdTreeFLANN");
+  std::printf("%-6s %11s %9s | %-30s | %-30s | %-30s | %s\n", "tiles", "points", "file MB", "torrt_plan plan: s, pts/s, B/pt",
+              "torrt_plan --analyze-only", "PCL loadPLYFile + KdTreeFLANN", "PCL / plan");
   for (const int t : tiles) {
     const std::string file = "bench_scale_data/ahn3_x" + std::to_string(t) + ".ply";
     const std::size_t n = writeTiled(c, t, file);
@@ -194,8 +194,10 @@ int main(int argc, char** argv) {
                       r.max_rss_kb * 1024.0 / static_cast<double>(n));
       return std::string(buf);
     };
-    std::printf("%-6d %11zu %9.1f | %-30s | %-30s | %-30s\n", t, n, fs::file_size(file) / 1e6, cell(p).c_str(),
-                cell(a).c_str(), cell(b).c_str());
+    char ratio[32] = "-";
+    if (p.code == 0 && b.code == 0) std::snprintf(ratio, sizeof ratio, "%.1fx", b.wall_s / p.wall_s);
+    std::printf("%-6d %11zu %9.1f | %-30s | %-30s | %-30s | %s\n", t, n, fs::file_size(file) / 1e6, cell(p).c_str(),
+                cell(a).c_str(), cell(b).c_str(), ratio);
     std::fflush(stdout);
     if (!keep) fs::remove(file);
   }

@@ -51,7 +51,13 @@ set_target_properties(torrt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PR
 target_include_directories(torrt
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(torrt PUBLIC Eigen3::Eigen)
-target_link_libraries(torrt PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} Ceres::ceres SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared PROJ::proj)
+# PCL's components the library calls (not io: torrt reads its formats itself, and PCL's io would
+# bring VTK and some eighty shared libraries into every process start).
+set(TORRT_PCL_LIBRARIES ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+if(TARGET FLANN::FLANN)
+  list(APPEND TORRT_PCL_LIBRARIES FLANN::FLANN)
+endif()
+target_link_libraries(torrt PRIVATE ${TORRT_PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} Ceres::ceres SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared PROJ::proj)
 find_package(Threads REQUIRED)
 target_link_libraries(torrt PUBLIC Threads::Threads)
 install(TARGETS torrt EXPORT torrtTargets

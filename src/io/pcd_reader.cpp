@@ -2,11 +2,6 @@
 
 #include "torrt/core/error.hpp"
 
-#include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -25,6 +20,7 @@ struct PcdLayout {
   std::size_t column[3] = {0, 0, 0};  ///< ascii: the value index of each axis in a row
   char type[3] = {'F', 'F', 'F'};      ///< F, I or U
   int size[3] = {4, 4, 4};
+  unsigned long long field_bytes[3] = {4, 4, 4};  ///< SIZE x COUNT of each axis' field
   /// True if an axis is float32: the file rounds coordinates to float32 (RawCloud::coordinate_step_m).
   bool float32() const {
     for (int a = 0; a < 3; ++a)
@@ -106,6 +102,7 @@ void validatePcd(const std::string& path, std::string_view data, std::string& fo
       layout.axis[a] = point_bytes;
       layout.type[a] = types[i][0];
       layout.size[a] = static_cast<int>(s);
+      layout.field_bytes[a] = s * c;
     }
     point_bytes += s * c;
   }
@@ -215,21 +212,65 @@ RawCloud readAsciiBody(const std::string& path, std::string_view data, const Pcd
   return out;
 }
 
-template <typename Cloud>
-RawCloud fromPcl(const Cloud& cloud, std::string format, PointSink& sink) {
-  RawCloud out;
-  out.format = std::move(format);
-  out.float32_coordinates = true;  // only float32 x, y, z are accepted
-  sink.begin(cloud.size(), false);
-  for (const auto& p : cloud.points) sink.add(p.x, p.y, p.z);
+/// LZF (liblzf's format, which PCL's binary_compressed bodies use) of `in` into exactly `out_size`
+/// bytes. Every literal run and back reference is checked against both buffers: a corrupted body
+/// is an error naming the file, never a read or write outside them.
+std::vector<char> lzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size, std::size_t out_size) {
+  // Nothing is allocated for a size the data cannot hold: three LZF bytes give at most 264.
+  if (out_size > 88 * in_size + 32)
+    fail(path, "corrupted binary_compressed body: " + std::to_string(in_size) + " compressed bytes cannot hold the " +
+                   std::to_string(out_size) + " bytes of POINTS x point size");
+  std::vector<char> out(out_size);
+  std::size_t ip = 0, op = 0;
+  const auto corrupt = [&](const char* what) {
+    fail(path, std::string("corrupted binary_compressed body: ") + what + " at compressed byte " + std::to_string(ip));
+  };
+  while (ip < in_size) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
+      const std::size_t len = ctrl + 1;
+      if (len > in_size - ip) corrupt("a literal run passes the end of the data");
+      if (len > out_size - op) corrupt("a literal run passes the uncompressed size");
+      std::memcpy(out.data() + op, in + ip, len);
+      ip += len;
+      op += len;
+      continue;
+    }
+    std::size_t len = ctrl >> 5;  // a back reference: length - 2 in 3 bits (7: one more length byte)
+    if (len == 7) {
+      if (ip >= in_size) corrupt("a back reference is cut off");
+      len += in[ip++];
+    }
+    len += 2;
+    if (ip >= in_size) corrupt("a back reference is cut off");
+    const std::size_t back = ((ctrl & 0x1Fu) << 8) + in[ip++] + 1;
+    if (back > op) corrupt("a back reference points before the start");
+    if (len > out_size - op) corrupt("a back reference passes the uncompressed size");
+    for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];  // may overlap itself
+  }
+  if (op != out_size) corrupt("the data ends before the uncompressed size");
   return out;
 }
 
-struct QuietPcl {  // PCL prints its own errors to stderr: we report ours instead.
-  pcl::console::VERBOSITY_LEVEL old = pcl::console::getVerbosityLevel();
-  QuietPcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
-  ~QuietPcl() { pcl::console::setVerbosityLevel(old); }
-};
+/// A binary_compressed body: LZF of the fields one after another (all points' x, then all y, ...),
+/// each axis read from its block.
+RawCloud readCompressedBody(const std::string& path, std::string_view data, const PcdLayout& layout, PointSink& sink) {
+  std::uint32_t sizes[2];
+  std::memcpy(sizes, data.data() + layout.body, 8);  // validated: the sizes are there and agree
+  const std::vector<char> raw =
+      lzfDecompress(path, reinterpret_cast<const unsigned char*>(data.data() + layout.body + 8), sizes[0], sizes[1]);
+  RawCloud out;
+  out.format = "pcd-binary_compressed";
+  out.float32_coordinates = layout.float32();
+  sink.begin(static_cast<std::size_t>(layout.points), false);
+  for (unsigned long long k = 0; k < layout.points; ++k) {
+    double v[3];
+    for (int a = 0; a < 3; ++a)
+      v[a] = binaryValue(raw.data() + layout.points * layout.axis[a] + k * layout.field_bytes[a], layout.type[a], layout.size[a]);
+    sink.add(v[0], v[1], v[2]);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -253,17 +294,7 @@ RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink
     return out;
   }
   if (format == "ascii") return readAsciiBody(path, data, layout, sink);
-  // binary_compressed through PCL, whose PointXYZ reader silently zeroes x, y, z of other types.
-  for (int a = 0; a < 3; ++a)
-    if (layout.type[a] != 'F' || layout.size[a] != 4)
-      fail(path, std::string("header: field ") + static_cast<char>('x' + a) + " is TYPE " + layout.type[a] + " SIZE " +
-                     std::to_string(layout.size[a]) + ": binary_compressed PCD is read only with float32 (F 4) x, y, z " +
-                     "(save it as binary or ascii)");
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  QuietPcl quiet;
-  pcl::PCDReader reader;
-  if (reader.read(path, cloud) < 0) fail(path, "PCL could not parse the PCD body (corrupted or non-numeric data)");
-  return fromPcl(cloud, "pcd-" + format, sink);
+  return readCompressedBody(path, data, layout, sink);
 }
 
 }  // namespace torrt::map_format

@@ -140,11 +140,57 @@ TEST_F(SurveyFormats, PcdAsciiDoubleAndInteger) {
   expectIoError(writeFile(dir, "ar.pcd", pcdHeader("4 4 1 4", "F F U F", 1, "ascii") + "1 1 -1 0\n"), "z '-1'");
 }
 
-TEST_F(SurveyFormats, PcdBinaryCompressedNonFloatIsRefusedNamingTheField) {
-  std::string b = pcdHeader("4 8 4 4", "F F F F", 1, "binary_compressed");
-  const std::uint32_t sizes[2] = {0, 20};
+/// LZF of `raw` as literal runs only (valid LZF: what a compressor emits for incompressible data).
+std::string lzfLiterals(const std::string& raw) {
+  std::string out;
+  for (std::size_t i = 0; i < raw.size(); i += 32) {
+    const std::size_t n = std::min<std::size_t>(32, raw.size() - i);
+    out += static_cast<char>(n - 1);
+    out.append(raw, i, n);
+  }
+  return out;
+}
+
+std::string compressedPcd(const std::string& type, const std::string& lzf, std::size_t points, std::uint32_t raw_size) {
+  std::string b = pcdHeader("4 8 4 4", type, points, "binary_compressed");
+  const std::uint32_t sizes[2] = {static_cast<std::uint32_t>(lzf.size()), raw_size};
   b.append(reinterpret_cast<const char*>(sizes), 8);
-  expectIoError(writeFile(dir, "c8.pcd", b), "field y is TYPE F SIZE 8: binary_compressed PCD is read only with float32");
+  return b + lzf;
+}
+
+TEST_F(SurveyFormats, PcdBinaryCompressedAnyTypeFieldByField) {
+  // x float32, y float64, z int32, i float32: the body holds all x, then all y, all z, all i.
+  const float xs[2] = {1.5f, -2.25f};
+  const double ys[2] = {5412345.678, 17.125};
+  const std::int32_t zs[2] = {-7, 12};
+  const float is[2] = {0.0f, 1.0f};
+  std::string raw;
+  raw.append(reinterpret_cast<const char*>(xs), 8);
+  raw.append(reinterpret_cast<const char*>(ys), 16);
+  raw.append(reinterpret_cast<const char*>(zs), 8);
+  raw.append(reinterpret_cast<const char*>(is), 8);
+  const RawCloud c = readPointCloudFile(writeFile(dir, "c.pcd", compressedPcd("F F I F", lzfLiterals(raw), 2, 40)));
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.format, "pcd-binary_compressed");
+  EXPECT_EQ(c.points[0], Vec3(1.5, 5412345.678, -7.0));
+  EXPECT_EQ(c.points[1], Vec3(-2.25, 17.125, 12.0));
+  // A back reference: z (float32 here) is x again, copied from 24 bytes back (length 8 = 6 + 2).
+  std::string lzf = std::string(1, char(23)) + raw.substr(0, 24);
+  lzf += std::string(1, char(6 << 5)) + std::string(1, char(23));
+  lzf += std::string(1, char(7)) + raw.substr(32, 8);
+  const RawCloud r = readPointCloudFile(writeFile(dir, "r.pcd", compressedPcd("F F F F", lzf, 2, 40)));
+  ASSERT_EQ(r.points.size(), 2u);
+  EXPECT_EQ(r.points[0], Vec3(1.5, 5412345.678, 1.5));
+  EXPECT_EQ(r.points[1], Vec3(-2.25, 17.125, -2.25));
+  // Corrupted bodies are errors naming what is wrong, never reads or writes outside the buffers.
+  expectIoError(writeFile(dir, "b.pcd", compressedPcd("F F F F", std::string("\x20\x05", 2), 2, 40)),
+                "corrupted binary_compressed body: a back reference points before the start");
+  expectIoError(writeFile(dir, "s.pcd", compressedPcd("F F F F", lzfLiterals(raw.substr(0, 32)), 2, 40)),
+                "corrupted binary_compressed body: the data ends before the uncompressed size");
+  expectIoError(writeFile(dir, "l.pcd", compressedPcd("F F F F", std::string(1, char(31)) + raw.substr(0, 20), 2, 40)),
+                "corrupted binary_compressed body: a literal run passes the end of the data");
+  expectIoError(writeFile(dir, "o.pcd", compressedPcd("F F F F", lzfLiterals(raw) + lzfLiterals(raw.substr(0, 4)), 2, 40)),
+                "corrupted binary_compressed body: a literal run passes the uncompressed size");
 }
 
 TEST_F(SurveyFormats, UnitsScaleFilesWithoutMetadata) {
