@@ -2,8 +2,8 @@
 // Map files. Formats, chosen by extension (case-insensitive):
 //   .ply  ASCII / binary little- and big-endian, float, double or integer (char ... uint32, scale 1)
 //         x, y, z (read by torrt from the bytes it validated: the file is read once)
-//   .pcd  ascii / binary: float32, float64 or integer (TYPE I/U) x, y, z, read by torrt;
-//         binary_compressed: float32 x, y, z through PCL (other types are refused naming the field)
+//   .pcd  ascii / binary / binary_compressed (LZF): float32, float64 or integer (TYPE I/U) x, y, z,
+//         read by torrt
 //   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
 //                   '#' comments and one non-numeric header line allowed; '.' is the decimal
 //                   mark: a line with decimal commas is refused, never misread)
@@ -11,7 +11,10 @@
 //   .las    LAS 1.0-1.4, point formats 0-10 (io/las.hpp): scaled to metres by the file's units
 //           (GeoKeys or WKT), noise classes 7 and 18 dropped; LAZ is refused with how to decompress
 // Headers are validated before anything is allocated: a header that claims more points than the
-// file can hold is rejected, so memory stays bounded by the real size of the file.
+// file can hold is rejected, so memory stays bounded by the real size of the file. A file is read
+// from a memory mapping, in two passes for the binary bodies (the bounds, which fix the map's
+// local origin, then the conversion to its local float points), so no double copy of a large
+// cloud is held (loadMap, loadMapViews); readPointCloudFile keeps the double points.
 // Every failure throws IoError with a one-line message naming the file, the field and the value.
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/types.hpp"
