@@ -214,18 +214,8 @@ class FileFilter final : public PointSink {
   }
   void begin(std::size_t declared, bool rereadable) override { next_.begin(declared, rereadable); }
   void add(double x, double y, double z) override {
-    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
-      ++non_finite;
-      return;
-    }
-    largest = std::max(largest, std::max(std::abs(x), std::max(std::abs(y), std::abs(z))));
-    const Vec3 p(x * h_, y * h_, z * v_);
-    if (!crop_.empty() && !crop_.contains(p)) {
-      ++crop_dropped;
-      return;
-    }
-    ++kept;
-    next_.add(p.x(), p.y(), p.z());
+    const double one[3] = {x, y, z};
+    addBlock(one, 1);
   }
   void addBlock(const double* xyz, std::size_t n) override {
     buf_.resize(3 * n);

@@ -3,6 +3,7 @@
 // lines, units and the map.* frame fields, class requests, and the flags' one-line errors.
 #include "support/data.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,39 +19,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using P = torrt::test::ScenePoint;
+std::vector<P> scene() { return torrt::test::pillarWallScene(); }
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { return torrt::test::sceneXyz(pts, metres_per_unit, 4); }
+std::vector<P> pathCsv(const std::string& file) { return torrt::test::csvPoints(file, 0); }
+double clearance(const std::vector<P>& path, const std::vector<P>& pts) { return torrt::test::bruteSegmentClearance(path, pts); }
+std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_plan"); }
+
 const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 using torrt::test::slurp;
 
 torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
 
-struct P {
-  double x, y, z;
-};
 
-/// A 60 m x 30 m scene: a floor (z = 0) and a slab of two rows of pillars across the middle, with a gap.
-std::vector<P> scene() {
-  std::vector<P> pts;
-  for (double x = 0; x <= 60; x += 0.5)
-    for (double y = 0; y <= 30; y += 0.5) pts.push_back({x, y, 0});
-  for (double y = 0; y <= 30; y += 0.5) {
-    if (y > 13 && y < 17) continue;  // the gap
-    for (double z = 0.5; z <= 12; z += 0.5) {
-      pts.push_back({30, y, z});
-      pts.push_back({31, y, z});
-    }
-  }
-  return pts;
-}
-
-std::string xyz(const std::vector<P>& pts, double scale = 1.0) {
-  std::string s;
-  char b[96];
-  for (const P& p : pts) {
-    std::snprintf(b, sizeof b, "%.4f %.4f %.4f\n", p.x / scale, p.y / scale, p.z / scale);
-    s += b;
-  }
-  return s;
-}
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
@@ -65,41 +46,8 @@ double jsonNumber(const std::string& json, const std::string& key, const std::st
   return std::stod(json.substr(v));
 }
 
-std::vector<P> pathCsv(const std::string& file) {
-  std::vector<P> out;
-  std::istringstream in(slurp(file));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    P p{};
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &p.x, &p.y, &p.z) == 3) out.push_back(p);
-  }
-  return out;
-}
 
-/// Brute force: the least distance from the polyline to any point.
-double clearance(const std::vector<P>& path, const std::vector<P>& pts) {
-  double best = 1e300;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const P a = path[i], b = path[i + 1];
-    const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, len2 = dx * dx + dy * dy + dz * dz;
-    for (const P& q : pts) {
-      double t = len2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy + (q.z - a.z) * dz) / len2 : 0.0;
-      t = std::min(1.0, std::max(0.0, t));
-      const double ex = a.x + t * dx - q.x, ey = a.y + t * dy - q.y, ez = a.z + t * dz - q.z;
-      best = std::min(best, std::sqrt(ex * ex + ey * ey + ez * ez));
-    }
-  }
-  return best;
-}
 
-std::string lastErrorLine(const std::string& err) {
-  std::istringstream in(err);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.rfind("torrt_plan:", 0) == 0) last = line;
-  return last;
-}
 
 class SurveyPlan : public ::testing::Test {
  protected:

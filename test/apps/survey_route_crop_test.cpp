@@ -4,6 +4,7 @@
 // overwrites any input tile.
 #include "support/data.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -21,62 +22,22 @@ using json = nlohmann::json;
 
 namespace {
 
+using P = torrt::test::ScenePoint;
+std::vector<P> scene() { return torrt::test::pillarWallScene(); }
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { return torrt::test::sceneXyz(pts, metres_per_unit, 4); }
+std::vector<P> pathCsv(const std::string& file) { return torrt::test::csvPoints(file, 0); }
+std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_plan"); }
+
 const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 using torrt::test::slurp;
 
 torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
 
-struct P {
-  double x, y, z;
-};
 
-/// A 60 m x 30 m floor (z = 0) and a wall of two rows of pillars across x = 30..31 with a gap at
-/// y in (13, 17).
-std::vector<P> scene() {
-  std::vector<P> pts;
-  for (double x = 0; x <= 60; x += 0.5)
-    for (double y = 0; y <= 30; y += 0.5) pts.push_back({x, y, 0});
-  for (double y = 0; y <= 30; y += 0.5) {
-    if (y > 13 && y < 17) continue;
-    for (double z = 0.5; z <= 12; z += 0.5) {
-      pts.push_back({30, y, z});
-      pts.push_back({31, y, z});
-    }
-  }
-  return pts;
-}
-
-std::string xyz(const std::vector<P>& pts) {
-  std::string s;
-  char b[96];
-  for (const P& p : pts) {
-    std::snprintf(b, sizeof b, "%.4f %.4f %.4f\n", p.x, p.y, p.z);
-    s += b;
-  }
-  return s;
-}
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-std::vector<P> pathCsv(const std::string& file) {
-  std::vector<P> out;
-  std::istringstream in(slurp(file));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    P p{};
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &p.x, &p.y, &p.z) == 3) out.push_back(p);
-  }
-  return out;
-}
 
-std::string lastErrorLine(const std::string& err) {
-  std::istringstream in(err);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.rfind("torrt_plan:", 0) == 0) last = line;
-  return last;
-}
 
 bool inBox(const P& p, const json& box) {
   return p.x >= box[0].get<double>() && p.y >= box[1].get<double>() && p.x <= box[2].get<double>() &&

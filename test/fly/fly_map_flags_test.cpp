@@ -3,6 +3,7 @@
 // The flown clearance is checked against brute force over every point of the file.
 #include "support/data.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,39 +21,19 @@ using json = nlohmann::json;
 
 namespace {
 
+using P = torrt::test::ScenePoint;
+std::vector<P> scene() { return torrt::test::pillarWallScene(); }
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { return torrt::test::sceneXyz(pts, metres_per_unit, 5); }
+std::vector<P> flown(const std::string& file) { return torrt::test::csvPoints(file, 1); }
+double clearance(const std::vector<P>& path, const std::vector<P>& pts) { return torrt::test::bruteSegmentClearance(path, pts); }
+std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_fly"); }
+
 const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
 using torrt::test::slurp;
 
 torrt::test::CommandResult fly(const std::string& args) { return torrt::test::runCommand("'" + kFly + "' " + args); }
 
-struct P {
-  double x, y, z;
-};
 
-/// A 60 m x 30 m floor (z = 0) and two rows of pillars across x = 30..31 with a gap at y in (13, 17).
-std::vector<P> scene() {
-  std::vector<P> pts;
-  for (double x = 0; x <= 60; x += 0.5)
-    for (double y = 0; y <= 30; y += 0.5) pts.push_back({x, y, 0});
-  for (double y = 0; y <= 30; y += 0.5) {
-    if (y > 13 && y < 17) continue;
-    for (double z = 0.5; z <= 12; z += 0.5) {
-      pts.push_back({30, y, z});
-      pts.push_back({31, y, z});
-    }
-  }
-  return pts;
-}
-
-std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) {
-  std::string s;
-  char b[96];
-  for (const P& p : pts) {
-    std::snprintf(b, sizeof b, "%.5f %.5f %.5f\n", p.x / metres_per_unit, p.y / metres_per_unit, p.z / metres_per_unit);
-    s += b;
-  }
-  return s;
-}
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
@@ -74,43 +55,8 @@ std::string quinticCsv(double T, const P& a, const P& b) {
   return s;
 }
 
-/// flight.csv's flown positions (columns x_m, y_m, z_m after t_s).
-std::vector<P> flown(const std::string& file) {
-  std::vector<P> out;
-  std::istringstream in(slurp(file));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    P p{};
-    double t = 0;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &p.x, &p.y, &p.z) == 4) out.push_back(p);
-  }
-  return out;
-}
 
-/// Brute force: the least distance from the polyline to any point (full3d: the points only).
-double clearance(const std::vector<P>& path, const std::vector<P>& pts) {
-  double best = 1e300;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const P a = path[i], b = path[i + 1];
-    const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, len2 = dx * dx + dy * dy + dz * dz;
-    for (const P& q : pts) {
-      double t = len2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy + (q.z - a.z) * dz) / len2 : 0.0;
-      t = std::min(1.0, std::max(0.0, t));
-      const double ex = a.x + t * dx - q.x, ey = a.y + t * dy - q.y, ez = a.z + t * dz - q.z;
-      best = std::min(best, ex * ex + ey * ey + ez * ez);
-    }
-  }
-  return std::sqrt(best);
-}
 
-std::string lastErrorLine(const std::string& err) {
-  std::istringstream in(err);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.rfind("torrt_fly:", 0) == 0) last = line;
-  return last;
-}
 
 class FlyMapFlags : public ::testing::Test {
  protected:
