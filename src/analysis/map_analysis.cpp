@@ -43,9 +43,17 @@ namespace {
   throw InvalidArgument(field + ": " + buf + " " + why);
 }
 
-/// The first m indices of a seeded partial Fisher-Yates shuffle of 0 .. n-1, without the n-long
-/// array: only the positions a swap touched are stored.
+/// The first m indices of a seeded partial Fisher-Yates shuffle of 0 .. n-1. For the usual 1 %
+/// without the n-long array: only the positions a swap touched are stored.
 std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64_t seed) {
+  if (m > n / 16) {  // a large share: the array itself is the smaller (and the same draw)
+    std::vector<std::size_t> idx(n);
+    std::iota(idx.begin(), idx.end(), std::size_t{0});
+    Rng rng(seed);
+    for (std::size_t i = 0; i < m; ++i) std::swap(idx[i], idx[i + static_cast<std::size_t>(rng.below(n - i))]);
+    idx.resize(m);
+    return idx;
+  }
   std::unordered_map<std::size_t, std::size_t> moved;
   moved.reserve(2 * m);
   const auto at = [&](std::size_t i) {

@@ -37,11 +37,23 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   // The map's points lie within its bounds, so the quotients are >= 0 and their integer part is
   // the floor (std::floor is a library call on baseline x86-64).
   const auto cellOf = [](double q, int n) { return q >= 0.0 ? std::min(static_cast<int>(q), n - 1) : 0; };
-  for (const auto& p : points) {
-    const int i = cellOf((p.x() - x0_) / cell_, nx_);
-    const int j = cellOf((p.y() - y0_) / cell_, ny_);
-    float& t = l0.top[l0.index(i, j)];
-    t = std::max(t, p.z());
+  const auto raise = [&](std::vector<float>& top, std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) {
+      const Vec3f& p = points[k];
+      float& t = top[l0.index(cellOf((p.x() - x0_) / cell_, nx_), cellOf((p.y() - y0_) / cell_, ny_))];
+      t = std::max(t, p.z());
+    }
+  };
+  if (points.size() >= 2000000 && std::thread::hardware_concurrency() >= 2) {
+    // Two halves into two rasters, then the larger of each cell (max is exact in any order).
+    std::vector<float> other(l0.top.size(), -std::numeric_limits<float>::infinity());
+    const std::size_t half = points.size() / 2;
+    std::thread t([&] { raise(other, half, points.size()); });
+    raise(l0.top, 0, half);
+    t.join();
+    for (std::size_t c = 0; c < other.size(); ++c) l0.top[c] = std::max(l0.top[c], other[c]);
+  } else {
+    raise(l0.top, 0, points.size());
   }
   levels_.push_back(std::move(l0));
   while (levels_.back().nx > 1 || levels_.back().ny > 1) {
@@ -56,6 +68,26 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   // 16 cells (2 S at the default cell of S / 8): most queries the planner makes are answered there.
   local_level_ = std::min(static_cast<int>(levels_.size()) - 1, 4);
 }
+
+namespace {
+// out[i] = max(out[i], in[i] + lift): the inner loop of the dilation, the same arithmetic in both
+// versions (max is exact), the wider one where the processor has AVX2.
+void liftedMaxBaseline(float* out, const float* in, int n, float lift) {
+  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], in[i] + lift);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) void liftedMaxAvx2(float* out, const float* in, int n, float lift) {
+  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], in[i] + lift);
+}
+void liftedMax(float* out, const float* in, int n, float lift) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) liftedMaxAvx2(out, in, n, lift);
+  else liftedMaxBaseline(out, in, n, lift);
+}
+#else
+void liftedMax(float* out, const float* in, int n, float lift) { liftedMaxBaseline(out, in, n, lift); }
+#endif
+}  // namespace
 
 void HeightField::prepareSurelyWithin(double s) {
   // Cell c's highest point exists somewhere in c, with its column below it. For p anywhere in
@@ -72,20 +104,33 @@ void HeightField::prepareSurelyWithin(double s) {
   for (int j = 0; j < L.ny; ++j)
     for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] = L.at(i, j);
   const int r = static_cast<int>(std::ceil(s / L.span));
-  // Rows split between two threads on large rasters: each output row is written by one only.
+  // The kernel's offsets and lifts, computed once.
+  struct Offset {
+    int di, dj;
+    float lift;
+  };
+  std::vector<Offset> kernel;
+  for (int dj = -r; dj <= r; ++dj)
+    for (int di = -r; di <= r; ++di) {
+      const double dmax = L.span * std::hypot(std::abs(di) + 1.0, std::abs(dj) + 1.0);
+      if (dmax < s) kernel.push_back({di, dj, static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01)});
+    }
+  // Rows split between two threads on large rasters: each output row is written by one only. The
+  // whole kernel is applied to a few rows at a time, so that they and the input rows around them
+  // stay in cache (offset by offset over the whole raster, every offset would stream it again).
+  constexpr int kRows = 8;
   const auto band = [&](int row_lo, int row_hi) {
-    for (int dj = -r; dj <= r; ++dj)
-      for (int di = -r; di <= r; ++di) {
-        const double dmax = L.span * std::hypot(std::abs(di) + 1.0, std::abs(dj) + 1.0);
-        if (!(dmax < s)) continue;
-        const float lift = static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01);
-        const int i_lo = std::max(0, -di), i_hi = std::min(L.nx, L.nx - di);
-        for (int j = std::max(row_lo, -dj); j < std::min(row_hi, L.ny - dj); ++j) {
+    for (int jb = row_lo; jb < row_hi; jb += kRows) {
+      const int je = std::min(row_hi, jb + kRows);
+      for (const Offset& k : kernel) {
+        const int i_lo = std::max(0, -k.di), i_hi = std::min(L.nx, L.nx - k.di);
+        for (int j = std::max(jb, -k.dj); j < std::min(je, L.ny - k.dj); ++j) {
           float* out = within_.data() + static_cast<std::size_t>(j) * nx;
-          const float* in = rows.data() + static_cast<std::size_t>(j + dj) * nx + di;
-          for (int i = i_lo; i < i_hi; ++i) out[i] = std::max(out[i], in[i] + lift);
+          const float* in = rows.data() + static_cast<std::size_t>(j + k.dj) * nx + k.di;
+          liftedMax(out + i_lo, in + i_lo, i_hi - i_lo, k.lift);
         }
       }
+    }
   };
   const bool two = within_.size() >= (1u << 20) && std::thread::hardware_concurrency() >= 2;
   if (!two) {

@@ -727,12 +727,16 @@ std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const st
   out += "element vertex " + std::to_string(grey.size() + path_pts.size()) +
          "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
          "property uchar blue\nend_header\n";
-  out.reserve(out.size() + 27 * (grey.size() + path_pts.size()));
-  const auto put = [&out](const Vec3& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    for (int a = 0; a < 3; ++a) putDouble(out, q[a]);
-    out.push_back(static_cast<char>(r));
-    out.push_back(static_cast<char>(g));
-    out.push_back(static_cast<char>(b));
+  // Records written in place into the sized string (27 bytes each), not appended field by field.
+  std::size_t at = out.size();
+  out.resize(at + 27 * (grey.size() + path_pts.size()));
+  const auto put = [&out, &at](const Vec3& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    char* rec = &out[at];
+    std::memcpy(rec, q.data(), 24);  // the library targets little-endian hosts (x86_64, aarch64)
+    rec[24] = static_cast<char>(r);
+    rec[25] = static_cast<char>(g);
+    rec[26] = static_cast<char>(b);
+    at += 27;
   };
   for (const auto& p : grey) put(p.cast<double>() + off, 150, 150, 150);
   for (const auto& [p, cp] : path_pts) put(p + off, cp->r, cp->g, cp->b);

@@ -139,9 +139,9 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
   if (max_points == 0) throw InvalidArgument("decimateScenePoints: max_points is 0");
   for (const Vec3f& p : points)
     if (!p.allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");
-  // A cloud of more than 4 x max_points is thinned to every stride-th point first: the voxels a
+  // A cloud of more than 2 x max_points is thinned to every stride-th point first: the voxels a
   // viewer sees are the same few-cm-apart surfaces either way, for a fraction of the passes.
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / (4 * max_points));
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / (2 * max_points));
   Aabb box;
   for (std::size_t k = 0; k < points.size(); k += stride) box.extend(points[k].cast<double>());
   const Vec3 ext = box.size();
@@ -183,9 +183,11 @@ std::string base64(const std::vector<std::uint8_t>& bytes) {
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
+  out.resize(bytes.size() / 3 * 4);  // whole groups in place, the tail below
+  char* o = out.data();
   for (; i + 2 < bytes.size(); i += 3) {
     const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8) | bytes[i + 2];
-    for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
+    for (int k = 18; k >= 0; k -= 6) *o++ = kAlphabet[(v >> k) & 63];
   }
   if (i + 1 == bytes.size()) {
     const std::uint32_t v = std::uint32_t{bytes[i]} << 16;
@@ -216,15 +218,15 @@ QuantisedCloud quantise(const std::vector<Vec3f>& points, const Vec3& origin_m) 
   for (const Vec3f& p : points) box.extend(p.cast<double>() - origin_m);
   q.lo_m = box.min_m;
   for (int a = 0; a < 3; ++a) q.step_m[a] = box.size()[a] > 0.0 ? box.size()[a] / 65535.0 : 1.0;
-  std::vector<std::uint8_t> bytes;
-  bytes.reserve(points.size() * 6);
+  std::vector<std::uint8_t> bytes(points.size() * 6);
+  std::uint8_t* out = bytes.data();
   for (const Vec3f& p : points) {
     for (int a = 0; a < 3; ++a) {
       const double u = std::round((static_cast<double>(p[a]) - origin_m[a] - q.lo_m[a]) / q.step_m[a]);
       const auto v = static_cast<std::int32_t>(std::clamp(u, 0.0, 65535.0)) - 32768;
       const auto bits = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
-      bytes.push_back(static_cast<std::uint8_t>(bits & 0xFF));
-      bytes.push_back(static_cast<std::uint8_t>(bits >> 8));
+      *out++ = static_cast<std::uint8_t>(bits & 0xFF);
+      *out++ = static_cast<std::uint8_t>(bits >> 8);
     }
   }
   q.base64_xyz = base64(bytes);
