@@ -83,10 +83,11 @@ struct SampleStats {
 
 SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r) {
   const std::size_t m = samples.size();
-  // Cells of r / 2 (a point then meets ~3 sample discs on a surface), coarser where there would be
+  // Cells of r (a point then meets ~5 sample discs on a surface, and the lists stay small enough
+  // for the caches: measured faster than r / 2 and 2 r on AHN3), coarser where there would be
   // over ~4 M.
   const Vec3 ext = bounds.size();
-  const double cell = std::max({0.5 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
+  const double cell = std::max({1.0 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
   const long nx = static_cast<long>(std::floor(ext.x() / cell)) + 1, ny = static_cast<long>(std::floor(ext.y() / cell)) + 1;
   const double x0 = bounds.min_m.x(), y0 = bounds.min_m.y(), inv = 1.0 / cell;
   // Any non-decreasing map from a coordinate to its cell lists every point near a sample: the
