@@ -536,42 +536,48 @@ class VectorSink final : public PointSink {
   std::vector<Vec3>& out_;
 };
 
-/// The first of a map's two passes: the bounds of the points, file by file. A file whose points
-/// come from a text body is kept here as read (parsing it again would cost more than the copy);
-/// a binary body is decoded again in the second pass.
+/// The first pass over a map's files: the bounds of the points, file by file. A file whose
+/// points come from a text body is kept here as read (parsing it again would cost more than the
+/// copy). A binary body is converted at once to local float points with an offset guessed from the
+/// first point; when the bounds give that very offset (every map within a kilometre of its origin,
+/// and most others), no second pass is needed, else the body is decoded again.
 class BoundsPass final : public PointSink {
  public:
   struct File {
     bool reread = false;
-    std::vector<Vec3> points;  ///< the text files' points
+    std::vector<Vec3> points;   ///< the text files' points
+    std::vector<Vec3f> local;   ///< the binary files' points less `guess`
+    bool local_ok = true;       ///< no point beyond float's reach of `guess`
   };
   void begin(std::size_t declared, bool rereadable) override {
     files.emplace_back();
     files.back().reread = rereadable;
-    if (!rereadable) files.back().points.reserve(declared);
+    if (rereadable) files.back().local.reserve(declared);
+    else files.back().points.reserve(declared);
   }
   void add(double x, double y, double z) override {
     const Vec3 p(x, y, z);
     bounds.extend(p);
-    if (!files.back().reread) files.back().points.push_back(p);
-  }
-  void addBlock(const double* xyz, std::size_t n) override {
-    if (!files.back().reread) {
-      PointSink::addBlock(xyz, n);
+    File& f = files.back();
+    if (!f.reread) {
+      f.points.push_back(p);
       return;
     }
-    if (n == 0) return;
-    Vec3 lo(xyz[0], xyz[1], xyz[2]), hi = lo;
-    for (std::size_t i = 1; i < n; ++i) {
-      const Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+    if (!guessed) {
+      guess = chooseMapOffset(Aabb(p, p));
+      guessed = true;
     }
-    bounds.extend(lo);
-    bounds.extend(hi);
+    const Vec3 l = p - guess;
+    if (l.cwiseAbs().maxCoeff() > kMaxLocalCoordinateM) f.local_ok = false;
+    f.local.push_back(l.cast<float>());
+  }
+  void addBlock(const double* xyz, std::size_t n) override {
+    for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);  // BoundsPass::add, inlined
   }
   Aabb bounds;
   std::vector<File> files;
+  Vec3 guess{Vec3::Zero()};
+  bool guessed = false;
 };
 
 /// The second pass: local float points (p_file - offset), each checked to lie within float's
@@ -605,8 +611,8 @@ std::string sourceName(const std::vector<std::string>& files) {
   return source;
 }
 
-/// A map's points in its local frame, read in two passes (bounds, then float conversion) so that
-/// no double copy of a binary file's points is ever held; throws MapError if no point is left.
+/// A map's points in its local frame, read so that no double copy of a binary file's points is
+/// ever held (BoundsPass, then LocalPass where needed); throws MapError if no point is left.
 struct LocalCloud {
   std::vector<Vec3f> points;
   Vec3 offset{Vec3::Zero()};
@@ -629,6 +635,13 @@ LocalCloud readLocal(const std::vector<std::string>& paths, const MapReadOptions
   quiet.progress = false;
   for (std::size_t i = 0; i < bounds.files.size(); ++i) {
     BoundsPass::File& f = bounds.files[i];
+    if (f.reread && f.local_ok && bounds.guess == c.offset) {  // converted already, exactly so
+      if (c.points.empty()) c.points = std::move(f.local);
+      else c.points.insert(c.points.end(), f.local.begin(), f.local.end());
+      std::vector<Vec3f>().swap(f.local);
+      continue;
+    }
+    std::vector<Vec3f>().swap(f.local);
     if (f.reread) {
       ClassCounts kept{}, dropped{};
       readOne(paths[i], quiet, kept, dropped, local);

@@ -3,6 +3,7 @@
 // streamed forms, each checked against a plain reference: a set of seen points, the kd-tree's
 // k-NN and radius counts over the same seeded subsample, a sort of all heights, a brute-force
 // distance scan.
+#include "support/data.hpp"
 #include "support/oracle.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/analysis/path_clearance.hpp"
@@ -16,6 +17,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <numeric>
 #include <set>
 #include <string>
@@ -152,6 +154,60 @@ TEST(SurveyScale, ClearanceReportOfALargeMapIsTheBruteForceDistance) {
   EXPECT_NEAR(c.clearance_m, test::bruteClearance(map->points(), MapKind::Airborne, c.at), 1e-9);
   // And nothing along the path is closer (sampled every 0.5 m).
   EXPECT_GE(test::bruteMinClearance(map->points(), MapKind::Airborne, path, 0.5, 50.0), c.clearance_m - 1e-9);
+}
+
+}  // namespace
+}  // namespace torrt
+
+namespace torrt {
+namespace {
+
+/// A binary PLY of double points.
+std::string doublePly(const std::vector<Vec3>& pts) {
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(pts.size()) +
+                  "\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
+  for (const Vec3& p : pts) s.append(reinterpret_cast<const char*>(p.data()), 24);
+  return s;
+}
+
+/// Each map point is its file point less the map's offset, rounded to float once, in file order.
+void expectLocalPointsOf(const MapPtr& map, const std::vector<Vec3>& file) {
+  ASSERT_EQ(map->size(), file.size());
+  for (std::size_t i = 0; i < file.size(); ++i)
+    ASSERT_EQ(map->points()[i], (file[i] - map->offset()).cast<float>()) << "point " << i;
+}
+
+TEST(SurveyScale, LocalPointsAreExactWhetherTheFirstPointGivesTheOriginOrNot) {
+  const std::string dir = test::tempDir("survey_origin");
+  Rng rng(12);
+  // UTM-like: the first point lies two kilometres east of the map's westernmost, so the origin a
+  // first point suggests is not the map's (the body is decoded again); and a local map, whose
+  // origin any point gives (decoded once).
+  std::vector<Vec3> utm, local;
+  for (int i = 0; i < 5000; ++i) {
+    utm.emplace_back(432500.0 + rng.uniform(-2400.0, 400.0), 5412000.0 + rng.uniform(0.0, 900.0), rng.uniform(0.0, 40.0));
+    local.emplace_back(rng.uniform(0.0, 900.0), rng.uniform(0.0, 900.0), rng.uniform(0.0, 40.0));
+  }
+  utm[0] = Vec3(432500.0, 5412100.0, 3.0);
+  const auto write = [&](const std::string& name, const std::vector<Vec3>& pts) {
+    const std::string f = dir + "/" + name;
+    std::ofstream(f, std::ios::binary) << doublePly(pts);
+    return f;
+  };
+  CleaningOptions keep;
+  keep.drop_duplicates = false;
+  const MapPtr u = loadMap({write("utm.ply", utm)}, keep, MapReadOptions{});
+  EXPECT_EQ(u->offset(), Vec3(430000.0, 5412000.0, 0.0));
+  expectLocalPointsOf(u, utm);
+  const MapPtr l = loadMap({write("local.ply", local)}, keep, MapReadOptions{});
+  EXPECT_EQ(l->offset(), Vec3::Zero());
+  expectLocalPointsOf(l, local);
+  // Tiles: the second one holds the map's minimum.
+  const std::vector<Vec3> east(utm.begin(), utm.begin() + 2500), west(utm.begin() + 2500, utm.end());
+  std::vector<Vec3> both = east;
+  both.insert(both.end(), west.begin(), west.end());
+  const MapPtr t = loadMap({write("east.ply", east), write("west.ply", west)}, keep, MapReadOptions{});
+  expectLocalPointsOf(t, both);
 }
 
 }  // namespace

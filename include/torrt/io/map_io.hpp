@@ -12,9 +12,10 @@
 //           (GeoKeys or WKT), noise classes 7 and 18 dropped; LAZ is refused with how to decompress
 // Headers are validated before anything is allocated: a header that claims more points than the
 // file can hold is rejected, so memory stays bounded by the real size of the file. A file is read
-// from a memory mapping, in two passes for the binary bodies (the bounds, which fix the map's
-// local origin, then the conversion to its local float points), so no double copy of a large
-// cloud is held (loadMap, loadMapViews); readPointCloudFile keeps the double points.
+// from a memory mapping. loadMap and loadMapViews convert a binary body straight to the map's
+// local float points, with the origin guessed from its first point; the body is decoded a second
+// time only when the bounds fix another origin. So no double copy of a large cloud is held.
+// readPointCloudFile keeps the double points.
 // Every failure throws IoError with a one-line message naming the file, the field and the value.
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/core/types.hpp"
