@@ -10,6 +10,12 @@
 
 namespace torrt::map_format {
 
+std::string lowerAscii(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+
 void fail(const std::string& path, const std::string& what) { throw IoError(path + ": " + what); }
 
 std::string printable(const std::string& s) { return printableExcerpt(s, 40); }

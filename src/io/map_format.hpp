@@ -11,6 +11,8 @@
 namespace torrt::map_format {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what);
+/// `s` with ASCII letters in lower case (extensions, keywords).
+std::string lowerAscii(std::string s);
 /// A user value, bounded and printable, for error messages.
 std::string printable(const std::string& s);
 
@@ -57,7 +59,11 @@ class PointSink {
 /// A whole .ply file in memory: validated, then its vertices decoded from the same bytes into
 /// `sink`. The RawCloud returned describes the file (format, float32); its points stay empty.
 RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink);
-/// The same for a .pcd file (a binary_compressed body goes through PCL).
+/// The same for a .pcd file.
 RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink);
+/// A text file of one point a line ("x y z", "x,y,z" or "x;y;z"; '#' comments, one header line).
+RawCloud readXyz(const std::string& path, std::string_view data, PointSink& sink);
+/// A Warframe .3dmap voxel map: blocked voxel centres, and the declared grid as its bounds.
+RawCloud read3dmap(const std::string& path, std::string_view data, PointSink& sink);
 
 }  // namespace torrt::map_format

@@ -32,12 +32,10 @@ namespace fs = std::filesystem;
 namespace torrt {
 namespace {
 
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 using map_format::fail;
+using map_format::lowerAscii;
+using map_format::read3dmap;
+using map_format::readXyz;
 using map_format::printable;
 using map_format::PointSink;
 
@@ -54,136 +52,6 @@ std::uintmax_t fileSize(const std::string& path) {
   auto s = fs::file_size(path, ec);
   if (ec) fail(path, "cannot read its size: " + ec.message());
   return s;
-}
-
-// ---------------------------------------------------------------- text formats
-bool parseDouble(const char*& p, const char* end, double& v) {
-  while (p < end && (*p == ' ' || *p == '\t' || *p == ',' || *p == ';')) ++p;
-  if (p >= end) return false;
-  const char* start = p;
-  if (*p == '+') ++p;  // from_chars does not accept a leading '+'
-  auto r = std::from_chars(p, end, v);
-  if (r.ec == std::errc::result_out_of_range) {
-    v = std::numeric_limits<double>::infinity();  // counted as non-finite
-    p = r.ptr;
-    return true;
-  }
-  if (r.ec != std::errc()) {
-    p = start;
-    return false;
-  }
-  p = r.ptr;
-  return true;
-}
-
-/// A line written with decimal commas (a locale's "0,50;0,00;0,00", or "0,5 0,0 0,0") would be
-/// read as other numbers, with the commas as separators: refused, with what it looks like. The
-/// signs: ';' and ',' on one line; a whitespace-separated field with a comma between digits; a
-/// comma-separated field with a leading zero ("0,05" -> "05"), which no number is written with.
-std::string decimalCommaSign(const char* p, const char* end) {
-  const std::string line(p, end);
-  if (line.find(';') != std::string::npos && line.find(',') != std::string::npos)
-    return "';' separates the columns and ',' marks the decimals";
-  auto digit = [](char c) { return c >= '0' && c <= '9'; };
-  std::size_t fields_ws = 0;
-  bool comma_between_digits = false;
-  for (std::size_t i = 0; i < line.size();) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i >= line.size()) break;
-    const std::size_t b = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    ++fields_ws;
-    for (std::size_t k = b + 1; k + 1 < i; ++k)
-      if (line[k] == ',' && digit(line[k - 1]) && digit(line[k + 1])) comma_between_digits = true;
-  }
-  if (fields_ws >= 2 && comma_between_digits) return "spaces separate the columns and ',' marks the decimals";
-  std::size_t b = 0;
-  while (b <= line.size()) {
-    std::size_t e = line.find(',', b);
-    if (e == std::string::npos) e = line.size();
-    std::size_t q = b;
-    while (q < e && std::isspace(static_cast<unsigned char>(line[q]))) ++q;
-    if (q < e && (line[q] == '+' || line[q] == '-')) ++q;
-    if (e != line.size() || b != 0)  // a comma-separated field
-      if (q + 1 < e && line[q] == '0' && digit(line[q + 1]))
-        return "a comma-separated field '" + line.substr(b, e - b) + "' has a leading zero, as the decimals of a decimal comma do";
-    b = e + 1;
-  }
-  return "";
-}
-
-RawCloud readXyz(const std::string& path, std::string_view data, PointSink& sink) {
-  RawCloud out;
-  out.format = "xyz";
-  sink.begin(0, false);
-  std::size_t pos = 0, line_no = 0;
-  bool header_allowed = true;
-  while (pos < data.size()) {
-    std::size_t nl = data.find('\n', pos);
-    if (nl == std::string::npos) nl = data.size();
-    const char* p = data.data() + pos;
-    const char* end = data.data() + nl;
-    if (end > p && end[-1] == '\r') --end;
-    pos = nl + 1;
-    ++line_no;
-    const char* q = p;
-    while (q < end && std::isspace(static_cast<unsigned char>(*q))) ++q;
-    if (q == end || *q == '#' || *q == '/') continue;
-    if (const std::string sign = decimalCommaSign(q, end); !sign.empty())
-      fail(path, "line " + std::to_string(line_no) + ": '" + printable(std::string(q, end)) +
-                     "' looks like decimal commas (" + sign + "): torrt reads '.' as the decimal mark and ',' ';' " +
-                     "spaces as separators; convert the file (e.g. ',' -> '.' and ';' -> ' ')");
-    double v[3];
-    const char* cur = q;
-    int got = 0;
-    while (got < 3 && parseDouble(cur, end, v[got])) ++got;
-    if (got < 3) {
-      // One header line (column names) is allowed before the first point.
-      if (header_allowed && got == 0 && std::isalpha(static_cast<unsigned char>(*q))) {
-        header_allowed = false;
-        continue;
-      }
-      std::string text(q, end);
-      fail(path, "line " + std::to_string(line_no) + ": expected 3 numbers x y z, got '" + printable(text) + "'");
-    }
-    // The rest of the line may hold more numeric columns (intensity, colour): they must be numbers.
-    while (cur < end && (*cur == ' ' || *cur == '\t' || *cur == ',' || *cur == ';')) ++cur;
-    if (cur < end) {
-      double extra;
-      const char* c2 = cur;
-      if (!parseDouble(c2, end, extra))
-        fail(path, "line " + std::to_string(line_no) + ": non-numeric value '" + printable(std::string(cur, end)) + "'");
-    }
-    header_allowed = false;
-    sink.add(v[0], v[1], v[2]);
-  }
-  return out;
-}
-
-RawCloud read3dmap(const std::string& path, std::string_view data, PointSink& sink) {
-  RawCloud out;
-  out.format = "3dmap";
-  sink.begin(0, false);
-  std::istringstream in{std::string(data)};
-  std::string tag;
-  long long nx = 0, ny = 0, nz = 0;
-  if (!(in >> tag >> nx >> ny >> nz) || tag != "voxel")
-    fail(path, "line 1: expected 'voxel X Y Z'");
-  if (nx <= 0 || ny <= 0 || nz <= 0 || nx > 100000 || ny > 100000 || nz > 100000)
-    fail(path, "line 1: bad voxel grid size " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz));
-  long long x, y, z;
-  std::size_t line = 1;
-  while (in >> x) {
-    ++line;
-    if (!(in >> y >> z)) fail(path, "line " + std::to_string(line) + ": expected 3 integers");
-    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz)
-      fail(path, "line " + std::to_string(line) + ": voxel (" + std::to_string(x) + "," + std::to_string(y) + "," +
-                     std::to_string(z) + ") outside the grid");
-    sink.add(double(x), double(y), double(z));
-  }
-  if (!in.eof()) fail(path, "line " + std::to_string(line + 1) + ": non-numeric value");
-  out.declared_bounds = Aabb(Vec3::Zero(), Vec3(double(nx - 1), double(ny - 1), double(nz - 1)));
-  return out;
 }
 
 using ClassCounts = std::array<std::uint64_t, 256>;
@@ -315,7 +183,7 @@ RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, Cl
 RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped,
                  PointSink& sink) {
   checkReadable(path);
-  const std::string ext = lower(fs::path(path).extension().string());
+  const std::string ext = lowerAscii(fs::path(path).extension().string());
   const std::uintmax_t size = fileSize(path);
   if (size == 0) fail(path, "empty file");
   RawCloud out;
@@ -373,7 +241,7 @@ bool isMapExtension(const std::string& ext) {
 std::vector<std::uint8_t> noiseClasses() { return LasReadOptions{}.drop_classes; }
 
 double parseUnitToM(const std::string& text, const std::string& what) {
-  const std::string t = lower(trimText(text));
+  const std::string t = lowerAscii(trimText(text));
   if (t == "m") return 1.0;
   if (t == "ft") return 0.3048;
   if (t == "us-ft") return 1200.0 / 3937.0;
@@ -387,7 +255,7 @@ double parseUnitToM(const std::string& text, const std::string& what) {
 std::vector<std::uint8_t> parseClassList(const std::string& text, const std::string& what) {
   std::vector<std::uint8_t> out;
   const std::string t = trimText(text);
-  if (lower(t) == "none") return out;
+  if (lowerAscii(t) == "none") return out;
   std::size_t pos = 0;
   while (pos <= t.size()) {
     std::size_t comma = t.find(',', pos);
@@ -414,7 +282,7 @@ std::vector<std::string> expandMapPaths(const std::vector<std::string>& paths) {
     }
     std::vector<std::string> found;
     for (const auto& e : fs::directory_iterator(p, ec))
-      if (e.is_regular_file(ec) && isMapExtension(lower(e.path().extension().string()))) found.push_back(e.path().string());
+      if (e.is_regular_file(ec) && isMapExtension(lowerAscii(e.path().extension().string()))) found.push_back(e.path().string());
     if (ec) fail(p, "cannot list the directory: " + ec.message());
     if (found.empty()) fail(p, "directory holds no map file (.ply .pcd .xyz .txt .csv .3dmap .las)");
     std::sort(found.begin(), found.end());
@@ -696,151 +564,6 @@ void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const P
   if (!options.bounds_m) return;
   const std::string why = boundsProblem(map, *options.bounds_m, options.bounds_known_space, flag);
   if (!why.empty()) throw InvalidArgument(why);
-}
-
-namespace {
-void putFloat(std::string& out, float f) {
-  char b[4];
-  std::memcpy(b, &f, 4);  // the library targets little-endian hosts (x86_64, aarch64)
-  out.append(b, 4);
-}
-void putDouble(std::string& out, double d) {
-  char b[8];
-  std::memcpy(b, &d, 8);
-  out.append(b, 8);
-}
-}  // namespace
-
-std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m,
-                     std::size_t max_map_points) {
-  return scenePly(map, decimateScene(map.points(), max_map_points), paths, path_spacing_m);
-}
-
-std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const std::vector<ColoredPath>& paths,
-                     double path_spacing_m) {
-  std::vector<std::pair<Vec3, const ColoredPath*>> path_pts;
-  for (const auto& cp : paths) {
-    for (std::size_t i = 0; i + 1 < cp.points.size(); ++i) {
-      const double len = (cp.points[i + 1] - cp.points[i]).norm();
-      const int n = std::max(1, static_cast<int>(std::ceil(len / path_spacing_m)));
-      for (int k = 0; k < n; ++k) path_pts.emplace_back(cp.points[i] + (cp.points[i + 1] - cp.points[i]) * (double(k) / n), &cp);
-    }
-    if (!cp.points.empty()) path_pts.emplace_back(cp.points.back(), &cp);
-  }
-  const Vec3& off = map.offset();
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n"
-                    "comment x, y, z are double, in the map file's frame: nothing to add\n";
-  const std::vector<Vec3f>& grey = cloud.points_m;
-  if (grey.size() < cloud.total) {
-    char note[160];
-    std::snprintf(note, sizeof note, "comment map decimated: %zu of %zu points, the first of each %.3f m voxel\n",
-                  grey.size(), cloud.total, cloud.spacing_m);
-    out += note;
-  }
-  out += "element vertex " + std::to_string(grey.size() + path_pts.size()) +
-         "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
-         "property uchar blue\nend_header\n";
-  // Records written in place into the sized string (27 bytes each), not appended field by field.
-  std::size_t at = out.size();
-  out.resize(at + 27 * (grey.size() + path_pts.size()));
-  const auto put = [&out, &at](const Vec3& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    char* rec = &out[at];
-    std::memcpy(rec, q.data(), 24);  // the library targets little-endian hosts (x86_64, aarch64)
-    rec[24] = static_cast<char>(r);
-    rec[25] = static_cast<char>(g);
-    rec[26] = static_cast<char>(b);
-    at += 27;
-  };
-  for (const auto& p : grey) put(p.cast<double>() + off, 150, 150, 150);
-  for (const auto& [p, cp] : path_pts) put(p + off, cp->r, cp->g, cp->b);
-  return out;
-}
-
-std::string xyzText(const std::vector<Vec3f>& points, const Vec3& offset) {
-  std::string out;
-  out.reserve(points.size() * 30);
-  char buf[96];
-  for (const auto& p : points) {
-    std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f\n", p.x() + offset.x(), p.y() + offset.y(), p.z() + offset.z());
-    out += buf;
-  }
-  return out;
-}
-
-std::string pointsPly(const std::vector<Vec3f>& points, const std::string& comment) {
-  std::string out = "ply\nformat binary_little_endian 1.0\n";
-  if (!comment.empty()) out += "comment " + comment + "\n";
-  out += "element vertex " + std::to_string(points.size()) +
-         "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-  out.reserve(out.size() + 12 * points.size());
-  for (const auto& p : points) {
-    putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
-  }
-  return out;
-}
-
-namespace {
-std::string mapFileExtension(const std::string& file_name) { return lower(fs::path(file_name).extension().string()); }
-
-/// The shortest text that reads back to exactly v.
-void putShortest(std::string& out, double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-void putShortest(std::string& out, float v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-}  // namespace
-
-bool isMapFileTextName(const std::string& file_name) {
-  const std::string ext = mapFileExtension(file_name);
-  return ext == ".ply" || ext == ".xyz" || ext == ".txt" || ext == ".csv";
-}
-
-std::string mapFileText(const PointCloudMap& map, const std::string& file_name, const std::string& note) {
-  const std::string ext = mapFileExtension(file_name);
-  if (!isMapFileTextName(file_name))
-    throw InvalidArgument("map file '" + printable(file_name) + "': extension '" + printable(ext) +
-                          "' is not written (expected .ply, .xyz, .txt or .csv)");
-  std::string single_line_note = note;
-  for (char& c : single_line_note)
-    if (c == '\n' || c == '\r') c = ' ';
-  const Vec3& off = map.offset();
-  // Without an offset the file frame is the local one: the floats are the coordinates.
-  const bool wide = !off.isZero();
-  std::string out;
-  if (ext == ".ply") {
-    out = "ply\nformat binary_little_endian 1.0\ncomment torrt map, file frame";
-    if (!single_line_note.empty()) out += "; " + single_line_note;
-    const char* type = wide ? "double" : "float";
-    out += "\nelement vertex " + std::to_string(map.size()) + "\nproperty " + type + " x\nproperty " + type +
-           " y\nproperty " + type + " z\nend_header\n";
-    out.reserve(out.size() + (wide ? 24 : 12) * map.size());
-    for (const auto& p : map.points()) {
-      if (wide) {
-        const Vec3 q = p.cast<double>() + off;  // exact: a float plus a round offset
-        putDouble(out, q.x()); putDouble(out, q.y()); putDouble(out, q.z());
-      } else {
-        putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
-      }
-    }
-    return out;
-  }
-  const char sep = ext == ".csv" ? ',' : ' ';
-  if (!single_line_note.empty()) out += "# torrt map, file frame; " + single_line_note + "\n";
-  out.reserve(out.size() + 32 * map.size());
-  for (const auto& p : map.points()) {
-    for (int a = 0; a < 3; ++a) {
-      if (a) out += sep;
-      if (off[a] != 0.0) putShortest(out, double(p[a]) + off[a]);
-      else putShortest(out, p[a]);
-    }
-    out += '\n';
-  }
-  return out;
 }
 
 }  // namespace torrt
