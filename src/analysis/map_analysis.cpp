@@ -1,6 +1,7 @@
 // Algorithm 3 of the paper, with our definitions of SA and CSA (docs/analysis.md).
 #include "torrt/analysis/map_analysis.hpp"
 
+#include "core/parallel.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
 #include "torrt/core/stats.hpp"
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
-#include <thread>
 #include <unordered_map>
 
 namespace torrt {
@@ -112,7 +112,14 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
       }
     }
   };
-  for (std::size_t s = 0; s < m; ++s) forCells(pts[samples[s]], [&](std::size_t c) { ++start[c + 1]; });
+  // The samples' coordinates, gathered in the order of the points: on a large map each random
+  // read costs a cache and TLB miss, ascending ones share pages (3x faster listing on AHN3 x 16).
+  std::vector<std::uint32_t> order(m);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return samples[a] < samples[b]; });
+  std::vector<Vec3f> q(m);
+  for (std::size_t i = 0; i < m; ++i) q[i] = pts[samples[order[i]]];
+  for (std::size_t i = 0; i < m; ++i) forCells(q[i], [&](std::size_t c) { ++start[c + 1]; });
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   // Each cell's samples side by side (coordinates and point index), so a point reads one run
   // of memory; the minima and counts are kept per entry too and summed per sample at the end (a
@@ -125,17 +132,17 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   std::vector<std::uint32_t> slot(start.back());
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t s = 0; s < m; ++s)
-      forCells(pts[samples[s]], [&](std::size_t c) {
-        slot[fill[c]] = static_cast<std::uint32_t>(s);
-        listed[fill[c]++] = {pts[samples[s]], static_cast<std::uint32_t>(samples[s])};
+    for (std::size_t i = 0; i < m; ++i)
+      forCells(q[i], [&](std::size_t c) {
+        slot[fill[c]] = order[i];
+        listed[fill[c]++] = {q[i], static_cast<std::uint32_t>(samples[order[i]])};
       });
   }
   const float r2 = static_cast<float>(r * r);
   // Both cores where the map is large: each thread keeps its own minima and counts over its
   // share of the points, merged afterwards (min and sum: the same result for any split).
   const std::size_t n = pts.size();
-  const unsigned threads = n >= 200000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+  const unsigned threads = detail::passThreads(n, 200000);
   std::vector<std::vector<float>> nn(threads);
   std::vector<std::vector<std::uint32_t>> count(threads);
   const auto work = [&](unsigned t) {
@@ -161,10 +168,7 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool) th.join();
+  detail::runThreads(threads, work);
   SampleStats out;
   out.nn_d2.assign(m, std::numeric_limits<float>::infinity());
   out.count.assign(m, 0);
@@ -180,6 +184,8 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
 
 /// nearestRankQuantile of the heights, exactly, without a copy of them: a histogram of 2^16 bins
 /// over [z_lo, z_hi] finds the bin of each rank, and a second pass selects within those bins.
+/// Both passes split the points between threads on large maps (counts add; a bin's heights are
+/// the same set in any order, and the selection does not depend on the order).
 std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, double z_lo, double z_hi, const std::vector<double>& qs) {
   constexpr std::size_t kBins = 1 << 16;
   const double inv = z_hi > z_lo ? double(kBins) / (z_hi - z_lo) : 0.0;
@@ -188,9 +194,18 @@ std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, double z_lo, 
     const double u = (double(z) - z_lo) * inv;
     return u > 0.0 ? std::min(kBins - 1, static_cast<std::size_t>(u)) : std::size_t{0};
   };
-  std::vector<std::size_t> count(kBins, 0);
-  for (const Vec3f& p : pts) ++count[bin(p.z())];
   const std::size_t n = pts.size();
+  const unsigned threads = detail::passThreads(n, 1000000);
+  std::vector<std::vector<std::size_t>> counts(threads);
+  detail::runThreads(threads, [&](unsigned t) {
+    std::vector<std::size_t>& c = counts[t];
+    c.assign(kBins, 0);
+    const detail::Share s = detail::shareOf(n, t, threads);
+    for (std::size_t k = s.lo; k < s.hi; ++k) ++c[bin(pts[k].z())];
+  });
+  std::vector<std::size_t>& count = counts[0];
+  for (unsigned t = 1; t < threads; ++t)
+    for (std::size_t b = 0; b < kBins; ++b) count[b] += counts[t][b];
   std::vector<std::size_t> want_bin, want_rank;  // per quantile: its bin and its rank within it
   for (double q : qs) {
     const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q * double(n - 1) + 0.5));
@@ -199,16 +214,21 @@ std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, double z_lo, 
     want_bin.push_back(b);
     want_rank.push_back(k - below);
   }
-  std::vector<std::vector<float>> in(qs.size());
-  for (std::size_t w = 0; w < qs.size(); ++w) in[w].reserve(count[want_bin[w]]);
-  for (const Vec3f& p : pts) {
-    const std::size_t b = bin(p.z());
-    for (std::size_t w = 0; w < qs.size(); ++w)
-      if (b == want_bin[w]) in[w].push_back(p.z());
-  }
+  // in[t][w]: thread t's heights in quantile w's bin.
+  std::vector<std::vector<std::vector<float>>> in(threads, std::vector<std::vector<float>>(qs.size()));
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share s = detail::shareOf(n, t, threads);
+    for (std::size_t k = s.lo; k < s.hi; ++k) {
+      const std::size_t b = bin(pts[k].z());
+      for (std::size_t w = 0; w < qs.size(); ++w)
+        if (b == want_bin[w]) in[t][w].push_back(pts[k].z());
+    }
+  });
   std::vector<double> out;
   for (std::size_t w = 0; w < qs.size(); ++w) {
-    std::vector<float>& v = in[w];
+    std::vector<float> v;
+    v.reserve(count[want_bin[w]]);
+    for (unsigned t = 0; t < threads; ++t) v.insert(v.end(), in[t][w].begin(), in[t][w].end());
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(want_rank[w]), v.end());
     out.push_back(static_cast<double>(v[want_rank[w]]));
   }

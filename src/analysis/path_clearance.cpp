@@ -8,13 +8,13 @@
 //   minimised by a 2D projection; above it, the distance to q itself.
 #include "torrt/analysis/path_clearance.hpp"
 
+#include "core/parallel.hpp"
 #include "torrt/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace torrt {
@@ -72,14 +72,9 @@ class Grid {
     // Two threads on large maps, each over half of the points with its own counts; within a cell
     // the first half's points come first, so the order is the points' order either way.
     const std::size_t n = pts.size();
-    const unsigned threads = n >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+    const unsigned threads = detail::passThreads(n, 1000000);
     std::vector<std::vector<std::uint32_t>> at(threads);
-    const auto parallel = [threads](auto&& f) {
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(f, t);
-      f(0u);
-      for (auto& th : pool) th.join();
-    };
+    const auto parallel = [threads](auto&& f) { detail::runThreads(threads, f); };
     parallel([&](unsigned t) {
       at[t].assign(cells, 0);
       for (std::size_t k = n * t / threads; k < n * (t + 1) / threads; ++k)

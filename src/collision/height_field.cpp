@@ -1,9 +1,10 @@
 #include "collision/height_field.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 namespace torrt {
 
@@ -44,17 +45,18 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
       t = std::max(t, p.z());
     }
   };
-  if (points.size() >= 2000000 && std::thread::hardware_concurrency() >= 2) {
-    // Two halves into two rasters, then the larger of each cell (max is exact in any order).
-    std::vector<float> other(l0.top.size(), -std::numeric_limits<float>::infinity());
-    const std::size_t half = points.size() / 2;
-    std::thread t([&] { raise(other, half, points.size()); });
-    raise(l0.top, 0, half);
-    t.join();
+  // On large maps each thread raises its own raster over its share of the points, and each
+  // cell takes the largest (max is exact in any order).
+  const unsigned threads = detail::passThreads(points.size(), 2000000);
+  std::vector<std::vector<float>> others(threads - 1);
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share s = detail::shareOf(points.size(), t, threads);
+    if (t == 0) return raise(l0.top, s.lo, s.hi);
+    others[t - 1].assign(l0.top.size(), -std::numeric_limits<float>::infinity());
+    raise(others[t - 1], s.lo, s.hi);
+  });
+  for (const std::vector<float>& other : others)
     for (std::size_t c = 0; c < other.size(); ++c) l0.top[c] = std::max(l0.top[c], other[c]);
-  } else {
-    raise(l0.top, 0, points.size());
-  }
   levels_.push_back(std::move(l0));
   while (levels_.back().nx > 1 || levels_.back().ny > 1) {
     const Level& f = levels_.back();
@@ -132,14 +134,11 @@ void HeightField::prepareSurelyWithin(double s) {
       }
     }
   };
-  const bool two = within_.size() >= (1u << 20) && std::thread::hardware_concurrency() >= 2;
-  if (!two) {
-    band(0, L.ny);
-    return;
-  }
-  std::thread other(band, L.ny / 2, L.ny);
-  band(0, L.ny / 2);
-  other.join();
+  const unsigned threads = detail::passThreads(within_.size(), std::size_t{1} << 20);
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share rows_of = detail::shareOf(static_cast<std::size_t>(L.ny), t, threads);
+    band(static_cast<int>(rows_of.lo), static_cast<int>(rows_of.hi));
+  });
 }
 
 std::optional<HeightField> HeightField::forChecker(const PointCloudMap& map, const CheckerOptions& opt) {

@@ -1,11 +1,11 @@
 #include "io/scene_html_data.hpp"
 
+#include "core/parallel.hpp"
 #include "torrt/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
 namespace torrt::scene_html {
 
@@ -93,7 +93,7 @@ class DenseCells {
 
   std::size_t run(const std::vector<Vec3f>& pts, std::size_t stride, std::vector<Vec3f>* kept) const {
     const std::size_t words = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2] / 64 + 1);
-    const unsigned threads = pts.size() >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
+    const unsigned threads = detail::passThreads(pts.size(), 1000000);
     std::vector<std::vector<std::uint64_t>> bits(threads);
     std::vector<std::vector<Vec3f>> firsts(threads);
     const auto work = [&](unsigned t) {
@@ -109,10 +109,7 @@ class DenseCells {
         w |= bit;
       }
     };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
+    detail::runThreads(threads, work);
     std::vector<std::uint64_t>& all = bits[0];
     if (kept) kept->insert(kept->end(), firsts[0].begin(), firsts[0].end());
     for (unsigned t = 1; t < threads; ++t) {
