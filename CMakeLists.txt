@@ -32,7 +32,7 @@ if(NOT TARGET MPI::MPI_C)
   add_library(MPI::MPI_C INTERFACE IMPORTED)
 endif()
 # The PCL components torrt uses (io only for bench_scale's PCL baseline; libtorrt does not link it).
-find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search filters)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree)
 find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(SUNDIALS REQUIRED CONFIG)

@@ -51,9 +51,17 @@ set_target_properties(torrt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PR
 target_include_directories(torrt
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(torrt PUBLIC Eigen3::Eigen)
-# PCL's components the library calls (not io: torrt reads its formats itself, and PCL's io would
-# bring VTK and some eighty shared libraries into every process start).
-set(TORRT_PCL_LIBRARIES ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+# Every symbol the library uses must resolve when it is linked, not when a program loads it (a
+# template instantiated nowhere in the library would otherwise be taken from whichever shared
+# library happens to export it). Not in instrumented builds, whose runtime the program brings.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT TORRT_SANITIZE AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_link_options(torrt PRIVATE -Wl,--no-undefined)
+endif()
+# PCL's components the library calls: common and the kd-tree. Not io (torrt reads its formats
+# itself; PCL's io would bring VTK and some eighty shared libraries into every process start), and
+# not filters (with sample_consensus and search, ~45,000 symbol relocations: half of a process
+# start; the outlier filter is torrt's own, on the kd-tree).
+set(TORRT_PCL_LIBRARIES ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
 if(TARGET FLANN::FLANN)
   list(APPEND TORRT_PCL_LIBRARIES FLANN::FLANN)
 endif()

@@ -2,6 +2,8 @@
 
 #include "torrt/core/error.hpp"
 
+#include <Eigen/Geometry>  // cross()
+
 #include <cmath>
 #include <string>
 

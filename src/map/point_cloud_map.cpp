@@ -1,8 +1,8 @@
 #include "torrt/map/point_cloud_map.hpp"
 
 #include "torrt/core/error.hpp"
+#include "core/parallel.hpp"
 
-#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -13,7 +13,6 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <thread>
 #include <unordered_map>
 
 namespace torrt {
@@ -128,13 +127,8 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   while ((n >> bits) > 8192 && bits < 16) ++bits;
   const std::size_t buckets = std::size_t{1} << bits;
   const auto bucketOf = [bits](std::uint64_t h) { return bits ? static_cast<std::size_t>(h >> (64 - bits)) : std::size_t{0}; };
-  const unsigned threads = n >= 1000000 ? std::max(1u, std::min(2u, std::thread::hardware_concurrency())) : 1u;
-  const auto parallel = [threads](auto&& f) {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(f, t);
-    f(0u);
-    for (auto& th : pool) th.join();
-  };
+  const unsigned threads = detail::passThreads(n, 1000000);
+  const auto parallel = [threads](auto&& f) { detail::runThreads(threads, f); };
   // Counts per thread and bucket; thread t's entries of bucket b follow those of threads < t.
   std::vector<std::vector<std::uint32_t>> at(threads, std::vector<std::uint32_t>(buckets, 0));
   parallel([&](unsigned t) {
@@ -220,6 +214,48 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
   return res;
 }
 
+/// Statistical outlier removal, the rule PCL's StatisticalOutlierRemoval applies: each point's
+/// mean distance to its k nearest other points (the first of k + 1 neighbours is the point
+/// itself), and a point is dropped when that mean exceeds mean + std_ratio x the sample standard
+/// deviation over all points. The kept points stay in order; returns how many were dropped. The
+/// searches split between threads on large maps; the sums run in one order, so the result does
+/// not depend on the split.
+std::size_t removeStatisticalOutliers(std::vector<Vec3f>& pts, int k, double std_ratio) {
+  const std::size_t n = pts.size();
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(n);
+  for (std::size_t i = 0; i < n; ++i) (*cloud)[i] = pcl::PointXYZ(pts[i].x(), pts[i].y(), pts[i].z());
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;  // sorted results: the point itself first
+  tree.setInputCloud(cloud);
+  std::vector<float> mean_d(n, 0.0f);
+  const unsigned threads = detail::passThreads(n, 100000);
+  detail::runThreads(threads, [&](unsigned t) {
+    pcl::Indices idx(static_cast<std::size_t>(k) + 1);
+    std::vector<float> d2(static_cast<std::size_t>(k) + 1);
+    const detail::Share s = detail::shareOf(n, t, threads);
+    for (std::size_t i = s.lo; i < s.hi; ++i) {
+      const int found = tree.nearestKSearch(static_cast<pcl::index_t>(i), k + 1, idx, d2);
+      double sum = 0.0;
+      for (int j = 1; j < found; ++j) sum += std::sqrt(d2[static_cast<std::size_t>(j)]);
+      mean_d[i] = static_cast<float>(sum / k);
+    }
+  });
+  double sum = 0.0, sq_sum = 0.0;
+  for (const float d : mean_d) {
+    sum += d;
+    sq_sum += d * d;
+  }
+  const double mean = sum / double(n);
+  const double stddev = std::sqrt((sq_sum - sum * sum / double(n)) / (double(n) - 1.0));
+  const double threshold = mean + std_ratio * stddev;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(mean_d[i] > threshold)) pts[w++] = pts[i];
+  const std::size_t dropped = n - w;
+  pts.resize(w);
+  return dropped;
+}
+
 }  // namespace
 
 Vec3 chooseMapOffset(const Aabb& bounds_file) { return offsetOf(bounds_file.min_m, bounds_file.max_m); }
@@ -262,20 +298,8 @@ MapPtr PointCloudMap::fromLocalPoints(std::vector<Vec3f> pts, const Vec3& offset
     pts = voxelDownsample(pts, options.voxel_size_m);
     rep.voxel_merged = before - pts.size();
   }
-  if (options.remove_outliers && pts.size() > static_cast<std::size_t>(options.outlier_neighbours) + 1) {
-    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    cloud->resize(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) (*cloud)[i] = pcl::PointXYZ(pts[i].x(), pts[i].y(), pts[i].z());
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-    sor.setInputCloud(cloud);
-    sor.setMeanK(options.outlier_neighbours);
-    sor.setStddevMulThresh(options.outlier_std_ratio);
-    pcl::PointCloud<pcl::PointXYZ> kept;
-    sor.filter(kept);
-    rep.outliers_dropped = cloud->size() - kept.size();
-    pts.resize(kept.size());
-    for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = Vec3f(kept[i].x, kept[i].y, kept[i].z);
-  }
+  if (options.remove_outliers && pts.size() > static_cast<std::size_t>(options.outlier_neighbours) + 1)
+    rep.outliers_dropped = removeStatisticalOutliers(pts, options.outlier_neighbours, options.outlier_std_ratio);
   if (pts.empty()) throw MapError(impl->source + ": no usable points left after cleaning");
 
   rep.points_kept = pts.size();

@@ -1,5 +1,7 @@
 #include "torrt/smoothing/polyline.hpp"
 
+#include <Eigen/Geometry>  // cross()
+
 #include <cmath>
 #include <utility>
 #include <vector>

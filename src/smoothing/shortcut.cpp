@@ -3,6 +3,8 @@
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
 
+#include <Eigen/Geometry>  // cross()
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
