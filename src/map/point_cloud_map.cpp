@@ -113,18 +113,20 @@ bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.d
 
 /// Drops every exact duplicate (bitwise equal coordinates) but the first, keeping the file order
 /// of the rest; returns how many were dropped. Cache-sized work instead of one table as large as
-/// the map: the points are partitioned by the top bits of their hash into buckets of a few
-/// thousand (a tag of other hash bits and the index, 8 bytes a point, in file order within each
-/// bucket), and each bucket is filtered with a small open-addressing table; a point is compared
-/// with another only when their tags match. Two threads share the partitioning (each half of the
-/// points, its own counts) and the buckets.
+/// the map: the points are partitioned by the top bits of their hash into at most a few hundred
+/// buckets of up to 32 Ki points (a tag of other hash bits and the index, 8 bytes a point, in
+/// file order within each bucket; fewer buckets scatter faster, measured on 13.6 M points), and
+/// each bucket is filtered with an open-addressing table of L2 size; a point is compared with
+/// another only when their tags match. Two threads share the partitioning (each half of the
+/// points, its own counts) and the buckets. Only the copies dropped are listed, and the runs
+/// between them move down.
 std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   const std::size_t n = pts.size();
   if (n < 2) return 0;
   if (n >= std::numeric_limits<std::uint32_t>::max())
     throw MapError("map has " + std::to_string(n) + " points, more than the duplicate filter indexes");
   int bits = 0;
-  while ((n >> bits) > 8192 && bits < 16) ++bits;
+  while ((n >> bits) > 32768 && bits < 16) ++bits;
   const std::size_t buckets = std::size_t{1} << bits;
   const auto bucketOf = [bits](std::uint64_t h) { return bits ? static_cast<std::size_t>(h >> (64 - bits)) : std::size_t{0}; };
   const unsigned threads = detail::passThreads(n, 1000000);
@@ -147,7 +149,7 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   struct Entry {
     std::uint32_t tag, index;
   };
-  std::vector<Entry> entries(n);
+  const std::unique_ptr<Entry[]> entries(new Entry[n]);  // every one written below: no zeroing pass
   parallel([&](unsigned t) {
     std::vector<std::uint32_t>& fill = at[t];
     for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) {
@@ -155,11 +157,11 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
       entries[fill[bucketOf(h)]++] = {static_cast<std::uint32_t>(h >> 16), static_cast<std::uint32_t>(i)};
     }
   });
-  std::vector<std::uint8_t> duplicate(n, 0);
+  std::vector<std::vector<std::uint32_t>> duplicates(threads);  // per thread: the later copies' indices
   parallel([&](unsigned t) {
     std::vector<std::uint32_t> slot;  // 0 = empty, else 1 + position in the bucket
     for (std::size_t b = buckets * t / threads; b < buckets * (t + 1) / threads; ++b) {
-      const Entry* e = entries.data() + start[b];
+      const Entry* e = entries.get() + start[b];
       const std::size_t m = start[b + 1] - start[b];
       std::size_t cap = 16;
       while (cap < 2 * m) cap <<= 1;
@@ -175,17 +177,24 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
             break;
           }
         }
-        if (dup) duplicate[e[j].index] = 1;
+        if (dup) duplicates[t].push_back(e[j].index);
         else slot[k] = static_cast<std::uint32_t>(j + 1);
       }
     }
   });
-  std::size_t w = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!duplicate[i]) pts[w++] = pts[i];  // w <= i: the kept points stay compacted at the front
-  const std::size_t dropped = n - w;
+  // Compacted in place: the runs between the dropped points move down, in order.
+  std::vector<std::uint32_t> drop;
+  for (const auto& d : duplicates) drop.insert(drop.end(), d.begin(), d.end());
+  std::sort(drop.begin(), drop.end());
+  std::size_t w = drop.empty() ? n : drop[0];
+  for (std::size_t k = 0; k < drop.size(); ++k) {
+    const std::size_t from = drop[k] + 1, to = k + 1 < drop.size() ? drop[k + 1] : n;
+    std::copy(pts.begin() + static_cast<std::ptrdiff_t>(from), pts.begin() + static_cast<std::ptrdiff_t>(to),
+              pts.begin() + static_cast<std::ptrdiff_t>(w));
+    w += to - from;
+  }
   pts.resize(w);
-  return dropped;
+  return drop.size();
 }
 
 std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) {
@@ -212,6 +221,27 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
   res.reserve(out.size());
   for (const auto& o : out) res.push_back(o.second);
   return res;
+}
+
+/// The points' bounding box: float minima and maxima (exact, as the points are floats), each
+/// thread over its share.
+Aabb boundsOf(const std::vector<Vec3f>& pts) {
+  const unsigned threads = detail::passThreads(pts.size(), 1000000);
+  std::vector<Aabb> part(threads);
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share s = detail::shareOf(pts.size(), t, threads);
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t k = s.lo; k < s.hi; ++k)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], pts[k][a]);
+        hi[a] = std::max(hi[a], pts[k][a]);
+      }
+    if (s.lo < s.hi) part[t] = Aabb(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2]));
+  });
+  Aabb all;
+  for (const Aabb& b : part)
+    if (!b.empty()) all.extend(b.min_m), all.extend(b.max_m);
+  return all;
 }
 
 /// Statistical outlier removal, the rule PCL's StatisticalOutlierRemoval applies: each point's
@@ -303,7 +333,7 @@ MapPtr PointCloudMap::fromLocalPoints(std::vector<Vec3f> pts, const Vec3& offset
   if (pts.empty()) throw MapError(impl->source + ": no usable points left after cleaning");
 
   rep.points_kept = pts.size();
-  for (const auto& p : pts) impl->bounds.extend(p.cast<double>());
+  impl->bounds = boundsOf(pts);
   impl->points = std::move(pts);
   return MapPtr(new PointCloudMap(std::move(impl)));
 }
