@@ -61,41 +61,32 @@ void columnCandidate(const Vec3& a, const Vec3& d, const Vec3& q, Closest& best)
   if (hi < 1.0) pointCandidate(a, d, q, std::max(0.0, hi), 1.0, best);
 }
 
-/// The points of a box, sorted into a horizontal grid of cells (a count pass, then a fill pass:
-/// one float copy of the points kept, 12 bytes each, and the cell starts).
+/// The points of a box, sorted into a horizontal grid of cells: one pass over the map picks the
+/// points inside (two threads on large maps, each over its share, in order), then a count and a
+/// fill pass over those alone (one float copy of the points kept, 12 bytes each, and the cell
+/// starts). Within a cell the points keep the map's order.
 class Grid {
  public:
   Grid(const std::vector<Vec3f>& pts, const Aabb& box, double cell) : cell_(cell), x0_(box.min_m.x()), y0_(box.min_m.y()) {
     nx_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().x() / cell)) + 1);
     ny_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().y() / cell)) + 1);
     const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
-    // Two threads on large maps, each over half of the points with its own counts; within a cell
-    // the first half's points come first, so the order is the points' order either way.
     const std::size_t n = pts.size();
     const unsigned threads = detail::passThreads(n, 1000000);
-    std::vector<std::vector<std::uint32_t>> at(threads);
-    const auto parallel = [threads](auto&& f) { detail::runThreads(threads, f); };
-    parallel([&](unsigned t) {
-      at[t].assign(cells, 0);
-      for (std::size_t k = n * t / threads; k < n * (t + 1) / threads; ++k)
-        if (box.contains(pts[k].cast<double>())) ++at[t][index(pts[k].x(), pts[k].y())];
+    std::vector<std::vector<Vec3f>> inside(threads);
+    detail::runThreads(threads, [&](unsigned t) {
+      const detail::Share s = detail::shareOf(n, t, threads);
+      for (std::size_t k = s.lo; k < s.hi; ++k)
+        if (box.contains(pts[k].cast<double>())) inside[t].push_back(pts[k]);
     });
     start_.assign(cells + 1, 0);
-    std::size_t sum = 0;
-    for (std::size_t c = 0; c < cells; ++c) {
-      start_[c] = sum;
-      for (unsigned t = 0; t < threads; ++t) {
-        const std::uint32_t m = at[t][c];
-        at[t][c] = static_cast<std::uint32_t>(sum);
-        sum += m;
-      }
-    }
-    start_[cells] = sum;
-    kept_.resize(sum);
-    parallel([&](unsigned t) {
-      for (std::size_t k = n * t / threads; k < n * (t + 1) / threads; ++k)
-        if (box.contains(pts[k].cast<double>())) kept_[at[t][index(pts[k].x(), pts[k].y())]++] = pts[k];
-    });
+    for (const auto& part : inside)
+      for (const Vec3f& q : part) ++start_[index(q.x(), q.y()) + 1];
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    kept_.resize(start_[cells]);
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (const auto& part : inside)
+      for (const Vec3f& q : part) kept_[fill[index(q.x(), q.y())]++] = q;
   }
 
   /// Calls f(q) for every kept point whose cell meets [x0, x1] x [y0, y1].
