@@ -13,6 +13,10 @@
 #include <numeric>
 #include <unordered_map>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace torrt {
 
 std::string toString(DensityClass c) {
@@ -71,6 +75,58 @@ std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64
   return out;
 }
 
+/// The samples listed in the cells, one array per field. A padding entry lies at infinity: it
+/// is never within r, and never nearer than another point.
+constexpr std::size_t kLanes = 4;
+constexpr std::uint32_t kNoSample = std::numeric_limits<std::uint32_t>::max();
+struct Entries {
+  std::vector<float> x, y, z;
+  std::vector<std::uint32_t> point;
+  std::size_t size() const { return point.size(); }
+  void resize(std::size_t n) {
+    for (auto* v : {&x, &y, &z}) v->assign(n, std::numeric_limits<float>::infinity());
+    point.assign(n, kNoSample);
+  }
+  void set(std::size_t e, const Vec3f& q, std::uint32_t index) {
+    x[e] = q.x();
+    y[e] = q.y();
+    z[e] = q.z();
+    point[e] = index;
+  }
+};
+
+/// Point p (index k) against the entries [e0, e1), a whole number of groups of kLanes: per entry,
+/// one more in `within` if the squared float distance (summed x, y, z, as the kd-tree does) is
+/// below r2, and the smallest such distance to another point in `near`. Four entries at a time
+/// where SSE2 is there (every x86-64), with the same float operations in the same order.
+inline void meetEntries(const Entries& l, std::size_t e0, std::size_t e1, const Vec3f& p, std::uint32_t k, float r2,
+                        float* near, std::uint32_t* within) {
+#if defined(__SSE2__)
+  const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
+  const __m128 vr2 = _mm_set1_ps(r2), inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128i vk = _mm_set1_epi32(static_cast<int>(k));
+  for (std::size_t e = e0; e < e1; e += kLanes) {
+    const __m128 dx = _mm_sub_ps(_mm_loadu_ps(l.x.data() + e), px);
+    const __m128 dy = _mm_sub_ps(_mm_loadu_ps(l.y.data() + e), py);
+    const __m128 dz = _mm_sub_ps(_mm_loadu_ps(l.z.data() + e), pz);
+    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    __m128i* w = reinterpret_cast<__m128i*>(within + e);
+    _mm_storeu_si128(w, _mm_sub_epi32(_mm_loadu_si128(w), _mm_castps_si128(_mm_cmplt_ps(d2, vr2))));  // -1 = true
+    const __m128 self = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(l.point.data() + e)), vk));
+    const __m128 other = _mm_or_ps(_mm_and_ps(self, inf), _mm_andnot_ps(self, d2));
+    _mm_storeu_ps(near + e, _mm_min_ps(_mm_loadu_ps(near + e), other));
+  }
+#else
+  for (std::size_t e = e0; e < e1; ++e) {
+    const float dx = l.x[e] - p.x(), dy = l.y[e] - p.y(), dz = l.z[e] - p.z();
+    const float d2 = (dx * dx + dy * dy) + dz * dz;
+    within[e] += d2 < r2 ? 1u : 0u;  // branch-free: about half the entries fall inside r, unpredictably
+    const float other = k != l.point[e] ? d2 : std::numeric_limits<float>::infinity();
+    near[e] = other < near[e] ? other : near[e];
+  }
+#endif
+}
+
 /// FINDNN and FINDNR of every sample in one pass over the points: each sample is listed in the
 /// cells of a horizontal grid that its disc of radius r meets, and each point is compared with
 /// the samples of its cell only. Distances are squared float distances summed x, y, z, as the
@@ -120,22 +176,21 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   std::vector<Vec3f> q(m);
   for (std::size_t i = 0; i < m; ++i) q[i] = pts[samples[order[i]]];
   for (std::size_t i = 0; i < m; ++i) forCells(q[i], [&](std::size_t c) { ++start[c + 1]; });
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  // Each cell's samples side by side (coordinates and point index), so a point reads one run
-  // of memory; the minima and counts are kept per entry too and summed per sample at the end (a
-  // point lies in one cell, so it meets each sample through one entry at most).
-  struct Entry {
-    Vec3f q;
-    std::uint32_t point;
-  };
-  std::vector<Entry> listed(start.back());
-  std::vector<std::uint32_t> slot(start.back());
+  // Each cell's samples side by side, coordinates and point index in arrays of their own and
+  // padded to whole groups of kLanes (entries that meet no point), so that a point reads one run
+  // of memory and meets kLanes samples per step; the minima and counts are kept per entry too and
+  // summed per sample at the end (a point lies in one cell, so it meets each sample through one
+  // entry at most).
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] = (start[c] + kLanes - 1) / kLanes * kLanes + start[c - 1];
+  Entries listed;
+  listed.resize(start.back());
+  std::vector<std::uint32_t> slot(start.back(), kNoSample);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < m; ++i)
       forCells(q[i], [&](std::size_t c) {
         slot[fill[c]] = order[i];
-        listed[fill[c]++] = {q[i], static_cast<std::uint32_t>(samples[order[i]])};
+        listed.set(fill[c]++, q[i], static_cast<std::uint32_t>(samples[order[i]]));
       });
   }
   const float r2 = static_cast<float>(r * r);
@@ -145,35 +200,24 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   const unsigned threads = detail::passThreads(n, 200000);
   std::vector<std::vector<float>> nn(threads);
   std::vector<std::vector<std::uint32_t>> count(threads);
-  const auto work = [&](unsigned t) {
+  detail::runThreads(threads, [&](unsigned t) {
     std::vector<float>& near = nn[t];
     std::vector<std::uint32_t>& within = count[t];
     near.assign(listed.size(), std::numeric_limits<float>::infinity());
     within.assign(listed.size(), 0);
-    const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
-    for (std::size_t k = lo; k < hi; ++k) {
+    const detail::Share share = detail::shareOf(n, t, threads);
+    for (std::size_t k = share.lo; k < share.hi; ++k) {
       const Vec3f& p = pts[k];
       const std::size_t c = static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x()));
-      for (std::uint32_t e = start[c]; e < start[c + 1]; ++e) {
-        const Entry& en = listed[e];
-        float d2 = 0.0f;
-        const float dx = en.q.x() - p.x(), dy = en.q.y() - p.y(), dz = en.q.z() - p.z();
-        d2 += dx * dx;
-        d2 += dy * dy;
-        d2 += dz * dz;
-        // Branch-free: about half the entries fall inside r, unpredictably.
-        within[e] += d2 < r2 ? 1u : 0u;
-        const float other = k != en.point ? d2 : std::numeric_limits<float>::infinity();
-        near[e] = std::min(near[e], other);
-      }
+      meetEntries(listed, start[c], start[c + 1], p, static_cast<std::uint32_t>(k), r2, near.data(), within.data());
     }
-  };
-  detail::runThreads(threads, work);
+  });
   SampleStats out;
   out.nn_d2.assign(m, std::numeric_limits<float>::infinity());
   out.count.assign(m, 0);
   for (unsigned t = 0; t < threads; ++t)
     for (std::size_t e = 0; e < listed.size(); ++e) {
+      if (slot[e] == kNoSample) continue;
       out.nn_d2[slot[e]] = std::min(out.nn_d2[slot[e]], nn[t][e]);
       out.count[slot[e]] += count[t][e];
     }
