@@ -19,11 +19,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <limits>
-#include <fstream>
-#include <sstream>
 
 #include <unistd.h>
 
@@ -38,21 +35,6 @@ using map_format::read3dmap;
 using map_format::readXyz;
 using map_format::printable;
 using map_format::PointSink;
-
-void checkReadable(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) fail(path, "no such file");
-  if (fs::is_directory(path, ec)) fail(path, "is a directory, not a map file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
-}
-
-std::uintmax_t fileSize(const std::string& path) {
-  std::error_code ec;
-  auto s = fs::file_size(path, ec);
-  if (ec) fail(path, "cannot read its size: " + ec.message());
-  return s;
-}
 
 using ClassCounts = std::array<std::uint64_t, 256>;
 
@@ -119,12 +101,11 @@ class FileFilter final : public PointSink {
 
 /// A LAS file: the unit factors are the file's where it states them, the options' where it does
 /// not; its points go through `filter` (which applies them).
-RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped,
-                      FileFilter& filter) {
+RawCloud readLasCloud(const std::string& path, const io_detail::MappedFile& file, const MapReadOptions& options,
+                      ClassCounts& kept, ClassCounts& dropped, FileFilter& filter) {
   LasReadOptions lopt;
   lopt.keep_classes = options.keep_classes;
   lopt.drop_classes = options.drop_classes;
-  const io_detail::MappedFile file(path, true, "LAS");
   LasInfo info = las_detail::parseLasStructure(path, file.data(), file.size());
   info.crs = las_detail::parseLasCrs(path, file.data(), info);
   RawCloud out;
@@ -182,14 +163,15 @@ RawCloud readLasCloud(const std::string& path, const MapReadOptions& options, Cl
 /// itself and what was dropped (its points stay empty).
 RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCounts& kept, ClassCounts& dropped,
                  PointSink& sink) {
-  checkReadable(path);
   const std::string ext = lowerAscii(fs::path(path).extension().string());
-  const std::uintmax_t size = fileSize(path);
-  if (size == 0) fail(path, "empty file");
+  // The one opening of the file: a missing file, a directory or any other non-regular file is
+  // named here. A LAS body is read in whole at once (its decoder passes over all of it).
+  const io_detail::MappedFile file(path, ext == ".las");
+  if (file.size() == 0) fail(path, "empty file");
   RawCloud out;
   FileFilter filter(sink, options.crop);
   if (ext == ".las") {
-    out = readLasCloud(path, options, kept, dropped, filter);
+    out = readLasCloud(path, file, options, kept, dropped, filter);
   } else {
     if (ext == ".laz")
       fail(path, "LAZ (compressed LAS) is not read: decompress it first, e.g. `laszip -i " + printable(path) +
@@ -201,7 +183,6 @@ RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCo
       out.vertical_unit_to_m = options.vertical_unit_to_m > 0 ? options.vertical_unit_to_m : out.unit_to_m;
     }
     filter.setUnits(out.unit_to_m, out.vertical_unit_to_m);
-    const io_detail::MappedFile file(path, false);
     const std::string_view data = file.view();
     RawCloud read;
     if (ext == ".ply") read = map_format::readPly(path, data, filter);
@@ -404,6 +385,14 @@ class VectorSink final : public PointSink {
   std::vector<Vec3>& out_;
 };
 
+/// p less `origin` as a float point; false when p lies beyond float's reach of the origin
+/// (kMaxLocalCoordinateM on any axis).
+bool toLocal(double x, double y, double z, const Vec3& origin, Vec3f& out) {
+  const Vec3 l = Vec3(x, y, z) - origin;
+  out = l.cast<float>();
+  return l.cwiseAbs().maxCoeff() <= kMaxLocalCoordinateM;
+}
+
 /// The first pass over a map's files: the bounds of the points, file by file. A file whose
 /// points come from a text body is kept here as read (parsing it again would cost more than the
 /// copy). A binary body is converted at once to local float points with an offset guessed from the
@@ -435,9 +424,9 @@ class BoundsPass final : public PointSink {
       guess = chooseMapOffset(Aabb(p, p));
       guessed = true;
     }
-    const Vec3 l = p - guess;
-    if (l.cwiseAbs().maxCoeff() > kMaxLocalCoordinateM) f.local_ok = false;
-    f.local.push_back(l.cast<float>());
+    Vec3f l;
+    if (!toLocal(x, y, z, guess, l)) f.local_ok = false;  // decoded again with the map's offset
+    f.local.push_back(l);
   }
   void addBlock(const double* xyz, std::size_t n) override {
     for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);  // BoundsPass::add, inlined
@@ -456,12 +445,11 @@ class LocalPass final : public PointSink {
       : out_(out), offset_(offset), source_(source) {}
   void begin(std::size_t declared, bool) override { out_.reserve(out_.size() + declared); }
   void add(double x, double y, double z) override {
-    const Vec3 p(x, y, z);
-    const Vec3 l = p - offset_;
-    if (l.cwiseAbs().maxCoeff() > kMaxLocalCoordinateM)
-      throw MapError(source_ + ": point " + std::to_string(out_.size()) + " (" + formatVec(p) +
+    Vec3f l;
+    if (!toLocal(x, y, z, offset_, l))
+      throw MapError(source_ + ": point " + std::to_string(out_.size()) + " (" + formatVec(Vec3(x, y, z)) +
                      ") is more than 1e7 m from the rest of the map (extreme coordinates)");
-    out_.push_back(l.cast<float>());
+    out_.push_back(l);
   }
   void addBlock(const double* xyz, std::size_t n) override {
     for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);  // LocalPass::add, inlined

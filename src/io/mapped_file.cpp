@@ -15,7 +15,7 @@ namespace {
 }  // namespace
 
 MappedFile::MappedFile(const std::string& path, bool populate, const std::string& what) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);  // a FIFO does not wait for a writer
   if (fd < 0) {
     if (errno == ENOENT) fail(path, "no such file");
     fail(path, std::string("cannot open: ") + std::strerror(errno));

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -166,6 +168,10 @@ TEST_F(MapIo, NonFiniteDroppedAndCounted) {
 TEST_F(MapIo, Rejections) {
   expectIoError((fs::path(dir) / "missing.ply").string(), "no such file");
   expectIoError(dir, "is a directory");
+  // A named pipe is refused at once, not waited on for a writer.
+  const std::string fifo = (fs::path(dir) / "pipe.ply").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectIoError(fifo, "is not a regular file");
   expectIoError(writeFile(dir, "m.obj", "v 1 2 3\n"), "unknown extension");
   expectIoError(writeFile(dir, "e.ply", ""), "empty file");
   const std::string full = plyBinary(somePoints(), false);
