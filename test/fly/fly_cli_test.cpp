@@ -1,6 +1,7 @@
 // End-to-end tests of the torrt_fly binary: exit codes, one-line errors, outputs, determinism.
 #include "support/data.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include "torrt/collision/checker_options.hpp"
 #include "torrt/analysis/map_analysis.hpp"
@@ -42,25 +43,7 @@ RunResult fly(const std::string& args, const std::string& /*dir*/) {
 
 /// A smooth quintic from a to b over T seconds, sampled at `rate` Hz (the trajectory.csv format).
 std::string quinticCsv(double T, const double a[3], const double b[3], double rate = 50.0) {
-  std::string s = std::string(kHeader) + "\n";
-  const int n = static_cast<int>(std::lround(T * rate));
-  char buf[512];
-  for (int i = 0; i <= n; ++i) {
-    const double t = T * i / n, u = t / T;
-    const double S = 10 * std::pow(u, 3) - 15 * std::pow(u, 4) + 6 * std::pow(u, 5);
-    const double Sd = (30 * u * u - 60 * std::pow(u, 3) + 30 * std::pow(u, 4)) / T;
-    const double Sdd = (60 * u - 180 * u * u + 120 * std::pow(u, 3)) / (T * T);
-    double p[3], v[3], acc[3];
-    for (int k = 0; k < 3; ++k) {
-      p[k] = a[k] + (b[k] - a[k]) * S;
-      v[k] = (b[k] - a[k]) * Sd;
-      acc[k] = (b[k] - a[k]) * Sdd;
-    }
-    std::snprintf(buf, sizeof(buf), "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, p[0], p[1],
-                  p[2], v[0], v[1], v[2], acc[0], acc[1], acc[2], 0.3, 0.0);
-    s += buf;
-  }
-  return s;
+  return torrt::test::quinticTrajectoryCsv(T, {a[0], a[1], a[2]}, {b[0], b[1], b[2]}, rate, 0.3);
 }
 
 std::string goodTrajectory(const std::string& dir) {

@@ -75,4 +75,21 @@ std::string lastErrorLine(const std::string& err, const std::string& app) {
   return last;
 }
 
+std::string quinticTrajectoryCsv(double T, const ScenePoint& a, const ScenePoint& b, double rate_hz, double yaw_rad) {
+  std::string s = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps\n";
+  const int n = static_cast<int>(std::lround(T * rate_hz));
+  const double d[3] = {b.x - a.x, b.y - a.y, b.z - a.z};
+  char buf[512];
+  for (int i = 0; i <= n; ++i) {
+    const double t = T * i / n, u = t / T;
+    const double S = 10 * std::pow(u, 3) - 15 * std::pow(u, 4) + 6 * std::pow(u, 5);
+    const double Sd = (30 * u * u - 60 * std::pow(u, 3) + 30 * std::pow(u, 4)) / T;
+    const double Sdd = (60 * u - 180 * u * u + 120 * std::pow(u, 3)) / (T * T);
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,0\n", t, a.x + d[0] * S,
+                  a.y + d[1] * S, a.z + d[2] * S, d[0] * Sd, d[1] * Sd, d[2] * Sd, d[0] * Sdd, d[1] * Sdd, d[2] * Sdd, yaw_rad);
+    s += buf;
+  }
+  return s;
+}
+
 }  // namespace torrt::test
