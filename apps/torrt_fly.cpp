@@ -16,6 +16,7 @@
 #include "torrt/io/map_io.hpp"
 #include "torrt/io/report_json.hpp"
 #include "torrt/analysis/path_clearance.hpp"
+#include "torrt/flightcheck/flown_clearance.hpp"
 #include "torrt/sim/energy.hpp"
 #include "torrt/io/trajectory_reader.hpp"
 #include "torrt/sim/simulator.hpp"
@@ -244,10 +245,6 @@ int run(int argc, char** argv) {
   };
   double min_clearance_m = 0.0;
   if (checker) {
-    Path flown, planned;
-    std::vector<double> times;
-    std::size_t outside_map = 0, above_ceiling = 0;
-    double max_above_ceiling = 0.0;
     const Aabb& cspace = checker->cspace();
     Aabb box = map->bounds();  // the known footprint: the scan's, within the crop's planning box
     if (!read_options.crop.empty()) {
@@ -256,29 +253,17 @@ int run(int argc, char** argv) {
       box.max_m.x() = std::min(box.max_m.x(), cspace.max_m.x());
       box.max_m.y() = std::min(box.max_m.y(), cspace.max_m.y());
     }
+    const FlownPath fp = flownPath(res.log, -map->offset(), box, cspace.max_m.z());
+    const std::size_t outside_map = fp.samples_outside_map;
     Aabb region = cspace;
-    for (const FlightSample& s : res.log) {
-      flown.push_back(map->toLocal(s.state.p_w_m));
-      planned.push_back(map->toLocal(s.desired.p_w_m));
-      times.push_back(s.t_s);
-      for (const Vec3* p : {&flown.back(), &planned.back()}) {
-        region.min_m = region.min_m.cwiseMin(*p);
-        region.max_m = region.max_m.cwiseMax(*p);
-      }
-      const Vec3& p = flown.back();
-      // Beyond the scan's footprint nothing is known: not "safe", unknown.
-      if (p.x() < box.min_m.x() || p.x() > box.max_m.x() || p.y() < box.min_m.y() || p.y() > box.max_m.y()) ++outside_map;
-      if (p.z() > cspace.max_m.z()) {
-        ++above_ceiling;
-        max_above_ceiling = std::max(max_above_ceiling, p.z() - cspace.max_m.z());
-      }
-    }
+    for (const Aabb* b : {&fp.flown_box, &fp.planned_box})
+      if (!b->empty()) region.extend(b->min_m), region.extend(b->max_m);
     const ClearanceIndex truth(*map, kind, region);
-    const PathClearance c = truth.path(flown);
-    const PathClearance cp = truth.path(planned);
+    const FlownClearance measured = measureFlight(truth, fp.flown, fp.t_s);
+    const PathClearance& c = measured.flown;
+    const PathClearance cp = truth.path(fp.planned);
     min_clearance_m = c.clearance_m;
-    const std::size_t j = std::min(c.segment + 1, times.size() - 1);
-    const double at_t = times[c.segment] + c.fraction * (times[j] - times[c.segment]);
+    const double at_t = measured.t_s;
     const double s_m = checker->safeDistance();
     clearance = Json::object();
     clearance.set("map", map->source());
@@ -292,8 +277,8 @@ int run(int argc, char** argv) {
     clearance.set("margin_violated", c.clearance_m < s_m);
     clearance.set("collided", c.clearance_m < body_radius_m);
     clearance.set("samples_outside_map", outside_map);
-    clearance.set("samples_above_ceiling", above_ceiling);
-    clearance.set("max_above_ceiling_m", max_above_ceiling);
+    clearance.set("samples_above_ceiling", fp.samples_above_ceiling);
+    clearance.set("max_above_ceiling_m", fp.max_above_ceiling_m);
     clearance.set("method", "exact distance of the flown polyline (logged samples) under the map's rule");
     if (outside_map > 0)
       fail(kExitOutsideKnownMap, "outside_known_map",

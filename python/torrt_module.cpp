@@ -589,33 +589,22 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     const PointCloudMap& pm = *map->views.as_read;  // clearances against the points as read
     const Vec3 to_local = out.offset - pm.offset();  // log frame -> the map's local frame
     FlightClearance fc;
-    Path flown, planned;
-    std::vector<double> times;
-    const Aabb& box = pm.bounds();
     const Aabb& cspace = checker->cspace();
+    const FlownPath fp = flownPath(out.result.log, to_local, pm.bounds(), cspace.max_m.z());
+    fc.samples_outside_map = fp.samples_outside_map;
+    fc.samples_above_ceiling = fp.samples_above_ceiling;
     Aabb region = cspace;
-    for (const FlightSample& s : out.result.log) {
-      flown.push_back(s.state.p_w_m + to_local);
-      planned.push_back(s.desired.p_w_m + to_local);
-      times.push_back(s.t_s);
-      for (const Vec3* p : {&flown.back(), &planned.back()}) {
-        region.min_m = region.min_m.cwiseMin(*p);
-        region.max_m = region.max_m.cwiseMax(*p);
-      }
-      const Vec3& p = flown.back();
-      if (p.x() < box.min_m.x() || p.x() > box.max_m.x() || p.y() < box.min_m.y() || p.y() > box.max_m.y())
-        ++fc.samples_outside_map;
-      if (p.z() > cspace.max_m.z()) ++fc.samples_above_ceiling;
-    }
+    for (const Aabb* b : {&fp.flown_box, &fp.planned_box})
+      if (!b->empty()) region.extend(b->min_m), region.extend(b->max_m);
     const ClearanceIndex truth(pm, map->kind, region);
-    const PathClearance c = truth.path(flown);
-    const std::size_t j = std::min(c.segment + 1, times.size() - 1);
+    const FlownClearance measured = measureFlight(truth, fp.flown, fp.t_s);
+    const PathClearance& c = measured.flown;
     fc.safe_distance_m = checker->safeDistance();
     fc.body_radius_m = body_radius_m;
     fc.min_clearance_m = c.clearance_m;
-    fc.min_clearance_t_s = times[c.segment] + c.fraction * (times[j] - times[c.segment]);
+    fc.min_clearance_t_s = measured.t_s;
     fc.min_clearance_at = pm.toFile(c.at);
-    fc.planned_min_clearance_m = truth.path(planned).clearance_m;
+    fc.planned_min_clearance_m = truth.path(fp.planned).clearance_m;
     const double s_m = fc.safe_distance_m, at_t = fc.min_clearance_t_s;
     if (fc.samples_outside_map > 0)
       fail("outside_known_map", std::to_string(fc.samples_outside_map) +

@@ -41,6 +41,7 @@
 #include "torrt/sim/reference.hpp"
 #include "torrt/sim/simulator.hpp"
 #include "torrt/flightcheck/flight_check.hpp"
+#include "torrt/flightcheck/flown_clearance.hpp"
 #include "torrt/smoothing/bspline.hpp"
 #include "torrt/smoothing/certify.hpp"
 #include "torrt/smoothing/limits.hpp"

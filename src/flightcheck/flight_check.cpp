@@ -1,6 +1,7 @@
 #include "torrt/flightcheck/flight_check.hpp"
 
 #include "torrt/analysis/path_clearance.hpp"
+#include "torrt/flightcheck/flown_clearance.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/planner/target_rrt.hpp"
 #include "torrt/sim/reference.hpp"
@@ -65,17 +66,12 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
       f.message = r.message;
       f.rms_error_m = r.metrics.rms_position_error_m;
       f.max_error_m = r.metrics.max_position_error_m;
-      const Aabb& box = map.bounds();
-      for (const FlightSample& smp : r.log) {
-        f.flown_m.push_back(smp.state.p_w_m);
-        f.t_s.push_back(smp.t_s);
-        f.error_m.push_back((smp.state.p_w_m - smp.desired.p_w_m).norm());
-        const Vec3& q = f.flown_m.back();
-        if (q.x() < box.min_m.x() || q.x() > box.max_m.x() || q.y() < box.min_m.y() || q.y() > box.max_m.y())
-          ++f.samples_outside_map;
-        region.min_m = region.min_m.cwiseMin(q);
-        region.max_m = region.max_m.cwiseMax(q);
-      }
+      FlownPath fp = flownPath(r.log, Vec3::Zero(), map.bounds(), std::numeric_limits<double>::infinity());
+      for (const FlightSample& smp : r.log) f.error_m.push_back((smp.state.p_w_m - smp.desired.p_w_m).norm());
+      f.samples_outside_map = fp.samples_outside_map;
+      if (!fp.flown_box.empty()) region.extend(fp.flown_box.min_m), region.extend(fp.flown_box.max_m);
+      f.flown_m = std::move(fp.flown);
+      f.t_s = std::move(fp.t_s);
       round.flights.push_back(std::move(f));
     }
   }
@@ -85,11 +81,10 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
   for (std::size_t i = 0; i < round.flights.size(); ++i) {
     CheckFlight& f = round.flights[i];
     if (f.flown_m.empty()) continue;
-    const PathClearance c = truth.path(f.flown_m);
-    const std::size_t j = std::min(c.segment + 1, f.t_s.size() - 1);
-    f.min_clearance_m = c.clearance_m;
-    f.min_clearance_t_s = f.t_s[c.segment] + c.fraction * (f.t_s[j] - f.t_s[c.segment]);
-    f.min_clearance_at = c.at;
+    const FlownClearance c = measureFlight(truth, f.flown_m, f.t_s);
+    f.min_clearance_m = c.flown.clearance_m;
+    f.min_clearance_t_s = c.t_s;
+    f.min_clearance_at = c.flown.at;
     round.worst_clearance_m = std::min(round.worst_clearance_m, f.min_clearance_m);
     round.worst_error_m = std::max(round.worst_error_m, f.max_error_m);
   }
