@@ -355,9 +355,13 @@ int run(int argc, char** argv) {
     return kExitOk;
   }
 
-  // The scene outputs' decimation of the map needs nothing but the map: it runs beside the
-  // planning (its result does not depend on when it runs).
-  std::future<SceneCloud> scene_cloud = std::async(std::launch::async, [map] { return decimateScene(map->points()); });
+  // The scene outputs' decimation and encoding of the map need nothing but the map: they run
+  // beside the planning (their result does not depend on when they run).
+  std::future<SceneCloud> scene_cloud = std::async(std::launch::async, [map] {
+    SceneCloud c = decimateScene(map->points());
+    encodeScenePage(c);  // and scene.html's encoding of the points
+    return c;
+  });
 
   // ---- plan (Algorithms 1, 2, 4)
   // The checker certifies against views.certified with S + views.inflation_m; a mission adds its

@@ -45,8 +45,12 @@ std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const st
     if (!cp.points.empty()) path_pts.emplace_back(cp.points.back(), &cp);
   }
   const Vec3& off = map.offset();
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n"
-                    "comment x, y, z are double, in the map file's frame: nothing to add\n";
+  // A map without an offset has its file's coordinates as its float points: float keeps them
+  // exactly (the paths to float precision), in 15 bytes a point instead of 27.
+  const bool as_float = off.isZero();
+  std::string out = std::string("ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n") +
+                    (as_float ? "comment x, y, z are float, in the map file's frame: nothing to add\n"
+                              : "comment x, y, z are double, in the map file's frame: nothing to add\n");
   const std::vector<Vec3f>& grey = cloud.points_m;
   if (grey.size() < cloud.total) {
     char note[160];
@@ -54,22 +58,28 @@ std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const st
                   grey.size(), cloud.total, cloud.spacing_m);
     out += note;
   }
-  out += "element vertex " + std::to_string(grey.size() + path_pts.size()) +
-         "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
-         "property uchar blue\nend_header\n";
-  // Records written in place into the sized string (27 bytes each), not appended field by field.
+  const char* type = as_float ? "float" : "double";
+  out += "element vertex " + std::to_string(grey.size() + path_pts.size()) + "\nproperty " + type + " x\nproperty " +
+         type + " y\nproperty " + type + " z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  // Records written in place into the sized string, not appended field by field.
+  const std::size_t xyz = as_float ? 12 : 24, record = xyz + 3;
   std::size_t at = out.size();
-  out.resize(at + 27 * (grey.size() + path_pts.size()));
-  const auto put = [&out, &at](const Vec3& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  out.resize(at + record * (grey.size() + path_pts.size()));
+  const auto put = [&](const auto& q, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
     char* rec = &out[at];
-    std::memcpy(rec, q.data(), 24);  // the library targets little-endian hosts (x86_64, aarch64)
-    rec[24] = static_cast<char>(r);
-    rec[25] = static_cast<char>(g);
-    rec[26] = static_cast<char>(b);
-    at += 27;
+    std::memcpy(rec, q.data(), xyz);  // the library targets little-endian hosts (x86_64, aarch64)
+    rec[xyz] = static_cast<char>(r);
+    rec[xyz + 1] = static_cast<char>(g);
+    rec[xyz + 2] = static_cast<char>(b);
+    at += record;
   };
-  for (const auto& p : grey) put(p.cast<double>() + off, 150, 150, 150);
-  for (const auto& [p, cp] : path_pts) put(p + off, cp->r, cp->g, cp->b);
+  if (as_float) {
+    for (const Vec3f& p : grey) put(p, 150, 150, 150);
+    for (const auto& [p, cp] : path_pts) put(Vec3f(p.cast<float>()), cp->r, cp->g, cp->b);
+  } else {
+    for (const Vec3f& p : grey) put(Vec3(p.cast<double>() + off), 150, 150, 150);
+    for (const auto& [p, cp] : path_pts) put(Vec3(p + off), cp->r, cp->g, cp->b);
+  }
   return out;
 }
 

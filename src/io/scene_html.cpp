@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <tuple>
 #include <cmath>
 
 namespace torrt {
@@ -54,13 +55,13 @@ void validate(const SceneHtml& s) {
 std::string scriptSafe(const std::string& json) {
   std::string out;
   out.reserve(json.size());
-  for (char c : json) {
-    switch (c) {
-      case '<': out += "\\u003c"; break;
-      case '>': out += "\\u003e"; break;
-      case '&': out += "\\u0026"; break;
-      default: out += c;
-    }
+  for (std::size_t i = 0; i < json.size();) {
+    std::size_t j = i;  // a run without them (all of the base64) goes in one append
+    while (j < json.size() && json[j] != '<' && json[j] != '>' && json[j] != '&') ++j;
+    out.append(json, i, j - i);
+    if (j == json.size()) break;
+    out += json[j] == '<' ? "\\u003c" : json[j] == '>' ? "\\u003e" : "\\u0026";
+    i = j + 1;
   }
   return out;
 }
@@ -109,17 +110,26 @@ std::pair<double, double> heightRange(const std::vector<Vec3f>& pts, double orig
   return {z_lo - origin_z, z_hi - origin_z};
 }
 
-Json mapJson(const SceneCloud& cloud, const Vec3& origin) {
-  const scene_html::QuantisedCloud q = scene_html::quantise(cloud.points_m, origin);
-  const auto [z_lo, z_hi] = heightRange(cloud.points_m, origin.z());
+ScenePageMap pageMap(const std::vector<Vec3f>& points, const Vec3& origin) {
+  scene_html::QuantisedCloud q = scene_html::quantise(points, origin);
+  ScenePageMap m;
+  m.origin = origin;
+  m.lo_m = q.lo_m;
+  m.step_m = q.step_m;
+  std::tie(m.z_lo_m, m.z_hi_m) = heightRange(points, origin.z());
+  m.xyz_base64 = std::move(q.base64_xyz);
+  return m;
+}
+
+Json mapJson(const SceneCloud& cloud, const ScenePageMap& m) {
   return Json::object()
       .set("count", cloud.points_m.size())
       .set("total", cloud.total)
       .set("spacing_m", cloud.spacing_m)
-      .set("lo", vecJson(q.lo_m))
-      .set("step", vecJson(q.step_m))
-      .set("z_range", Json::array({z_lo, z_hi}))
-      .set("xyz", q.base64_xyz);
+      .set("lo", vecJson(m.lo_m))
+      .set("step", vecJson(m.step_m))
+      .set("z_range", Json::array({m.z_lo_m, m.z_hi_m}))
+      .set("xyz", m.xyz_base64);
 }
 
 Json overlaysJson(const SceneHtml& s, const Vec3& origin) {
@@ -161,6 +171,13 @@ std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::si
   return scene_html::decimate(points, max_points).points_m;
 }
 
+void encodeScenePage(SceneCloud& cloud) {
+  if (cloud.points_m.empty()) return;
+  Aabb box;
+  for (const Vec3f& p : cloud.points_m) box.extend(p.cast<double>());
+  cloud.page = std::make_shared<const ScenePageMap>(pageMap(cloud.points_m, box.center()));
+}
+
 SceneCloud decimateScene(const std::vector<Vec3f>& points, std::size_t max_points) {
   scene_html::DecimatedCloud d = scene_html::decimate(points, max_points);
   SceneCloud c;
@@ -175,12 +192,16 @@ std::string sceneHtml(const SceneHtml& scene) {
   std::optional<SceneCloud> own;
   if (!scene.map_cloud) own = decimateScene(scene.map_points_m, scene.max_map_points);
   const SceneCloud& cloud = scene.map_cloud ? *scene.map_cloud : *own;
-  const Vec3 origin = displayOrigin(scene, cloud.points_m);
+  // The map's encoding, made ahead with the same origin (the centre of its points) or here.
+  std::optional<ScenePageMap> here;
+  const Vec3 origin = cloud.page ? cloud.page->origin : displayOrigin(scene, cloud.points_m);
+  if (!cloud.page) here = pageMap(cloud.points_m, origin);
+  const ScenePageMap& page = cloud.page ? *cloud.page : *here;
   Json data = Json::object()
                   .set("title", scene.title)
                   .set("origin_local", vecJson(origin))
                   .set("map_offset", vecJson(scene.map_offset_m))
-                  .set("map", mapJson(cloud, origin))
+                  .set("map", mapJson(cloud, page))
                   .set("overlays", overlaysJson(scene, origin));
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
@@ -196,7 +217,9 @@ std::string sceneHtml(const SceneHtml& scene) {
           "<input id=\"time\" type=\"range\" min=\"0\" max=\"1000\" value=\"1000\"><span id=\"time-label\"></span>"
           "</div>\n";
   html += "<pre id=\"render-status\">{\"status\":\"not run\"}</pre>\n";
-  html += "<script type=\"application/json\" id=\"scene-data\">\n" + scriptSafe(data.dump()) + "</script>\n";
+  html += "<script type=\"application/json\" id=\"scene-data\">\n";
+  html += scriptSafe(data.dump());
+  html += "</script>\n";
   html += "<script>\n";
   html += scene_html::viewerScript();
   html += "</script>\n</body>\n</html>\n";

@@ -219,7 +219,11 @@ QuantisedCloud quantise(const std::vector<Vec3f>& points, const Vec3& origin_m) 
   std::uint8_t* out = bytes.data();
   for (const Vec3f& p : points) {
     for (int a = 0; a < 3; ++a) {
-      const double u = std::round((static_cast<double>(p[a]) - origin_m[a] - q.lo_m[a]) / q.step_m[a]);
+      // std::round (half away from zero) without its library call: u is within [0, 65535] up to
+      // rounding, where the integer and fractional parts are exact.
+      const double x = (static_cast<double>(p[a]) - origin_m[a] - q.lo_m[a]) / q.step_m[a];
+      const double whole = static_cast<double>(static_cast<std::int64_t>(x)), frac = x - whole;
+      const double u = whole + (frac >= 0.5 ? 1.0 : (frac <= -0.5 ? -1.0 : 0.0));
       const auto v = static_cast<std::int32_t>(std::clamp(u, 0.0, 65535.0)) - 32768;
       const auto bits = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
       *out++ = static_cast<std::uint8_t>(bits & 0xFF);

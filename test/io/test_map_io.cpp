@@ -433,6 +433,24 @@ TEST_F(MapIo, PlyDoubleCoordinatesKeepTheirPrecision) {
   }
 }
 
+TEST_F(MapIo, ScenePlyOfALocalMapIsFloatAndExact) {
+  // No offset: the map's float points are its file coordinates, and scene.ply keeps them as float.
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 40; ++i) pts.emplace_back(12.5 + 0.37 * i + 0.001 * (i % 7), 48.0 + 0.53 * i, 6.25 + 0.01 * i);
+  const MapPtr map = PointCloudMap::fromPoints(pts, CleaningOptions{}, "local");
+  ASSERT_TRUE(map->offset().isZero());
+  const Path path = {Vec3(13.1, 49.2, 20.0), Vec3(20.7, 60.3, 25.0)};
+  const std::string ply = scenePly(*map, {ColoredPath{path, 255, 60, 60}}, 1.0);
+  EXPECT_NE(ply.find("comment x, y, z are float, in the map file's frame"), std::string::npos);
+  EXPECT_NE(ply.find("property float x\nproperty float y\nproperty float z\nproperty uchar red"), std::string::npos);
+  const RawCloud back = readPointCloudFile(writeFile(dir, "scene_local.ply", ply));
+  ASSERT_GE(back.points.size(), map->size() + 2);
+  for (std::size_t i = 0; i < map->size(); ++i)
+    EXPECT_EQ(back.points[i], map->points()[i].cast<double>()) << "map point " << i;
+  EXPECT_EQ(back.points[map->size()], path.front().cast<float>().cast<double>());
+  EXPECT_LT((back.points.back() - path.back()).norm(), 1e-5);
+}
+
 TEST_F(MapIo, ScenePlyRoundTripsInTheFileFrame) {
   // A map in absolute UTM-like coordinates: the map shifts it to a local frame internally.
   std::vector<Vec3> pts;

@@ -119,10 +119,12 @@ MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptio
 void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map,
                     const std::string& flag = "--bounds");
 
-/// Binary little-endian PLY with double x,y,z and uchar red,green,blue: the map in grey and each
-/// path in its colour (densified every `path_spacing_m` so it shows as a line). Local frame
-/// points are written in the map file's frame (+ map offset) as double, so UTM coordinates keep
-/// their precision and viewers show the scene where the map is; a header comment says so. The
+/// Binary little-endian PLY with x,y,z and uchar red,green,blue: the map in grey and each path in
+/// its colour (densified every `path_spacing_m` so it shows as a line). Points are written in the
+/// map file's frame (local + map offset), so viewers show the scene where the map is; a header
+/// comment says so. With an offset (UTM-sized coordinates) they are double and keep their
+/// precision; without one they are float, the map's own points exactly (the paths to float
+/// precision, under 1 mm within 8 km of the origin). The
 /// map's points are those of scene.html: all of them up to max_map_points, else decimateScene's
 /// (the first point of each cell of a voxel grid that keeps at most that many), and then a
 /// header comment says how many of how many points on which grid.

@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,11 +61,27 @@ struct SceneHtmlStat {
 /// Map points as a scene shows them: decimated to a budget (decimateScene), with the cell size
 /// that produced them (the typical spacing, which sets the on-screen point size) and the number
 /// of points they stand for.
+/// The page's encoding of a SceneCloud's points: 16 bits per axis over their box around its
+/// centre, in base64, and the height range the colours span.
+struct ScenePageMap {
+  Vec3 origin = Vec3::Zero();  ///< the centre of the points' box, local frame
+  Vec3 lo_m = Vec3::Zero(), step_m = Vec3::Ones();
+  double z_lo_m = 0.0, z_hi_m = 1.0;
+  std::string xyz_base64;
+};
+
 struct SceneCloud {
   std::vector<Vec3f> points_m;  ///< local frame
   double spacing_m = 1.0;
   std::size_t total = 0;        ///< points of the map they were taken from
+  /// The points as the page embeds them (encodeScenePage), when encoded ahead; sceneHtml encodes
+  /// them itself otherwise.
+  std::shared_ptr<const ScenePageMap> page;
 };
+
+/// Sets cloud.page from cloud.points_m (nothing for no points), so that the encoding, most of a
+/// page's cost for a large map, can run beside other work. The points must not change after.
+void encodeScenePage(SceneCloud& cloud);
 
 /// Everything the page shows; plain data in the map's local frame.
 struct SceneHtml {
