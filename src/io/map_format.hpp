@@ -3,6 +3,10 @@
 // the formats with a header (PLY, PCD). map_io.cpp dispatches on the extension.
 #include "torrt/io/map_io.hpp"
 
+#include "core/parallel.hpp"
+
+#include <algorithm>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -54,7 +58,29 @@ class PointSink {
   virtual void addBlock(const double* xyz, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
   }
+  /// A sink for a later part of the same body, decoded on another thread meanwhile: its points
+  /// come after every point added here before join(). nullptr (the default): this sink takes
+  /// its points in one sequence.
+  virtual std::unique_ptr<PointSink> fork() { return nullptr; }
+  /// Appends the points of a sink fork() returned, after this one's own.
+  virtual void join(PointSink& /*forked*/) {}
 };
+
+/// Decodes records [0, n) by calling decode(lo, hi, sink) for consecutive ranges: where n is
+/// large and the sink forks, the later half on a second thread into the fork, joined after the
+/// first; else in one call. The first records always go first on their own, so that a sink that
+/// keys on the first point (an origin guessed from it) has seen it before it forks.
+template <class Decode>
+void decodeRecords(std::size_t n, PointSink& sink, Decode&& decode) {
+  constexpr std::size_t kHead = 1024, kParallelFrom = std::size_t{1} << 21;
+  const std::size_t head = std::min(n, kHead);
+  decode(std::size_t{0}, head, sink);
+  std::unique_ptr<PointSink> later = detail::passThreads(n, kParallelFrom) > 1 ? sink.fork() : nullptr;
+  if (!later) return decode(head, n, sink);
+  const std::size_t mid = head + (n - head) / 2;
+  detail::runThreads(2, [&](unsigned t) { t == 0 ? decode(head, mid, sink) : decode(mid, n, *later); });
+  sink.join(*later);
+}
 
 /// A whole .ply file in memory: validated, then its vertices decoded from the same bytes into
 /// `sink`. The RawCloud returned describes the file (format, float32); its points stay empty.

@@ -88,6 +88,22 @@ class FileFilter final : public PointSink {
     kept += m;
     next_.addBlock(buf_.data(), m);
   }
+  std::unique_ptr<PointSink> fork() override {
+    std::unique_ptr<PointSink> next = next_.fork();
+    if (!next) return nullptr;
+    auto f = std::make_unique<FileFilter>(*next, crop_);
+    f->setUnits(h_, v_);
+    f->owned_next_ = std::move(next);
+    return f;
+  }
+  void join(PointSink& forked) override {
+    auto& f = static_cast<FileFilter&>(forked);
+    non_finite += f.non_finite;
+    crop_dropped += f.crop_dropped;
+    kept += f.kept;
+    largest = std::max(largest, f.largest);
+    next_.join(*f.owned_next_);
+  }
 
   std::size_t non_finite = 0, crop_dropped = 0, kept = 0;
   double largest = 0.0;  ///< file units
@@ -97,6 +113,7 @@ class FileFilter final : public PointSink {
   const Aabb& crop_;
   double h_ = 1.0, v_ = 1.0;
   std::vector<double> buf_;
+  std::unique_ptr<PointSink> owned_next_;  ///< a fork's own next sink
 };
 
 /// A LAS file: the unit factors are the file's where it states them, the options' where it does
@@ -322,8 +339,21 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
       count += n;
       next.addBlock(xyz, n);
     }
+    std::unique_ptr<PointSink> fork() override {
+      std::unique_ptr<PointSink> n = next.fork();
+      if (!n) return nullptr;
+      auto c = std::make_unique<Counting>(*n);
+      c->owned = std::move(n);
+      return c;
+    }
+    void join(PointSink& forked) override {
+      auto& c = static_cast<Counting&>(forked);
+      count += c.count;
+      next.join(*c.owned);
+    }
     PointSink& next;
     std::size_t count = 0;
+    std::unique_ptr<PointSink> owned;
   } counting(sink);
   for (std::size_t i = 0; i < paths.size(); ++i) {
     RawCloud one;
@@ -430,6 +460,26 @@ class BoundsPass final : public PointSink {
   }
   void addBlock(const double* xyz, std::size_t n) override {
     for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);  // BoundsPass::add, inlined
+  }
+  /// A binary body's later part, converted with the same guess (so, once a point has set it).
+  std::unique_ptr<PointSink> fork() override {
+    if (files.empty() || !files.back().reread || !guessed) return nullptr;
+    auto b = std::make_unique<BoundsPass>();
+    b->files.emplace_back();
+    b->files.back().reread = true;
+    const std::vector<Vec3f>& mine = files.back().local;
+    b->files.back().local.reserve((mine.capacity() - mine.size()) / 2 + 1);
+    b->guess = guess;
+    b->guessed = true;
+    return b;
+  }
+  void join(PointSink& forked) override {
+    auto& b = static_cast<BoundsPass&>(forked);
+    if (!b.bounds.empty()) bounds.extend(b.bounds.min_m), bounds.extend(b.bounds.max_m);
+    File& f = files.back();
+    const File& g = b.files.back();
+    f.local.insert(f.local.end(), g.local.begin(), g.local.end());
+    f.local_ok = f.local_ok && g.local_ok;
   }
   Aabb bounds;
   std::vector<File> files;

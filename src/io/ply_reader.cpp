@@ -336,20 +336,22 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
   const bool plain_float = !big && size[0] == 4 && size[1] == 4 && size[2] == 4 && isFloatType(type[0]) &&
                            isFloatType(type[1]) && isFloatType(type[2]);
   if (plain_float) {  // the common layout: no per-value type dispatch, blocks of points
-    constexpr std::size_t kBlock = 1024;
-    double block[3 * kBlock];
-    for (unsigned long long k0 = 0; k0 < v.count; k0 += kBlock) {
-      const std::size_t m = static_cast<std::size_t>(std::min<unsigned long long>(kBlock, v.count - k0));
-      for (std::size_t k = 0; k < m; ++k) {
-        const char* rec = data.data() + pos + (k0 + k) * row;
-        for (int a = 0; a < 3; ++a) {
-          float c;
-          std::memcpy(&c, rec + offset[a], 4);
-          block[3 * k + static_cast<std::size_t>(a)] = c;
+    decodeRecords(static_cast<std::size_t>(v.count), out, [&](std::size_t lo, std::size_t hi, PointSink& sink) {
+      constexpr std::size_t kBlock = 1024;
+      double block[3 * kBlock];
+      for (std::size_t k0 = lo; k0 < hi; k0 += kBlock) {
+        const std::size_t m = std::min(kBlock, hi - k0);
+        for (std::size_t k = 0; k < m; ++k) {
+          const char* rec = data.data() + pos + (k0 + k) * row;
+          for (int a = 0; a < 3; ++a) {
+            float c;
+            std::memcpy(&c, rec + offset[a], 4);
+            block[3 * k + static_cast<std::size_t>(a)] = c;
+          }
         }
+        sink.addBlock(block, m);
       }
-      out.addBlock(block, m);
-    }
+    });
     return;
   }
   for (unsigned long long k = 0; k < v.count; ++k) {
