@@ -279,18 +279,25 @@ RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink
   PcdLayout layout;
   validatePcd(path, data, format, layout);
   if (format == "binary") {
-    // Read here from the validated layout: PCL's reader crashed (SEGV, found by fuzzing) on
-    // a binary body holding newline bytes after a well-formed header.
+    // Decoded from the validated layout (the body holds every record the header declares),
+    // in blocks, on two threads for a large body.
     RawCloud out;
     out.format = "pcd-binary";
     out.float32_coordinates = layout.float32();
     sink.begin(static_cast<std::size_t>(layout.points), true);
-    for (unsigned long long k = 0; k < layout.points; ++k) {
-      const char* rec = data.data() + layout.body + k * layout.point_bytes;
-      double v[3];
-      for (int a = 0; a < 3; ++a) v[a] = binaryValue(rec + layout.axis[a], layout.type[a], layout.size[a]);
-      sink.add(v[0], v[1], v[2]);
-    }
+    decodeRecords(static_cast<std::size_t>(layout.points), sink, [&](std::size_t lo, std::size_t hi, PointSink& part) {
+      constexpr std::size_t kBlock = 1024;
+      double block[3 * kBlock];
+      for (std::size_t k0 = lo; k0 < hi; k0 += kBlock) {
+        const std::size_t m = std::min(kBlock, hi - k0);
+        for (std::size_t k = 0; k < m; ++k) {
+          const char* rec = data.data() + layout.body + (k0 + k) * layout.point_bytes;
+          for (int a = 0; a < 3; ++a)
+            block[3 * k + static_cast<std::size_t>(a)] = binaryValue(rec + layout.axis[a], layout.type[a], layout.size[a]);
+        }
+        part.addBlock(block, m);
+      }
+    });
     return out;
   }
   if (format == "ascii") return readAsciiBody(path, data, layout, sink);

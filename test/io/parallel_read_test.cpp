@@ -21,11 +21,16 @@ namespace {
 constexpr std::size_t kPoints = 2'300'000;  // above decodeRecords' 2^21
 
 /// Float x, y, z and an intensity byte in between (rows of 13 bytes), distinct points on a
-/// 1200 m x 1000 m terrain around `origin`; rows in `bad` hold a NaN.
-std::string writePly(const std::string& path, const Vec3& origin, const std::vector<std::size_t>& bad) {
+/// 1200 m x 1000 m terrain around `origin`; rows in `bad` hold a NaN. A binary PLY, or with `pcd`
+/// the same records as a binary PCD.
+std::string writeCloud(const std::string& path, const Vec3& origin, const std::vector<std::size_t>& bad, bool pcd = false) {
   std::ofstream out(path, std::ios::binary);
-  out << "ply\nformat binary_little_endian 1.0\nelement vertex " << kPoints
-      << "\nproperty float x\nproperty uchar intensity\nproperty float y\nproperty float z\nend_header\n";
+  if (pcd)
+    out << "VERSION 0.7\nFIELDS x intensity y z\nSIZE 4 1 4 4\nTYPE F U F F\nCOUNT 1 1 1 1\nWIDTH " << kPoints
+        << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << kPoints << "\nDATA binary\n";
+  else
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex " << kPoints
+        << "\nproperty float x\nproperty uchar intensity\nproperty float y\nproperty float z\nend_header\n";
   Rng rng(21);
   std::size_t next_bad = 0;
   for (std::size_t i = 0; i < kPoints; ++i) {
@@ -79,7 +84,7 @@ TEST(ParallelRead, ALargeBodyReadsAsOnePassWould) {
   const Vec3 origin(0.0, 0.0, 0.0);
   // NaN rows in the first records, in both halves and at the very end.
   const std::vector<std::size_t> bad = {3, 1000, 500'000, 1'150'500, 1'700'000, kPoints - 1};
-  const std::string file = writePly(dir + "/big.ply", origin, bad);
+  const std::string file = writeCloud(dir + "/big.ply", origin, bad);
   RawCloud info;
   CleaningOptions keep;
   keep.drop_duplicates = false;
@@ -99,13 +104,29 @@ TEST(ParallelRead, ALargeBodyReadsAsOnePassWould) {
   expectSamePoints(*c, in_crop);
 }
 
+TEST(ParallelRead, ALargePcdBodyReadsAsOnePassWould) {
+  const std::string dir = torrt::test::tempDir("parallel_read_pcd");
+  const Vec3 origin(0.0, 0.0, 0.0);
+  const std::vector<std::size_t> bad = {0, 1'200'000, kPoints - 2};
+  const std::string file = writeCloud(dir + "/big.pcd", origin, bad, true);
+  RawCloud info;
+  CleaningOptions keep;
+  keep.drop_duplicates = false;
+  const MapPtr map = loadMap({file}, keep, MapReadOptions{}, &info);
+  EXPECT_EQ(info.non_finite_dropped, bad.size());
+  const std::vector<Vec3f> want = expected(origin, bad, Aabb());
+  ASSERT_EQ(map->size(), want.size());
+  ASSERT_TRUE(map->offset().isZero());
+  for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(map->points()[i], want[i]) << "point " << i;
+}
+
 TEST(ParallelRead, AFirstPointOffTheMapOriginIsDecodedAgainExactly) {
   // RD New-sized coordinates: the first point's origin guess is not the map's, so the body is
   // decoded a second time with the map's offset.
   const std::string dir = torrt::test::tempDir("parallel_read_rd");
   const Vec3 origin(84'700.0, 446'600.0, -5.0);
   const std::vector<std::size_t> bad = {7, 2'000'000};
-  const std::string file = writePly(dir + "/rd.ply", origin, bad);
+  const std::string file = writeCloud(dir + "/rd.ply", origin, bad);
   RawCloud info;
   CleaningOptions keep;
   keep.drop_duplicates = false;
