@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 
 namespace torrt::las_detail {
@@ -45,10 +46,12 @@ class LasPointSink {
   virtual void add(const Vec3& p, std::uint8_t point_class, bool finite) = 0;
 };
 
-/// One pass over the point block of a validated file (header `h`, from parseLasStructure): the
-/// points of the classes `options` keeps go to `sink`, the others are counted by class.
+/// One pass over the records [first, last) of the point block of a validated file (header `h`,
+/// from parseLasStructure; by default all of them): the points of the classes `options` keeps go
+/// to `sink`, the others are counted by class.
 void decodeLasPoints(const std::uint8_t* file_data, const LasHeader& h, const LasReadOptions& options,
-                     std::array<std::uint64_t, 256>& dropped_by_class, LasPointSink& sink);
+                     std::array<std::uint64_t, 256>& dropped_by_class, LasPointSink& sink, std::uint64_t first = 0,
+                     std::uint64_t last = std::numeric_limits<std::uint64_t>::max());
 
 /// Validates the public header, the VLR and EVLR headers and the point block's extent of a LAS
 /// file of `size` bytes at `data`; rejects LAZ. Fills everything but info.crs.

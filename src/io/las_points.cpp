@@ -2,6 +2,7 @@
 // the class filter.
 #include "las_detail.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -17,13 +18,13 @@ bool allFinite(const LasHeader& h) {
 }
 
 template <bool kCheckFinite>
-void decode(const std::uint8_t* rec, const LasHeader& h, std::size_t class_byte, std::uint8_t class_mask,
-            const std::array<bool, 256>& keep, std::array<std::uint64_t, 256>& dropped_by_class,
+void decode(const std::uint8_t* rec, std::uint64_t count, const LasHeader& h, std::size_t class_byte,
+            std::uint8_t class_mask, const std::array<bool, 256>& keep, std::array<std::uint64_t, 256>& dropped_by_class,
             las_detail::LasPointSink& sink) {
   using namespace las_detail;
   const double sx = h.scale.x(), sy = h.scale.y(), sz = h.scale.z();
   const double ox = h.offset.x(), oy = h.offset.y(), oz = h.offset.z();
-  for (std::uint64_t i = 0; i < h.point_count; ++i, rec += h.record_length) {
+  for (std::uint64_t i = 0; i < count; ++i, rec += h.record_length) {
     const std::uint8_t c = rec[class_byte] & class_mask;
     if (!keep[c]) {
       ++dropped_by_class[c];
@@ -78,7 +79,8 @@ LasCloud readLas(const std::string& path, const LasReadOptions& options) {
 namespace las_detail {
 
 void decodeLasPoints(const std::uint8_t* file_data, const LasHeader& h, const LasReadOptions& options,
-                     std::array<std::uint64_t, 256>& dropped_by_class, LasPointSink& sink) {
+                     std::array<std::uint64_t, 256>& dropped_by_class, LasPointSink& sink, std::uint64_t first,
+                     std::uint64_t last) {
   std::array<bool, 256> keep{};
   keep.fill(options.keep_classes.empty());
   for (std::uint8_t c : options.keep_classes) keep[c] = true;
@@ -86,11 +88,13 @@ void decodeLasPoints(const std::uint8_t* file_data, const LasHeader& h, const La
   // Formats 0-5 keep the class in the low 5 bits of byte 15 (the high bits are flags); 6-10
   // give it the whole of byte 16.
   const bool legacy = h.point_format <= 5;
-  const std::uint8_t* rec = file_data + h.point_data_offset;
+  last = std::min(last, h.point_count);
+  if (first >= last) return;
+  const std::uint8_t* rec = file_data + h.point_data_offset + first * h.record_length;
   if (allFinite(h))
-    decode<false>(rec, h, legacy ? 15 : 16, legacy ? 0x1F : 0xFF, keep, dropped_by_class, sink);
+    decode<false>(rec, last - first, h, legacy ? 15 : 16, legacy ? 0x1F : 0xFF, keep, dropped_by_class, sink);
   else
-    decode<true>(rec, h, legacy ? 15 : 16, legacy ? 0x1F : 0xFF, keep, dropped_by_class, sink);
+    decode<true>(rec, last - first, h, legacy ? 15 : 16, legacy ? 0x1F : 0xFF, keep, dropped_by_class, sink);
 }
 
 }  // namespace las_detail

@@ -116,6 +116,29 @@ class FileFilter final : public PointSink {
   std::unique_ptr<PointSink> owned_next_;  ///< a fork's own next sink
 };
 
+/// A LAS decoder's points, to a PointSink in blocks, with the kept points counted by class.
+class LasBlocks final : public las_detail::LasPointSink {
+ public:
+  LasBlocks(PointSink& sink, ClassCounts& kept) : sink_(sink), kept_(kept) {}
+  void add(const Vec3& p, std::uint8_t c, bool finite) override {
+    if (finite) ++kept_[c];
+    block_[3 * n_] = p.x(), block_[3 * n_ + 1] = p.y(), block_[3 * n_ + 2] = p.z();
+    if (++n_ == kBlock) flush();
+  }
+  /// Passes on the points held back (call once the decoder is done).
+  void flush() {
+    if (n_ > 0) sink_.addBlock(block_, n_);
+    n_ = 0;
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 1024;
+  PointSink& sink_;
+  ClassCounts& kept_;
+  double block_[3 * kBlock];
+  std::size_t n_ = 0;
+};
+
 /// A LAS file: the unit factors are the file's where it states them, the options' where it does
 /// not; its points go through `filter` (which applies them).
 RawCloud readLasCloud(const std::string& path, const io_detail::MappedFile& file, const MapReadOptions& options,
@@ -157,20 +180,20 @@ RawCloud readLasCloud(const std::string& path, const io_detail::MappedFile& file
   out.vertical_unit_to_m = v;
   filter.setUnits(out.unit_to_m, out.vertical_unit_to_m);
   filter.begin(static_cast<std::size_t>(info.header.point_count), true);
-  struct Counted final : las_detail::LasPointSink {
-    Counted(FileFilter& f, ClassCounts& k) : filter(f), kept(k) {}
-    void add(const Vec3& p, std::uint8_t c, bool finite) override {
-      if (finite) ++kept[c];
-      filter.add(p.x(), p.y(), p.z());
-    }
-    FileFilter& filter;
-    ClassCounts& kept;
-  } counted(filter, kept);
-  ClassCounts dropped_here{};
-  las_detail::decodeLasPoints(file.data(), info.header, lopt, dropped_here, counted);
+  // The decoded points go to the filter in blocks, each part of the body (decodeRecords: two on a
+  // large file) with class counts of its own.
+  ClassCounts kept_part[2] = {}, dropped_part[2] = {};
+  map_format::decodeRecords(static_cast<std::size_t>(info.header.point_count), filter,
+                            [&](std::size_t lo, std::size_t hi, PointSink& part) {
+                              const int k = &part == &filter ? 0 : 1;  // the first part, or the fork's
+                              LasBlocks blocks(part, kept_part[k]);
+                              las_detail::decodeLasPoints(file.data(), info.header, lopt, dropped_part[k], blocks, lo, hi);
+                              blocks.flush();
+                            });
   for (std::size_t c = 0; c < 256; ++c) {
-    dropped[c] += dropped_here[c];
-    out.class_dropped += dropped_here[c];
+    kept[c] += kept_part[0][c] + kept_part[1][c];
+    dropped[c] += dropped_part[0][c] + dropped_part[1][c];
+    out.class_dropped += dropped_part[0][c] + dropped_part[1][c];
   }
   out.classes_note = "LAS";  // replaced by the totals in readPointCloudFiles
   return out;
