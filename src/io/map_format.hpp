@@ -1,6 +1,6 @@
 #pragma once
 // Internal to io: the header and body checks that every map reader shares, and the readers of
-// the formats with a header (PLY, PCD). map_io.cpp dispatches on the extension.
+// the formats with a header (PLY, PCD). file_read.cpp dispatches on the extension.
 #include "torrt/io/map_io.hpp"
 
 #include "core/parallel.hpp"
