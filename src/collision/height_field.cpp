@@ -72,22 +72,27 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
 }
 
 namespace {
-// out[i] = max(out[i], in[i] + lift): the inner loop of the dilation, the same arithmetic in both
-// versions (max is exact), the wider one where the processor has AVX2.
-void liftedMaxBaseline(float* out, const float* in, int n, float lift) {
-  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], in[i] + lift);
+// out[i] = max(out[i], max(a[i], b[i], c[i], d[i]) + lift): the inner loop of the dilation for
+// the (up to) four offsets (+-di, +-dj) that share a lift, the same arithmetic in both versions,
+// the wider one where the processor has AVX2. Rounding is monotonic, so max(x + lift, y + lift)
+// = max(x, y) + lift exactly: the result is that of one pass per offset.
+void liftedMax4Baseline(float* out, const float* a, const float* b, const float* c, const float* d, int n, float lift) {
+  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], std::max(std::max(a[i], b[i]), std::max(c[i], d[i])) + lift);
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("avx2"))) void liftedMaxAvx2(float* out, const float* in, int n, float lift) {
-  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], in[i] + lift);
+__attribute__((target("avx2"))) void liftedMax4Avx2(float* out, const float* a, const float* b, const float* c,
+                                                    const float* d, int n, float lift) {
+  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], std::max(std::max(a[i], b[i]), std::max(c[i], d[i])) + lift);
 }
-void liftedMax(float* out, const float* in, int n, float lift) {
+void liftedMax4(float* out, const float* a, const float* b, const float* c, const float* d, int n, float lift) {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) liftedMaxAvx2(out, in, n, lift);
-  else liftedMaxBaseline(out, in, n, lift);
+  if (avx2) liftedMax4Avx2(out, a, b, c, d, n, lift);
+  else liftedMax4Baseline(out, a, b, c, d, n, lift);
 }
 #else
-void liftedMax(float* out, const float* in, int n, float lift) { liftedMaxBaseline(out, in, n, lift); }
+void liftedMax4(float* out, const float* a, const float* b, const float* c, const float* d, int n, float lift) {
+  liftedMax4Baseline(out, a, b, c, d, n, lift);
+}
 #endif
 }  // namespace
 
@@ -95,43 +100,47 @@ void HeightField::prepareSurelyWithin(double s) {
   // Cell c's highest point exists somewhere in c, with its column below it. For p anywhere in
   // cell n, |horizontal offset| <= dmax(n, c), the largest distance between the two squares, so
   // p.z < top_c + sqrt(s^2 - dmax^2) puts that column closer than s. A grey-scale dilation, one
-  // shifted row pass per offset; 1 cm of margin covers the float sums.
-  const Level& L = levels_.front();  // the finest: ~8 ms on AHN3 and 8 % fewer RRT iterations than level 1
+  // shifted row pass per group of offsets with the same lift; 1 cm of margin covers the float sums.
+  const Level& L = levels_.front();  // the finest: 8 % fewer RRT iterations than level 1 on AHN3
   within_nx_ = L.nx;
   within_ny_ = L.ny;
   within_inv_span_ = 1.0 / L.span;
   const std::size_t nx = static_cast<std::size_t>(L.nx);
   within_.assign(nx * static_cast<std::size_t>(L.ny), -std::numeric_limits<float>::infinity());
-  std::vector<float> rows(within_.size());
-  for (int j = 0; j < L.ny; ++j)
-    for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] = L.at(i, j);
   const int r = static_cast<int>(std::ceil(s / L.span));
-  // The kernel's offsets and lifts, computed once.
-  struct Offset {
+  // The cell tops row by row with r cells of -inf around (no column there: an offset that reads
+  // one changes nothing), so that no offset needs a range check.
+  const std::size_t w = nx + 2 * static_cast<std::size_t>(r);
+  std::vector<float> rows(w * (static_cast<std::size_t>(L.ny) + 2 * static_cast<std::size_t>(r)),
+                          -std::numeric_limits<float>::infinity());
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(i + r)] = L.at(i, j);
+  // The kernel by |di|, |dj| >= 0: the offsets (+-di, +-dj) share a lift.
+  struct Group {
     int di, dj;
     float lift;
   };
-  std::vector<Offset> kernel;
-  for (int dj = -r; dj <= r; ++dj)
-    for (int di = -r; di <= r; ++di) {
-      const double dmax = L.span * std::hypot(std::abs(di) + 1.0, std::abs(dj) + 1.0);
+  std::vector<Group> kernel;
+  for (int dj = 0; dj <= r; ++dj)
+    for (int di = 0; di <= r; ++di) {
+      const double dmax = L.span * std::hypot(di + 1.0, dj + 1.0);
       if (dmax < s) kernel.push_back({di, dj, static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01)});
     }
   // Rows split between two threads on large rasters: each output row is written by one only. The
   // whole kernel is applied to a few rows at a time, so that they and the input rows around them
-  // stay in cache (offset by offset over the whole raster, every offset would stream it again).
+  // stay in cache (group by group over the whole raster, every group would stream it again).
   constexpr int kRows = 8;
   const auto band = [&](int row_lo, int row_hi) {
     for (int jb = row_lo; jb < row_hi; jb += kRows) {
       const int je = std::min(row_hi, jb + kRows);
-      for (const Offset& k : kernel) {
-        const int i_lo = std::max(0, -k.di), i_hi = std::min(L.nx, L.nx - k.di);
-        for (int j = std::max(jb, -k.dj); j < std::min(je, L.ny - k.dj); ++j) {
-          float* out = within_.data() + static_cast<std::size_t>(j) * nx;
-          const float* in = rows.data() + static_cast<std::size_t>(j + k.dj) * nx + k.di;
-          liftedMax(out + i_lo, in + i_lo, i_hi - i_lo, k.lift);
+      for (const Group& k : kernel)
+        for (int j = jb; j < je; ++j) {
+          const float* centre = rows.data() + static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(r);
+          const float* up = centre + static_cast<std::ptrdiff_t>(k.dj) * static_cast<std::ptrdiff_t>(w);
+          const float* down = centre - static_cast<std::ptrdiff_t>(k.dj) * static_cast<std::ptrdiff_t>(w);
+          liftedMax4(within_.data() + static_cast<std::size_t>(j) * nx, up + k.di, up - k.di, down + k.di, down - k.di,
+                     L.nx, k.lift);
         }
-      }
     }
   };
   const unsigned threads = detail::passThreads(within_.size(), std::size_t{1} << 20);
