@@ -262,16 +262,22 @@ py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rat
 }
 
 // ---- the pipeline -------------------------------------------------------------------------
-PyMap loadMapPy(const std::string& path, const std::string& kind, bool remove_outliers, double voxel_size,
-                bool keep_duplicates) {
-  PyMap m;
-  m.kind = parseMapKind(kind, "kind");
+/// load_map()'s and from_points()' cleaning arguments, checked.
+CleaningOptions cleaningOptions(bool remove_outliers, double voxel_size, bool keep_duplicates) {
   CleaningOptions c;
   c.drop_duplicates = !keep_duplicates;
   c.remove_outliers = remove_outliers;
   c.voxel_size_m = voxel_size;
   if (!(voxel_size >= 0.0)) throw InvalidArgument("voxel_size: must be >= 0, got " + formatNumber(voxel_size));
   c.validate();
+  return c;
+}
+
+PyMap loadMapPy(const std::string& path, const std::string& kind, bool remove_outliers, double voxel_size,
+                bool keep_duplicates) {
+  PyMap m;
+  m.kind = parseMapKind(kind, "kind");
+  const CleaningOptions c = cleaningOptions(remove_outliers, voxel_size, keep_duplicates);
   py::gil_scoped_release release;
   m.views = loadMapViews(path, c, &m.info);
   m.map = m.views.cleaned;
@@ -283,12 +289,7 @@ PyMap fromPointsPy(const py::object& points, const std::string& kind, const std:
                    double voxel_size, bool keep_duplicates) {
   PyMap m;
   m.kind = parseMapKind(kind, "kind");
-  CleaningOptions c;
-  c.drop_duplicates = !keep_duplicates;
-  c.remove_outliers = remove_outliers;
-  c.voxel_size_m = voxel_size;
-  if (!(voxel_size >= 0.0)) throw InvalidArgument("voxel_size: must be >= 0, got " + formatNumber(voxel_size));
-  c.validate();
+  const CleaningOptions c = cleaningOptions(remove_outliers, voxel_size, keep_duplicates);
   DoubleArray a;
   try {
     a = DoubleArray::ensure(points);  // no copy for a C-contiguous float64 array

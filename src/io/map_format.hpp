@@ -66,6 +66,18 @@ class PointSink {
   virtual void join(PointSink& /*forked*/) {}
 };
 
+/// Records [lo, hi) into `sink` in blocks: get(k, xyz) writes record k's x, y, z to xyz[0..2].
+template <class Get>
+void addInBlocks(std::size_t lo, std::size_t hi, PointSink& sink, Get&& get) {
+  constexpr std::size_t kBlock = 1024;
+  double block[3 * kBlock];
+  for (std::size_t k0 = lo; k0 < hi; k0 += kBlock) {
+    const std::size_t m = std::min(kBlock, hi - k0);
+    for (std::size_t k = 0; k < m; ++k) get(k0 + k, block + 3 * k);
+    sink.addBlock(block, m);
+  }
+}
+
 /// Decodes records [0, n) by calling decode(lo, hi, sink) for consecutive ranges: where n is
 /// large and the sink forks, the later half on a second thread into the fork, joined after the
 /// first; else in one call. The first records always go first on their own, so that a sink that

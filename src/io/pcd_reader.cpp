@@ -286,17 +286,10 @@ RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink
     out.float32_coordinates = layout.float32();
     sink.begin(static_cast<std::size_t>(layout.points), true);
     decodeRecords(static_cast<std::size_t>(layout.points), sink, [&](std::size_t lo, std::size_t hi, PointSink& part) {
-      constexpr std::size_t kBlock = 1024;
-      double block[3 * kBlock];
-      for (std::size_t k0 = lo; k0 < hi; k0 += kBlock) {
-        const std::size_t m = std::min(kBlock, hi - k0);
-        for (std::size_t k = 0; k < m; ++k) {
-          const char* rec = data.data() + layout.body + (k0 + k) * layout.point_bytes;
-          for (int a = 0; a < 3; ++a)
-            block[3 * k + static_cast<std::size_t>(a)] = binaryValue(rec + layout.axis[a], layout.type[a], layout.size[a]);
-        }
-        part.addBlock(block, m);
-      }
+      addInBlocks(lo, hi, part, [&](std::size_t k, double* xyz) {
+        const char* rec = data.data() + layout.body + k * layout.point_bytes;
+        for (int a = 0; a < 3; ++a) xyz[a] = binaryValue(rec + layout.axis[a], layout.type[a], layout.size[a]);
+      });
     });
     return out;
   }

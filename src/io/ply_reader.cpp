@@ -337,20 +337,14 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
                            isFloatType(type[1]) && isFloatType(type[2]);
   if (plain_float) {  // the common layout: no per-value type dispatch, blocks of points
     decodeRecords(static_cast<std::size_t>(v.count), out, [&](std::size_t lo, std::size_t hi, PointSink& sink) {
-      constexpr std::size_t kBlock = 1024;
-      double block[3 * kBlock];
-      for (std::size_t k0 = lo; k0 < hi; k0 += kBlock) {
-        const std::size_t m = std::min(kBlock, hi - k0);
-        for (std::size_t k = 0; k < m; ++k) {
-          const char* rec = data.data() + pos + (k0 + k) * row;
-          for (int a = 0; a < 3; ++a) {
-            float c;
-            std::memcpy(&c, rec + offset[a], 4);
-            block[3 * k + static_cast<std::size_t>(a)] = c;
-          }
+      addInBlocks(lo, hi, sink, [&](std::size_t k, double* xyz) {
+        const char* rec = data.data() + pos + k * row;
+        for (int a = 0; a < 3; ++a) {
+          float c;
+          std::memcpy(&c, rec + offset[a], 4);
+          xyz[a] = c;
         }
-        sink.addBlock(block, m);
-      }
+      });
     });
     return;
   }
