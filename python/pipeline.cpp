@@ -1,0 +1,601 @@
+// The Python bindings' pipeline (load / analyse / plan / smooth / fly), over the public C++ API,
+// as torrt_plan and torrt_fly run it; the bindings (bind_*.cpp) expose it.
+#include "bindings.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+namespace torrt_py {
+
+// ---- exceptions ---------------------------------------------------------------------------
+// Python classes created at import; the translator maps the C++ hierarchy onto them.
+PyObject* g_error = nullptr;
+PyObject* g_invalid_argument = nullptr;
+PyObject* g_io_error = nullptr;
+PyObject* g_map_error = nullptr;
+PyObject* g_map_unusable = nullptr;
+PyObject* g_internal_error = nullptr;
+
+PyObject* makeException(py::module_& m, const char* name, const py::tuple& bases, const char* doc) {
+  py::dict ns;
+  ns["__doc__"] = doc;
+  ns["__module__"] = "torrt";
+  py::object type = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(&PyType_Type));
+  py::object cls = type(name, bases, ns);
+  m.attr(name) = cls;
+  return cls.release().ptr();  // kept for the life of the interpreter
+}
+
+// ---- conversions --------------------------------------------------------------------------
+Vec3 toVec3(const py::object& obj, const char* name) {
+  DoubleArray a;
+  try {
+    a = DoubleArray::ensure(obj);
+  } catch (const py::error_already_set&) {
+    a = DoubleArray();
+  }
+  if (!a || a.ndim() != 1 || a.shape(0) != 3)
+    throw InvalidArgument(std::string(name) + ": expected 3 numbers (x, y, z) [m], got " +
+                          py::str(obj).cast<std::string>());
+  const Vec3 v(a.at(0), a.at(1), a.at(2));
+  if (!v.allFinite()) throw InvalidArgument(std::string(name) + ": " + formatVec(v) + " is not finite");
+  return v;
+}
+
+py::array_t<double> pathArray(const Path& path, const Vec3& offset) {
+  py::array_t<double> out({static_cast<py::ssize_t>(path.size()), static_cast<py::ssize_t>(3)});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Vec3 q = path[i] + offset;
+    for (int c = 0; c < 3; ++c) w(static_cast<py::ssize_t>(i), c) = q[c];
+  }
+  return out;
+}
+
+py::array_t<double> vecArray(const Vec3& v) {
+  py::array_t<double> out(3);
+  auto w = out.mutable_unchecked<1>();
+  for (int c = 0; c < 3; ++c) w(c) = v[c];
+  return out;
+}
+
+/// (2, 3): row 0 the minimum corner, row 1 the maximum corner, file frame.
+py::array_t<double> boxArray(const Aabb& box, const Vec3& offset) {
+  return pathArray(Path{box.min_m, box.max_m}, offset);
+}
+
+namespace {
+/// (N, 3) file-frame points -> the map's local frame.
+Path pathFromArray(const py::object& obj, const char* name, const Vec3& offset) {
+  DoubleArray a;
+  try {
+    a = DoubleArray::ensure(obj);
+  } catch (const py::error_already_set&) {
+    a = DoubleArray();
+  }
+  if (!a || a.ndim() != 2 || a.shape(1) != 3)
+    throw InvalidArgument(std::string(name) + ": expected an (N, 3) array of points [m]");
+  auto r = a.unchecked<2>();
+  Path path;
+  path.reserve(static_cast<std::size_t>(r.shape(0)));
+  for (py::ssize_t i = 0; i < r.shape(0); ++i) {
+    const Vec3 p(r(i, 0), r(i, 1), r(i, 2));
+    if (!p.allFinite())
+      throw InvalidArgument(std::string(name) + ": row " + std::to_string(i) + " " + formatVec(p) + " is not finite");
+    path.push_back(p - offset);
+  }
+  return path;
+}
+}  // namespace
+
+/// A non-negative integer keyword (seeds, budgets) as torrt_plan's u64 flags take it: a negative,
+/// fractional or too large value is an InvalidArgument naming the keyword, not a TypeError.
+std::uint64_t u64Arg(const py::object& v, const char* name) {
+  if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+    throw InvalidArgument(std::string(name) + ": expected a non-negative integer, got " +
+                          py::repr(v).cast<std::string>());
+  const unsigned long long x = PyLong_AsUnsignedLongLong(v.ptr());
+  if (x == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw InvalidArgument(std::string(name) + ": '" + py::str(v).cast<std::string>() + "' must be in [0, 2^64)");
+  }
+  return static_cast<std::uint64_t>(x);
+}
+
+// ---- the Python-side objects --------------------------------------------------------------
+
+
+namespace {
+AnalysisOptions analysisOptions(const PyMap& m, const AnalysisParams& p) {
+  AnalysisOptions a;
+  a.map_kind = m.kind;
+  a.seed = p.seed;
+  a.step_size_m = p.step_size;
+  a.safe_distance_m = p.safe_distance;
+  a.safe_ratio = p.safe_ratio;
+  a.ceiling_m = p.ceiling;
+  a.min_density_ptsm2 = p.min_density;
+  a.validate();
+  // The checks torrt_plan makes of parameters that only make sense relative to the map.
+  const PointCloudMap& map = *m.map;
+  const double diag = map.bounds().size().norm();
+  if (a.step_size_m && *a.step_size_m > diag)
+    throw InvalidArgument("step_size: " + formatNumber(*a.step_size_m) + " m is larger than the map (diagonal " +
+                          std::to_string(static_cast<long>(std::ceil(diag))) + " m)");
+  if (a.safe_distance_m && *a.safe_distance_m > 0.5 * diag)
+    throw InvalidArgument("safe_distance: " + formatNumber(*a.safe_distance_m) +
+                          " m is more than half the map's diagonal");
+  if (a.ceiling_m && *a.ceiling_m > map.toFile(map.bounds().max_m).z() + 1000.0)
+    throw InvalidArgument("ceiling: " + formatNumber(*a.ceiling_m) +
+                          " m is more than 1000 m above the highest point of the map");
+  return a;
+}
+}  // namespace
+
+
+PyAnalysis runAnalysis(const PyMap& m, const AnalysisParams& p) {
+  PyAnalysis out;
+  out.options = analysisOptions(m, p);
+  out.offset = m.map->offset();
+  py::gil_scoped_release release;
+  out.a = analyzeMap(*m.map, out.options);
+  return out;
+}
+
+
+namespace {
+CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an) {
+  if (!an.a.ok) throw MapUnusable("map " + m.map->source() + " is unusable: " + an.a.failure);
+  py::gil_scoped_release release;
+  CheckerOptions options = checkerOptions(an.a);
+  options.safe_distance_m += m.views.inflation_m;
+  return makeKdTreeChecker(m.views.certified, options);
+}
+}  // namespace
+
+
+
+
+
+py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rate_hz) {
+  const double rate = rate_hz ? *rate_hz : t.options.sample_rate_hz;
+  if (!(rate > 0.0) || !std::isfinite(rate) || rate > 10000.0)
+    throw InvalidArgument("rate_hz: must be in (0, 10000], got " + formatNumber(rate));
+  std::vector<FlatState> samples;
+  {
+    py::gil_scoped_release release;
+    if (!t.result.trajectory.empty()) samples = t.result.trajectory.sample(1.0 / rate);
+  }
+  const Vec3 off = t.context->map.map->offset();
+  py::array_t<double> out({static_cast<py::ssize_t>(samples.size()), static_cast<py::ssize_t>(kTrajectoryCsvColumnCount)});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    FlatState s = samples[i];
+    s.p_w_m += off;  // as trajectoryCsv does
+    for (std::size_t c = 0; c < kTrajectoryCsvColumnCount; ++c)
+      w(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(c)) = trajectoryCsvField(s, c);
+  }
+  return out;
+}
+
+// ---- the pipeline -------------------------------------------------------------------------
+namespace {
+/// load_map()'s and from_points()' cleaning arguments, checked.
+CleaningOptions cleaningOptions(bool remove_outliers, double voxel_size, bool keep_duplicates) {
+  CleaningOptions c;
+  c.drop_duplicates = !keep_duplicates;
+  c.remove_outliers = remove_outliers;
+  c.voxel_size_m = voxel_size;
+  if (!(voxel_size >= 0.0)) throw InvalidArgument("voxel_size: must be >= 0, got " + formatNumber(voxel_size));
+  c.validate();
+  return c;
+}
+}  // namespace
+
+PyMap loadMapPy(const std::string& path, const std::string& kind, bool remove_outliers, double voxel_size,
+                bool keep_duplicates) {
+  PyMap m;
+  m.kind = parseMapKind(kind, "kind");
+  const CleaningOptions c = cleaningOptions(remove_outliers, voxel_size, keep_duplicates);
+  py::gil_scoped_release release;
+  m.views = loadMapViews(path, c, &m.info);
+  m.map = m.views.cleaned;
+  m.format = m.info.format;
+  return m;
+}
+
+PyMap fromPointsPy(const py::object& points, const std::string& kind, const std::string& name, bool remove_outliers,
+                   double voxel_size, bool keep_duplicates) {
+  PyMap m;
+  m.kind = parseMapKind(kind, "kind");
+  const CleaningOptions c = cleaningOptions(remove_outliers, voxel_size, keep_duplicates);
+  DoubleArray a;
+  try {
+    a = DoubleArray::ensure(points);  // no copy for a C-contiguous float64 array
+  } catch (const py::error_already_set&) {
+    a = DoubleArray();
+  }
+  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InvalidArgument("points: expected an (N, 3) array of x, y, z [m]");
+  const auto r = a.unchecked<2>();
+  m.format = "array";
+  py::gil_scoped_release release;  // `a` keeps the buffer alive
+  std::vector<Vec3> pts(static_cast<std::size_t>(r.shape(0)));
+  for (py::ssize_t i = 0; i < r.shape(0); ++i) pts[static_cast<std::size_t>(i)] = Vec3(r(i, 0), r(i, 1), r(i, 2));
+  m.views = makeMapViews(std::move(pts), c, name);
+  m.map = m.views.cleaned;
+  return m;
+}
+
+PyMap campusPy(const std::string& kind) {
+  PyMap m;
+  m.kind = parseMapKind(kind, "kind");
+  m.format = "generated";
+  py::gil_scoped_release release;
+  m.map = PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName);
+  m.views.as_read = m.views.certified = m.views.cleaned = m.map;
+  return m;
+}
+
+namespace {
+/// Every edge re-certified from scratch, as torrt_plan does, then the exact clearance (no GIL needed).
+void finishPlan(PyPlan& out) {
+  const PlanResult& res = out.result;
+  const PlanContext& ctx = *out.context;
+  for (std::size_t i = 0; i + 1 < res.path.size(); ++i) {
+    const SegmentCheck sc = ctx.checker->checkSegment(res.path[i], res.path[i + 1]);
+    if (!sc.free)
+      throw InternalError("internal error: edge " + std::to_string(i) + " failed re-certification (" +
+                          toString(sc.reason) + ")");
+  }
+  const ClearanceIndex truth(*ctx.map.views.as_read, ctx.map.kind, ctx.checker->cspace());
+  out.truth = truth.path(res.path);
+  out.has_truth = true;
+}
+}  // namespace
+
+namespace {
+/// A smoothing result's checks and exact clearances, as torrt_plan makes them (no GIL needed).
+void finishTrajectory(PyTrajectory& out) {
+  const SmoothingResult& sm = out.result;
+  const PlanContext& ctx = *out.context;
+  if (sm.trajectory.empty()) return;  // a status (limits_unreachable, input_unsafe), as in torrt_plan
+  if (!sm.certified) throw InternalError("internal error: the smoother returned an uncertified trajectory");
+  for (std::size_t i = 0; i + 1 < sm.waypoints.size(); ++i)
+    if (!ctx.checker->checkSegment(sm.waypoints[i], sm.waypoints[i + 1]).free)
+      throw InternalError("internal error: smoothed waypoint edge " + std::to_string(i) + " failed re-certification");
+  const ClearanceIndex truth(*ctx.map.views.as_read, ctx.map.kind, ctx.checker->cspace());
+  out.waypoint_truth = truth.path(sm.waypoints);
+  out.truth = truth.trajectory(sm.trajectory, sm.max_accel_mps2);
+}
+}  // namespace
+
+PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goal_obj, double goal_bias,
+              std::optional<double> step_size, std::optional<double> safe_distance, double safe_ratio,
+              const py::object& seed_obj, double max_time, const py::object& max_iterations_obj, bool bidirectional,
+              int free_space_tries, int random_steps, std::optional<double> ceiling, double min_density) {
+  PyPlan out;
+  const std::uint64_t seed = u64Arg(seed_obj, "seed");
+  const std::uint64_t max_iterations = u64Arg(max_iterations_obj, "max_iterations");
+  out.start_file = toVec3(start_obj, "start");
+  out.goal_file = toVec3(goal_obj, "goal");
+  if ((out.start_file - out.goal_file).norm() < 1e-9)
+    throw InvalidArgument("start and goal are the same point " + formatVec(out.start_file));
+  RrtOptions ro;
+  ro.goal_bias = goal_bias;
+  ro.seed = seed;
+  ro.max_time_s = max_time;
+  ro.max_iterations = max_iterations;
+  ro.bidirectional = bidirectional;
+  if (free_space_tries < 0 || free_space_tries > 1000)
+    throw InvalidArgument("free_space_tries: '" + std::to_string(free_space_tries) + "' must be in [0, 1000]");
+  ro.free_space_tries = free_space_tries;
+  if (random_steps < 0 || random_steps > 100000)
+    throw InvalidArgument("random_steps: '" + std::to_string(random_steps) + "' must be in [0, 100000]");
+  ro.random_steps = random_steps;
+  ro.step_size_m = step_size.value_or(1.0);
+  ro.validate();
+
+  AnalysisParams ap;
+  ap.seed = seed;
+  ap.step_size = step_size;
+  ap.safe_distance = safe_distance;
+  ap.safe_ratio = safe_ratio;
+  ap.ceiling = ceiling;
+  ap.min_density = min_density;
+  auto ctx = std::make_shared<PlanContext>();
+  ctx->map = m;
+  ctx->analysis = runAnalysis(m, ap);
+  ctx->checker = makeChecker(m, ctx->analysis);
+  out.context = ctx;
+  ro.step_size_m = ctx->analysis.a.step_size_m;
+
+  const PointCloudMap& map = *m.map;
+  const Vec3 start = map.toLocal(out.start_file), goal = map.toLocal(out.goal_file);
+  // Ctrl-C (SIGINT in the main thread) stops the search: the stop condition takes the GIL every
+  // 256 iterations to let Python run its signal handlers, and the handler's exception is raised.
+  bool interrupted = false;
+  {
+    std::size_t calls = 0;
+    const StopCondition stop = [&]() {
+      if (++calls % 256 != 0) return false;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) interrupted = true;
+      return interrupted;
+    };
+    py::gil_scoped_release release;
+    TargetRrt planner(ctx->checker, ro);
+    out.result = planner.solve(start, goal, stop);
+  }
+  if (interrupted) throw py::error_already_set();
+  const PlanResult& res = out.result;
+  if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
+    const bool s = res.status == PlanStatus::InvalidStart;
+    std::string msg = describeEndpointProblem(*ctx->checker, s ? start : goal, s ? "start" : "goal");
+    if (!map.offset().isZero()) msg += " (local frame; map offset " + formatVec(map.offset()) + ")";
+    throw InvalidArgument(msg);
+  }
+  out.rrt = ro;
+  if (res.solved()) {
+    py::gil_scoped_release release;
+    finishPlan(out);
+  }
+  return out;
+}
+
+namespace {
+PyTrajectory smoothImpl(std::shared_ptr<PlanContext> ctx, const Path& path, const std::string& smoother,
+                        double max_speed, double max_accel, std::optional<double> max_vertical_speed,
+                        std::optional<double> max_vertical_accel, double sample_rate, const std::string& yaw,
+                        double fixed_yaw, std::uint64_t seed) {
+  PyTrajectory out;
+  SmoothingOptions& so = out.options;
+  so.kind = parseSmootherKind(smoother, "smoother");
+  so.limits.max_speed_mps = max_speed;
+  so.limits.max_accel_mps2 = max_accel;
+  so.limits.max_vertical_speed_mps = max_vertical_speed;
+  so.limits.max_vertical_accel_mps2 = max_vertical_accel;
+  so.sample_rate_hz = sample_rate;
+  so.yaw_mode = parseYawMode(yaw, "yaw");
+  so.fixed_yaw_rad = fixed_yaw;
+  so.shortcut.seed = seed;
+  so.validate();
+  if (so.limits.max_speed_mps > 100.0)
+    throw InvalidArgument("max_speed: " + formatNumber(max_speed) + " m/s is above 100 m/s");
+  if (so.limits.max_accel_mps2 > 100.0)
+    throw InvalidArgument("max_accel: " + formatNumber(max_accel) + " m/s^2 is above 100 m/s^2");
+  if (path.size() < 2) throw InvalidArgument("path: needs at least 2 points, got " + std::to_string(path.size()));
+  out.context = ctx;
+  py::gil_scoped_release release;
+  out.result = smoothPath(path, *ctx->checker, so);
+  finishTrajectory(out);
+  return out;
+}
+}  // namespace
+
+PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std::string& smoother, double max_speed,
+                      double max_accel, std::optional<double> max_vertical_speed,
+                      std::optional<double> max_vertical_accel, double sample_rate, const std::string& yaw,
+                      double fixed_yaw, const py::object& seed_obj, std::optional<double> step_size,
+                      std::optional<double> safe_distance, double safe_ratio, std::optional<double> ceiling,
+                      double min_density) {
+  std::optional<std::uint64_t> seed;
+  if (!seed_obj.is_none()) seed = u64Arg(seed_obj, "seed");
+  if (py::isinstance<PyPlan>(path_or_plan)) {
+    const PyPlan& plan = path_or_plan.cast<const PyPlan&>();
+    if (plan.context->map.map != m.map) throw InvalidArgument("path: the plan was made on another map");
+    if (!plan.result.solved()) throw InvalidArgument("path: the plan is not solved (" + toString(plan.result.status) + ")");
+    if (step_size || safe_distance || ceiling)
+      throw InvalidArgument("step_size, safe_distance, ceiling: given with a plan, whose analysis smooth() reuses; "
+                            "pass plan.path to smooth under other parameters");
+    PyTrajectory t = smoothImpl(plan.context, plan.result.path, smoother, max_speed, max_accel, max_vertical_speed,
+                                max_vertical_accel, sample_rate, yaw, fixed_yaw, seed.value_or(plan.result.seed));
+    t.plan = plan;
+    return t;
+  }
+  const Path path = pathFromArray(path_or_plan, "path", m.map->offset());
+  AnalysisParams ap;
+  ap.seed = seed.value_or(1);
+  ap.step_size = step_size;
+  ap.safe_distance = safe_distance;
+  ap.safe_ratio = safe_ratio;
+  ap.ceiling = ceiling;
+  ap.min_density = min_density;
+  auto ctx = std::make_shared<PlanContext>();
+  ctx->map = m;
+  ctx->analysis = runAnalysis(m, ap);
+  ctx->checker = makeChecker(m, ctx->analysis);
+  return smoothImpl(ctx, path, smoother, max_speed, max_accel, max_vertical_speed, max_vertical_accel, sample_rate,
+                    yaw, fixed_yaw, ap.seed);
+}
+
+PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_intensity, double gust_time_constant,
+               const py::object& seed_obj, double rate, double log_rate, double settle_time, const std::string& integrator,
+               double rtol, double atol, bool restart_each_tick, double motor_time_constant, double mass_ratio,
+               double inertia_ratio, double position_noise, double velocity_noise, double attitude_noise,
+               double rate_noise, bool paper_controller, const PyMap* map, std::optional<double> safe_distance,
+               std::optional<double> body_radius, std::optional<double> battery_wh) {
+  const std::uint64_t seed = u64Arg(seed_obj, "seed");
+  SimOptions sim;
+  sim.controller_rate_hz = rate;
+  if (!(log_rate > 0.0)) throw InvalidArgument("log_rate: must be positive, got " + formatNumber(log_rate));
+  if (!(rate > 0.0)) throw InvalidArgument("rate: must be positive, got " + formatNumber(rate));
+  sim.log_every_n_ticks = std::max(1, static_cast<int>(std::lround(rate / log_rate)));
+  sim.settle_time_s = settle_time;
+  sim.integrator.method = parseIntegratorMethod(integrator, "integrator");
+  sim.integrator.rel_tol = rtol;
+  sim.integrator.abs_tol = atol;
+  sim.restart_each_tick = restart_each_tick;
+  DisturbanceOptions& d = sim.disturbances;
+  d.wind_w_mps = toVec3(wind, "wind");
+  d.gust_intensity_mps = gust_intensity;
+  d.gust_time_constant_s = gust_time_constant;
+  d.controller_mass_ratio = mass_ratio;
+  d.controller_inertia_ratio = inertia_ratio;
+  d.position_noise_m = position_noise;
+  d.velocity_noise_mps = velocity_noise;
+  d.attitude_noise_rad = attitude_noise;
+  d.rate_noise_radps = rate_noise;
+  d.seed = seed;
+  QuadrotorParams plant;
+  plant.motor_time_constant_s = motor_time_constant;
+  ControllerOptions ctl;
+  ctl.paper_exact = paper_controller;
+  sim.validate();
+  plant.validate();
+  ctl.validate();
+  const double body_radius_m = body_radius.value_or(plant.arm_length_m + PowerModel{}.rotor_radius_m);
+  if (!(body_radius_m >= 0.0) || body_radius_m > 100.0)
+    throw InvalidArgument("body_radius: '" + formatNumber(body_radius_m) + "' must be in [0, 100] m");
+  if (battery_wh && !(*battery_wh > 0.0))
+    throw InvalidArgument("battery_wh: '" + formatNumber(*battery_wh) + "' must be > 0");
+  if (safe_distance && !(*safe_distance > 0.0))
+    throw InvalidArgument("safe_distance: must be positive, got " + formatNumber(*safe_distance));
+  if (!map && (safe_distance || body_radius)) throw InvalidArgument("safe_distance and body_radius need map");
+
+  PyFlight out;
+  out.battery_wh = battery_wh;
+  std::unique_ptr<TrajectoryReference> ref;
+  if (py::isinstance<PyTrajectory>(traj)) {
+    const PyTrajectory& t = traj.cast<const PyTrajectory&>();
+    if (t.result.trajectory.empty())
+      throw InvalidArgument("trajectory: empty (smoothing status " + toString(t.result.status) + ")");
+    ref = std::make_unique<PolynomialReference>(t.result.trajectory);  // the map's local frame
+    out.offset = t.context->map.map->offset();
+  } else {
+    DoubleArray a;
+    try {
+      a = DoubleArray::ensure(traj);
+    } catch (const py::error_already_set&) {
+      a = DoubleArray();
+    }
+    if (!a || a.ndim() != 2 || a.shape(1) < static_cast<py::ssize_t>(kTrajectoryCsvRequiredColumns) ||
+        a.shape(1) > static_cast<py::ssize_t>(kTrajectoryCsvColumnCount))
+      throw InvalidArgument("trajectory: expected a Trajectory or a (T, 10..12) array in the trajectory.csv columns");
+    const auto r = a.unchecked<2>();
+    std::vector<FlatState> rows(static_cast<std::size_t>(r.shape(0)));
+    for (py::ssize_t i = 0; i < r.shape(0); ++i)
+      for (py::ssize_t c = 0; c < r.shape(1); ++c)
+        trajectoryCsvField(rows[static_cast<std::size_t>(i)], static_cast<std::size_t>(c)) = r(i, c);
+    ref = std::make_unique<SampledTrajectory>(std::move(rows));  // validates: InvalidArgument
+  }
+  out.start_time_s = ref->startTime();
+  // The map (optional), analysed before flying so a bad map fails fast, as in torrt_fly.
+  CheckerPtr checker;
+  if (map) {
+    AnalysisParams ap;
+    ap.seed = seed;
+    ap.safe_distance = safe_distance;
+    PyAnalysis an = runAnalysis(*map, ap);
+    if (!an.a.ok)
+      throw MapUnusable("map " + map->map->source() + " is unusable for the clearance report: " + an.a.failure);
+    checker = makeChecker(*map, an);
+  }
+  py::gil_scoped_release release;
+  out.result = simulateFlight(plant, ctl, *ref, sim);
+  std::vector<double> log_t;
+  std::vector<Eigen::Vector4d> log_f;
+  for (const FlightSample& s : out.result.log) {
+    log_t.push_back(s.t_s);
+    log_f.push_back(s.rotor_thrust_N);
+  }
+  out.energy = integrateEnergy(PowerModel{}, log_t, log_f);
+
+  // torrt_fly's status: the simulation's failure, else the first of outside_known_map, collided,
+  // margin_violated, battery_exhausted that holds.
+  out.status = toString(out.result.status);
+  out.message = out.result.message;
+  bool failed = !out.result.ok();
+  auto fail = [&](const std::string& name, const std::string& why) {
+    if (failed) return;
+    failed = true;
+    out.status = name;
+    out.message = why;
+  };
+  if (checker && !out.result.log.empty()) {
+    const PointCloudMap& pm = *map->views.as_read;  // clearances against the points as read
+    const Vec3 to_local = out.offset - pm.offset();  // log frame -> the map's local frame
+    FlightClearance fc;
+    const Aabb& cspace = checker->cspace();
+    const FlownPath fp = flownPath(out.result.log, to_local, pm.bounds(), cspace.max_m.z());
+    fc.samples_outside_map = fp.samples_outside_map;
+    fc.samples_above_ceiling = fp.samples_above_ceiling;
+    Aabb region = cspace;
+    for (const Aabb* b : {&fp.flown_box, &fp.planned_box})
+      if (!b->empty()) region.extend(b->min_m), region.extend(b->max_m);
+    const ClearanceIndex truth(pm, map->kind, region);
+    const FlownClearance measured = measureFlight(truth, fp.flown, fp.t_s);
+    const PathClearance& c = measured.flown;
+    fc.safe_distance_m = checker->safeDistance();
+    fc.body_radius_m = body_radius_m;
+    fc.min_clearance_m = c.clearance_m;
+    fc.min_clearance_t_s = measured.t_s;
+    fc.min_clearance_at = pm.toFile(c.at);
+    fc.planned_min_clearance_m = truth.path(fp.planned).clearance_m;
+    const double s_m = fc.safe_distance_m, at_t = fc.min_clearance_t_s;
+    if (fc.samples_outside_map > 0)
+      fail("outside_known_map", std::to_string(fc.samples_outside_map) +
+                                    " flown samples are outside the scanned map's footprint: their clearance is unknown");
+    if (c.clearance_m < body_radius_m)
+      fail("collided", "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
+                           formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
+    if (c.clearance_m < s_m)
+      fail("margin_violated", "the flown path came within " + formatNumber(c.clearance_m) +
+                                  " m of the map, closer than the safe distance " + formatNumber(s_m) + " m, at t = " +
+                                  formatNumber(at_t) + " s");
+    out.clearance = fc;
+  }
+  if (battery_wh && chargeLeftWh(*battery_wh, out.energy) < 0.0)
+    fail("battery_exhausted", "the flight needs " + formatNumber(out.energy.energy_Wh) + " Wh, more than the battery's " +
+                                  formatNumber(*battery_wh) + " Wh");
+  return out;
+}
+
+
+PyFlightCheck flightCheckPy(const PyTrajectory& traj, double wind_envelope, std::optional<double> gust_intensity,
+                            const py::object& directions_obj, const py::object& seeds_obj, const py::object& seed_obj) {
+  if (!traj.plan)
+    throw InvalidArgument("trajectory: a flight check re-plans, so it needs a trajectory smoothed from a PlanResult "
+                          "(torrt.smooth(map, plan))");
+  if (traj.result.trajectory.empty())
+    throw InvalidArgument("trajectory: empty (smoothing status " + toString(traj.result.status) + ")");
+  PyFlightCheck out;
+  WindEnvelope& e = out.options.envelope;
+  e.wind_mps = wind_envelope;
+  e.gust_intensity_mps = gust_intensity.value_or(0.3 * wind_envelope);
+  const std::uint64_t dirs = u64Arg(directions_obj, "envelope_directions"), seeds = u64Arg(seeds_obj, "envelope_seeds");
+  if (dirs < 1 || dirs > 360) throw InvalidArgument("envelope_directions: '" + std::to_string(dirs) + "' must be in [1, 360]");
+  if (seeds < 1 || seeds > 100) throw InvalidArgument("envelope_seeds: '" + std::to_string(seeds) + "' must be in [1, 100]");
+  e.directions = static_cast<int>(dirs);
+  e.seeds_per_direction = static_cast<int>(seeds);
+  e.seed = seed_obj.is_none() ? traj.plan->result.seed : u64Arg(seed_obj, "seed");
+  out.options.model.sample_rate_hz = traj.options.sample_rate_hz;
+  out.options.validate();
+  const PlanContext& ctx = *traj.context;
+  out.plan = *traj.plan;
+  out.trajectory = traj;
+  py::gil_scoped_release release;
+  out.result = flightCheck(traj.plan->result, traj.result, ctx.checker, *ctx.map.map, traj.plan->rrt, traj.options,
+                           out.options);
+  if (out.result.margin_m > 0.0) {  // re-planned: the returned path and trajectory, as torrt_plan writes them
+    out.plan.result = out.result.plan;
+    finishPlan(out.plan);
+    out.trajectory.result = out.result.smoothing;
+    out.trajectory.plan = out.plan;
+    finishTrajectory(out.trajectory);
+  }
+  return out;
+}
+
+py::dict cleaningDict(const CleaningReport& c) {
+  py::dict d;
+  d["points_read"] = c.points_read;
+  d["non_finite_dropped"] = c.non_finite_dropped;
+  d["duplicates_dropped"] = c.duplicates_dropped;
+  d["outliers_dropped"] = c.outliers_dropped;
+  d["voxel_merged"] = c.voxel_merged;
+  d["points_kept"] = c.points_kept;
+  return d;
+}
+
+}  // namespace torrt_py
