@@ -294,14 +294,8 @@ int run(int argc, char** argv) {
   }
 
   // ---- energy (momentum-theory rotor power over the logged rotor thrusts)
-  std::vector<double> log_t;
-  std::vector<Eigen::Vector4d> log_f;
-  for (const FlightSample& s : res.log) {
-    log_t.push_back(s.t_s);
-    log_f.push_back(s.rotor_thrust_N);
-  }
   const PowerModel power;
-  const EnergyUse energy = integrateEnergy(power, log_t, log_f);
+  const EnergyUse energy = flightEnergy(power, res.log);
   Json ej = Json::object()
                 .set("energy_Wh", energy.energy_Wh)
                 .set("mean_power_W", energy.mean_power_W)

@@ -493,13 +493,7 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
   }
   py::gil_scoped_release release;
   out.result = simulateFlight(plant, ctl, *ref, sim);
-  std::vector<double> log_t;
-  std::vector<Eigen::Vector4d> log_f;
-  for (const FlightSample& s : out.result.log) {
-    log_t.push_back(s.t_s);
-    log_f.push_back(s.rotor_thrust_N);
-  }
-  out.energy = integrateEnergy(PowerModel{}, log_t, log_f);
+  out.energy = flightEnergy(PowerModel{}, out.result.log);
 
   // torrt_fly's status: the simulation's failure, else the first of outside_known_map, collided,
   // margin_violated, battery_exhausted that holds.

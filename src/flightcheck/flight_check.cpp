@@ -29,18 +29,6 @@ SampledTrajectory referenceOf(const Trajectory& trajectory, double rate_hz) {
   return SampledTrajectory(trajectory.sample(1.0 / rate_hz));
 }
 
-EnergyUse energyOf(const PowerModel& power, const SimResult& r) {
-  std::vector<double> t;
-  std::vector<Eigen::Vector4d> f;
-  t.reserve(r.log.size());
-  f.reserve(r.log.size());
-  for (const FlightSample& s : r.log) {
-    t.push_back(s.t_s);
-    f.push_back(s.rotor_thrust_N);
-  }
-  return integrateEnergy(power, t, f);
-}
-
 /// The envelope's flights of one trajectory, each measured against the map.
 FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& map, MapKind kind, const Aabb& cspace,
                              const FlightCheckOptions& o) {
@@ -150,7 +138,7 @@ FlightEstimate estimateFlight(const Trajectory& trajectory, const FlightModel& m
   SimOptions sim = model.sim;
   sim.disturbances = DisturbanceOptions{};
   e.flight = simulateFlight(model.vehicle, model.controller, referenceOf(trajectory, model.sample_rate_hz), sim);
-  e.energy = energyOf(model.power, e.flight);
+  e.energy = flightEnergy(model.power, e.flight.log);
   return e;
 }
 

@@ -2,6 +2,7 @@
 #include "torrt/sim/energy.hpp"
 
 #include "torrt/core/error.hpp"
+#include "torrt/sim/simulator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -59,6 +60,18 @@ EnergyUse integrateEnergy(const PowerModel& model, const std::vector<double>& t_
   u.energy_Wh = joules / 3600.0;
   u.mean_power_W = u.duration_s > 0.0 ? joules / u.duration_s : prev;
   return u;
+}
+
+EnergyUse flightEnergy(const PowerModel& model, const std::vector<FlightSample>& log) {
+  std::vector<double> t;
+  std::vector<Eigen::Vector4d> f;
+  t.reserve(log.size());
+  f.reserve(log.size());
+  for (const FlightSample& s : log) {
+    t.push_back(s.t_s);
+    f.push_back(s.rotor_thrust_N);
+  }
+  return integrateEnergy(model, t, f);
 }
 
 }  // namespace torrt

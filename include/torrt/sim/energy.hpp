@@ -44,6 +44,10 @@ struct EnergyUse {
 EnergyUse integrateEnergy(const PowerModel& model, const std::vector<double>& t_s,
                           const std::vector<Eigen::Vector4d>& rotor_thrusts_N);
 
+struct FlightSample;  // sim/simulator.hpp
+/// The energy of a simulated flight: integrateEnergy over its logged samples' rotor thrusts.
+EnergyUse flightEnergy(const PowerModel& model, const std::vector<FlightSample>& log);
+
 /// Whether a battery with `battery_Wh` of usable charge covers `use`; the charge left [Wh]
 /// (negative when it would be emptied).
 inline double chargeLeftWh(double battery_Wh, const EnergyUse& use) { return battery_Wh - use.energy_Wh; }
