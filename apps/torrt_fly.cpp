@@ -256,8 +256,8 @@ int run(int argc, char** argv) {
     const FlownPath fp = flownPath(res.log, -map->offset(), box, cspace.max_m.z());
     const std::size_t outside_map = fp.samples_outside_map;
     Aabb region = cspace;
-    for (const Aabb* b : {&fp.flown_box, &fp.planned_box})
-      if (!b->empty()) region.extend(b->min_m), region.extend(b->max_m);
+    region.extend(fp.flown_box);
+    region.extend(fp.planned_box);
     const ClearanceIndex truth(*map, kind, region);
     const FlownClearance measured = measureFlight(truth, fp.flown, fp.t_s);
     const PathClearance& c = measured.flown;

@@ -57,7 +57,7 @@ FlightCheckRound flyEnvelope(const Trajectory& trajectory, const PointCloudMap& 
       FlownPath fp = flownPath(r.log, Vec3::Zero(), map.bounds(), std::numeric_limits<double>::infinity());
       for (const FlightSample& smp : r.log) f.error_m.push_back((smp.state.p_w_m - smp.desired.p_w_m).norm());
       f.samples_outside_map = fp.samples_outside_map;
-      if (!fp.flown_box.empty()) region.extend(fp.flown_box.min_m), region.extend(fp.flown_box.max_m);
+      region.extend(fp.flown_box);
       f.flown_m = std::move(fp.flown);
       f.t_s = std::move(fp.t_s);
       round.flights.push_back(std::move(f));

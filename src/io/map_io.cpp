@@ -282,7 +282,7 @@ class BoundsPass final : public PointSink {
   }
   void join(PointSink& forked) override {
     auto& b = static_cast<BoundsPass&>(forked);
-    if (!b.bounds.empty()) bounds.extend(b.bounds.min_m), bounds.extend(b.bounds.max_m);
+    bounds.extend(b.bounds);
     File& f = files.back();
     const File& g = b.files.back();
     f.local.insert(f.local.end(), g.local.begin(), g.local.end());

@@ -99,8 +99,8 @@ class DenseCells {
     const auto work = [&](unsigned t) {
       std::vector<std::uint64_t>& b = bits[t];
       b.assign(words, 0);
-      const std::size_t rows = (pts.size() + stride - 1) / stride;
-      const std::size_t from = rows * t / threads * stride, to = std::min(pts.size(), rows * (t + 1) / threads * stride);
+      const detail::Share rows = detail::shareOf((pts.size() + stride - 1) / stride, t, threads);  // every stride-th point
+      const std::size_t from = rows.lo * stride, to = std::min(pts.size(), rows.hi * stride);
       for (std::size_t k = from; k < to; k += stride) {
         const std::uint64_t c = cell(pts[k]);
         std::uint64_t& w = b[c >> 6];

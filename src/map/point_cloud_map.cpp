@@ -134,7 +134,8 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   // Counts per thread and bucket; thread t's entries of bucket b follow those of threads < t.
   std::vector<std::vector<std::uint32_t>> at(threads, std::vector<std::uint32_t>(buckets, 0));
   parallel([&](unsigned t) {
-    for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) ++at[t][bucketOf(pointHash(pts[i]))];
+    const detail::Share s = detail::shareOf(n, t, threads);
+    for (std::size_t i = s.lo; i < s.hi; ++i) ++at[t][bucketOf(pointHash(pts[i]))];
   });
   std::vector<std::uint32_t> start(buckets + 1, 0);
   for (std::size_t b = 0, sum = 0; b < buckets; ++b) {
@@ -152,7 +153,8 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   const std::unique_ptr<Entry[]> entries(new Entry[n]);  // every one written below: no zeroing pass
   parallel([&](unsigned t) {
     std::vector<std::uint32_t>& fill = at[t];
-    for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) {
+    const detail::Share s = detail::shareOf(n, t, threads);
+    for (std::size_t i = s.lo; i < s.hi; ++i) {
       const std::uint64_t h = pointHash(pts[i]);
       entries[fill[bucketOf(h)]++] = {static_cast<std::uint32_t>(h >> 16), static_cast<std::uint32_t>(i)};
     }
@@ -160,7 +162,8 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   std::vector<std::vector<std::uint32_t>> duplicates(threads);  // per thread: the later copies' indices
   parallel([&](unsigned t) {
     std::vector<std::uint32_t> slot;  // 0 = empty, else 1 + position in the bucket
-    for (std::size_t b = buckets * t / threads; b < buckets * (t + 1) / threads; ++b) {
+    const detail::Share s = detail::shareOf(buckets, t, threads);
+    for (std::size_t b = s.lo; b < s.hi; ++b) {
       const Entry* e = entries.get() + start[b];
       const std::size_t m = start[b + 1] - start[b];
       std::size_t cap = 16;
@@ -239,8 +242,7 @@ Aabb boundsOf(const std::vector<Vec3f>& pts) {
     if (s.lo < s.hi) part[t] = Aabb(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2]));
   });
   Aabb all;
-  for (const Aabb& b : part)
-    if (!b.empty()) all.extend(b.min_m), all.extend(b.max_m);
+  for (const Aabb& b : part) all.extend(b);
   return all;
 }
 

@@ -30,6 +30,10 @@ struct Aabb {
     min_m = min_m.cwiseMin(p);
     max_m = max_m.cwiseMax(p);
   }
+  /// Grows to hold box b too (nothing for an empty b).
+  void extend(const Aabb& b) {
+    if (!b.empty()) extend(b.min_m), extend(b.max_m);
+  }
   Vec3 size() const { return empty() ? Vec3::Zero() : Vec3(max_m - min_m); }
   Vec3 center() const { return 0.5 * (min_m + max_m); }
 };
