@@ -54,14 +54,8 @@ void bindMapAndPlan(py::module_& m) {
           "analyze",
           [](const PyMap& s, const py::object& seed, std::optional<double> step_size, std::optional<double> safe_distance,
              double safe_ratio, std::optional<double> ceiling, double min_density) {
-            AnalysisParams p;
-            p.seed = u64Arg(seed, "seed");
-            p.step_size = step_size;
-            p.safe_distance = safe_distance;
-            p.safe_ratio = safe_ratio;
-            p.ceiling = ceiling;
-            p.min_density = min_density;
-            return runAnalysis(s, p);
+            return runAnalysis(s, analysisParams(u64Arg(seed, "seed"), step_size, safe_distance, safe_ratio, ceiling,
+                                                 min_density));
           },
           py::arg("seed") = 1, py::arg("step_size") = py::none(), py::arg("safe_distance") = py::none(),
           py::arg("safe_ratio") = 0.6, py::arg("ceiling") = py::none(), py::arg("min_density") = 0.25,

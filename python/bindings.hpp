@@ -125,6 +125,9 @@ py::array_t<double> pathArray(const Path& path, const Vec3& offset);
 py::array_t<double> vecArray(const Vec3& v);
 py::array_t<double> boxArray(const Aabb& box, const Vec3& offset);
 std::uint64_t u64Arg(const py::object& v, const char* name);
+/// The analysis keywords plan(), smooth() and Map.analyze() take.
+AnalysisParams analysisParams(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
+                              double safe_ratio, std::optional<double> ceiling, double min_density);
 PyAnalysis runAnalysis(const PyMap& m, const AnalysisParams& p);
 py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rate_hz);
 PyMap loadMapPy(const std::string& path, const std::string& kind, bool remove_outliers, double voxel_size,

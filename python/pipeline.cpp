@@ -134,6 +134,18 @@ AnalysisOptions analysisOptions(const PyMap& m, const AnalysisParams& p) {
 }  // namespace
 
 
+AnalysisParams analysisParams(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
+                              double safe_ratio, std::optional<double> ceiling, double min_density) {
+  AnalysisParams p;
+  p.seed = seed;
+  p.step_size = step_size;
+  p.safe_distance = safe_distance;
+  p.safe_ratio = safe_ratio;
+  p.ceiling = ceiling;
+  p.min_density = min_density;
+  return p;
+}
+
 PyAnalysis runAnalysis(const PyMap& m, const AnalysisParams& p) {
   PyAnalysis out;
   out.options = analysisOptions(m, p);
@@ -151,6 +163,17 @@ CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an) {
   CheckerOptions options = checkerOptions(an.a);
   options.safe_distance_m += m.views.inflation_m;
   return makeKdTreeChecker(m.views.certified, options);
+}
+}  // namespace
+
+namespace {
+/// A map's analysis and checker, as plan() and smooth() run with them.
+std::shared_ptr<PlanContext> planContext(const PyMap& m, const AnalysisParams& p) {
+  auto ctx = std::make_shared<PlanContext>();
+  ctx->map = m;
+  ctx->analysis = runAnalysis(m, p);
+  ctx->checker = makeChecker(m, ctx->analysis);
+  return ctx;
 }
 }  // namespace
 
@@ -296,17 +319,8 @@ PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goa
   ro.step_size_m = step_size.value_or(1.0);
   ro.validate();
 
-  AnalysisParams ap;
-  ap.seed = seed;
-  ap.step_size = step_size;
-  ap.safe_distance = safe_distance;
-  ap.safe_ratio = safe_ratio;
-  ap.ceiling = ceiling;
-  ap.min_density = min_density;
-  auto ctx = std::make_shared<PlanContext>();
-  ctx->map = m;
-  ctx->analysis = runAnalysis(m, ap);
-  ctx->checker = makeChecker(m, ctx->analysis);
+  const std::shared_ptr<PlanContext> ctx =
+      planContext(m, analysisParams(seed, step_size, safe_distance, safe_ratio, ceiling, min_density));
   out.context = ctx;
   ro.step_size_m = ctx->analysis.a.step_size_m;
 
@@ -394,19 +408,9 @@ PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std:
     return t;
   }
   const Path path = pathFromArray(path_or_plan, "path", m.map->offset());
-  AnalysisParams ap;
-  ap.seed = seed.value_or(1);
-  ap.step_size = step_size;
-  ap.safe_distance = safe_distance;
-  ap.safe_ratio = safe_ratio;
-  ap.ceiling = ceiling;
-  ap.min_density = min_density;
-  auto ctx = std::make_shared<PlanContext>();
-  ctx->map = m;
-  ctx->analysis = runAnalysis(m, ap);
-  ctx->checker = makeChecker(m, ctx->analysis);
-  return smoothImpl(ctx, path, smoother, max_speed, max_accel, max_vertical_speed, max_vertical_accel, sample_rate,
-                    yaw, fixed_yaw, ap.seed);
+  const AnalysisParams ap = analysisParams(seed.value_or(1), step_size, safe_distance, safe_ratio, ceiling, min_density);
+  return smoothImpl(planContext(m, ap), path, smoother, max_speed, max_accel, max_vertical_speed, max_vertical_accel,
+                    sample_rate, yaw, fixed_yaw, ap.seed);
 }
 
 PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_intensity, double gust_time_constant,
@@ -515,8 +519,8 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     fc.samples_outside_map = fp.samples_outside_map;
     fc.samples_above_ceiling = fp.samples_above_ceiling;
     Aabb region = cspace;
-    for (const Aabb* b : {&fp.flown_box, &fp.planned_box})
-      if (!b->empty()) region.extend(b->min_m), region.extend(b->max_m);
+    region.extend(fp.flown_box);
+    region.extend(fp.planned_box);
     const ClearanceIndex truth(pm, map->kind, region);
     const FlownClearance measured = measureFlight(truth, fp.flown, fp.t_s);
     const PathClearance& c = measured.flown;
