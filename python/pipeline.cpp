@@ -28,13 +28,20 @@ PyObject* makeException(py::module_& m, const char* name, const py::tuple& bases
 }
 
 // ---- conversions --------------------------------------------------------------------------
-Vec3 toVec3(const py::object& obj, const char* name) {
-  DoubleArray a;
+namespace {
+/// obj as a C-contiguous float64 array (no copy when it is one already); empty (false) when it
+/// converts to none, so that the caller names the argument in its error.
+DoubleArray asDoubleArray(const py::object& obj) {
   try {
-    a = DoubleArray::ensure(obj);
+    return DoubleArray::ensure(obj);
   } catch (const py::error_already_set&) {
-    a = DoubleArray();
+    return DoubleArray();
   }
+}
+}  // namespace
+
+Vec3 toVec3(const py::object& obj, const char* name) {
+  const DoubleArray a = asDoubleArray(obj);
   if (!a || a.ndim() != 1 || a.shape(0) != 3)
     throw InvalidArgument(std::string(name) + ": expected 3 numbers (x, y, z) [m], got " +
                           py::str(obj).cast<std::string>());
@@ -68,12 +75,7 @@ py::array_t<double> boxArray(const Aabb& box, const Vec3& offset) {
 namespace {
 /// (N, 3) file-frame points -> the map's local frame.
 Path pathFromArray(const py::object& obj, const char* name, const Vec3& offset) {
-  DoubleArray a;
-  try {
-    a = DoubleArray::ensure(obj);
-  } catch (const py::error_already_set&) {
-    a = DoubleArray();
-  }
+  const DoubleArray a = asDoubleArray(obj);
   if (!a || a.ndim() != 2 || a.shape(1) != 3)
     throw InvalidArgument(std::string(name) + ": expected an (N, 3) array of points [m]");
   auto r = a.unchecked<2>();
@@ -233,12 +235,7 @@ PyMap fromPointsPy(const py::object& points, const std::string& kind, const std:
   PyMap m;
   m.kind = parseMapKind(kind, "kind");
   const CleaningOptions c = cleaningOptions(remove_outliers, voxel_size, keep_duplicates);
-  DoubleArray a;
-  try {
-    a = DoubleArray::ensure(points);  // no copy for a C-contiguous float64 array
-  } catch (const py::error_already_set&) {
-    a = DoubleArray();
-  }
+  const DoubleArray a = asDoubleArray(points);  // no copy for a C-contiguous float64 array
   if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InvalidArgument("points: expected an (N, 3) array of x, y, z [m]");
   const auto r = a.unchecked<2>();
   m.format = "array";
@@ -467,12 +464,7 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     ref = std::make_unique<PolynomialReference>(t.result.trajectory);  // the map's local frame
     out.offset = t.context->map.map->offset();
   } else {
-    DoubleArray a;
-    try {
-      a = DoubleArray::ensure(traj);
-    } catch (const py::error_already_set&) {
-      a = DoubleArray();
-    }
+    const DoubleArray a = asDoubleArray(traj);
     if (!a || a.ndim() != 2 || a.shape(1) < static_cast<py::ssize_t>(kTrajectoryCsvRequiredColumns) ||
         a.shape(1) > static_cast<py::ssize_t>(kTrajectoryCsvColumnCount))
       throw InvalidArgument("trajectory: expected a Trajectory or a (T, 10..12) array in the trajectory.csv columns");
