@@ -46,7 +46,7 @@ message(STATUS "torrt Python bindings: ${Python3_EXECUTABLE} (${Python3_VERSION}
         "<prefix>/${TORRT_PYTHON_INSTALL_DIR}/torrt")
 
 set(TORRT_PY_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/torrt)
-pybind11_add_module(torrt_python MODULE torrt_module.cpp pipeline.cpp bind_map_plan.cpp bind_flight.cpp)
+pybind11_add_module(torrt_python MODULE torrt_module.cpp pipeline.cpp flight.cpp bind_map_plan.cpp bind_flight.cpp)
 target_link_libraries(torrt_python PRIVATE torrt::torrt)
 torrt_set_warnings(torrt_python)
 # The library's install RPATH is relative to the package directory, so the installed module finds

@@ -38,6 +38,9 @@ struct InternalError : Error {
 
 // ---- conversions
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+/// obj as a C-contiguous float64 array (no copy when it is one already); empty (false) when it
+/// converts to none, so that the caller names the argument in its error.
+DoubleArray asDoubleArray(const py::object& obj);
 
 // ---- the Python-side objects
 struct PyMap {
@@ -118,7 +121,7 @@ struct PyFlightCheck {
   PyTrajectory trajectory;
 };
 
-// ---- functions (pipeline.cpp)
+// ---- functions (pipeline.cpp; fly and flight check in flight.cpp)
 PyObject* makeException(py::module_& m, const char* name, const py::tuple& bases, const char* doc);
 Vec3 toVec3(const py::object& obj, const char* name);
 py::array_t<double> pathArray(const Path& path, const Vec3& offset);
@@ -129,6 +132,12 @@ std::uint64_t u64Arg(const py::object& v, const char* name);
 AnalysisParams analysisParams(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
                               double safe_ratio, std::optional<double> ceiling, double min_density);
 PyAnalysis runAnalysis(const PyMap& m, const AnalysisParams& p);
+/// The checker of a map and its analysis, as torrt_plan makes it; MapUnusable if the analysis failed.
+CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an);
+/// A plan's edges re-certified and its exact clearance, as torrt_plan makes them.
+void finishPlan(PyPlan& out);
+/// A smoothing result's checks and exact clearances, as torrt_plan makes them.
+void finishTrajectory(PyTrajectory& out);
 py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rate_hz);
 PyMap loadMapPy(const std::string& path, const std::string& kind, bool remove_outliers, double voxel_size,
                 bool keep_duplicates);
