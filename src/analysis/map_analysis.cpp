@@ -7,10 +7,12 @@
 #include "torrt/core/stats.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #if defined(__SSE2__)
@@ -75,55 +77,54 @@ std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64
   return out;
 }
 
-/// The samples listed in the cells, one array per field. A padding entry lies at infinity: it
-/// is never within r, and never nearer than another point.
+/// The samples listed in a cell, kLanes to a group: a group's coordinates and point indices fill
+/// one cache line, so a point meets kLanes samples per line read. A padding entry lies at
+/// infinity: it is never within r, and never nearer than another point.
 constexpr std::size_t kLanes = 4;
 constexpr std::uint32_t kNoSample = std::numeric_limits<std::uint32_t>::max();
-struct Entries {
-  std::vector<float> x, y, z;
-  std::vector<std::uint32_t> point;
-  std::size_t size() const { return point.size(); }
-  void resize(std::size_t n) {
-    for (auto* v : {&x, &y, &z}) v->assign(n, std::numeric_limits<float>::infinity());
-    point.assign(n, kNoSample);
-  }
-  void set(std::size_t e, const Vec3f& q, std::uint32_t index) {
-    x[e] = q.x();
-    y[e] = q.y();
-    z[e] = q.z();
-    point[e] = index;
-  }
+struct alignas(64) Group {
+  float x[kLanes], y[kLanes], z[kLanes];
+  std::uint32_t point[kLanes];
+};
+/// One thread's running results for a group's entries: the smallest squared distance to another
+/// point, and the count of points within r.
+struct alignas(32) Tally {
+  float near[kLanes];
+  std::uint32_t within[kLanes];
 };
 
-/// Point p (index k) against the entries [e0, e1), a whole number of groups of kLanes: per entry,
-/// one more in `within` if the squared float distance (summed x, y, z, as the kd-tree does) is
-/// below r2, and the smallest such distance to another point in `near`. Four entries at a time
-/// where SSE2 is there (every x86-64), with the same float operations in the same order.
-inline void meetEntries(const Entries& l, std::size_t e0, std::size_t e1, const Vec3f& p, std::uint32_t k, float r2,
-                        float* near, std::uint32_t* within) {
+/// Point p (index k) against the groups [g0, g1): per entry, one more in `within` if the squared
+/// float distance (summed x, y, z, as the kd-tree does) is below r2, and the smallest such
+/// distance to another point in `near`. Four entries at a time where SSE2 is there (every
+/// x86-64), with the same float operations in the same order.
+inline void meetGroups(const Group* groups, std::size_t g0, std::size_t g1, const Vec3f& p, std::uint32_t k, float r2,
+                       Tally* tally) {
 #if defined(__SSE2__)
   const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
   const __m128 vr2 = _mm_set1_ps(r2), inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
   const __m128i vk = _mm_set1_epi32(static_cast<int>(k));
-  for (std::size_t e = e0; e < e1; e += kLanes) {
-    const __m128 dx = _mm_sub_ps(_mm_loadu_ps(l.x.data() + e), px);
-    const __m128 dy = _mm_sub_ps(_mm_loadu_ps(l.y.data() + e), py);
-    const __m128 dz = _mm_sub_ps(_mm_loadu_ps(l.z.data() + e), pz);
+  for (std::size_t g = g0; g < g1; ++g) {
+    const Group& e = groups[g];
+    const __m128 dx = _mm_sub_ps(_mm_load_ps(e.x), px);
+    const __m128 dy = _mm_sub_ps(_mm_load_ps(e.y), py);
+    const __m128 dz = _mm_sub_ps(_mm_load_ps(e.z), pz);
     const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-    __m128i* w = reinterpret_cast<__m128i*>(within + e);
-    _mm_storeu_si128(w, _mm_sub_epi32(_mm_loadu_si128(w), _mm_castps_si128(_mm_cmplt_ps(d2, vr2))));  // -1 = true
-    const __m128 self = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(l.point.data() + e)), vk));
+    __m128i* w = reinterpret_cast<__m128i*>(tally[g].within);
+    _mm_store_si128(w, _mm_sub_epi32(_mm_load_si128(w), _mm_castps_si128(_mm_cmplt_ps(d2, vr2))));  // -1 = true
+    const __m128 self = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(e.point)), vk));
     const __m128 other = _mm_or_ps(_mm_and_ps(self, inf), _mm_andnot_ps(self, d2));
-    _mm_storeu_ps(near + e, _mm_min_ps(_mm_loadu_ps(near + e), other));
+    _mm_store_ps(tally[g].near, _mm_min_ps(_mm_load_ps(tally[g].near), other));
   }
 #else
-  for (std::size_t e = e0; e < e1; ++e) {
-    const float dx = l.x[e] - p.x(), dy = l.y[e] - p.y(), dz = l.z[e] - p.z();
-    const float d2 = (dx * dx + dy * dy) + dz * dz;
-    within[e] += d2 < r2 ? 1u : 0u;  // branch-free: about half the entries fall inside r, unpredictably
-    const float other = k != l.point[e] ? d2 : std::numeric_limits<float>::infinity();
-    near[e] = other < near[e] ? other : near[e];
-  }
+  for (std::size_t g = g0; g < g1; ++g)
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const Group& e = groups[g];
+      const float dx = e.x[l] - p.x(), dy = e.y[l] - p.y(), dz = e.z[l] - p.z();
+      const float d2 = (dx * dx + dy * dy) + dz * dz;
+      tally[g].within[l] += d2 < r2 ? 1u : 0u;  // branch-free: about half the entries fall inside r, unpredictably
+      const float other = k != e.point[l] ? d2 : std::numeric_limits<float>::infinity();
+      tally[g].near[l] = other < tally[g].near[l] ? other : tally[g].near[l];
+    }
 #endif
 }
 
@@ -137,19 +138,37 @@ struct SampleStats {
   std::vector<std::uint32_t> count;  ///< per sample: points (itself included) closer than r
 };
 
-SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r) {
+/// A horizontal grid of square cells over the map's footprint. Any non-decreasing map from a
+/// coordinate to its cell lists every point near a sample: the integer part, clamped (below x0 it
+/// is 0 either way). A value type, copied into each pass so that its fields stay in registers.
+struct CellGrid {
+  double x0, y0, cell, inv;
+  long nx, ny;
+  long cx(double x) const { return std::clamp(static_cast<long>((x - x0) * inv), 0L, nx - 1); }
+  long cy(double y) const { return std::clamp(static_cast<long>((y - y0) * inv), 0L, ny - 1); }
+  std::size_t of(const Vec3f& p) const { return static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x())); }
+};
+
+/// The pass splits the points between `threads`; visitor(t) gives thread t a callable that sees
+/// every point of its share, for other statistics that ride along the same pass.
+template <class Visitor>
+SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r,
+                        unsigned threads, Visitor&& visitor) {
   const std::size_t m = samples.size();
   // Cells of r (a point then meets ~5 sample discs on a surface, and the lists stay small enough
-  // for the caches: measured faster than r / 2 and 2 r on AHN3), coarser where there would be
-  // over ~4 M.
+  // for the caches), coarser where there would be over ~4 M.
   const Vec3 ext = bounds.size();
-  const double cell = std::max({1.0 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
-  const long nx = static_cast<long>(std::floor(ext.x() / cell)) + 1, ny = static_cast<long>(std::floor(ext.y() / cell)) + 1;
-  const double x0 = bounds.min_m.x(), y0 = bounds.min_m.y(), inv = 1.0 / cell;
-  // Any non-decreasing map from a coordinate to its cell lists every point near a sample: the
-  // integer part, clamped (below x0 it is 0 either way).
-  const auto cx = [&](double x) { return std::clamp(static_cast<long>((x - x0) * inv), 0L, nx - 1); };
-  const auto cy = [&](double y) { return std::clamp(static_cast<long>((y - y0) * inv), 0L, ny - 1); };
+  CellGrid grid;
+  grid.cell = std::max({1.0 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
+  grid.nx = static_cast<long>(std::floor(ext.x() / grid.cell)) + 1;
+  grid.ny = static_cast<long>(std::floor(ext.y() / grid.cell)) + 1;
+  grid.x0 = bounds.min_m.x();
+  grid.y0 = bounds.min_m.y();
+  grid.inv = 1.0 / grid.cell;
+  const double x0 = grid.x0, y0 = grid.y0, cell = grid.cell;
+  const long nx = grid.nx, ny = grid.ny;
+  const auto cx = [&](double x) { return grid.cx(x); };
+  const auto cy = [&](double y) { return grid.cy(y); };
   // A margin beyond r: a point whose float distance rounds below r^2 is never outside the cells listed.
   const double reach = r * (1.0 + 1e-4) + 1e-6;
   std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0);
@@ -176,108 +195,145 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   std::vector<Vec3f> q(m);
   for (std::size_t i = 0; i < m; ++i) q[i] = pts[samples[order[i]]];
   for (std::size_t i = 0; i < m; ++i) forCells(q[i], [&](std::size_t c) { ++start[c + 1]; });
-  // Each cell's samples side by side, coordinates and point index in arrays of their own and
-  // padded to whole groups of kLanes (entries that meet no point), so that a point reads one run
-  // of memory and meets kLanes samples per step; the minima and counts are kept per entry too and
-  // summed per sample at the end (a point lies in one cell, so it meets each sample through one
-  // entry at most).
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] = (start[c] + kLanes - 1) / kLanes * kLanes + start[c - 1];
-  Entries listed;
-  listed.resize(start.back());
-  std::vector<std::uint32_t> slot(start.back(), kNoSample);
+  // start[] counts groups: each cell's samples side by side, padded to whole groups. The minima
+  // and counts are kept per entry and summed per sample at the end (a point lies in one cell,
+  // so it meets each sample through one entry at most).
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] = (start[c] + kLanes - 1) / kLanes + start[c - 1];
+  const std::size_t groups = start.back();
+  Group padding;
+  std::fill(std::begin(padding.x), std::end(padding.x), std::numeric_limits<float>::infinity());
+  std::fill(std::begin(padding.y), std::end(padding.y), std::numeric_limits<float>::infinity());
+  std::fill(std::begin(padding.z), std::end(padding.z), std::numeric_limits<float>::infinity());
+  std::fill(std::begin(padding.point), std::end(padding.point), kNoSample);
+  std::vector<Group> listed(groups, padding);
+  std::vector<std::uint32_t> slot(groups * kLanes, kNoSample);  // entry -> sample
   {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    std::vector<std::uint32_t> fill(start.size() - 1);
+    for (std::size_t c = 0; c + 1 < start.size(); ++c) fill[c] = start[c] * kLanes;
     for (std::size_t i = 0; i < m; ++i)
       forCells(q[i], [&](std::size_t c) {
-        slot[fill[c]] = order[i];
-        listed.set(fill[c]++, q[i], static_cast<std::uint32_t>(samples[order[i]]));
+        const std::uint32_t e = fill[c]++;
+        Group& g = listed[e / kLanes];
+        const std::size_t l = e % kLanes;
+        g.x[l] = q[i].x();
+        g.y[l] = q[i].y();
+        g.z[l] = q[i].z();
+        g.point[l] = static_cast<std::uint32_t>(samples[order[i]]);
+        slot[e] = order[i];
       });
   }
   const float r2 = static_cast<float>(r * r);
-  // Both cores where the map is large: each thread keeps its own minima and counts over its
-  // share of the points, merged afterwards (min and sum: the same result for any split).
+  // Each thread keeps its own minima and counts over its share of the points, merged afterwards
+  // (min and sum: the same result for any split).
   const std::size_t n = pts.size();
-  const unsigned threads = detail::passThreads(n, 200000);
-  std::vector<std::vector<float>> nn(threads);
-  std::vector<std::vector<std::uint32_t>> count(threads);
+  Tally empty;
+  std::fill(std::begin(empty.near), std::end(empty.near), std::numeric_limits<float>::infinity());
+  std::fill(std::begin(empty.within), std::end(empty.within), 0u);
+  std::vector<std::vector<Tally>> tallies(threads);
   detail::runThreads(threads, [&](unsigned t) {
-    std::vector<float>& near = nn[t];
-    std::vector<std::uint32_t>& within = count[t];
-    near.assign(listed.size(), std::numeric_limits<float>::infinity());
-    within.assign(listed.size(), 0);
+    std::vector<Tally>& tally = tallies[t];
+    tally.assign(groups, empty);
+    const CellGrid g = grid;
+    const Group* list = listed.data();
+    const std::uint32_t* first = start.data();
+    const Vec3f* p = pts.data();
+    Tally* sums = tally.data();
+    auto visit = visitor(t);
     const detail::Share share = detail::shareOf(n, t, threads);
     for (std::size_t k = share.lo; k < share.hi; ++k) {
-      const Vec3f& p = pts[k];
-      const std::size_t c = static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x()));
-      meetEntries(listed, start[c], start[c + 1], p, static_cast<std::uint32_t>(k), r2, near.data(), within.data());
+      const std::size_t c = g.of(p[k]);
+      meetGroups(list, first[c], first[c + 1], p[k], static_cast<std::uint32_t>(k), r2, sums);
+      visit(p[k]);
     }
   });
   SampleStats out;
   out.nn_d2.assign(m, std::numeric_limits<float>::infinity());
   out.count.assign(m, 0);
   for (unsigned t = 0; t < threads; ++t)
-    for (std::size_t e = 0; e < listed.size(); ++e) {
-      if (slot[e] == kNoSample) continue;
-      out.nn_d2[slot[e]] = std::min(out.nn_d2[slot[e]], nn[t][e]);
-      out.count[slot[e]] += count[t][e];
+    for (std::size_t e = 0; e < slot.size(); ++e) {
+      const std::uint32_t s = slot[e];
+      if (s == kNoSample) continue;
+      const Tally& y = tallies[t][e / kLanes];
+      out.nn_d2[s] = std::min(out.nn_d2[s], y.near[e % kLanes]);
+      out.count[s] += y.within[e % kLanes];
     }
   for (std::size_t s = 0; s < m; ++s)
     if (!(out.nn_d2[s] < r2)) out.nn_d2[s] = std::numeric_limits<float>::infinity();  // not found within r
   return out;
 }
 
-/// nearestRankQuantile of the heights, exactly, without a copy of them: a histogram of 2^16 bins
-/// over [z_lo, z_hi] finds the bin of each rank, and a second pass selects within those bins.
-/// Both passes split the points between threads on large maps (counts add; a bin's heights are
-/// the same set in any order, and the selection does not depend on the order).
-std::vector<double> heightQuantiles(const std::vector<Vec3f>& pts, double z_lo, double z_hi, const std::vector<double>& qs) {
-  constexpr std::size_t kBins = 1 << 16;
-  const double inv = z_hi > z_lo ? double(kBins) / (z_hi - z_lo) : 0.0;
-  // Non-decreasing in z, so bins hold consecutive ranks.
-  const auto bin = [&](float z) {
-    const double u = (double(z) - z_lo) * inv;
-    return u > 0.0 ? std::min(kBins - 1, static_cast<std::size_t>(u)) : std::size_t{0};
-  };
-  const std::size_t n = pts.size();
-  const unsigned threads = detail::passThreads(n, 1000000);
-  std::vector<std::vector<std::size_t>> counts(threads);
-  detail::runThreads(threads, [&](unsigned t) {
-    std::vector<std::size_t>& c = counts[t];
-    c.assign(kBins, 0);
-    const detail::Share s = detail::shareOf(n, t, threads);
-    for (std::size_t k = s.lo; k < s.hi; ++k) ++c[bin(pts[k].z())];
-  });
-  std::vector<std::size_t>& count = counts[0];
-  for (unsigned t = 1; t < threads; ++t)
-    for (std::size_t b = 0; b < kBins; ++b) count[b] += counts[t][b];
-  std::vector<std::size_t> want_bin, want_rank;  // per quantile: its bin and its rank within it
-  for (double q : qs) {
-    const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q * double(n - 1) + 0.5));
-    std::size_t below = 0, b = 0;
-    while (below + count[b] <= k) below += count[b++];
-    want_bin.push_back(b);
-    want_rank.push_back(k - below);
-  }
-  // in[t][w]: thread t's heights in quantile w's bin.
-  std::vector<std::vector<std::vector<float>>> in(threads, std::vector<std::vector<float>>(qs.size()));
-  detail::runThreads(threads, [&](unsigned t) {
-    const detail::Share s = detail::shareOf(n, t, threads);
-    for (std::size_t k = s.lo; k < s.hi; ++k) {
-      const std::size_t b = bin(pts[k].z());
-      for (std::size_t w = 0; w < qs.size(); ++w)
-        if (b == want_bin[w]) in[t][w].push_back(pts[k].z());
+/// nearestRankQuantile of the heights at a low and a high q, exactly, without a copy of them,
+/// in two passes that ride along other passes over the points, each thread over the same share
+/// in both: counter(t) fills thread t's histogram of 2^16 bins over [z_lo, z_hi], rank() finds
+/// the bin of each quantile's rank, keeper(t) keeps thread t's heights in those two bins (as
+/// many as it counted there), and values() selects within them. Counts add; a bin's heights are
+/// the same set in any order, and the selection does not depend on the order.
+class HeightQuantiles {
+  static constexpr std::size_t kBins = 1 << 16;
+  /// Non-decreasing in z, so bins hold consecutive ranks.
+  struct Bins {
+    double z_lo, inv;
+    std::size_t of(float z) const {
+      const double u = (double(z) - z_lo) * inv;
+      return u > 0.0 ? std::min(kBins - 1, static_cast<std::size_t>(u)) : std::size_t{0};
     }
-  });
-  std::vector<double> out;
-  for (std::size_t w = 0; w < qs.size(); ++w) {
-    std::vector<float> v;
-    v.reserve(count[want_bin[w]]);
-    for (unsigned t = 0; t < threads; ++t) v.insert(v.end(), in[t][w].begin(), in[t][w].end());
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(want_rank[w]), v.end());
-    out.push_back(static_cast<double>(v[want_rank[w]]));
+  };
+
+ public:
+  HeightQuantiles(double z_lo, double z_hi, double q_low, double q_high, unsigned threads)
+      : bins_{z_lo, z_hi > z_lo ? double(kBins) / (z_hi - z_lo) : 0.0},
+        q_{q_low, q_high},
+        counts_(threads, std::vector<std::uint32_t>(kBins, 0)),
+        kept_(threads) {}
+
+  auto counter(unsigned t) {
+    return [b = bins_, c = counts_[t].data()](const Vec3f& p) { ++c[b.of(p.z())]; };
   }
-  return out;
-}
+
+  void rank() {
+    std::vector<std::size_t> count(kBins, 0);
+    for (const auto& c : counts_)
+      for (std::size_t b = 0; b < kBins; ++b) count[b] += c[b];
+    const std::size_t n = std::accumulate(count.begin(), count.end(), std::size_t{0});
+    for (int w = 0; w < 2; ++w) {
+      const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q_[w] * double(n - 1) + 0.5));
+      std::size_t below = 0, b = 0;
+      while (below + count[b] <= k) below += count[b++];
+      bin_[w] = b;
+      rank_[w] = k - below;
+    }
+    for (std::size_t t = 0; t < kept_.size(); ++t)
+      for (int w = 0; w < 2; ++w) kept_[t][w].resize(counts_[t][bin_[w]]);
+  }
+
+  auto keeper(unsigned t) {
+    return [b = bins_, lo = bin_[0], hi = bin_[1], out_lo = kept_[t][0].data(), out_hi = kept_[t][1].data(),
+            n_lo = std::size_t{0}, n_hi = std::size_t{0}](const Vec3f& p) mutable {
+      const std::size_t bin = b.of(p.z());
+      if (bin == lo) out_lo[n_lo++] = p.z();
+      if (bin == hi) out_hi[n_hi++] = p.z();
+    };
+  }
+
+  /// The low and the high quantile.
+  std::pair<double, double> values() const {
+    double v[2];
+    for (int w = 0; w < 2; ++w) {
+      std::vector<float> all;
+      for (const auto& kept : kept_) all.insert(all.end(), kept[w].begin(), kept[w].end());
+      std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(rank_[w]), all.end());
+      v[w] = static_cast<double>(all[rank_[w]]);
+    }
+    return {v[0], v[1]};
+  }
+
+ private:
+  Bins bins_;
+  double q_[2];
+  std::vector<std::vector<std::uint32_t>> counts_;     ///< [thread][bin]
+  std::size_t bin_[2] = {0, 0}, rank_[2] = {0, 0};     ///< per quantile: its bin, its rank within it
+  std::vector<std::array<std::vector<float>, 2>> kept_;  ///< [thread][quantile]: the heights in its bin
+};
 
 }  // namespace
 
@@ -336,12 +392,21 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   a.samples = m;
 
   // FINDNN -> the smallest distance to another point; FINDNR -> count within r. One pass over
-  // the points answers both for every sample within r (no kd-tree: the map never builds one).
-  const SampleStats st = sampleStats(pts, map.bounds(), idx, opt.density_radius_m);
+  // the points answers both for every sample within r (no kd-tree: the map never builds one),
+  // and counts the heights for their quantiles on the way.
+  const unsigned threads = detail::passThreads(n, 200000);
+  HeightQuantiles heights(map.bounds().min_m.z(), map.bounds().max_m.z(), 0.001, 0.9999, threads);
+  const SampleStats st = sampleStats(pts, map.bounds(), idx, opt.density_radius_m, threads,
+                                     [&](unsigned t) { return heights.counter(t); });
+  heights.rank();
+  const auto keepHeights = [&](unsigned t) { return heights.keeper(t); };
+  const auto nothing = [](unsigned) { return [](const Vec3f&) {}; };
+  bool kept = false;  // whether a pass has kept the heights of the quantiles' bins
   std::vector<double> nn_d, dens;
   nn_d.reserve(m);
   dens.reserve(m);
-  // Samples with no other point within r: passes with a reach 4 times longer, for them alone.
+  // Samples with no other point within r: passes with a reach 4 times longer, for them alone
+  // (the first one keeps the heights too).
   std::vector<float> nn_d2 = st.nn_d2;
   const double diag = map.bounds().size().norm();
   for (double reach = 4.0 * opt.density_radius_m;; reach *= 4.0) {
@@ -349,10 +414,18 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
     for (std::size_t j = 0; j < m; ++j)
       if (!std::isfinite(nn_d2[j])) left.push_back(idx[j]), where.push_back(j);
     if (left.empty() || n < 2) break;
-    const SampleStats far = sampleStats(pts, map.bounds(), left, reach);
+    const SampleStats far = kept ? sampleStats(pts, map.bounds(), left, reach, threads, nothing)
+                                 : sampleStats(pts, map.bounds(), left, reach, threads, keepHeights);
+    kept = true;
     for (std::size_t e = 0; e < left.size(); ++e) nn_d2[where[e]] = far.nn_d2[e];
     if (reach > 2.0 * diag + 1.0) break;  // every point was within reach
   }
+  if (!kept)
+    detail::runThreads(threads, [&](unsigned t) {
+      const detail::Share s = detail::shareOf(n, t, threads);
+      auto keep = heights.keeper(t);
+      for (std::size_t k = s.lo; k < s.hi; ++k) keep(pts[k]);
+    });
   const double area = M_PI * opt.density_radius_m * opt.density_radius_m;
   for (std::size_t j = 0; j < m; ++j) {
     const double dmin = std::sqrt(double(nn_d2[j]));
@@ -402,9 +475,7 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   // ignoring gross low outliers) to, on airborne maps, a ceiling over the tallest structure (the
   // 99.99 % quantile, ignoring isolated high outliers) plus S and one StepSize of room;
   // on full-3D maps, the map's own z extent.
-  const std::vector<double> zq = heightQuantiles(pts, map.bounds().min_m.z(), map.bounds().max_m.z(), {0.001, 0.9999});
-  a.ground_z_m = zq[0];
-  a.top_z_m = zq[1];
+  std::tie(a.ground_z_m, a.top_z_m) = heights.values();
   const Aabb& b = map.bounds();
   // On airborne maps nothing within S of the ground is free: the floor starts there.
   a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(),
