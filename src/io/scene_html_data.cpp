@@ -76,24 +76,11 @@ class DenseCells {
   static double cells(const Vec3& ext, double s) {
     return (std::floor(ext.x() / s) + 2) * (std::floor(ext.y() / s) + 2) * (std::floor(ext.z() / s) + 2);
   }
-  /// Over every stride-th point of pts.
-  std::size_t count(const std::vector<Vec3f>& pts, std::size_t stride) const { return run(pts, stride, nullptr); }
+  /// Over every stride-th point of pts: appends the first point of each cell to kept, in input
+  /// order, and returns how many cells they met.
   std::size_t collect(const std::vector<Vec3f>& pts, std::size_t stride, std::vector<Vec3f>& kept) const {
-    return run(pts, stride, &kept);
-  }
-
- private:
-  std::uint64_t cell(const Vec3f& p) const {
-    std::uint64_t c[3];
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::min(static_cast<std::uint64_t>(static_cast<std::int64_t>((static_cast<double>(p[a]) - lo_[a]) * inv_)),
-                      dims_[a] - 1);  // >= 0: inside the box
-    return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
-  }
-
-  std::size_t run(const std::vector<Vec3f>& pts, std::size_t stride, std::vector<Vec3f>* kept) const {
     const std::size_t words = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2] / 64 + 1);
-    const unsigned threads = detail::passThreads(pts.size(), 1000000);
+    const unsigned threads = detail::passThreads(pts.size() / stride, 500000);
     std::vector<std::vector<std::uint64_t>> bits(threads);
     std::vector<std::vector<Vec3f>> firsts(threads);
     const auto work = [&](unsigned t) {
@@ -105,24 +92,32 @@ class DenseCells {
         const std::uint64_t c = cell(pts[k]);
         std::uint64_t& w = b[c >> 6];
         const std::uint64_t bit = std::uint64_t{1} << (c & 63);
-        if (kept && !(w & bit)) firsts[t].push_back(pts[k]);
+        if (!(w & bit)) firsts[t].push_back(pts[k]);
         w |= bit;
       }
     };
     detail::runThreads(threads, work);
     std::vector<std::uint64_t>& all = bits[0];
-    if (kept) kept->insert(kept->end(), firsts[0].begin(), firsts[0].end());
+    kept.insert(kept.end(), firsts[0].begin(), firsts[0].end());
     for (unsigned t = 1; t < threads; ++t) {
-      if (kept)
-        for (const Vec3f& p : firsts[t]) {
-          const std::uint64_t c = cell(p);
-          if (!(all[c >> 6] & (std::uint64_t{1} << (c & 63)))) kept->push_back(p);
-        }
+      for (const Vec3f& p : firsts[t]) {
+        const std::uint64_t c = cell(p);
+        if (!(all[c >> 6] & (std::uint64_t{1} << (c & 63)))) kept.push_back(p);
+      }
       for (std::size_t w = 0; w < words; ++w) all[w] |= bits[t][w];
     }
     std::size_t n = 0;
     for (std::uint64_t w : all) n += static_cast<std::size_t>(__builtin_popcountll(w));
     return n;
+  }
+
+ private:
+  std::uint64_t cell(const Vec3f& p) const {
+    std::uint64_t c[3];
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::min(static_cast<std::uint64_t>(static_cast<std::int64_t>((static_cast<double>(p[a]) - lo_[a]) * inv_)),
+                      dims_[a] - 1);  // >= 0: inside the box
+    return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
   }
 
   Vec3 lo_;
@@ -134,13 +129,14 @@ class DenseCells {
 
 DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points) {
   if (max_points == 0) throw InvalidArgument("decimateScenePoints: max_points is 0");
-  for (const Vec3f& p : points)
-    if (!p.allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");
   // A cloud of more than 2 x max_points is thinned to every stride-th point first: the voxels a
   // viewer sees are the same few-cm-apart surfaces either way, for a fraction of the passes.
   const std::size_t stride = std::max<std::size_t>(1, points.size() / (2 * max_points));
   Aabb box;
-  for (std::size_t k = 0; k < points.size(); k += stride) box.extend(points[k].cast<double>());
+  for (std::size_t k = 0; k < points.size(); k += stride) {  // the only points read below
+    if (!points[k].allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");
+    box.extend(points[k].cast<double>());
+  }
   const Vec3 ext = box.size();
   const double ext_max = std::max(ext.maxCoeff(), 1e-3);
   const double n = static_cast<double>(std::max<std::size_t>(points.size(), 1));
@@ -154,23 +150,31 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
   }
   // Cell indices must fit 21 bits per axis: the cell is at least ext_max / 2^20.
   double s = std::max(std::sqrt(area / static_cast<double>(max_points)), ext_max / 1048576.0);
+  // Coarser and coarser cells, each size over the first points of the cells of the size before
+  // (all of them in input order), until at most max_points cells are met.
+  const std::vector<Vec3f>* from = &points;
+  std::size_t from_stride = stride;
+  std::vector<Vec3f> level;
   while (DenseCells::cells(ext, s) <= DenseCells::kMaxCells) {
     // Exact counts on a bitmap: from a count above the budget, the size grows by what a surface
     // would need (the count falls with its square), and at least 10 %.
     const DenseCells grid(box.min_m, ext, s);
-    const std::size_t c = grid.count(points, stride);
+    std::vector<Vec3f> kept;
+    const std::size_t c = grid.collect(*from, from_stride, kept);
     if (c <= max_points) {
-      out.points_m.reserve(c);
-      grid.collect(points, stride, out.points_m);
+      out.points_m = std::move(kept);
       out.spacing_m = s;
       return out;
     }
+    level = std::move(kept);
+    from = &level;
+    from_stride = 1;
     s *= std::max(1.1, 1.05 * std::sqrt(double(c) / double(max_points)));
   }
   // A grid too large for a bitmap: a set of the cells met, sizes growing by 10 %.
-  while (cellCountSparse(points, stride, box.min_m, s, max_points, nullptr) > max_points) s *= 1.1;
+  while (cellCountSparse(*from, from_stride, box.min_m, s, max_points, nullptr) > max_points) s *= 1.1;
   out.points_m.reserve(max_points);
-  cellCountSparse(points, stride, box.min_m, s, max_points, &out.points_m);
+  cellCountSparse(*from, from_stride, box.min_m, s, max_points, &out.points_m);
   out.spacing_m = s;
   return out;
 }
