@@ -8,7 +8,8 @@ namespace torrt::test {
 std::string dataDir();
 /// Full path of a file in the real-map folder ("" if the folder is absent).
 std::string dataFile(const std::string& name);
-/// A fresh empty temporary directory for a test (removed at process exit is not guaranteed).
+/// A fresh empty temporary directory for a test, removed with everything in it when the test
+/// program ends (kept with TORRT_KEEP_TEST_DIRS=1).
 std::string tempDir(const std::string& tag);
 
 }  // namespace torrt::test
