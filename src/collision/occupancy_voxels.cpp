@@ -1,7 +1,10 @@
 #include "collision/occupancy_voxels.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace torrt {
 
@@ -20,22 +23,40 @@ OccupancyVoxels::OccupancyVoxels(const PointCloudMap& map, MapKind kind, double 
   if (cells > 64e6) return;  // too fine for the map: go without the fast path
   occ_.assign(static_cast<std::size_t>(cells), 0);
   const std::size_t nx = static_cast<std::size_t>(n_[0]), ny = static_cast<std::size_t>(n_[1]);
-  auto cell = [&](float v, int a) {  // occupied()'s index, clamped into the grid
-    const double q = (double(v) - origin_[a]) * inv_h_;  // >= 0 inside the bounds: the integer part is the floor
-    return static_cast<std::size_t>(q >= 0.0 ? std::min(static_cast<int>(q), n_[a] - 1) : 0);
+  // occupied()'s index, clamped into the grid; a copy of the grid's fields, so that they stay in
+  // registers beside the stores into int columns.
+  const auto cell = [o = origin_, inv = inv_h_, n = Eigen::Vector3i(n_[0], n_[1], n_[2])](float v, int a) {
+    const double q = (double(v) - o[a]) * inv;  // >= 0 inside the bounds: the integer part is the floor
+    return static_cast<std::size_t>(q >= 0.0 ? std::min(static_cast<int>(q), n[a] - 1) : 0);
   };
   if (kind == MapKind::Full3d) {
     for (const auto& q : map.points()) occ_[(cell(q.z(), 2) * ny + cell(q.y(), 1)) * nx + cell(q.x(), 0)] = 1;
     return;
   }
-  std::vector<int> top(nx * ny, -1);  // highest voxel layer holding a point, per column
-  for (const auto& q : map.points()) {
-    int& t = top[cell(q.y(), 1) * nx + cell(q.x(), 0)];
-    t = std::max(t, static_cast<int>(cell(q.z(), 2)));
-  }
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      for (int k = 0; k <= top[j * nx + i]; ++k) occ_[(static_cast<std::size_t>(k) * ny + j) * nx + i] = 1;
+  // The highest voxel layer holding a point, per column: each thread over its share of the
+  // points into its own columns, merged by max; then each thread fills its share of the rows.
+  const std::vector<Vec3f>& pts = map.points();
+  const unsigned threads = detail::passThreads(pts.size(), 1000000);
+  std::vector<std::vector<int>> tops(threads);
+  detail::runThreads(threads, [&](unsigned t) {
+    std::vector<int>& top = tops[t];
+    top.assign(nx * ny, -1);
+    const detail::Share share = detail::shareOf(pts.size(), t, threads);
+    for (std::size_t k = share.lo; k < share.hi; ++k) {
+      const Vec3f& q = pts[k];
+      int& c = top[cell(q.y(), 1) * nx + cell(q.x(), 0)];
+      c = std::max(c, static_cast<int>(cell(q.z(), 2)));
+    }
+  });
+  std::vector<int>& top = tops[0];
+  for (unsigned t = 1; t < threads; ++t)
+    for (std::size_t c = 0; c < top.size(); ++c) top[c] = std::max(top[c], tops[t][c]);
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share rows = detail::shareOf(ny, t, threads);
+    for (std::size_t j = rows.lo; j < rows.hi; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        for (int k = 0; k <= top[j * nx + i]; ++k) occ_[(static_cast<std::size_t>(k) * ny + j) * nx + i] = 1;
+  });
 }
 
 }  // namespace torrt
