@@ -129,9 +129,9 @@ class DenseCells {
 
 DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points) {
   if (max_points == 0) throw InvalidArgument("decimateScenePoints: max_points is 0");
-  // A cloud of more than 2 x max_points is thinned to every stride-th point first: the voxels a
+  // A cloud of more than max_points is thinned to every stride-th point first: the voxels a
   // viewer sees are the same few-cm-apart surfaces either way, for a fraction of the passes.
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / (2 * max_points));
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / max_points);
   Aabb box;
   for (std::size_t k = 0; k < points.size(); k += stride) {  // the only points read below
     if (!points[k].allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");

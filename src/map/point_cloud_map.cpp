@@ -99,14 +99,15 @@ std::vector<Vec3f> localPoints(std::vector<Vec3> points_file, const std::string&
   return pts;
 }
 
+/// The coordinates' bits, mixed so that every output bit depends on every input bit (the
+/// buckets take the top bits: tiled or gridded coordinates must not crowd a few of them).
 std::uint64_t pointHash(const Vec3f& p) {
   std::uint32_t b[3];
   std::memcpy(b, p.data(), 3 * sizeof(float));
-  std::uint64_t h = b[0] * 0x9E3779B97F4A7C15ULL;
-  h ^= b[1] + 0x7F4A7C159E3779B9ULL + (h << 6) + (h >> 2);
-  h ^= b[2] + 0x94D049BB133111EBULL + (h << 6) + (h >> 2);
-  h ^= h >> 29;
-  return h;
+  std::uint64_t h = (std::uint64_t{b[0]} << 32 | b[1]) * 0x9E3779B97F4A7C15ULL;
+  h ^= (h >> 31) ^ (std::uint64_t{b[2]} * 0xBF58476D1CE4E5B9ULL);
+  h = (h ^ (h >> 30)) * 0x94D049BB133111EBULL;  // the splitmix64 finaliser
+  return h ^ (h >> 31);
 }
 
 bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(float)) == 0; }
@@ -118,8 +119,10 @@ bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.d
 /// file order within each bucket; fewer buckets scatter faster, measured on 13.6 M points), and
 /// each bucket is filtered with an open-addressing table of L2 size; a point is compared with
 /// another only when their tags match. Two threads share the partitioning (each half of the
-/// points, its own counts) and the buckets. Only the copies dropped are listed, and the runs
-/// between them move down.
+/// points into regions of its own) and the buckets. Each thread's region of a bucket holds its
+/// expected share plus 8 standard deviations: one pass over the points fills them; should one
+/// overflow (many copies of one point hash alike), a counting pass sizes them exactly and the
+/// fill runs again. Only the copies dropped are listed, and the runs between them move down.
 std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   const std::size_t n = pts.size();
   if (n < 2) return 0;
@@ -131,58 +134,84 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
   const auto bucketOf = [bits](std::uint64_t h) { return bits ? static_cast<std::size_t>(h >> (64 - bits)) : std::size_t{0}; };
   const unsigned threads = detail::passThreads(n, 1000000);
   const auto parallel = [threads](auto&& f) { detail::runThreads(threads, f); };
-  // Counts per thread and bucket; thread t's entries of bucket b follow those of threads < t.
-  std::vector<std::vector<std::uint32_t>> at(threads, std::vector<std::uint32_t>(buckets, 0));
-  parallel([&](unsigned t) {
-    const detail::Share s = detail::shareOf(n, t, threads);
-    for (std::size_t i = s.lo; i < s.hi; ++i) ++at[t][bucketOf(pointHash(pts[i]))];
-  });
-  std::vector<std::uint32_t> start(buckets + 1, 0);
-  for (std::size_t b = 0, sum = 0; b < buckets; ++b) {
-    start[b] = static_cast<std::uint32_t>(sum);
-    for (unsigned t = 0; t < threads; ++t) {
-      const std::uint32_t c = at[t][b];
-      at[t][b] = static_cast<std::uint32_t>(sum);
-      sum += c;
-    }
-  }
-  start[buckets] = static_cast<std::uint32_t>(n);
   struct Entry {
     std::uint32_t tag, index;
   };
-  const std::unique_ptr<Entry[]> entries(new Entry[n]);  // every one written below: no zeroing pass
-  parallel([&](unsigned t) {
-    std::vector<std::uint32_t>& fill = at[t];
-    const detail::Share s = detail::shareOf(n, t, threads);
-    for (std::size_t i = s.lo; i < s.hi; ++i) {
-      const std::uint64_t h = pointHash(pts[i]);
-      entries[fill[bucketOf(h)]++] = {static_cast<std::uint32_t>(h >> 16), static_cast<std::uint32_t>(i)};
-    }
-  });
+  // Thread t's entries of bucket b: [first[t][b], end[t][b]), filled up to fill[t][b]; thread t's
+  // region of a bucket precedes thread t + 1's, so a bucket's entries are in file order.
+  std::vector<std::vector<std::size_t>> first(threads, std::vector<std::size_t>(buckets)), end = first, fill = first;
+  std::unique_ptr<Entry[]> entries;  // every entry read below is written first: no zeroing pass
+  const auto bounded = [&] {
+    const double mean = double(n) / double(threads) / double(buckets);
+    const std::size_t cap = static_cast<std::size_t>(mean + 8.0 * std::sqrt(mean) + 64.0);
+    for (std::size_t b = 0, at = 0; b < buckets; ++b)
+      for (unsigned t = 0; t < threads; ++t, at += cap) first[t][b] = at, end[t][b] = at + cap;
+    entries.reset(new Entry[cap * buckets * threads]);
+  };
+  const auto exact = [&] {
+    std::vector<std::vector<std::uint32_t>> count(threads, std::vector<std::uint32_t>(buckets, 0));
+    parallel([&](unsigned t) {
+      const detail::Share s = detail::shareOf(n, t, threads);
+      for (std::size_t i = s.lo; i < s.hi; ++i) ++count[t][bucketOf(pointHash(pts[i]))];
+    });
+    for (std::size_t b = 0, at = 0; b < buckets; ++b)
+      for (unsigned t = 0; t < threads; ++t) first[t][b] = at, at += count[t][b], end[t][b] = at;
+    entries.reset();
+    entries.reset(new Entry[n]);
+  };
+  std::vector<char> overflowed(threads, 0);
+  const auto scatter = [&] {
+    parallel([&](unsigned t) {
+      std::vector<std::size_t>& f = fill[t];
+      const std::vector<std::size_t>& e = end[t];
+      f = first[t];
+      Entry* out = entries.get();
+      const detail::Share s = detail::shareOf(n, t, threads);
+      for (std::size_t i = s.lo; i < s.hi; ++i) {
+        const std::uint64_t h = pointHash(pts[i]);
+        const std::size_t b = bucketOf(h);
+        if (f[b] == e[b]) {
+          overflowed[t] = 1;
+          return;
+        }
+        out[f[b]++] = {static_cast<std::uint32_t>(h >> 16), static_cast<std::uint32_t>(i)};
+      }
+    });
+    return std::find(overflowed.begin(), overflowed.end(), 1) == overflowed.end();
+  };
+  bounded();
+  if (!scatter()) {
+    exact();
+    std::fill(overflowed.begin(), overflowed.end(), 0);
+    scatter();  // exact regions: none overflows
+  }
   std::vector<std::vector<std::uint32_t>> duplicates(threads);  // per thread: the later copies' indices
   parallel([&](unsigned t) {
-    std::vector<std::uint32_t> slot;  // 0 = empty, else 1 + position in the bucket
+    std::vector<std::size_t> slot;  // 0 = empty, else 1 + the entry's position
+    const Entry* all = entries.get();
     const detail::Share s = detail::shareOf(buckets, t, threads);
     for (std::size_t b = s.lo; b < s.hi; ++b) {
-      const Entry* e = entries.get() + start[b];
-      const std::size_t m = start[b + 1] - start[b];
+      std::size_t m = 0;
+      for (unsigned r = 0; r < threads; ++r) m += fill[r][b] - first[r][b];
       std::size_t cap = 16;
       while (cap < 2 * m) cap <<= 1;
       const std::size_t mask = cap - 1;
       slot.assign(cap, 0);
-      for (std::size_t j = 0; j < m; ++j) {
-        std::size_t k = e[j].tag & mask;
-        bool dup = false;
-        for (; slot[k] != 0; k = (k + 1) & mask) {
-          const Entry& o = e[slot[k] - 1];
-          if (o.tag == e[j].tag && sameBits(pts[o.index], pts[e[j].index])) {
-            dup = true;
-            break;
+      for (unsigned r = 0; r < threads; ++r)  // thread 0's region first: file order
+        for (std::size_t j = first[r][b]; j < fill[r][b]; ++j) {
+          const Entry& e = all[j];
+          std::size_t k = e.tag & mask;
+          bool dup = false;
+          for (; slot[k] != 0; k = (k + 1) & mask) {
+            const Entry& o = all[slot[k] - 1];
+            if (o.tag == e.tag && sameBits(pts[o.index], pts[e.index])) {
+              dup = true;
+              break;
+            }
           }
+          if (dup) duplicates[t].push_back(e.index);
+          else slot[k] = j + 1;
         }
-        if (dup) duplicates[t].push_back(e[j].index);
-        else slot[k] = static_cast<std::uint32_t>(j + 1);
-      }
     }
   });
   // Compacted in place: the runs between the dropped points move down, in order.

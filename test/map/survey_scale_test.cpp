@@ -45,21 +45,37 @@ Bits bitsOf(const Vec3f& p) {
   return {b[0], b[1], b[2]};
 }
 
+/// The map of pts keeps exactly the first of each set of bitwise equal points, in file order
+/// (the reference: a set of the points seen); returns how many it dropped.
+std::size_t expectFirstCopiesKept(const std::vector<Vec3f>& pts) {
+  std::vector<Vec3f> expected;
+  std::set<Bits> seen;
+  for (const Vec3f& p : pts)
+    if (seen.insert(bitsOf(p)).second) expected.push_back(p);
+  const MapPtr map = PointCloudMap::fromLocalPoints(pts, Vec3::Zero(), CleaningOptions{}, "terrain");
+  EXPECT_EQ(map->cleaning().duplicates_dropped, pts.size() - expected.size());
+  EXPECT_EQ(map->size(), expected.size());
+  for (std::size_t i = 0; i < std::min(expected.size(), map->size()); ++i) {
+    EXPECT_EQ(bitsOf(map->points()[i]), bitsOf(expected[i])) << "kept point " << i;
+    if (bitsOf(map->points()[i]) != bitsOf(expected[i])) break;
+  }
+  return pts.size() - expected.size();
+}
+
 TEST(SurveyScale, DuplicatesOfALargeMapDropAllButTheFirstInFileOrder) {
   std::vector<Vec3f> pts = terrain(1'100'000, 1000.0, 3);
   Rng rng(4);
   for (std::size_t i = 1; i < pts.size(); i += 9) pts[i] = pts[rng.below(i)];  // a copy of an earlier point
   for (std::size_t i = 2; i < pts.size(); i += 101) pts[i] = pts[i - 1];        // and of the one before
-  std::vector<Vec3f> expected;
-  std::set<Bits> seen;
-  for (const Vec3f& p : pts)
-    if (seen.insert(bitsOf(p)).second) expected.push_back(p);
-  ASSERT_GT(pts.size() - expected.size(), 100'000u);
-  const MapPtr map = PointCloudMap::fromLocalPoints(pts, Vec3::Zero(), CleaningOptions{}, "terrain");
-  EXPECT_EQ(map->cleaning().duplicates_dropped, pts.size() - expected.size());
-  ASSERT_EQ(map->size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    ASSERT_EQ(bitsOf(map->points()[i]), bitsOf(expected[i])) << "kept point " << i;
+  EXPECT_GT(expectFirstCopiesKept(pts), 100'000u);
+}
+
+TEST(SurveyScale, ACopiedPointThatCrowdsOneBucketIsDroppedLikeAnyOther) {
+  // A third of the points are copies of one: its bucket overflows the room the filter first
+  // gives each bucket, and the filter sizes the buckets by counting instead.
+  std::vector<Vec3f> pts = terrain(1'100'000, 1000.0, 6);
+  for (std::size_t i = 1; i < pts.size(); i += 3) pts[i] = pts[7];
+  EXPECT_GT(expectFirstCopiesKept(pts), 360'000u);
 }
 
 TEST(SurveyScale, AnalysisEqualsTheKdTreeDefinitionOnItsSubsample) {
