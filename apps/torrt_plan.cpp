@@ -523,21 +523,6 @@ int run(int argc, char** argv) {
     cert.set("points_as_read", views.as_read->size());
     plan.set("certificate", cert);
   }
-  // Still air: the flight and energy torrt_fly reports for this trajectory without wind.
-  const FlightEstimate calm = calm_flight.get();
-  plan.set("still_air_flight", Json::object()
-                                   .set("status", toString(calm.flight.status))
-                                   .set("energy", toJson(calm.energy))
-                                   .set("rms_error_m", calm.flight.metrics.rms_position_error_m)
-                                   .set("power_model", toJson(fco.model.power)));
-  if (fc) {
-    Json j = toJson(*fc, off);
-    j.set("note", "flown in simulation with torrt's vehicle and controller model; a real autopilot tracks differently");
-    plan.set("flight_check", j);
-  } else {
-    plan.set("flight_check", Json::object().set("status", "not_flight_checked").set("note", "no --wind-envelope given: the trajectory was not flown before it was written"));
-  }
-
   outputs.add(out::kPathCsv, pathCsv(waypoints, off));
   outputs.add(out::kTrajectoryCsv, trajectoryCsv(sm.trajectory, sopt.sample_rate_hz, off));
   Path flown;
@@ -569,6 +554,22 @@ int run(int argc, char** argv) {
   outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &cloud, &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
                                               wp_truth.clearance_m, traj_truth.clearance_m, {}, check_flights}));
   outputs.add(out::kScenePly, scene_ply.get());
+  // Still air: the flight and energy torrt_fly reports for this trajectory without wind (flown
+  // meanwhile, beside the clearance report and the scene outputs).
+  const FlightEstimate calm = calm_flight.get();
+  plan.set("still_air_flight", Json::object()
+                                   .set("status", toString(calm.flight.status))
+                                   .set("energy", toJson(calm.energy))
+                                   .set("rms_error_m", calm.flight.metrics.rms_position_error_m)
+                                   .set("power_model", toJson(fco.model.power)));
+  if (fc) {
+    Json j = toJson(*fc, off);
+    j.set("note", "flown in simulation with torrt's vehicle and controller model; a real autopilot tracks differently");
+    plan.set("flight_check", j);
+  } else {
+    plan.set("flight_check", Json::object().set("status", "not_flight_checked").set("note", "no --wind-envelope given: the trajectory was not flown before it was written"));
+  }
+
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
   // outputs are byte-identical for the same inputs and seed.
   Json timing = Json::object();

@@ -1,16 +1,23 @@
 #pragma once
 // Filesystem helpers shared by every writer: outputs are staged and only appear when complete.
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace torrt {
 
-/// Collects output files in memory and publishes them all at once with commit(): each file is
-/// written to a temporary name in the target directory, then renamed into place. If anything
-/// throws before commit(), no output file is created or changed.
+/// Collects output files and publishes them all at once with commit(): each file is written to
+/// a temporary name in the target directory, then renamed into place. If anything throws before
+/// commit(), no output file is created or changed. Where the directory exists already, a large
+/// file's temporary is written on a thread of its own as soon as it is added, while the caller
+/// goes on (commit() waits for it).
 class OutputSet {
  public:
   explicit OutputSet(std::string directory);
+  /// Waits for the temporaries being written; removes them if commit() did not publish them.
+  ~OutputSet();
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
   void add(const std::string& filename, std::string content);
   /// Creates the directory if needed, writes every file, renames them into place.
   /// Throws IoError naming the file on failure (and removes the temporaries).
@@ -20,8 +27,9 @@ class OutputSet {
   std::vector<std::string> names() const;
 
  private:
+  struct File;
   std::string dir_;
-  std::vector<std::pair<std::string, std::string>> files_;
+  std::vector<std::unique_ptr<File>> files_;
 };
 
 /// Reads a whole file; throws IoError naming the file if missing, a directory or unreadable.
