@@ -310,6 +310,34 @@ TEST_F(MapIo, OutputSetWritesAllOrNothing) {
   EXPECT_THROW(bad.commit(), IoError);
 }
 
+TEST_F(MapIo, OutputSetLargeFilesWrittenMeanwhileAppearOnlyOnCommit) {
+  // Files of a MiB and more go to their temporaries on threads of their own when the folder
+  // exists: until commit() the folder holds the old outputs only, and a set dropped without
+  // commit() leaves nothing behind.
+  const fs::path o = fs::path(dir) / "large";
+  fs::create_directories(o);
+  writeFile(o.string(), "big.bin", "old");
+  std::string big(3u << 20, '\0');
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>(i * 7 % 251);
+  {
+    OutputSet dropped(o.string());
+    dropped.add("big.bin", big);
+    dropped.add("other.bin", big);
+  }
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(o)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"big.bin"});
+  EXPECT_EQ(readTextFile((o / "big.bin").string()), "old");
+  OutputSet out(o.string());
+  out.add("big.bin", big);
+  out.add("small.txt", "s");
+  EXPECT_EQ(readTextFile((o / "big.bin").string()), "old");
+  out.commit();
+  EXPECT_EQ(readTextFile((o / "big.bin").string()), big);
+  EXPECT_EQ(readTextFile((o / "small.txt").string()), "s");
+  EXPECT_EQ(std::distance(fs::directory_iterator(o), fs::directory_iterator()), 2);
+}
+
 TEST(Json, OrderedDeterministicAndEscaped) {
   Json j = Json::object();
   j.set("b", 1).set("a", 0.1).set("s", "q\"\n").set("nan", std::nan("")).set("v", Json::array({1.5, 2.0}));
