@@ -74,8 +74,8 @@ class FileFilter final : public PointSink {
     kept += m;
     next_.addBlock(buf_.data(), m);
   }
-  std::unique_ptr<PointSink> fork() override {
-    std::unique_ptr<PointSink> next = next_.fork();
+  std::unique_ptr<PointSink> fork(std::size_t first_record) override {
+    std::unique_ptr<PointSink> next = next_.fork(first_record);
     if (!next) return nullptr;
     auto f = std::make_unique<FileFilter>(*next, crop_);
     f->setUnits(h_, v_);

@@ -58,10 +58,11 @@ class PointSink {
   virtual void addBlock(const double* xyz, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
   }
-  /// A sink for a later part of the same body, decoded on another thread meanwhile: its points
-  /// come after every point added here before join(). nullptr (the default): this sink takes
-  /// its points in one sequence.
-  virtual std::unique_ptr<PointSink> fork() { return nullptr; }
+  /// A sink for a later part of the same body, the records from `first_record` on (each record
+  /// gives at most one point), decoded on another thread meanwhile: its points come after every
+  /// point added here before join(). nullptr (the default): this sink takes its points in one
+  /// sequence.
+  virtual std::unique_ptr<PointSink> fork(std::size_t /*first_record*/) { return nullptr; }
   /// Appends the points of a sink fork() returned, after this one's own.
   virtual void join(PointSink& /*forked*/) {}
 };
@@ -87,9 +88,9 @@ void decodeRecords(std::size_t n, PointSink& sink, Decode&& decode) {
   constexpr std::size_t kHead = 1024, kParallelFrom = std::size_t{1} << 21;
   const std::size_t head = std::min(n, kHead);
   decode(std::size_t{0}, head, sink);
-  std::unique_ptr<PointSink> later = detail::passThreads(n, kParallelFrom) > 1 ? sink.fork() : nullptr;
-  if (!later) return decode(head, n, sink);
   const std::size_t mid = head + (n - head) / 2;
+  std::unique_ptr<PointSink> later = detail::passThreads(n, kParallelFrom) > 1 ? sink.fork(mid) : nullptr;
+  if (!later) return decode(head, n, sink);
   detail::runThreads(2, [&](unsigned t) { t == 0 ? decode(head, mid, sink) : decode(mid, n, *later); });
   sink.join(*later);
 }

@@ -146,8 +146,8 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
       count += n;
       next.addBlock(xyz, n);
     }
-    std::unique_ptr<PointSink> fork() override {
-      std::unique_ptr<PointSink> n = next.fork();
+    std::unique_ptr<PointSink> fork(std::size_t first_record) override {
+      std::unique_ptr<PointSink> n = next.fork(first_record);
       if (!n) return nullptr;
       auto c = std::make_unique<Counting>(*n);
       c->owned = std::move(n);
@@ -239,15 +239,22 @@ class BoundsPass final : public PointSink {
  public:
   struct File {
     bool reread = false;
-    std::vector<Vec3> points;   ///< the text files' points
-    std::vector<Vec3f> local;   ///< the binary files' points less `guess`
+    std::vector<Vec3f> local;   ///< the binary files' points less `guess`: `used` of them so far
+    std::size_t used = 0;
     bool local_ok = true;       ///< no point beyond float's reach of `guess`
+    std::vector<Vec3> points;   ///< the text files' points
   };
   void begin(std::size_t declared, bool rereadable) override {
     files.emplace_back();
-    files.back().reread = rereadable;
-    if (rereadable) files.back().local.reserve(declared);
-    else files.back().points.reserve(declared);
+    File& f = files.back();
+    f.reread = rereadable;
+    if (rereadable) {
+      f.local.resize(declared);  // Eigen's vectors stay uninitialised: no page is touched here
+      out_ = f.local.data();
+      room_ = declared;
+    } else {
+      f.points.reserve(declared);
+    }
   }
   void add(double x, double y, double z) override {
     const Vec3 p(x, y, z);
@@ -261,37 +268,49 @@ class BoundsPass final : public PointSink {
       guess = chooseMapOffset(Aabb(p, p));
       guessed = true;
     }
-    Vec3f l;
-    if (!toLocal(x, y, z, guess, l)) f.local_ok = false;  // decoded again with the map's offset
-    f.local.push_back(l);
+    if (f.used == room_) throw MapError("a binary body gave more points than its header declares");
+    if (!toLocal(x, y, z, guess, out_[f.used])) f.local_ok = false;  // decoded again with the map's offset
+    ++f.used;
   }
   void addBlock(const double* xyz, std::size_t n) override {
     for (std::size_t i = 0; i < n; ++i) add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);  // BoundsPass::add, inlined
   }
-  /// A binary body's later part, converted with the same guess (so, once a point has set it).
-  std::unique_ptr<PointSink> fork() override {
-    if (files.empty() || !files.back().reread || !guessed) return nullptr;
+  /// A binary body's later part, converted with the same guess (so, once a point has set it),
+  /// into the same array from its first record's place on.
+  std::unique_ptr<PointSink> fork(std::size_t first_record) override {
+    if (files.empty() || !files.back().reread || !guessed || first_record > room_) return nullptr;
     auto b = std::make_unique<BoundsPass>();
     b->files.emplace_back();
     b->files.back().reread = true;
-    const std::vector<Vec3f>& mine = files.back().local;
-    b->files.back().local.reserve((mine.capacity() - mine.size()) / 2 + 1);
+    b->out_ = out_ + first_record;
+    b->room_ = room_ - first_record;
     b->guess = guess;
     b->guessed = true;
     return b;
   }
+  /// The fork's points follow this part's: moved down if this part dropped any of its records.
   void join(PointSink& forked) override {
     auto& b = static_cast<BoundsPass&>(forked);
     bounds.extend(b.bounds);
     File& f = files.back();
     const File& g = b.files.back();
-    f.local.insert(f.local.end(), g.local.begin(), g.local.end());
+    if (b.out_ != out_ + f.used) std::copy(b.out_, b.out_ + g.used, out_ + f.used);
+    f.used += g.used;
     f.local_ok = f.local_ok && g.local_ok;
+  }
+  /// Each binary file's array cut to the points it holds.
+  void finish() {
+    for (File& f : files)
+      if (f.reread) f.local.resize(f.used);
   }
   Aabb bounds;
   std::vector<File> files;
   Vec3 guess{Vec3::Zero()};
   bool guessed = false;
+
+ private:
+  Vec3f* out_ = nullptr;  ///< where the current binary body's points go
+  std::size_t room_ = 0;  ///< how many fit there
 };
 
 /// The second pass: local float points (p_file - offset), each checked to lie within float's
@@ -337,6 +356,7 @@ LocalCloud readLocal(const std::vector<std::string>& paths, const MapReadOptions
   LocalCloud c;
   BoundsPass bounds;
   c.info = readInto(paths, options, bounds);
+  bounds.finish();
   c.source = sourceName(c.info.files);
   if (bounds.bounds.empty())
     throw MapError(c.source + ": no usable points (" + std::to_string(c.info.non_finite_dropped) + " non-finite dropped" +
