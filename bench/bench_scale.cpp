@@ -2,11 +2,12 @@
 // folder, from $TORRT_DATA_DIR/ahn3_delft_merged.ply; never committed), then
 //   * torrt_plan from start to written outputs (a plan, and --analyze-only), and
 //   * what a user would write with PCL instead: pcl::io::loadPLYFile + KdTreeFLANN,
-// each in its own child process, timed by wall clock with the file in the page cache, and its
-// peak resident memory (ru_maxrss, mapped pages included) per point. Results and the command line
-// are in docs/benchmarks.md ("Survey scale").
+// each in its own child process, timed by wall clock with the file written to disk and in the page
+// cache, and its peak resident memory (ru_maxrss, mapped pages included) per point. Each is run
+// --repeat times (3 by default), the three in turn, torrt into an empty output folder, and the
+// median wall time and the largest peak are printed. Results and the command line are in docs/benchmarks.md ("Survey scale").
 //
-//   bench_scale [--tiles 1,4] [--torrt-plan PATH] [--keep]
+//   bench_scale [--tiles 1,4] [--repeat 3] [--torrt-plan PATH] [--keep]
 #include <pcl/io/ply_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
@@ -16,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -86,7 +88,12 @@ std::size_t writeTiled(const Cloud& c, int tiles, const std::string& path) {
       }
       out.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size() * sizeof(float)));
     }
+  out.close();
   if (!out) throw std::runtime_error("cannot write " + path);
+  // On disk before any run is timed: no write-back of the file while a run reads it.
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) throw std::runtime_error("cannot sync " + path);
+  ::close(fd);
   return n * tiles * tiles;
 }
 
@@ -95,6 +102,16 @@ struct Run {
   long max_rss_kb = 0;
   int code = -1;
 };
+
+/// The median wall time and the largest peak of several runs; a failed run's exit code wins.
+Run summary(std::vector<Run> runs) {
+  for (const Run& r : runs)
+    if (r.code != 0) return r;
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.wall_s < b.wall_s; });
+  Run m = runs[runs.size() / 2];
+  for (const Run& r : runs) m.max_rss_kb = std::max(m.max_rss_kb, r.max_rss_kb);
+  return m;
+}
 
 /// Runs `argv` (or, with argv empty, `fn`) in a child; wall time and peak RSS of the child.
 template <class Fn>
@@ -144,6 +161,7 @@ int main(int argc, char** argv) {
   std::vector<int> tiles = {1, 4};
   std::string plan = "apps/torrt_plan";
   bool keep = false;
+  int repeat = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--tiles" && i + 1 < argc) {
@@ -152,10 +170,16 @@ int main(int argc, char** argv) {
       for (std::string t; std::getline(ss, t, ',');) tiles.push_back(std::stoi(t));
     } else if (a == "--torrt-plan" && i + 1 < argc) {
       plan = argv[++i];
+    } else if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
+      if (repeat < 1 || repeat > 100) {
+        std::cerr << "bench_scale: --repeat " << argv[i] << " is not in [1, 100]\n";
+        return 2;
+      }
     } else if (a == "--keep") {
       keep = true;
     } else {
-      std::cerr << "usage: bench_scale [--tiles 1,4] [--torrt-plan PATH] [--keep]\n";
+      std::cerr << "usage: bench_scale [--tiles 1,4] [--repeat 3] [--torrt-plan PATH] [--keep]\n";
       return 2;
     }
   }
@@ -183,9 +207,22 @@ int main(int argc, char** argv) {
                                                 "78.8,224.3,7.89", "--seed", "5", "--step-size", "5", "--safe-dist",
                                                 "3", "--ceiling", "13.394", "--quiet", "--out", "bench_scale_data/out"};
     std::vector<std::string> an_args = {plan, "--map", file, "--analyze-only", "--quiet", "--out", "bench_scale_data/an"};
-    const Run p = inChild(plan_args, [] { return 0; });
-    const Run a = inChild(an_args, [] { return 0; });
-    const Run b = inChild({}, [&] { return pclBaseline(file); });
+    // Each torrt run writes into a folder of its own, with nothing of the run before still
+    // being written back to disk.
+    const auto fresh = [](const std::string& dir) {
+      fs::remove_all(dir);
+      ::sync();
+    };
+    std::vector<Run> ps, as, bs;
+    for (int r = 0; r < repeat; ++r) {
+      fresh("bench_scale_data/out");
+      ps.push_back(inChild(plan_args, [] { return 0; }));
+      fresh("bench_scale_data/an");
+      as.push_back(inChild(an_args, [] { return 0; }));
+      ::sync();
+      bs.push_back(inChild({}, [&] { return pclBaseline(file); }));
+    }
+    const Run p = summary(ps), a = summary(as), b = summary(bs);
     const auto cell = [n](const Run& r) {
       char buf[96];
       if (r.code != 0) std::snprintf(buf, sizeof buf, "exit %d after %.2f s", r.code, r.wall_s);
