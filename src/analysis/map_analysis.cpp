@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <numeric>
 #include <tuple>
-#include <unordered_map>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -60,18 +59,30 @@ std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64
     idx.resize(m);
     return idx;
   }
-  std::unordered_map<std::size_t, std::size_t> moved;
-  moved.reserve(2 * m);
+  // Position -> the index now there, for the positions a swap moved: open addressing, linear
+  // probing, at most half full (std::unordered_map allocates a node per insert).
+  constexpr std::size_t kEmpty = std::numeric_limits<std::size_t>::max();
+  int bits = 4;
+  while ((std::size_t{1} << bits) < 4 * m) ++bits;
+  const std::size_t mask = (std::size_t{1} << bits) - 1;
+  std::vector<std::size_t> keys(mask + 1, kEmpty), values(mask + 1);
+  const auto slot = [&](std::size_t i) {
+    std::size_t k = static_cast<std::size_t>((std::uint64_t{i} * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
+    while (keys[k] != kEmpty && keys[k] != i) k = (k + 1) & mask;
+    return k;
+  };
   const auto at = [&](std::size_t i) {
-    const auto it = moved.find(i);
-    return it == moved.end() ? i : it->second;
+    const std::size_t k = slot(i);
+    return keys[k] == kEmpty ? i : values[k];
   };
   Rng rng(seed);
   std::vector<std::size_t> out(m);
   for (std::size_t i = 0; i < m; ++i) {
     const std::size_t j = i + static_cast<std::size_t>(rng.below(n - i));
     const std::size_t vi = at(i), vj = at(j);
-    moved[j] = vi;
+    const std::size_t k = slot(j);
+    keys[k] = j;
+    values[k] = vi;
     out[i] = vj;  // position i is never read again
   }
   return out;
