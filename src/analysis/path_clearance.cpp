@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -74,19 +75,23 @@ class Grid {
     const std::size_t n = pts.size();
     const unsigned threads = detail::passThreads(n, 1000000);
     std::vector<std::vector<Vec3f>> inside(threads);
+    std::vector<std::vector<std::uint32_t>> cell_of(threads);  // each inside point's cell, found on the same thread
     detail::runThreads(threads, [&](unsigned t) {
       const detail::Share s = detail::shareOf(n, t, threads);
       for (std::size_t k = s.lo; k < s.hi; ++k)
-        if (box.contains(pts[k].cast<double>())) inside[t].push_back(pts[k]);
+        if (box.contains(pts[k].cast<double>())) {
+          inside[t].push_back(pts[k]);
+          cell_of[t].push_back(static_cast<std::uint32_t>(index(pts[k].x(), pts[k].y())));
+        }
     });
     start_.assign(cells + 1, 0);
-    for (const auto& part : inside)
-      for (const Vec3f& q : part) ++start_[index(q.x(), q.y()) + 1];
+    for (const auto& part : cell_of)
+      for (const std::uint32_t c : part) ++start_[c + 1];
     for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
     kept_.resize(start_[cells]);
     std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
-    for (const auto& part : inside)
-      for (const Vec3f& q : part) kept_[fill[index(q.x(), q.y())]++] = q;
+    for (unsigned t = 0; t < threads; ++t)
+      for (std::size_t i = 0; i < inside[t].size(); ++i) kept_[fill[cell_of[t][i]]++] = inside[t][i];
   }
 
   /// Calls f(q) for every kept point whose cell meets [x0, x1] x [y0, y1].
