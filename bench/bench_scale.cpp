@@ -3,9 +3,9 @@
 //   * torrt_plan from start to written outputs (a plan, and --analyze-only), and
 //   * what a user would write with PCL instead: pcl::io::loadPLYFile + KdTreeFLANN,
 // each in its own child process, timed by wall clock with the file written to disk and in the page
-// cache, and its peak resident memory (ru_maxrss, mapped pages included) per point. Each is run
-// --repeat times (3 by default), the three in turn, torrt into an empty output folder, and the
-// median wall time and the largest peak are printed. Results and the command line are in docs/benchmarks.md ("Survey scale").
+// cache, and its peak resident memory (ru_maxrss, mapped pages included) per point. Each runs
+// once to warm up and then --repeat times in a row (3 by default), torrt into an empty output
+// folder, and the median wall time and the largest peak are printed. Results and the command line are in docs/benchmarks.md ("Survey scale").
 //
 //   bench_scale [--tiles 1,4] [--repeat 3] [--torrt-plan PATH] [--keep]
 #include <pcl/io/ply_io.h>
@@ -207,21 +207,22 @@ int main(int argc, char** argv) {
                                                 "78.8,224.3,7.89", "--seed", "5", "--step-size", "5", "--safe-dist",
                                                 "3", "--ceiling", "13.394", "--quiet", "--out", "bench_scale_data/out"};
     std::vector<std::string> an_args = {plan, "--map", file, "--analyze-only", "--quiet", "--out", "bench_scale_data/an"};
-    // Each torrt run writes into a folder of its own, with nothing of the run before still
-    // being written back to disk.
-    const auto fresh = [](const std::string& dir) {
-      fs::remove_all(dir);
-      ::sync();
+    // Each command runs once to warm up (its result dropped), then --repeat times in a row; each
+    // torrt run writes into an empty folder, with nothing of the run before still being written
+    // back to disk.
+    const auto runs = [&](const std::vector<std::string>& args, const std::string& out_dir, auto fn) {
+      std::vector<Run> rs;
+      for (int r = 0; r <= repeat; ++r) {
+        if (!out_dir.empty()) fs::remove_all(out_dir);
+        ::sync();
+        const Run one = inChild(args, fn);
+        if (r > 0) rs.push_back(one);
+      }
+      return rs;
     };
-    std::vector<Run> ps, as, bs;
-    for (int r = 0; r < repeat; ++r) {
-      fresh("bench_scale_data/out");
-      ps.push_back(inChild(plan_args, [] { return 0; }));
-      fresh("bench_scale_data/an");
-      as.push_back(inChild(an_args, [] { return 0; }));
-      ::sync();
-      bs.push_back(inChild({}, [&] { return pclBaseline(file); }));
-    }
+    const std::vector<Run> ps = runs(plan_args, "bench_scale_data/out", [] { return 0; });
+    const std::vector<Run> as = runs(an_args, "bench_scale_data/an", [] { return 0; });
+    const std::vector<Run> bs = runs({}, "", [&] { return pclBaseline(file); });
     const Run p = summary(ps), a = summary(as), b = summary(bs);
     const auto cell = [n](const Run& r) {
       char buf[96];
