@@ -46,17 +46,9 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
     }
   };
   // On large maps each thread raises its own raster over its share of the points, and each
-  // cell takes the largest (max is exact in any order).
-  const unsigned threads = detail::passThreads(points.size(), 2000000);
-  std::vector<std::vector<float>> others(threads - 1);
-  detail::runThreads(threads, [&](unsigned t) {
-    const detail::Share s = detail::shareOf(points.size(), t, threads);
-    if (t == 0) return raise(l0.top, s.lo, s.hi);
-    others[t - 1].assign(l0.top.size(), -std::numeric_limits<float>::infinity());
-    raise(others[t - 1], s.lo, s.hi);
-  });
-  for (const std::vector<float>& other : others)
-    for (std::size_t c = 0; c < other.size(); ++c) l0.top[c] = std::max(l0.top[c], other[c]);
+  // cell takes the largest.
+  detail::maxOverShares(l0.top, -std::numeric_limits<float>::infinity(), points.size(),
+                        detail::passThreads(points.size(), 2000000), raise);
   levels_.push_back(std::move(l0));
   while (levels_.back().nx > 1 || levels_.back().ny > 1) {
     const Level& f = levels_.back();

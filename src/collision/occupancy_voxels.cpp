@@ -37,20 +37,14 @@ OccupancyVoxels::OccupancyVoxels(const PointCloudMap& map, MapKind kind, double 
   // points into its own columns, merged by max; then each thread fills its share of the rows.
   const std::vector<Vec3f>& pts = map.points();
   const unsigned threads = detail::passThreads(pts.size(), 1000000);
-  std::vector<std::vector<int>> tops(threads);
-  detail::runThreads(threads, [&](unsigned t) {
-    std::vector<int>& top = tops[t];
-    top.assign(nx * ny, -1);
-    const detail::Share share = detail::shareOf(pts.size(), t, threads);
-    for (std::size_t k = share.lo; k < share.hi; ++k) {
+  std::vector<int> top(nx * ny, -1);
+  detail::maxOverShares(top, -1, pts.size(), threads, [&](std::vector<int>& tops, std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
       const Vec3f& q = pts[k];
-      int& c = top[cell(q.y(), 1) * nx + cell(q.x(), 0)];
+      int& c = tops[cell(q.y(), 1) * nx + cell(q.x(), 0)];
       c = std::max(c, static_cast<int>(cell(q.z(), 2)));
     }
   });
-  std::vector<int>& top = tops[0];
-  for (unsigned t = 1; t < threads; ++t)
-    for (std::size_t c = 0; c < top.size(); ++c) top[c] = std::max(top[c], tops[t][c]);
   detail::runThreads(threads, [&](unsigned t) {
     const detail::Share rows = detail::shareOf(ny, t, threads);
     for (std::size_t j = rows.lo; j < rows.hi; ++j)

@@ -52,4 +52,21 @@ void runThreads(unsigned threads, F&& f) {
     if (e) std::rethrow_exception(e);
 }
 
+/// Per-cell maxima over n items on `threads` threads: raise(cells, lo, hi) raises `cells` over
+/// the items [lo, hi). Thread 0 raises `into` itself, each other thread a copy of its size filled
+/// with `floor`, and the copies are merged into `into` cell by cell (max gives the same cells for
+/// any split).
+template <class T, class Raise>
+void maxOverShares(std::vector<T>& into, T floor, std::size_t n, unsigned threads, Raise&& raise) {
+  std::vector<std::vector<T>> others(threads > 0 ? threads - 1 : 0);
+  runThreads(threads, [&](unsigned t) {
+    const Share s = shareOf(n, t, threads);
+    if (t == 0) return raise(into, s.lo, s.hi);
+    others[t - 1].assign(into.size(), floor);
+    raise(others[t - 1], s.lo, s.hi);
+  });
+  for (const std::vector<T>& other : others)
+    for (std::size_t c = 0; c < into.size(); ++c) into[c] = std::max(into[c], other[c]);
+}
+
 }  // namespace torrt::detail

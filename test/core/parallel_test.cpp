@@ -45,3 +45,18 @@ TEST(Parallel, SmallPassesStayOnOneThread) {
   EXPECT_GE(passThreads(1000, 1000), 1u);
   EXPECT_LE(passThreads(1000, 1000), 2u);
 }
+
+TEST(Parallel, MaxOverSharesEqualsOneSerialPassForAnySplit) {
+  // 10 cells, items k -> cell k % 10 with value (k * 7919) % 1000: each thread's share raises its
+  // own copy, and the merge gives the serial maxima; cells no item reaches keep their value.
+  const std::size_t n = 997;
+  std::vector<int> serial(12, -5);
+  for (std::size_t k = 0; k < n; ++k) serial[k % 10] = std::max(serial[k % 10], static_cast<int>(k * 7919 % 1000));
+  for (unsigned threads : {1u, 2u, 3u}) {
+    std::vector<int> cells(12, -5);
+    maxOverShares(cells, -5, n, threads, [&](std::vector<int>& c, std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k) c[k % 10] = std::max(c[k % 10], static_cast<int>(k * 7919 % 1000));
+    });
+    EXPECT_EQ(cells, serial) << threads << " threads";
+  }
+}
