@@ -1,22 +1,18 @@
 // Algorithm 3 of the paper, with our definitions of SA and CSA (docs/analysis.md).
 #include "torrt/analysis/map_analysis.hpp"
 
+#include "analysis/point_passes.hpp"
 #include "core/parallel.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/rng.hpp"
 #include "torrt/core/stats.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <tuple>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace torrt {
 
@@ -40,6 +36,10 @@ DensityClass classifyDensity(double d, double lower_bound) {
   if (d < 10.0) return DensityClass::High;
   return DensityClass::ExtremelyDense;
 }
+
+using analysis_detail::HeightQuantiles;
+using analysis_detail::SampleStats;
+using analysis_detail::sampleStats;
 
 namespace {
 [[noreturn]] void bad(const std::string& field, double v, const std::string& why) {
@@ -87,264 +87,6 @@ std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64
   }
   return out;
 }
-
-/// The samples listed in a cell, kLanes to a group: a group's coordinates and point indices fill
-/// one cache line, so a point meets kLanes samples per line read. A padding entry lies at
-/// infinity: it is never within r, and never nearer than another point.
-constexpr std::size_t kLanes = 4;
-constexpr std::uint32_t kNoSample = std::numeric_limits<std::uint32_t>::max();
-struct alignas(64) Group {
-  float x[kLanes], y[kLanes], z[kLanes];
-  std::uint32_t point[kLanes];
-};
-/// One thread's running results for a group's entries: the smallest squared distance to another
-/// point, and the count of points within r.
-struct alignas(32) Tally {
-  float near[kLanes];
-  std::uint32_t within[kLanes];
-};
-
-/// Point p (index k) against the groups [g0, g1): per entry, one more in `within` if the squared
-/// float distance (summed x, y, z, as the kd-tree does) is below r2, and the smallest such
-/// distance to another point in `near`. Four entries at a time where SSE2 is there (every
-/// x86-64), with the same float operations in the same order.
-inline void meetGroups(const Group* groups, std::size_t g0, std::size_t g1, const Vec3f& p, std::uint32_t k, float r2,
-                       Tally* tally) {
-#if defined(__SSE2__)
-  const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
-  const __m128 vr2 = _mm_set1_ps(r2), inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-  const __m128i vk = _mm_set1_epi32(static_cast<int>(k));
-  for (std::size_t g = g0; g < g1; ++g) {
-    const Group& e = groups[g];
-    const __m128 dx = _mm_sub_ps(_mm_load_ps(e.x), px);
-    const __m128 dy = _mm_sub_ps(_mm_load_ps(e.y), py);
-    const __m128 dz = _mm_sub_ps(_mm_load_ps(e.z), pz);
-    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-    __m128i* w = reinterpret_cast<__m128i*>(tally[g].within);
-    _mm_store_si128(w, _mm_sub_epi32(_mm_load_si128(w), _mm_castps_si128(_mm_cmplt_ps(d2, vr2))));  // -1 = true
-    const __m128 self = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(e.point)), vk));
-    const __m128 other = _mm_or_ps(_mm_and_ps(self, inf), _mm_andnot_ps(self, d2));
-    _mm_store_ps(tally[g].near, _mm_min_ps(_mm_load_ps(tally[g].near), other));
-  }
-#else
-  for (std::size_t g = g0; g < g1; ++g)
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const Group& e = groups[g];
-      const float dx = e.x[l] - p.x(), dy = e.y[l] - p.y(), dz = e.z[l] - p.z();
-      const float d2 = (dx * dx + dy * dy) + dz * dz;
-      tally[g].within[l] += d2 < r2 ? 1u : 0u;  // branch-free: about half the entries fall inside r, unpredictably
-      const float other = k != e.point[l] ? d2 : std::numeric_limits<float>::infinity();
-      tally[g].near[l] = other < tally[g].near[l] ? other : tally[g].near[l];
-    }
-#endif
-}
-
-/// FINDNN and FINDNR of every sample in one pass over the points: each sample is listed in the
-/// cells of a horizontal grid that its disc of radius r meets, and each point is compared with
-/// the samples of its cell only. Distances are squared float distances summed x, y, z, as the
-/// kd-tree computes them, with the kd-tree's strict "< r^2" for the count; the nearest other
-/// point is found here when it is closer than r (nn_d2 stays infinite otherwise).
-struct SampleStats {
-  std::vector<float> nn_d2;          ///< per sample: squared distance to the nearest other point
-  std::vector<std::uint32_t> count;  ///< per sample: points (itself included) closer than r
-};
-
-/// A horizontal grid of square cells over the map's footprint. Any non-decreasing map from a
-/// coordinate to its cell lists every point near a sample: the integer part, clamped (below x0 it
-/// is 0 either way). A value type, copied into each pass so that its fields stay in registers.
-struct CellGrid {
-  double x0, y0, cell, inv;
-  long nx, ny;
-  long cx(double x) const { return std::clamp(static_cast<long>((x - x0) * inv), 0L, nx - 1); }
-  long cy(double y) const { return std::clamp(static_cast<long>((y - y0) * inv), 0L, ny - 1); }
-  std::size_t of(const Vec3f& p) const { return static_cast<std::size_t>(cy(p.y()) * nx + cx(p.x())); }
-};
-
-/// The pass splits the points between `threads`; visitor(t) gives thread t a callable that sees
-/// every point of its share, for other statistics that ride along the same pass.
-template <class Visitor>
-SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r,
-                        unsigned threads, Visitor&& visitor) {
-  const std::size_t m = samples.size();
-  // Cells of r (a point then meets ~5 sample discs on a surface, and the lists stay small enough
-  // for the caches), coarser where there would be over ~4 M.
-  const Vec3 ext = bounds.size();
-  CellGrid grid;
-  grid.cell = std::max({1.0 * r, std::sqrt(ext.x() * ext.y() / 4e6), 1e-9});
-  grid.nx = static_cast<long>(std::floor(ext.x() / grid.cell)) + 1;
-  grid.ny = static_cast<long>(std::floor(ext.y() / grid.cell)) + 1;
-  grid.x0 = bounds.min_m.x();
-  grid.y0 = bounds.min_m.y();
-  grid.inv = 1.0 / grid.cell;
-  const double x0 = grid.x0, y0 = grid.y0, cell = grid.cell;
-  const long nx = grid.nx, ny = grid.ny;
-  const auto cx = [&](double x) { return grid.cx(x); };
-  const auto cy = [&](double y) { return grid.cy(y); };
-  // A margin beyond r: a point whose float distance rounds below r^2 is never outside the cells listed.
-  const double reach = r * (1.0 + 1e-4) + 1e-6;
-  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0);
-  // The cells whose square meets the disc of radius `reach` around p.
-  const auto forCells = [&](const Vec3f& p, auto&& f) {
-    const double px = p.x(), py = p.y(), reach2 = reach * reach;
-    for (long j = cy(py - reach); j <= cy(py + reach); ++j) {
-      const double ylo = y0 + double(j) * cell, yhi = ylo + cell;
-      const double dy = py < ylo ? ylo - py : (py > yhi ? py - yhi : 0.0);
-      for (long i = cx(px - reach); i <= cx(px + reach); ++i) {
-        const double xlo = x0 + double(i) * cell, xhi = xlo + cell;
-        const double dx = px < xlo ? xlo - px : (px > xhi ? px - xhi : 0.0);
-        // Edge cells reach on to the grid's border (points there are clamped into them).
-        const bool edge = i == 0 || j == 0 || i == nx - 1 || j == ny - 1;
-        if (edge || dx * dx + dy * dy <= reach2) f(static_cast<std::size_t>(j * nx + i));
-      }
-    }
-  };
-  // The samples' coordinates, gathered in the order of the points: on a large map each random
-  // read costs a cache and TLB miss, ascending ones share pages (3x faster listing on AHN3 x 16).
-  std::vector<std::uint32_t> order(m);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return samples[a] < samples[b]; });
-  std::vector<Vec3f> q(m);
-  for (std::size_t i = 0; i < m; ++i) q[i] = pts[samples[order[i]]];
-  for (std::size_t i = 0; i < m; ++i) forCells(q[i], [&](std::size_t c) { ++start[c + 1]; });
-  // start[] counts groups: each cell's samples side by side, padded to whole groups. The minima
-  // and counts are kept per entry and summed per sample at the end (a point lies in one cell,
-  // so it meets each sample through one entry at most).
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] = (start[c] + kLanes - 1) / kLanes + start[c - 1];
-  const std::size_t groups = start.back();
-  Group padding;
-  std::fill(std::begin(padding.x), std::end(padding.x), std::numeric_limits<float>::infinity());
-  std::fill(std::begin(padding.y), std::end(padding.y), std::numeric_limits<float>::infinity());
-  std::fill(std::begin(padding.z), std::end(padding.z), std::numeric_limits<float>::infinity());
-  std::fill(std::begin(padding.point), std::end(padding.point), kNoSample);
-  std::vector<Group> listed(groups, padding);
-  std::vector<std::uint32_t> slot(groups * kLanes, kNoSample);  // entry -> sample
-  {
-    std::vector<std::uint32_t> fill(start.size() - 1);
-    for (std::size_t c = 0; c + 1 < start.size(); ++c) fill[c] = start[c] * kLanes;
-    for (std::size_t i = 0; i < m; ++i)
-      forCells(q[i], [&](std::size_t c) {
-        const std::uint32_t e = fill[c]++;
-        Group& g = listed[e / kLanes];
-        const std::size_t l = e % kLanes;
-        g.x[l] = q[i].x();
-        g.y[l] = q[i].y();
-        g.z[l] = q[i].z();
-        g.point[l] = static_cast<std::uint32_t>(samples[order[i]]);
-        slot[e] = order[i];
-      });
-  }
-  const float r2 = static_cast<float>(r * r);
-  // Each thread keeps its own minima and counts over its share of the points, merged afterwards
-  // (min and sum: the same result for any split).
-  const std::size_t n = pts.size();
-  Tally empty;
-  std::fill(std::begin(empty.near), std::end(empty.near), std::numeric_limits<float>::infinity());
-  std::fill(std::begin(empty.within), std::end(empty.within), 0u);
-  std::vector<std::vector<Tally>> tallies(threads);
-  detail::runThreads(threads, [&](unsigned t) {
-    std::vector<Tally>& tally = tallies[t];
-    tally.assign(groups, empty);
-    const CellGrid g = grid;
-    const Group* list = listed.data();
-    const std::uint32_t* first = start.data();
-    const Vec3f* p = pts.data();
-    Tally* sums = tally.data();
-    auto visit = visitor(t);
-    const detail::Share share = detail::shareOf(n, t, threads);
-    for (std::size_t k = share.lo; k < share.hi; ++k) {
-      const std::size_t c = g.of(p[k]);
-      meetGroups(list, first[c], first[c + 1], p[k], static_cast<std::uint32_t>(k), r2, sums);
-      visit(p[k]);
-    }
-  });
-  SampleStats out;
-  out.nn_d2.assign(m, std::numeric_limits<float>::infinity());
-  out.count.assign(m, 0);
-  for (unsigned t = 0; t < threads; ++t)
-    for (std::size_t e = 0; e < slot.size(); ++e) {
-      const std::uint32_t s = slot[e];
-      if (s == kNoSample) continue;
-      const Tally& y = tallies[t][e / kLanes];
-      out.nn_d2[s] = std::min(out.nn_d2[s], y.near[e % kLanes]);
-      out.count[s] += y.within[e % kLanes];
-    }
-  for (std::size_t s = 0; s < m; ++s)
-    if (!(out.nn_d2[s] < r2)) out.nn_d2[s] = std::numeric_limits<float>::infinity();  // not found within r
-  return out;
-}
-
-/// nearestRankQuantile of the heights at a low and a high q, exactly, without a copy of them,
-/// in two passes that ride along other passes over the points, each thread over the same share
-/// in both: counter(t) fills thread t's histogram of 2^16 bins over [z_lo, z_hi], rank() finds
-/// the bin of each quantile's rank, keeper(t) keeps thread t's heights in those two bins (as
-/// many as it counted there), and values() selects within them. Counts add; a bin's heights are
-/// the same set in any order, and the selection does not depend on the order.
-class HeightQuantiles {
-  static constexpr std::size_t kBins = 1 << 16;
-  /// Non-decreasing in z, so bins hold consecutive ranks.
-  struct Bins {
-    double z_lo, inv;
-    std::size_t of(float z) const {
-      const double u = (double(z) - z_lo) * inv;
-      return u > 0.0 ? std::min(kBins - 1, static_cast<std::size_t>(u)) : std::size_t{0};
-    }
-  };
-
- public:
-  HeightQuantiles(double z_lo, double z_hi, double q_low, double q_high, unsigned threads)
-      : bins_{z_lo, z_hi > z_lo ? double(kBins) / (z_hi - z_lo) : 0.0},
-        q_{q_low, q_high},
-        counts_(threads, std::vector<std::uint32_t>(kBins, 0)),
-        kept_(threads) {}
-
-  auto counter(unsigned t) {
-    return [b = bins_, c = counts_[t].data()](const Vec3f& p) { ++c[b.of(p.z())]; };
-  }
-
-  void rank() {
-    std::vector<std::size_t> count(kBins, 0);
-    for (const auto& c : counts_)
-      for (std::size_t b = 0; b < kBins; ++b) count[b] += c[b];
-    const std::size_t n = std::accumulate(count.begin(), count.end(), std::size_t{0});
-    for (int w = 0; w < 2; ++w) {
-      const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q_[w] * double(n - 1) + 0.5));
-      std::size_t below = 0, b = 0;
-      while (below + count[b] <= k) below += count[b++];
-      bin_[w] = b;
-      rank_[w] = k - below;
-    }
-    for (std::size_t t = 0; t < kept_.size(); ++t)
-      for (int w = 0; w < 2; ++w) kept_[t][w].resize(counts_[t][bin_[w]]);
-  }
-
-  auto keeper(unsigned t) {
-    return [b = bins_, lo = bin_[0], hi = bin_[1], out_lo = kept_[t][0].data(), out_hi = kept_[t][1].data(),
-            n_lo = std::size_t{0}, n_hi = std::size_t{0}](const Vec3f& p) mutable {
-      const std::size_t bin = b.of(p.z());
-      if (bin == lo) out_lo[n_lo++] = p.z();
-      if (bin == hi) out_hi[n_hi++] = p.z();
-    };
-  }
-
-  /// The low and the high quantile.
-  std::pair<double, double> values() const {
-    double v[2];
-    for (int w = 0; w < 2; ++w) {
-      std::vector<float> all;
-      for (const auto& kept : kept_) all.insert(all.end(), kept[w].begin(), kept[w].end());
-      std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(rank_[w]), all.end());
-      v[w] = static_cast<double>(all[rank_[w]]);
-    }
-    return {v[0], v[1]};
-  }
-
- private:
-  Bins bins_;
-  double q_[2];
-  std::vector<std::vector<std::uint32_t>> counts_;     ///< [thread][bin]
-  std::size_t bin_[2] = {0, 0}, rank_[2] = {0, 0};     ///< per quantile: its bin, its rank within it
-  std::vector<std::array<std::vector<float>, 2>> kept_;  ///< [thread][quantile]: the heights in its bin
-};
 
 }  // namespace
 
