@@ -3,6 +3,14 @@
 
 namespace torrt_py {
 
+namespace {
+/// A trajectory's measured value, or None for an empty trajectory (nothing was measured).
+py::object ifNotEmpty(const PyTrajectory& s, double value) {
+  if (s.result.trajectory.empty()) return py::none();
+  return py::float_(value);
+}
+}  // namespace
+
 void bindMapAndPlan(py::module_& m) {
   // ---- Map
   torrtClass<PyMap>(m, "Map",
@@ -212,27 +220,13 @@ void bindMapAndPlan(py::module_& m) {
       .def_property_readonly("waypoints_length_m", [](const PyTrajectory& s) { return pathLength(s.result.waypoints); })
       .def_property_readonly("max_speed_mps", [](const PyTrajectory& s) { return s.result.max_speed_mps; })
       .def_property_readonly("max_accel_mps2", [](const PyTrajectory& s) { return s.result.max_accel_mps2; })
-      .def_property_readonly(
-          "min_clearance_m",
-          [](const PyTrajectory& s) -> py::object {
-            if (s.result.trajectory.empty()) return py::none();
-            return py::float_(s.truth.clearance_m);
-          },
-          "distance of the trajectory from the map [m]: exact for its 100 Hz chords less max|a| dt^2/8")
-      .def_property_readonly(
-          "min_clearance_t_s",
-          [](const PyTrajectory& s) -> py::object {
-            if (s.result.trajectory.empty()) return py::none();
-            return py::float_(s.truth.t_s);
-          },
-          "when the trajectory is closest to the map [s]")
-      .def_property_readonly(
-          "waypoints_min_clearance_m",
-          [](const PyTrajectory& s) -> py::object {
-            if (s.result.trajectory.empty()) return py::none();
-            return py::float_(s.waypoint_truth.clearance_m);
-          },
-          "exact distance of the waypoint polyline from the map [m]")
+      .def_property_readonly("min_clearance_m", [](const PyTrajectory& s) { return ifNotEmpty(s, s.truth.clearance_m); },
+                             "distance of the trajectory from the map [m]: exact for its 100 Hz chords less max|a| dt^2/8")
+      .def_property_readonly("min_clearance_t_s", [](const PyTrajectory& s) { return ifNotEmpty(s, s.truth.t_s); },
+                             "when the trajectory is closest to the map [s]")
+      .def_property_readonly("waypoints_min_clearance_m",
+                             [](const PyTrajectory& s) { return ifNotEmpty(s, s.waypoint_truth.clearance_m); },
+                             "exact distance of the waypoint polyline from the map [m]")
       .def_property_readonly("safe_distance_m", [](const PyTrajectory& s) { return s.context->checker->safeDistance(); })
       .def_property_readonly("sample_rate_hz", [](const PyTrajectory& s) { return s.options.sample_rate_hz; })
       .def_property_readonly("seed", [](const PyTrajectory& s) { return s.result.seed; })
