@@ -62,7 +62,7 @@ void bindMapAndPlan(py::module_& m) {
           "analyze",
           [](const PyMap& s, const py::object& seed, std::optional<double> step_size, std::optional<double> safe_distance,
              double safe_ratio, std::optional<double> ceiling, double min_density) {
-            return runAnalysis(s, analysisParams(u64Arg(seed, "seed"), step_size, safe_distance, safe_ratio, ceiling,
+            return runAnalysis(s, analysisKeywords(u64Arg(seed, "seed"), step_size, safe_distance, safe_ratio, ceiling,
                                                  min_density));
           },
           py::arg("seed") = 1, py::arg("step_size") = py::none(), py::arg("safe_distance") = py::none(),

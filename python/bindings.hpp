@@ -54,13 +54,6 @@ struct PyMap {
   RawCloud info;  ///< what the file said about itself (no points)
 };
 
-struct AnalysisParams {
-  std::uint64_t seed = 1;
-  std::optional<double> step_size, safe_distance, ceiling;
-  double safe_ratio = 0.6;
-  double min_density = 0.25;
-};
-
 struct PyAnalysis {
   MapAnalysis a;
   AnalysisOptions options;
@@ -128,10 +121,11 @@ py::array_t<double> pathArray(const Path& path, const Vec3& offset);
 py::array_t<double> vecArray(const Vec3& v);
 py::array_t<double> boxArray(const Aabb& box, const Vec3& offset);
 std::uint64_t u64Arg(const py::object& v, const char* name);
-/// The analysis keywords plan(), smooth() and Map.analyze() take.
-AnalysisParams analysisParams(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
-                              double safe_ratio, std::optional<double> ceiling, double min_density);
-PyAnalysis runAnalysis(const PyMap& m, const AnalysisParams& p);
+/// The analysis keywords plan(), smooth() and Map.analyze() take, as analysis options.
+AnalysisOptions analysisKeywords(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
+                               double safe_ratio, std::optional<double> ceiling, double min_density);
+/// The analysis of m with the options given (their map kind is the map's).
+PyAnalysis runAnalysis(const PyMap& m, const AnalysisOptions& given);
 /// The checker of a map and its analysis, as torrt_plan makes it; MapUnusable if the analysis failed.
 CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an);
 /// A plan's edges re-certified and its exact clearance, as torrt_plan makes them.

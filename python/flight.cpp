@@ -74,9 +74,9 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
   // The map (optional), analysed before flying so a bad map fails fast, as in torrt_fly.
   CheckerPtr checker;
   if (map) {
-    AnalysisParams ap;
+    AnalysisOptions ap;
     ap.seed = seed;
-    ap.safe_distance = safe_distance;
+    ap.safe_distance_m = safe_distance;
     PyAnalysis an = runAnalysis(*map, ap);
     if (!an.a.ok)
       throw MapUnusable("map " + map->map->source() + " is unusable for the clearance report: " + an.a.failure);

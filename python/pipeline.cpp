@@ -105,15 +105,9 @@ std::uint64_t u64Arg(const py::object& v, const char* name) {
 
 
 namespace {
-AnalysisOptions analysisOptions(const PyMap& m, const AnalysisParams& p) {
-  AnalysisOptions a;
+AnalysisOptions analysisOptions(const PyMap& m, const AnalysisOptions& given) {
+  AnalysisOptions a = given;
   a.map_kind = m.kind;
-  a.seed = p.seed;
-  a.step_size_m = p.step_size;
-  a.safe_distance_m = p.safe_distance;
-  a.safe_ratio = p.safe_ratio;
-  a.ceiling_m = p.ceiling;
-  a.min_density_ptsm2 = p.min_density;
   a.validate();
   // The checks torrt_plan makes of parameters that only make sense relative to the map.
   const PointCloudMap& map = *m.map;
@@ -132,21 +126,21 @@ AnalysisOptions analysisOptions(const PyMap& m, const AnalysisParams& p) {
 }  // namespace
 
 
-AnalysisParams analysisParams(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
-                              double safe_ratio, std::optional<double> ceiling, double min_density) {
-  AnalysisParams p;
-  p.seed = seed;
-  p.step_size = step_size;
-  p.safe_distance = safe_distance;
-  p.safe_ratio = safe_ratio;
-  p.ceiling = ceiling;
-  p.min_density = min_density;
-  return p;
+AnalysisOptions analysisKeywords(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
+                               double safe_ratio, std::optional<double> ceiling, double min_density) {
+  AnalysisOptions a;
+  a.seed = seed;
+  a.step_size_m = step_size;
+  a.safe_distance_m = safe_distance;
+  a.safe_ratio = safe_ratio;
+  a.ceiling_m = ceiling;
+  a.min_density_ptsm2 = min_density;
+  return a;
 }
 
-PyAnalysis runAnalysis(const PyMap& m, const AnalysisParams& p) {
+PyAnalysis runAnalysis(const PyMap& m, const AnalysisOptions& given) {
   PyAnalysis out;
-  out.options = analysisOptions(m, p);
+  out.options = analysisOptions(m, given);
   out.offset = m.map->offset();
   py::gil_scoped_release release;
   out.a = analyzeMap(*m.map, out.options);
@@ -163,7 +157,7 @@ CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an) {
 
 namespace {
 /// A map's analysis and checker, as plan() and smooth() run with them.
-std::shared_ptr<PlanContext> planContext(const PyMap& m, const AnalysisParams& p) {
+std::shared_ptr<PlanContext> planContext(const PyMap& m, const AnalysisOptions& p) {
   auto ctx = std::make_shared<PlanContext>();
   ctx->map = m;
   ctx->analysis = runAnalysis(m, p);
@@ -306,7 +300,7 @@ PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goa
   ro.validate();
 
   const std::shared_ptr<PlanContext> ctx =
-      planContext(m, analysisParams(seed, step_size, safe_distance, safe_ratio, ceiling, min_density));
+      planContext(m, analysisKeywords(seed, step_size, safe_distance, safe_ratio, ceiling, min_density));
   out.context = ctx;
   ro.step_size_m = ctx->analysis.a.step_size_m;
 
@@ -394,7 +388,7 @@ PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std:
     return t;
   }
   const Path path = pathFromArray(path_or_plan, "path", m.map->offset());
-  const AnalysisParams ap = analysisParams(seed.value_or(1), step_size, safe_distance, safe_ratio, ceiling, min_density);
+  const AnalysisOptions ap = analysisKeywords(seed.value_or(1), step_size, safe_distance, safe_ratio, ceiling, min_density);
   return smoothImpl(planContext(m, ap), path, smoother, max_speed, max_accel, max_vertical_speed, max_vertical_accel,
                     sample_rate, yaw, fixed_yaw, ap.seed);
 }
