@@ -293,14 +293,11 @@ int run(int argc, char** argv) {
     throw UsageError("--optimize-time: not with --waypoints or --return-home (the restarts plan start to goal and would drop the route)");
 
   // Parameters that only make sense relative to the map.
-  const double diag = map->bounds().size().norm();
-  if (aopt.step_size_m && *aopt.step_size_m > diag)
-    throw UsageError("--step-size: " + args.str("step-size") + " m is larger than the map (diagonal " +
-                     std::to_string(static_cast<long>(std::ceil(diag))) + " m)");
-  if (aopt.safe_distance_m && *aopt.safe_distance_m > 0.5 * diag)
-    throw UsageError("--safe-dist: " + args.str("safe-dist") + " m is more than half the map's diagonal");
-  if (aopt.ceiling_m && *aopt.ceiling_m > map->toFile(map->bounds().max_m).z() + 1000.0)
-    throw UsageError("--ceiling: " + args.str("ceiling") + " m is more than 1000 m above the highest point of the map");
+  if (const MapRelativeProblem p = mapRelativeProblem(*map, aopt); p.field != MapRelativeProblem::Field::None) {
+    using Field = MapRelativeProblem::Field;
+    const char* flag = p.field == Field::StepSize ? "step-size" : p.field == Field::SafeDistance ? "safe-dist" : "ceiling";
+    throw UsageError(std::string("--") + flag + ": " + args.str(flag) + " " + p.what);
+  }
 
   // ---- analysis (Algorithm 3)
   t0 = std::chrono::steady_clock::now();

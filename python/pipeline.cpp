@@ -109,18 +109,13 @@ AnalysisOptions analysisOptions(const PyMap& m, const AnalysisOptions& given) {
   AnalysisOptions a = given;
   a.map_kind = m.kind;
   a.validate();
-  // The checks torrt_plan makes of parameters that only make sense relative to the map.
-  const PointCloudMap& map = *m.map;
-  const double diag = map.bounds().size().norm();
-  if (a.step_size_m && *a.step_size_m > diag)
-    throw InvalidArgument("step_size: " + formatNumber(*a.step_size_m) + " m is larger than the map (diagonal " +
-                          std::to_string(static_cast<long>(std::ceil(diag))) + " m)");
-  if (a.safe_distance_m && *a.safe_distance_m > 0.5 * diag)
-    throw InvalidArgument("safe_distance: " + formatNumber(*a.safe_distance_m) +
-                          " m is more than half the map's diagonal");
-  if (a.ceiling_m && *a.ceiling_m > map.toFile(map.bounds().max_m).z() + 1000.0)
-    throw InvalidArgument("ceiling: " + formatNumber(*a.ceiling_m) +
-                          " m is more than 1000 m above the highest point of the map");
+  // Parameters that only make sense relative to the map, checked as torrt_plan checks them.
+  if (const MapRelativeProblem p = mapRelativeProblem(*m.map, a); p.field != MapRelativeProblem::Field::None) {
+    using Field = MapRelativeProblem::Field;
+    const char* name = p.field == Field::StepSize ? "step_size" : p.field == Field::SafeDistance ? "safe_distance" : "ceiling";
+    const double v = p.field == Field::StepSize ? *a.step_size_m : p.field == Field::SafeDistance ? *a.safe_distance_m : *a.ceiling_m;
+    throw InvalidArgument(std::string(name) + ": " + formatNumber(v) + " " + p.what);
+  }
   return a;
 }
 }  // namespace

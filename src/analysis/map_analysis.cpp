@@ -128,6 +128,18 @@ std::string boundsProblem(const PointCloudMap& map, const Aabb& bounds_m, bool k
          " in x or y; beyond it the map is unknown, not free (the top may rise freely)";
 }
 
+MapRelativeProblem mapRelativeProblem(const PointCloudMap& map, const AnalysisOptions& opt) {
+  using Field = MapRelativeProblem::Field;
+  const double diag = map.bounds().size().norm();
+  if (opt.step_size_m && *opt.step_size_m > diag)
+    return {Field::StepSize, "m is larger than the map (diagonal " + std::to_string(static_cast<long>(std::ceil(diag))) + " m)"};
+  if (opt.safe_distance_m && *opt.safe_distance_m > 0.5 * diag)
+    return {Field::SafeDistance, "m is more than half the map's diagonal"};
+  if (opt.ceiling_m && *opt.ceiling_m > map.toFile(map.bounds().max_m).z() + 1000.0)
+    return {Field::Ceiling, "m is more than 1000 m above the highest point of the map"};
+  return {};
+}
+
 MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();

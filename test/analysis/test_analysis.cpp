@@ -70,6 +70,26 @@ TEST(Analysis, StepSizeAndCSpaceRules) {
   EXPECT_FALSE(analyzeMap(*test::campusMap(), o).ok);
 }
 
+TEST(Analysis, StepSizeSafeDistanceAndCeilingAreCheckedAgainstTheMap) {
+  using Field = MapRelativeProblem::Field;
+  const MapPtr m = test::campusMap();
+  const double diag = m->bounds().size().norm(), top = m->toFile(m->bounds().max_m).z();
+  AnalysisOptions o;
+  o.step_size_m = diag;
+  o.safe_distance_m = 0.5 * diag;
+  o.ceiling_m = top + 1000.0;
+  EXPECT_EQ(mapRelativeProblem(*m, o).field, Field::None);  // each at its limit: accepted
+  EXPECT_EQ(mapRelativeProblem(*m, o).what, "");
+  o.ceiling_m = top + 1000.5;
+  EXPECT_EQ(mapRelativeProblem(*m, o).field, Field::Ceiling);
+  o.safe_distance_m = 0.5 * diag + 0.01;
+  EXPECT_EQ(mapRelativeProblem(*m, o).field, Field::SafeDistance);  // the first that fails
+  o.step_size_m = diag + 0.01;
+  const MapRelativeProblem p = mapRelativeProblem(*m, o);
+  EXPECT_EQ(p.field, Field::StepSize);
+  EXPECT_EQ(p.what, "m is larger than the map (diagonal " + std::to_string(static_cast<long>(std::ceil(diag))) + " m)");
+}
+
 TEST(Analysis, GivenBoundsAreTheCSpaceWithinTheScannedFootprint) {
   const MapPtr m = test::campusMap();
   const Aabb fp(m->toFile(m->bounds().min_m), m->toFile(m->bounds().max_m));

@@ -80,6 +80,17 @@ struct MapAnalysis {
 /// the option in the message.
 std::string boundsProblem(const PointCloudMap& map, const Aabb& bounds_m, bool known_space, const std::string& flag);
 
+/// The first of the options' StepSize, S and ceiling that makes no sense for `map`: a StepSize
+/// longer than the map's diagonal, an S of more than half of it, a ceiling more than 1000 m above
+/// the highest point. `what` follows the field's name and value in a message ("m is larger
+/// than the map (diagonal 1393 m)"); field None and `what` empty if all three are fine.
+struct MapRelativeProblem {
+  enum class Field { None, StepSize, SafeDistance, Ceiling };
+  Field field = Field::None;
+  std::string what;
+};
+MapRelativeProblem mapRelativeProblem(const PointCloudMap& map, const AnalysisOptions& options);
+
 /// Runs Algorithm 3. Never throws for a sparse map: returns ok = false with the reason.
 MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& options);
 
