@@ -158,20 +158,16 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
 
   // FINDNN -> the smallest distance to another point; FINDNR -> count within r. One pass over
   // the points answers both for every sample within r (no kd-tree: the map never builds one),
-  // and counts the heights for their quantiles on the way.
+  // and keeps the heights for their quantiles on the way.
   const unsigned threads = detail::passThreads(n, 200000);
-  HeightQuantiles heights(map.bounds().min_m.z(), map.bounds().max_m.z(), 0.001, 0.9999, threads);
+  HeightQuantiles heights(n, 0.001, 0.9999, threads);
   const SampleStats st = sampleStats(pts, map.bounds(), idx, opt.density_radius_m, threads,
-                                     [&](unsigned t) { return heights.counter(t); });
-  heights.rank();
-  const auto keepHeights = [&](unsigned t) { return heights.keeper(t); };
+                                     [&](unsigned t) { return heights.visitor(t); });
   const auto nothing = [](unsigned) { return [](const Vec3f&) {}; };
-  bool kept = false;  // whether a pass has kept the heights of the quantiles' bins
   std::vector<double> nn_d, dens;
   nn_d.reserve(m);
   dens.reserve(m);
-  // Samples with no other point within r: passes with a reach 4 times longer, for them alone
-  // (the first one keeps the heights too).
+  // Samples with no other point within r: passes with a reach 4 times longer, for them alone.
   std::vector<float> nn_d2 = st.nn_d2;
   const double diag = map.bounds().size().norm();
   for (double reach = 4.0 * opt.density_radius_m;; reach *= 4.0) {
@@ -179,18 +175,10 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
     for (std::size_t j = 0; j < m; ++j)
       if (!std::isfinite(nn_d2[j])) left.push_back(idx[j]), where.push_back(j);
     if (left.empty() || n < 2) break;
-    const SampleStats far = kept ? sampleStats(pts, map.bounds(), left, reach, threads, nothing)
-                                 : sampleStats(pts, map.bounds(), left, reach, threads, keepHeights);
-    kept = true;
+    const SampleStats far = sampleStats(pts, map.bounds(), left, reach, threads, nothing);
     for (std::size_t e = 0; e < left.size(); ++e) nn_d2[where[e]] = far.nn_d2[e];
     if (reach > 2.0 * diag + 1.0) break;  // every point was within reach
   }
-  if (!kept)
-    detail::runThreads(threads, [&](unsigned t) {
-      const detail::Share s = detail::shareOf(n, t, threads);
-      auto keep = heights.keeper(t);
-      for (std::size_t k = s.lo; k < s.hi; ++k) keep(pts[k]);
-    });
   const double area = M_PI * opt.density_radius_m * opt.density_radius_m;
   for (std::size_t j = 0; j < m; ++j) {
     const double dmin = std::sqrt(double(nn_d2[j]));

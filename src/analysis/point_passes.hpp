@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -207,77 +208,80 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   return out;
 }
 
-/// nearestRankQuantile of the heights at a low and a high q, exactly, without a copy of them,
-/// in two passes that ride along other passes over the points, each thread over the same share
-/// in both: counter(t) fills thread t's histogram of 2^16 bins over [z_lo, z_hi], rank() finds
-/// the bin of each quantile's rank, keeper(t) keeps thread t's heights in those two bins (as
-/// many as it counted there), and values() selects within them. Counts add; a bin's heights are
-/// the same set in any order, and the selection does not depend on the order.
+/// nearestRankQuantile of the heights at a low and a high q, exactly, in the one pass over the
+/// points that they ride along, each thread over its share: visitor(t) keeps, for thread t, the
+/// smallest heights up to the low quantile's rank and the largest down to the high one's. A
+/// bounded buffer per end does it: a height beyond the end's threshold is appended, and a full
+/// buffer (twice the count wanted) is cut back to the count wanted by selection, its threshold
+/// then the value at the cut. Each height is appended at most once and each cut halves the
+/// buffer, so the cost stays linear for any order of the points; on a scan, the thresholds settle
+/// early and almost every height fails one comparison per end. Whichever thread a height falls
+/// to, the wanted ranks are among the merged buffers: the same values for any split.
 class HeightQuantiles {
-  static constexpr std::size_t kBins = 1 << 16;
-  /// Non-decreasing in z, so bins hold consecutive ranks.
-  struct Bins {
-    double z_lo, inv;
-    std::size_t of(float z) const {
-      const double u = (double(z) - z_lo) * inv;
-      return u > 0.0 ? std::min(kBins - 1, static_cast<std::size_t>(u)) : std::size_t{0};
+  /// One end of one thread: the `want` smallest (low end) or largest heights seen, and more.
+  struct End {
+    std::vector<float> kept;
+    std::size_t want = 1;
+    float threshold = 0;  ///< a height is kept if it is below (low end) or above (high end) it
+    bool low = true;
+    void init(std::size_t n_want, bool is_low) {
+      want = n_want;
+      low = is_low;
+      threshold = (low ? 1.0f : -1.0f) * std::numeric_limits<float>::infinity();
+      kept.reserve(2 * want);
     }
+    void cut() {
+      const auto mid = kept.begin() + static_cast<std::ptrdiff_t>(want - 1);
+      if (low) std::nth_element(kept.begin(), mid, kept.end());
+      else std::nth_element(kept.begin(), mid, kept.end(), std::greater<float>());
+      threshold = *mid;
+      kept.resize(want);
+    }
+    void add(float z) {
+      kept.push_back(z);
+      if (kept.size() == 2 * want) cut();
+    }
+  };
+  struct Ends {
+    End low, high;
   };
 
  public:
-  HeightQuantiles(double z_lo, double z_hi, double q_low, double q_high, unsigned threads)
-      : bins_{z_lo, z_hi > z_lo ? double(kBins) / (z_hi - z_lo) : 0.0},
-        q_{q_low, q_high},
-        counts_(threads, std::vector<std::uint32_t>(kBins, 0)),
-        kept_(threads) {}
-
-  auto counter(unsigned t) {
-    return [b = bins_, c = counts_[t].data()](const Vec3f& p) { ++c[b.of(p.z())]; };
-  }
-
-  void rank() {
-    std::vector<std::size_t> count(kBins, 0);
-    for (const auto& c : counts_)
-      for (std::size_t b = 0; b < kBins; ++b) count[b] += c[b];
-    const std::size_t n = std::accumulate(count.begin(), count.end(), std::size_t{0});
-    for (int w = 0; w < 2; ++w) {
-      const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q_[w] * double(n - 1) + 0.5));
-      std::size_t below = 0, b = 0;
-      while (below + count[b] <= k) below += count[b++];
-      bin_[w] = b;
-      rank_[w] = k - below;
+  /// For the `n` points the visitors will see between them.
+  HeightQuantiles(std::size_t n, double q_low, double q_high, unsigned threads) : ends_(threads) {
+    const double q[2] = {q_low, q_high};
+    for (int w = 0; w < 2; ++w) rank_[w] = n == 0 ? 0 : std::min(n - 1, static_cast<std::size_t>(q[w] * double(n - 1) + 0.5));
+    for (Ends& e : ends_) {
+      e.low.init(rank_[0] + 1, true);  // ranks 0 .. rank_low
+      e.high.init(n == 0 ? 1 : n - rank_[1], false);  // ranks rank_high .. n - 1
     }
-    for (std::size_t t = 0; t < kept_.size(); ++t)
-      for (int w = 0; w < 2; ++w) kept_[t][w].resize(counts_[t][bin_[w]]);
   }
 
-  auto keeper(unsigned t) {
-    return [b = bins_, lo = bin_[0], hi = bin_[1], out_lo = kept_[t][0].data(), out_hi = kept_[t][1].data(),
-            n_lo = std::size_t{0}, n_hi = std::size_t{0}](const Vec3f& p) mutable {
-      const std::size_t bin = b.of(p.z());
-      if (bin == lo) out_lo[n_lo++] = p.z();
-      if (bin == hi) out_hi[n_hi++] = p.z();
+  auto visitor(unsigned t) {
+    return [e = &ends_[t]](const Vec3f& p) {
+      const float z = p.z();
+      if (z < e->low.threshold) e->low.add(z);
+      if (z > e->high.threshold) e->high.add(z);
     };
   }
 
   /// The low and the high quantile.
   std::pair<double, double> values() const {
-    double v[2];
-    for (int w = 0; w < 2; ++w) {
-      std::vector<float> all;
-      for (const auto& kept : kept_) all.insert(all.end(), kept[w].begin(), kept[w].end());
-      std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(rank_[w]), all.end());
-      v[w] = static_cast<double>(all[rank_[w]]);
-    }
-    return {v[0], v[1]};
+    std::vector<float> all;
+    for (const Ends& e : ends_) all.insert(all.end(), e.low.kept.begin(), e.low.kept.end());
+    const std::size_t low_at = rank_[0];
+    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(low_at), all.end());
+    const double low = all[low_at];
+    all.clear();
+    for (const Ends& e : ends_) all.insert(all.end(), e.high.kept.begin(), e.high.kept.end());
+    const std::size_t high_at = ends_.front().high.want - 1;  // from the top
+    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(high_at), all.end(), std::greater<float>());
+    return {low, static_cast<double>(all[high_at])};
   }
 
  private:
-  Bins bins_;
-  double q_[2];
-  std::vector<std::vector<std::uint32_t>> counts_;     ///< [thread][bin]
-  std::size_t bin_[2] = {0, 0}, rank_[2] = {0, 0};     ///< per quantile: its bin, its rank within it
-  std::vector<std::array<std::vector<float>, 2>> kept_;  ///< [thread][quantile]: the heights in its bin
+  std::vector<Ends> ends_;  ///< per thread
+  std::size_t rank_[2] = {0, 0};
 };
 
 }  // namespace torrt::analysis_detail
