@@ -1,7 +1,7 @@
-// Exact polyline clearance (path_clearance.hpp). The points that can come within cap_m of the
-// polyline's bounding box go into a horizontal grid; each segment then visits only the cells
-// within the best distance found so far of its own box, so after the first few segments the
-// search is local. Distances are closed form:
+// Exact polyline clearance (path_clearance.hpp). The points that can come within 16 m of the
+// indexed region go into a horizontal grid (those within cap_m into a second one, made only if a
+// query reaches past 16 m); each segment then visits only the cells within the best distance
+// found so far of its own box, so after the first few segments the search is local. Distances are closed form:
 //   point q (Full3d, or the top of a column): the projection of q onto the segment, clamped;
 //   column below q (Airborne): the convex set {(q.x, q.y, z): z <= q.z}. Split the segment where
 //   it crosses the height q.z: below it the distance is the horizontal distance to (q.x, q.y),
@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -62,27 +64,37 @@ void columnCandidate(const Vec3& a, const Vec3& d, const Vec3& q, Closest& best)
   if (hi < 1.0) pointCandidate(a, d, q, std::max(0.0, hi), 1.0, best);
 }
 
-/// The points of a box, sorted into a horizontal grid of cells: one pass over the map picks the
-/// points inside (two threads on large maps, each over its share, in order), then a count and a
-/// fill pass over those alone (one float copy of the points kept, 12 bytes each, and the cell
-/// starts). Within a cell the points keep the map's order.
+/// The points of a box, sorted into a horizontal grid of cells: one pass over the map's runs
+/// whose box meets it picks the points inside (two threads on large maps, each over its share of
+/// those runs, in order), then a count and a fill pass over those alone (one float copy
+/// of the points kept, 12 bytes each, and the cell starts). Within a cell the points keep the
+/// map's order.
 class Grid {
  public:
-  Grid(const std::vector<Vec3f>& pts, const Aabb& box, double cell) : cell_(cell), x0_(box.min_m.x()), y0_(box.min_m.y()) {
+  Grid(const PointCloudMap& map, const Aabb& box, double cell) : cell_(cell), x0_(box.min_m.x()), y0_(box.min_m.y()) {
     nx_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().x() / cell)) + 1);
     ny_ = std::max<long>(1, static_cast<long>(std::ceil(box.size().y() / cell)) + 1);
     const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
-    const std::size_t n = pts.size();
-    const unsigned threads = detail::passThreads(n, 1000000);
+    const std::vector<Vec3f>& pts = map.points();
+    const std::vector<Aabb>& runs = map.runBoxes();
+    std::vector<std::size_t> meeting;  // the runs whose box meets the box, in order
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      if (!(runs[r].max_m.array() < box.min_m.array()).any() && !(runs[r].min_m.array() > box.max_m.array()).any())
+        meeting.push_back(r);
+    const unsigned threads = detail::passThreads(meeting.size() * PointCloudMap::kRunLength, 1000000);
     std::vector<std::vector<Vec3f>> inside(threads);
     std::vector<std::vector<std::uint32_t>> cell_of(threads);  // each inside point's cell, found on the same thread
     detail::runThreads(threads, [&](unsigned t) {
-      const detail::Share s = detail::shareOf(n, t, threads);
-      for (std::size_t k = s.lo; k < s.hi; ++k)
-        if (box.contains(pts[k].cast<double>())) {
-          inside[t].push_back(pts[k]);
-          cell_of[t].push_back(static_cast<std::uint32_t>(index(pts[k].x(), pts[k].y())));
-        }
+      const detail::Share s = detail::shareOf(meeting.size(), t, threads);
+      for (std::size_t i = s.lo; i < s.hi; ++i) {
+        const std::size_t r = meeting[i];
+        const std::size_t end = std::min(pts.size(), (r + 1) * PointCloudMap::kRunLength);
+        for (std::size_t k = r * PointCloudMap::kRunLength; k < end; ++k)
+          if (box.contains(pts[k].cast<double>())) {
+            inside[t].push_back(pts[k]);
+            cell_of[t].push_back(static_cast<std::uint32_t>(index(pts[k].x(), pts[k].y())));
+          }
+      }
     });
     start_.assign(cells + 1, 0);
     for (const auto& part : cell_of)
@@ -133,18 +145,34 @@ Aabb boxOf(const Path& path, const char* what) {
 }  // namespace
 
 struct ClearanceIndex::Impl {
-  Impl(const PointCloudMap& map, MapKind kind, const Aabb& region_in, double cap)
-      : airborne(kind == MapKind::Airborne), region(region_in), cap_m(cap), grid(build(map, region_in, cap)) {}
+  /// The near grid's margin [m]: clearances of a few metres (the usual) never need the far one.
+  static constexpr double kNearM = 16.0;
 
-  static Grid build(const PointCloudMap& map, const Aabb& region, double cap_m) {
-    // Every point that can be within cap_m of the region lies in it grown by cap_m; a column
+  Impl(const PointCloudMap& map_in, MapKind kind, const Aabb& region_in, double cap)
+      : map(map_in),
+        airborne(kind == MapKind::Airborne),
+        region(region_in),
+        cap_m(cap),
+        near_m(std::min(cap, kNearM)),
+        near(build(map_in, region_in, near_m)) {}
+
+  static Grid build(const PointCloudMap& map, const Aabb& region, double margin_m) {
+    // Every point that can be within margin_m of the region lies in it grown by margin_m; a column
     // reaches down from any height, so above the region nothing is cut on airborne maps (the
     // grid keeps the kind-independent superset: the query skips what does not apply).
-    Aabb near(region.min_m - Vec3::Constant(cap_m), region.max_m + Vec3::Constant(cap_m));
-    near.max_m.z() = std::numeric_limits<double>::infinity();
+    Aabb grown(region.min_m - Vec3::Constant(margin_m), region.max_m + Vec3::Constant(margin_m));
+    grown.max_m.z() = std::numeric_limits<double>::infinity();
     // 2 m cells, coarser where the corridor is so large that they would pass ~4 million.
-    const double area = (near.max_m.x() - near.min_m.x()) * (near.max_m.y() - near.min_m.y());
-    return Grid(map.points(), near, std::max(2.0, std::sqrt(area / 4e6)));
+    const double area = (grown.max_m.x() - grown.min_m.x()) * (grown.max_m.y() - grown.min_m.y());
+    return Grid(map, grown, std::max(2.0, std::sqrt(area / 4e6)));
+  }
+
+  /// A grid that holds every point within `reach` of the region: the near one, or the one out to
+  /// cap_m, made on the first query that reaches past the near one (once, thread-safe).
+  const Grid& gridFor(double reach) const {
+    if (reach <= near_m) return near;
+    std::call_once(far_once, [this] { far = std::make_unique<Grid>(build(map, region, cap_m)); });
+    return *far;
   }
 
   PathClearance query(const Path& path) const {
@@ -160,6 +188,7 @@ struct ClearanceIndex::Impl {
     bool found = false;
     const std::size_t segments = path.size() == 1 ? 1 : path.size() - 1;
     for (double reach0 = std::min(cap_m, 4.0);; reach0 = std::min(cap_m, 2.0 * reach0)) {
+      const Grid& grid = gridFor(reach0);
       best = Closest{};
       best.d2 = reach0 * reach0;
       for (std::size_t s = 0; s < segments; ++s) {
@@ -193,10 +222,13 @@ struct ClearanceIndex::Impl {
     return r;
   }
 
+  const PointCloudMap& map;
   bool airborne;
   Aabb region;
-  double cap_m;
-  Grid grid;
+  double cap_m, near_m;
+  Grid near;
+  mutable std::once_flag far_once;
+  mutable std::unique_ptr<Grid> far;
 };
 
 ClearanceIndex::ClearanceIndex(const PointCloudMap& map, MapKind kind, const Aabb& region, double cap_m) {

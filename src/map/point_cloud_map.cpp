@@ -37,6 +37,7 @@ void CleaningOptions::validate() const {
 struct PointCloudMap::Impl {
   std::vector<Vec3f> points;
   Aabb bounds;
+  std::vector<Aabb> run_boxes;
   Vec3 offset{Vec3::Zero()};
   CleaningReport report;
   std::string source;
@@ -257,22 +258,44 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
 
 /// The points' bounding box: float minima and maxima (exact, as the points are floats), each
 /// thread over its share.
-Aabb boundsOf(const std::vector<Vec3f>& pts) {
-  const unsigned threads = detail::passThreads(pts.size(), 1000000);
-  std::vector<Aabb> part(threads);
+/// The box of each run of PointCloudMap::kRunLength points (two threads on large maps).
+std::vector<Aabb> runBoxesOf(const std::vector<Vec3f>& points) {
+  constexpr std::size_t kRun = PointCloudMap::kRunLength;
+  const std::size_t n = points.size(), runs = (n + kRun - 1) / kRun;
+  std::vector<Aabb> boxes(runs);
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float), "points are packed x, y, z floats");
+  const float* xyz = points.empty() ? nullptr : points.front().data();
+  const unsigned threads = detail::passThreads(n, 1000000);
   detail::runThreads(threads, [&](unsigned t) {
-    const detail::Share s = detail::shareOf(pts.size(), t, threads);
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (std::size_t k = s.lo; k < s.hi; ++k)
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = std::min(lo[a], pts[k][a]);
-        hi[a] = std::max(hi[a], pts[k][a]);
+    const detail::Share share = detail::shareOf(runs, t, threads);
+    for (std::size_t r = share.lo; r < share.hi; ++r) {
+      // Four points at a time as twelve floats (x y z x | y z x y | z x y z), whose lanes are
+      // folded into x, y and z at the end: plain loops the compiler turns into SIMD.
+      const std::size_t begin = r * kRun, end = std::min(n, begin + kRun);
+      float lo[12], hi[12];
+      std::fill(std::begin(lo), std::end(lo), std::numeric_limits<float>::infinity());
+      std::fill(std::begin(hi), std::end(hi), -std::numeric_limits<float>::infinity());
+      std::size_t k = begin;
+      for (; k + 4 <= end; k += 4) {
+        const float* f = xyz + 3 * k;
+        for (int j = 0; j < 12; ++j) {
+          lo[j] = f[j] < lo[j] ? f[j] : lo[j];
+          hi[j] = f[j] > hi[j] ? f[j] : hi[j];
+        }
       }
-    if (s.lo < s.hi) part[t] = Aabb(Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2]));
+      for (; k < end; ++k)
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], points[k][a]);
+          hi[a] = std::max(hi[a], points[k][a]);
+        }
+      Aabb& box = boxes[r];
+      for (int a = 0; a < 3; ++a) {
+        box.min_m[a] = std::min({lo[a], lo[a + 3], lo[a + 6], lo[a + 9]});
+        box.max_m[a] = std::max({hi[a], hi[a + 3], hi[a + 6], hi[a + 9]});
+      }
+    }
   });
-  Aabb all;
-  for (const Aabb& b : part) all.extend(b);
-  return all;
+  return boxes;
 }
 
 /// Statistical outlier removal, the rule PCL's StatisticalOutlierRemoval applies: each point's
@@ -364,7 +387,8 @@ MapPtr PointCloudMap::fromLocalPoints(std::vector<Vec3f> pts, const Vec3& offset
   if (pts.empty()) throw MapError(impl->source + ": no usable points left after cleaning");
 
   rep.points_kept = pts.size();
-  impl->bounds = boundsOf(pts);
+  impl->run_boxes = runBoxesOf(pts);
+  for (const Aabb& b : impl->run_boxes) impl->bounds.extend(b);
   impl->points = std::move(pts);
   return MapPtr(new PointCloudMap(std::move(impl)));
 }
@@ -421,6 +445,7 @@ const Aabb& PointCloudMap::bounds() const { return impl_->bounds; }
 const Vec3& PointCloudMap::offset() const { return impl_->offset; }
 const CleaningReport& PointCloudMap::cleaning() const { return impl_->report; }
 const std::string& PointCloudMap::source() const { return impl_->source; }
+const std::vector<Aabb>& PointCloudMap::runBoxes() const { return impl_->run_boxes; }
 
 namespace {
 // PCL asserts on non-finite queries: refuse them (and absurd ones) with a clear error instead.

@@ -70,5 +70,36 @@ TEST(PathClearance, AgreesWithDenseBruteForce) {
     }
 }
 
+TEST(PathClearance, NearAndFarReachesOnAMapOfManyRuns) {
+  // Ground every 3 m over 402 x 402 m in row order (so each run of PointCloudMap::kRunLength
+  // points covers a few rows), with a hole 30 m wider than the indexed region on each side; in
+  // the hole a tower up to 30 m, and a pole appended last, in the last run.
+  std::vector<Vec3> pts;
+  for (int j = 0; j <= 134; ++j)
+    for (int i = 0; i <= 134; ++i)
+      if (std::max(std::abs(3.0 * i - 200.0), std::abs(3.0 * j - 200.0)) > 80.0) pts.emplace_back(3.0 * i, 3.0 * j, 0.0);
+  for (int k = 0; k <= 60; ++k) pts.emplace_back(200.0, 200.0, 0.5 * k);
+  for (int k = 0; k <= 24; ++k) pts.emplace_back(205.0, 195.0, 0.5 * k);
+  const MapPtr m = mapOf(pts);
+  ASSERT_GE(m->runBoxes().size(), 4u);
+  const Aabb region(Vec3(150, 150, 0), Vec3(250, 250, 150));
+  const std::vector<Path> paths = {
+      {Vec3(160, 203, 10), Vec3(240, 203, 10)},                     // 3 m beside the tower: the near grid
+      {Vec3(160, 160, 9), Vec3(205, 195, 14), Vec3(240, 240, 14)},  // over the pole's top
+      {Vec3(152, 240, 5), Vec3(152, 248, 5)},                       // the hole's edge, 32 m away: the far grid
+      {Vec3(150, 250, 140), Vec3(250, 150, 140)},                   // beyond the 100 m cap
+  };
+  for (MapKind kind : {MapKind::Full3d, MapKind::Airborne}) {
+    const ClearanceIndex index(*m, kind, region);
+    for (std::size_t p = 0; p < paths.size(); ++p) {
+      const PathClearance got = index.path(paths[p]);
+      const double sampled = std::min(100.0, test::bruteMinClearance(m->points(), kind, paths[p], 0.05));
+      EXPECT_LE(got.clearance_m, sampled + 1e-9) << "path " << p << ", " << toString(kind);
+      EXPECT_GE(got.clearance_m, sampled - 0.025 - 1e-6) << "path " << p << ", " << toString(kind);
+      EXPECT_EQ(got.capped, p == 3) << "path " << p << ", " << toString(kind);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace torrt

@@ -24,6 +24,29 @@ TEST(Map, CleaningCountsDuplicatesAndNonFinite) {
   EXPECT_EQ(PointCloudMap::fromPoints(pts, keep, "t")->size(), 5u);
 }
 
+TEST(Map, RunBoxesAreTheTightBoxesOfEachRunAndMakeTheBounds) {
+  // 2.5 runs of random points, on two threads (from 1 M points) and on one.
+  for (std::size_t n : {std::size_t{2} * PointCloudMap::kRunLength + 1000, std::size_t{1'000'003}}) {
+    Rng rng(n);
+    std::vector<Vec3f> pts(n);
+    for (Vec3f& p : pts) p = uniformVec(rng, Vec3(-50, 0, -3), Vec3(80, 40, 30)).cast<float>();
+    const auto m = PointCloudMap::fromLocalPoints(pts, Vec3::Zero(), CleaningOptions{}, "t");
+    const std::vector<Aabb>& runs = m->runBoxes();
+    ASSERT_EQ(runs.size(), (m->size() + PointCloudMap::kRunLength - 1) / PointCloudMap::kRunLength);
+    Aabb all;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      Aabb want;  // the box of the run's points, one by one
+      for (std::size_t k = r * PointCloudMap::kRunLength; k < std::min(m->size(), (r + 1) * PointCloudMap::kRunLength); ++k)
+        want.extend(m->points()[k].cast<double>());
+      ASSERT_EQ(runs[r].min_m, want.min_m) << "run " << r << " of " << n << " points";
+      ASSERT_EQ(runs[r].max_m, want.max_m) << "run " << r << " of " << n << " points";
+      all.extend(want);
+    }
+    EXPECT_EQ(m->bounds().min_m, all.min_m);
+    EXPECT_EQ(m->bounds().max_m, all.max_m);
+  }
+}
+
 TEST(Map, IsolatedPointsAreKeptByDefault) {
   // A wire or a pole top far from everything else must stay an obstacle.
   std::vector<Vec3f> pts;

@@ -38,8 +38,9 @@ struct TrajectoryClearance {
 
 /// An index of the map's points that can come within cap_m of `region` (the points near a
 /// corridor, or the C-space box), answering clearance queries for any polyline or trajectory that
-/// lies in the region: build it once for several reports on one map. Queries are const and
-/// thread-safe. A query outside the region throws InvalidArgument (its answer could miss points).
+/// lies in the region: build it once for several reports on one map. It reads the map again when
+/// a query reaches past 16 m, so the map must outlive it. Queries are const and thread-safe. A
+/// query outside the region throws InvalidArgument (its answer could miss points).
 class ClearanceIndex {
  public:
   ClearanceIndex(const PointCloudMap& map, MapKind kind, const Aabb& region, double cap_m = 100.0);

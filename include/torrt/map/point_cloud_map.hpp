@@ -93,6 +93,14 @@ class PointCloudMap {
   const CleaningReport& cleaning() const;
   const std::string& source() const;
 
+  /// Consecutive points per run (runBoxes).
+  static constexpr std::size_t kRunLength = 4096;
+  /// The bounding box (local frame) of each run of kRunLength consecutive points, run i holding
+  /// points [i kRunLength, (i + 1) kRunLength): a scan's order keeps a run local (a stretch of
+  /// scan lines), so a pass over a region needs to read only the runs whose box meets it. Made
+  /// with the map (in the pass that finds its bounds).
+  const std::vector<Aabb>& runBoxes() const;
+
   /// The queries below use a kd-tree over the points, built on the first query (once, thread-safe):
   /// a map that is never asked (an airborne plan, which answers from its height pyramid) never
   /// pays for it.
