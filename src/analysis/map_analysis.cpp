@@ -167,7 +167,8 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   std::vector<double> nn_d, dens;
   nn_d.reserve(m);
   dens.reserve(m);
-  // Samples with no other point within r: passes with a reach 4 times longer, for them alone.
+  // Samples with no other point within r: passes with a reach 4 times longer, for them alone
+  // (reading only the runs of points near them).
   std::vector<float> nn_d2 = st.nn_d2;
   const double diag = map.bounds().size().norm();
   for (double reach = 4.0 * opt.density_radius_m;; reach *= 4.0) {
@@ -175,7 +176,7 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
     for (std::size_t j = 0; j < m; ++j)
       if (!std::isfinite(nn_d2[j])) left.push_back(idx[j]), where.push_back(j);
     if (left.empty() || n < 2) break;
-    const SampleStats far = sampleStats(pts, map.bounds(), left, reach, threads, nothing);
+    const SampleStats far = sampleStats(pts, map.bounds(), left, reach, threads, nothing, &map.runBoxes());
     for (std::size_t e = 0; e < left.size(); ++e) nn_d2[where[e]] = far.nn_d2[e];
     if (reach > 2.0 * diag + 1.0) break;  // every point was within reach
   }

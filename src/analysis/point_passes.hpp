@@ -4,6 +4,7 @@
 
 #include "core/parallel.hpp"
 #include "torrt/core/types.hpp"
+#include "torrt/map/point_cloud_map.hpp"
 
 #include <algorithm>
 #include <array>
@@ -122,10 +123,13 @@ struct CellGrid {
 };
 
 /// The pass splits the points between `threads`; visitor(t) gives thread t a callable that sees
-/// every point of its share, for other statistics that ride along the same pass.
+/// every point of its share, for other statistics that ride along the same pass. Given the map's
+/// run boxes (PointCloudMap::runBoxes), it reads only the runs whose box meets a cell with a
+/// sample listed (and the visitors see only their points): a pass for a few samples then reads
+/// a few runs.
 template <class Visitor>
 SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r,
-                        unsigned threads, Visitor&& visitor) {
+                        unsigned threads, Visitor&& visitor, const std::vector<Aabb>* runs = nullptr) {
   const std::size_t m = samples.size();
   // Cells of r: a point then meets ~5 sample discs on a surface, and the lists stay small
   // enough for the caches.
@@ -175,6 +179,31 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   Tally empty;
   std::fill(std::begin(empty.near), std::end(empty.near), std::numeric_limits<float>::infinity());
   std::fill(std::begin(empty.within), std::end(empty.within), 0u);
+  // The point ranges to read: all of them, or the runs that meet a listed cell (a summed-area
+  // table of the cells with groups answers each run's box in four reads).
+  std::vector<detail::Share> ranges;
+  if (!runs) {
+    ranges.push_back({0, n});
+  } else {
+    const std::size_t w = static_cast<std::size_t>(grid.nx) + 1;
+    std::vector<std::uint32_t> sat(w * (static_cast<std::size_t>(grid.ny) + 1), 0);
+    for (long j = 0; j < grid.ny; ++j)
+      for (long i = 0; i < grid.nx; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j * grid.nx + i), at = static_cast<std::size_t>(j + 1) * w + static_cast<std::size_t>(i + 1);
+        sat[at] = (start[c + 1] > start[c] ? 1u : 0u) + sat[at - 1] + sat[at - w] - sat[at - w - 1];
+      }
+    for (std::size_t run = 0; run < runs->size(); ++run) {
+      const Aabb& b = (*runs)[run];
+      const std::size_t i0 = static_cast<std::size_t>(grid.cx(b.min_m.x())), i1 = static_cast<std::size_t>(grid.cx(b.max_m.x())) + 1;
+      const std::size_t j0 = static_cast<std::size_t>(grid.cy(b.min_m.y())), j1 = static_cast<std::size_t>(grid.cy(b.max_m.y())) + 1;
+      if (sat[j1 * w + i1] + sat[j0 * w + i0] == sat[j0 * w + i1] + sat[j1 * w + i0]) continue;  // no listed cell
+      const std::size_t lo = run * PointCloudMap::kRunLength, hi = std::min(n, lo + PointCloudMap::kRunLength);
+      if (!ranges.empty() && ranges.back().hi == lo) ranges.back().hi = hi;
+      else ranges.push_back({lo, hi});
+    }
+  }
+  std::size_t reading = 0;
+  for (const detail::Share& s : ranges) reading += s.hi - s.lo;
   std::vector<std::vector<Tally>> tallies(threads);
   detail::runThreads(threads, [&](unsigned t) {
     std::vector<Tally>& tally = tallies[t];
@@ -185,11 +214,19 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
     const Vec3f* p = pts.data();
     Tally* sums = tally.data();
     auto visit = visitor(t);
-    const detail::Share share = detail::shareOf(n, t, threads);
-    for (std::size_t k = share.lo; k < share.hi; ++k) {
-      const std::size_t c = g.of(p[k]);
-      meetGroups(list, first[c], first[c + 1], p[k], static_cast<std::uint32_t>(k), r2, sums);
-      visit(p[k]);
+    // Thread t reads its share of the points to read, range by range.
+    const detail::Share share = detail::shareOf(reading, t, threads);
+    std::size_t before = 0;  // points to read in the ranges before this one
+    for (const detail::Share& range : ranges) {
+      const std::size_t len = range.hi - range.lo;
+      const std::size_t lo = range.lo + std::min(len, share.lo > before ? share.lo - before : 0);
+      const std::size_t hi = range.lo + std::min(len, share.hi > before ? share.hi - before : 0);
+      before += len;
+      for (std::size_t k = lo; k < hi; ++k) {
+        const std::size_t c = g.of(p[k]);
+        meetGroups(list, first[c], first[c + 1], p[k], static_cast<std::uint32_t>(k), r2, sums);
+        visit(p[k]);
+      }
     }
   });
   SampleStats out;

@@ -78,13 +78,9 @@ TEST(SurveyScale, ACopiedPointThatCrowdsOneBucketIsDroppedLikeAnyOther) {
   EXPECT_GT(expectFirstCopiesKept(pts), 360'000u);
 }
 
-TEST(SurveyScale, AnalysisEqualsTheKdTreeDefinitionOnItsSubsample) {
-  // Dense terrain, a sparse field whose points are farther apart than the density radius (their
-  // nearest neighbour lies beyond it), and duplicates kept (spacing 0).
-  std::vector<Vec3f> pts = terrain(300'000, 300.0, 5);
-  for (int i = 0; i < 40; ++i)
-    for (int j = 0; j < 40; ++j) pts.emplace_back(float(320.0 + 7.5 * i), float(7.5 * j), 1.0f);
-  for (std::size_t i = 0; i < 3000; ++i) pts.push_back(pts[i * 50]);
+/// The map's analysis equals the definition on its subsample: a seeded partial Fisher-Yates, then
+/// each sample's k-NN and radius count by the kd-tree, and a sort of all heights.
+void expectAnalysisIsTheKdTreeDefinition(const std::vector<Vec3f>& pts) {
   CleaningOptions keep;
   keep.drop_duplicates = false;
   const MapPtr map = PointCloudMap::fromLocalPoints(pts, Vec3::Zero(), keep, "terrain");
@@ -132,6 +128,26 @@ TEST(SurveyScale, AnalysisEqualsTheKdTreeDefinitionOnItsSubsample) {
   for (const Vec3f& p : map->points()) zs.push_back(p.z());
   EXPECT_EQ(a.ground_z_m, nearestRankQuantile(zs, 0.001));
   EXPECT_EQ(a.top_z_m, nearestRankQuantile(zs, 0.9999));
+}
+
+TEST(SurveyScale, AnalysisEqualsTheKdTreeDefinitionOnItsSubsample) {
+  // Dense terrain, a sparse field whose points are farther apart than the density radius (their
+  // nearest neighbour lies beyond it), and duplicates kept (spacing 0).
+  std::vector<Vec3f> pts = terrain(300'000, 300.0, 5);
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) pts.emplace_back(float(320.0 + 7.5 * i), float(7.5 * j), 1.0f);
+  for (std::size_t i = 0; i < 3000; ++i) pts.push_back(pts[i * 50]);
+  {
+    SCOPED_TRACE("in a seeded order (every run spans the map)");
+    expectAnalysisIsTheKdTreeDefinition(pts);
+  }
+  // In strips 10 m wide, as a scan's lines come: each run of points is local, and the passes for
+  // the samples far from others read only the runs near them.
+  std::stable_sort(pts.begin(), pts.end(), [](const Vec3f& a, const Vec3f& b) {
+    return std::make_pair(std::floor(a.y() / 10.0f), a.x()) < std::make_pair(std::floor(b.y() / 10.0f), b.x());
+  });
+  SCOPED_TRACE("in strips");
+  expectAnalysisIsTheKdTreeDefinition(pts);
 }
 
 TEST(SurveyScale, SceneOfALargeMapIsDecimatedInInputOrderAndSaysSo) {
