@@ -35,13 +35,15 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
     return l;
   };
   Level l0 = make(nx_, ny_, cell_, 2);
-  // The map's points lie within its bounds, so the quotients are >= 0 and their integer part is
+  // The map's points lie within its bounds, so the scaled offsets are >= 0 and their integer part is
   // the floor (std::floor is a library call on baseline x86-64).
   const auto cellOf = [](double q, int n) { return q >= 0.0 ? std::min(static_cast<int>(q), n - 1) : 0; };
   const auto raise = [&](std::vector<float>& top, std::size_t from, std::size_t to) {
+    const double x0 = x0_, y0 = y0_, inv = 1.0 / cell_;
+    const int nx = nx_, ny = ny_;
     for (std::size_t k = from; k < to; ++k) {
       const Vec3f& p = points[k];
-      float& t = top[l0.index(cellOf((p.x() - x0_) / cell_, nx_), cellOf((p.y() - y0_) / cell_, ny_))];
+      float& t = top[l0.index(cellOf((p.x() - x0) * inv, nx), cellOf((p.y() - y0) * inv, ny))];
       t = std::max(t, p.z());
     }
   };
@@ -53,10 +55,16 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
   while (levels_.back().nx > 1 || levels_.back().ny > 1) {
     const Level& f = levels_.back();
     Level c = make((f.nx + 1) / 2, (f.ny + 1) / 2, f.span * 2.0, 1);
-    for (int j = 0; j < c.ny; ++j)
-      for (int i = 0; i < c.nx; ++i)
-        c.top[c.index(i, j)] = std::max(std::max(f.at(2 * i, 2 * j), f.at(2 * i + 1, 2 * j)),
-                                        std::max(f.at(2 * i, 2 * j + 1), f.at(2 * i + 1, 2 * j + 1)));
+    // Rows split between two threads on large levels (each node is written by one).
+    const std::size_t nodes = static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny);
+    const unsigned threads = detail::passThreads(nodes, std::size_t{1} << 18);
+    detail::runThreads(threads, [&](unsigned t) {
+      const detail::Share rows = detail::shareOf(static_cast<std::size_t>(c.ny), t, threads);
+      for (int j = static_cast<int>(rows.lo); j < static_cast<int>(rows.hi); ++j)
+        for (int i = 0; i < c.nx; ++i)
+          c.top[c.index(i, j)] = std::max(std::max(f.at(2 * i, 2 * j), f.at(2 * i + 1, 2 * j)),
+                                          std::max(f.at(2 * i, 2 * j + 1), f.at(2 * i + 1, 2 * j + 1)));
+    });
     levels_.push_back(std::move(c));
   }
   // 16 cells (2 S at the default cell of S / 8): most queries the planner makes are answered there.
@@ -105,8 +113,12 @@ void HeightField::prepareSurelyWithin(double s) {
   const std::size_t w = nx + 2 * static_cast<std::size_t>(r);
   std::vector<float> rows(w * (static_cast<std::size_t>(L.ny) + 2 * static_cast<std::size_t>(r)),
                           -std::numeric_limits<float>::infinity());
-  for (int j = 0; j < L.ny; ++j)
-    for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(i + r)] = L.at(i, j);
+  const unsigned threads = detail::passThreads(within_.size(), std::size_t{1} << 20);
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share share = detail::shareOf(static_cast<std::size_t>(L.ny), t, threads);
+    for (int j = static_cast<int>(share.lo); j < static_cast<int>(share.hi); ++j)
+      for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(i + r)] = L.at(i, j);
+  });
   // The kernel by |di|, |dj| >= 0: the offsets (+-di, +-dj) share a lift.
   struct Group {
     int di, dj;
@@ -135,7 +147,6 @@ void HeightField::prepareSurelyWithin(double s) {
         }
     }
   };
-  const unsigned threads = detail::passThreads(within_.size(), std::size_t{1} << 20);
   detail::runThreads(threads, [&](unsigned t) {
     const detail::Share rows_of = detail::shareOf(static_cast<std::size_t>(L.ny), t, threads);
     band(static_cast<int>(rows_of.lo), static_cast<int>(rows_of.hi));
