@@ -256,8 +256,6 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
   return res;
 }
 
-/// The points' bounding box: float minima and maxima (exact, as the points are floats), each
-/// thread over its share.
 /// The box of each run of PointCloudMap::kRunLength points (two threads on large maps).
 std::vector<Aabb> runBoxesOf(const std::vector<Vec3f>& points) {
   constexpr std::size_t kRun = PointCloudMap::kRunLength;
