@@ -137,13 +137,22 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   // A margin beyond r: a point whose float distance rounds below r^2 is never outside the cells listed.
   const double reach = r * (1.0 + 1e-4) + 1e-6;
   std::vector<std::uint32_t> start(grid.cells() + 1, 0);
-  // The samples' coordinates, gathered in the order of the points: on a large map each random
-  // read costs a cache and TLB miss, ascending ones share pages (3x faster listing on AHN3 x 16).
+  // The samples' coordinates, gathered in the order of the points' runs (a counting sort; the
+  // order within a run does not matter): on a large map each random read costs a cache and TLB
+  // miss, reads in order share pages (3x faster listing on AHN3 x 16).
   std::vector<std::uint32_t> order(m);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return samples[a] < samples[b]; });
+  {
+    constexpr std::size_t kRun = PointCloudMap::kRunLength;
+    std::vector<std::uint32_t> at(pts.size() / kRun + 2, 0);
+    for (std::size_t i = 0; i < m; ++i) ++at[samples[i] / kRun + 1];
+    for (std::size_t b = 1; b < at.size(); ++b) at[b] += at[b - 1];
+    for (std::size_t i = 0; i < m; ++i) order[at[samples[i] / kRun]++] = static_cast<std::uint32_t>(i);
+  }
   std::vector<Vec3f> q(m);
-  for (std::size_t i = 0; i < m; ++i) q[i] = pts[samples[order[i]]];
+  detail::runThreads(detail::passThreads(m, 50000), [&](unsigned t) {
+    const detail::Share s = detail::shareOf(m, t, detail::passThreads(m, 50000));
+    for (std::size_t i = s.lo; i < s.hi; ++i) q[i] = pts[samples[order[i]]];
+  });
   for (std::size_t i = 0; i < m; ++i) grid.forCellsNear(q[i], reach, [&](std::size_t c) { ++start[c + 1]; });
   // start[] counts groups: each cell's samples side by side, padded to whole groups. The minima
   // and counts are kept per entry and summed per sample at the end (a point lies in one cell,
@@ -229,17 +238,30 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
       }
     }
   });
+  // The threads' tallies into the first one's, entry by entry (each thread over a share of the
+  // groups), then the entries into their samples.
+  detail::runThreads(threads, [&](unsigned t) {
+    const detail::Share share = detail::shareOf(groups, t, threads);
+    Tally* into = tallies[0].data();
+    for (unsigned u = 1; u < threads; ++u) {
+      const Tally* other = tallies[u].data();
+      for (std::size_t g = share.lo; g < share.hi; ++g)
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          into[g].near[l] = std::min(into[g].near[l], other[g].near[l]);
+          into[g].within[l] += other[g].within[l];
+        }
+    }
+  });
   SampleStats out;
   out.nn_d2.assign(m, std::numeric_limits<float>::infinity());
   out.count.assign(m, 0);
-  for (unsigned t = 0; t < threads; ++t)
-    for (std::size_t e = 0; e < slot.size(); ++e) {
-      const std::uint32_t s = slot[e];
-      if (s == kNoSample) continue;
-      const Tally& y = tallies[t][e / kLanes];
-      out.nn_d2[s] = std::min(out.nn_d2[s], y.near[e % kLanes]);
-      out.count[s] += y.within[e % kLanes];
-    }
+  const Tally* all = tallies[0].data();
+  for (std::size_t e = 0; e < slot.size(); ++e) {
+    const std::uint32_t s = slot[e];
+    if (s == kNoSample) continue;
+    out.nn_d2[s] = std::min(out.nn_d2[s], all[e / kLanes].near[e % kLanes]);
+    out.count[s] += all[e / kLanes].within[e % kLanes];
+  }
   for (std::size_t s = 0; s < m; ++s)
     if (!(out.nn_d2[s] < r2)) out.nn_d2[s] = std::numeric_limits<float>::infinity();  // not found within r
   return out;
