@@ -113,8 +113,8 @@ std::uint64_t pointHash(const Vec3f& p) {
 
 bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(float)) == 0; }
 
-/// Drops every exact duplicate (bitwise equal coordinates) but the first, keeping the file order
-/// of the rest; returns how many were dropped. Cache-sized work instead of one table as large as
+/// Every exact duplicate (bitwise equal coordinates) but the first, by index, ascending (compactRuns
+/// drops them, keeping the file order of the rest). Cache-sized work instead of one table as large as
 /// the map: the points are partitioned by the top bits of their hash into at most a few hundred
 /// buckets of up to 32 Ki points (a tag of other hash bits and the index, 8 bytes a point, in
 /// file order within each bucket; fewer buckets scatter faster, measured on 13.6 M points), and
@@ -123,10 +123,10 @@ bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.d
 /// points into regions of its own) and the buckets. Each thread's region of a bucket holds its
 /// expected share plus 8 standard deviations: one pass over the points fills them; should one
 /// overflow (many copies of one point hash alike), a counting pass sizes them exactly and the
-/// fill runs again. Only the copies dropped are listed, and the runs between them move down.
-std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
+/// fill runs again. Only the copies dropped are listed.
+std::vector<std::uint32_t> exactDuplicates(const std::vector<Vec3f>& pts) {
   const std::size_t n = pts.size();
-  if (n < 2) return 0;
+  if (n < 2) return {};
   if (n >= std::numeric_limits<std::uint32_t>::max())
     throw MapError("map has " + std::to_string(n) + " points, more than the duplicate filter indexes");
   int bits = 0;
@@ -215,19 +215,10 @@ std::size_t dropExactDuplicates(std::vector<Vec3f>& pts) {
         }
     }
   });
-  // Compacted in place: the runs between the dropped points move down, in order.
   std::vector<std::uint32_t> drop;
   for (const auto& d : duplicates) drop.insert(drop.end(), d.begin(), d.end());
   std::sort(drop.begin(), drop.end());
-  std::size_t w = drop.empty() ? n : drop[0];
-  for (std::size_t k = 0; k < drop.size(); ++k) {
-    const std::size_t from = drop[k] + 1, to = k + 1 < drop.size() ? drop[k + 1] : n;
-    std::copy(pts.begin() + static_cast<std::ptrdiff_t>(from), pts.begin() + static_cast<std::ptrdiff_t>(to),
-              pts.begin() + static_cast<std::ptrdiff_t>(w));
-    w += to - from;
-  }
-  pts.resize(w);
-  return drop.size();
+  return drop;
 }
 
 std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) {
@@ -256,42 +247,98 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
   return res;
 }
 
+/// The box of count > 0 consecutive points: four points at a time as twelve floats (x y z x |
+/// y z x y | z x y z), whose lanes are folded into x, y and z at the end (plain loops the
+/// compiler turns into SIMD).
+Aabb boxOf(const Vec3f* points, std::size_t count) {
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float), "points are packed x, y, z floats");
+  const float* xyz = points->data();
+  float lo[12], hi[12];
+  std::fill(std::begin(lo), std::end(lo), std::numeric_limits<float>::infinity());
+  std::fill(std::begin(hi), std::end(hi), -std::numeric_limits<float>::infinity());
+  std::size_t k = 0;
+  for (; k + 4 <= count; k += 4) {
+    const float* f = xyz + 3 * k;
+    for (int j = 0; j < 12; ++j) {
+      lo[j] = f[j] < lo[j] ? f[j] : lo[j];
+      hi[j] = f[j] > hi[j] ? f[j] : hi[j];
+    }
+  }
+  for (; k < count; ++k)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], points[k][a]);
+      hi[a] = std::max(hi[a], points[k][a]);
+    }
+  Aabb box;
+  for (int a = 0; a < 3; ++a) {
+    box.min_m[a] = std::min({lo[a], lo[a + 3], lo[a + 6], lo[a + 9]});
+    box.max_m[a] = std::max({hi[a], hi[a + 3], hi[a + 6], hi[a + 9]});
+  }
+  return box;
+}
+
+/// Drops the points at the ascending indices `drop` in place, keeping the order of the rest, and
+/// returns the box of each run of PointCloudMap::kRunLength points kept, each boxed as soon as
+/// it is written. Two threads on large maps, each making a share of the runs. The second one's
+/// first source lies `j` drops beyond its first place, so it overwrites the first thread's last
+/// j sources: those are copied aside before either starts.
+std::vector<Aabb> compactRuns(std::vector<Vec3f>& pts, const std::vector<std::uint32_t>& drop) {
+  constexpr std::size_t kRun = PointCloudMap::kRunLength;
+  const std::size_t n = pts.size(), kept = n - drop.size(), runs = (kept + kRun - 1) / kRun;
+  std::vector<Aabb> boxes(runs);
+  const unsigned threads = detail::passThreads(kept, 1000000);
+  // Thread t makes the places [place[t], place[t + 1]), whole runs, from the sources on from
+  // source[t]; `skip[t]` drops lie before source[t].
+  std::vector<std::size_t> place(threads + 1), source(threads), skip(threads);
+  for (unsigned t = 0; t <= threads; ++t) place[t] = std::min(kept, detail::shareOf(runs, t, threads).lo * kRun);
+  place[threads] = kept;
+  for (unsigned t = 0; t < threads; ++t) {
+    // The source of a place o is o + j, j the number of drops d_i with d_i - i <= o (d_i - i
+    // never decreases).
+    std::size_t j = 0;
+    while (j < drop.size() && drop[j] - j <= place[t]) ++j;
+    skip[t] = j;
+    source[t] = place[t] + j;
+  }
+  std::vector<std::vector<Vec3f>> aside(threads);  // aside[t]: sources [place[t + 1], source[t + 1])
+  for (unsigned t = 0; t + 1 < threads; ++t)
+    aside[t].assign(pts.begin() + static_cast<std::ptrdiff_t>(place[t + 1]), pts.begin() + static_cast<std::ptrdiff_t>(source[t + 1]));
+  Vec3f* data = pts.data();
+  detail::runThreads(threads, [&](unsigned t) {
+    const std::size_t limit = t + 1 < threads ? place[t + 1] : n;  // sources from here on are aside
+    std::size_t o = place[t], s = source[t], j = skip[t];
+    for (std::size_t r = place[t] / kRun; o < place[t + 1]; ++r) {
+      const std::size_t run_end = std::min(place[t + 1], (r + 1) * kRun);
+      while (o < run_end) {
+        // The sources up to the next drop, or as many as the run still needs.
+        const std::size_t to = std::min(j < drop.size() ? std::size_t{drop[j]} : n, s + (run_end - o));
+        for (std::size_t from = s; from < to;) {  // from the array, or from aside past `limit`
+          const std::size_t upto = from < limit ? std::min(to, limit) : to;
+          if (from < limit) std::copy(data + from, data + upto, data + o);
+          else std::copy(aside[t].begin() + static_cast<std::ptrdiff_t>(from - limit),
+                         aside[t].begin() + static_cast<std::ptrdiff_t>(upto - limit), data + o);
+          o += upto - from;
+          from = upto;
+        }
+        s = to;
+        if (j < drop.size() && s == drop[j]) ++s, ++j;
+      }
+      boxes[r] = boxOf(data + r * kRun, run_end - r * kRun);
+    }
+  });
+  pts.resize(kept);
+  return boxes;
+}
+
 /// The box of each run of PointCloudMap::kRunLength points (two threads on large maps).
 std::vector<Aabb> runBoxesOf(const std::vector<Vec3f>& points) {
   constexpr std::size_t kRun = PointCloudMap::kRunLength;
-  const std::size_t n = points.size(), runs = (n + kRun - 1) / kRun;
-  std::vector<Aabb> boxes(runs);
-  static_assert(sizeof(Vec3f) == 3 * sizeof(float), "points are packed x, y, z floats");
-  const float* xyz = points.empty() ? nullptr : points.front().data();
-  const unsigned threads = detail::passThreads(n, 1000000);
+  std::vector<Aabb> boxes((points.size() + kRun - 1) / kRun);
+  const unsigned threads = detail::passThreads(points.size(), 1000000);
   detail::runThreads(threads, [&](unsigned t) {
-    const detail::Share share = detail::shareOf(runs, t, threads);
-    for (std::size_t r = share.lo; r < share.hi; ++r) {
-      // Four points at a time as twelve floats (x y z x | y z x y | z x y z), whose lanes are
-      // folded into x, y and z at the end: plain loops the compiler turns into SIMD.
-      const std::size_t begin = r * kRun, end = std::min(n, begin + kRun);
-      float lo[12], hi[12];
-      std::fill(std::begin(lo), std::end(lo), std::numeric_limits<float>::infinity());
-      std::fill(std::begin(hi), std::end(hi), -std::numeric_limits<float>::infinity());
-      std::size_t k = begin;
-      for (; k + 4 <= end; k += 4) {
-        const float* f = xyz + 3 * k;
-        for (int j = 0; j < 12; ++j) {
-          lo[j] = f[j] < lo[j] ? f[j] : lo[j];
-          hi[j] = f[j] > hi[j] ? f[j] : hi[j];
-        }
-      }
-      for (; k < end; ++k)
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::min(lo[a], points[k][a]);
-          hi[a] = std::max(hi[a], points[k][a]);
-        }
-      Aabb& box = boxes[r];
-      for (int a = 0; a < 3; ++a) {
-        box.min_m[a] = std::min({lo[a], lo[a + 3], lo[a + 6], lo[a + 9]});
-        box.max_m[a] = std::max({hi[a], hi[a + 3], hi[a + 6], hi[a + 9]});
-      }
-    }
+    const detail::Share share = detail::shareOf(boxes.size(), t, threads);
+    for (std::size_t r = share.lo; r < share.hi; ++r)
+      boxes[r] = boxOf(points.data() + r * kRun, std::min(points.size(), (r + 1) * kRun) - r * kRun);
   });
   return boxes;
 }
@@ -372,8 +419,12 @@ MapPtr PointCloudMap::fromLocalPoints(std::vector<Vec3f> pts, const Vec3& offset
   rep.points_read = pts.size() + non_finite_dropped;
   if (pts.empty())
     throw MapError(impl->source + ": no usable points (" + std::to_string(non_finite_dropped) + " non-finite dropped)");
+  // The duplicates go in the pass that boxes the runs, unless more cleaning follows.
+  const bool more = options.voxel_size_m > 0.0 || options.remove_outliers;
   if (options.drop_duplicates) {
-    rep.duplicates_dropped = dropExactDuplicates(pts);
+    const std::vector<std::uint32_t> drop = exactDuplicates(pts);
+    rep.duplicates_dropped = drop.size();
+    impl->run_boxes = compactRuns(pts, drop);
   }
   if (options.voxel_size_m > 0.0) {
     const std::size_t before = pts.size();
@@ -385,7 +436,7 @@ MapPtr PointCloudMap::fromLocalPoints(std::vector<Vec3f> pts, const Vec3& offset
   if (pts.empty()) throw MapError(impl->source + ": no usable points left after cleaning");
 
   rep.points_kept = pts.size();
-  impl->run_boxes = runBoxesOf(pts);
+  if (!options.drop_duplicates || more) impl->run_boxes = runBoxesOf(pts);
   for (const Aabb& b : impl->run_boxes) impl->bounds.extend(b);
   impl->points = std::move(pts);
   return MapPtr(new PointCloudMap(std::move(impl)));

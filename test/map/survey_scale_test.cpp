@@ -63,7 +63,7 @@ std::size_t expectFirstCopiesKept(const std::vector<Vec3f>& pts) {
 }
 
 TEST(SurveyScale, DuplicatesOfALargeMapDropAllButTheFirstInFileOrder) {
-  std::vector<Vec3f> pts = terrain(1'100'000, 1000.0, 3);
+  std::vector<Vec3f> pts = terrain(1'300'000, 1000.0, 3);  // over 1 M kept: two threads
   Rng rng(4);
   for (std::size_t i = 1; i < pts.size(); i += 9) pts[i] = pts[rng.below(i)];  // a copy of an earlier point
   for (std::size_t i = 2; i < pts.size(); i += 101) pts[i] = pts[i - 1];        // and of the one before

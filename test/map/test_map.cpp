@@ -25,12 +25,15 @@ TEST(Map, CleaningCountsDuplicatesAndNonFinite) {
 }
 
 TEST(Map, RunBoxesAreTheTightBoxesOfEachRunAndMakeTheBounds) {
-  // 2.5 runs of random points, on two threads (from 1 M points) and on one.
-  for (std::size_t n : {std::size_t{2} * PointCloudMap::kRunLength + 1000, std::size_t{1'000'003}}) {
+  // 2.5 runs of random points and a seventh of them copies, on one thread, and on two from 1 M
+  // points (made and boxed as the copies are dropped); and without the duplicate filter.
+  for (std::size_t n : {std::size_t{2} * PointCloudMap::kRunLength + 1000, std::size_t{1'300'003}}) {
     Rng rng(n);
     std::vector<Vec3f> pts(n);
     for (Vec3f& p : pts) p = uniformVec(rng, Vec3(-50, 0, -3), Vec3(80, 40, 30)).cast<float>();
+    for (std::size_t i = 5; i < n; i += 7) pts[i] = pts[rng.below(i)];  // copies, dropped as the runs are made
     const auto m = PointCloudMap::fromLocalPoints(pts, Vec3::Zero(), CleaningOptions{}, "t");
+    ASSERT_GT(m->cleaning().duplicates_dropped, n / 8);
     const std::vector<Aabb>& runs = m->runBoxes();
     ASSERT_EQ(runs.size(), (m->size() + PointCloudMap::kRunLength - 1) / PointCloudMap::kRunLength);
     Aabb all;
@@ -44,6 +47,15 @@ TEST(Map, RunBoxesAreTheTightBoxesOfEachRunAndMakeTheBounds) {
     }
     EXPECT_EQ(m->bounds().min_m, all.min_m);
     EXPECT_EQ(m->bounds().max_m, all.max_m);
+    CleaningOptions keep;
+    keep.drop_duplicates = false;
+    const auto k = PointCloudMap::fromLocalPoints(pts, Vec3::Zero(), keep, "t");
+    ASSERT_EQ(k->runBoxes().size(), (n + PointCloudMap::kRunLength - 1) / PointCloudMap::kRunLength);
+    const std::size_t last = k->runBoxes().size() - 1;
+    Aabb want;
+    for (std::size_t i = last * PointCloudMap::kRunLength; i < n; ++i) want.extend(pts[i].cast<double>());
+    EXPECT_EQ(k->runBoxes()[last].min_m, want.min_m);
+    EXPECT_EQ(k->runBoxes()[last].max_m, want.max_m);
   }
 }
 
