@@ -148,30 +148,50 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
     for (std::size_t b = 1; b < at.size(); ++b) at[b] += at[b - 1];
     for (std::size_t i = 0; i < m; ++i) order[at[samples[i] / kRun]++] = static_cast<std::uint32_t>(i);
   }
+  // Gathered, counted per cell and listed on two threads for many samples, each over a share of
+  // them: in a cell, thread 0's entries come first (the order within a cell does not matter).
+  const unsigned lt = detail::passThreads(m, 50000);
   std::vector<Vec3f> q(m);
-  detail::runThreads(detail::passThreads(m, 50000), [&](unsigned t) {
-    const detail::Share s = detail::shareOf(m, t, detail::passThreads(m, 50000));
+  std::vector<std::vector<std::uint32_t>> fill(lt);  // per thread and cell: a count, then where its next entry goes
+  detail::runThreads(lt, [&](unsigned t) {
+    const detail::Share s = detail::shareOf(m, t, lt);
     for (std::size_t i = s.lo; i < s.hi; ++i) q[i] = pts[samples[order[i]]];
+    std::vector<std::uint32_t>& count = fill[t];
+    count.assign(grid.cells(), 0);
+    for (std::size_t i = s.lo; i < s.hi; ++i) grid.forCellsNear(q[i], reach, [&](std::size_t c) { ++count[c]; });
   });
-  for (std::size_t i = 0; i < m; ++i) grid.forCellsNear(q[i], reach, [&](std::size_t c) { ++start[c + 1]; });
   // start[] counts groups: each cell's samples side by side, padded to whole groups. The minima
   // and counts are kept per entry and summed per sample at the end (a point lies in one cell,
   // so it meets each sample through one entry at most).
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] = (start[c] + kLanes - 1) / kLanes + start[c - 1];
+  for (std::size_t c = 0; c < grid.cells(); ++c) {
+    std::uint32_t entries = 0;
+    for (unsigned t = 0; t < lt; ++t) {
+      const std::uint32_t mine = fill[t][c];
+      fill[t][c] = start[c] * kLanes + entries;
+      entries += mine;
+    }
+    start[c + 1] = start[c] + (entries + kLanes - 1) / kLanes;
+  }
   const std::size_t groups = start.back();
   Group padding;
   std::fill(std::begin(padding.x), std::end(padding.x), std::numeric_limits<float>::infinity());
   std::fill(std::begin(padding.y), std::end(padding.y), std::numeric_limits<float>::infinity());
   std::fill(std::begin(padding.z), std::end(padding.z), std::numeric_limits<float>::infinity());
   std::fill(std::begin(padding.point), std::end(padding.point), kNoSample);
-  std::vector<Group> listed(groups, padding);
-  std::vector<std::uint32_t> slot(groups * kLanes, kNoSample);  // entry -> sample
-  {
-    std::vector<std::uint32_t> fill(start.size() - 1);
-    for (std::size_t c = 0; c + 1 < start.size(); ++c) fill[c] = start[c] * kLanes;
-    for (std::size_t i = 0; i < m; ++i)
+  std::vector<Group> listed(groups);
+  std::vector<std::uint32_t> slot(groups * kLanes);  // entry -> sample
+  detail::runThreads(lt, [&](unsigned t) {
+    const detail::Share g = detail::shareOf(groups, t, lt);
+    std::fill(listed.begin() + static_cast<std::ptrdiff_t>(g.lo), listed.begin() + static_cast<std::ptrdiff_t>(g.hi), padding);
+    std::fill(slot.begin() + static_cast<std::ptrdiff_t>(g.lo * kLanes), slot.begin() + static_cast<std::ptrdiff_t>(g.hi * kLanes),
+              kNoSample);
+  });
+  detail::runThreads(lt, [&](unsigned t) {
+    const detail::Share s = detail::shareOf(m, t, lt);
+    std::vector<std::uint32_t>& next = fill[t];
+    for (std::size_t i = s.lo; i < s.hi; ++i)
       grid.forCellsNear(q[i], reach, [&](std::size_t c) {
-        const std::uint32_t e = fill[c]++;
+        const std::uint32_t e = next[c]++;
         Group& g = listed[e / kLanes];
         const std::size_t l = e % kLanes;
         g.x[l] = q[i].x();
@@ -180,7 +200,7 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
         g.point[l] = static_cast<std::uint32_t>(samples[order[i]]);
         slot[e] = order[i];
       });
-  }
+  });
   const float r2 = static_cast<float>(r * r);
   // Each thread keeps its own minima and counts over its share of the points, merged afterwards
   // (min and sum: the same result for any split).
@@ -316,11 +336,19 @@ class HeightQuantiles {
     }
   }
 
+  /// The thresholds are copied into the callable, so that they stay in registers between the
+  /// stores of the pass it rides along; a cut updates them.
   auto visitor(unsigned t) {
-    return [e = &ends_[t]](const Vec3f& p) {
+    return [e = &ends_[t], below = ends_[t].low.threshold, above = ends_[t].high.threshold](const Vec3f& p) mutable {
       const float z = p.z();
-      if (z < e->low.threshold) e->low.add(z);
-      if (z > e->high.threshold) e->high.add(z);
+      if (z < below) {
+        e->low.add(z);
+        below = e->low.threshold;
+      }
+      if (z > above) {
+        e->high.add(z);
+        above = e->high.threshold;
+      }
     };
   }
 
