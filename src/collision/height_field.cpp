@@ -72,27 +72,24 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
 }
 
 namespace {
-// out[i] = max(out[i], max(a[i], b[i], c[i], d[i]) + lift): the inner loop of the dilation for
-// the (up to) four offsets (+-di, +-dj) that share a lift, the same arithmetic in both versions,
-// the wider one where the processor has AVX2. Rounding is monotonic, so max(x + lift, y + lift)
-// = max(x, y) + lift exactly: the result is that of one pass per offset.
-void liftedMax4Baseline(float* out, const float* a, const float* b, const float* c, const float* d, int n, float lift) {
-  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], std::max(std::max(a[i], b[i]), std::max(c[i], d[i])) + lift);
+// out[i] = max(out[i], max(a[i], b[i]) + lift): the inner loop of the dilation for the two
+// offsets (+-di) that share a lift, the same arithmetic in both versions, the wider one where
+// the processor has AVX2. Rounding is monotonic, so max(x + lift, y + lift) = max(x, y) + lift
+// exactly: the result is that of one pass per offset.
+void liftedMax2Baseline(float* out, const float* a, const float* b, int n, float lift) {
+  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], std::max(a[i], b[i]) + lift);
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("avx2"))) void liftedMax4Avx2(float* out, const float* a, const float* b, const float* c,
-                                                    const float* d, int n, float lift) {
-  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], std::max(std::max(a[i], b[i]), std::max(c[i], d[i])) + lift);
+__attribute__((target("avx2"))) void liftedMax2Avx2(float* out, const float* a, const float* b, int n, float lift) {
+  for (int i = 0; i < n; ++i) out[i] = std::max(out[i], std::max(a[i], b[i]) + lift);
 }
-void liftedMax4(float* out, const float* a, const float* b, const float* c, const float* d, int n, float lift) {
+void liftedMax2(float* out, const float* a, const float* b, int n, float lift) {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) liftedMax4Avx2(out, a, b, c, d, n, lift);
-  else liftedMax4Baseline(out, a, b, c, d, n, lift);
+  if (avx2) liftedMax2Avx2(out, a, b, n, lift);
+  else liftedMax2Baseline(out, a, b, n, lift);
 }
 #else
-void liftedMax4(float* out, const float* a, const float* b, const float* c, const float* d, int n, float lift) {
-  liftedMax4Baseline(out, a, b, c, d, n, lift);
-}
+void liftedMax2(float* out, const float* a, const float* b, int n, float lift) { liftedMax2Baseline(out, a, b, n, lift); }
 #endif
 }  // namespace
 
@@ -119,32 +116,34 @@ void HeightField::prepareSurelyWithin(double s) {
     for (int j = static_cast<int>(share.lo); j < static_cast<int>(share.hi); ++j)
       for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(i + r)] = L.at(i, j);
   });
-  // The kernel by |di|, |dj| >= 0: the offsets (+-di, +-dj) share a lift.
-  struct Group {
-    int di, dj;
+  // The kernel by |dj| >= 0, then |di| >= 0: the offsets (+-di, +-dj) share a lift.
+  struct Offset {
+    int di;
     float lift;
   };
-  std::vector<Group> kernel;
+  std::vector<std::vector<Offset>> kernel(static_cast<std::size_t>(r) + 1);
   for (int dj = 0; dj <= r; ++dj)
     for (int di = 0; di <= r; ++di) {
       const double dmax = L.span * std::hypot(di + 1.0, dj + 1.0);
-      if (dmax < s) kernel.push_back({di, dj, static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01)});
+      if (dmax < s) kernel[static_cast<std::size_t>(dj)].push_back({di, static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01)});
     }
-  // Rows split between two threads on large rasters: each output row is written by one only. The
-  // whole kernel is applied to a few rows at a time, so that they and the input rows around them
-  // stay in cache (group by group over the whole raster, every group would stream it again).
-  constexpr int kRows = 8;
+  // Rows split between two threads on large rasters: each output row is written by one only.
+  // Per output row and dj, the larger of the rows dj above and dj below, once; then each di of
+  // that dj reads it at +-di. The output row stays in L1, the 2 r + 1 input rows around it in L2.
   const auto band = [&](int row_lo, int row_hi) {
-    for (int jb = row_lo; jb < row_hi; jb += kRows) {
-      const int je = std::min(row_hi, jb + kRows);
-      for (const Group& k : kernel)
-        for (int j = jb; j < je; ++j) {
-          const float* centre = rows.data() + static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(r);
-          const float* up = centre + static_cast<std::ptrdiff_t>(k.dj) * static_cast<std::ptrdiff_t>(w);
-          const float* down = centre - static_cast<std::ptrdiff_t>(k.dj) * static_cast<std::ptrdiff_t>(w);
-          liftedMax4(within_.data() + static_cast<std::size_t>(j) * nx, up + k.di, up - k.di, down + k.di, down - k.di,
-                     L.nx, k.lift);
-        }
+    std::vector<float> pair(w);
+    for (int j = row_lo; j < row_hi; ++j) {
+      float* out = within_.data() + static_cast<std::size_t>(j) * nx;
+      const float* centre = rows.data() + static_cast<std::size_t>(j + r) * w;
+      for (int dj = 0; dj <= r; ++dj) {
+        const std::vector<Offset>& row_kernel = kernel[static_cast<std::size_t>(dj)];
+        if (row_kernel.empty()) continue;
+        const float* up = centre + static_cast<std::ptrdiff_t>(dj) * static_cast<std::ptrdiff_t>(w);
+        const float* down = centre - static_cast<std::ptrdiff_t>(dj) * static_cast<std::ptrdiff_t>(w);
+        for (std::size_t i = 0; i < w; ++i) pair[i] = std::max(up[i], down[i]);
+        const float* mid = pair.data() + r;
+        for (const Offset& k : row_kernel) liftedMax2(out, mid + k.di, mid - k.di, L.nx, k.lift);
+      }
     }
   };
   detail::runThreads(threads, [&](unsigned t) {
