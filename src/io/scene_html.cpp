@@ -83,8 +83,7 @@ std::string float32Base64(const std::vector<double>& values, double origin) {
 
 /// The point the page draws around: the centre of the map (or of everything else if no map).
 Vec3 displayOrigin(const SceneHtml& s, const std::vector<Vec3f>& map_points) {
-  Aabb box;
-  for (const Vec3f& p : map_points) box.extend(p.cast<double>());
+  Aabb box = scene_html::boundsOf(map_points);
   if (box.empty()) {
     for (const auto& l : s.polylines)
       for (const Vec3& p : l.points_m) box.extend(p);
@@ -173,9 +172,7 @@ std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::si
 
 void encodeScenePage(SceneCloud& cloud) {
   if (cloud.points_m.empty()) return;
-  Aabb box;
-  for (const Vec3f& p : cloud.points_m) box.extend(p.cast<double>());
-  cloud.page = std::make_shared<const ScenePageMap>(pageMap(cloud.points_m, box.center()));
+  cloud.page = std::make_shared<const ScenePageMap>(pageMap(cloud.points_m, scene_html::boundsOf(cloud.points_m).center()));
 }
 
 SceneCloud decimateScene(const std::vector<Vec3f>& points, std::size_t max_points) {

@@ -212,11 +212,22 @@ void appendFloat32(std::vector<std::uint8_t>& out, double v) {
   for (int k = 0; k < 32; k += 8) out.push_back(static_cast<std::uint8_t>(bits >> k));
 }
 
+Aabb boundsOf(const std::vector<Vec3f>& points) {
+  if (points.empty()) return Aabb();
+  Vec3f lo = points.front(), hi = lo;
+  for (const Vec3f& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return Aabb(lo.cast<double>(), hi.cast<double>());
+}
+
 QuantisedCloud quantise(const std::vector<Vec3f>& points, const Vec3& origin_m) {
   QuantisedCloud q;
   if (points.empty()) return q;
-  Aabb box;
-  for (const Vec3f& p : points) box.extend(p.cast<double>() - origin_m);
+  // p - origin rounds monotonically in p: the box of the differences is the box's difference.
+  const Aabb points_box = boundsOf(points);
+  const Aabb box(points_box.min_m - origin_m, points_box.max_m - origin_m);
   q.lo_m = box.min_m;
   for (int a = 0; a < 3; ++a) q.step_m[a] = box.size()[a] > 0.0 ? box.size()[a] / 65535.0 : 1.0;
   std::vector<std::uint8_t> bytes(points.size() * 6);
@@ -226,8 +237,9 @@ QuantisedCloud quantise(const std::vector<Vec3f>& points, const Vec3& origin_m) 
       // std::round (half away from zero) without its library call: u is within [0, 65535] up to
       // rounding, where the integer and fractional parts are exact.
       const double x = (static_cast<double>(p[a]) - origin_m[a] - q.lo_m[a]) / q.step_m[a];
+      // Branch-free: the fractions are random, and a branch on each would miss half the time.
       const double whole = static_cast<double>(static_cast<std::int64_t>(x)), frac = x - whole;
-      const double u = whole + (frac >= 0.5 ? 1.0 : (frac <= -0.5 ? -1.0 : 0.0));
+      const double u = whole + static_cast<double>(frac >= 0.5) - static_cast<double>(frac <= -0.5);
       const auto v = static_cast<std::int32_t>(std::clamp(u, 0.0, 65535.0)) - 32768;
       const auto bits = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
       *out++ = static_cast<std::uint8_t>(bits & 0xFF);

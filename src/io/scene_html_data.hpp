@@ -19,6 +19,9 @@ struct DecimatedCloud {
 /// See decimateScenePoints (scene_html.hpp).
 DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points);
 
+/// The points' bounding box, from float minima and maxima (exact, and no conversion per point).
+Aabb boundsOf(const std::vector<Vec3f>& points);
+
 /// Standard base64 (RFC 4648, with '=' padding) of raw bytes.
 std::string base64(const std::vector<std::uint8_t>& bytes);
 
