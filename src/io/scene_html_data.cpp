@@ -43,13 +43,13 @@ class CellSet {
   std::size_t size_ = 0;
 };
 
-/// Number of distinct cells of size s among every stride-th point of pts, counting stops once it exceeds stop_above (cell
-/// indices fit 21 bits per axis). With kept, the first point of each cell is appended to it. For
+/// Number of distinct cells of size s among the points, counting stops once it exceeds
+/// stop_above (cell indices fit 21 bits per axis). With kept, the first point of each cell is appended to it. For
 /// grids too large for a bitmap.
-std::size_t cellCountSparse(const std::vector<Vec3f>& pts, std::size_t stride, const Vec3& lo, double s,
+std::size_t cellCountSparse(const std::vector<Vec3f>& pts, const Vec3& lo, double s,
                             std::size_t stop_above, std::vector<Vec3f>* kept) {
-  CellSet cells(std::min(pts.size() / stride + 1, stop_above + 1));
-  for (std::size_t k = 0; k < pts.size(); k += stride) {
+  CellSet cells(std::min(pts.size() + 1, stop_above + 1));
+  for (std::size_t k = 0; k < pts.size(); ++k) {
     const Vec3f& p = pts[k];
     std::uint64_t key = 0;
     for (int a = 0; a < 3; ++a) {
@@ -76,19 +76,18 @@ class DenseCells {
   static double cells(const Vec3& ext, double s) {
     return (std::floor(ext.x() / s) + 2) * (std::floor(ext.y() / s) + 2) * (std::floor(ext.z() / s) + 2);
   }
-  /// Over every stride-th point of pts: appends the first point of each cell to kept, in input
-  /// order, and returns how many cells they met.
-  std::size_t collect(const std::vector<Vec3f>& pts, std::size_t stride, std::vector<Vec3f>& kept) const {
+  /// Over the points: appends the first point of each cell to kept, in input order, and returns
+  /// how many cells they met.
+  std::size_t collect(const std::vector<Vec3f>& pts, std::vector<Vec3f>& kept) const {
     const std::size_t words = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2] / 64 + 1);
-    const unsigned threads = detail::passThreads(pts.size() / stride, 500000);
+    const unsigned threads = detail::passThreads(pts.size(), 500000);
     std::vector<std::vector<std::uint64_t>> bits(threads);
     std::vector<std::vector<Vec3f>> firsts(threads);
     const auto work = [&](unsigned t) {
       std::vector<std::uint64_t>& b = bits[t];
       b.assign(words, 0);
-      const detail::Share rows = detail::shareOf((pts.size() + stride - 1) / stride, t, threads);  // every stride-th point
-      const std::size_t from = rows.lo * stride, to = std::min(pts.size(), rows.hi * stride);
-      for (std::size_t k = from; k < to; k += stride) {
+      const detail::Share share = detail::shareOf(pts.size(), t, threads);
+      for (std::size_t k = share.lo; k < share.hi; ++k) {
         const std::uint64_t c = cell(pts[k]);
         std::uint64_t& w = b[c >> 6];
         const std::uint64_t bit = std::uint64_t{1} << (c & 63);
@@ -131,12 +130,21 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
   if (max_points == 0) throw InvalidArgument("decimateScenePoints: max_points is 0");
   // A cloud of more than max_points is thinned to every stride-th point first: the voxels a
   // viewer sees are the same few-cm-apart surfaces either way, for a fraction of the passes.
+  // They are gathered (on two threads), so that every pass below reads them in order.
   const std::size_t stride = std::max<std::size_t>(1, points.size() / max_points);
-  Aabb box;
-  for (std::size_t k = 0; k < points.size(); k += stride) {  // the only points read below
-    if (!points[k].allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");
-    box.extend(points[k].cast<double>());
+  std::vector<Vec3f> thinned;
+  if (stride > 1) {
+    thinned.resize((points.size() + stride - 1) / stride);
+    const unsigned threads = detail::passThreads(thinned.size(), 500000);
+    detail::runThreads(threads, [&](unsigned t) {
+      const detail::Share s = detail::shareOf(thinned.size(), t, threads);
+      for (std::size_t i = s.lo; i < s.hi; ++i) thinned[i] = points[i * stride];
+    });
   }
+  const std::vector<Vec3f>& read = stride > 1 ? thinned : points;  // the only points read below
+  for (const Vec3f& p : read)
+    if (!p.allFinite()) throw InvalidArgument("decimateScenePoints: a map point is not finite");
+  const Aabb box = boundsOf(read);
   const Vec3 ext = box.size();
   const double ext_max = std::max(ext.maxCoeff(), 1e-3);
   const double n = static_cast<double>(std::max<std::size_t>(points.size(), 1));
@@ -152,15 +160,14 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
   double s = std::max(std::sqrt(area / static_cast<double>(max_points)), ext_max / 1048576.0);
   // Coarser and coarser cells, each size over the first points of the cells of the size before
   // (all of them in input order), until at most max_points cells are met.
-  const std::vector<Vec3f>* from = &points;
-  std::size_t from_stride = stride;
+  const std::vector<Vec3f>* from = &read;
   std::vector<Vec3f> level;
   while (DenseCells::cells(ext, s) <= DenseCells::kMaxCells) {
     // Exact counts on a bitmap: from a count above the budget, the size grows by what a surface
     // would need (the count falls with its square), and at least 10 %.
     const DenseCells grid(box.min_m, ext, s);
     std::vector<Vec3f> kept;
-    const std::size_t c = grid.collect(*from, from_stride, kept);
+    const std::size_t c = grid.collect(*from, kept);
     if (c <= max_points) {
       out.points_m = std::move(kept);
       out.spacing_m = s;
@@ -168,13 +175,12 @@ DecimatedCloud decimate(const std::vector<Vec3f>& points, std::size_t max_points
     }
     level = std::move(kept);
     from = &level;
-    from_stride = 1;
     s *= std::max(1.1, 1.05 * std::sqrt(double(c) / double(max_points)));
   }
   // A grid too large for a bitmap: a set of the cells met, sizes growing by 10 %.
-  while (cellCountSparse(*from, from_stride, box.min_m, s, max_points, nullptr) > max_points) s *= 1.1;
+  while (cellCountSparse(*from, box.min_m, s, max_points, nullptr) > max_points) s *= 1.1;
   out.points_m.reserve(max_points);
-  cellCountSparse(*from, from_stride, box.min_m, s, max_points, &out.points_m);
+  cellCountSparse(*from, box.min_m, s, max_points, &out.points_m);
   out.spacing_m = s;
   return out;
 }
