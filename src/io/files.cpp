@@ -43,6 +43,7 @@ OutputSet::~OutputSet() {
     if (f->written.valid()) f->written.wait();
     if (f->started) fs::remove(f->tmp, ec);
   }
+  for (const std::string& d : made_) fs::remove(d, ec);  // only if empty: fails otherwise
 }
 
 void OutputSet::add(const std::string& filename, std::string content) {
@@ -51,6 +52,15 @@ void OutputSet::add(const std::string& filename, std::string content) {
   f->tmp = fs::path(dir_) / ("." + filename + ".tmp");
   f->content = std::move(content);
   std::error_code ec;
+  if (f->content.size() >= kBackgroundBytes && !fs::is_directory(dir_, ec)) {
+    // The directory for the temporary, and the parents it lacks, innermost first.
+    std::vector<std::string> missing;
+    for (fs::path d = dir_; !d.empty() && !fs::exists(d, ec); d = d.parent_path()) {
+      missing.push_back(d.string());
+      if (d == d.parent_path()) break;
+    }
+    if (fs::create_directories(dir_, ec) && !ec) made_.insert(made_.end(), missing.begin(), missing.end());
+  }
   if (f->content.size() >= kBackgroundBytes && fs::is_directory(dir_, ec)) {
     f->started = true;
     File* file = f.get();
@@ -99,6 +109,7 @@ void OutputSet::commit() {
     f->started = false;  // published: no temporary left to remove
   }
   files_.clear();
+  made_.clear();  // they hold the outputs now
 }
 
 std::string readTextFile(const std::string& path, const std::string& what) {

@@ -338,6 +338,33 @@ TEST_F(MapIo, OutputSetLargeFilesWrittenMeanwhileAppearOnlyOnCommit) {
   EXPECT_EQ(std::distance(fs::directory_iterator(o), fs::directory_iterator()), 2);
 }
 
+TEST_F(MapIo, OutputSetMakesANewFolderForLargeFilesAndRemovesItIfDropped) {
+  // A large file is written meanwhile into a folder that did not exist: the set makes it (and
+  // its missing parent), and a set dropped without commit() removes both again; a committed set
+  // keeps them with the outputs. A parent that existed before stays.
+  const fs::path parent = fs::path(dir) / "new_parent", o = parent / "out";
+  const std::string big(2u << 20, 'x');
+  {
+    OutputSet dropped(o.string());
+    dropped.add("big.bin", big);
+    dropped.add("small.txt", "s");
+  }
+  EXPECT_FALSE(fs::exists(parent));
+  fs::create_directories(parent);
+  {
+    OutputSet dropped(o.string());
+    dropped.add("big.bin", big);
+  }
+  EXPECT_FALSE(fs::exists(o));
+  EXPECT_TRUE(fs::is_directory(parent));
+  OutputSet out(o.string());
+  out.add("big.bin", big);
+  out.add("small.txt", "s");
+  out.commit();
+  EXPECT_EQ(readTextFile((o / "big.bin").string()), big);
+  EXPECT_EQ(std::distance(fs::directory_iterator(o), fs::directory_iterator()), 2);
+}
+
 TEST(Json, OrderedDeterministicAndEscaped) {
   Json j = Json::object();
   j.set("b", 1).set("a", 0.1).set("s", "q\"\n").set("nan", std::nan("")).set("v", Json::array({1.5, 2.0}));
