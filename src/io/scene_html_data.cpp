@@ -1,5 +1,6 @@
 #include "io/scene_html_data.hpp"
 
+#include "core/bounds.hpp"
 #include "core/parallel.hpp"
 #include "torrt/core/error.hpp"
 
@@ -218,15 +219,7 @@ void appendFloat32(std::vector<std::uint8_t>& out, double v) {
   for (int k = 0; k < 32; k += 8) out.push_back(static_cast<std::uint8_t>(bits >> k));
 }
 
-Aabb boundsOf(const std::vector<Vec3f>& points) {
-  if (points.empty()) return Aabb();
-  Vec3f lo = points.front(), hi = lo;
-  for (const Vec3f& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return Aabb(lo.cast<double>(), hi.cast<double>());
-}
+Aabb boundsOf(const std::vector<Vec3f>& points) { return detail::boxOf(points.data(), points.size()); }
 
 QuantisedCloud quantise(const std::vector<Vec3f>& points, const Vec3& origin_m) {
   QuantisedCloud q;

@@ -1,6 +1,7 @@
 #include "torrt/map/point_cloud_map.hpp"
 
 #include "torrt/core/error.hpp"
+#include "core/bounds.hpp"
 #include "core/parallel.hpp"
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -247,36 +248,6 @@ std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) 
   return res;
 }
 
-/// The box of count > 0 consecutive points: four points at a time as twelve floats (x y z x |
-/// y z x y | z x y z), whose lanes are folded into x, y and z at the end (plain loops the
-/// compiler turns into SIMD).
-Aabb boxOf(const Vec3f* points, std::size_t count) {
-  static_assert(sizeof(Vec3f) == 3 * sizeof(float), "points are packed x, y, z floats");
-  const float* xyz = points->data();
-  float lo[12], hi[12];
-  std::fill(std::begin(lo), std::end(lo), std::numeric_limits<float>::infinity());
-  std::fill(std::begin(hi), std::end(hi), -std::numeric_limits<float>::infinity());
-  std::size_t k = 0;
-  for (; k + 4 <= count; k += 4) {
-    const float* f = xyz + 3 * k;
-    for (int j = 0; j < 12; ++j) {
-      lo[j] = f[j] < lo[j] ? f[j] : lo[j];
-      hi[j] = f[j] > hi[j] ? f[j] : hi[j];
-    }
-  }
-  for (; k < count; ++k)
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], points[k][a]);
-      hi[a] = std::max(hi[a], points[k][a]);
-    }
-  Aabb box;
-  for (int a = 0; a < 3; ++a) {
-    box.min_m[a] = std::min({lo[a], lo[a + 3], lo[a + 6], lo[a + 9]});
-    box.max_m[a] = std::max({hi[a], hi[a + 3], hi[a + 6], hi[a + 9]});
-  }
-  return box;
-}
-
 /// Drops the points at the ascending indices `drop` in place, keeping the order of the rest, and
 /// returns the box of each run of PointCloudMap::kRunLength points kept, each boxed as soon as
 /// it is written. Two threads on large maps, each making a share of the runs. The second one's
@@ -323,7 +294,7 @@ std::vector<Aabb> compactRuns(std::vector<Vec3f>& pts, const std::vector<std::ui
         s = to;
         if (j < drop.size() && s == drop[j]) ++s, ++j;
       }
-      boxes[r] = boxOf(data + r * kRun, run_end - r * kRun);
+      boxes[r] = detail::boxOf(data + r * kRun, run_end - r * kRun);
     }
   });
   pts.resize(kept);
@@ -338,7 +309,7 @@ std::vector<Aabb> runBoxesOf(const std::vector<Vec3f>& points) {
   detail::runThreads(threads, [&](unsigned t) {
     const detail::Share share = detail::shareOf(boxes.size(), t, threads);
     for (std::size_t r = share.lo; r < share.hi; ++r)
-      boxes[r] = boxOf(points.data() + r * kRun, std::min(points.size(), (r + 1) * kRun) - r * kRun);
+      boxes[r] = detail::boxOf(points.data() + r * kRun, std::min(points.size(), (r + 1) * kRun) - r * kRun);
   });
   return boxes;
 }
