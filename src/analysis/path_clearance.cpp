@@ -1,7 +1,8 @@
 // Exact polyline clearance (path_clearance.hpp). The points that can come within 16 m of the
 // indexed region go into a horizontal grid (those within cap_m into a second one, made only if a
 // query reaches past 16 m); each segment then visits only the cells within the best distance
-// found so far of its own box, so after the first few segments the search is local. Distances are closed form:
+// found so far of its own box, so after the first few segments the search is local. Distances
+// are closed form:
 //   point q (Full3d, or the top of a column): the projection of q onto the segment, clamped;
 //   column below q (Airborne): the convex set {(q.x, q.y, z): z <= q.z}. Split the segment where
 //   it crosses the height q.z: below it the distance is the horizontal distance to (q.x, q.y),

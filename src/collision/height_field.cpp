@@ -35,8 +35,8 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
     return l;
   };
   Level l0 = make(nx_, ny_, cell_, 2);
-  // The map's points lie within its bounds, so the scaled offsets are >= 0 and their integer part is
-  // the floor (std::floor is a library call on baseline x86-64).
+  // The map's points lie within its bounds, so the scaled offsets are >= 0 and their integer
+  // part is the floor (std::floor is a library call on baseline x86-64).
   const auto cellOf = [](double q, int n) { return q >= 0.0 ? std::min(static_cast<int>(q), n - 1) : 0; };
   const auto raise = [&](std::vector<float>& top, std::size_t from, std::size_t to) {
     const double x0 = x0_, y0 = y0_, inv = 1.0 / cell_;

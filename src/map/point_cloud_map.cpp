@@ -114,17 +114,17 @@ std::uint64_t pointHash(const Vec3f& p) {
 
 bool sameBits(const Vec3f& a, const Vec3f& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(float)) == 0; }
 
-/// Every exact duplicate (bitwise equal coordinates) but the first, by index, ascending (compactRuns
-/// drops them, keeping the file order of the rest). Cache-sized work instead of one table as large as
-/// the map: the points are partitioned by the top bits of their hash into at most a few hundred
-/// buckets of up to 32 Ki points (a tag of other hash bits and the index, 8 bytes a point, in
-/// file order within each bucket; fewer buckets scatter faster, measured on 13.6 M points), and
-/// each bucket is filtered with an open-addressing table of L2 size; a point is compared with
-/// another only when their tags match. Two threads share the partitioning (each half of the
-/// points into regions of its own) and the buckets. Each thread's region of a bucket holds its
-/// expected share plus 8 standard deviations: one pass over the points fills them; should one
-/// overflow (many copies of one point hash alike), a counting pass sizes them exactly and the
-/// fill runs again. Only the copies dropped are listed.
+/// Every exact duplicate (bitwise equal coordinates) but the first, by index, ascending
+/// (compactRuns drops them, keeping the file order of the rest). Cache-sized work instead of one
+/// table as large as the map: the points are partitioned by the top bits of their hash into at
+/// most a few hundred buckets of up to 32 Ki points (a tag of other hash bits and the index, 8
+/// bytes a point, in file order within each bucket; fewer buckets scatter faster, measured on
+/// 13.6 M points), and each bucket is filtered with an open-addressing table of L2 size; a point
+/// is compared with another only when their tags match. Two threads share the partitioning (each
+/// half of the points into regions of its own) and the buckets. Each thread's region of a bucket
+/// holds its expected share plus 8 standard deviations: one pass over the points fills them;
+/// should one overflow (many copies of one point hash alike), a counting pass sizes them exactly
+/// and the fill runs again. Only the copies dropped are listed.
 std::vector<std::uint32_t> exactDuplicates(const std::vector<Vec3f>& pts) {
   const std::size_t n = pts.size();
   if (n < 2) return {};
