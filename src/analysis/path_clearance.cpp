@@ -155,7 +155,14 @@ struct ClearanceIndex::Impl {
         region(region_in),
         cap_m(cap),
         near_m(std::min(cap, kNearM)),
-        near(build(map_in, region_in, near_m)) {}
+        near(build(map_in, region_in, near_m)) {
+    // Where the near grid's box holds the whole map already (a region that covers it), the far
+    // one would hold the same points: the near one serves every reach.
+    const Aabb& b = map_in.bounds();
+    near_holds_all = region.min_m.x() - near_m <= b.min_m.x() && region.min_m.y() - near_m <= b.min_m.y() &&
+                     region.min_m.z() - near_m <= b.min_m.z() && region.max_m.x() + near_m >= b.max_m.x() &&
+                     region.max_m.y() + near_m >= b.max_m.y();
+  }
 
   static Grid build(const PointCloudMap& map, const Aabb& region, double margin_m) {
     // Every point that can be within margin_m of the region lies in it grown by margin_m; a column
@@ -171,7 +178,7 @@ struct ClearanceIndex::Impl {
   /// A grid that holds every point within `reach` of the region: the near one, or the one out to
   /// cap_m, made on the first query that reaches past the near one (once, thread-safe).
   const Grid& gridFor(double reach) const {
-    if (reach <= near_m) return near;
+    if (reach <= near_m || near_holds_all) return near;
     std::call_once(far_once, [this] { far = std::make_unique<Grid>(build(map, region, cap_m)); });
     return *far;
   }
@@ -228,6 +235,7 @@ struct ClearanceIndex::Impl {
   Aabb region;
   double cap_m, near_m;
   Grid near;
+  bool near_holds_all = false;
   mutable std::once_flag far_once;
   mutable std::unique_ptr<Grid> far;
 };

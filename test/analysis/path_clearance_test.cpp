@@ -89,14 +89,20 @@ TEST(PathClearance, NearAndFarReachesOnAMapOfManyRuns) {
       {Vec3(152, 240, 5), Vec3(152, 248, 5)},                       // the hole's edge, 32 m away: the far grid
       {Vec3(150, 250, 140), Vec3(250, 150, 140)},                   // beyond the 100 m cap
   };
+  // And an index whose near grid holds the whole map already (its region covers it).
+  const Aabb whole(m->bounds().min_m, m->bounds().max_m + Vec3(0, 0, 150));
   for (MapKind kind : {MapKind::Full3d, MapKind::Airborne}) {
-    const ClearanceIndex index(*m, kind, region);
-    for (std::size_t p = 0; p < paths.size(); ++p) {
-      const PathClearance got = index.path(paths[p]);
-      const double sampled = std::min(100.0, test::bruteMinClearance(m->points(), kind, paths[p], 0.05));
-      EXPECT_LE(got.clearance_m, sampled + 1e-9) << "path " << p << ", " << toString(kind);
-      EXPECT_GE(got.clearance_m, sampled - 0.025 - 1e-6) << "path " << p << ", " << toString(kind);
-      EXPECT_EQ(got.capped, p == 3) << "path " << p << ", " << toString(kind);
+    std::vector<double> sampled;
+    for (const Path& path : paths) sampled.push_back(std::min(100.0, test::bruteMinClearance(m->points(), kind, path, 0.05)));
+    for (const bool covers : {false, true}) {
+      const ClearanceIndex index(*m, kind, covers ? whole : region);
+      for (std::size_t p = 0; p < paths.size(); ++p) {
+        const PathClearance got = index.path(paths[p]);
+        const std::string what = "path " + std::to_string(p) + ", " + toString(kind) + (covers ? ", whole map" : "");
+        EXPECT_LE(got.clearance_m, sampled[p] + 1e-9) << what;
+        EXPECT_GE(got.clearance_m, sampled[p] - 0.025 - 1e-6) << what;
+        EXPECT_EQ(got.capped, p == 3) << what;
+      }
     }
   }
 }
