@@ -261,7 +261,7 @@ std::vector<Aabb> compactRuns(std::vector<Vec3f>& pts, const std::vector<std::ui
   // Thread t makes the places [place[t], place[t + 1]), whole runs, from the sources on from
   // source[t]; `skip[t]` drops lie before source[t].
   std::vector<std::size_t> place(threads + 1), source(threads), skip(threads);
-  for (unsigned t = 0; t <= threads; ++t) place[t] = std::min(kept, detail::shareOf(runs, t, threads).lo * kRun);
+  for (unsigned t = 0; t < threads; ++t) place[t] = detail::shareOf(runs, t, threads).lo * kRun;
   place[threads] = kept;
   for (unsigned t = 0; t < threads; ++t) {
     // The source of a place o is o + j, j the number of drops d_i with d_i - i <= o (d_i - i
