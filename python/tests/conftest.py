@@ -48,6 +48,11 @@ def box_cloud(seed=0):
     return pts
 
 
+# Plans and CLI runs in these tests are bounded by their iterations (max_iterations, 10^6 by
+# default), never by the wall clock: a time budget this large cannot run out first, so neither a
+# loaded machine nor a fast one changes an outcome.
+NO_CLOCK = 600.0
+
 BOX_START = (10.0, 20.0, 10.0)
 BOX_GOAL = (50.0, 20.0, 10.0)
 

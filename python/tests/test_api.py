@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import torrt
-from conftest import BOX_GOAL, BOX_START
+from conftest import BOX_GOAL, BOX_START, NO_CLOCK
 
 
 def write_ascii_ply(path, pts):
@@ -84,7 +84,7 @@ def test_utm_sized_coordinates_come_back_in_the_file_frame(box_points):
     m = torrt.Map.from_points(box_points + shift, kind="full3d")
     assert np.linalg.norm(m.offset) > 1e5  # planned in a local frame internally
     assert np.allclose(m.bounds[0], box_points.min(axis=0) + shift, atol=1e-2)
-    r = torrt.plan(m, np.add(BOX_START, shift), np.add(BOX_GOAL, shift), step_size=2.0, safe_distance=1.2)
+    r = torrt.plan(m, np.add(BOX_START, shift), np.add(BOX_GOAL, shift), step_size=2.0, safe_distance=1.2, max_time=NO_CLOCK)
     assert r.solved
     assert np.allclose(r.path[0], np.add(BOX_START, shift)) and np.allclose(r.path[-1], np.add(BOX_GOAL, shift))
     assert np.all(r.analysis.cspace[0] > shift - 1.0)
@@ -136,7 +136,7 @@ def test_an_exhausted_budget_is_a_status_not_an_error(box_map):
 
 def test_smooth_and_sample(campus, preset1):
     start, goal = preset1
-    r = torrt.plan(campus, start, goal, step_size=5.0, safe_distance=3.0, seed=1)
+    r = torrt.plan(campus, start, goal, step_size=5.0, safe_distance=3.0, seed=1, max_time=NO_CLOCK)
     traj = torrt.smooth(campus, r.path, smoother="minsnap", max_speed=5.0, max_accel=3.0, safe_distance=3.0,
                         step_size=5.0, seed=1)
     assert traj.ok and traj.status == "ok" and traj.certified and not traj.empty
@@ -162,14 +162,14 @@ def test_smooth_and_sample(campus, preset1):
 
 @pytest.mark.parametrize("kind", ["none", "shortcut", "bspline"])
 def test_every_smoother(box_map, kind):
-    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2)
+    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2, max_time=NO_CLOCK)
     traj = torrt.smooth(box_map, r, smoother=kind, max_speed=3.0)
     assert traj.smoother == kind and traj.certified and not traj.empty
     assert traj.sample().shape[1] == 12
 
 
 def test_unreachable_limits_are_a_status(box_map):
-    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2)
+    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2, max_time=NO_CLOCK)
     traj = torrt.smooth(box_map, r, smoother="shortcut", max_speed=1e-6)
     assert traj.status == "limits_unreachable" and traj.empty and not traj.ok
     assert traj.sample().shape == (0, 12) and traj.min_clearance_m is None
@@ -179,7 +179,7 @@ def test_unreachable_limits_are_a_status(box_map):
 
 def test_fly(campus, preset1):
     start, goal = preset1
-    r = torrt.plan(campus, start, goal, step_size=5.0, safe_distance=3.0, seed=1)
+    r = torrt.plan(campus, start, goal, step_size=5.0, safe_distance=3.0, seed=1, max_time=NO_CLOCK)
     traj = torrt.smooth(campus, r, max_speed=5.0, max_accel=3.0)
     f = torrt.fly(traj, wind=(5, 0, 0), gust_intensity=1.5, seed=9)
     assert f.ok and f.status == "completed"
@@ -211,7 +211,7 @@ def test_help_is_useful():
 def test_fly_reports_the_clearance_of_the_flown_path(campus, preset1):
     from conftest import obstacle_distances
     start, goal = preset1
-    r = torrt.plan(campus, start, goal)
+    r = torrt.plan(campus, start, goal, max_time=NO_CLOCK)
     traj = torrt.smooth(campus, r)
     f = torrt.fly(traj, map=campus)
     assert f.status == "completed" and f.ok and f.simulation_status == "completed"

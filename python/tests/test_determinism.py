@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import torrt
-from conftest import BOX_GOAL, BOX_START, env_path
+from conftest import BOX_GOAL, BOX_START, NO_CLOCK, env_path
 
 
 def path_csv(waypoints):
@@ -23,7 +23,7 @@ def trajectory_csv(traj, rows):
 
 
 def run_torrt_plan(out_dir, args):
-    cmd = [env_path("TORRT_PLAN"), "--quiet", "--out", str(out_dir)] + args
+    cmd = [env_path("TORRT_PLAN"), "--quiet", "--max-time", str(NO_CLOCK), "--out", str(out_dir)] + args
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     with open(os.path.join(out_dir, "path.csv")) as f:
@@ -35,13 +35,13 @@ def run_torrt_plan(out_dir, args):
 
 def test_same_seed_same_results(campus, preset1):
     start, goal = preset1
-    a = torrt.plan(campus, start, goal, seed=7)
-    b = torrt.plan(campus, start, goal, seed=7)
+    a = torrt.plan(campus, start, goal, seed=7, max_time=NO_CLOCK)
+    b = torrt.plan(campus, start, goal, seed=7, max_time=NO_CLOCK)
     assert np.array_equal(a.path, b.path) and a.iterations == b.iterations
     ta, tb = torrt.smooth(campus, a), torrt.smooth(campus, b)
     assert np.array_equal(ta.waypoints, tb.waypoints)
     assert np.array_equal(ta.sample(), tb.sample())
-    others = [torrt.plan(campus, start, goal, seed=s).path for s in (8, 9)]
+    others = [torrt.plan(campus, start, goal, seed=s, max_time=NO_CLOCK).path for s in (8, 9)]
     assert any(p.shape != a.path.shape or not np.array_equal(p, a.path) for p in others)
 
 
@@ -49,7 +49,7 @@ def test_campus_matches_torrt_plan(tmp_path, campus, preset1):
     start, goal = preset1
     cli_path, cli_traj = run_torrt_plan(tmp_path, ["--start", "%r,%r,%r" % tuple(start),
                                                    "--goal", "%r,%r,%r" % tuple(goal), "--seed", "3"])
-    r = torrt.plan(campus, start, goal, seed=3)
+    r = torrt.plan(campus, start, goal, seed=3, max_time=NO_CLOCK)
     traj = torrt.smooth(campus, r)
     assert path_csv(traj.waypoints) == cli_path
     assert trajectory_csv(traj, traj.sample()) == cli_traj
@@ -91,7 +91,7 @@ def test_flight_check_matches_torrt_plan_wind_envelope(tmp_path, box_points):
     with open(out / "plan.json") as fh:
         cli = json.load(fh)["flight_check"]
     m = torrt.load_map(str(f), kind="full3d")
-    r = torrt.plan(m, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=5)
+    r = torrt.plan(m, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=5, max_time=NO_CLOCK)
     first = torrt.smooth(m, r, smoother="shortcut")
     fc = torrt.flight_check(first, wind_envelope=8.0, envelope_directions=4)
     assert fc.status == cli["status"] == "passed" and fc.passed

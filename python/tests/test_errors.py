@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import torrt
-from conftest import BOX_GOAL, BOX_START, env_path
+from conftest import BOX_GOAL, BOX_START, NO_CLOCK, env_path
 
 
 def cli_error(args, code):
@@ -97,7 +97,7 @@ def test_bad_plan_options_have_the_cli_message(campus, preset1, kw, flags):
 
 def test_bad_smoothing_options(campus, preset1):
     start, goal = preset1
-    r = torrt.plan(campus, start, goal)
+    r = torrt.plan(campus, start, goal, max_time=NO_CLOCK)
     with pytest.raises(torrt.InvalidArgument) as e:
         torrt.smooth(campus, r, smoother="foo")
     assert str(e.value) == py_name(cli_error(["--start", "230,120,45", "--goal", "150,30,15", "--smoother", "foo"], 2))
@@ -142,7 +142,7 @@ def test_other_bad_input(box_map, tmp_path):
         torrt.plan(box_map, BOX_START, BOX_GOAL, max_iterations=-5)
     with pytest.raises(torrt.InvalidArgument, match="^seed"):
         box_map.analyze(seed=-1)
-    assert torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2 ** 64 - 1).seed == 2 ** 64 - 1
+    assert torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=2 ** 64 - 1, max_time=NO_CLOCK).seed == 2 ** 64 - 1
     with pytest.raises(TypeError):
         torrt.plan(box_map, BOX_START, BOX_GOAL, 0.1)  # options are keywords only
     with pytest.raises(TypeError):
@@ -150,7 +150,7 @@ def test_other_bad_input(box_map, tmp_path):
 
 
 def test_flight_check_needs_a_trajectory_smoothed_from_a_plan(box_map):
-    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2)
+    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, max_time=NO_CLOCK)
     from_array = torrt.smooth(box_map, r.path, step_size=2.0, safe_distance=1.2)
     with pytest.raises(torrt.InvalidArgument, match="PlanResult"):
         torrt.flight_check(from_array, wind_envelope=5.0)

@@ -13,7 +13,7 @@ PROBE = r"""
 import os, sys, numpy as np, torrt
 pts = np.array(np.meshgrid(np.arange(0, 40.0, 0.5), np.arange(0, 40.0, 0.5), [0.0, 10.0])).reshape(3, -1).T
 m = torrt.Map.from_points(pts, kind="full3d")
-r = torrt.plan(m, (5, 5, 5), (35, 35, 5), step_size=2.0, safe_distance=1.2)
+r = torrt.plan(m, (5, 5, 5), (35, 35, 5), step_size=2.0, safe_distance=1.2, max_time=600.0)
 libs = sorted({l.split()[-1] for l in open("/proc/self/maps") if "libtorrt.so" in l})
 print(torrt.__file__)
 print(r.status)

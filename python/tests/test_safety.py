@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import torrt
-from conftest import BOX_GOAL, BOX_START, obstacle_distances, polyline_clearance
+from conftest import BOX_GOAL, BOX_START, NO_CLOCK, obstacle_distances, polyline_clearance
 
 
 def check_polyline(points, path, airborne, safe, reported):
@@ -22,7 +22,7 @@ def check_polyline(points, path, airborne, safe, reported):
 def test_campus_plans_are_safe(campus, seed):
     points = campus.points
     for _, start, goal in torrt.campus_presets():
-        r = torrt.plan(campus, start, goal, seed=seed)
+        r = torrt.plan(campus, start, goal, seed=seed, max_time=NO_CLOCK)
         assert r.solved
         check_polyline(points, r.path, True, r.safe_distance_m, r.min_clearance_m)
         traj = torrt.smooth(campus, r)
@@ -36,7 +36,7 @@ def test_campus_plans_are_safe(campus, seed):
 
 def test_full3d_plans_are_safe(box_map, box_points):
     for seed in (1, 2, 3):
-        r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=seed)
+        r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, seed=seed, max_time=NO_CLOCK)
         assert r.solved
         # the scene's inner wall blocks the straight line: the path must go around it
         assert r.length_m > np.linalg.norm(np.subtract(BOX_GOAL, BOX_START)) + 1.0
@@ -74,7 +74,7 @@ def test_voxel_cleaning_keeps_the_certificate_against_the_points_as_read():
     plain = torrt.Map.from_points(points, kind="full3d")
     cleaned = torrt.Map.from_points(points, kind="full3d", voxel_size=2.0)
     for m in (plain, cleaned):
-        r = torrt.plan(m, start, goal, safe_distance=2.0, ceiling=14.0, min_density=0.01, seed=1)
+        r = torrt.plan(m, start, goal, safe_distance=2.0, ceiling=14.0, min_density=0.01, seed=1, max_time=NO_CLOCK)
         assert r.solved, r.message
         check_polyline(points, r.path, False, 2.0, r.min_clearance_m)
         traj = torrt.smooth(m, r)

@@ -28,10 +28,9 @@ std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { retur
 std::vector<P> pathCsv(const std::string& file) { return torrt::test::csvPoints(file, 0); }
 std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_plan"); }
 
-const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 using torrt::test::slurp;
 
-torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
+torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
 
 
 

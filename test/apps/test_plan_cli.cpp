@@ -12,12 +12,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 
 using CliRun = torrt::test::CommandResult;
 using torrt::test::slurp;
 
-CliRun plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
+CliRun plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
 
 std::string withoutTiming(const std::string& json) {
   const auto p = json.find("\"timing\"");

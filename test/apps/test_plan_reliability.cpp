@@ -24,10 +24,9 @@ using torrt::test::slurp;
 
 namespace {
 
-const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
 
-torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
+torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
 
 void writeXyz(const std::string& file, const std::vector<Vec3f>& pts) {
   std::ofstream f(file);

@@ -234,7 +234,7 @@ TEST(FlightEstimate, StillAirEnergyIsTheFlightsRotorPower) {
 
 TEST(FlightCheckCli, PlanJsonGivesTheStillAirEnergyTorrtFlyMeasures) {
   const std::string dir = test::tempDir("fc_energy");
-  const auto plan = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --preset 1 --quiet --out '" + dir + "'");
+  const auto plan = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 1 --quiet --out '" + dir + "'");
   ASSERT_EQ(plan.code, 0) << plan.err;
   const auto fly = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_fly' --trajectory '" + dir + "' --quiet");
   ASSERT_EQ(fly.code, 0) << fly.err;
@@ -279,7 +279,7 @@ TEST(FlightCheckCli, AhnLowAltitudeFlightsKeepSInWindsTheCheckNeverFlew) {
     // Every wind on the first query; the strongest on the second.
     const std::vector<Wind> winds = qi == 0 ? all : std::vector<Wind>{all.back()};
     const std::string dir = test::tempDir("fc_ahn") + "/q" + std::to_string(qi++);
-    const auto plan = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --map '" + map_path + "' --start " +
+    const auto plan = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --map '" + map_path + "' --start " +
                                        q.start + " --goal " + q.goal + " --seed 5 --step-size 5 --safe-dist 3 --ceiling " +
                                        q.ceiling + " --wind-envelope 8 --gust-intensity 2.5 --quiet --out '" + dir + "'");
     ASSERT_EQ(plan.code, 0) << plan.err;

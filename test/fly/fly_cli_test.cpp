@@ -306,7 +306,7 @@ TEST(FlyCli, ReadmePlanThenFlyChain) {
   const std::string plan = TORRT_BINARY_DIR "/apps/torrt_plan";
   if (!fs::exists(plan)) GTEST_SKIP() << plan << " not built";
   const std::string dir = torrt::test::tempDir("fly_chain");
-  const std::string cmd = "'" + plan + "' --preset 1 --export-map campus.ply --out '" + dir + "/run' --quiet >'" +
+  const std::string cmd = "'" + plan + "' --max-time 600 --preset 1 --export-map campus.ply --out '" + dir + "/run' --quiet >'" +
                           dir + "/plan.txt' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir + "/plan.txt");
   ASSERT_TRUE(fs::exists(dir + "/run/trajectory.csv"));

@@ -85,12 +85,11 @@ TEST(PlanHashes, PathAndTrajectoryBytesArePinned) {
   }
   const bool have_maps = !torrt::test::dataDir().empty();
   if (!have_maps) std::printf("real maps not found: only the campus runs are checked\n");
-  const std::string exe = TORRT_BINARY_DIR "/apps/torrt_plan";
   int checked = 0;
   for (const PlanRun& r : runs()) {
     if (r.real_map && !have_maps) continue;
     const std::string dir = torrt::test::tempDir("hashes") + "/" + r.name;
-    const auto res = torrt::test::runCommand("'" + exe + "' --quiet --out '" + dir + "' " + r.args);
+    const auto res = torrt::test::runCommand(torrt::test::torrtPlanCommand("--quiet --out '" + dir + "' " + r.args));
     ASSERT_EQ(res.code, 0) << r.name << ": " << res.err;
     const std::string path = torrt::test::slurp(dir + "/path.csv"), traj = torrt::test::slurp(dir + "/trajectory.csv");
     ASSERT_FALSE(path.empty()) << r.name;
@@ -130,7 +129,7 @@ TEST(PlanHashes, CampusPointsArePinned) {
 TEST(PlanHashes, TopSeedIsWrittenAsItIs) {
   // Seeds >= 2^63 once came out negative in plan.json.
   const std::string dir = torrt::test::tempDir("hashes") + "/seed";
-  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --preset 1 --smoother none --quiet "
+  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 1 --smoother none --quiet "
                                            "--seed 18446744073709551615 --out '" + dir + "'");
   ASSERT_EQ(res.code, 0) << res.err;
   const std::string json = torrt::test::slurp(dir + "/plan.json");
@@ -163,7 +162,7 @@ TEST(PlanHashes, ReportedClearanceIsTheTruth) {
   // half the spacing (the distance is 1-Lipschitz along the path); path.csv rounds to 0.1 mm,
   // which moves a distance by at most sqrt(3) x 0.05 mm.
   const std::string dir = torrt::test::tempDir("hashes") + "/truth";
-  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --preset 2 --seed 4 --quiet --out '" +
+  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 2 --seed 4 --quiet --out '" +
                                            dir + "'");
   ASSERT_EQ(res.code, 0) << res.err;
   const std::string json = torrt::test::slurp(dir + "/plan.json");

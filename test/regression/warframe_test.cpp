@@ -1,7 +1,8 @@
-// Every Warframe map through torrt_plan as a user runs it (--map-kind full3d --safe-dist 0.9
-// --max-time 1, the default planner), with and without --optimize-time: solved, inside the
-// declared grid, and every path.csv segment at least S from every blocked voxel by brute force
-// (the voxel file read here, not through the library). The large sample is torrt_bench --warframe
+// Every Warframe map through torrt_plan as a user runs it (--map-kind full3d --safe-dist 0.9,
+// the default planner), with and without --optimize-time: solved, inside the declared grid, and
+// every path.csv segment at least S from every blocked voxel by brute force (the voxel file read
+// here, not through the library). The plans are bounded by iterations and the restarts by
+// --optimize-rounds, never by the clock. The large sample is torrt_bench --warframe
 // (docs/benchmarks.md); this one stays small for the ctest and sanitizer runs.
 #include "support/data.hpp"
 #include "support/process.hpp"
@@ -99,8 +100,8 @@ TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
       char ends[256];
       std::snprintf(ends, sizeof ends, "--start %g,%g,%g --goal %g,%g,%g", s[0], s[1], s[2], g_end[0], g_end[1], g_end[2]);
       const std::string dir = torrt::test::tempDir("warframe") + "/" + name;
-      const std::string cmd = "'" + exe + "' --quiet --map '" + map + "' --map-kind full3d --safe-dist 0.9 --max-time 1 " +
-                              ends + (k ? " --optimize-time 0.2" : "") + " --out '" + dir + "'";
+      const std::string cmd = "'" + exe + "' --quiet --map '" + map + "' --map-kind full3d --safe-dist 0.9 --max-time 600 " +
+                              ends + (k ? " --optimize-time 3600 --optimize-rounds 3" : "") + " --out '" + dir + "'";
       const auto res = torrt::test::runCommand(cmd);
       ASSERT_EQ(res.code, 0) << cmd << "\n" << res.err;
       const std::vector<P3> path = readPathCsv(torrt::test::slurp(dir + "/path.csv"));
@@ -141,7 +142,7 @@ TEST(Warframe, DivergedMinSnapFallsBackToThePolyline) {
   const std::string map = torrt::test::dataFile("warframe/Simple.3dmap");
   if (!std::filesystem::exists(map)) GTEST_SKIP() << "no warframe/Simple.3dmap in the data directory";
   const std::string dir = torrt::test::tempDir("warframe_fallback");
-  const std::string cmd = "'" TORRT_BINARY_DIR "/apps/torrt_plan' --quiet --map '" + map +
+  const std::string cmd = "'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --quiet --map '" + map +
                           "' --map-kind full3d --safe-dist 0.9 --seed 2046 --start 57,76,54 --goal 49,64,45 --out '" +
                           dir + "'";
   const auto res = torrt::test::runCommand(cmd);

@@ -40,7 +40,7 @@ TEST(SmoothingRealMap, Ahn3TrajectoriesAreCollisionFreeByBruteForce) {
     RrtOptions ro;
     ro.step_size_m = 5.0;
     ro.seed = 1;
-    ro.max_time_s = 5.0;
+    ro.max_time_s = 600.0;  // bounded by the iterations (10^6), not by the (loaded) machine's clock
     TargetRrt rrt(checker, ro);
     const PlanResult plan = rrt.solve(q.start, q.goal);
     ASSERT_TRUE(plan.solved()) << plan.message;

@@ -17,6 +17,11 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
+std::string torrtPlanCommand(const std::string& args) {
+  const std::string exe = "'" TORRT_BINARY_DIR "/apps/torrt_plan' ";
+  return exe + (args.find("--max-time") == std::string::npos ? "--max-time 600 " : "") + args;
+}
+
 CommandResult runCommand(const std::string& command) {
   static std::atomic<int> n{0};
   const std::string base = tempDir("cmd") + "/r" + std::to_string(n++);

@@ -252,7 +252,7 @@ TEST(SceneHtmlBrowser, PlanAndFlyPagesShowTheScene) {
   const std::string dir = test::tempDir("viewer_apps") + "/run";
   const std::string bin = std::string(TORRT_BINARY_DIR) + "/apps/";
   const test::CommandResult plan =
-      test::runCommand("'" + bin + "torrt_plan' --preset 1 --quiet --out '" + dir + "' --export-map '" + dir + "/campus.ply'");
+      test::runCommand("'" + bin + "torrt_plan' --max-time 600 --preset 1 --quiet --out '" + dir + "' --export-map '" + dir + "/campus.ply'");
   ASSERT_EQ(plan.code, 0) << plan.err;
   const test::CommandResult fly =
       test::runCommand("'" + bin + "torrt_fly' --trajectory '" + dir + "' --map '" + dir + "/campus.ply' --quiet");
