@@ -303,7 +303,18 @@ int run(int argc, char** argv) {
   t0 = std::chrono::steady_clock::now();
   MapAnalysis an = analyzeMap(*map, aopt);
   // The corridor in the file frame (--coords lonlat converted by now): start, goal, waypoints.
-  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridorOf(), views.inflation_m);
+  // A crop must hold every point within the largest clearance any stage certifies: S + the
+  // voxel inflation, + the mission margin the exported legs keep, + the flight check's largest
+  // margin (up to S) where a wind envelope is flown.
+  const double claimed_beyond_s = views.inflation_m + (mission ? mission->marginM() : 0.0) +
+                                  (flight_check ? (fco.max_margin_m < 0.0 ? an.safe_distance_m + views.inflation_m : fco.max_margin_m) : 0.0);
+  const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridorOf(), claimed_beyond_s);
+  // Home, the take-off point the mission's altitudes are relative to: said on stderr, whatever
+  // --quiet, because a crew must take off there.
+  if (mission && an.ok)
+    std::cerr << "torrt_plan: note: " << mission->chooseHome(*map, embedded ? std::vector<std::string>{} : mapPaths(args),
+                                                             read_options, map->toLocal(start_file))
+              << "\n";
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 

@@ -97,19 +97,22 @@ MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& co
 std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& map, const MapReadOptions& options,
                                    const std::vector<Vec3>& corridor, double inflation_m) {
   if (options.crop.empty() || !analysis.ok) return std::nullopt;
-  // The checker's safe distance and its height raster's cell (collision/height_field.cpp: S / 8,
-  // at least 5 cm).
+  // The largest clearance the run certifies (S + inflation_m) and the checker's height raster
+  // cell (collision/height_field.cpp: S / 8 of the checker's own S, at least 5 cm).
   const double s = analysis.safe_distance_m + inflation_m;
   const double cell = std::max(0.05, s / 8.0);
   const double keep = s + cell;
   const Aabb plan_file = cropPlanningBox(options.crop, keep);
   const std::string flag = "--crop/--crop-margin";
+  const std::string what = inflation_m > 0.0 ? "the required clearance (S " + formatted(analysis.safe_distance_m) +
+                                                   " m + margin " + formatted(inflation_m) + " m) + one height cell"
+                                             : "S + one height cell";
   if (plan_file.empty())
-    throw UsageError(flag + ": the crop is narrower than 2 x (S + one height cell) = " + formatted(2 * keep) + " m");
+    throw UsageError(flag + ": the crop is narrower than 2 x (" + what + ") = " + formatted(2 * keep) + " m");
   for (const Vec3& p : corridor)
     if (p.x() < plan_file.min_m.x() || p.x() > plan_file.max_m.x() || p.y() < plan_file.min_m.y() ||
         p.y() > plan_file.max_m.y())
-      throw UsageError(flag + ": " + formatVec(p) + " is within S + one height cell (" + formatted(keep) +
+      throw UsageError(flag + ": " + formatVec(p) + " is within " + what + " (" + formatted(keep) +
                        " m) of the crop's edge; widen the crop (e.g. --crop-margin > " + formatted(keep) + ")");
   const Vec3 off = map.offset();
   Aabb& cs = analysis.cspace;
@@ -120,11 +123,14 @@ std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& m
   return Json::object()
       .set("box_m", Json::array({options.crop.min_m.x(), options.crop.min_m.y(), options.crop.max_m.x(), options.crop.max_m.y()}))
       .set("keep_beyond_planning_box_m", keep)
+      .set("required_clearance_m", s)
       .set("planning_box_m", Json::array({plan_file.min_m.x(), plan_file.min_m.y(), plan_file.max_m.x(), plan_file.max_m.y()}))
-      .set("note", "points outside box_m were not loaded; the C-space is narrowed to planning_box_m, S plus one height "
-                   "cell inside it, so every point a path could come within S of was loaded: a reported clearance up "
-                   "to keep_beyond_planning_box_m is exact for the whole file, a larger one is exact for the loaded "
-                   "points and at least keep_beyond_planning_box_m for the whole file");
+      .set("note", "points outside box_m were not loaded; the C-space is narrowed to planning_box_m, the largest "
+                   "clearance the run certifies (required_clearance_m: S, + the mission margin, + the flight check's "
+                   "largest margin) plus one height cell inside it, so every point a path could come within that "
+                   "clearance of was loaded: a reported clearance up to keep_beyond_planning_box_m is exact for the "
+                   "whole file, a larger one is exact for the loaded points and at least keep_beyond_planning_box_m "
+                   "for the whole file");
 }
 
 }  // namespace torrt::cli

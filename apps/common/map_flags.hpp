@@ -27,9 +27,10 @@ MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& co
 /// The map files of --map (files and directories, in the order given).
 std::vector<std::string> mapPaths(const Args& args);
 
-/// With a crop, the analysis' C-space is narrowed to cropPlanningBox (the checker's safe distance,
-/// S + `inflation_m`, plus one height cell inside the crop); throws UsageError if that box is
-/// empty or leaves out one of `corridor`. Returns the crop's JSON record (none without a crop).
+/// With a crop, the analysis' C-space is narrowed to cropPlanningBox: the largest clearance the
+/// run certifies (S + `inflation_m`: a voxel inflation, a mission margin, a flight check's margin)
+/// plus one height cell inside the crop. Throws UsageError if that box is empty or leaves out one
+/// of `corridor`. Returns the crop's JSON record (none without a crop).
 std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& map, const MapReadOptions& options,
                                    const std::vector<Vec3>& corridor, double inflation_m = 0.0);
 

@@ -2,6 +2,7 @@
 
 #include "common/outputs.hpp"
 #include "plan/mission_route.hpp"
+#include "torrt/analysis/ground.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/text.hpp"
 #include "torrt/io/report_json.hpp"
@@ -9,15 +10,13 @@
 #include "torrt/collision/zones.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <limits>
 #include <cmath>
 #include <memory>
 
 namespace torrt::cli {
 namespace {
-
-// Horizontal radii searched, in turn, for the ground below the start [m].
-constexpr double kHomeRadiiM[] = {1.0, 2.0, 4.0, 8.0, 16.0};
 
 std::string crsShown(const std::string& crs) { return printableExcerpt(crs, 60); }
 
@@ -62,21 +61,6 @@ Vec3 fromGiven(const GeoTransform& t, const Vec3& given, const char* flag) {
   }
 }
 
-// The map height of the surface below p (local frame): the highest map point at or below p
-// within the first radius of kHomeRadiiM that holds one.
-double groundBelow(const PointCloudMap& map, const Vec3& p_local) {
-  for (const double r : kHomeRadiiM) {
-    double best = -std::numeric_limits<double>::infinity();
-    for (const Vec3f& q : map.points()) {
-      const double dx = q.x() - p_local.x(), dy = q.y() - p_local.y();
-      if (dx * dx + dy * dy <= r * r && q.z() <= p_local.z()) best = std::max(best, double(q.z()));
-    }
-    if (std::isfinite(best)) return best;
-  }
-  throw UsageError("--start: no map point below the start within " + formatNumber(kHomeRadiiM[4]) +
-                   " m: home (the ground below the start) is unknown");
-}
-
 // The zones in the map's local frame, for the checker.
 std::vector<PrismZone> localZones(const std::vector<MapZone>& zones, const Vec3& offset) {
   std::vector<PrismZone> out;
@@ -106,6 +90,8 @@ std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags) {
       {"mission-end", "KIND", "land (default: land at the goal) or rtl (return to launch)"},
       {"altitude-frame", "KIND", "relative (default: above home) or msl (only where the map's heights convert)"},
       {"autopilot", "KIND", "px4 (default), ardupilot or generic: the mission's firmwareType"},
+      {"home", "X,Y,Z", "the take-off point the mission's altitudes are relative to (map frame, or lon,lat,alt with "
+                        "--coords lonlat; default: the ground around the start, docs/missions.md)"},
       {"geofence", "FILE", "GeoJSON keep-out/keep-in zones (Polygon/MultiPolygon; properties type, min_alt_m, "
                            "max_alt_m, name): obstacles of the certified checker, and the mission's geoFence"},
   };
@@ -143,6 +129,7 @@ MissionSettings parseMissionSettings(const Args& args) {
   else throw UsageError("--autopilot: '" + ap + "' is not px4, ardupilot or generic");
   s.geofence = args.str("geofence");
   if (args.has("geofence") && s.geofence.empty()) throw UsageError("--geofence: empty file name");
+  if (args.has("home")) s.home = args.vec3("home");
   return s;
 }
 
@@ -193,6 +180,13 @@ std::optional<PlanMission> PlanMission::make(const MissionSettings& settings, co
     goal_given = fromGiven(at_start, goal_given, "--goal");
   }
   PlanMission m(settings, transformOrThrow(crs, source, start_given));
+  if (settings.home) {
+    m.home_given_ = *settings.home;
+    if (settings.lonlat) {
+      given.set("home", vecJson(*settings.home));
+      m.home_given_ = fromGiven(m.transform_, *settings.home, "--home");
+    }
+  }
   m.crs_source_ = from_flag ? "--crs" : "map file";
   m.given_ = given;
   const GeoTransformReport& r = m.transform_.report();
@@ -233,6 +227,60 @@ CheckerPtr PlanMission::plannerChecker(const MapPtr& map, CheckerOptions options
   return std::make_shared<const CollisionChecker>(checker->inflated(margin_m_));
 }
 
+namespace {
+bool isLas(const std::string& path) {
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".las";
+}
+}  // namespace
+
+std::string PlanMission::chooseHome(const PointCloudMap& map, const std::vector<std::string>& paths,
+                                    const MapReadOptions& read_options, const Vec3& start_local) {
+  const Vec3 start = map.toFile(start_local);
+  if (settings_.home) {
+    home_m_ = home_given_;
+    home_rule_ = "--home";
+    home_how_ = "given by --home";
+  } else {
+    GroundEstimate g;
+    // The ground class of LAS files, read again around the start (the map keeps no classes).
+    const bool all_las = !paths.empty() && std::all_of(paths.begin(), paths.end(), isLas);
+    if (all_las) {
+      MapReadOptions o = read_options;
+      o.keep_classes = {2};
+      o.drop_classes.clear();
+      o.classes_requested = true;
+      o.progress = false;
+      const double r = 16.0;
+      const Vec3 shift = settings_.map_offset.value_or(Vec3::Zero());
+      const double inf = std::numeric_limits<double>::infinity();
+      o.crop = Aabb(Vec3(start.x() - r, start.y() - r, -inf) - Vec3(shift.x(), shift.y(), 0),
+                    Vec3(start.x() + r, start.y() + r, inf) - Vec3(shift.x(), shift.y(), 0));
+      RawCloud ground = readPointCloudFiles(paths, o);
+      for (Vec3& p : ground.points) p += shift;
+      g = classifiedGround(ground.points, start.x(), start.y());
+    }
+    if (!g.found) {
+      g = estimatedGround(map.points(), start_local.x(), start_local.y());
+      if (g.found) g.z_m = map.toFile(Vec3(0, 0, g.z_m)).z();
+    }
+    if (!g.found)
+      throw UsageError("--start: " + formatVec(start) + ": too few map points within 64 m to find the ground (home); "
+                       "give --home X,Y,Z");
+    home_m_ = Vec3(start.x(), start.y(), g.z_m);
+    home_rule_ = g.rule;
+    home_how_ = g.description + " around the start";
+  }
+  start_above_home_m_ = start.z() - home_m_.z();
+  if (!(start_above_home_m_ > 0.0))
+    throw UsageError("--start: " + formatVec(start) + " is not above home " + formatVec(home_m_) + " (" + home_how_ +
+                     "); give --home X,Y,Z");
+  char b[96];
+  std::snprintf(b, sizeof b, "; the start is %.2f m above it", start_above_home_m_);
+  return "home " + formatVec(home_m_) + " (" + home_rule_ + ": " + home_how_ + ")" + b;
+}
+
 void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
                         const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const {
   const double required = safe_distance_m + margin_m_;
@@ -241,7 +289,9 @@ void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map
                              formatNumber(required) + " m");
   Mission mission;
   for (const Vec3& p : waypoints) mission.waypoints_m.push_back(map.toFile(p));
-  mission.home_height_m = map.toFile(Vec3(0, 0, groundBelow(map, waypoints.front()))).z();
+  mission.home_height_m = home_m_.z();
+  mission.home_x_m = home_m_.x();
+  mission.home_y_m = home_m_.y();
   const double cruise = sm.duration_s > 0 ? sm.trajectory_length_m / sm.duration_s : sm.max_speed_mps;
   mission.cruise_speed_mps = cruise > 0 ? cruise : 1.0;
   mission.hover_speed_mps = mission.cruise_speed_mps;
@@ -268,9 +318,12 @@ void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map
   j.set("altitude_frame", g.altitude_frame == AltitudeFrame::Msl ? "msl" : "relative_to_home");
   j.set("altitude_frame_requested", settings_.msl ? "msl" : "relative_to_home");
   Json home = Json::object();
-  home.set("map_m", vecJson(map.toFile(Vec3(waypoints.front().x(), waypoints.front().y(), 0)) +
-                            Vec3(0, 0, mission.home_height_m)));
-  home.set("rule", "the highest map point at or below the start within 1 m horizontally (else 2, 4, 8, 16 m)");
+  home.set("map_m", vecJson(home_m_));
+  home.set("rule", home_rule_);
+  home.set("how", home_how_);
+  home.set("start_above_home_m", start_above_home_m_);
+  home.set("note", "the mission's relative altitudes are heights above home: take off there, at that height "
+                   "(docs/missions.md); --home X,Y,Z names another take-off point");
   home.set("lat_deg", g.home.ll.lat_deg);
   home.set("lon_deg", g.home.ll.lon_deg);
   home.set("alt_msl_m", std::isfinite(g.home.alt_msl_m) ? Json(g.home.alt_msl_m) : Json());

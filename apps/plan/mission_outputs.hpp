@@ -41,6 +41,7 @@ struct MissionSettings {
   bool msl = false;                     ///< --altitude-frame msl (only where the datum converts)
   Autopilot autopilot = Autopilot::Px4; ///< --autopilot px4|ardupilot|generic
   std::string geofence;                 ///< --geofence FILE.geojson (needs a CRS)
+  std::optional<Vec3> home;             ///< --home: the take-off point as given (map frame or lon/lat)
 };
 /// Parses and range-checks the mission flags; throws UsageError naming the flag.
 MissionSettings parseMissionSettings(const Args& args);
@@ -69,6 +70,14 @@ class PlanMission {
   /// metres) is inside a zone or closer to it than options' S + marginM().
   CheckerPtr plannerChecker(const MapPtr& map, CheckerOptions options, const Vec3& start_m, const Vec3& goal_m) const;
 
+  /// Sets home, the take-off point the mission's relative altitudes are measured from
+  /// (analysis/ground.hpp): --home as given; else the ground class (2) of LAS `paths` around the
+  /// start (re-read there with `read_options`' units); else the estimated ground of `map` around
+  /// the start (local frame). Throws UsageError when no rule finds the ground or the start is not
+  /// above it. Returns a one-line note for stderr: the rule, home and the start's height above it.
+  std::string chooseHome(const PointCloudMap& map, const std::vector<std::string>& paths,
+                         const MapReadOptions& read_options, const Vec3& start_local);
+
   /// Adds mission.plan, mission.waypoints, path.geojson and path.kml to `outputs` and the
   /// "mission" object to plan.json. `waypoints` are path.csv's vertices (local frame);
   /// `legs_clearance_m` their exact clearance from the map; `safe_distance_m` the analysis' S.
@@ -85,6 +94,11 @@ class PlanMission {
   Json given_ = Json::object();  ///< --start/--goal as given, with --coords lonlat
   double accuracy_m_ = 0.0;      ///< the operation's stated accuracy that enters the margin
   double margin_m_ = 0.0;
+  Vec3 home_given_{Vec3::Zero()};  ///< --home converted to map metres (file frame), when given
+  Vec3 home_m_{Vec3::Zero()};      ///< home, map metres (file frame): chooseHome
+  std::string home_rule_;          ///< "--home", "classified" or "estimated"
+  std::string home_how_;           ///< the rule's one-line description
+  double start_above_home_m_ = 0.0;
 };
 
 /// The file names a mission run adds (for the summary line).

@@ -2,6 +2,7 @@
 // Umbrella header: the whole public API of libtorrt (torrt::torrt). The OMPL adaptor,
 // torrt/ompl/adaptor.hpp, is the one public header left out: it is a separate library
 // (torrt::torrt_ompl, built when OMPL is found) and includes OMPL's own headers.
+#include "torrt/analysis/ground.hpp"
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/analysis/path_clearance.hpp"
 #include "torrt/collision/checker_options.hpp"

@@ -123,7 +123,9 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
     return w;
   };
   const Vec3& start = mission.waypoints_m.front();
-  g.home = convert(Vec3(start.x(), start.y(), mission.home_height_m));
+  const bool home_xy = std::isfinite(mission.home_x_m) && std::isfinite(mission.home_y_m);
+  g.home = convert(Vec3(home_xy ? mission.home_x_m : start.x(), home_xy ? mission.home_y_m : start.y(),
+                        mission.home_height_m));
   for (const Vec3& p : mission.waypoints_m) {
     g.waypoints.push_back(convert(p));
   }

@@ -26,10 +26,9 @@ std::vector<P> pathCsv(const std::string& file) { return torrt::test::csvPoints(
 double clearance(const std::vector<P>& path, const std::vector<P>& pts) { return torrt::test::bruteSegmentClearance(path, pts); }
 std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_plan"); }
 
-const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 using torrt::test::slurp;
 
-torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand("'" + kPlan + "' " + args); }
+torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
 
 
 
@@ -183,4 +182,49 @@ TEST_F(SurveyPlan, AnalyzeOnlyWithACropNeedsNoStartOrGoal) {
   // The C-space's x range is the crop shrunk by S + one cell.
   const double keep = jsonNumber(j, "keep_beyond_planning_box_m");
   EXPECT_NEAR(jsonNumber(j, "planning_box_m"), 20 + keep, 1e-9);
+}
+
+// A geo-referenced mission keeps S + its margin (position uncertainty + acceptance radius + the
+// transform's accuracy): a crop must hold every point within that clearance of the planning box,
+// not only those within S. The scene in RD New coordinates; the pillar wall at x = 30..31 lies
+// outside a crop that ends at x = 29.5. A goal 2 m from the wall is within S + one cell of no
+// loaded point's absence, yet short of the mission's clearance: it must be refused, and every run
+// that exits 0 must keep the required clearance from every point of the whole file (brute force).
+TEST_F(SurveyPlan, ACropHoldsTheMissionMarginNotOnlyS) {
+  const double ox = 84808.0, oy = 447412.0;
+  std::vector<P> rd = pts;
+  for (P& p : rd) p.x += ox, p.y += oy;
+  const std::string rd_map = dir + "/rd.xyz";
+  write(rd_map, xyz(rd));
+  char ends[160];
+  const auto run = [&](double goal_x, const std::string& crop, const std::string& name) {
+    std::snprintf(ends, sizeof ends, " --start %.1f,%.1f,5 --goal %.1f,%.1f,5", ox + 5, oy + 15, ox + goal_x, oy + 8);
+    return plan("--map '" + rd_map + "' --crs EPSG:28992 --map-kind full3d --step-size 2 --safe-dist 1.2 "
+                "--position-uncertainty 1 --acceptance-radius 0.5 --ceiling 14 --quiet" + std::string(ends) + crop + " --out '" +
+                dir + "/" + name + "'");
+  };
+  char crop[128];
+  std::snprintf(crop, sizeof crop, " --crop %.1f,%.1f,%.1f,%.1f", ox - 1, oy - 1, ox + 29.5, oy + 31);
+  // The goal 2 m from the wall: without a crop it is refused as too close to the map ...
+  const auto whole = run(28.0, "", "whole");
+  EXPECT_EQ(whole.code, 2) << whole.err;
+  // ... and with the crop too: 28 m is within the mission's clearance + one cell of the crop's edge.
+  const auto cropped = run(28.0, crop, "cropped");
+  EXPECT_EQ(cropped.code, 2) << cropped.err;
+  EXPECT_NE(lastErrorLine(cropped.err).find("within the required clearance (S 1.200 m + margin"), std::string::npos)
+      << cropped.err;
+  EXPECT_FALSE(fs::exists(dir + "/cropped/path.csv"));
+  // A goal 6 m from the wall plans on the crop, and its legs keep the required clearance from the
+  // whole file, the wall included.
+  const auto far = run(24.0, crop, "far");
+  ASSERT_EQ(far.code, 0) << far.err;
+  const std::string j = slurp(dir + "/far/plan.json");
+  const double required = jsonNumber(j, "required_clearance_m", "mission");
+  EXPECT_GE(required, 1.2 + 1.5);
+  EXPECT_NEAR(jsonNumber(j, "required_clearance_m", "crop"), required, 1e-9);
+  EXPECT_GE(jsonNumber(j, "keep_beyond_planning_box_m"), required);
+  const std::vector<P> path = pathCsv(dir + "/far/path.csv");
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_GE(clearance(path, rd), required - 2e-4);  // path.csv rounds to 0.1 mm
+  EXPECT_LE(path.back().x, ox + 29.5 - jsonNumber(j, "keep_beyond_planning_box_m") + 1e-3);
 }

@@ -26,12 +26,11 @@ using nlohmann::json;
 
 namespace {
 
-const std::string kPlan = TORRT_BINARY_DIR "/apps/torrt_plan";
 const torrt::Vec3 kAhn3Offset(84808.0, 447412.0, 0.0);  // the PLY header's offset_xyz
 constexpr double kMetresPerDegree = 111320.0;           // to express lon/lat differences in metres
 
 torrt::test::CommandResult plan(const std::string& args) {
-  return torrt::test::runCommand("'" + kPlan + "' " + args);
+  return torrt::test::runCommand(torrt::test::torrtPlanCommand(args));
 }
 
 std::vector<torrt::Vec3> readPathCsv(const std::string& file) {
@@ -79,14 +78,20 @@ double metresApart(const LatLon& a, double lat, double lon) {
   return std::hypot(dn, de);
 }
 
-// The highest map point within 1 m (horizontally) at or below p: the documented home rule, by a scan.
-double groundBelow(const std::vector<torrt::Vec3f>& pts, const torrt::Vec3& p) {
-  double best = -1e300;
-  for (const auto& q : pts)
-    if (std::hypot(q.x() - p.x(), q.y() - p.y()) <= 1.0 && q.z() <= p.z()) best = std::max(best, double(q.z()));
-  return best;
+// The documented home rule for a map without classes (docs/missions.md), by a scan: the
+// 2nd-percentile (nearest rank) height of the points within the first of 16, 32, 64 m of p
+// (horizontally) that holds at least 16.
+double groundAround(const std::vector<torrt::Vec3f>& pts, const torrt::Vec3& p) {
+  for (const double r : {16.0, 32.0, 64.0}) {
+    std::vector<double> z;
+    for (const auto& q : pts)
+      if (std::hypot(q.x() - p.x(), q.y() - p.y()) <= r) z.push_back(q.z());
+    if (z.size() < 16) continue;
+    std::sort(z.begin(), z.end());
+    return z[std::min(z.size() - 1, static_cast<std::size_t>(std::floor(0.02 * double(z.size()))))];
+  }
+  return -1e300;
 }
-
 
 // A GeoJSON FeatureCollection of one Polygon given in RD New, converted to lon/lat by cs2cs.
 std::string fenceGeoJson(const std::vector<torrt::Vec3>& rd_ring, const std::string& props, const std::string& dir) {
@@ -200,8 +205,8 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
   EXPECT_GE(brute, required - 1e-3);
   EXPECT_GE(m.at("clearance").at("legs_min_clearance_m").get<double>(), required);
 
-  // Home: the ground below the start, by a scan of the points.
-  const double home_z = groundBelow(map->points(), legs.front()) + map->offset().z();
+  // Home: the ground around the start, by a scan of the points.
+  const double home_z = groundAround(map->points(), legs.front()) + map->offset().z();
   EXPECT_NEAR(m.at("home").at("map_m")[2].get<double>(), home_z, 1e-6);
 
   // mission.plan (QGroundControl): takeoff, a waypoint per later vertex, land.
@@ -693,4 +698,68 @@ TEST(PlanMissionRoute, MapFrameWaypointsWithoutCrsAndTheOrderHeuristicAboveEight
   EXPECT_EQ(e2.code, 2);
   EXPECT_NE(e2.err.find("--stop-at-waypoints: needs"), std::string::npos) << e2.err;
   EXPECT_FALSE(fs::exists(dir + "/never"));
+}
+
+// Home is where the crew takes off, on the ground: a start above a tree canopy (8-10 m over a
+// flat ground at 0 m) has home on the ground, not on the canopy, so the mission's relative
+// altitudes are the path's heights above the ground. The legs a vehicle flies from the ground
+// with those altitudes keep the required clearance from every point of the file (brute force).
+// --home names another take-off point, even one outside the scan.
+TEST(PlanMissionHome, HomeIsTheGroundUnderATreeOrTheGivenPoint) {
+  const std::string dir = torrt::test::tempDir("mission-home");
+  std::vector<torrt::Vec3f> pts;
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 80; ++j) pts.emplace_back(float(i * 0.5), float(j * 0.5), 0.0f);
+  for (double z = 8; z <= 10; z += 1)  // the canopy: a 3 m disk of points at 8, 9 and 10 m
+    for (double x = -3; x <= 3; x += 0.5)
+      for (double y = -3; y <= 3; y += 0.5)
+        if (x * x + y * y <= 9) pts.emplace_back(float(10 + x), float(10 + y), float(z));
+  {
+    std::ofstream f(dir + "/tree.xyz");
+    for (const torrt::Vec3f& p : pts) f << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  const std::string base = "--map '" + dir + "/tree.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d "
+                           "--start 85010,447010,14 --goal 85035,447035,14 --ceiling 20 --safe-dist 1 "
+                           "--position-uncertainty 1 --acceptance-radius 0.5 --quiet ";
+  const auto flownFromGround = [&](const std::string& out, double takeoff_z) {
+    // The waypoints the autopilot flies: lon/lat are the path's own (checked elsewhere against
+    // PROJ), the height is the take-off height plus the altitude relative to home.
+    const json mp = json::parse(torrt::test::slurp(out + "/mission.plan"));
+    const std::vector<torrt::Vec3> path = readPathCsv(out + "/path.csv");
+    std::vector<double> alts;
+    for (const json& it : mp.at("mission").at("items"))
+      if (it.at("command") == 22 || it.at("command") == 16) alts.push_back(it.at("params")[6].get<double>());
+    EXPECT_EQ(alts.size(), path.size());
+    torrt::Path flown;
+    for (std::size_t i = 0; i < std::min(alts.size(), path.size()); ++i) {
+      EXPECT_NEAR(alts[i], path[i].z() - takeoff_z, 1e-3) << "waypoint " << i;
+      flown.push_back(torrt::Vec3(path[i].x() - 85000, path[i].y() - 447000, takeoff_z + alts[i]));
+    }
+    return flown;
+  };
+
+  const auto tree = plan(base + "--out '" + dir + "/tree'");
+  ASSERT_EQ(tree.code, 0) << tree.err;
+  EXPECT_NE(tree.err.find("home 85010,447010,0 (estimated"), std::string::npos) << tree.err;
+  EXPECT_NE(tree.err.find("the start is 14.00 m above it"), std::string::npos) << tree.err;
+  const json tp = json::parse(torrt::test::slurp(dir + "/tree/plan.json"));
+  const json& home = tp.at("mission").at("home");
+  EXPECT_EQ(home.at("rule"), "estimated");
+  EXPECT_EQ(home.at("map_m")[2], 0.0);
+  EXPECT_DOUBLE_EQ(home.at("start_above_home_m").get<double>(), 14.0);
+  const double required = tp.at("mission").at("clearance").at("required_clearance_m").get<double>();
+  const torrt::Path flown = flownFromGround(dir + "/tree", 0.0);
+  EXPECT_GE(torrt::test::bruteMinClearance(pts, torrt::MapKind::Full3d, flown, 0.01, 10.0), required - 0.01);
+
+  // A take-off point the crew chose outside the scan, 1 m below the ground.
+  const auto given = plan(base + "--home 84990,446990,-1 --out '" + dir + "/given'");
+  ASSERT_EQ(given.code, 0) << given.err;
+  const json gp = json::parse(torrt::test::slurp(dir + "/given/plan.json"));
+  EXPECT_EQ(gp.at("mission").at("home").at("rule"), "--home");
+  EXPECT_DOUBLE_EQ(gp.at("mission").at("home").at("start_above_home_m").get<double>(), 15.0);
+  flownFromGround(dir + "/given", -1.0);
+  // Home above the start is refused.
+  const auto above = plan(base + "--home 85010,447010,20 --out '" + dir + "/above'");
+  EXPECT_EQ(above.code, 2);
+  EXPECT_NE(above.err.find("is not above home"), std::string::npos) << above.err;
 }

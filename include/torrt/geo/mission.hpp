@@ -38,7 +38,10 @@ struct GeoZone {
 
 struct Mission {
   std::vector<Vec3> waypoints_m;     ///< map metres, start first (the certified path's vertices)
-  double home_height_m = 0.0;        ///< map height of the ground below waypoints_m.front()
+  double home_height_m = 0.0;        ///< map height of home, the take-off point
+  /// Home's horizontal position (map metres); NaN: below waypoints_m.front().
+  double home_x_m = std::numeric_limits<double>::quiet_NaN();
+  double home_y_m = std::numeric_limits<double>::quiet_NaN();
   double cruise_speed_mps = 5.0;
   double hover_speed_mps = 5.0;
   double acceptance_radius_m = 1.0;  ///< MAV_CMD_NAV_WAYPOINT param 2

@@ -1,0 +1,74 @@
+// The ground around a point (analysis/ground.hpp).
+#include "torrt/analysis/ground.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace torrt {
+namespace {
+
+constexpr double kClassifiedRadiiM[] = {1.0, 2.0, 4.0, 8.0, 16.0};
+constexpr std::size_t kClassifiedMinPoints = 3;
+constexpr double kEstimatedRadiiM[] = {16.0, 32.0, 64.0};
+constexpr std::size_t kEstimatedMinPoints = 16;
+constexpr double kEstimatedQuantile = 0.02;
+
+template <class P>
+std::vector<double> heightsWithin(const std::vector<P>& pts, double x, double y, double r) {
+  std::vector<double> z;
+  for (const P& p : pts) {
+    const double dx = double(p.x()) - x, dy = double(p.y()) - y;
+    if (dx * dx + dy * dy <= r * r) z.push_back(double(p.z()));
+  }
+  return z;
+}
+
+// The nearest-rank q-quantile.
+double quantile(std::vector<double>& z, double q) {
+  const std::size_t k = std::min(z.size() - 1, static_cast<std::size_t>(std::floor(q * double(z.size()))));
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(k), z.end());
+  return z[k];
+}
+
+std::string describe(const char* what, double r, std::size_t n) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%s of the %zu points within %g m", what, n, r);
+  return b;
+}
+
+}  // namespace
+
+GroundEstimate classifiedGround(const std::vector<Vec3>& ground, double x, double y) {
+  GroundEstimate g;
+  for (const double r : kClassifiedRadiiM) {
+    std::vector<double> z = heightsWithin(ground, x, y, r);
+    if (z.size() < kClassifiedMinPoints) continue;
+    g.found = true;
+    g.z_m = quantile(z, 0.5);
+    g.radius_m = r;
+    g.points = z.size();
+    g.rule = "classified";
+    g.description = describe("the median height of the ground class (2)", r, z.size());
+    return g;
+  }
+  return g;
+}
+
+GroundEstimate estimatedGround(const std::vector<Vec3f>& points, double x, double y) {
+  GroundEstimate g;
+  for (const double r : kEstimatedRadiiM) {
+    std::vector<double> z = heightsWithin(points, x, y, r);
+    if (z.size() < kEstimatedMinPoints) continue;
+    g.found = true;
+    g.z_m = quantile(z, kEstimatedQuantile);
+    g.radius_m = r;
+    g.points = z.size();
+    g.rule = "estimated";
+    g.description = describe("the 2nd-percentile height", r, z.size());
+    return g;
+  }
+  return g;
+}
+
+}  // namespace torrt
