@@ -11,6 +11,7 @@
 #include "torrt/io/report_json.hpp"
 
 #include "torrt/collision/checker_options.hpp"
+#include "torrt/collision/coverage.hpp"
 
 #include "torrt/io/trajectory_csv.hpp"
 #include "torrt/smoothing/smoother.hpp"
@@ -68,6 +69,9 @@ std::vector<FlagSpec> flags() {
       {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
       {"bounds", "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX", "the C-space box [m] (default: a .3dmap's declared grid, else the points' footprint; x, y within the scan)"},
       {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
+      {"holes", "KIND", "unknown (default: an unscanned area inside the map, --max-gap wide, is kept out like an obstacle) "
+                        "or free (the area is known to be open, e.g. water)"},
+      {"max-gap", "M", "an empty area that holds a square of this side [m] is a hole (default 20)"},
       {"remove-outliers", "", "statistical outlier removal (opt-in)"},
       {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
       {"keep-duplicates", "", "do not drop exact duplicate points"},
@@ -221,6 +225,14 @@ int run(int argc, char** argv) {
     fco.validate();  // InvalidArgument -> exit 2
   }
   const bool flight_check = fco.envelope.wind_mps > 0.0 || fco.envelope.gust_intensity_mps > 0.0;
+  CoverageOptions coverage_options;
+  coverage_options.max_gap_m = args.num("max-gap", coverage_options.max_gap_m);
+  if (!(coverage_options.max_gap_m >= 1.0) || coverage_options.max_gap_m > 10000.0)
+    throw UsageError("--max-gap: '" + args.str("max-gap") + "' must be in [1, 10000] m");
+  const std::string holes_kind = args.str("holes", "unknown");
+  if (holes_kind != "unknown" && holes_kind != "free")
+    throw UsageError("--holes: '" + holes_kind + "' is not unknown or free");
+  const bool holes_unknown = holes_kind == "unknown";
   const std::string out_dir = args.str("out", "torrt_out");
   const bool analyze_only = args.has("analyze-only");
   const bool embedded = !args.has("map");
@@ -318,11 +330,50 @@ int run(int argc, char** argv) {
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 
+  // Holes: unscanned areas inside the map's box (collision/coverage.hpp), unknown space unless
+  // --holes free. A .3dmap declares its grid known space: no holes there.
+  CoverageReport coverage;
+  if (!file_info.declared_bounds) coverage = findCoverageHoles(views.as_read->points(), coverage_options);
+  if (!coverage.holes.empty()) {
+    const Aabb& b = coverage.largest;
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "torrt_plan: warning: the map has %zu hole rectangle(s), %.0f m^2 with no point inside its box (an "
+                  "empty square of %g m or more), the largest %.1f x %.1f m at %s: %s\n",
+                  coverage.holes.size(), coverage.hole_area_m2, coverage.max_gap_m, b.max_m.x() - b.min_m.x(),
+                  b.max_m.y() - b.min_m.y(), formatVec(map->toFile(Vec3(b.min_m.x(), b.min_m.y(), 0))).c_str(),
+                  holes_unknown ? "kept out as unknown space (--holes free if the area is open)"
+                                : "planned through as free space (--holes free)");
+    std::cerr << buf;
+  }
+
   Json plan = Json::object();
   plan.set("torrt_version", "0.1.0");
   Json map_json = toJson(*map, kind, format);
   setMapFrame(map_json, embedded ? nullptr : &file_info);
   if (crop_json) map_json.set("crop", *crop_json);
+  {
+    Json cov = Json::object();
+    cov.set("checked", !file_info.declared_bounds.has_value());
+    cov.set("max_gap_m", coverage.max_gap_m);
+    cov.set("cell_m", coverage.cell_m);
+    cov.set("empty_cells", coverage.empty_cells);
+    cov.set("cells", coverage.cells_x * coverage.cells_y);
+    cov.set("hole_area_m2", coverage.hole_area_m2);
+    Json holes = Json::array();
+    for (const Aabb& h : coverage.holes) {
+      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)), hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
+      holes.push(Json::array({lo.x(), lo.y(), hi.x(), hi.y()}));
+    }
+    cov.set("holes_m", holes);
+    cov.set("holes", holes_kind);
+    cov.set("rule", file_info.declared_bounds
+                        ? "the map declares its grid known space: no holes"
+                        : "an area of the map's x-y box with no point that holds a square of max_gap_m is a hole "
+                          "(holes_m: X0,Y0,X1,Y1 rectangles, every height); holes 'unknown' keeps paths S from them "
+                          "like obstacles, 'free' (--holes free) plans through them");
+    map_json.set("coverage", cov);
+  }
   plan.set("map", map_json);
   plan.set("analysis", toJson(an, off));
   OutputSet outputs(out_dir);
@@ -376,6 +427,7 @@ int run(int argc, char** argv) {
   // margin and the --geofence zones as obstacles.
   CheckerOptions copt = checkerOptions(an);
   copt.safe_distance_m += views.inflation_m;
+  if (holes_unknown) copt.zones = holeZones(coverage);
   t0 = std::chrono::steady_clock::now();
   auto checker = mission ? mission->plannerChecker(views.certified, copt, start_file, goal_file)
                          : makeKdTreeChecker(views.certified, copt);
@@ -383,6 +435,20 @@ int run(int argc, char** argv) {
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
+  if (holes_unknown && !coverage.holes.empty())
+    for (const auto& [p, flag] : {std::pair<Vec3, const char*>{start, "--start"}, {goal, "--goal"}}) {
+      const std::vector<PrismZone> holes = holeZones(coverage);
+      const ZoneProximity zp = zoneProximity(holes, p);
+      if (zp.zone < 0 || zp.clearance_m >= checker->safeDistance()) continue;
+      const Aabb& h = coverage.holes[static_cast<std::size_t>(zp.zone)];
+      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)), hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
+      char box[160];
+      std::snprintf(box, sizeof box, "%.3f,%.3f,%.3f,%.3f", lo.x(), lo.y(), hi.x(), hi.y());
+      throw UsageError(std::string(flag) + " " + formatVec(map->toFile(p)) + " is " +
+                       (zp.inside ? "inside" : formatNumber(zp.clearance_m) + " m from") +
+                       " an unscanned area of the map (hole " + box + ": no point in a square of " +
+                       formatNumber(coverage.max_gap_m) + " m or more; --holes free if the area is open)");
+    }
   PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.

@@ -206,10 +206,12 @@ std::optional<PlanMission> PlanMission::make(const MissionSettings& settings, co
 
 CheckerPtr PlanMission::plannerChecker(const MapPtr& map, CheckerOptions options, const Vec3& start_m,
                                        const Vec3& goal_m) const {
-  options.zones = localZones(map_zones_, map->offset());
+  // The --geofence zones first (their indices name them below), then any the options hold (holes).
+  const std::vector<PrismZone> fence = localZones(map_zones_, map->offset());
+  options.zones.insert(options.zones.begin(), fence.begin(), fence.end());
   const double required = options.safe_distance_m + margin_m_;
   for (const auto& [p, flag] : {std::pair<Vec3, const char*>{start_m, "--start"}, {goal_m, "--goal"}}) {
-    const ZoneProximity zp = zoneProximity(options.zones, map->toLocal(p));
+    const ZoneProximity zp = zoneProximity(fence, map->toLocal(p));
     if (zp.zone < 0 || zp.clearance_m >= required) continue;
     const MapZone& z = map_zones_[static_cast<std::size_t>(zp.zone)];
     const std::string zone = std::string(z.kind == ZoneKind::Inclusion ? "inclusion" : "exclusion") + " zone " +

@@ -7,6 +7,7 @@
 #include "torrt/analysis/path_clearance.hpp"
 #include "torrt/collision/checker_options.hpp"
 #include "torrt/collision/collision_checker.hpp"
+#include "torrt/collision/coverage.hpp"
 #include "torrt/collision/distance_backend.hpp"
 #include "torrt/collision/distance_grid_checker.hpp"
 #include "torrt/collision/octomap_checker.hpp"

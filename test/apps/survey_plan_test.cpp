@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -227,4 +228,62 @@ TEST_F(SurveyPlan, ACropHoldsTheMissionMarginNotOnlyS) {
   ASSERT_GE(path.size(), 2u);
   EXPECT_GE(clearance(path, rd), required - 2e-4);  // path.csv rounds to 0.1 mm
   EXPECT_LE(path.back().x, ox + 29.5 - jsonNumber(j, "keep_beyond_planning_box_m") + 1e-3);
+}
+
+// A tile that is missing from a tile set is unknown space, not free: an 80 x 80 m ground in four
+// 40 m quadrant tiles, a 20 m block 15 m tall in the north-east one, and that tile left out. The
+// straight line from the north-west to the south-east quadrant crosses the block. The plan on
+// the three tiles must keep S from the missing quadrant, so its path keeps S from every point of
+// the complete scan (brute force over all four tiles); a goal inside the hole is refused; and
+// --holes free plans there as the user says.
+TEST_F(SurveyPlan, AMissingTileIsUnknownSpaceNotFree) {
+  std::vector<P> all;
+  for (double x = 0; x <= 80; x += 0.5)
+    for (double y = 0; y <= 80; y += 0.5) {
+      const bool block = x >= 50 && x <= 70 && y >= 50 && y <= 70;
+      all.push_back({x, y, block ? 15.0 : 0.0});
+      if (block && (x == 50 || x == 70 || y == 50 || y == 70))
+        for (double z = 0; z < 15; z += 0.5) all.push_back({x, y, z});
+    }
+  fs::create_directories(dir + "/tiles3");
+  std::vector<P> q[4];
+  for (const P& p : all) q[(p.x < 40 ? 0 : 1) + (p.y < 40 ? 0 : 2)].push_back(p);
+  // Quadrant index: +1 for x >= 40, +2 for y >= 40. So 0: SW, 1: SE, 2: NW, 3: NE (the block).
+  write(dir + "/tiles3/sw.xyz", xyz(q[0]));
+  write(dir + "/tiles3/se.xyz", xyz(q[1]));
+  write(dir + "/tiles3/nw.xyz", xyz(q[2]));
+  const std::string common = " --start 30,75,8 --goal 75,30,8 --safe-dist 3 --step-size 5 --ceiling 30";
+  const auto r = plan("--map '" + dir + "/tiles3'" + common + " --quiet --out '" + dir + "/three'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: the map has"), std::string::npos) << r.err;
+  const std::string j = slurp(dir + "/three/plan.json");
+  EXPECT_GE(jsonNumber(j, "hole_area_m2"), 0.9 * 40 * 40);
+  const std::vector<P> path = pathCsv(dir + "/three/path.csv");
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_GE(clearance(path, all), 3.0 - 2e-4);  // against the complete scan, the missing tile included
+  // Every segment stays S from the missing quadrant (x, y >= 40), sampled every 0.5 % of it.
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    for (int k = 0; k <= 200; ++k) {
+      const double t = k / 200.0;
+      const double x = path[i].x + t * (path[i + 1].x - path[i].x), y = path[i].y + t * (path[i + 1].y - path[i].y);
+      EXPECT_GE(std::hypot(std::max(0.0, 40 - x), std::max(0.0, 40 - y)), 3.0 - 1e-3) << "segment " << i << " at " << x << "," << y;
+    }
+  // A goal in the missing tile: a one-line error naming the hole, and no files.
+  const auto in_hole = plan("--map '" + dir + "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "
+                            "--ceiling 30 --quiet --out '" + dir + "/in_hole'");
+  EXPECT_EQ(in_hole.code, 2) << in_hole.err;
+  EXPECT_NE(lastErrorLine(in_hole.err).find("--goal 60,60,8 is inside an unscanned area of the map (hole"),
+            std::string::npos) << in_hole.err;
+  EXPECT_FALSE(fs::exists(dir + "/in_hole/plan.json"));
+  // --holes free: the user says the area is open; plan.json records it.
+  const auto free_run = plan("--map '" + dir + "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "
+                             "--ceiling 30 --holes free --quiet --out '" + dir + "/free'");
+  ASSERT_EQ(free_run.code, 0) << free_run.err;
+  EXPECT_NE(slurp(dir + "/free/plan.json").find("\"holes\": \"free\""), std::string::npos);
+  // The complete scan has no hole.
+  fs::create_directories(dir + "/tiles4");
+  for (int k = 0; k < 4; ++k) write(dir + "/tiles4/t" + std::to_string(k) + ".xyz", xyz(q[k]));
+  const auto four = plan("--map '" + dir + "/tiles4' --analyze-only --quiet --out '" + dir + "/four'");
+  ASSERT_EQ(four.code, 0) << four.err;
+  EXPECT_EQ(jsonNumber(slurp(dir + "/four/analysis.json"), "hole_area_m2"), 0.0);
 }
