@@ -45,6 +45,7 @@ std::vector<FlagSpec> flags() {
   return {
       {"trajectory", "FILE", "trajectory.csv, or a directory containing it (required)"},
       {"map", "FILE", "map file or directory (repeat for tiles): report the clearance of the flown path under the planner's rules, and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)", true},
+      {"map-offset", "X,Y,Z", "added to the map file's coordinates, as the plan's --map-offset (default: the one in the plan.json beside the trajectory)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
       {"body-radius", "M", "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
@@ -195,6 +196,20 @@ int run(int argc, char** argv) {
                        formatNumber(kMaxLogRows) + ": lower --log-rate");
   }
 
+  // The plan's --map-offset: given, else the plan.json beside the trajectory's (a mission plan's
+  // trajectory.csv is in the frame after the offset, so the map must be too).
+  std::optional<Vec3> map_offset;
+  std::string map_offset_from;
+  if (args.has("map-offset")) {
+    if (!args.has("map")) throw UsageError("--map-offset needs --map");
+    map_offset = args.vec3("map-offset");
+    map_offset_from = "--map-offset";
+  } else if (args.has("map")) {
+    const std::string plan_dir = fs::path(traj_path).parent_path().string();
+    map_offset = planFolderMapOffset(plan_dir);
+    if (map_offset) map_offset_from = (fs::path(plan_dir.empty() ? "." : plan_dir) / out::kPlanJson).string();
+  }
+
   // ---- map (optional), loaded before flying so a bad map fails fast
   MapPtr map;
   CheckerPtr checker;
@@ -204,7 +219,9 @@ int run(int argc, char** argv) {
   if (args.has("map")) {
     const auto t0 = std::chrono::steady_clock::now();
     RawCloud file_info;
-    map = withOrigin(args, "map", [&] { return loadMap(mapPaths(args), {}, read_options, &file_info); });
+    map = withOrigin(args, "map", [&] {
+      return loadMapViewsWithOffset(mapPaths(args), {}, read_options, map_offset, &file_info).cleaned;
+    });
     AnalysisOptions aopt;
     aopt.coordinate_step_m = file_info.coordinate_step_m;
     aopt.map_kind = kind;
@@ -221,6 +238,10 @@ int run(int argc, char** argv) {
     map_json = toJson(*map, kind, file_info.format);
     setMapFrame(map_json, &file_info);
     if (crop_json) map_json.set("crop", *crop_json);
+    if (map_offset) {
+      map_json.set("map_offset_m", vecJson(*map_offset));
+      map_json.set("map_offset_from", map_offset_from);
+    }
     checker = makeKdTreeChecker(map, checkerOptions(*analysis));
     load_s = secondsSince(t0);
   }
@@ -244,6 +265,7 @@ int run(int argc, char** argv) {
     message = why;
   };
   double min_clearance_m = 0.0;
+  bool flown_known = false;
   if (checker) {
     const Aabb& cspace = checker->cspace();
     Aabb box = map->bounds();  // the known footprint: the scan's, within the crop's planning box
@@ -265,17 +287,30 @@ int run(int argc, char** argv) {
     min_clearance_m = c.clearance_m;
     const double at_t = measured.t_s;
     const double s_m = checker->safeDistance();
+    // A figure is written only where it was measured: a flown sample beyond the known footprint
+    // has no clearance, and one with no point within the index's reach has only a lower bound.
+    const auto inside = [&](const Aabb& b) {
+      return b.min_m.x() >= box.min_m.x() && b.max_m.x() <= box.max_m.x() && b.min_m.y() >= box.min_m.y() &&
+             b.max_m.y() <= box.max_m.y();
+    };
+    flown_known = outside_map == 0 && !c.capped;
+    const bool planned_known = inside(fp.planned_box) && !cp.capped;
     clearance = Json::object();
     clearance.set("map", map->source());
     clearance.set("map_kind", toString(kind));
     clearance.set("safe_distance_m", s_m);
     clearance.set("body_radius_m", body_radius_m);
-    clearance.set("min_clearance_m", c.clearance_m);
-    clearance.set("min_clearance_t_s", at_t);
-    clearance.set("min_clearance_at_m", vecJson(map->toFile(c.at)));
-    clearance.set("planned_min_clearance_m", cp.clearance_m);
-    clearance.set("margin_violated", c.clearance_m < s_m);
-    clearance.set("collided", c.clearance_m < body_radius_m);
+    clearance.set("min_clearance_m", flown_known ? Json(c.clearance_m) : Json());
+    clearance.set("min_clearance_t_s", flown_known ? Json(at_t) : Json());
+    clearance.set("min_clearance_at_m", flown_known ? vecJson(map->toFile(c.at)) : Json());
+    clearance.set("planned_min_clearance_m", planned_known ? Json(cp.clearance_m) : Json());
+    if (!flown_known || !planned_known)
+      clearance.set("unmeasured", std::string(outside_map > 0 ? "flown samples outside the known footprint; " : "") +
+                                      (c.capped || cp.capped ? "no map point within 100 m; " : "") +
+                                      "a clearance that was not measured is null");
+    // A measured sample closer than S or the body radius is a violation whatever the rest.
+    clearance.set("margin_violated", c.clearance_m < s_m ? Json(true) : flown_known ? Json(false) : Json());
+    clearance.set("collided", c.clearance_m < body_radius_m ? Json(true) : flown_known ? Json(false) : Json());
     clearance.set("samples_outside_map", outside_map);
     clearance.set("samples_above_ceiling", fp.samples_above_ceiling);
     clearance.set("max_above_ceiling_m", fp.max_above_ceiling_m);
@@ -369,7 +404,7 @@ int run(int argc, char** argv) {
     outputs.add(name, std::move(content));
   }
   if (checker)
-    page_stats.push_back({"flown min clearance", fixed2(min_clearance_m, " m") + " (S " + fixed2(checker->safeDistance(), " m") +
+    page_stats.push_back({"flown min clearance", (flown_known ? fixed2(min_clearance_m, " m") : std::string("unknown")) + " (S " + fixed2(checker->safeDistance(), " m") +
                                                      ", body " + fixed2(body_radius_m, " m") + ")"});
   outputs.add(out::kFlightHtml, flightSceneHtml(res, view_map.get(), "torrt_fly: " + traj_path, page_stats));
   files.push(out::kFlightHtml);
@@ -397,8 +432,12 @@ int run(int argc, char** argv) {
     std::printf("  flew %.2f s in %.3f s wall (%.0fx real time)\n", flight_time_s, sim_wall_s,
                 sim_wall_s > 0.0 ? flight_time_s / sim_wall_s : 0.0);
     if (checker) {
-      std::printf("  flown min clearance %.3f m (exact) vs safe distance %.3f m, body radius %.3f m%s\n", min_clearance_m,
-                  checker->safeDistance(), body_radius_m, failure != kExitOk ? (" -> " + status).c_str() : "");
+      if (flown_known)
+        std::printf("  flown min clearance %.3f m (exact) vs safe distance %.3f m, body radius %.3f m%s\n", min_clearance_m,
+                    checker->safeDistance(), body_radius_m, failure != kExitOk ? (" -> " + status).c_str() : "");
+      else
+        std::printf("  flown min clearance unknown (not measured everywhere) vs safe distance %.3f m%s\n",
+                    checker->safeDistance(), failure != kExitOk ? (" -> " + status).c_str() : "");
     }
     std::cout << "wrote " << wroteLine(out_dir, listed) << "\n";
   }

@@ -29,6 +29,27 @@ void rejectMapReadFlags(const Args& args, const std::string& why) {
 
 std::vector<std::string> mapPaths(const Args& args) { return expandMapPaths(args.all("map")); }
 
+MapViews loadMapViewsWithOffset(const std::vector<std::string>& paths, const CleaningOptions& cleaning,
+                                const MapReadOptions& read_options, const std::optional<Vec3>& offset,
+                                RawCloud* file_info) {
+  if (!offset) return loadMapViews(paths, cleaning, read_options, file_info);
+  MapReadOptions o = read_options;
+  if (!o.crop.empty()) {
+    o.crop.min_m -= *offset;
+    o.crop.max_m -= *offset;
+  }
+  RawCloud raw = readPointCloudFiles(paths, o);
+  for (Vec3& p : raw.points) p += *offset;
+  std::vector<Vec3> points = std::move(raw.points);
+  raw.points.clear();
+  if (file_info) *file_info = raw;
+  std::string source;
+  for (const auto& p : raw.files) source += (source.empty() ? "" : ", ") + p;
+  if (points.empty())
+    throw MapError(source + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
+  return makeMapViews(std::move(points), cleaning, source, raw.non_finite_dropped);
+}
+
 namespace {
 double unitFlag(const Args& args, const std::string& flag) {
   if (!args.has(flag)) return 0.0;

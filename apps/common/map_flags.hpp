@@ -24,6 +24,12 @@ void rejectMapReadFlags(const Args& args, const std::string& why);
 /// samples; file frame) centres --crop-margin. Throws UsageError naming the flag and the value.
 MapReadOptions parseMapReadOptions(const Args& args, const std::vector<Vec3>& corridor, bool embedded_map);
 
+/// loadMapViews, with `offset` (--map-offset) added to every point before the views are built (a
+/// crop box, given in the frame after the offset, is moved back to the file's frame for the read).
+MapViews loadMapViewsWithOffset(const std::vector<std::string>& paths, const CleaningOptions& cleaning,
+                                const MapReadOptions& read_options, const std::optional<Vec3>& offset,
+                                RawCloud* file_info);
+
 /// The map files of --map (files and directories, in the order given).
 std::vector<std::string> mapPaths(const Args& args);
 

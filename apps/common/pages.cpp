@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <filesystem>
 
 namespace torrt::cli {
@@ -80,6 +81,31 @@ PlanFolderMap planFolderMap(const std::string& plan_dir) {
     out.note = "none (" + plan_json.string() + " names " + source + ": " + e.what() + ")";
   }
   return out;
+}
+
+std::optional<Vec3> planFolderMapOffset(const std::string& plan_dir) {
+  const std::filesystem::path plan_json = std::filesystem::path(plan_dir.empty() ? "." : plan_dir) / "plan.json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(plan_json, ec)) return std::nullopt;
+  std::string json;
+  try {
+    json = readTextFile(plan_json.string(), "plan.json");
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+  const std::string key = "\"map_offset_m\": [";
+  const auto at = json.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  Vec3 v;
+  const char* c = json.c_str() + at + key.size();
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    v[i] = std::strtod(c, &end);
+    if (end == c || !std::isfinite(v[i])) return std::nullopt;
+    c = end;
+    while (*c == ',' || *c == ' ' || *c == '\n') ++c;
+  }
+  return v;
 }
 
 std::string planSceneHtml(const PlanPage& p) {

@@ -51,6 +51,10 @@ struct PlanFolderMap {
 };
 PlanFolderMap planFolderMap(const std::string& plan_dir);
 
+/// The --map-offset the plan in `plan_dir` (its plan.json `mission.map_offset_m`) was made with;
+/// none when the folder has no plan.json or the plan used none.
+std::optional<Vec3> planFolderMapOffset(const std::string& plan_dir);
+
 /// "%.2f" of v followed by unit (" m", " s", ...): the pages' number format.
 std::string fixed2(double v, const char* unit = "");
 

@@ -1,5 +1,6 @@
 #include "plan/mission_outputs.hpp"
 
+#include "common/map_flags.hpp"
 #include "common/outputs.hpp"
 #include "plan/mission_route.hpp"
 #include "torrt/analysis/ground.hpp"
@@ -135,22 +136,7 @@ MissionSettings parseMissionSettings(const Args& args) {
 
 MapViews loadPlanMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning,
                           const MapReadOptions& read_options, const MissionSettings& settings, RawCloud* file_info) {
-  if (!settings.map_offset) return loadMapViews(paths, cleaning, read_options, file_info);
-  MapReadOptions o = read_options;
-  if (!o.crop.empty()) {
-    o.crop.min_m -= *settings.map_offset;
-    o.crop.max_m -= *settings.map_offset;
-  }
-  RawCloud raw = readPointCloudFiles(paths, o);
-  for (Vec3& p : raw.points) p += *settings.map_offset;
-  std::vector<Vec3> points = std::move(raw.points);
-  raw.points.clear();
-  if (file_info) *file_info = raw;
-  std::string source;
-  for (const auto& p : raw.files) source += (source.empty() ? "" : ", ") + p;
-  if (points.empty())
-    throw MapError(source + ": no usable points (" + std::to_string(raw.non_finite_dropped) + " non-finite dropped)");
-  return makeMapViews(std::move(points), cleaning, source, raw.non_finite_dropped);
+  return loadMapViewsWithOffset(paths, cleaning, read_options, settings.map_offset, file_info);
 }
 
 std::optional<PlanMission> PlanMission::make(const MissionSettings& settings, const RawCloud& file_info,
