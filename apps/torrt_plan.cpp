@@ -661,7 +661,9 @@ int run(int argc, char** argv) {
   timing.set("scene_outputs_s", secondsSince(t0));
   timing.set("total_s", secondsSince(t_all));
   if (route) plan.set("route", route->json(*map));
-  if (mission) mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m);
+  if (mission)
+    for (const std::string& w : mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m))
+      std::cerr << "torrt_plan: warning: " << w << "\n";
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());
   // An analysis of this map and analysis stays; an older plan's files and every flight go.

@@ -269,7 +269,7 @@ std::string PlanMission::chooseHome(const PointCloudMap& map, const std::vector<
   return "home " + formatVec(home_m_) + " (" + home_rule_ + ": " + home_how_ + ")" + b;
 }
 
-void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
+std::vector<std::string> PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
                         const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const {
   const double required = safe_distance_m + margin_m_;
   if (!(legs_clearance_m >= required))
@@ -280,6 +280,9 @@ void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map
   mission.home_height_m = home_m_.z();
   mission.home_x_m = home_m_.x();
   mission.home_y_m = home_m_.y();
+  for (const GroundEstimate& e : estimatedGround(map.points(), waypoints))
+    mission.ground_heights_m.push_back(e.found ? map.toFile(Vec3(0, 0, e.z_m)).z()
+                                               : std::numeric_limits<double>::quiet_NaN());
   const double cruise = sm.duration_s > 0 ? sm.trajectory_length_m / sm.duration_s : sm.max_speed_mps;
   mission.cruise_speed_mps = cruise > 0 ? cruise : 1.0;
   mission.hover_speed_mps = mission.cruise_speed_mps;
@@ -384,6 +387,11 @@ void PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map
   for (const std::string& f : missionOutputNames()) files.push(f);
   j.set("files", files);
   plan.set("mission", j);
+  std::vector<std::string> warnings;
+  if (settings_.msl && g.altitude_frame != AltitudeFrame::Msl)
+    warnings.push_back("--altitude-frame msl: the map's heights do not convert to mean sea level offline (" +
+                       r.vertical_note + "): the mission files use altitudes relative to home");
+  return warnings;
 }
 
 std::vector<std::string> missionOutputNames() {

@@ -81,7 +81,8 @@ class PlanMission {
   /// Adds mission.plan, mission.waypoints, path.geojson and path.kml to `outputs` and the
   /// "mission" object to plan.json. `waypoints` are path.csv's vertices (local frame);
   /// `legs_clearance_m` their exact clearance from the map; `safe_distance_m` the analysis' S.
-  void write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
+  /// Returns the warnings for stderr (an --altitude-frame msl that falls back to relative).
+  std::vector<std::string> write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
              const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const;
 
  private:

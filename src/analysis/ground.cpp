@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <unordered_map>
 
 namespace torrt {
 namespace {
@@ -69,6 +71,44 @@ GroundEstimate estimatedGround(const std::vector<Vec3f>& points, double x, doubl
     return g;
   }
   return g;
+}
+
+std::vector<GroundEstimate> estimatedGround(const std::vector<Vec3f>& points, const std::vector<Vec3>& xy) {
+  // The first radius for all of them at once: each point is tested against the places whose
+  // bucket (cells of the radius) neighbours its own.
+  const double r = kEstimatedRadiiM[0];
+  std::vector<std::vector<double>> z(xy.size());
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> buckets;
+  const auto key = [](std::int64_t i, std::int64_t j) { return i * 2654435761LL + j; };
+  const auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / r)); };
+  for (std::size_t k = 0; k < xy.size(); ++k) buckets[key(cell(xy[k].x()), cell(xy[k].y()))].push_back(k);
+  for (const Vec3f& p : points) {
+    const std::int64_t ci = cell(p.x()), cj = cell(p.y());
+    for (std::int64_t di = -1; di <= 1; ++di)
+      for (std::int64_t dj = -1; dj <= 1; ++dj) {
+        const auto it = buckets.find(key(ci + di, cj + dj));
+        if (it == buckets.end()) continue;
+        for (const std::size_t k : it->second) {
+          const double dx = double(p.x()) - xy[k].x(), dy = double(p.y()) - xy[k].y();
+          if (dx * dx + dy * dy <= r * r) z[k].push_back(double(p.z()));
+        }
+      }
+  }
+  std::vector<GroundEstimate> out(xy.size());
+  for (std::size_t k = 0; k < xy.size(); ++k) {
+    if (z[k].size() < kEstimatedMinPoints) {
+      out[k] = estimatedGround(points, xy[k].x(), xy[k].y());  // the larger radii, one by one
+      continue;
+    }
+    GroundEstimate& g = out[k];
+    g.found = true;
+    g.points = z[k].size();
+    g.z_m = quantile(z[k], kEstimatedQuantile);
+    g.radius_m = r;
+    g.rule = "estimated";
+    g.description = describe("the 2nd-percentile height", r, g.points);
+  }
+  return out;
 }
 
 }  // namespace torrt

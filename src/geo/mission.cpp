@@ -126,8 +126,11 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
   const bool home_xy = std::isfinite(mission.home_x_m) && std::isfinite(mission.home_y_m);
   g.home = convert(Vec3(home_xy ? mission.home_x_m : start.x(), home_xy ? mission.home_y_m : start.y(),
                         mission.home_height_m));
-  for (const Vec3& p : mission.waypoints_m) {
-    g.waypoints.push_back(convert(p));
+  for (std::size_t i = 0; i < mission.waypoints_m.size(); ++i) {
+    GeoWaypoint w = convert(mission.waypoints_m[i]);
+    if (mission.ground_heights_m.size() == mission.waypoints_m.size())
+      w.alt_above_ground_m = mission.waypoints_m[i].z() - mission.ground_heights_m[i];
+    g.waypoints.push_back(w);
   }
 
   g.notes.push_back("altitudes: " + g.transform.vertical_note);

@@ -118,15 +118,25 @@ std::string pathGeoJson(const GeoMission& m) {
 }
 
 std::string pathKml(const GeoMission& m) {
+  // KML's relativeToGround means above the terrain below each vertex: absolute heights where the
+  // datum converts, else the heights above the scanned ground below each vertex, else (no ground
+  // known) the heights above home, said so.
   const bool absolute = m.has_ellipsoid_heights;
+  bool ground = !m.waypoints.empty();
+  for (const GeoWaypoint& w : m.waypoints) ground = ground && std::isfinite(w.alt_above_ground_m);
   const std::string mode = absolute ? "absolute" : "relativeToGround";
-  const auto alt = [&](const GeoWaypoint& w) { return absolute ? w.alt_msl_m : w.alt_rel_home_m; };
+  const auto alt = [&](const GeoWaypoint& w) {
+    return absolute ? w.alt_msl_m : ground ? w.alt_above_ground_m : w.alt_rel_home_m;
+  };
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   out += "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n";
   out += "  <name>" + xmlEscaped(m.name) + "</name>\n";
   out += "  <description>" +
          std::string(absolute ? "altitudes above mean sea level (EGM96)"
+                     : ground ? "heights above the scanned ground below each vertex (the map's 2nd-percentile height "
+                                "within 16 m), as relativeToGround means; the mission files' altitudes are relative "
+                                "to home instead"
                               : "altitudes relative to home (the takeoff point), not to the terrain below "
                                 "each vertex; a viewer draws them above its own terrain") +
          "</description>\n";

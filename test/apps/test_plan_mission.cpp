@@ -158,9 +158,11 @@ double legsDistance(const std::vector<torrt::Vec3>& path, const std::vector<torr
 class PlanMission : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (torrt::test::dataDir().empty())
-      GTEST_SKIP() << "real maps not found: set TORRT_DATA_DIR or place them in ../shared/maps";
-    if (!haveCs2cs()) GTEST_SKIP() << "cs2cs (Debian proj-bin) not installed: no independent PROJ check";
+    TORRT_REQUIRE_DATA_FILE("ahn3_delft_merged.ply");
+    if (!haveCs2cs()) {
+      if (torrt::test::dataRequired()) GTEST_FAIL() << "cs2cs (Debian proj-bin) not installed and TORRT_REQUIRE_DATA is set";
+      GTEST_SKIP() << "cs2cs (Debian proj-bin) not installed: no independent PROJ check";
+    }
     map_file_ = torrt::test::dataFile("ahn3_delft_merged.ply");
     dir_ = torrt::test::tempDir("mission");
   }
@@ -276,7 +278,7 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
     EXPECT_NEAR(line_f.at("properties").at("alt_rel_home_m")[i].get<double>(), path[i].z() - home_z, 1e-3);
   }
 
-  // path.kml: one LineString "lon,lat,alt ..." relativeToGround.
+  // path.kml: one LineString "lon,lat,alt ..." relativeToGround, heights above the scanned ground.
   const std::string kml = torrt::test::slurp(out + "/path.kml");
   EXPECT_EQ(kml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">", 0), 0u);
   const auto a = kml.find("<coordinates>"), b = kml.find("</coordinates>");
@@ -292,7 +294,8 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
     t >> lon >> c1 >> lat >> c2 >> alt;
     ASSERT_LT(i, path.size());
     EXPECT_LT(metresApart(proj[i], lat, lon), 0.01) << "kml vertex " << i;
-    EXPECT_NEAR(alt, path[i].z() - home_z, 1e-3);
+    // relativeToGround: above the scanned ground below the vertex, by the documented rule.
+    EXPECT_NEAR(alt, path[i].z() - (groundAround(map->points(), legs[i]) + map->offset().z()), 1e-3);
     ++i;
   }
   EXPECT_EQ(i, path.size());
@@ -751,9 +754,39 @@ TEST(PlanMissionHome, HomeIsTheGroundUnderATreeOrTheGivenPoint) {
   const torrt::Path flown = flownFromGround(dir + "/tree", 0.0);
   EXPECT_GE(torrt::test::bruteMinClearance(pts, torrt::MapKind::Full3d, flown, 0.01, 10.0), required - 0.01);
 
+  // path.kml: RD New heights do not convert to mean sea level offline, so relativeToGround holds
+  // the heights above the scanned ground below each vertex (0 m everywhere here): path.csv's z.
+  const auto kmlHeights = [&](const std::string& out) {
+    const std::string kml = torrt::test::slurp(out + "/path.kml");
+    EXPECT_NE(kml.find("heights above the scanned ground below each vertex"), std::string::npos);
+    const std::size_t a = kml.find("<coordinates>"), b = kml.find("</coordinates>");
+    std::istringstream in(kml.substr(a + 13, b - a - 13));
+    std::vector<double> h;
+    std::string t;
+    while (in >> t) h.push_back(std::stod(t.substr(t.rfind(',') + 1)));
+    return h;
+  };
+  {
+    const std::vector<torrt::Vec3> path = readPathCsv(dir + "/tree/path.csv");
+    const std::vector<double> h = kmlHeights(dir + "/tree");
+    ASSERT_EQ(h.size(), path.size());
+    for (std::size_t i = 0; i < h.size(); ++i) EXPECT_NEAR(h[i], path[i].z(), 1e-3) << "vertex " << i;
+  }
+
   // A take-off point the crew chose outside the scan, 1 m below the ground.
   const auto given = plan(base + "--home 84990,446990,-1 --out '" + dir + "/given'");
   ASSERT_EQ(given.code, 0) << given.err;
+  {
+    const std::vector<torrt::Vec3> path = readPathCsv(dir + "/given/path.csv");
+    const std::vector<double> h = kmlHeights(dir + "/given");  // still above the ground, not above home
+    ASSERT_EQ(h.size(), path.size());
+    for (std::size_t i = 0; i < h.size(); ++i) EXPECT_NEAR(h[i], path[i].z(), 1e-3) << "vertex " << i;
+  }
+  // --altitude-frame msl where the heights do not convert: said on stderr, not only in plan.json.
+  const auto msl = plan(base + "--altitude-frame msl --out '" + dir + "/msl'");
+  ASSERT_EQ(msl.code, 0) << msl.err;
+  EXPECT_NE(msl.err.find("warning: --altitude-frame msl: the map's heights do not convert"), std::string::npos) << msl.err;
+  EXPECT_EQ(json::parse(torrt::test::slurp(dir + "/msl/plan.json")).at("mission").at("altitude_frame"), "relative_to_home");
   const json gp = json::parse(torrt::test::slurp(dir + "/given/plan.json"));
   EXPECT_EQ(gp.at("mission").at("home").at("rule"), "--home");
   EXPECT_DOUBLE_EQ(gp.at("mission").at("home").at("start_above_home_m").get<double>(), 15.0);

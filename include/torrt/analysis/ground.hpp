@@ -31,5 +31,7 @@ struct GroundEstimate {
 GroundEstimate classifiedGround(const std::vector<Vec3>& ground, double x, double y);
 /// The estimated rule over every point of a map around (x, y).
 GroundEstimate estimatedGround(const std::vector<Vec3f>& points, double x, double y);
+/// The same around each of `xy` (x, y pairs), in one pass over the points for the first radius.
+std::vector<GroundEstimate> estimatedGround(const std::vector<Vec3f>& points, const std::vector<Vec3>& xy);
 
 }  // namespace torrt

@@ -42,6 +42,9 @@ struct Mission {
   /// Home's horizontal position (map metres); NaN: below waypoints_m.front().
   double home_x_m = std::numeric_limits<double>::quiet_NaN();
   double home_y_m = std::numeric_limits<double>::quiet_NaN();
+  /// Map height of the scanned ground below each waypoint (path.kml's relativeToGround heights
+  /// where no absolute altitude converts); empty: unknown.
+  std::vector<double> ground_heights_m;
   double cruise_speed_mps = 5.0;
   double hover_speed_mps = 5.0;
   double acceptance_radius_m = 1.0;  ///< MAV_CMD_NAV_WAYPOINT param 2
@@ -62,6 +65,8 @@ struct GeoWaypoint {
   double alt_rel_home_m = 0.0;  ///< map height minus home_height_m
   double alt_msl_m = std::numeric_limits<double>::quiet_NaN();        ///< NaN unless absolute
   double alt_ellipsoid_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN unless absolute
+  /// Height above the scanned ground below it (Mission::ground_heights_m); NaN if unknown.
+  double alt_above_ground_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct GeoMission {
