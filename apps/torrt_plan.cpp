@@ -125,6 +125,23 @@ void checkExportName(const std::string& name, const std::string& dir, const std:
       throw UsageError("--export-map: '" + name + "' is the input map " + input);
 }
 
+/// For a --coords lonlat endpoint the checker refused: the lon,lat,alt as typed, and a hint when
+/// the same numbers with lon and lat swapped land inside the C-space.
+std::string lonLatEcho(const PlanMission& mission, const CollisionChecker& checker, const PointCloudMap& map,
+                       const char* flag, const std::string& typed) {
+  std::string out = " (typed " + std::string(flag) + " " + typed + " as lon,lat,alt)";
+  Vec3 v;
+  if (std::sscanf(typed.c_str(), "%lf,%lf,%lf", &v.x(), &v.y(), &v.z()) != 3 || std::fabs(v.x()) > 90.0) return out;
+  try {
+    const Vec3 swapped = map.toLocal(mission.transform().fromLonLat(LonLat{v.y(), v.x()}, v.z()));
+    if (checker.cspace().contains(swapped))
+      out += "; with lon and lat swapped (" + formatNumber(v.y()) + "," + formatNumber(v.x()) + "," + formatNumber(v.z()) +
+             ") it is inside the map: lon comes first";
+  } catch (const Error&) {
+  }
+  return out;
+}
+
 int run(int argc, char** argv) {
   std::vector<FlagSpec> specs = withMissionFlags(flags()), map_specs = mapReadFlags();
   specs.insert(specs.begin() + 1, map_specs.begin(), map_specs.end());
@@ -452,9 +469,10 @@ int run(int argc, char** argv) {
   PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.
-    std::string msg = describeEndpointProblem(*checker, res.status == PlanStatus::InvalidStart ? start : goal,
-                                              res.status == PlanStatus::InvalidStart ? "--start" : "--goal");
-    if (!off.isZero()) msg += " (local frame; map offset " + formatVec(off) + ")";
+    const bool bad_start = res.status == PlanStatus::InvalidStart;
+    const char* flag = bad_start ? "--start" : "--goal";
+    std::string msg = describeEndpointProblem(*checker, bad_start ? start : goal, flag, off);
+    if (mission_settings.lonlat) msg += lonLatEcho(*mission, *checker, *map, flag, args.str(bad_start ? "start" : "goal"));
     if (views.inflation_m > 0.0)
     {
       char buf[160];

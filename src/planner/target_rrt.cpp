@@ -24,14 +24,18 @@ std::string toString(PlanStatus s) {
   return "unknown";
 }
 
-std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3& p, const std::string& which) {
+std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3& p, const std::string& which,
+                                    const Vec3& shown_offset) {
   char buf[512];
   if (!p.allFinite()) return which + " has non-finite coordinates";
   const Aabb& cs = checker.cspace();
+  // What the message prints: the user's frame.
+  const Vec3 q = p + shown_offset;
+  const Aabb box(cs.min_m + shown_offset, cs.max_m + shown_offset);
   if (!cs.contains(p)) {
     std::snprintf(buf, sizeof buf, "%s (%.3f, %.3f, %.3f) is outside the C-space [%.3f, %.3f] x [%.3f, %.3f] x [%.3f, %.3f]",
-                  which.c_str(), p.x(), p.y(), p.z(), cs.min_m.x(), cs.max_m.x(), cs.min_m.y(), cs.max_m.y(),
-                  cs.min_m.z(), cs.max_m.z());
+                  which.c_str(), q.x(), q.y(), q.z(), box.min_m.x(), box.max_m.x(), box.min_m.y(), box.max_m.y(),
+                  box.min_m.z(), box.max_m.z());
     return buf;
   }
   const PointCheck pc = checker.checkPoint(p);
@@ -45,13 +49,13 @@ std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3&
       std::snprintf(buf, sizeof buf,
                     "%s (%.3f, %.3f, %.3f) is on the C-space floor z = %.3f m (%.4f m above it; clearance %.4f m): "
                     "start and goal need clearance >= S + %.3f m = %.3f m to be certified; raise it by at least %.3f m",
-                    which.c_str(), p.x(), p.y(), p.z(), cs.min_m.z(), above_floor, pc.clearance_m, checker.minAdvance(),
+                    which.c_str(), q.x(), q.y(), q.z(), box.min_m.z(), above_floor, pc.clearance_m, checker.minAdvance(),
                     need, std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
     } else {
       std::snprintf(buf, sizeof buf,
                     "%s (%.3f, %.3f, %.3f) is on the boundary of the free space: clearance %.4f m is less than S + %.3f m "
                     "= %.3f m, the least a certified start or goal needs; move it at least %.3f m away from the map",
-                    which.c_str(), p.x(), p.y(), p.z(), pc.clearance_m, checker.minAdvance(), need,
+                    which.c_str(), q.x(), q.y(), q.z(), pc.clearance_m, checker.minAdvance(), need,
                     std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
     }
     return buf;
@@ -59,10 +63,10 @@ std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3&
   if (pc.status == PointStatus::BelowSurface) {
     std::snprintf(buf, sizeof buf,
                   "%s (%.3f, %.3f, %.3f) is under the sampled surface (airborne map: inside a structure or below ground)",
-                  which.c_str(), p.x(), p.y(), p.z());
+                  which.c_str(), q.x(), q.y(), q.z());
   } else {
     std::snprintf(buf, sizeof buf, "%s (%.3f, %.3f, %.3f) is in collision: clearance %.3f m < safe distance %.3f m",
-                  which.c_str(), p.x(), p.y(), p.z(), checker.clearanceExact(p), checker.safeDistance());
+                  which.c_str(), q.x(), q.y(), q.z(), checker.clearanceExact(p), checker.safeDistance());
   }
   return buf;
 }

@@ -5,6 +5,7 @@
 #include "support/data.hpp"
 #include "support/oracle.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include "torrt/core/types.hpp"
 #include "torrt/io/map_io.hpp"
@@ -795,4 +796,37 @@ TEST(PlanMissionHome, HomeIsTheGroundUnderATreeOrTheGivenPoint) {
   const auto above = plan(base + "--home 85010,447010,20 --out '" + dir + "/above'");
   EXPECT_EQ(above.code, 2);
   EXPECT_NE(above.err.find("is not above home"), std::string::npos) << above.err;
+}
+
+// Messages speak in the user's frame: with --map-offset an endpoint outside the C-space is named
+// by the coordinates typed and the box in the same frame (not the internal local frame), and
+// with --coords lonlat the lon/lat typed is echoed, with a hint when lon and lat are swapped.
+TEST(PlanMissionMessages, EndpointErrorsAreInTheFrameTheUserTyped) {
+  const std::string dir = torrt::test::tempDir("mission-messages");
+  {
+    std::ofstream f(dir + "/ground.xyz");
+    for (int i = 0; i <= 80; ++i)
+      for (int j = 0; j <= 80; ++j) f << i * 0.5 << " " << j * 0.5 << " " << (i == 40 && j == 40 ? 3 : 0) << "\n";
+  }
+  const std::string base = "--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --ceiling 20 "
+                           "--safe-dist 1 --position-uncertainty 0.5 --acceptance-radius 0.5 --quiet ";
+  const auto out = plan(base + "--start 85005,447005,10 --goal 85100,447010,10 --out '" + dir + "/o'");
+  EXPECT_EQ(out.code, 2);
+  const std::string line = torrt::test::lastErrorLine(out.err, "torrt_plan");
+  EXPECT_NE(line.find("--goal (85100.000, 447010.000, 10.000) is outside the C-space [85000.000, 85040.000] x "
+                      "[447000.000, 447040.000]"), std::string::npos) << out.err;
+  EXPECT_EQ(line.find("local frame"), std::string::npos) << out.err;
+  if (!haveCs2cs()) GTEST_SKIP() << "cs2cs (proj-bin) is not installed: no lon/lat check";
+  const std::vector<LatLon> ll = cs2csForward({torrt::Vec3(85005, 447005, 0), torrt::Vec3(85035, 447035, 0)}, dir);
+  ASSERT_EQ(ll.size(), 2u);
+  char ends[256];
+  std::snprintf(ends, sizeof ends, "--coords lonlat --start %.9f,%.9f,10 --goal %.9f,%.9f,10", ll[0].lon, ll[0].lat,
+                ll[1].lat, ll[1].lon);  // the goal typed lat first
+  const auto swapped = plan(base + ends + " --out '" + dir + "/s'");
+  EXPECT_EQ(swapped.code, 2);
+  const std::string sline = torrt::test::lastErrorLine(swapped.err, "torrt_plan");
+  char typed[128];
+  std::snprintf(typed, sizeof typed, "(typed --goal %.9f,%.9f,10 as lon,lat,alt)", ll[1].lat, ll[1].lon);
+  EXPECT_NE(sline.find(typed), std::string::npos) << swapped.err;
+  EXPECT_NE(sline.find("with lon and lat swapped"), std::string::npos) << swapped.err;
 }

@@ -49,6 +49,9 @@ class Planner {
 /// naming `which` ("start"/"goal"), its coordinates, and why (out of range / distance to the
 /// nearest point / under the surface / on the boundary of the free space: clearance below
 /// S + checker.minAdvance(), e.g. on the C-space floor of an airborne map, ground + S).
-std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3& p, const std::string& which);
+/// Coordinates are printed plus `shown_offset` (the map's offset: the user's frame, not the
+/// checker's local one).
+std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3& p, const std::string& which,
+                                    const Vec3& shown_offset = Vec3::Zero());
 
 }  // namespace torrt
