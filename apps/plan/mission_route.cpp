@@ -122,10 +122,21 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
   for (const Vec3& p : given_m_) node.push_back(map.toLocal(p));
   node.push_back(goal);
   for (std::size_t i = 1; i <= n; ++i) {
-    const std::string why = describeEndpointProblem(checker, node[i], "waypoint");
-    if (!why.empty())
-      throw UsageError("--waypoints " + settings_.file + ": waypoint " + std::to_string(i) + " " +
-                       formatVec(given_m_[i - 1]) + ": " + why);
+    const std::string where = "--waypoints " + settings_.file + ": waypoint " + std::to_string(i) + " " +
+                              formatVec(given_m_[i - 1]) + ": ";
+    // A zone that blocks it is named (the map's clearance would say nothing of it).
+    const ZoneProximity zp = zoneProximity(checker.zones(), node[i]);
+    if (zp.zone >= 0 && zp.clearance_m < checker.safeDistance()) {
+      const PrismZone& z = checker.zones()[static_cast<std::size_t>(zp.zone)];
+      const std::string zone = std::string(z.inclusion ? "inclusion" : "exclusion") + " zone " + std::to_string(zp.zone) +
+                               (z.name.empty() ? "" : " '" + z.name + "'");
+      if (zp.inside && z.inclusion) throw UsageError(where + "outside every inclusion zone");
+      if (zp.inside) throw UsageError(where + "inside " + zone);
+      throw UsageError(where + formatNumber(zp.clearance_m) + " m from " + (z.inclusion ? "the edge of " : "") + zone +
+                       ", closer than S + margin = " + formatNumber(checker.safeDistance()) + " m");
+    }
+    const std::string why = describeEndpointProblem(checker, node[i], "waypoint", map.offset());
+    if (!why.empty()) throw UsageError(where + why);
   }
   struct Leg {
     PlanResult res;
@@ -137,6 +148,13 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
     auto it = planned.find({a, b});
     if (it != planned.end()) return it->second;
     Leg l;
+    if ((node[a] - node[b]).norm() < 1e-9) {  // a repeated waypoint: no leg, the stops merge
+      l.res.status = PlanStatus::Solved;
+      l.res.path = {node[a]};
+      l.path = {node[a]};
+      l.length = 0.0;
+      return planned.emplace(std::make_pair(a, b), std::move(l)).first->second;
+    }
     l.res = planner.solve(node[a], node[b]);
     if (l.res.solved()) {
       l.path = shortcutPath(l.res.path, checker, shortcut).path;
@@ -217,6 +235,7 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
   all.status = PlanStatus::Solved;
   all.seed = 0;
   stops_.clear();
+  merged_ = 0;
   legs_.clear();
   leg_lengths_m_.clear();
   legs_path_.clear();
@@ -235,6 +254,10 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
       all.message = "leg " + std::to_string(k) + " (stop " + std::to_string(k) + " to stop " +
                     std::to_string(k + 1) + "): " + r.message;
       return all;
+    }
+    if (l.path.size() < 2) {  // a point repeated in a row (waypoint = start, or twice): merged
+      ++merged_;
+      continue;
     }
     legs_.push_back(r);
     leg_lengths_m_.push_back(l.length);
@@ -343,6 +366,7 @@ Json MissionRoute::json(const PointCloudMap& map) const {
     legs.push(l);
   }
   j.set("legs", legs);
+  j.set("merged_repeated_stops", merged_);
   j.set("smoothing", settings_.stops ? "each leg smoothed on its own, at rest at every stop (--stop-at-waypoints)"
                                      : "one trajectory through every stop: no shortcut across a stop, no corner "
                                        "cut (pass-through)");

@@ -66,6 +66,7 @@ class MissionRoute {
   std::string order_rule_;
   Path stops_;                  ///< local frame: start, waypoints in flight order, goal (, start)
   std::vector<PlanResult> legs_;
+  std::size_t merged_ = 0;      ///< zero-length legs dropped (a point repeated in a row)
   std::vector<double> leg_lengths_m_;  ///< after shortcutting
   std::vector<Path> leg_paths_;  ///< each leg after shortcutting
   Path legs_path_;

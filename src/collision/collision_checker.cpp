@@ -111,6 +111,7 @@ CollisionChecker CollisionChecker::inflated(double margin_m) const {
 
 const Aabb& CollisionChecker::cspace() const { return shared_->cspace; }
 MapKind CollisionChecker::mapKind() const { return shared_->options.map_kind; }
+const std::vector<PrismZone>& CollisionChecker::zones() const { return shared_->options.zones; }
 const DistanceBackend& CollisionChecker::backend() const { return *shared_->backend; }
 std::size_t CollisionChecker::memoryBytes() const { return shared_->backend->memoryBytes(); }
 

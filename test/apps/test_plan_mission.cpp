@@ -830,3 +830,48 @@ TEST(PlanMissionMessages, EndpointErrorsAreInTheFrameTheUserTyped) {
   EXPECT_NE(sline.find(typed), std::string::npos) << swapped.err;
   EXPECT_NE(sline.find("with lon and lat swapped"), std::string::npos) << swapped.err;
 }
+
+// Waypoints: one blocked by a zone is refused naming the zone (inside an exclusion zone, outside
+// every inclusion zone); with --stop-at-waypoints a waypoint repeated in a row, or equal to the
+// start, is merged into one stop, as without the flag, instead of an internal error.
+TEST(PlanMissionRoute, ZonesAreNamedAndRepeatedStopsMerge) {
+  if (!haveCs2cs()) GTEST_SKIP() << "cs2cs (proj-bin) is not installed: the zones are written in lon/lat with it";
+  const std::string dir = torrt::test::tempDir("mission-route-zones");
+  {
+    std::ofstream f(dir + "/ground.xyz");
+    for (int i = 0; i <= 80; ++i)
+      for (int j = 0; j <= 80; ++j) f << i * 0.5 << " " << j * 0.5 << " 0\n";
+  }
+  const std::string base = "--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --ceiling 20 "
+                           "--safe-dist 1 --position-uncertainty 0.5 --acceptance-radius 0.5 --quiet "
+                           "--start 85005,447005,10 --goal 85035,447035,10 ";
+  const std::vector<torrt::Vec3> pond = {{85015, 447015, 0}, {85025, 447015, 0}, {85025, 447025, 0}, {85015, 447025, 0}};
+  std::ofstream(dir + "/pond.geojson") << fenceGeoJson(pond, "{\"name\": \"pond\", \"type\": \"exclusion\"}", dir);
+  const std::vector<torrt::Vec3> yard = {{84999, 446999, 0}, {85039.2, 446999, 0}, {85039.2, 447039.2, 0}, {84999, 447039.2, 0}};
+  std::ofstream(dir + "/yard.geojson") << fenceGeoJson(yard, "{\"name\": \"yard\", \"type\": \"inclusion\"}", dir);
+  std::ofstream(dir + "/in_pond.csv") << "x_m,y_m,z_m\n85020,447020,10\n";
+  const auto in_pond = plan(base + "--geofence '" + dir + "/pond.geojson' --waypoints '" + dir + "/in_pond.csv' --out '" +
+                            dir + "/p'");
+  EXPECT_EQ(in_pond.code, 2);
+  EXPECT_NE(in_pond.err.find("waypoint 1 85020,447020,10: inside exclusion zone 0 'pond'"), std::string::npos)
+      << in_pond.err;
+  std::ofstream(dir + "/outside.csv") << "x_m,y_m,z_m\n85039.5,447020,10\n";
+  const auto outside = plan(base + "--geofence '" + dir + "/yard.geojson' --waypoints '" + dir + "/outside.csv' --out '" +
+                            dir + "/y'");
+  EXPECT_EQ(outside.code, 2);
+  EXPECT_NE(outside.err.find("waypoint 1 85039.5,447020,10: outside every inclusion zone"), std::string::npos)
+      << outside.err;
+
+  // The start repeated, then a waypoint twice: two zero-length legs merged.
+  std::ofstream(dir + "/repeated.csv") << "x_m,y_m,z_m\n85005,447005,10\n85030,447010,10\n85030,447010,10\n";
+  const auto rep = plan(base + "--stop-at-waypoints --waypoints '" + dir + "/repeated.csv' --out '" + dir + "/r'");
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  const json pj = json::parse(torrt::test::slurp(dir + "/r/plan.json"));
+  EXPECT_EQ(pj.at("route").at("merged_repeated_stops"), 2);
+  EXPECT_EQ(pj.at("route").at("legs").size(), 2u);  // start -> waypoint -> goal
+  const std::vector<torrt::Vec3> path = readPathCsv(dir + "/r/path.csv");
+  ASSERT_GE(path.size(), 3u);
+  bool through = false;
+  for (const auto& p : path) through = through || (p - torrt::Vec3(85030, 447010, 10)).norm() < 1e-4;
+  EXPECT_TRUE(through);
+}

@@ -93,6 +93,8 @@ class CollisionChecker {
   double minAdvance() const { return min_advance_m_; }
   const Aabb& cspace() const;
   MapKind mapKind() const;
+  /// The options' keep-out / keep-in zones (local frame), obstacles like the map.
+  const std::vector<PrismZone>& zones() const;
   const DistanceBackend& backend() const;
   /// The backend's own storage [bytes].
   std::size_t memoryBytes() const;
