@@ -363,6 +363,26 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
     EXPECT_EQ(first.at("frame"), 0);
     EXPECT_EQ(first.at("params")[6], 50.0);
     EXPECT_EQ(json::parse(torrt::test::slurp(dir + "/msl/plan.json")).at("mission").at("altitude_frame"), "msl");
+    // Relative altitudes over the same datum: home's mean-sea-level height is still known, and
+    // both files give it where QGroundControl reads home (plannedHomePosition; WPL row 0, frame 0).
+    const auto rel = plan("--map '" + dir + "/ground.xyz' --map-offset 500000,5760000,40 --crs EPSG:32631+5773 "
+                          "--start 500005,5760005,50 --goal 500035,5760035,50 --ceiling 60 --safe-dist 2 "
+                          "--position-uncertainty 0.5 --quiet --out '" + dir + "/rel'");
+    ASSERT_EQ(rel.code, 0) << rel.err;
+    const json rp = json::parse(torrt::test::slurp(dir + "/rel/mission.plan"));
+    EXPECT_EQ(rp.at("mission").at("plannedHomePosition")[2], 40.0);
+    EXPECT_EQ(rp.at("mission").at("items").at(0).at("frame"), 3);
+    std::istringstream wpl(torrt::test::slurp(dir + "/rel/mission.waypoints"));
+    std::string header, row0;
+    std::getline(wpl, header);
+    std::getline(wpl, row0);
+    std::vector<std::string> cols;
+    std::istringstream rc(row0);
+    for (std::string c; std::getline(rc, c, '\t');) cols.push_back(c);
+    ASSERT_EQ(cols.size(), 12u) << row0;
+    EXPECT_EQ(cols[1], "1");  // the current (home) row
+    EXPECT_EQ(cols[2], "0");  // MAV_FRAME_GLOBAL: above mean sea level
+    EXPECT_DOUBLE_EQ(std::stod(cols[10]), 40.0);
     std::ofstream(dir + "/utm.txt") << "500005 5760005 50\n";
     const auto ell = torrt::test::runCommand("cs2cs -f %.11f EPSG:32631+5773 EPSG:4979 < '" + dir + "/utm.txt'");
     ASSERT_EQ(ell.code, 0) << ell.err;
