@@ -575,12 +575,18 @@ int run(int argc, char** argv) {
   plan.set("parameters", params);
   plan.set("status", toString(res.status));
   plan.set("smoothing_status", toString(sm.status));
+  // Each figure names what it measures: path.csv's (the shortcut waypoints) plainly, the raw RRT
+  // path's with rrt_.
   Json result = toJson(res);
+  result.erase("waypoints");
+  result.erase("path_length_m");
   result.set("planner", planner.name());
   result.set("algorithm", Json::object().set("name", toString(algorithm)).set("why", algorithmNote(algorithm, ropt, res)));
+  result.set("rrt_waypoints", res.path.size());
+  result.set("rrt_path_length_m", res.length_m);
   result.set("rrt_min_clearance_m", rrt_truth.clearance_m);
-  result.set("smoothed_waypoints", waypoints.size());
-  result.set("smoothed_path_length_m", pathLength(waypoints));
+  result.set("waypoints", waypoints.size());
+  result.set("path_length_m", pathLength(waypoints));
   result.set("straight_line_m", (goal - start).norm());
   result.set("min_clearance_m", wp_truth.clearance_m);
   result.set("min_clearance_at_m", vecJson(map->toFile(wp_truth.at)));
