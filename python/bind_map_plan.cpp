@@ -3,6 +3,10 @@
 
 namespace torrt_py {
 
+/// sample()'s and trajectory_csv()'s rate_hz, checked: in (0, 10000] and giving at least the start
+/// and the end rows (pipeline.cpp).
+double sampleRate(const PyTrajectory& t, std::optional<double> rate_hz);
+
 namespace {
 /// A trajectory's measured value, or None for an empty trajectory (nothing was measured).
 py::object ifNotEmpty(const PyTrajectory& s, double value) {
@@ -187,7 +191,7 @@ void bindMapAndPlan(py::module_& m) {
         "  safe_distance    S [m] (None: safe_ratio x StepSize)\n"
         "  safe_ratio       S / StepSize in [0.5, 0.8] when safe_distance is None\n"
         "  seed             planner and analysis seed\n"
-        "  max_time         planning budget [s]; max_iterations: iteration budget\n"
+        "  max_time         planning budget [s], a finite number > 0; max_iterations: iteration budget, >= 1\n"
         "  bidirectional    also grow a tree from the goal\n"
         "  free_space_tries redraws of surely-blocked samples, [0, 1000]\n"
         "  random_steps     StepSizes toward a random sample per iteration (0 = auto)\n"
@@ -236,13 +240,12 @@ void bindMapAndPlan(py::module_& m) {
            "(T, 12) float64 array in the trajectory.csv columns (t_s, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps,\n"
            "ax_mps2, ay_mps2, az_mps2, yaw_rad, yaw_rate_radps): rows at t = k / rate_hz and one exactly at\n"
            "the end. rate_hz defaults to the sample_rate given to smooth() (100 Hz); formatted with '%.6f'\n"
-           "the rows are torrt_plan's trajectory.csv.")
+           "the rows are torrt_plan's trajectory.csv. rate_hz must be in (0, 10000] and high enough to give\n"
+           "the start and the end rows (1 / duration always is): a lower one raises InvalidArgument.")
       .def(
           "trajectory_csv",
           [](const PyTrajectory& s, std::optional<double> rate_hz) {
-            const double rate = rate_hz ? *rate_hz : s.options.sample_rate_hz;
-            if (!(rate > 0.0) || !std::isfinite(rate) || rate > 10000.0)
-              throw InvalidArgument("rate_hz: must be in (0, 10000], got " + formatNumber(rate));
+            const double rate = sampleRate(s, rate_hz);
             py::gil_scoped_release release;
             return trajectoryCsv(s.result.trajectory, rate, s.context->map.map->offset());
           },

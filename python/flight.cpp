@@ -3,7 +3,17 @@
 // --wind-envelope runs it.
 #include "bindings.hpp"
 
+#include <cmath>
+
 namespace torrt_py {
+namespace {
+/// A number as text, "inf" / "nan" included (formatNumber writes JSON's null for those).
+std::string numText(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return formatNumber(v);
+}
+}  // namespace
 
 PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_intensity, double gust_time_constant,
                const py::object& seed_obj, double rate, double log_rate, double settle_time, const std::string& integrator,
@@ -14,8 +24,9 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
   const std::uint64_t seed = u64Arg(seed_obj, "seed");
   SimOptions sim;
   sim.controller_rate_hz = rate;
-  if (!(log_rate > 0.0)) throw InvalidArgument("log_rate: must be positive, got " + formatNumber(log_rate));
-  if (!(rate > 0.0)) throw InvalidArgument("rate: must be positive, got " + formatNumber(rate));
+  if (!(log_rate > 0.0) || !std::isfinite(log_rate))
+    throw InvalidArgument("log_rate: must be a finite number > 0, got " + numText(log_rate));
+  if (!(rate > 0.0) || !std::isfinite(rate)) throw InvalidArgument("rate: must be a finite number > 0, got " + numText(rate));
   sim.log_every_n_ticks = std::max(1, static_cast<int>(std::lround(rate / log_rate)));
   sim.settle_time_s = settle_time;
   sim.integrator.method = parseIntegratorMethod(integrator, "integrator");
@@ -42,11 +53,11 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
   ctl.validate();
   const double body_radius_m = body_radius.value_or(plant.arm_length_m + PowerModel{}.rotor_radius_m);
   if (!(body_radius_m >= 0.0) || body_radius_m > 100.0)
-    throw InvalidArgument("body_radius: '" + formatNumber(body_radius_m) + "' must be in [0, 100] m");
-  if (battery_wh && !(*battery_wh > 0.0))
-    throw InvalidArgument("battery_wh: '" + formatNumber(*battery_wh) + "' must be > 0");
-  if (safe_distance && !(*safe_distance > 0.0))
-    throw InvalidArgument("safe_distance: must be positive, got " + formatNumber(*safe_distance));
+    throw InvalidArgument("body_radius: '" + numText(body_radius_m) + "' must be in [0, 100] m");
+  if (battery_wh && !(*battery_wh > 0.0 && std::isfinite(*battery_wh)))
+    throw InvalidArgument("battery_wh: '" + numText(*battery_wh) + "' must be a finite number > 0 [Wh]");
+  if (safe_distance && !(*safe_distance > 0.0 && std::isfinite(*safe_distance)))
+    throw InvalidArgument("safe_distance: must be a finite number > 0, got " + numText(*safe_distance));
   if (!map && (safe_distance || body_radius)) throw InvalidArgument("safe_distance and body_radius need map");
 
   PyFlight out;

@@ -87,19 +87,71 @@ Path pathFromArray(const py::object& obj, const char* name, const Vec3& offset) 
 }
 }  // namespace
 
-/// A non-negative integer keyword (seeds, budgets) as torrt_plan's u64 flags take it: a negative,
-/// fractional or too large value is an InvalidArgument naming the keyword, not a TypeError.
-std::uint64_t u64Arg(const py::object& v, const char* name) {
+namespace {
+/// An integer keyword (seeds, budgets) as torrt_plan's u64 flags take it, in [min, 2^64): a value
+/// out of that range, fractional or not an integer is an InvalidArgument naming the keyword and
+/// the range, not a TypeError.
+std::uint64_t u64ArgFrom(const py::object& v, const char* name, std::uint64_t min) {
+  const std::string range = "[" + std::to_string(min) + ", 2^64)";
   if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
-    throw InvalidArgument(std::string(name) + ": expected a non-negative integer, got " +
+    throw InvalidArgument(std::string(name) + ": expected an integer in " + range + ", got " +
                           py::repr(v).cast<std::string>());
   const unsigned long long x = PyLong_AsUnsignedLongLong(v.ptr());
-  if (x == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
-    PyErr_Clear();
-    throw InvalidArgument(std::string(name) + ": '" + py::str(v).cast<std::string>() + "' must be in [0, 2^64)");
-  }
+  const bool overflow = x == static_cast<unsigned long long>(-1) && PyErr_Occurred();
+  if (overflow) PyErr_Clear();
+  if (overflow || x < min)
+    throw InvalidArgument(std::string(name) + ": '" + py::str(v).cast<std::string>() + "' must be in " + range);
   return static_cast<std::uint64_t>(x);
 }
+
+/// A number as text, "inf" / "nan" included (formatNumber writes JSON's null for those).
+std::string numberText(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return formatNumber(v);
+}
+
+}  // namespace
+
+std::uint64_t u64Arg(const py::object& v, const char* name) { return u64ArgFrom(v, name, 0); }
+
+/// sample()'s and trajectory_csv()'s rate_hz, checked (bind_map_plan.cpp declares it).
+double sampleRate(const PyTrajectory& t, std::optional<double> rate_hz) {
+  const double rate = rate_hz ? *rate_hz : t.options.sample_rate_hz;
+  if (!(rate > 0.0) || !std::isfinite(rate) || rate > 10000.0)
+    throw InvalidArgument("rate_hz: must be in (0, 10000], got " + numberText(rate));
+  const Trajectory& traj = t.result.trajectory;
+  // Rows at t = k / rate_hz and one at the end: below one row per duration the start row may be
+  // lost (Trajectory::sample merges a row within 1/1000 of a period of the end into it), so a
+  // rate that leaves fewer than the start and the end rows is refused (cheap to try: <= 2 rows).
+  if (!traj.empty() && rate * traj.duration() < 1.0 && traj.sample(1.0 / rate).size() < 2)
+    throw InvalidArgument("rate_hz: " + numberText(rate) + " Hz gives fewer than 2 rows over the trajectory's duration of " +
+                          numberText(traj.duration()) + " s (only the end); give rate_hz >= 1 / duration = " +
+                          numberText(1.0 / traj.duration()) + " Hz");
+  return rate;
+}
+
+namespace {
+/// An array-like of real numbers: numpy would cast bool, complex (dropping the imaginary part),
+/// object, string and date arrays to float64 without a word, so only integer and floating dtypes
+/// pass; anything else is an InvalidArgument naming the argument and the dtype.
+void requireRealArray(const py::object& obj, const char* name) {
+  py::array a;
+  try {
+    a = py::array::ensure(obj);
+  } catch (const py::error_already_set&) {
+    return;  // no array: the caller's shape error names the argument
+  }
+  if (!a) {
+    PyErr_Clear();
+    return;
+  }
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u' && kind != 'f')
+    throw InvalidArgument(std::string(name) + ": dtype " + py::str(a.dtype()).cast<std::string>() +
+                          " is not a real number type (give an integer or floating array)");
+}
+}  // namespace
 
 // ---- the Python-side objects --------------------------------------------------------------
 
@@ -166,9 +218,7 @@ std::shared_ptr<PlanContext> planContext(const PyMap& m, const AnalysisOptions& 
 
 
 py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rate_hz) {
-  const double rate = rate_hz ? *rate_hz : t.options.sample_rate_hz;
-  if (!(rate > 0.0) || !std::isfinite(rate) || rate > 10000.0)
-    throw InvalidArgument("rate_hz: must be in (0, 10000], got " + formatNumber(rate));
+  const double rate = sampleRate(t, rate_hz);
   std::vector<FlatState> samples;
   {
     py::gil_scoped_release release;
@@ -217,6 +267,7 @@ PyMap fromPointsPy(const py::object& points, const std::string& kind, const std:
   PyMap m;
   m.kind = parseMapKind(kind, "kind");
   const CleaningOptions c = cleaningOptions(remove_outliers, voxel_size, keep_duplicates);
+  requireRealArray(points, "points");
   const DoubleArray a = asDoubleArray(points);  // no copy for a C-contiguous float64 array
   if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InvalidArgument("points: expected an (N, 3) array of x, y, z [m]");
   const auto r = a.unchecked<2>();
@@ -274,7 +325,9 @@ PyPlan planPy(const PyMap& m, const py::object& start_obj, const py::object& goa
               int free_space_tries, int random_steps, std::optional<double> ceiling, double min_density) {
   PyPlan out;
   const std::uint64_t seed = u64Arg(seed_obj, "seed");
-  const std::uint64_t max_iterations = u64Arg(max_iterations_obj, "max_iterations");
+  const std::uint64_t max_iterations = u64ArgFrom(max_iterations_obj, "max_iterations", 1);
+  if (!std::isfinite(max_time))  // RrtOptions would say "inf must be > 0"
+    throw InvalidArgument("max_time: '" + numberText(max_time) + "' must be a finite number > 0 [s]");
   out.start_file = toVec3(start_obj, "start");
   out.goal_file = toVec3(goal_obj, "goal");
   if ((out.start_file - out.goal_file).norm() < 1e-9)

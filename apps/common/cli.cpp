@@ -14,6 +14,7 @@
 #include <iostream>
 #include <new>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace torrt::cli {
@@ -99,7 +100,14 @@ double parseNumber(const std::string& flag, const std::string& text) {
   const char* b = t.data();
   if (!t.empty() && t[0] == '+') ++b;
   auto r = std::from_chars(b, t.data() + t.size(), v);
-  if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
+  // Whole text read as a number: inf, nan or beyond double's range (1e999) is not finite. Else
+  // (hex "0x10", "12abc", "1,5", "") it is no decimal number at all.
+  const bool whole = !t.empty() && r.ptr == t.data() + t.size() && (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
+  if (!whole)
+    throw UsageError("--" + flag + ": '" + shown(text) + "' is not a decimal number (e.g. 12, -0.5 or 2.5e3)");
+  if (r.ec == std::errc::result_out_of_range && std::abs(std::strtod(t.c_str(), nullptr)) < 1.0)
+    throw UsageError("--" + flag + ": '" + shown(text) + "' is too close to 0 for a double (write 0)");
+  if (r.ec != std::errc() || !std::isfinite(v))
     throw UsageError("--" + flag + ": '" + shown(text) + "' is not a finite number");
   return v;
 }

@@ -92,7 +92,8 @@ Json givenJson(const Args& args);
 /// Wall-clock seconds since t0 (for the "timing" objects only).
 double secondsSince(std::chrono::steady_clock::time_point t0);
 
-/// Parses a finite double; throws UsageError "--flag: 'text' is not a number".
+/// Parses a finite decimal double; throws UsageError "--flag: 'text' is not a decimal number" (hex,
+/// trailing garbage, empty) or "... is not a finite number" (inf, nan, beyond double's range).
 double parseNumber(const std::string& flag, const std::string& text);
 /// Parses "x,y,z".
 Vec3 parseVec3(const std::string& flag, const std::string& text);

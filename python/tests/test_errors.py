@@ -159,3 +159,78 @@ def test_flight_check_needs_a_trajectory_smoothed_from_a_plan(box_map):
         torrt.flight_check(t, wind_envelope=5.0, envelope_directions=0)
     with pytest.raises(torrt.InvalidArgument):
         torrt.flight_check(t, wind_envelope=-1.0)
+
+
+@pytest.mark.parametrize("bad", [
+    np.ones((4, 3), dtype=bool),
+    np.ones((4, 3), dtype=complex),
+    np.array([[1.0, 2.0, 3.0]] * 4, dtype=object),
+    np.array([["1", "2", "3"]] * 4),
+    np.ones((4, 3), dtype="datetime64[s]"),
+    [[True, False, True]] * 4,
+], ids=["bool", "complex", "object", "str", "datetime", "bool-list"])
+def test_from_points_refuses_arrays_that_are_not_real_numbers(bad):
+    # numpy would cast every one of these to float64 without a word (complex loses its
+    # imaginary part): refused, naming the dtype.
+    dtype = str(np.asarray(bad).dtype)
+    with pytest.raises(torrt.InvalidArgument, match=r"^points: dtype " + re.escape(dtype) + " is not a real number type"):
+        torrt.Map.from_points(bad)
+
+
+@pytest.mark.parametrize("dtype", [np.int32, np.uint16, np.int64, np.float16, np.float32, np.float64])
+def test_from_points_takes_integer_and_floating_arrays(dtype):
+    pts = np.array([[1, 2, 3], [4, 5, 6], [7, 8, 9], [10, 11, 12]], dtype=dtype)
+    m = torrt.Map.from_points(pts, keep_duplicates=True)
+    assert m.size == 4
+    assert np.array_equal(np.sort(m.points, axis=0), pts.astype(np.float64))
+    assert torrt.Map.from_points([[1, 2, 3], [4, 5, 6]]).size == 2  # a list of ints
+
+
+def test_sample_rates_too_low_for_the_start_and_end_rows_are_refused(box_map):
+    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, max_time=NO_CLOCK)
+    traj = torrt.smooth(box_map, r)
+    T = traj.duration_s
+    assert T > 0
+    for rate in (1e-9, 0.5e-3 / T):  # below 1e-3 / T Trajectory.sample merges the start row into the end
+        for call in (traj.sample, traj.trajectory_csv):
+            with pytest.raises(torrt.InvalidArgument) as e:
+                call(rate_hz=rate)
+            msg = str(e.value)
+            assert msg.startswith("rate_hz: ") and "fewer than 2 rows" in msg, msg
+            assert "over the trajectory's duration of %r s" % T in msg, msg
+    # 1 / duration, as the message advises, gives the start and the end rows.
+    rows = traj.sample(rate_hz=1.0 / T)
+    assert rows.shape[0] >= 2 and rows[0, 0] == 0.0 and rows[-1, 0] == T
+    assert len(traj.trajectory_csv(rate_hz=1.0 / T).splitlines()) == rows.shape[0] + 1  # the header
+    for bad in (0.0, -1.0, float("inf"), float("nan"), 2e4):
+        with pytest.raises(torrt.InvalidArgument, match=r"^rate_hz: must be in \(0, 10000\], got (-?inf|nan|-?[0-9.e+]+)$"):
+            traj.sample(rate_hz=bad)
+
+
+@pytest.mark.parametrize("bad", [-1, 0, 2 ** 64])
+def test_max_iterations_message_states_the_range_it_accepts(box_map, bad):
+    with pytest.raises(torrt.InvalidArgument) as e:
+        torrt.plan(box_map, BOX_START, BOX_GOAL, max_iterations=bad)
+    assert str(e.value) == "max_iterations: '%d' must be in [1, 2^64)" % bad
+
+
+def test_max_iterations_one_is_accepted(box_map):
+    # The lower end of the range the message states runs (a budget of one iteration).
+    r = torrt.plan(box_map, BOX_START, BOX_GOAL, step_size=2.0, safe_distance=1.2, max_iterations=1, max_time=NO_CLOCK)
+    assert r.iterations <= 1
+
+
+@pytest.mark.parametrize("bad,text", [(float("inf"), "inf"), (float("-inf"), "-inf"), (float("nan"), "nan")])
+def test_a_non_finite_max_time_says_it_must_be_finite(box_map, bad, text):
+    with pytest.raises(torrt.InvalidArgument) as e:
+        torrt.plan(box_map, BOX_START, BOX_GOAL, max_time=bad)
+    assert str(e.value) == "max_time: '%s' must be a finite number > 0 [s]" % text
+
+
+@pytest.mark.parametrize("bad,text", [(float("inf"), "inf"), (float("nan"), "nan"), (0.0, "0"), (-2.0, "-2")])
+def test_fly_battery_must_be_a_finite_positive_number(bad, text):
+    rows = np.zeros((2, 12))
+    rows[1, 0] = 1.0
+    with pytest.raises(torrt.InvalidArgument) as e:
+        torrt.fly(rows, battery_wh=bad)
+    assert str(e.value) == "battery_wh: '%s' must be a finite number > 0 [Wh]" % text

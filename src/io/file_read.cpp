@@ -2,6 +2,7 @@
 
 #include "io/las_detail.hpp"
 #include "io/mapped_file.hpp"
+#include "torrt/core/text.hpp"
 #include "torrt/io/las.hpp"
 
 #include <algorithm>
@@ -210,16 +211,33 @@ RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCo
     }
     filter.setUnits(out.unit_to_m, out.vertical_unit_to_m);
     const std::string_view data = file.view();
+    // PLY may carry a classification: filtered as LAS classes are.
+    map_format::ClassFilter classes;
+    classes.keep.fill(options.keep_classes.empty());
+    for (std::uint8_t c : options.keep_classes) classes.keep[c] = true;
+    for (std::uint8_t c : options.drop_classes) classes.keep[c] = false;
     RawCloud read;
-    if (ext == ".ply") read = map_format::readPly(path, data, filter);
+    if (ext == ".ply") read = map_format::readPly(path, data, filter, &classes);
     else if (ext == ".pcd") read = map_format::readPcd(path, data, filter);
     else if (ext == ".3dmap") read = read3dmap(path, data, filter);
     else read = readXyz(path, data.substr(data.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0), filter);  // without a BOM
     read.unit_to_m = out.unit_to_m;
     read.vertical_unit_to_m = out.vertical_unit_to_m;
     out = std::move(read);
-    if (options.classes_requested)
-      fail(path, "a class filter was requested, but " + out.format + " files carry no classification (only .las does)");
+    if (classes.found) {
+      for (std::size_t c = 0; c < 256; ++c) {
+        kept[c] += classes.kept[0][c] + classes.kept[1][c];
+        dropped[c] += classes.dropped[0][c] + classes.dropped[1][c];
+        out.class_dropped += classes.dropped[0][c] + classes.dropped[1][c];
+      }
+      out.classes_note = "PLY";  // replaced by the totals in readPointCloudFiles
+    } else if (options.classes_requested && ext == ".ply") {
+      fail(path, "a class filter was requested, but this PLY file has no vertex property 'classification' (" +
+                     printableExcerpt(classes.property, 200) + ")");
+    } else if (options.classes_requested) {
+      fail(path, "a class filter was requested, but " + out.format +
+                     " files carry no classification (only .las and .ply with a 'classification' property do)");
+    }
     if (options.unit_to_m > 0 || options.vertical_unit_to_m > 0)
       out.units_note = "the file states no unit; given: " + factorText(out.unit_to_m) + " m per horizontal unit, " +
                        factorText(out.vertical_unit_to_m) + " m per vertical unit";

@@ -6,6 +6,8 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -95,9 +97,23 @@ void decodeRecords(std::size_t n, PointSink& sink, Decode&& decode) {
   sink.join(*later);
 }
 
+/// The class filter of a file that carries a per-point classification (a PLY vertex property
+/// `classification`): which ASPRS codes are kept, and per class the points kept (finite ones) and
+/// dropped, per part of a body decoded on two threads (decodeRecords: 0 the sink given, 1 its fork).
+struct ClassFilter {
+  std::array<bool, 256> keep{};
+  std::array<std::array<std::uint64_t, 256>, 2> kept{}, dropped{};
+  bool found = false;         ///< set by the reader: the file carries a classification
+  std::string property;       ///< its name in the file (found), or what the file has instead (not found)
+};
+
 /// A whole .ply file in memory: validated, then its vertices decoded from the same bytes into
 /// `sink`. The RawCloud returned describes the file (format, float32); its points stay empty.
-RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink);
+/// A vertex property named `classification` (PDAL) or `scalar_Classification` (CloudCompare), in
+/// any case and of any scalar type, holds the class of each point: where `classes` is given, the
+/// points of the classes it does not keep are dropped and counted there, and a value that is not
+/// a class code 0-255 is an error naming the vertex.
+RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink, ClassFilter* classes = nullptr);
 /// The same for a .pcd file.
 RawCloud readPcd(const std::string& path, std::string_view data, PointSink& sink);
 /// A text file of one point a line ("x y z", "x,y,z" or "x;y;z"; '#' comments, one header line).

@@ -1,6 +1,7 @@
 #include "torrt/io/map_io.hpp"
 
 #include "io/file_read.hpp"
+#include "io/mapped_file.hpp"
 #include "map_format.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/core/text.hpp"
@@ -39,6 +40,32 @@ bool isMapExtension(const std::string& ext) {
   for (const char* e : {".ply", ".pcd", ".xyz", ".txt", ".csv", ".3dmap", ".las", ".laz"})
     if (ext == e) return true;
   return false;
+}
+
+/// A text map file of a directory (.xyz .txt .csv: a readme.txt, notes.csv would pass for one)
+/// must hold a point: read up to its first line of numbers x y z; none is an error naming it, and
+/// so is a line before it that is neither a point, a comment nor the one header line.
+void requireTextPoint(const std::string& path) {
+  const std::string ext = lowerAscii(fs::path(path).extension().string());
+  if (ext != ".xyz" && ext != ".txt" && ext != ".csv") return;
+  const std::string why = "not a map file? remove it from the directory or give the tiles one by one";
+  const io_detail::MappedFile file(path, false);
+  if (file.size() == 0) fail(path, "empty file in a map directory: " + why);
+  struct Found {};
+  struct FirstPoint final : PointSink {
+    void begin(std::size_t, bool) override {}
+    void add(double, double, double) override { throw Found{}; }
+  } first;
+  std::string_view data = file.view();
+  if (data.rfind("\xEF\xBB\xBF", 0) == 0) data.remove_prefix(3);  // a BOM
+  try {
+    map_format::readXyz(path, data, first);
+  } catch (const Found&) {
+    return;
+  } catch (const IoError& e) {  // a line before the first point is no point line
+    throw IoError(std::string(e.what()) + " (a text file in a map directory: " + why + ")");
+  }
+  fail(path, "holds no point (no line of numbers x y z): " + why);
 }
 
 }  // namespace
@@ -91,6 +118,7 @@ std::vector<std::string> expandMapPaths(const std::vector<std::string>& paths) {
     if (ec) fail(p, "cannot list the directory: " + ec.message());
     if (found.empty()) fail(p, "directory holds no map file (.ply .pcd .xyz .txt .csv .3dmap .las)");
     std::sort(found.begin(), found.end());
+    for (const auto& f : found) requireTextPoint(f);
     out.insert(out.end(), found.begin(), found.end());
   }
   if (out.empty()) throw IoError("no map file given");
@@ -130,7 +158,8 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
   if (paths.empty()) throw IoError("no map file given");
   ClassCounts kept{}, dropped{};
   RawCloud all;
-  bool any_las = false;
+  bool any_classes = false;        // a file carried a classification (LAS, PLY with the property)
+  std::size_t unclassified = 0;    // files that carry none
   const bool show = options.progress && isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
   bool shown = false;
@@ -178,7 +207,8 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
       shown = true;
     }
     if (shown && i + 1 == paths.size()) std::fprintf(stderr, "\n");
-    any_las = any_las || !one.classes_note.empty();
+    any_classes = any_classes || !one.classes_note.empty();
+    if (one.classes_note.empty()) ++unclassified;
     if (i == 0) {
       all = std::move(one);
       continue;
@@ -202,11 +232,14 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
     all.files.push_back(paths[i]);
   }
   all.classes_requested = options.classes_requested;
-  if (any_las) {
+  if (any_classes) {
     all.classes_note = "kept classes {" + classList(kept) + "}, dropped {" + classList(dropped) + "} (" +
                        (options.classes_requested ? std::string("class filter as requested")
                                                   : std::string("noise, 7 and 18, is dropped by default")) +
                        "); clearances are measured against the kept classes only";
+    if (unclassified > 0)
+      all.classes_note += "; " + std::to_string(unclassified) + " of " + std::to_string(paths.size()) +
+                          " files carry no classification: all their points are kept";
   }
   return all;
 }

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -291,7 +292,58 @@ double parseDouble(const char* b, const char* e) {
   return v;
 }
 
-void readBinaryVertices(const std::string& path, std::string_view data, const PlyLayout& layout, PointSink& out) {
+/// The vertex property that holds the ASPRS class of each point: `classification` as PDAL writes it
+/// or `scalar_Classification` as CloudCompare does (a scalar field), in any case. Not `class` or
+/// `label`: those name semantic-segmentation labels, whose codes are no ASPRS classes (the default
+/// drop of 7 and 18 would delete real points of theirs).
+struct ClassColumn {
+  bool present = false;
+  std::size_t prop = 0;    ///< index among the vertex properties
+  std::size_t offset = 0;  ///< binary: byte offset in the record
+  std::string name, type;
+  int bytes = 0;
+};
+
+ClassColumn findClassColumn(const Element& v) {
+  ClassColumn c;
+  for (std::size_t k = 0, at = 0; k < v.props.size(); ++k) {
+    const std::string n = lowerAscii(v.props[k]);
+    if (v.count_bytes[k] == 0 && (n == "classification" || n == "scalar_classification")) {
+      c.present = true;
+      c.prop = k;
+      c.offset = at;
+      c.name = v.props[k];
+      c.type = v.types[k];
+      c.bytes = v.bytes[k];
+      return c;
+    }
+    if (v.row_bytes >= 0) at += static_cast<std::size_t>(v.bytes[k]);
+  }
+  return c;
+}
+
+/// A classification value as a class code; anything but an integer 0-255 is an error naming the
+/// vertex (1-based), the property and the value as the file gives it.
+std::uint8_t classCode(const std::string& path, double value, const std::string& text, unsigned long long vertex,
+                       const ClassColumn& c) {
+  if (!(value >= 0.0 && value <= 255.0 && value == std::floor(value)))
+    fail(path, "vertex " + std::to_string(vertex) + ": " + c.name + " '" + printable(text) +
+                   "' is not a class code 0-255 (property " + c.type + " " + c.name + ")");
+  return static_cast<std::uint8_t>(value);
+}
+
+/// The class of a binary record's vertex `vertex` (1-based).
+std::uint8_t binaryClass(const std::string& path, const char* rec, const ClassColumn& c, bool big,
+                         unsigned long long vertex) {
+  if (c.bytes == 1 && !isSignedType(c.type)) return static_cast<std::uint8_t>(rec[c.offset]);  // uchar, uint8
+  const double v = readCoordinate(rec + c.offset, c.type, c.bytes, big);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return classCode(path, v, text, vertex, c);
+}
+
+void readBinaryVertices(const std::string& path, std::string_view data, const PlyLayout& layout, PointSink& out,
+                        ClassFilter* classes) {
   const bool big = layout.format == "binary_big_endian";
   std::size_t pos = layout.body;
   auto need = [&](std::uint64_t bytes) {
@@ -335,6 +387,42 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
   out.begin(static_cast<std::size_t>(v.count), true);
   const bool plain_float = !big && size[0] == 4 && size[1] == 4 && size[2] == 4 && isFloatType(type[0]) &&
                            isFloatType(type[1]) && isFloatType(type[2]);
+  const ClassColumn cls = findClassColumn(v);
+  if (classes && cls.present) {  // the class of each record first: a dropped one is not decoded
+    decodeRecords(static_cast<std::size_t>(v.count), out, [&](std::size_t lo, std::size_t hi, PointSink& sink) {
+      const int part = &sink == &out ? 0 : 1;  // the first part, or the fork's
+      auto& kept = classes->kept[static_cast<std::size_t>(part)];
+      auto& dropped = classes->dropped[static_cast<std::size_t>(part)];
+      constexpr std::size_t kBlock = 1024;
+      double block[3 * kBlock];
+      std::size_t m = 0;
+      for (std::size_t k = lo; k < hi; ++k) {
+        const char* rec = data.data() + pos + k * row;
+        const std::uint8_t c = binaryClass(path, rec, cls, big, k + 1);
+        if (!classes->keep[c]) {
+          ++dropped[c];
+          continue;
+        }
+        double* xyz = block + 3 * m;
+        for (int a = 0; a < 3; ++a) {
+          if (plain_float) {
+            float f;
+            std::memcpy(&f, rec + offset[a], 4);
+            xyz[a] = f;
+          } else {
+            xyz[a] = readCoordinate(rec + offset[a], type[a], size[a], big);
+          }
+        }
+        if (std::isfinite(xyz[0]) && std::isfinite(xyz[1]) && std::isfinite(xyz[2])) ++kept[c];
+        if (++m == kBlock) {
+          sink.addBlock(block, m);
+          m = 0;
+        }
+      }
+      if (m > 0) sink.addBlock(block, m);
+    });
+    return;
+  }
   if (plain_float) {  // the common layout: no per-value type dispatch, blocks of points
     decodeRecords(static_cast<std::size_t>(v.count), out, [&](std::size_t lo, std::size_t hi, PointSink& sink) {
       addInBlocks(lo, hi, sink, [&](std::size_t k, double* xyz) {
@@ -355,7 +443,8 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
   }
 }
 
-void readAsciiVertices(const std::string& path, std::string_view data, const PlyLayout& layout, PointSink& out) {
+void readAsciiVertices(const std::string& path, std::string_view data, const PlyLayout& layout, PointSink& out,
+                       ClassFilter* classes) {
   std::size_t pos = layout.body;
   for (std::size_t i = 0; i < layout.vertex; ++i) pos = skipAsciiRows(data, pos, layout.elements[i].count);
   const Element& v = layout.elements[layout.vertex];
@@ -371,6 +460,8 @@ void readAsciiVertices(const std::string& path, std::string_view data, const Ply
       integer[a] = !isFloatType(v.types[k]);
       if (integer[a]) integerRange(v.types[k], v.bytes[k], lo[a], hi[a]);
     }
+  const ClassColumn cls = findClassColumn(v);
+  const bool filter = classes && cls.present;
   out.begin(static_cast<std::size_t>(v.count), false);
   Tokens tokens;
   std::vector<std::size_t> column;
@@ -396,13 +487,22 @@ void readAsciiVertices(const std::string& path, std::string_view data, const Ply
         c[a] = wide[a] ? parseDouble(tb, te) : static_cast<double>(parseFloat(tb, te));
       }
     }
+    if (filter) {  // after the coordinates: a dropped row is checked all the same
+      const auto& [cb, ce] = tokens[column[cls.prop]];
+      const std::uint8_t point_class = classCode(path, parseDouble(cb, ce), std::string(cb, ce), r, cls);
+      if (!classes->keep[point_class]) {
+        ++classes->dropped[0][point_class];
+        continue;
+      }
+      if (std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) ++classes->kept[0][point_class];
+    }
     out.add(c[0], c[1], c[2]);
   }
 }
 
 }  // namespace
 
-RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink) {
+RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink, ClassFilter* classes) {
   const PlyLayout layout = validatePly(path, data);
   RawCloud out;
   out.format = "ply-" + layout.format;
@@ -410,8 +510,13 @@ RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink
   for (std::size_t k = 0; k < v.props.size(); ++k)
     if ((v.props[k] == "x" || v.props[k] == "y" || v.props[k] == "z") && v.bytes[k] == 4 && isFloatType(v.types[k]))
       out.float32_coordinates = true;
-  if (layout.format == "ascii") readAsciiVertices(path, data, layout, sink);
-  else readBinaryVertices(path, data, layout, sink);
+  if (classes) {
+    const ClassColumn cls = findClassColumn(v);
+    classes->found = cls.present;
+    classes->property = cls.present ? cls.type + " " + cls.name : "vertex properties: " + propertyList(v);
+  }
+  if (layout.format == "ascii") readAsciiVertices(path, data, layout, sink, classes);
+  else readBinaryVertices(path, data, layout, sink, classes);
   return out;
 }
 

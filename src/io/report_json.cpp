@@ -61,8 +61,8 @@ void setMapFrame(Json& map_json, const RawCloud* f) {
   map_json.set("vertical_unit_to_m", f ? f->vertical_unit_to_m : 1.0);
   if (f && !f->classes_note.empty())
     map_json.set("clearance_against", f->classes_requested
-                                          ? "the points of the LAS classes kept as requested (map.file.classes_note)"
-                                          : "the points of every LAS class but noise 7 and 18 (map.file.classes_note)");
+                                          ? "the points of the classes kept as requested (map.file.classes_note)"
+                                          : "the points of every class but noise 7 and 18 (map.file.classes_note)");
   if (f) map_json.set("file", toJson(*f));
 }
 

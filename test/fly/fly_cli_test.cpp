@@ -83,6 +83,28 @@ TEST(FlyCli, BadArgumentsExitTwo) {
   EXPECT_FALSE(fs::exists(dir + "/flight.json"));
 }
 
+TEST(FlyCli, NumberFlagsSayWhatIsWrongWithTheText) {
+  // Hex and other text is no decimal number; inf, nan and 1e999 are numbers, but not finite ones.
+  const std::string dir = torrt::test::tempDir("fly_numbers");
+  const std::string traj = goodTrajectory(dir);
+  const std::pair<const char*, const char*> cases[] = {
+      {"0x10", "--battery-wh: '0x10' is not a decimal number"},  {"12abc", "--battery-wh: '12abc' is not a decimal number"},
+      {"1,5", "--battery-wh: '1,5' is not a decimal number"},    {"inf", "--battery-wh: 'inf' is not a finite number"},
+      {"nan", "--battery-wh: 'nan' is not a finite number"},     {"1e999", "--battery-wh: '1e999' is not a finite number"},
+  };
+  for (const auto& [value, needle] : cases) {
+    const RunResult r = fly("--trajectory '" + traj + "' --battery-wh '" + value + "' --out '" + dir + "/o'", dir);
+    EXPECT_EQ(r.code, 2) << value << ": " << r.err;
+    const std::string line = torrt::test::lastErrorLine(r.err, "torrt_fly");
+    EXPECT_NE(line.find(needle), std::string::npos) << value << ": " << r.err;
+    EXPECT_EQ(r.err.find("decimal number"), r.err.rfind("decimal number")) << r.err;  // said once, on one line
+  }
+  EXPECT_FALSE(fs::exists(dir + "/o/flight.json"));
+  // A decimal value is read: the flight runs with that battery (16 Wh is plenty here).
+  const RunResult ok = fly("--trajectory '" + traj + "' --battery-wh 16.0 --out '" + dir + "/ok'", dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
 struct BadFile {
   const char* name;
   std::string content;
@@ -270,7 +292,7 @@ TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   // in absolute UTM coordinates: the file-frame trajectory must line up with the map.
   TORRT_REQUIRE_REAL_MAPS();
   const std::string map_path = torrt::test::dataFile("CSite1_red1-utm.pcd");
-  if (!fs::exists(map_path)) GTEST_SKIP() << map_path << " not found";
+  TORRT_REQUIRE_DATA_FILE("CSite1_red1-utm.pcd");
   using namespace torrt;
   const MapPtr map = loadMap(map_path);
   AnalysisOptions ao;

@@ -300,3 +300,44 @@ TEST_F(SurveyFormats, CropKeepsExactlyThePointsInsideTheBox) {
 }
 
 }  // namespace
+
+TEST_F(SurveyFormats, ATextFileInAMapDirectoryThatHoldsNoPointIsAnErrorNamingIt) {
+  // A readme.txt among the tiles used to load as an empty tile without a word.
+  const std::string tiles = dir + "/readme_tiles";
+  fs::create_directories(tiles);
+  const std::string a = writeFile(tiles, "a.xyz", "1 2 3\n4 5 6\n");
+  writeFile(tiles, "notes.md", "# Survey tiles\n");    // other extensions stay ignored
+  writeFile(tiles, "meta.json", "{\"crs\": \"EPSG:28992\"}\n");
+  EXPECT_EQ(expandMapPaths({tiles}), (std::vector<std::string>{a}));
+  // A header line and comments, but no line of numbers: not a map.
+  const std::string readme = writeFile(tiles, "readme.txt", "Tiles of the 2024 survey\n# see notes.md\n");
+  auto expectRefused = [&](const std::string& file, const std::string& needle) {
+    try {
+      const auto got = expandMapPaths({tiles});
+      ADD_FAILURE() << file << " accepted among " << got.size() << " files";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(file + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(needle), std::string::npos) << what;
+      EXPECT_NE(what.find("not a map file? remove it from the directory or give the tiles one by one"), std::string::npos)
+          << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  };
+  expectRefused(readme, "holds no point");
+  fs::remove(readme);
+  const std::string csv = writeFile(tiles, "comments.csv", "# only comments\n\n# here\n");
+  expectRefused(csv, "holds no point");
+  fs::remove(csv);
+  const std::string empty = writeFile(tiles, "empty.xyz", "");
+  expectRefused(empty, "empty file");
+  fs::remove(empty);
+  // Prose over several lines: the reader's own error, with the same hint.
+  const std::string prose = writeFile(tiles, "about.txt", "These tiles were\nflown in May\n");
+  expectRefused(prose, "line 2: expected 3 numbers x y z");
+  fs::remove(prose);
+  // A text tile that does hold points (after a header line and comments) is kept.
+  const std::string b = writeFile(tiles, "b.txt", "x y z\n# tile b\n7 8 9\n");
+  EXPECT_EQ(expandMapPaths({tiles}), (std::vector<std::string>{a, b}));
+  EXPECT_EQ(readPointCloudFiles(expandMapPaths({tiles}), {}).points.size(), 3u);
+}

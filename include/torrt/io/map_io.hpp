@@ -1,7 +1,9 @@
 #pragma once
 // Map files. Formats, chosen by extension (case-insensitive):
 //   .ply  ASCII / binary little- and big-endian, float, double or integer (char ... uint32, scale 1)
-//         x, y, z (read by torrt from the bytes it validated: the file is read once)
+//         x, y, z (read by torrt from the bytes it validated: the file is read once); a vertex
+//         property `classification` (PDAL; CloudCompare's `scalar_Classification`; any case, any
+//         scalar type holding codes 0-255) is filtered as LAS classes are, noise 7 and 18 dropped
 //   .pcd  ascii / binary / binary_compressed (LZF): float32, float64 or integer (TYPE I/U) x, y, z,
 //         read by torrt
 //   .xyz .txt .csv  plain text, one point a line, "x y z" or "x,y,z" (extra columns ignored;
@@ -37,8 +39,8 @@ struct RawCloud {
   double unit_to_m = 1.0;            ///< metres per horizontal file unit, applied to x and y
   double vertical_unit_to_m = 1.0;   ///< metres per vertical file unit, applied to z
   std::string units_note;            ///< where the unit factors come from ("" for formats without metadata)
-  std::size_t class_dropped = 0;     ///< LAS: points dropped by their classification
-  std::string classes_note;          ///< LAS: which classes were dropped and kept
+  std::size_t class_dropped = 0;     ///< LAS, classified PLY: points dropped by their classification
+  std::string classes_note;          ///< LAS, classified PLY: which classes were dropped and kept ("" if no file has classes)
   bool classes_requested = false;    ///< --classes / --drop-classes changed the default class filter
   std::vector<std::string> files;    ///< the files read (several for tiles)
   std::size_t crop_dropped = 0;      ///< points outside MapReadOptions::crop
@@ -55,10 +57,12 @@ struct RawCloud {
 /// The ASPRS noise classes, dropped by default: low noise (7) and high noise (18).
 std::vector<std::uint8_t> noiseClasses();
 
-/// How map files are read. The defaults read every file as it is (LAS noise classes dropped).
+/// How map files are read. The defaults read every file as it is (noise classes dropped from LAS and
+/// classified PLY files).
 struct MapReadOptions {
-  /// LAS classes to keep (empty: every class) and to drop (a class in both is dropped). Other
-  /// formats carry no classes: a request (classes_requested) on them is an error.
+  /// Classes to keep (empty: every class) and to drop (a class in both is dropped), for LAS files
+  /// and PLY files with a `classification` vertex property. Other files carry no classes: a
+  /// request (classes_requested) on them is an error naming the file and what it lacks.
   std::vector<std::uint8_t> keep_classes;
   std::vector<std::uint8_t> drop_classes = noiseClasses();
   bool classes_requested = false;    ///< the user changed keep/drop (recorded in reports)
@@ -81,7 +85,9 @@ double parseUnitToM(const std::string& text, const std::string& what);
 /// Parses a class list "2,6,9" (codes 0-255) or "none". Throws InvalidArgument naming `what`.
 std::vector<std::uint8_t> parseClassList(const std::string& text, const std::string& what);
 /// The map files named by `paths`: a file as given, a directory as its map files (known
-/// extensions, sorted by name; none is an error). Throws IoError.
+/// extensions, sorted by name; none is an error). Other files of a directory (readme.md, .json)
+/// are ignored; a text file of a directory (.xyz .txt .csv) that holds no point (a readme.txt) is
+/// an error naming it, as is one with a non-point line before its first point. Throws IoError.
 std::vector<std::string> expandMapPaths(const std::vector<std::string>& paths);
 
 /// A map cropped to `crop` (file frame, x and y only; every height is kept) is complete only away
