@@ -71,5 +71,8 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DTORRT_SOURCE_DIR=${PROJECT_SOU
 add_test(NAME layering_rejects_upward_include
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/layering_fixture
           -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/upward_include.cmake)
-set_tests_properties(layering_rejects_upward_include PROPERTIES WILL_FAIL TRUE)
+# The exit code is not enough (any CMake error would do): the check's own message must name the
+# offending include and the module's allowed list.
+set_tests_properties(layering_rejects_upward_include PROPERTIES PASS_REGULAR_EXPRESSION
+  "torrt layering: includes against the module order:[\r\n]+ *include/torrt/core/types\\.hpp: #include \"torrt/planner/planner\\.hpp\" \\(module 'core' may include: core\\)")
 add_test(NAME umbrella_header COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/umbrella.cmake)

@@ -77,11 +77,12 @@ def _segment_samples(path, spacing):
     return np.vstack(out)
 
 
-def obstacle_distances(points_xyz, queries, airborne, cap=10.0):
+def obstacle_distances(points_xyz, queries, airborne, cap=10.0, presorted=False):
     """Brute-force distance of each query to the obstacle set: the map points (full3d) or, on
     airborne maps, the points together with the vertical column below each of them. Distances
-    above `cap` come back as inf (only points within cap horizontally are looked at)."""
-    pts = points_xyz[np.argsort(points_xyz[:, 0], kind="stable")]
+    above `cap` come back as inf (only points within cap horizontally are looked at).
+    presorted: points_xyz is already sorted by x (saves the sort on repeated calls)."""
+    pts = points_xyz if presorted else points_xyz[np.argsort(points_xyz[:, 0], kind="stable")]
     xs = pts[:, 0]
     out = np.full(len(queries), np.inf)
     for i in range(0, len(queries), 64):
@@ -100,17 +101,55 @@ def obstacle_distances(points_xyz, queries, airborne, cap=10.0):
     return out
 
 
-def polyline_clearance(points_xyz, path, airborne, spacing=0.1):
-    """(clearance, tolerance) of the polyline from the obstacle set. Full3d: exact (closest point of
-    each segment to each map point), tolerance 0. Airborne: the minimum over samples at most
-    `spacing` apart, which bounds the true minimum to [clearance - spacing / 2, clearance] (the
-    distance is 1-Lipschitz)."""
+def _local_distances(points_xyz, queries, airborne, cap):
+    """obstacle_distances of queries in any order, capped at `cap` (still 1-Lipschitz): grouped
+    by 20 m cells first, so that each batch of 64 looks at the points near one place only.
+    points_xyz: sorted by x."""
+    if len(queries) == 0:
+        return np.zeros(0)
+    cells = np.floor(queries[:, :2] / 20.0)
+    order = np.lexsort((cells[:, 1], cells[:, 0]))
+    d = np.empty(len(queries))
+    d[order] = obstacle_distances(points_xyz, queries[order], airborne, cap, presorted=True)
+    return np.minimum(d, cap)
+
+
+def polyline_clearance(points_xyz, path, airborne, spacing=0.1, tol=1e-4):
+    """(clearance, tolerance) of the polyline from the obstacle set: the true minimum lies in
+    [clearance - tolerance, clearance], clearance being the distance of a point of the path and
+    tolerance <= tol (inf, 0 when nothing is within 10 m). Full3d: exact (closest point of each
+    segment to each map point), tolerance 0. Airborne: samples at most `spacing` apart, then every
+    interval between neighbouring samples a, b whose 1-Lipschitz bound (d(a) + d(b) - |ab|) / 2
+    is more than tol below the least sample is bisected until none is: a certified bound, not
+    a sampled minimum (which can overstate the truth by half the spacing)."""
     path = np.asarray(path, dtype=float)
-    if airborne:
-        q = _segment_samples(path, spacing)
-        return obstacle_distances(points_xyz, q, True).min(), spacing / 2
-    best = np.inf
     cap = 10.0
+    if airborne:
+        points_xyz = points_xyz[np.argsort(points_xyz[:, 0], kind="stable")]  # once, for every pass
+        q = _segment_samples(path, spacing)  # neighbouring samples lie on one segment
+        c = _local_distances(points_xyz, q, True, cap)
+        upper = c.min()
+        if upper >= cap:
+            return np.inf, 0.0
+        a, b, ca, cb = q[:-1], q[1:], c[:-1], c[1:]
+        lower = upper
+        while len(a):
+            length = np.linalg.norm(b - a, axis=1)
+            bound = np.maximum(0.0, 0.5 * (ca + cb - length))
+            done = (bound >= upper - tol) | (length < 1e-12)
+            if done.any():
+                lower = min(lower, bound[done].min())
+            a, b, ca, cb = a[~done], b[~done], ca[~done], cb[~done]
+            if not len(a):
+                break
+            m = 0.5 * (a + b)
+            cm = _local_distances(points_xyz, m, True, cap)
+            upper = min(upper, cm.min())
+            # interleave the halves (a, m), (m, b) to keep the intervals in path order
+            a, b = np.stack([a, m], 1).reshape(-1, 3), np.stack([m, b], 1).reshape(-1, 3)
+            ca, cb = np.stack([ca, cm], 1).reshape(-1), np.stack([cm, cb], 1).reshape(-1)
+        return upper, upper - lower
+    best = np.inf
     for a, b in zip(path[:-1], path[1:]):
         lo, hi = np.minimum(a, b) - cap, np.maximum(a, b) + cap
         near = points_xyz[np.all((points_xyz >= lo) & (points_xyz <= hi), axis=1)]
@@ -121,3 +160,20 @@ def polyline_clearance(points_xyz, path, airborne, spacing=0.1):
         d = np.linalg.norm(near - (a + t[:, None] * ab), axis=1).min()
         best = min(best, d)
     return (best if best <= cap else np.inf), 0.0
+
+
+def trajectory_clearance(points_xyz, rows, airborne, max_accel):
+    """(clearance, tolerance) of a sampled trajectory (rows of Trajectory.sample(): t, x, y, z, v,
+    a): the true minimum lies in [clearance - tolerance, clearance]. Between two samples dt apart
+    the curve strays from their chord by at most a dt^2 / 8 (a: the larger of `max_accel`, the
+    limit it was smoothed under, and the largest sampled acceleration), so the polyline through
+    the samples, bounded as polyline_clearance does, less that sagitta bounds the curve."""
+    rows = np.asarray(rows, dtype=float)
+    dt = np.diff(rows[:, 0]).max()
+    a = max(max_accel, np.linalg.norm(rows[:, 7:10], axis=1).max())
+    sagitta = a * dt * dt / 8.0
+    clearance, tol = polyline_clearance(points_xyz, rows[:, 1:4], airborne)
+    # the samples are points of the curve: the least of them is an upper bound too
+    samples = obstacle_distances(points_xyz, rows[:, 1:4], airborne).min()
+    upper = min(clearance + sagitta, samples)
+    return upper, upper - (clearance - tol - sagitta)

@@ -4,13 +4,15 @@ import numpy as np
 import pytest
 
 import torrt
-from conftest import BOX_GOAL, BOX_START, NO_CLOCK, obstacle_distances, polyline_clearance
+from conftest import BOX_GOAL, BOX_START, NO_CLOCK, obstacle_distances, polyline_clearance, trajectory_clearance
 
 
 def check_polyline(points, path, airborne, safe, reported):
     truth, tol = polyline_clearance(points, path, airborne)
-    # every sample (full3d: every point) of the path keeps S from the map
-    assert truth >= safe - 1e-6, f"the path comes within {truth} m of the map, S = {safe}"
+    # every point of the path keeps S from the map: the oracle's certified lower bound shows it
+    # (to its tolerance, <= 0.1 mm), not a sampled minimum that may overstate it by 5 cm
+    assert tol <= 1e-4
+    assert truth - tol >= safe - 1e-4, f"the path comes within {truth - tol} m of the map, S = {safe}"
     # the reported clearance is the truth, within the oracle's tolerance
     if np.isfinite(truth):
         assert truth - tol - 1e-4 <= reported <= truth + 1e-4
@@ -30,8 +32,12 @@ def test_campus_plans_are_safe(campus, seed):
         check_polyline(points, traj.waypoints, True, r.safe_distance_m, traj.waypoints_min_clearance_m)
         rows = traj.sample()
         d = obstacle_distances(points, rows[:, 1:4], True)
-        assert d.min() >= r.safe_distance_m - 1e-6
-        assert traj.min_clearance_m <= d.min() + 1e-6  # a lower bound of the sampled truth
+        assert d.min() >= r.safe_distance_m - 1e-6  # every sample, exactly
+        # and the curve between them: certified lower bound, sagitta included
+        truth, tol = trajectory_clearance(points, rows, True, max_accel=3.0)
+        assert tol <= 2e-4
+        assert truth - tol >= r.safe_distance_m - 2e-4, f"trajectory within {truth - tol} m of the map"
+        assert traj.min_clearance_m <= truth + 1e-6  # a lower bound of the truth
 
 
 def test_full3d_plans_are_safe(box_map, box_points):
@@ -43,8 +49,12 @@ def test_full3d_plans_are_safe(box_map, box_points):
         check_polyline(box_points, r.path, False, 1.2, r.min_clearance_m)
         traj = torrt.smooth(box_map, r, smoother="minsnap", max_speed=3.0)
         check_polyline(box_points, traj.waypoints, False, 1.2, traj.waypoints_min_clearance_m)
-        d = obstacle_distances(box_points, traj.sample()[:, 1:4], False)
-        assert d.min() >= 1.2 - 1e-6
+        rows = traj.sample()
+        d = obstacle_distances(box_points, rows[:, 1:4], False)
+        assert d.min() >= 1.2 - 1e-6  # every sample, exactly
+        truth, tol = trajectory_clearance(box_points, rows, False, max_accel=3.0)
+        assert tol <= 2e-4
+        assert truth - tol >= 1.2 - 2e-4, f"trajectory within {truth - tol} m of the map"
 
 
 def test_the_oracle_sees_obstacles(box_points):
@@ -57,6 +67,11 @@ def test_the_oracle_sees_obstacles(box_points):
     pts = np.array([[0.0, 0.0, 10.0]])
     assert np.isclose(obstacle_distances(pts, np.array([[3.0, 0.0, 5.0]]), True)[0], 3.0)
     assert np.isclose(obstacle_distances(pts, np.array([[3.0, 0.0, 5.0]]), False)[0], np.hypot(3, 5))
+    # the airborne bound is certified between samples: a column top 0.5 m beside the line, midway
+    # between two 0.1 m samples, is found to the tolerance (a sampled minimum would say ~0.502)
+    top = np.array([[0.05, 0.5, 10.0]])
+    clearance, tol = polyline_clearance(top, np.array([[0.0, 0.0, 10.0], [1.0, 0.0, 10.0]]), True)
+    assert clearance - tol <= 0.5 <= clearance and tol <= 1e-4
 
 
 def test_voxel_cleaning_keeps_the_certificate_against_the_points_as_read():
@@ -78,5 +93,9 @@ def test_voxel_cleaning_keeps_the_certificate_against_the_points_as_read():
         assert r.solved, r.message
         check_polyline(points, r.path, False, 2.0, r.min_clearance_m)
         traj = torrt.smooth(m, r)
-        d = obstacle_distances(points, traj.sample()[:, 1:4], False)
-        assert d.min() >= 2.0 - 1e-6
+        rows = traj.sample()
+        d = obstacle_distances(points, rows[:, 1:4], False)
+        assert d.min() >= 2.0 - 1e-6  # every sample, exactly
+        truth, tol = trajectory_clearance(points, rows, False, max_accel=3.0)
+        assert tol <= 2e-4
+        assert truth - tol >= 2.0 - 2e-4, f"trajectory within {truth - tol} m of the map"

@@ -107,5 +107,55 @@ TEST(PathClearance, NearAndFarReachesOnAMapOfManyRuns) {
   }
 }
 
+TEST(TrajectoryClearance, IsALowerBoundWithinTwoChordBoundsOfTheBruteForceTruth) {
+  // A curved trajectory (a parabola: constant acceleration, so max |a| is known exactly) through
+  // a random cloud. The truth is bracketed independently: the curve's own points, 1 ms apart,
+  // give an upper bound; the exact brute-force bracket of the polyline through them, less that
+  // polyline's sagitta, a lower one. The report (the chords every dt less |a| dt^2 / 8) must be
+  // below the truth and, since the chords stray at most that far either way, within twice the
+  // bound of it.
+  Rng rng(17);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 600; ++i) pts.push_back(uniformVec(rng, Vec3(0, -10, 0), Vec3(40, 30, 20)));
+  const MapPtr m = mapOf(pts);
+  PolyPiece piece;
+  piece.duration_s = 10.0;
+  piece.coeffs.resize(3, 3);
+  piece.coeffs.col(0) = Vec3(2, 0, 12);
+  piece.coeffs.col(1) = Vec3(3.6, 3.0, -0.4);
+  piece.coeffs.col(2) = Vec3(0, -0.25, 0.02);  // |a| = 2 |c2|
+  const Trajectory traj({piece});
+  const double a_max = 2.0 * piece.coeffs.col(2).norm();
+  for (const MapKind kind : {MapKind::Full3d, MapKind::Airborne}) {
+    for (const double dt : {0.01, 0.2}) {
+      const TrajectoryClearance got = trajectoryClearance(*m, kind, traj, a_max, dt);
+      const std::string what = toString(kind) + ", dt " + std::to_string(dt);
+      EXPECT_DOUBLE_EQ(got.chord_bound_m, a_max * dt * dt / 8.0) << what;
+      Path fine;
+      for (const FlatState& st : traj.sample(0.001)) fine.push_back(st.p_w_m);
+      // Vertices only (spacing far above the 1 ms steps): points of the curve itself.
+      const double upper = test::bruteMinClearance(m->points(), kind, fine, 1e9);
+      const double fine_sagitta = a_max * 0.001 * 0.001 / 8.0;
+      const double lower = test::bruteClearanceBracket(m->points(), kind, fine, 1e9, 1e-7).lower - fine_sagitta;
+      ASSERT_LT(upper, 5.0) << what << ": the cloud must come near the curve";
+      ASSERT_GE(upper, lower) << what;
+      EXPECT_LE(got.clearance_m, upper) << what << ": above the truth";
+      // (lower is within the bracket's 1e-7 and two fine sagittas of the truth)
+      EXPECT_LE(got.clearance_m, lower + 1e-7 + 2.0 * fine_sagitta + 1e-12) << what << ": above the truth";
+      EXPECT_GT(got.clearance_m, 0.0) << what << ": the curve must not touch the map (the checks below assume so)";
+      EXPECT_GE(got.clearance_m, lower - 2.0 * got.chord_bound_m - 1e-7) << what;
+      // Where it says: a point of a chord, within the bound of the curve at t_s, at the chord's
+      // clearance (the report plus the bound, unless clamped at 0).
+      EXPECT_GE(got.t_s, 0.0);
+      EXPECT_LE(got.t_s, traj.duration());
+      EXPECT_LE((traj.evaluate(got.t_s) - got.at).norm(), got.chord_bound_m + 1e-9) << what;
+      EXPECT_NEAR(test::bruteClearance(m->points(), kind, got.at), got.clearance_m + got.chord_bound_m, 1e-6) << what;
+    }
+  }
+  EXPECT_THROW(trajectoryClearance(*m, MapKind::Full3d, Trajectory(), 1.0), InvalidArgument);
+  EXPECT_THROW(trajectoryClearance(*m, MapKind::Full3d, traj, -1.0), InvalidArgument);
+  EXPECT_THROW(trajectoryClearance(*m, MapKind::Full3d, traj, 1.0, 0.0), InvalidArgument);
+}
+
 }  // namespace
 }  // namespace torrt

@@ -3,6 +3,7 @@
 #include "support/process.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -171,7 +172,15 @@ TEST(PlanCli, AlgorithmBoundsAndOptimizationAreRecorded) {
   EXPECT_NE(j.find("\"optimization\""), std::string::npos);
   EXPECT_NE(j.find("\"rounds\": 3"), std::string::npos);
   EXPECT_NE(j.find("\"final_path_found_s\""), std::string::npos);
-  EXPECT_NE(j.find("120"), std::string::npos);  // the box's top is the C-space's
+  {  // the box is the C-space's horizontal extent and top (without --bounds the top is ~61 m)
+    const nlohmann::json doc = nlohmann::json::parse(j);
+    const auto& cs = doc.at("analysis").at("cspace");
+    EXPECT_EQ(cs.at("max_m").at(2).get<double>(), 120.0) << cs.dump();
+    EXPECT_EQ(cs.at("max_m").at(0).get<double>(), 265.0) << cs.dump();
+    EXPECT_EQ(cs.at("max_m").at(1).get<double>(), 265.0) << cs.dump();
+    EXPECT_EQ(cs.at("min_m").at(0).get<double>(), 5.0) << cs.dump();
+    EXPECT_EQ(cs.at("min_m").at(1).get<double>(), 5.0) << cs.dump();
+  }
   // The round cap ends the run: the same bytes again.
   const CliRun r2 = plan("--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
                          "--quiet --out '" + dir + "/b'");

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using torrt::MapKind;
@@ -371,4 +373,88 @@ TEST(PlanOptions, MicroscopicLengthsAreTypos) {
     EXPECT_NE(r.err.find(std::string(flag).substr(0, std::string(flag).find(' ')) + ": "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("is below"), std::string::npos) << r.err;
   }
+}
+
+namespace {
+/// The last line of stderr that torrt_plan wrote itself (PCL may print its own warnings first).
+std::string torrtErrorLine(const torrt::test::CommandResult& r) {
+  std::istringstream in(r.err);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("torrt_plan:", 0) == 0) last = line;
+  return last;
+}
+}  // namespace
+
+TEST(PlanConfig, MalformedFilesAreFileErrorsNamingTheLine) {
+  // docs/reliability.md: a line with no colon, a repeated key, a bad boolean and binary data in
+  // --config FILE are file errors (exit 3) naming the file and line; nothing is written.
+  const std::string dir = torrt::test::tempDir("cfg_bad");
+  struct Case {
+    std::string name, text, says;
+  };
+  const std::vector<Case> cases = {
+      {"nocolon.yaml", "preset: 1\nseed 3\n", "nocolon.yaml: line 2: expected 'key: value', got 'seed 3'"},
+      {"repeated.yaml", "preset: 1\nseed: 3\n# a comment\nseed: 4\n", "repeated.yaml: line 4: key 'seed' repeated"},
+      {"bool.yaml", "preset: 1\nquiet: yes\n", "bool.yaml: line 2: quiet: 'yes' is not true/false"},
+      {"binary.yaml", std::string("preset: 1\nseed: 3\nsm") + '\0' + "other: none\n", "binary.yaml: line 3: binary data"},
+  };
+  for (const Case& c : cases) {
+    {
+      std::ofstream f(dir + "/" + c.name, std::ios::binary);
+      f.write(c.text.data(), static_cast<std::streamsize>(c.text.size()));
+    }
+    const std::string out = dir + "/out_" + c.name;
+    const auto r = plan("--config '" + dir + "/" + c.name + "' --quiet --out '" + out + "'");
+    EXPECT_EQ(r.code, 3) << c.name << "\n" << r.err;
+    const std::string line = torrtErrorLine(r);
+    EXPECT_NE(line.find(c.says), std::string::npos) << c.name << " said: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "no output may be written: " << c.name;
+  }
+  // The same keys, well formed, plan (the cases above fail for the reason named, not another).
+  std::ofstream(dir + "/good.yaml") << "preset: 1\nseed: 3\nquiet: true\n";
+  EXPECT_EQ(plan("--config '" + dir + "/good.yaml' --smoother none --out '" + dir + "/good'").code, 0);
+}
+
+TEST(PlanOptions, AFlagMissingItsValueIsAUsageError) {
+  const std::string dir = torrt::test::tempDir("missing_value");
+  for (const std::string flag : {"--seed", "--step-size", "--goal", "--max-speed"}) {
+    const auto r = plan("--preset 1 --quiet --out '" + dir + "/o' " + flag);
+    EXPECT_EQ(r.code, 2) << flag << "\n" << r.err;
+    EXPECT_NE(torrtErrorLine(r).find(flag + " needs a value"), std::string::npos) << flag << " said: " << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/o")) << flag;
+  }
+}
+
+TEST(PlanMapText, AMapOfDuplicatesOnlyIsUnusable) {
+  // Three copies of one point: one point is left after the duplicates are dropped, its surface
+  // density is 0 and the analysis fails (exit 5), whether analysing only or planning.
+  const std::string dir = torrt::test::tempDir("dups");
+  writeXyz(dir + "/dups.xyz", {Vec3f(1, 2, 3), Vec3f(1, 2, 3), Vec3f(1, 2, 3)});
+  for (const std::string mode : {"--analyze-only", "--start 1,2,8 --goal 1,2,9"}) {
+    const auto r = plan("--map '" + dir + "/dups.xyz' " + mode + " --out '" + dir + "/o'");
+    EXPECT_EQ(r.code, 5) << mode << "\n" << r.err;
+    EXPECT_NE(r.err.find("is unusable: surface density 0.000 pts/m^2 is at or below the lower bound"), std::string::npos)
+        << mode << " said: " << r.err;
+    if (mode == "--analyze-only") {
+      EXPECT_NE(r.out.find("1 points (0 non-finite, 2 duplicates dropped)"), std::string::npos) << r.out;
+    }
+    EXPECT_FALSE(fs::exists(dir + "/o/path.csv")) << mode;
+    EXPECT_FALSE(fs::exists(dir + "/o/trajectory.csv")) << mode;
+  }
+}
+
+TEST(PlanLimits, UnreachableSpeedLimitsAreNoResultAndWriteNothing) {
+  // 1 mm/s over the ~140 m preset-1 trajectory needs ~38 h, past the 10 h cap: no trajectory,
+  // exit 4 (no result) and no files; the path is found, so this is the smoother's refusal.
+  const std::string dir = torrt::test::tempDir("limits");
+  for (const std::string smoother : {"minsnap", "bspline"}) {
+    const auto r = plan("--preset 1 --seed 1 --max-speed 0.001 --smoother " + smoother + " --quiet --out '" + dir + "/" + smoother + "'");
+    EXPECT_EQ(r.code, 4) << smoother << "\n" << r.err;
+    EXPECT_NE(r.err.find("limits_unreachable"), std::string::npos) << smoother << " said: " << r.err;
+    EXPECT_NE(r.err.find("max_duration_s 36000"), std::string::npos) << smoother << " said: " << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/" + smoother)) << "no files may be written: " << smoother;
+  }
+  // Reachable limits on the same problem plan (the refusal is the limit's, not the problem's).
+  EXPECT_EQ(plan("--preset 1 --seed 1 --max-speed 1 --quiet --out '" + dir + "/ok'").code, 0);
 }

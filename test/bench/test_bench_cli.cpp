@@ -104,7 +104,7 @@ TEST(BenchCli, WarframeSampleIsSolvedAndNearTheOptimum) {
   TORRT_REQUIRE_REAL_MAPS();
   if (!built()) GTEST_SKIP() << kBench << " not built";
   const std::string wf = torrt::test::dataFile("warframe");
-  if (!fs::is_directory(wf)) GTEST_SKIP() << "no warframe folder";
+  TORRT_REQUIRE_DATA_FILE("warframe");
   // Only the small map, in a private folder of links, to keep the test fast.
   const std::string dir = torrt::test::tempDir("bench_wf");
   fs::create_symlink(wf + "/Simple.3dmap", dir + "/Simple.3dmap");

@@ -95,11 +95,14 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
     if (sc.free) {
       ASSERT_EQ(known.queries + 2, sc.queries);  // the two end queries saved
     }
-    const double truth = test::bruteMinClearance(map->points(), kind, {a, e}, 0.02, s + 1.0);
+    // The exact brute-force minimum along the segment, bracketed: lower is certified (not a
+    // sampled minimum, which overstates it by up to half the spacing), upper is a real point.
+    const test::ClearanceBracket bracket = test::bruteClearanceBracket(map->points(), kind, {a, e}, s, 1e-6, s + 1.0);
+    const double truth = bracket.upper;
     if (sc.free) {
       ++free_count;
-      // Sampled every 2 cm; certification says every point is >= S.
-      ASSERT_GE(truth, s - 1e-6) << "certified segment comes too close: " << formatVec(a) << " -> " << formatVec(e);
+      // Certification says every point is >= S: the certified lower bound shows it to 1e-6.
+      ASSERT_GE(bracket.lower, s - 1e-6) << "certified segment comes too close: " << formatVec(a) << " -> " << formatVec(e);
     } else {
       ++blocked_count;
       if (sc.reason == PointStatus::TooClose || sc.reason == PointStatus::BelowSurface) {
@@ -246,10 +249,11 @@ TEST(Collision, RealMapsAgainstOracle) {
 }
 
 TEST(Collision, TorontoTowersAreSolid) {
-  TORRT_REQUIRE_REAL_MAPS();
+  TORRT_REQUIRE_DATA_FILE("TO_core_last_zoom.ply");
   // The maps README: 79 % of random points > 3 m below the top surface are > 3 m from every
   // point. Under the airborne rule none of them may be free.
   auto map = test::realMap("TO_core_last_zoom.ply");
+  ASSERT_NE(map, nullptr) << "TO_core_last_zoom.ply did not load";
   CheckerOptions o;
   o.safe_distance_m = 3.0;
   auto cc = makeKdTreeChecker(map, o);
@@ -266,4 +270,68 @@ TEST(Collision, TorontoTowersAreSolid) {
     ++tested;
     ASSERT_FALSE(cc->isFree(p)) << formatVec(p) << " is " << top - p.z() << " m under the surface";
   }
+}
+
+TEST(Oracle, BracketIsCertifiedBetweenSamples) {
+  // A point 0.5 m beside a segment, midway between two of the oracle's 0.1 m samples: a sampled
+  // minimum says ~0.5025, the bracket holds 0.5 within its tolerance, under both rules.
+  const std::vector<Vec3f> pts = {Vec3f(0.05f, 0.5f, 10.0f)};
+  const Path seg = {Vec3(0, 0, 10), Vec3(1, 0, 10)};
+  for (const MapKind kind : {MapKind::Full3d, MapKind::Airborne}) {
+    const test::ClearanceBracket b = test::bruteClearanceBracket(pts, kind, seg, 1e9, 1e-6, 5.0);
+    EXPECT_LE(b.lower, 0.5);
+    EXPECT_GE(b.upper, 0.5 - 1e-7);  // float point
+    EXPECT_LE(b.upper - b.lower, 1e-6);
+    EXPECT_GT(test::bruteMinClearance(pts, kind, seg, 0.1), 0.5 + 1e-3);  // what sampling alone says
+  }
+  // With a floor, only what lies below it is refined: a path clear of the floor is still bounded.
+  const test::ClearanceBracket f = test::bruteClearanceBracket(pts, MapKind::Full3d, seg, 0.25, 1e-6, 5.0);
+  EXPECT_GE(f.lower, 0.25 - 1e-6);
+  EXPECT_LE(f.lower, 0.5);
+}
+
+TEST(PathMinClearance, IsTheCheckersClearanceAtTheBruteForceSamples) {
+  // pathMinClearance samples clearance() every spacing_m and at every vertex: the samples are
+  // bruteMinClearance's, so it is never above that minimum (clearance() is a certified lower
+  // bound) and, where every sample keeps S, within the checker's own slack of it.
+  for (const MapKind kind : {MapKind::Full3d, MapKind::Airborne}) {
+    const double s = 1.5;
+    const double gap = kind == MapKind::Full3d ? 1e-4 : s / 8 * std::sqrt(2.0) + 1e-4;
+    const MapPtr map = randomCloud(kind == MapKind::Full3d ? 21 : 22, kind == MapKind::Full3d ? 400 : 120);
+    CheckerOptions o;
+    o.safe_distance_m = s;
+    o.map_kind = kind;
+    o.cspace = Aabb(Vec3(0, 0, 0), Vec3(50, 50, 30));
+    const CheckerPtr cc = makeKdTreeChecker(map, o);
+    Rng rng(kind == MapKind::Full3d ? 5 : 6);
+    int clear = 0, close = 0;
+    for (int i = 0; i < 60; ++i) {
+      Path path;
+      for (int k = 0; k < 4; ++k) path.push_back(uniformVec(rng, Vec3(2, 2, 2), Vec3(48, 48, 28)));
+      const double spacing = i % 2 ? 0.1 : 0.37;
+      const double pm = pathMinClearance(*cc, path, spacing);
+      const double brute = test::bruteMinClearance(map->points(), kind, path, spacing);
+      ASSERT_LE(pm, brute + 1e-9) << "above the truth at its own samples, path " << i;
+      if (brute >= s + gap) {
+        ++clear;
+        ASSERT_GE(pm, brute - gap) << "path " << i;
+      } else {
+        ++close;
+        ASSERT_LT(pm, s + gap) << "path " << i;
+      }
+    }
+    EXPECT_GT(clear, 0) << toString(kind);
+    EXPECT_GT(close, 0) << toString(kind);
+  }
+  // A single vertex is its point's clearance.
+  const MapPtr one = PointCloudMap::fromPoints(std::vector<Vec3f>{Vec3f(0, 0, 0), Vec3f(40, 40, 0)}, CleaningOptions{}, "two");
+  CheckerOptions o;
+  o.safe_distance_m = 1.0;
+  o.map_kind = MapKind::Full3d;
+  o.cspace = Aabb(Vec3(-10, -10, -10), Vec3(50, 50, 10));
+  const CheckerPtr cc = makeKdTreeChecker(one, o);
+  EXPECT_NEAR(pathMinClearance(*cc, Path{Vec3(3, 4, 0)}), 5.0, 1e-4);
+  // A segment passing 2 m beside the point, midway between two 1 m samples: the sampled value,
+  // not the segment's (this is a sampled report, as documented).
+  EXPECT_NEAR(pathMinClearance(*cc, Path{Vec3(-0.5, 2, 0), Vec3(0.5, 2, 0)}, 1.0), std::hypot(0.5, 2.0), 1e-4);
 }

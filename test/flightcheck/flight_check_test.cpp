@@ -259,7 +259,7 @@ TEST(FlightCheckCli, AhnLowAltitudeFlightsKeepSInWindsTheCheckNeverFlew) {
   // used; every flight.csv checked by brute force against every map point and its column.
   TORRT_REQUIRE_REAL_MAPS();
   const std::string map_path = test::dataFile("ahn3_delft_merged.ply");
-  if (!fs::exists(map_path)) GTEST_SKIP() << map_path << " not found";
+  TORRT_REQUIRE_DATA_FILE("ahn3_delft_merged.ply");
   const MapPtr map = test::realMap("ahn3_delft_merged.ply");
   ASSERT_TRUE(map);
   struct Query {

@@ -10,6 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -338,4 +342,90 @@ TEST(MissionExports, NamesThatAreNotUtf8StayValidText) {
   EXPECT_NE(kml.find("<name>caf\xEF\xBF\xBD.ply</name>"), std::string::npos);
   EXPECT_EQ(kml.find("\xE9"), std::string::npos);
   EXPECT_EQ(kml.find("\xFF"), std::string::npos);
+}
+
+namespace {
+
+// PROJ's own command-line tool, independent of torrt's GeoTransform: RD New -> WGS84 (cs2cs
+// writes latitude first, the CRS's axis order). {lat, lon} per point.
+std::vector<std::pair<double, double>> cs2csLatLon(const std::vector<Vec3>& rd) {
+  const std::string file = test::tempDir("geo_cs2cs") + "/rd.txt";
+  {
+    std::ofstream f(file);
+    f.precision(12);
+    for (const Vec3& p : rd) f << p.x() << ' ' << p.y() << " 0\n";
+  }
+  const test::CommandResult r = test::runCommand("cs2cs -f %.11f EPSG:28992 EPSG:4326 < '" + file + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::vector<std::pair<double, double>> out;
+  double lat = 0, lon = 0, h = 0;
+  while (in >> lat >> lon >> h) out.emplace_back(lat, lon);
+  EXPECT_EQ(out.size(), rd.size()) << r.out;
+  return out;
+}
+
+// Metres between two WGS84 positions a few metres apart (local equirectangular).
+double metresApart(const std::pair<double, double>& a, double lat, double lon) {
+  constexpr double kMetresPerDegree = 111320.0;
+  const double dn = (a.first - lat) * kMetresPerDegree;
+  const double de = (a.second - lon) * kMetresPerDegree * std::cos(a.first * M_PI / 180.0);
+  return std::hypot(dn, de);
+}
+
+}  // namespace
+
+TEST(MissionExports, PositionsAgreeWithCs2csWithinOneCentimetre) {
+  // Every exported position against cs2cs, not against the transform the writers use (the
+  // real-map check in test_plan_mission does the same on AHN3; this one needs no map).
+  if (test::runCommand("command -v cs2cs").code != 0) {
+    if (std::getenv("TORRT_REQUIRE_DATA") != nullptr && std::string(std::getenv("TORRT_REQUIRE_DATA")) != "0")
+      FAIL() << "cs2cs not found (apt-get install proj-bin) and TORRT_REQUIRE_DATA is set";
+    GTEST_SKIP() << "cs2cs not found: apt-get install proj-bin";
+  }
+  const Mission mission = delftMission();
+  const GeoMission g = georeference(mission, rdNew());
+  const std::vector<std::pair<double, double>> proj = cs2csLatLon(mission.waypoints_m);
+  ASSERT_EQ(proj.size(), mission.waypoints_m.size());
+  const std::size_t n = proj.size();
+
+  const json plan = json::parse(qgcPlanJson(g));
+  const json& m = plan.at("mission");
+  EXPECT_LT(metresApart(proj[0], m.at("plannedHomePosition")[0], m.at("plannedHomePosition")[1]), 0.01);  // home below the start
+  const json& items = m.at("items");  // takeoff (at the start), waypoints 1..n-1, land
+  ASSERT_EQ(items.size(), n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const json& p = items[i].at("params");
+    EXPECT_LT(metresApart(proj[i], p[4], p[5]), 0.01) << "QGC item " << i;
+  }
+
+  const std::vector<std::string> wpl = lines(qgcWplText(g));  // header, home, takeoff, ..., land
+  ASSERT_EQ(wpl.size(), n + 3);
+  EXPECT_LT(metresApart(proj[0], std::stod(split(wpl[1], '\t')[8]), std::stod(split(wpl[1], '\t')[9])), 0.01);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<std::string> c = split(wpl[i + 2], '\t');
+    EXPECT_LT(metresApart(proj[i], std::stod(c[8]), std::stod(c[9])), 0.01) << "WPL row " << i + 2;
+  }
+
+  const json gj = json::parse(pathGeoJson(g));
+  const json& line = gj.at("features")[0].at("geometry").at("coordinates");
+  ASSERT_EQ(line.size(), n);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_LT(metresApart(proj[i], line[i][1], line[i][0]), 0.01) << "GeoJSON vertex " << i;  // [lon, lat]
+
+  // KML: the LineString's "lon,lat,alt" tuples.
+  const std::string kml = pathKml(g);
+  const auto ls = kml.find("<LineString>");
+  ASSERT_NE(ls, std::string::npos);
+  const auto c0 = kml.find("<coordinates>", ls), c1 = kml.find("</coordinates>", ls);
+  ASSERT_TRUE(c0 != std::string::npos && c1 != std::string::npos && c0 < c1);
+  std::istringstream tuples(kml.substr(c0 + 13, c1 - c0 - 13));
+  std::size_t i = 0;
+  for (std::string t; tuples >> t; ++i) {
+    const std::vector<std::string> v = split(t, ',');
+    ASSERT_EQ(v.size(), 3u) << t;
+    ASSERT_LT(i, n);
+    EXPECT_LT(metresApart(proj[i], std::stod(v[1]), std::stod(v[0])), 0.01) << "KML vertex " << i;
+  }
+  EXPECT_EQ(i, n);
 }

@@ -41,7 +41,7 @@ std::vector<double> readAhnXyz(const std::string& path) {
 TEST(RdNewPrecision, DoublePlyPointsAndPathEndsStayWithinAMillimetre) {
   TORRT_REQUIRE_REAL_MAPS();
   const std::string src = torrt::test::dataFile("ahn3_delft_merged.ply");
-  if (!fs::exists(src)) GTEST_SKIP() << src << " not found";
+  TORRT_REQUIRE_DATA_FILE("ahn3_delft_merged.ply");
   // The file's comment: add (84808, 447412, 0) to get RD New coordinates.
   const double ox = 84808.0, oy = 447412.0;
   std::vector<double> xyz = readAhnXyz(src);

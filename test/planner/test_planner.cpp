@@ -25,8 +25,12 @@ void expectSafe(const MapPtr& map, const CollisionChecker& cc, const PlanResult&
   EXPECT_EQ(r.path.front(), s);
   EXPECT_EQ(r.path.back(), g);
   for (const auto& p : r.path) EXPECT_TRUE(cc.cspace().contains(p));
-  const double brute = test::bruteMinClearance(map->points(), cc.mapKind(), r.path, 0.1, cc.safeDistance() + 1.0);
-  EXPECT_GE(brute, cc.safeDistance() - 1e-6) << "path comes too close to the map (brute force)";
+  // A certified lower bound of the exact brute-force minimum (not a sampled minimum, which can
+  // overstate it by half its spacing): it is >= S - 1e-6 iff the path keeps S to within 1e-6.
+  const test::ClearanceBracket brute = test::bruteClearanceBracket(map->points(), cc.mapKind(), r.path, cc.safeDistance(),
+                                                                   1e-6, cc.safeDistance() + 1.0);
+  EXPECT_GE(brute.lower, cc.safeDistance() - 1e-6) << "path comes too close to the map (brute force; closest sample "
+                                                   << brute.upper << ")";
   EXPECT_NEAR(r.length_m, pathLength(r.path), 1e-9);
   // torrt_plan and torrt_bench re-certify every edge from scratch, in path order: a planner
   // edge (checked from the tree's side, with stored clearances) must pass that check too.
@@ -403,6 +407,7 @@ TEST(PlannerThreads, SharedMapAndCheckerAcrossThreads) {
     EXPECT_EQ(a.collision_queries, b.collision_queries);
     total += b.collision_queries;
   }
-  // Each solve counts its own queries; the shared atomic counter saw all of them.
-  EXPECT_GE(cc->counters().clearance_queries, total);
+  // Each solve counts its own queries; the shared atomic counter saw all of them and nothing
+  // else (it was reset before the threads started), so the two agree exactly.
+  EXPECT_EQ(cc->counters().clearance_queries, total);
 }

@@ -38,7 +38,7 @@ std::string hex(std::uint64_t v) {
 
 struct PlanRun {
   std::string name;
-  bool real_map;  // needs the real maps folder
+  std::string map_file;  // the real map it needs (a file in the data folder), "" for the campus
   std::string args;
 };
 
@@ -47,15 +47,15 @@ std::vector<PlanRun> runs() {
   const std::string ahn3 = "--map '" + m + "/ahn3_delft_merged.ply' --step-size 5 --safe-dist 3 ";
   const std::string to = "--map '" + m + "/TO_core_last_zoom.ply' --step-size 5 --safe-dist 3 ";
   return {
-      {"ahn3_minsnap", true, ahn3 + "--start 190.8,91.3,12.89 --goal 78.8,224.3,7.89 --ceiling 13.394 --seed 5"},
-      {"ahn3_bi_bspline", true,
+      {"ahn3_minsnap", "ahn3_delft_merged.ply", ahn3 + "--start 190.8,91.3,12.89 --goal 78.8,224.3,7.89 --ceiling 13.394 --seed 5"},
+      {"ahn3_bi_bspline", "ahn3_delft_merged.ply",
        ahn3 + "--start 157.350,87.118,7.327 --goal 3.999,135.013,12.408 --ceiling 13.6 --bidirectional "
               "--smoother bspline --seed 2"},
-      {"ahn3_shortcut", true, ahn3 + "--start 190.8,91.3,12.89 --goal 3.999,135.013,12.408 --smoother shortcut --seed 3"},
-      {"toronto_minsnap", true, to + "--start 20,20,70 --goal 230,230,60 --seed 1"},
-      {"toronto_bi", true, to + "--start 15,120,75 --goal 240,130,65 --ceiling 90 --bidirectional --seed 4"},
-      {"preset1", false, "--preset 1 --seed 1"},
-      {"preset3_bspline", false, "--preset 3 --seed 2 --smoother bspline"},
+      {"ahn3_shortcut", "ahn3_delft_merged.ply", ahn3 + "--start 190.8,91.3,12.89 --goal 3.999,135.013,12.408 --smoother shortcut --seed 3"},
+      {"toronto_minsnap", "TO_core_last_zoom.ply", to + "--start 20,20,70 --goal 230,230,60 --seed 1"},
+      {"toronto_bi", "TO_core_last_zoom.ply", to + "--start 15,120,75 --goal 240,130,65 --ceiling 90 --bidirectional --seed 4"},
+      {"preset1", "", "--preset 1 --seed 1"},
+      {"preset3_bspline", "", "--preset 3 --seed 2 --smoother bspline"},
   };
 }
 
@@ -83,11 +83,23 @@ TEST(PlanHashes, PathAndTrajectoryBytesArePinned) {
   if (!rebaseline()) {
     ASSERT_FALSE(table.empty()) << "test/regression/plan_hashes.txt is missing or empty";
   }
-  const bool have_maps = !torrt::test::dataDir().empty();
-  if (!have_maps) std::printf("real maps not found: only the campus runs are checked\n");
-  int checked = 0;
-  for (const PlanRun& r : runs()) {
-    if (r.real_map && !have_maps) continue;
+  // A run whose map is missing is skipped, and the test with it (so ctest shows it skipped, not
+  // passed); under TORRT_REQUIRE_DATA=1 (CI) each such run is a failure naming the file.
+  std::string missing;
+  std::size_t checked = 0, runnable = 0;
+  const std::vector<PlanRun> all = runs();
+  for (const PlanRun& r : all) {
+    if (!r.map_file.empty()) {
+      const std::string why = torrt::test::missingData(r.map_file);
+      if (!why.empty()) {
+        if (torrt::test::dataRequired()) {
+          ADD_FAILURE() << r.name << ": " << why << " (TORRT_REQUIRE_DATA is set: no skipping)";
+        }
+        missing += "\n  " + r.name + ": " + why;
+        continue;
+      }
+    }
+    ++runnable;
     const std::string dir = torrt::test::tempDir("hashes") + "/" + r.name;
     const auto res = torrt::test::runCommand(torrt::test::torrtPlanCommand("--quiet --out '" + dir + "' " + r.args));
     ASSERT_EQ(res.code, 0) << r.name << ": " << res.err;
@@ -104,7 +116,10 @@ TEST(PlanHashes, PathAndTrajectoryBytesArePinned) {
     ASSERT_NE(it, table.end()) << r.name << " is not in plan_hashes.txt; its hashes: " << got;
     EXPECT_EQ(got, it->second) << r.name << ": path.csv / trajectory.csv changed (args: " << r.args << ")";
   }
-  EXPECT_GE(checked, 2);
+  EXPECT_EQ(checked, runnable);
+  if (!missing.empty() && !torrt::test::dataRequired()) {
+    GTEST_SKIP() << checked << " of " << all.size() << " pinned runs checked; skipped:" << missing;
+  }
 }
 
 TEST(PlanHashes, CampusPointsArePinned) {

@@ -83,7 +83,7 @@ double segmentPointDistance(const P3& a, const P3& b, const P3& v) {
 TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
   TORRT_REQUIRE_REAL_MAPS();
   const std::string wf = torrt::test::dataFile("warframe");
-  if (!std::filesystem::is_directory(wf)) GTEST_SKIP() << "no warframe folder in the data directory";
+  TORRT_REQUIRE_DATA_FILE("warframe");
   const std::string exe = TORRT_BINARY_DIR "/apps/torrt_plan";
   constexpr double kS = 0.9;
   int runs = 0, optimized = 0;
@@ -140,7 +140,7 @@ TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
 TEST(Warframe, DivergedMinSnapFallsBackToThePolyline) {
   TORRT_REQUIRE_REAL_MAPS();
   const std::string map = torrt::test::dataFile("warframe/Simple.3dmap");
-  if (!std::filesystem::exists(map)) GTEST_SKIP() << "no warframe/Simple.3dmap in the data directory";
+  TORRT_REQUIRE_DATA_FILE("warframe/Simple.3dmap");
   const std::string dir = torrt::test::tempDir("warframe_fallback");
   const std::string cmd = "'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --quiet --map '" + map +
                           "' --map-kind full3d --safe-dist 0.9 --seed 2046 --start 57,76,54 --goal 49,64,45 --out '" +

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -28,11 +29,25 @@ SphereWorldChecker cornerWorld() {
 const Path kCornerPath{Vec3(0, 0, 10), Vec3(20, 0, 10), Vec3(40, 0, 10), Vec3(40, 20, 10), Vec3(40, 40, 10)};
 
 // A field of balls and a zig-zag path between them (like an RRT path: detours and jitter).
-SphereWorldChecker forestWorld() {
+std::vector<Ball> forestBalls() {
   std::vector<Ball> balls;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) balls.push_back({Vec3(10.0 + 15.0 * i, 10.0 + 15.0 * j, 10.0 + 3.0 * ((i + j) % 3)), 4.0});
-  return SphereWorldChecker(std::move(balls), 1.5, Aabb(Vec3(0, 0, 0), Vec3(100, 100, 30)));
+  return balls;
+}
+SphereWorldChecker forestWorld() { return SphereWorldChecker(forestBalls(), 1.5, Aabb(Vec3(0, 0, 0), Vec3(100, 100, 30))); }
+
+// Oracle independent of the checker and of any sampling: the exact distance of segment a-b from
+// the nearest ball (closest point of the segment to each centre, less the radius).
+double exactSegmentClearance(const std::vector<Ball>& balls, const Vec3& a, const Vec3& b) {
+  double best = std::numeric_limits<double>::infinity();
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  for (const Ball& ball : balls) {
+    const double t = len2 > 0 ? std::clamp((ball.center - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::max(0.0, (a + t * ab - ball.center).norm() - ball.radius_m));
+  }
+  return best;
 }
 Path forestPath() {
   // Along the free lanes y = 17.5 and x = 92.5 with jitter, as a goal-biased RRT would leave it.
@@ -276,7 +291,14 @@ TEST(Shortcut, ShortensAndStaysCertified) {
   EXPECT_LT(r.path.size(), input.size());
   EXPECT_EQ(r.path.front(), input.front());
   EXPECT_EQ(r.path.back(), input.back());
-  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) EXPECT_TRUE(world.checkSegment(r.path[i], r.path[i + 1]).free);
+  // Safety by the exact analytic distance, not by the checker the shortcutter used: every edge
+  // keeps S (to rounding) and stays in the C-space (a box: its vertices inside suffice).
+  const std::vector<Ball> balls = forestBalls();
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+    EXPECT_GE(exactSegmentClearance(balls, r.path[i], r.path[i + 1]), world.safeDistance() - 1e-9) << "edge " << i;
+  for (const Vec3& p : r.path) EXPECT_TRUE(world.cspace().contains(p));
+  // The oracle is not vacuous: the straight line start-goal runs through the forest.
+  EXPECT_LT(exactSegmentClearance(balls, input.front(), input.back()), world.safeDistance());
   const Path dense = densifyPath(input, 0.5);
   for (std::size_t i = 0; i + 1 < dense.size(); ++i) EXPECT_LE((dense[i + 1] - dense[i]).norm(), 0.5 + 1e-12);
   EXPECT_NEAR(pathLength(dense), pathLength(input), 1e-9);

@@ -24,6 +24,25 @@ std::string dataFile(const std::string& name) {
   return d.empty() ? std::string() : (fs::path(d) / name).string();
 }
 
+bool dataRequired() {
+  const char* env = std::getenv("TORRT_REQUIRE_DATA");
+  return env && *env && std::string(env) != "0";
+}
+
+std::string missingData(const std::string& name) {
+  const std::string d = dataDir();
+  if (d.empty()) {
+    const char* env = std::getenv("TORRT_DATA_DIR");
+    const std::string where = env && *env ? env : TORRT_DATA_DIR_DEFAULT;
+    return "real maps not found: no folder " + where + " (set TORRT_DATA_DIR or place them in ../shared/maps)" +
+           (name.empty() ? std::string() : "; this test needs " + name);
+  }
+  if (name.empty()) return "";
+  const fs::path f = fs::path(d) / name;
+  std::error_code ec;
+  return fs::exists(f, ec) ? std::string() : "real map file not found: " + f.string();
+}
+
 namespace {
 /// The directories tempDir() made, removed when the test program that made them ends (not by a
 /// forked child that exits); TORRT_KEEP_TEST_DIRS=1 keeps them, to look at a failure's files.

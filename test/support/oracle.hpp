@@ -19,6 +19,22 @@ double bruteClearance(const std::vector<Vec3f>& points, MapKind kind, const Vec3
 double bruteMinClearance(const std::vector<Vec3f>& points, MapKind kind, const Path& path, double spacing_m,
                          double cap_m = 1e9);
 
+/// A certified bracket of the minimum clearance along a polyline (see bruteClearanceBracket).
+struct ClearanceBracket {
+  double lower;  ///< <= the exact minimum (1-Lipschitz bound over every sampled interval)
+  double upper;  ///< >= the exact minimum (the least sample: a point of the path at that clearance)
+};
+
+/// The exact minimum brute-force clearance along a polyline, bracketed without trusting any
+/// sampling density: the path is sampled every 0.1 m, then every interval between neighbouring
+/// samples a and b (length L) whose 1-Lipschitz bound (c(a) + c(b) - L) / 2 is below
+/// min(upper, floor_m) - tol_m is bisected, until none is. So lower <= exact minimum <= upper,
+/// and lower >= min(exact minimum, floor_m) - tol_m: asserting lower >= S - tol_m proves the path
+/// keeps S - tol_m and fails on any path that comes closer than S. Clearances are capped at cap_m
+/// (as bruteMinClearance); floor_m must be below it. Multi-threaded.
+ClearanceBracket bruteClearanceBracket(const std::vector<Vec3f>& points, MapKind kind, const Path& path, double floor_m,
+                                       double tol_m, double cap_m = 1e9);
+
 }  // namespace torrt::test
 
 namespace torrt::test {
