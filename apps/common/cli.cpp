@@ -177,6 +177,10 @@ void Args::parse(int argc, char** argv) {
       if (!inline_value) {
         if (i + 1 >= argc) throw UsageError("--" + a + " needs a value " + spec->value_name);
         value = argv[++i];
+        // "--seed --out X": the next word is a flag, not the value the user forgot.
+        if (value.rfind("--", 0) == 0 && find(value.substr(2, value.find('=') == std::string::npos ? std::string::npos
+                                                                                                    : value.find('=') - 2)))
+          throw UsageError("--" + a + " needs a value " + spec->value_name + " (got the flag " + shown(value) + ")");
       }
       if (spec->repeatable && value.find('\n') != std::string::npos) throw UsageError("--" + a + ": value holds a newline");
       values_[a] = values_.count(a) ? values_[a] + "\n" + value : value;

@@ -216,10 +216,11 @@ CheckerPtr PlanMission::plannerChecker(const MapPtr& map, CheckerOptions options
 }
 
 namespace {
-bool isLas(const std::string& path) {
+// The formats that can carry classes (LAS, PLY with a classification property).
+bool mayCarryClasses(const std::string& path) {
   std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".las";
+  return ext == ".las" || ext == ".ply";
 }
 }  // namespace
 
@@ -232,9 +233,10 @@ std::string PlanMission::chooseHome(const PointCloudMap& map, const std::vector<
     home_how_ = "given by --home";
   } else {
     GroundEstimate g;
-    // The ground class of LAS files, read again around the start (the map keeps no classes).
-    const bool all_las = !paths.empty() && std::all_of(paths.begin(), paths.end(), isLas);
-    if (all_las) {
+    // The ground class of classified files, read again around the start (the map keeps no
+    // classes); a file without classes leaves the estimated rule.
+    const bool classified = !paths.empty() && std::all_of(paths.begin(), paths.end(), mayCarryClasses);
+    if (classified) try {
       MapReadOptions o = read_options;
       o.keep_classes = {2};
       o.drop_classes.clear();
@@ -248,6 +250,8 @@ std::string PlanMission::chooseHome(const PointCloudMap& map, const std::vector<
       RawCloud ground = readPointCloudFiles(paths, o);
       for (Vec3& p : ground.points) p += shift;
       g = classifiedGround(ground.points, start.x(), start.y());
+    } catch (const IoError&) {  // a PLY without a classification property: no ground class
+      g = GroundEstimate{};
     }
     if (!g.found) {
       g = estimatedGround(map.points(), start_local.x(), start_local.y());

@@ -13,9 +13,25 @@ double pathLength(const Path& path) {
 }
 
 std::string formatVec(const Vec3& v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g", v.x(), v.y(), v.z());
-  return buf;
+  // To the millimetre, trailing zeros dropped: survey coordinates (447419.3, 5403390.25) keep
+  // every digit a user typed, where %g would round them to six significant figures.
+  std::string out;
+  for (int i = 0; i < 3; ++i) {
+    char buf[64];
+    if (std::isfinite(v[i]) && std::fabs(v[i]) < 1e15) {
+      std::snprintf(buf, sizeof buf, "%.3f", v[i]);
+      std::string t = buf;
+      while (t.back() == '0') t.pop_back();
+      if (t.back() == '.') t.pop_back();
+      if (t == "-0") t = "0";
+      out += t;
+    } else {
+      std::snprintf(buf, sizeof buf, "%g", v[i]);
+      out += buf;
+    }
+    if (i < 2) out += ",";
+  }
+  return out;
 }
 
 double Rng::normal() {

@@ -79,7 +79,7 @@ void RrtOptions::validate() const {
   };
   if (!std::isfinite(step_size_m) || !(step_size_m > 0.0)) bad("step_size_m", step_size_m, "must be > 0");
   if (!std::isfinite(goal_bias) || goal_bias < 0.0 || goal_bias > 1.0) bad("goal_bias", goal_bias, "must be in [0, 1]");
-  if (!std::isfinite(max_time_s) || !(max_time_s > 0.0)) bad("max_time_s", max_time_s, "must be > 0");
+  if (!std::isfinite(max_time_s) || !(max_time_s > 0.0)) bad("max_time_s", max_time_s, "must be a finite number > 0 [s]");
   if (max_iterations == 0) bad("max_iterations", 0, "must be > 0");
   if (greedy_steps < 1) bad("greedy_steps", greedy_steps, "must be >= 1");
   if (random_steps < 0) bad("random_steps", random_steps, "must be >= 0 (0 = auto)");

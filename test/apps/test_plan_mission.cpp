@@ -94,6 +94,20 @@ double groundAround(const std::vector<torrt::Vec3f>& pts, const torrt::Vec3& p) 
   return -1e300;
 }
 
+// The documented home rule for a classified map, by a scan: the median (nearest rank) height of
+// the ground-class points within the first of 1, 2, 4, 8, 16 m of p that holds at least 3.
+double classifiedGroundAround(const std::vector<torrt::Vec3>& ground, const torrt::Vec3& p) {
+  for (const double r : {1.0, 2.0, 4.0, 8.0, 16.0}) {
+    std::vector<double> z;
+    for (const auto& q : ground)
+      if (std::hypot(q.x() - p.x(), q.y() - p.y()) <= r) z.push_back(q.z());
+    if (z.size() < 3) continue;
+    std::sort(z.begin(), z.end());
+    return z[std::min(z.size() - 1, static_cast<std::size_t>(std::floor(0.5 * double(z.size()))))];
+  }
+  return -1e300;
+}
+
 // A GeoJSON FeatureCollection of one Polygon given in RD New, converted to lon/lat by cs2cs.
 std::string fenceGeoJson(const std::vector<torrt::Vec3>& rd_ring, const std::string& props, const std::string& dir) {
   const std::vector<LatLon> ll = cs2csForward(rd_ring, dir);
@@ -208,8 +222,14 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
   EXPECT_GE(brute, required - 1e-3);
   EXPECT_GE(m.at("clearance").at("legs_min_clearance_m").get<double>(), required);
 
-  // Home: the ground around the start, by a scan of the points.
-  const double home_z = groundAround(map->points(), legs.front()) + map->offset().z();
+  // Home: AHN3's PLY carries classes, so the ground class around the start, by a scan of the
+  // class-2 points (read with the class filter the reader's own tests check).
+  EXPECT_EQ(m.at("home").at("rule"), "classified");
+  torrt::MapReadOptions ground_only;
+  ground_only.keep_classes = {2};
+  ground_only.classes_requested = true;
+  const torrt::RawCloud ground = torrt::readPointCloudFile(map_file_, ground_only);
+  const double home_z = classifiedGroundAround(ground.points, path.front() - kAhn3Offset);
   EXPECT_NEAR(m.at("home").at("map_m")[2].get<double>(), home_z, 1e-6);
 
   // mission.plan (QGroundControl): takeoff, a waypoint per later vertex, land.

@@ -424,6 +424,11 @@ TEST(PlanOptions, AFlagMissingItsValueIsAUsageError) {
     EXPECT_NE(torrtErrorLine(r).find(flag + " needs a value"), std::string::npos) << flag << " said: " << r.err;
     EXPECT_FALSE(fs::exists(dir + "/o")) << flag;
   }
+  // A value forgotten before another flag: that flag is named, not taken as the value.
+  const auto r = plan("--preset 1 --seed --out '" + dir + "/o'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(torrtErrorLine(r).find("--seed needs a value N (got the flag --out)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/o"));
 }
 
 TEST(PlanMapText, AMapOfDuplicatesOnlyIsUnusable) {

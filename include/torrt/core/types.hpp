@@ -41,7 +41,7 @@ struct Aabb {
 /// Length of a polyline [m].
 double pathLength(const Path& path);
 
-/// "x,y,z" with enough digits to round-trip.
+/// "x,y,z" for messages: each to the millimetre, trailing zeros dropped (447419.3, not 447419).
 std::string formatVec(const Vec3& v);
 
 }  // namespace torrt
