@@ -42,18 +42,24 @@ std::vector<FlagSpec> flags() {
       {"set", "NAME", "open | low | both (default both)"},
       {"ceiling-above-ground", "M", "low-altitude set: C-space top this far above the lowest point (default 14)"},
       {"max-time", "S", "per-query planning budget [s] (default 2)"},
-      {"planners", "LIST", "comma list: all | torrt | ompl | a family (RRT, RRTConnect, RRTstar, InformedRRTstar, "
-                           "BITstar) | an id such as RRTConnect/users (default all)"},
+      {"planners", "LIST",
+       "comma list: all | torrt | ompl | a family (RRT, RRTConnect, RRTstar, InformedRRTstar, "
+       "BITstar) | an id such as RRTConnect/users (default all)"},
       {"smooth", "", "shortcut-smooth every certified path (SmootherKind::Shortcut, same checker)"},
-      {"shortcut-margin", "M", "with --smooth: extra clearance the shortcuts keep beyond S [m] (default: the smoother's, 0.25 S)"},
-      {"smooth-passes", "N", "with --smooth: shortcut passes, each on the last one's waypoints, while one shortens by > 0.1 % (default 3, the smoother's)"},
+      {"shortcut-margin", "M",
+       "with --smooth: extra clearance the shortcuts keep beyond S [m] (default: the smoother's, 0.25 S)"},
+      {"smooth-passes", "N",
+       "with --smooth: shortcut passes, each on the last one's waypoints, while one shortens by > 0.1 % (default 3, "
+       "the smoother's)"},
       {"step-size", "M", "torrt StepSize [m] (default 5, the paper's)"},
       {"safe-dist", "M", "safe distance S [m] (default 3, the paper's)"},
-      {"resolution", "F", "OMPL 'as users do' state validity checking resolution, fraction of the extent (default 0.01)"},
+      {"resolution", "F",
+       "OMPL 'as users do' state validity checking resolution, fraction of the extent (default 0.01)"},
       {"grid-cell", "M", "lattice cell of the feasibility proof of each query [m] (default 2.5)"},
       {"anytime", "S", "also run the anytime comparison with this budget per query [s]"},
-      {"planning-checker", "KIND", "what torrt and OMPL/ours plan with: kdtree (default), grid or octomap; queries and "
-                                   "re-verification always use the kd-tree checker"},
+      {"planning-checker", "KIND",
+       "what torrt and OMPL/ours plan with: kdtree (default), grid or octomap; queries and "
+       "re-verification always use the kd-tree checker"},
       {"planning-cell", "M", "cell (grid, default S/6) or leaf size (octomap, default 0.25) of --planning-checker [m]"},
       {"compare-backends", "", "map-representation comparison instead of planning"},
       {"octree-resolutions", "LIST", "OctoMap leaf sizes for --compare-backends [m] (default 0.1,0.25,0.5)"},
@@ -94,13 +100,15 @@ MapModeOptions parseMapModeOptions(const Args& args, std::uint64_t seed) {
   ctx.safe_distance_m = positiveFlag(args, "safe-dist", 3.0);
   ctx.max_time_s = positiveFlag(args, "max-time", 2.0);
   ctx.resolution = args.num("resolution", 0.01);
-  if (!(ctx.resolution > 0 && ctx.resolution <= 1)) throw UsageError("--resolution: '" + args.str("resolution") + "' must be in (0, 1]");
+  if (!(ctx.resolution > 0 && ctx.resolution <= 1))
+    throw UsageError("--resolution: '" + args.str("resolution") + "' must be in (0, 1]");
   ctx.smooth = args.has("smooth");
   ctx.shortcut_margin_m = args.optNum("shortcut-margin");
   if (ctx.shortcut_margin_m && *ctx.shortcut_margin_m < 0)
     throw UsageError("--shortcut-margin: '" + args.str("shortcut-margin") + "' must be >= 0");
   const std::uint64_t passes = args.u64("smooth-passes", 3);
-  if (passes < 1 || passes > 100) throw UsageError("--smooth-passes: '" + args.str("smooth-passes") + "' must be in [1, 100]");
+  if (passes < 1 || passes > 100)
+    throw UsageError("--smooth-passes: '" + args.str("smooth-passes") + "' must be in [1, 100]");
   ctx.smooth_passes = static_cast<int>(passes);
   ctx.seed = seed;
   o.queries = static_cast<std::size_t>(args.u64("queries", 20));
@@ -194,8 +202,8 @@ int run(int argc, char** argv) {
   if (crop_json) jmap.set("crop", *crop_json);
   root.set("map", jmap);
   if (!quiet)
-    std::cout << ctx.map->source() << ": " << ctx.map->size() << " points, loaded in " << fmt(bm.load_s, 3) << " s; S = "
-              << ctx.safe_distance_m << " m, StepSize = " << ctx.step_size_m << " m\n";
+    std::cout << ctx.map->source() << ": " << ctx.map->size() << " points, loaded in " << fmt(bm.load_s, 3)
+              << " s; S = " << ctx.safe_distance_m << " m, StepSize = " << ctx.step_size_m << " m\n";
 
   if (args.has("compare-backends")) return backendsMode(bench, options, bm);
   return plannersMode(bench, options, bm);

@@ -44,11 +44,17 @@ const char* kUsage =
 std::vector<FlagSpec> flags() {
   return {
       {"trajectory", "FILE", "trajectory.csv, or a directory containing it (required)"},
-      {"map", "FILE", "map file or directory (repeat for tiles): report the clearance of the flown path under the planner's rules, and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)", true},
-      {"map-offset", "X,Y,Z", "added to the map file's coordinates, as the plan's --map-offset (default: the one in the plan.json beside the trajectory)"},
+      {"map", "FILE",
+       "map file or directory (repeat for tiles): report the clearance of the flown path under the planner's rules, "
+       "and draw the map in flight.html and the plots (default: the plan folder's map, drawn only)",
+       true},
+      {"map-offset", "X,Y,Z",
+       "added to the map file's coordinates, as the plan's --map-offset (default: the one in the plan.json beside the "
+       "trajectory)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"safe-dist", "M", "safe distance S [m] for the clearance report (default: from the map analysis)"},
-      {"body-radius", "M", "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
+      {"body-radius", "M",
+       "vehicle radius [m]: closer to the map than this is a collision (default: arm + rotor radius, 0.352)"},
       {"battery-wh", "WH", "usable battery charge [Wh]: a flight that needs more fails (default: unlimited)"},
       {"wind", "VX,VY,VZ", "constant wind [m/s], world ENU (default 0,0,0)"},
       {"gust-intensity", "M/S", "gust standard deviation per axis [m/s] (default 0: no gusts)"},
@@ -70,13 +76,13 @@ std::vector<FlagSpec> flags() {
       {"attitude-noise", "RAD", "sensor noise std on attitude [rad] (default 0)"},
       {"rate-noise", "RAD/S", "sensor noise std on body rates [rad/s] (default 0)"},
       {"paper-controller", "", "use eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z), no disturbance observer)"},
-      {"observer-bandwidth", "RAD/S", "disturbance observer (integral action) poles [rad/s] (default 12; 0 = PD law alone)"},
+      {"observer-bandwidth", "RAD/S",
+       "disturbance observer (integral action) poles [rad/s] (default 12; 0 = PD law alone)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"quiet", "", "no summary on stdout"},
       {"help", "", "this text"},
   };
 }
-
 
 /// The longest flight torrt_fly simulates [s], the fastest controller [Hz] and the most rows
 /// flight.csv (and the in-memory log, ~0.4 kB a row) may hold.
@@ -157,7 +163,8 @@ int run(int argc, char** argv) {
   if (!(body_radius_m >= 0.0) || body_radius_m > 100.0)
     throw UsageError("--body-radius: '" + args.str("body-radius") + "' must be in [0, 100] m");
   const std::optional<double> battery_wh = args.optNum("battery-wh");
-  if (battery_wh && !(*battery_wh > 0.0)) throw UsageError("--battery-wh: '" + args.str("battery-wh") + "' must be > 0");
+  if (battery_wh && !(*battery_wh > 0.0))
+    throw UsageError("--battery-wh: '" + args.str("battery-wh") + "' must be > 0");
   std::optional<double> safe_dist = args.optNum("safe-dist");
   if (safe_dist && !(*safe_dist > 0.0)) throw UsageError("--safe-dist: must be positive, got " + args.str("safe-dist"));
   if (!args.has("map") && (args.has("safe-dist") || args.has("map-kind")))
@@ -186,14 +193,14 @@ int run(int argc, char** argv) {
     const double flight_s = span_s + sim.settle_time_s;
     if (flight_s > kMaxFlightS)
       throw IoError(traj_path + ": t_s spans " + formatNumber(span_s) + " s (" + formatNumber(reference.startTime()) +
-                    " to " + formatNumber(reference.endTime()) + "): with --settle-time " + formatNumber(sim.settle_time_s) +
-                    " s the flight would last " + formatNumber(flight_s) + " s, more than the " + formatNumber(kMaxFlightS) +
-                    " s bound (t_s is in seconds: milliseconds?)");
+                    " to " + formatNumber(reference.endTime()) + "): with --settle-time " +
+                    formatNumber(sim.settle_time_s) + " s the flight would last " + formatNumber(flight_s) +
+                    " s, more than the " + formatNumber(kMaxFlightS) + " s bound (t_s is in seconds: milliseconds?)");
     const double log_rows = flight_s * sim.controller_rate_hz / sim.log_every_n_ticks;
     if (log_rows > kMaxLogRows)
       throw UsageError("--log-rate: " + formatNumber(sim.controller_rate_hz / sim.log_every_n_ticks) + " Hz over " +
-                       formatNumber(flight_s) + " s is " + formatNumber(std::ceil(log_rows)) + " flight.csv rows, more than " +
-                       formatNumber(kMaxLogRows) + ": lower --log-rate");
+                       formatNumber(flight_s) + " s is " + formatNumber(std::ceil(log_rows)) +
+                       " flight.csv rows, more than " + formatNumber(kMaxLogRows) + ": lower --log-rate");
   }
 
   // The plan's --map-offset: given, else the plan.json beside the trajectory's (a mission plan's
@@ -229,8 +236,8 @@ int run(int argc, char** argv) {
     if (safe_dist) aopt.safe_distance_m = *safe_dist;
     analysis = analyzeMap(*map, aopt);
     if (!analysis->ok) {
-      std::cerr << "torrt_fly: error: map " << map->source() << " is unusable for the clearance report: "
-                << analysis->failure << "\n";
+      std::cerr << "torrt_fly: error: map " << map->source()
+                << " is unusable for the clearance report: " << analysis->failure << "\n";
       return kExitMapUnusable;
     }
     // With a crop the C-space (and the known footprint below) is the crop's planning box.
@@ -320,12 +327,14 @@ int run(int argc, char** argv) {
            std::to_string(outside_map) + " flown samples are outside the scanned map's footprint" +
                (read_options.crop.empty() ? "" : " or the crop's planning box") + ": their clearance is unknown");
     if (c.clearance_m < body_radius_m)
-      fail(kExitCollided, "collided", "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
-                                          formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
+      fail(kExitCollided, "collided",
+           "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
+               formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
     if (c.clearance_m < s_m)
-      fail(kExitMarginViolated, "margin_violated", "the flown path came within " + formatNumber(c.clearance_m) +
-                                                        " m of the map, closer than the safe distance " + formatNumber(s_m) +
-                                                        " m, at t = " + formatNumber(at_t) + " s");
+      fail(kExitMarginViolated, "margin_violated",
+           "the flown path came within " + formatNumber(c.clearance_m) +
+               " m of the map, closer than the safe distance " + formatNumber(s_m) +
+               " m, at t = " + formatNumber(at_t) + " s");
   }
 
   // ---- energy (momentum-theory rotor power over the logged rotor thrusts)
@@ -340,8 +349,9 @@ int run(int argc, char** argv) {
     ej.set("battery_Wh", *battery_wh);
     ej.set("charge_left_Wh", chargeLeftWh(*battery_wh, energy));
     if (chargeLeftWh(*battery_wh, energy) < 0.0)
-      fail(kExitBatteryExhausted, "battery_exhausted", "the flight needs " + formatNumber(energy.energy_Wh) +
-                                                            " Wh, more than the battery's " + formatNumber(*battery_wh) + " Wh");
+      fail(kExitBatteryExhausted, "battery_exhausted",
+           "the flight needs " + formatNumber(energy.energy_Wh) + " Wh, more than the battery's " +
+               formatNumber(*battery_wh) + " Wh");
   }
 
   // ---- outputs
@@ -404,8 +414,9 @@ int run(int argc, char** argv) {
     outputs.add(name, std::move(content));
   }
   if (checker)
-    page_stats.push_back({"flown min clearance", (flown_known ? fixed2(min_clearance_m, " m") : std::string("unknown")) + " (S " + fixed2(checker->safeDistance(), " m") +
-                                                     ", body " + fixed2(body_radius_m, " m") + ")"});
+    page_stats.push_back({"flown min clearance",
+                          (flown_known ? fixed2(min_clearance_m, " m") : std::string("unknown")) + " (S " +
+                              fixed2(checker->safeDistance(), " m") + ", body " + fixed2(body_radius_m, " m") + ")"});
   outputs.add(out::kFlightHtml, flightSceneHtml(res, view_map.get(), "torrt_fly: " + traj_path, page_stats));
   files.push(out::kFlightHtml);
   j.set("outputs", files);
@@ -426,15 +437,15 @@ int run(int argc, char** argv) {
   if (!quiet) {
     std::printf("%s: %s\n", status.c_str(), message.c_str());
     std::printf("  tracking error rms %.3f m, max %.3f m, final %.3f m; max tilt %.1f deg, max thrust %.2f N\n",
-                res.metrics.rms_position_error_m, res.metrics.max_position_error_m,
-                res.metrics.final_position_error_m, res.metrics.max_tilt_rad * 180.0 / kPi,
-                res.metrics.max_thrust_N);
+                res.metrics.rms_position_error_m, res.metrics.max_position_error_m, res.metrics.final_position_error_m,
+                res.metrics.max_tilt_rad * 180.0 / kPi, res.metrics.max_thrust_N);
     std::printf("  flew %.2f s in %.3f s wall (%.0fx real time)\n", flight_time_s, sim_wall_s,
                 sim_wall_s > 0.0 ? flight_time_s / sim_wall_s : 0.0);
     if (checker) {
       if (flown_known)
-        std::printf("  flown min clearance %.3f m (exact) vs safe distance %.3f m, body radius %.3f m%s\n", min_clearance_m,
-                    checker->safeDistance(), body_radius_m, failure != kExitOk ? (" -> " + status).c_str() : "");
+        std::printf("  flown min clearance %.3f m (exact) vs safe distance %.3f m, body radius %.3f m%s\n",
+                    min_clearance_m, checker->safeDistance(), body_radius_m,
+                    failure != kExitOk ? (" -> " + status).c_str() : "");
       else
         std::printf("  flown min clearance unknown (not measured everywhere) vs safe distance %.3f m%s\n",
                     checker->safeDistance(), failure != kExitOk ? (" -> " + status).c_str() : "");

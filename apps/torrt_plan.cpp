@@ -40,7 +40,9 @@ const char* kUsage =
 
 std::vector<FlagSpec> flags() {
   return {
-      {"map", "FILE", "map file (.ply .pcd .xyz .txt .csv .3dmap .las) or directory; repeat for tiles; default: embedded campus", true},
+      {"map", "FILE",
+       "map file (.ply .pcd .xyz .txt .csv .3dmap .las) or directory; repeat for tiles; default: embedded campus",
+       true},
       {"start", "X,Y,Z", "start position [m]"},
       {"goal", "X,Y,Z", "goal position [m]"},
       {"preset", "N", "the paper's test case N = 1, 2, 3 on the embedded map"},
@@ -51,12 +53,20 @@ std::vector<FlagSpec> flags() {
       {"seed", "N", "seed of the planner and the analysis subsample (default 1)"},
       {"max-time", "S", "planning time budget [s] (default 5)"},
       {"max-iterations", "N", "planning iteration budget (default 1000000)"},
-      {"algorithm", "NAME", "auto (default: one target-oriented tree, the goal tree joins if it stalls) | one-tree | bidirectional | paper (Algorithms 1-2 as stated)"},
+      {"algorithm", "NAME",
+       "auto (default: one target-oriented tree, the goal tree joins if it stalls) | one-tree | bidirectional | paper "
+       "(Algorithms 1-2 as stated)"},
       {"bidirectional", "", "the same as --algorithm bidirectional"},
-      {"optimize-time", "S", "after the first path, keep shortening it for S s (restarts + shortcut passes; default 0: off)"},
-      {"optimize-rounds", "N", "with --optimize-time: at most N restarts (default 0 = as many as fit; a cap reached before the time makes the output deterministic)"},
-      {"free-space-tries", "N", "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
-      {"random-steps", "N", "StepSizes toward a random sample per iteration (default 0 = auto: 50 with --bidirectional on an airborne map, else 1)"},
+      {"optimize-time", "S",
+       "after the first path, keep shortening it for S s (restarts + shortcut passes; default 0: off)"},
+      {"optimize-rounds", "N",
+       "with --optimize-time: at most N restarts (default 0 = as many as fit; a cap reached before the time makes the "
+       "output deterministic)"},
+      {"free-space-tries", "N",
+       "redraw a random sample that is surely in collision up to N times (default 10; 0 = uniform)"},
+      {"random-steps", "N",
+       "StepSizes toward a random sample per iteration (default 0 = auto: 50 with --bidirectional on an airborne map, "
+       "else 1)"},
       {"smoother", "KIND", "none | shortcut | bspline | minsnap (default minsnap)"},
       {"max-speed", "V", "trajectory speed limit |v| [m/s] (default 5)"},
       {"max-accel", "A", "trajectory acceleration limit |a| [m/s^2] (default 3)"},
@@ -67,22 +77,27 @@ std::vector<FlagSpec> flags() {
       {"fixed-yaw", "RAD", "yaw for --yaw fixed [rad] (default 0)"},
       {"map-kind", "KIND", "airborne (default: below the surface is solid) or full3d"},
       {"ceiling", "Z", "top of the C-space, absolute altitude [m] (default: over the tallest structure)"},
-      {"bounds", "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX", "the C-space box [m] (default: a .3dmap's declared grid, else the points' footprint; x, y within the scan)"},
+      {"bounds", "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX",
+       "the C-space box [m] (default: a .3dmap's declared grid, else the points' footprint; x, y within the scan)"},
       {"min-density", "D", "FAIL below this surface density [pts/m^2] (default 0.25)"},
-      {"holes", "KIND", "unknown (default: an unscanned area inside the map, --max-gap wide, is kept out like an obstacle) "
-                        "or free (the area is known to be open, e.g. water)"},
+      {"holes", "KIND",
+       "unknown (default: an unscanned area inside the map, --max-gap wide, is kept out like an obstacle) "
+       "or free (the area is known to be open, e.g. water)"},
       {"max-gap", "M", "an empty area that holds a square of this side [m] is a hole (default 20)"},
       {"remove-outliers", "", "statistical outlier removal (opt-in)"},
       {"voxel-size", "M", "voxel-grid downsampling [m] (opt-in)"},
       {"keep-duplicates", "", "do not drop exact duplicate points"},
-      {"wind-envelope", "V", "flight check: fly the trajectory in V m/s of wind from several directions and re-plan with a margin where a flight misses S (default 0: off)"},
+      {"wind-envelope", "V",
+       "flight check: fly the trajectory in V m/s of wind from several directions and re-plan with a margin where a "
+       "flight misses S (default 0: off)"},
       {"gust-intensity", "G", "flight check: gust std per axis [m/s] (default 0.3 x --wind-envelope)"},
       {"envelope-directions", "N", "flight check: wind directions, 360/N degrees apart (default 8)"},
       {"envelope-seeds", "N", "flight check: gust seeds per direction (default 1)"},
       {"out", "DIR", "output directory (default torrt_out)"},
       {"config", "FILE", "YAML-style 'key: value' file with any of these flags"},
       {"analyze-only", "", "print the map analysis, write DIR/analysis.json, stop"},
-      {"export-map", "FILE", "also write the (cleaned) map in the file's frame, .ply .xyz .txt .csv; a bare name goes into --out"},
+      {"export-map", "FILE",
+       "also write the (cleaned) map in the file's frame, .ply .xyz .txt .csv; a bare name goes into --out"},
       {"quiet", "", "no summary on stdout"},
       {"help", "", "this text"},
   };
@@ -107,8 +122,7 @@ std::string pathCsv(const Path& path, const Vec3& offset) {
 /// tile, directories expanded).
 void checkExportName(const std::string& name, const std::string& dir, const std::string& out_dir,
                      const std::vector<std::string>& input_maps) {
-  if (name.empty() || name == "." || name == "..")
-    throw UsageError("--export-map: '" + name + "' is not a file name");
+  if (name.empty() || name == "." || name == "..") throw UsageError("--export-map: '" + name + "' is not a file name");
   if (!isMapFileTextName(name))
     throw UsageError("--export-map: '" + name + "': the extension must be .ply, .xyz, .txt or .csv (any case)");
   namespace fs = std::filesystem;
@@ -119,7 +133,8 @@ void checkExportName(const std::string& name, const std::string& dir, const std:
     for (const char* app : {"torrt_plan", "torrt_fly"})
       for (const std::string& o : outputNames(app))
         if (o == target.filename().string())
-          throw UsageError("--export-map: '" + name + "' would overwrite " + std::string(app) + "'s " + o + " in --out " + out_dir);
+          throw UsageError("--export-map: '" + name + "' would overwrite " + std::string(app) + "'s " + o +
+                           " in --out " + out_dir);
   for (const std::string& input : input_maps)
     if (fs::exists(input, ec) && fs::equivalent(input, target, ec))
       throw UsageError("--export-map: '" + name + "' is the input map " + input);
@@ -135,8 +150,8 @@ std::string lonLatEcho(const PlanMission& mission, const CollisionChecker& check
   try {
     const Vec3 swapped = map.toLocal(mission.transform().fromLonLat(LonLat{v.y(), v.x()}, v.z()));
     if (checker.cspace().contains(swapped))
-      out += "; with lon and lat swapped (" + formatNumber(v.y()) + "," + formatNumber(v.x()) + "," + formatNumber(v.z()) +
-             ") it is inside the map: lon comes first";
+      out += "; with lon and lat swapped (" + formatNumber(v.y()) + "," + formatNumber(v.x()) + "," +
+             formatNumber(v.z()) + ") it is inside the map: lon comes first";
   } catch (const Error&) {
   }
   return out;
@@ -175,7 +190,8 @@ int run(int argc, char** argv) {
   // Lengths below a centimetre are typos, not requests, like absurd speeds (docs/reliability.md):
   // a 1e-6 m StepSize would certify with S = 0.6 um and never reach anything.
   if (aopt.step_size_m && *aopt.step_size_m < kMinLengthM)
-    throw UsageError("--step-size: " + args.str("step-size") + " m is below " + formatNumber(kMinLengthM) + " m (S would be " +
+    throw UsageError("--step-size: " + args.str("step-size") + " m is below " + formatNumber(kMinLengthM) +
+                     " m (S would be " +
                      formatNumber(aopt.safe_distance_m.value_or(aopt.safe_ratio * *aopt.step_size_m)) + " m)");
   if (aopt.safe_distance_m && *aopt.safe_distance_m < kMinLengthM)
     throw UsageError("--safe-dist: " + args.str("safe-dist") + " m is below " + formatNumber(kMinLengthM) + " m");
@@ -201,7 +217,8 @@ int run(int argc, char** argv) {
     throw UsageError("--optimize-time: '" + args.str("optimize-time") + "' must be in [0, 3600] s");
   {
     const std::uint64_t tries = args.u64("free-space-tries", static_cast<std::uint64_t>(ropt.free_space_tries));
-    if (tries > 1000) throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
+    if (tries > 1000)
+      throw UsageError("--free-space-tries: '" + args.str("free-space-tries") + "' must be in [0, 1000]");
     ropt.free_space_tries = static_cast<int>(tries);
     const std::uint64_t steps = args.u64("random-steps", 0);
     if (steps > 100000) throw UsageError("--random-steps: '" + args.str("random-steps") + "' must be in [0, 100000]");
@@ -222,8 +239,10 @@ int run(int argc, char** argv) {
     sopt.shortcut.seed = aopt.seed;
     sopt.validate();
     // Physically absurd limits are typos, not requests (documented in docs/reliability.md).
-    if (sopt.limits.max_speed_mps > 100.0) throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
-    if (sopt.limits.max_accel_mps2 > 100.0) throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
+    if (sopt.limits.max_speed_mps > 100.0)
+      throw UsageError("--max-speed: " + args.str("max-speed") + " m/s is above 100 m/s");
+    if (sopt.limits.max_accel_mps2 > 100.0)
+      throw UsageError("--max-accel: " + args.str("max-accel") + " m/s^2 is above 100 m/s^2");
   }
   const MissionSettings mission_settings = parseMissionSettings(args);
   const RouteSettings route_settings = parseRouteSettings(args);
@@ -233,8 +252,10 @@ int run(int argc, char** argv) {
     e.wind_mps = args.num("wind-envelope", 0.0);
     e.gust_intensity_mps = args.num("gust-intensity", 0.3 * e.wind_mps);
     const std::uint64_t dirs = args.u64("envelope-directions", 8), seeds = args.u64("envelope-seeds", 1);
-    if (dirs < 1 || dirs > 360) throw UsageError("--envelope-directions: '" + args.str("envelope-directions") + "' must be in [1, 360]");
-    if (seeds < 1 || seeds > 100) throw UsageError("--envelope-seeds: '" + args.str("envelope-seeds") + "' must be in [1, 100]");
+    if (dirs < 1 || dirs > 360)
+      throw UsageError("--envelope-directions: '" + args.str("envelope-directions") + "' must be in [1, 360]");
+    if (seeds < 1 || seeds > 100)
+      throw UsageError("--envelope-seeds: '" + args.str("envelope-seeds") + "' must be in [1, 100]");
     e.directions = static_cast<int>(dirs);
     e.seeds_per_direction = static_cast<int>(seeds);
     e.seed = aopt.seed;
@@ -259,7 +280,8 @@ int run(int argc, char** argv) {
     for (const auto& q : campusPresets())
       if (static_cast<std::uint64_t>(q.id) == id) preset = q;
     if (!preset) throw UsageError("--preset: '" + args.str("preset") + "' is not 1, 2 or 3");
-    if (!embedded) throw UsageError("--preset: the presets are for the embedded campus map; drop --map or give --start/--goal");
+    if (!embedded)
+      throw UsageError("--preset: the presets are for the embedded campus map; drop --map or give --start/--goal");
   }
   if (!analyze_only && !preset && (!args.has("start") || !args.has("goal")))
     throw UsageError("--start and --goal are required (or --preset N, or --analyze-only)");
@@ -280,8 +302,9 @@ int run(int argc, char** argv) {
   std::optional<MissionRoute> route;
   if (!analyze_only && !mission_settings.lonlat) route = MissionRoute::make(route_settings, false, nullptr);
   if (mission_settings.lonlat && args.has("crop-margin"))
-    throw UsageError("--crop-margin: not with --coords lonlat (the lon/lat points convert to the map's frame only after "
-                     "the map is loaded); give --crop X0,Y0,X1,Y1 in the map's frame");
+    throw UsageError(
+        "--crop-margin: not with --coords lonlat (the lon/lat points convert to the map's frame only after "
+        "the map is loaded); give --crop X0,Y0,X1,Y1 in the map's frame");
   const auto corridorOf = [&] {
     std::vector<Vec3> c;
     if (analyze_only) return c;
@@ -305,7 +328,9 @@ int run(int argc, char** argv) {
     views = makeMapViews(std::move(campus), cleaning, kDefaultMapName);
     format = "generated";
   } else {
-    views = withOrigin(args, "map", [&] { return loadPlanMapViews(mapPaths(args), cleaning, read_options, mission_settings, &file_info); });
+    views = withOrigin(args, "map", [&] {
+      return loadPlanMapViews(mapPaths(args), cleaning, read_options, mission_settings, &file_info);
+    });
     format = file_info.format;
   }
   const MapPtr map = views.cleaned;
@@ -317,14 +342,20 @@ int run(int argc, char** argv) {
   if (!analyze_only) mission = PlanMission::make(mission_settings, file_info, *map, start_file, goal_file);
   if (!analyze_only && mission_settings.lonlat) route = MissionRoute::make(route_settings, true, &mission->transform());
   if (route && flight_check)
-    throw UsageError("--wind-envelope: not with --waypoints or --return-home (the flight check re-plans start to goal and would drop the route)");
+    throw UsageError(
+        "--wind-envelope: not with --waypoints or --return-home (the flight check re-plans start to goal and would "
+        "drop the route)");
   if (route && optimize)
-    throw UsageError("--optimize-time: not with --waypoints or --return-home (the restarts plan start to goal and would drop the route)");
+    throw UsageError(
+        "--optimize-time: not with --waypoints or --return-home (the restarts plan start to goal and would drop the "
+        "route)");
 
   // Parameters that only make sense relative to the map.
   if (const MapRelativeProblem p = mapRelativeProblem(*map, aopt); p.field != MapRelativeProblem::Field::None) {
     using Field = MapRelativeProblem::Field;
-    const char* flag = p.field == Field::StepSize ? "step-size" : p.field == Field::SafeDistance ? "safe-dist" : "ceiling";
+    const char* flag = p.field == Field::StepSize       ? "step-size"
+                       : p.field == Field::SafeDistance ? "safe-dist"
+                                                        : "ceiling";
     throw UsageError(std::string("--") + flag + ": " + args.str(flag) + " " + p.what);
   }
 
@@ -335,14 +366,16 @@ int run(int argc, char** argv) {
   // A crop must hold every point within the largest clearance any stage certifies: S + the
   // voxel inflation, + the mission margin the exported legs keep, + the flight check's largest
   // margin (up to S) where a wind envelope is flown.
-  const double claimed_beyond_s = views.inflation_m + (mission ? mission->marginM() : 0.0) +
-                                  (flight_check ? (fco.max_margin_m < 0.0 ? an.safe_distance_m + views.inflation_m : fco.max_margin_m) : 0.0);
+  const double claimed_beyond_s =
+      views.inflation_m + (mission ? mission->marginM() : 0.0) +
+      (flight_check ? (fco.max_margin_m < 0.0 ? an.safe_distance_m + views.inflation_m : fco.max_margin_m) : 0.0);
   const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridorOf(), claimed_beyond_s);
   // Home, the take-off point the mission's altitudes are relative to: said on stderr, whatever
   // --quiet, because a crew must take off there.
   if (mission && an.ok)
-    std::cerr << "torrt_plan: note: " << mission->chooseHome(*map, embedded ? std::vector<std::string>{} : mapPaths(args),
-                                                             read_options, map->toLocal(start_file))
+    std::cerr << "torrt_plan: note: "
+              << mission->chooseHome(*map, embedded ? std::vector<std::string>{} : mapPaths(args), read_options,
+                                     map->toLocal(start_file))
               << "\n";
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
@@ -379,7 +412,8 @@ int run(int argc, char** argv) {
     cov.set("hole_area_m2", coverage.hole_area_m2);
     Json holes = Json::array();
     for (const Aabb& h : coverage.holes) {
-      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)), hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
+      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)),
+                 hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
       holes.push(Json::array({lo.x(), lo.y(), hi.x(), hi.y()}));
     }
     cov.set("holes_m", holes);
@@ -458,7 +492,8 @@ int run(int argc, char** argv) {
       const ZoneProximity zp = zoneProximity(holes, p);
       if (zp.zone < 0 || zp.clearance_m >= checker->safeDistance()) continue;
       const Aabb& h = coverage.holes[static_cast<std::size_t>(zp.zone)];
-      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)), hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
+      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)),
+                 hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
       char box[160];
       std::snprintf(box, sizeof box, "%.3f,%.3f,%.3f,%.3f", lo.x(), lo.y(), hi.x(), hi.y());
       throw UsageError(std::string(flag) + " " + formatVec(map->toFile(p)) + " is " +
@@ -466,17 +501,19 @@ int run(int argc, char** argv) {
                        " an unscanned area of the map (hole " + box + ": no point in a square of " +
                        formatNumber(coverage.max_gap_m) + " m or more; --holes free if the area is open)");
     }
-  PlanResult res = route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
+  PlanResult res =
+      route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {
     // Report in file coordinates.
     const bool bad_start = res.status == PlanStatus::InvalidStart;
     const char* flag = bad_start ? "--start" : "--goal";
     std::string msg = describeEndpointProblem(*checker, bad_start ? start : goal, flag, off);
-    if (mission_settings.lonlat) msg += lonLatEcho(*mission, *checker, *map, flag, args.str(bad_start ? "start" : "goal"));
-    if (views.inflation_m > 0.0)
-    {
+    if (mission_settings.lonlat)
+      msg += lonLatEcho(*mission, *checker, *map, flag, args.str(bad_start ? "start" : "goal"));
+    if (views.inflation_m > 0.0) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, " (against the voxel centroids: S %.3f m + %.3f m, the voxel diagonal of --voxel-size %s)",
+      std::snprintf(buf, sizeof buf,
+                    " (against the voxel centroids: S %.3f m + %.3f m, the voxel diagonal of --voxel-size %s)",
                     an.safe_distance_m, views.inflation_m, args.str("voxel-size").c_str());
       msg += buf;
     }
@@ -484,8 +521,8 @@ int run(int argc, char** argv) {
     throw UsageError(msg);
   }
   if (!res.solved()) {
-    std::cerr << "torrt_plan: no path: " << res.message << " (" << res.iterations << " iterations, tree " << res.tree_size
-              << " nodes, seed " << res.seed << ")\n";
+    std::cerr << "torrt_plan: no path: " << res.message << " (" << res.iterations << " iterations, tree "
+              << res.tree_size << " nodes, seed " << res.seed << ")\n";
     return kExitNoResult;
   }
 
@@ -503,7 +540,8 @@ int run(int argc, char** argv) {
   for (std::size_t i = 0; i + 1 < res.path.size(); ++i) {
     const SegmentCheck sc = checker->checkSegment(res.path[i], res.path[i + 1]);
     if (!sc.free) {
-      std::cerr << "torrt_plan: internal error: edge " << i << " failed re-certification (" << toString(sc.reason) << ")\n";
+      std::cerr << "torrt_plan: internal error: edge " << i << " failed re-certification (" << toString(sc.reason)
+                << ")\n";
       return kExitInternal;
     }
   }
@@ -546,7 +584,8 @@ int run(int argc, char** argv) {
   // Reported clearances are the truth under the map's rule (exact for the polylines; for the
   // trajectory, exact for its 100 Hz chords less their largest deviation from the curve).
   // The still-air flight (below) only reads the trajectory: it is flown meanwhile.
-  std::future<FlightEstimate> calm_flight = std::async(std::launch::async, [&] { return estimateFlight(sm.trajectory, fco.model); });
+  std::future<FlightEstimate> calm_flight =
+      std::async(std::launch::async, [&] { return estimateFlight(sm.trajectory, fco.model); });
   // The index covers the reported polylines only (and every point within its cap of them).
   Aabb reported;
   for (const Vec3& q : res.path) reported.extend(q);
@@ -581,7 +620,8 @@ int run(int argc, char** argv) {
   result.erase("waypoints");
   result.erase("path_length_m");
   result.set("planner", planner.name());
-  result.set("algorithm", Json::object().set("name", toString(algorithm)).set("why", algorithmNote(algorithm, ropt, res)));
+  result.set("algorithm",
+             Json::object().set("name", toString(algorithm)).set("why", algorithmNote(algorithm, ropt, res)));
   result.set("rrt_waypoints", res.path.size());
   result.set("rrt_path_length_m", res.length_m);
   result.set("rrt_min_clearance_m", rrt_truth.clearance_m);
@@ -611,12 +651,14 @@ int run(int argc, char** argv) {
   if (views.certified != views.as_read || views.cleaned != views.as_read) {
     // Only with cleaning: the default plan.json stays as it is.
     Json cert = Json::object();
-    cert.set("against", views.inflation_m > 0.0 ? "voxel centroids, S inflated by the voxel diagonal" : "the points as read");
+    cert.set("against",
+             views.inflation_m > 0.0 ? "voxel centroids, S inflated by the voxel diagonal" : "the points as read");
     cert.set("points", views.certified->size());
     cert.set("safe_distance_m", an.safe_distance_m);
     cert.set("inflation_m", views.inflation_m);
     cert.set("checker_safe_distance_m", checker->safeDistance());
-    cert.set("outliers", cleaning.remove_outliers ? "removed from the analysis only; they stay obstacles" : "not removed");
+    cert.set("outliers",
+             cleaning.remove_outliers ? "removed from the analysis only; they stay obstacles" : "not removed");
     cert.set("clearances_against", "the points as read");
     cert.set("points_as_read", views.as_read->size());
     plan.set("certificate", cert);
@@ -630,7 +672,8 @@ int run(int argc, char** argv) {
   // scene.ply is written on a thread of its own while scene.html is (both only read).
   const std::vector<ColoredPath> scene_paths = {ColoredPath{res.path, 255, 60, 60}, ColoredPath{waypoints, 40, 90, 255},
                                                 ColoredPath{flown, 40, 220, 40}};
-  std::future<std::string> scene_ply = std::async(std::launch::async, [&] { return scenePly(*map, cloud, scene_paths); });
+  std::future<std::string> scene_ply =
+      std::async(std::launch::async, [&] { return scenePly(*map, cloud, scene_paths); });
   // The flight check's last round, every 10th logged sample (50 Hz), on the page's time slider.
   std::vector<SceneHtmlFlight> check_flights;
   if (fc && !fc->rounds.empty()) {
@@ -649,8 +692,17 @@ int run(int argc, char** argv) {
       check_flights.push_back(std::move(h));
     }
   }
-  outputs.add(out::kSceneHtml, planSceneHtml({map.get(), &cloud, &an, &res, &sm, planner.name(), rrt_truth.clearance_m,
-                                              wp_truth.clearance_m, traj_truth.clearance_m, {}, check_flights}));
+  outputs.add(out::kSceneHtml, planSceneHtml({map.get(),
+                                              &cloud,
+                                              &an,
+                                              &res,
+                                              &sm,
+                                              planner.name(),
+                                              rrt_truth.clearance_m,
+                                              wp_truth.clearance_m,
+                                              traj_truth.clearance_m,
+                                              {},
+                                              check_flights}));
   outputs.add(out::kScenePly, scene_ply.get());
   // Still air: the flight and energy torrt_fly reports for this trajectory without wind (flown
   // meanwhile, beside the clearance report and the scene outputs).
@@ -665,7 +717,10 @@ int run(int argc, char** argv) {
     j.set("note", "flown in simulation with torrt's vehicle and controller model; a real autopilot tracks differently");
     plan.set("flight_check", j);
   } else {
-    plan.set("flight_check", Json::object().set("status", "not_flight_checked").set("note", "no --wind-envelope given: the trajectory was not flown before it was written"));
+    plan.set("flight_check",
+             Json::object()
+                 .set("status", "not_flight_checked")
+                 .set("note", "no --wind-envelope given: the trajectory was not flown before it was written"));
   }
 
   // Wall-clock numbers vary run to run: they live in this object only, so the rest of the
@@ -686,7 +741,8 @@ int run(int argc, char** argv) {
   timing.set("total_s", secondsSince(t_all));
   if (route) plan.set("route", route->json(*map));
   if (mission)
-    for (const std::string& w : mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m))
+    for (const std::string& w :
+         mission->write(outputs, plan, *map, waypoints, sm, an.safe_distance_m, wp_truth.clearance_m))
       std::cerr << "torrt_plan: warning: " << w << "\n";
   plan.set("timing", timing);
   outputs.add(out::kPlanJson, plan.dump());
@@ -709,14 +765,17 @@ int run(int argc, char** argv) {
                 checker->safeDistance());  // S, or S + the mission's margin
     std::printf("  %zu iterations, tree %zu nodes, %llu collision queries, seed %llu\n", res.iterations, res.tree_size,
                 static_cast<unsigned long long>(res.collision_queries), static_cast<unsigned long long>(res.seed));
-    std::printf("%s: %s, %zu waypoints, %.1f m, trajectory %.1f s / %.1f m, max %.2f m/s %.2f m/s^2, min clearance %.2f m (%.1f ms)\n",
-                toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
-                sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
-                sm.smoothing_time_s * 1e3);
+    std::printf(
+        "%s: %s, %zu waypoints, %.1f m, trajectory %.1f s / %.1f m, max %.2f m/s %.2f m/s^2, min clearance %.2f m "
+        "(%.1f ms)\n",
+        toString(sopt.kind).c_str(), toString(sm.status).c_str(), waypoints.size(), pathLength(waypoints),
+        sm.duration_s, sm.trajectory_length_m, sm.max_speed_mps, sm.max_accel_mps2, traj_truth.clearance_m,
+        sm.smoothing_time_s * 1e3);
     if (fc) std::printf("flight check: %s\n", fc->message.c_str());
     std::printf("still air: %.2f Wh over %.1f s (mean %.0f W)\n", calm.energy.energy_Wh, calm.energy.duration_s,
                 calm.energy.mean_power_W);
-    std::vector<std::string> wrote = {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly, out::kSceneHtml};
+    std::vector<std::string> wrote = {out::kPathCsv, out::kTrajectoryCsv, out::kPlanJson, out::kScenePly,
+                                      out::kSceneHtml};
     if (mission)
       for (const std::string& f : missionOutputNames()) wrote.push_back(f);
     std::cout << "wrote " << wroteLine(out_dir, wrote) << "\n";

@@ -30,7 +30,8 @@ const World& world() {
   static const World w = [] {
     World x;
     const char* env = std::getenv("TORRT_DATA_DIR");
-    const std::string file = (std::filesystem::path(env ? env : TORRT_DATA_DIR_DEFAULT) / "ahn3_delft_merged.ply").string();
+    const std::string file =
+        (std::filesystem::path(env ? env : TORRT_DATA_DIR_DEFAULT) / "ahn3_delft_merged.ply").string();
     if (std::filesystem::exists(file)) {
       x.map = loadMap(file);
       x.name = "ahn3_delft_merged";

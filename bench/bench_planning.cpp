@@ -19,8 +19,8 @@ namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 double pct(const std::vector<double>& v, double q) { return nearestRankQuantile(v, q); }
 
-void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double ceiling_local, int n_queries, MapKind kind,
-            RrtAlgorithm algorithm) {
+void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double ceiling_local, int n_queries,
+            MapKind kind, RrtAlgorithm algorithm) {
   CheckerOptions co = checkerOptions(an);  // S = 3 m (the analysis' override)
   co.map_kind = kind;
   if (std::isfinite(ceiling_local)) co.cspace.max_m.z() = ceiling_local;
@@ -46,15 +46,17 @@ void runSet(const char* name, const MapPtr& map, const MapAnalysis& an, double c
       lengths.push_back(r.length_m / q.reference_length_m);
     }
   }
-  std::printf("  %-22s %-8s %-13s %3zu queries x 5 seeds (generated in %.1f s): solved %d/%d, time median %.2f ms p90 %.2f ms, "
-              "collision queries median %.0f p90 %.0f, length/grid-ref median %.2f\n",
-              name, toString(kind).c_str(), toString(algorithm).c_str(), queries.size(), qgen, solved, total, pct(times, 0.5), pct(times, 0.9), pct(queries_made, 0.5),
-              pct(queries_made, 0.9), pct(lengths, 0.5));
+  std::printf(
+      "  %-22s %-8s %-13s %3zu queries x 5 seeds (generated in %.1f s): solved %d/%d, time median %.2f ms p90 %.2f ms, "
+      "collision queries median %.0f p90 %.0f, length/grid-ref median %.2f\n",
+      name, toString(kind).c_str(), toString(algorithm).c_str(), queries.size(), qgen, solved, total, pct(times, 0.5),
+      pct(times, 0.9), pct(queries_made, 0.5), pct(queries_made, 0.9), pct(lengths, 0.5));
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dir = argc > 1 ? argv[1] : (std::getenv("TORRT_DATA_DIR") ? std::getenv("TORRT_DATA_DIR") : TORRT_DATA_DIR_DEFAULT);
+  std::string dir =
+      argc > 1 ? argv[1] : (std::getenv("TORRT_DATA_DIR") ? std::getenv("TORRT_DATA_DIR") : TORRT_DATA_DIR_DEFAULT);
   for (const char* file : {"ahn3_delft_merged.ply", "TO_core_last_zoom.ply"}) {
     const std::string path = (std::filesystem::path(dir) / file).string();
     if (!std::filesystem::exists(path)) {

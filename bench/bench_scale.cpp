@@ -5,7 +5,8 @@
 // each in its own child process, timed by wall clock with the file written to disk and in the page
 // cache, and its peak resident memory (ru_maxrss, mapped pages included) per point. Each runs
 // once to warm up and then --repeat times in a row (3 by default), torrt into an empty output
-// folder, and the median wall time and the largest peak are printed. Results and the command line are in docs/benchmarks.md ("Survey scale").
+// folder, and the median wall time and the largest peak are printed. Results and the command line are in
+// docs/benchmarks.md ("Survey scale").
 //
 //   bench_scale [--tiles 1,4] [--repeat 3] [--torrt-plan PATH] [--keep]
 #include <pcl/io/ply_io.h>
@@ -196,17 +197,34 @@ int main(int argc, char** argv) {
   }
   const Cloud c = readAhn(src);
   fs::create_directories("bench_scale_data");
-  std::printf("%-6s %11s %9s | %-30s | %-30s | %-30s | %s\n", "tiles", "points", "file MB", "torrt_plan plan: s, pts/s, B/pt",
-              "torrt_plan --analyze-only", "PCL loadPLYFile + KdTreeFLANN", "PCL / plan");
+  std::printf("%-6s %11s %9s | %-30s | %-30s | %-30s | %s\n", "tiles", "points", "file MB",
+              "torrt_plan plan: s, pts/s, B/pt", "torrt_plan --analyze-only", "PCL loadPLYFile + KdTreeFLANN",
+              "PCL / plan");
   for (const int t : tiles) {
     const std::string file = "bench_scale_data/ahn3_x" + std::to_string(t) + ".ply";
     const std::size_t n = writeTiled(c, t, file);
     warm(file);
     // The AHN3 low-altitude query of the flight-safety tests, in the first tile.
-    const std::vector<std::string> plan_args = {plan, "--map", file, "--start", "190.8,91.3,12.89", "--goal",
-                                                "78.8,224.3,7.89", "--seed", "5", "--step-size", "5", "--safe-dist",
-                                                "3", "--ceiling", "13.394", "--quiet", "--out", "bench_scale_data/out"};
-    std::vector<std::string> an_args = {plan, "--map", file, "--analyze-only", "--quiet", "--out", "bench_scale_data/an"};
+    const std::vector<std::string> plan_args = {plan,
+                                                "--map",
+                                                file,
+                                                "--start",
+                                                "190.8,91.3,12.89",
+                                                "--goal",
+                                                "78.8,224.3,7.89",
+                                                "--seed",
+                                                "5",
+                                                "--step-size",
+                                                "5",
+                                                "--safe-dist",
+                                                "3",
+                                                "--ceiling",
+                                                "13.394",
+                                                "--quiet",
+                                                "--out",
+                                                "bench_scale_data/out"};
+    std::vector<std::string> an_args = {
+        plan, "--map", file, "--analyze-only", "--quiet", "--out", "bench_scale_data/an"};
     // Each command runs once to warm up (its result dropped), then --repeat times in a row; each
     // torrt run writes into an empty folder, with nothing of the run before still being written
     // back to disk.
@@ -226,7 +244,8 @@ int main(int argc, char** argv) {
     const Run p = summary(ps), a = summary(as), b = summary(bs);
     const auto cell = [n](const Run& r) {
       char buf[96];
-      if (r.code != 0) std::snprintf(buf, sizeof buf, "exit %d after %.2f s", r.code, r.wall_s);
+      if (r.code != 0)
+        std::snprintf(buf, sizeof buf, "exit %d after %.2f s", r.code, r.wall_s);
       else
         std::snprintf(buf, sizeof buf, "%6.2f s %6.2f M/s %6.1f B", r.wall_s, n / r.wall_s / 1e6,
                       r.max_rss_kb * 1024.0 / static_cast<double>(n));

@@ -17,7 +17,6 @@ namespace {
 
 using namespace torrt;
 
-
 /// Horizontal circle of radius r at speed v, with C2 quintic ramps of t_ramp at both ends.
 FunctionTrajectory circle(double r_m, double v_mps, double duration_s, double t_ramp_s = 4.0) {
   const double w = v_mps / r_m, T = duration_s;
@@ -140,7 +139,14 @@ void BM_WindGustsArrival(benchmark::State& state) {
   }
   report(state, worst, 8.0 * (ref.endTime() + 2.0));
 }
-BENCHMARK(BM_WindGustsArrival)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_WindGustsArrival)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 /// Tracking in wind on the 5 m/s min-snap lap: args = (wind speed, gust intensity x 10,
 /// controller: 0 default (disturbance observer), 1 PD only, 2 paper). The wind blows from 8
@@ -177,8 +183,15 @@ void BM_WindTracking(benchmark::State& state) {
   state.SetLabel(state.range(2) == 0 ? "observer" : state.range(2) == 1 ? "pd" : "paper");
 }
 BENCHMARK(BM_WindTracking)
-    ->Args({5, 15, 0})->Args({8, 25, 0})->Args({5, 15, 1})->Args({8, 25, 1})->Args({5, 15, 2})->Args({8, 25, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Args({5, 15, 0})
+    ->Args({8, 25, 0})
+    ->Args({5, 15, 1})
+    ->Args({8, 25, 1})
+    ->Args({5, 15, 2})
+    ->Args({8, 25, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 void BM_Derivative(benchmark::State& state) {
   const QuadrotorParams p;

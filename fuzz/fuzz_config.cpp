@@ -5,8 +5,12 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = torrt::fuzz::scratchFile(".yaml", data, size);
-  torrt::cli::Args args("fuzz", {{"map", "FILE", ""}, {"start", "X,Y,Z", ""}, {"seed", "N", ""},
-                                 {"step-size", "M", ""}, {"quiet", "", ""}, {"config", "FILE", ""}});
+  torrt::cli::Args args("fuzz", {{"map", "FILE", ""},
+                                 {"start", "X,Y,Z", ""},
+                                 {"seed", "N", ""},
+                                 {"step-size", "M", ""},
+                                 {"quiet", "", ""},
+                                 {"config", "FILE", ""}});
   try {
     args.mergeConfigFile(path);
     if (args.has("start")) (void)args.vec3("start");

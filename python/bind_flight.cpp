@@ -6,14 +6,17 @@ namespace torrt_py {
 void bindFlight(py::module_& m) {
   // ---- fly
   torrtClass<PyFlight>(m, "Flight", "A simulated flight from torrt.fly(). File frame, SI units.")
-      .def_property_readonly("ok", [](const PyFlight& s) { return s.status == "completed"; },
-                             "completed, and (with map / battery_wh) none of the failures below")
-      .def_property_readonly("status", [](const PyFlight& s) { return s.status; },
-                             "torrt_fly's status: 'completed', 'diverged', 'integrator_failed'; with map "
-                             "'outside_known_map', 'collided', 'margin_violated'; with battery_wh 'battery_exhausted'")
+      .def_property_readonly(
+          "ok", [](const PyFlight& s) { return s.status == "completed"; },
+          "completed, and (with map / battery_wh) none of the failures below")
+      .def_property_readonly(
+          "status", [](const PyFlight& s) { return s.status; },
+          "torrt_fly's status: 'completed', 'diverged', 'integrator_failed'; with map "
+          "'outside_known_map', 'collided', 'margin_violated'; with battery_wh 'battery_exhausted'")
       .def_property_readonly("message", [](const PyFlight& s) { return s.message; })
-      .def_property_readonly("simulation_status", [](const PyFlight& s) { return toString(s.result.status); },
-                             "the simulator's own status: 'completed', 'diverged' or 'integrator_failed'")
+      .def_property_readonly(
+          "simulation_status", [](const PyFlight& s) { return toString(s.result.status); },
+          "the simulator's own status: 'completed', 'diverged' or 'integrator_failed'")
       .def_property_readonly(
           "clearance",
           [](const PyFlight& s) -> py::object {
@@ -34,44 +37,62 @@ void bindFlight(py::module_& m) {
           },
           "with map: torrt_fly's clearance report, the exact distance of the flown polyline from the map [m], "
           "when [s] and where [m] it is closest (None without map)")
-      .def_property_readonly("times", [](const PyFlight& s) {
-        const auto& log = s.result.log;
-        py::array_t<double> out(static_cast<py::ssize_t>(log.size()));
-        auto w = out.mutable_unchecked<1>();
-        for (std::size_t i = 0; i < log.size(); ++i) w(static_cast<py::ssize_t>(i)) = log[i].t_s;
-        return out;
-      }, "(T,) log times [s]")
-      .def_property_readonly("positions", [](const PyFlight& s) {
-        return logArray(s, 3, [&](const FlightSample& f, double* row) {
-          for (int c = 0; c < 3; ++c) row[c] = f.state.p_w_m[c] + s.offset[c];
-        });
-      }, "(T, 3) flown positions [m]")
-      .def_property_readonly("desired_positions", [](const PyFlight& s) {
-        return logArray(s, 3, [&](const FlightSample& f, double* row) {
-          for (int c = 0; c < 3; ++c) row[c] = f.desired.p_w_m[c] + s.offset[c];
-        });
-      }, "(T, 3) the trajectory's positions at the log times [m]")
-      .def_property_readonly("velocities", [](const PyFlight& s) {
-        return logArray(s, 3, [&](const FlightSample& f, double* row) {
-          for (int c = 0; c < 3; ++c) row[c] = f.state.v_w_mps[c];
-        });
-      }, "(T, 3) flown velocities [m/s]")
-      .def_property_readonly("rotor_thrusts", [](const PyFlight& s) {
-        return logArray(s, 4, [&](const FlightSample& f, double* row) {
-          for (int c = 0; c < 4; ++c) row[c] = f.rotor_thrust_N[c];
-        });
-      }, "(T, 4) rotor thrusts [N]")
-      .def_property_readonly("rms_error_m", [](const PyFlight& s) { return s.result.metrics.rms_position_error_m; },
-                             "RMS of |p - p_des| over every controller tick [m]")
+      .def_property_readonly(
+          "times",
+          [](const PyFlight& s) {
+            const auto& log = s.result.log;
+            py::array_t<double> out(static_cast<py::ssize_t>(log.size()));
+            auto w = out.mutable_unchecked<1>();
+            for (std::size_t i = 0; i < log.size(); ++i) w(static_cast<py::ssize_t>(i)) = log[i].t_s;
+            return out;
+          },
+          "(T,) log times [s]")
+      .def_property_readonly(
+          "positions",
+          [](const PyFlight& s) {
+            return logArray(s, 3, [&](const FlightSample& f, double* row) {
+              for (int c = 0; c < 3; ++c) row[c] = f.state.p_w_m[c] + s.offset[c];
+            });
+          },
+          "(T, 3) flown positions [m]")
+      .def_property_readonly(
+          "desired_positions",
+          [](const PyFlight& s) {
+            return logArray(s, 3, [&](const FlightSample& f, double* row) {
+              for (int c = 0; c < 3; ++c) row[c] = f.desired.p_w_m[c] + s.offset[c];
+            });
+          },
+          "(T, 3) the trajectory's positions at the log times [m]")
+      .def_property_readonly(
+          "velocities",
+          [](const PyFlight& s) {
+            return logArray(s, 3, [&](const FlightSample& f, double* row) {
+              for (int c = 0; c < 3; ++c) row[c] = f.state.v_w_mps[c];
+            });
+          },
+          "(T, 3) flown velocities [m/s]")
+      .def_property_readonly(
+          "rotor_thrusts",
+          [](const PyFlight& s) {
+            return logArray(s, 4, [&](const FlightSample& f, double* row) {
+              for (int c = 0; c < 4; ++c) row[c] = f.rotor_thrust_N[c];
+            });
+          },
+          "(T, 4) rotor thrusts [N]")
+      .def_property_readonly(
+          "rms_error_m", [](const PyFlight& s) { return s.result.metrics.rms_position_error_m; },
+          "RMS of |p - p_des| over every controller tick [m]")
       .def_property_readonly("max_error_m", [](const PyFlight& s) { return s.result.metrics.max_position_error_m; })
       .def_property_readonly("final_error_m", [](const PyFlight& s) { return s.result.metrics.final_position_error_m; })
       .def_property_readonly("max_tilt_rad", [](const PyFlight& s) { return s.result.metrics.max_tilt_rad; })
       .def_property_readonly("max_thrust_N", [](const PyFlight& s) { return s.result.metrics.max_thrust_N; })
       .def_property_readonly("max_speed_mps", [](const PyFlight& s) { return s.result.metrics.max_speed_mps; })
       .def_property_readonly("time_reached_s", [](const PyFlight& s) { return s.result.time_reached_s; })
-      .def_property_readonly("flight_time_s", [](const PyFlight& s) { return s.result.time_reached_s - s.start_time_s; })
-      .def_property_readonly("energy_wh", [](const PyFlight& s) { return s.energy.energy_Wh; },
-                             "rotor energy (momentum theory, torrt_fly's model) [Wh]")
+      .def_property_readonly("flight_time_s",
+                             [](const PyFlight& s) { return s.result.time_reached_s - s.start_time_s; })
+      .def_property_readonly(
+          "energy_wh", [](const PyFlight& s) { return s.energy.energy_Wh; },
+          "rotor energy (momentum theory, torrt_fly's model) [Wh]")
       .def_property_readonly("integrator_steps", [](const PyFlight& s) { return s.result.integrator_steps; })
       .def("__repr__", [](const PyFlight& s) {
         return "<torrt.Flight " + toString(s.result.status) + ": rms error " +
@@ -102,17 +123,21 @@ void bindFlight(py::module_& m) {
   // ---- flight check
   torrtClass<PyFlightCheck>(m, "FlightCheck", "What torrt.flight_check() found. File frame, SI units.")
       .def_property_readonly("passed", [](const PyFlightCheck& s) { return s.result.passed(); })
-      .def_property_readonly("status", [](const PyFlightCheck& s) { return toString(s.result.status); },
-                             "'passed', 'margin_limit', 'replan_failed' or 'flight_failed'")
+      .def_property_readonly(
+          "status", [](const PyFlightCheck& s) { return toString(s.result.status); },
+          "'passed', 'margin_limit', 'replan_failed' or 'flight_failed'")
       .def_property_readonly("message", [](const PyFlightCheck& s) { return s.result.message; })
-      .def_property_readonly("margin_m", [](const PyFlightCheck& s) { return s.result.margin_m; },
-                             "the clearance margin beyond S the returned trajectory was certified with [m]")
-      .def_property_readonly("worst_clearance_m", [](const PyFlightCheck& s) { return s.result.worst_clearance_m; },
-                             "the smallest exact clearance of the returned trajectory's flights [m]")
-      .def_property_readonly("plan", [](const PyFlightCheck& s) { return s.plan; },
-                             "the returned path (the given plan unless re-planned)")
-      .def_property_readonly("trajectory", [](const PyFlightCheck& s) { return s.trajectory; },
-                             "the returned trajectory (torrt_plan --wind-envelope's path.csv and trajectory.csv)")
+      .def_property_readonly(
+          "margin_m", [](const PyFlightCheck& s) { return s.result.margin_m; },
+          "the clearance margin beyond S the returned trajectory was certified with [m]")
+      .def_property_readonly(
+          "worst_clearance_m", [](const PyFlightCheck& s) { return s.result.worst_clearance_m; },
+          "the smallest exact clearance of the returned trajectory's flights [m]")
+      .def_property_readonly(
+          "plan", [](const PyFlightCheck& s) { return s.plan; }, "the returned path (the given plan unless re-planned)")
+      .def_property_readonly(
+          "trajectory", [](const PyFlightCheck& s) { return s.trajectory; },
+          "the returned trajectory (torrt_plan --wind-envelope's path.csv and trajectory.csv)")
       .def_property_readonly(
           "rounds",
           [](const PyFlightCheck& s) {
@@ -157,7 +182,6 @@ void bindFlight(py::module_& m) {
         "direction, from seed, default the plan's), measures each flight's exact clearance, and where\n"
         "one misses S re-plans and re-smooths with a margin (docs/flight.md). A check that does not pass\n"
         "is a status (torrt_plan's exit code 11), not an error. The GIL is released while it runs.");
-
 }
 
 }  // namespace torrt_py

@@ -28,14 +28,19 @@ void bindMapAndPlan(py::module_& m) {
                   "exact duplicates are dropped (keep_duplicates=True keeps them); remove_outliers and\n"
                   "voxel_size [m] clean as torrt_plan's --remove-outliers / --voxel-size. Raises MapError if no\n"
                   "usable point remains. The GIL is released while the kd-tree is built.")
-      .def_property_readonly("kind", [](const PyMap& s) { return toString(s.kind); },
-                             "'airborne' or 'full3d': the obstacle model plans use")
-      .def_property_readonly("source", [](const PyMap& s) { return s.map->source(); }, "file path or name")
-      .def_property_readonly("format", [](const PyMap& s) { return s.format; },
-                             "file format ('ply-binary_little_endian', 'las-1.2-pdrf3', ...), 'array' or 'generated'")
-      .def_property_readonly("crs", [](const PyMap& s) { return s.info.crs; }, "the file's CRS ('' if none stated)")
+      .def_property_readonly(
+          "kind", [](const PyMap& s) { return toString(s.kind); },
+          "'airborne' or 'full3d': the obstacle model plans use")
+      .def_property_readonly(
+          "source", [](const PyMap& s) { return s.map->source(); }, "file path or name")
+      .def_property_readonly(
+          "format", [](const PyMap& s) { return s.format; },
+          "file format ('ply-binary_little_endian', 'las-1.2-pdrf3', ...), 'array' or 'generated'")
+      .def_property_readonly(
+          "crs", [](const PyMap& s) { return s.info.crs; }, "the file's CRS ('' if none stated)")
       .def("__len__", [](const PyMap& s) { return s.map->size(); })
-      .def_property_readonly("size", [](const PyMap& s) { return s.map->size(); }, "number of points after cleaning")
+      .def_property_readonly(
+          "size", [](const PyMap& s) { return s.map->size(); }, "number of points after cleaning")
       .def_property_readonly(
           "points",
           [](const PyMap& s) {
@@ -48,12 +53,15 @@ void bindMapAndPlan(py::module_& m) {
             return out;
           },
           "(N, 3) float64 copy of the cleaned points, file frame [m] (stored as float32 in the local frame)")
-      .def_property_readonly("bounds", [](const PyMap& s) { return boxArray(s.map->bounds(), s.map->offset()); },
-                             "(2, 3): minimum and maximum corner of the points, file frame [m]")
-      .def_property_readonly("offset", [](const PyMap& s) { return vecArray(s.map->offset()); },
-                             "file frame minus the internal local frame [m] (non-zero for UTM-sized coordinates)")
-      .def_property_readonly("cleaning", [](const PyMap& s) { return cleaningDict(s.map->cleaning()); },
-                             "what cleaning did, in point counts")
+      .def_property_readonly(
+          "bounds", [](const PyMap& s) { return boxArray(s.map->bounds(), s.map->offset()); },
+          "(2, 3): minimum and maximum corner of the points, file frame [m]")
+      .def_property_readonly(
+          "offset", [](const PyMap& s) { return vecArray(s.map->offset()); },
+          "file frame minus the internal local frame [m] (non-zero for UTM-sized coordinates)")
+      .def_property_readonly(
+          "cleaning", [](const PyMap& s) { return cleaningDict(s.map->cleaning()); },
+          "what cleaning did, in point counts")
       .def(
           "nearest_distance",
           [](const PyMap& s, const py::object& p) {
@@ -64,10 +72,11 @@ void bindMapAndPlan(py::module_& m) {
           py::arg("p"), "Distance [m] from p (file frame) to the nearest map point (exact, kd-tree).")
       .def(
           "analyze",
-          [](const PyMap& s, const py::object& seed, std::optional<double> step_size, std::optional<double> safe_distance,
-             double safe_ratio, std::optional<double> ceiling, double min_density) {
-            return runAnalysis(s, analysisKeywords(u64Arg(seed, "seed"), step_size, safe_distance, safe_ratio, ceiling,
-                                                 min_density));
+          [](const PyMap& s, const py::object& seed, std::optional<double> step_size,
+             std::optional<double> safe_distance, double safe_ratio, std::optional<double> ceiling,
+             double min_density) {
+            return runAnalysis(
+                s, analysisKeywords(u64Arg(seed, "seed"), step_size, safe_distance, safe_ratio, ceiling, min_density));
           },
           py::arg("seed") = 1, py::arg("step_size") = py::none(), py::arg("safe_distance") = py::none(),
           py::arg("safe_ratio") = 0.6, py::arg("ceiling") = py::none(), py::arg("min_density") = 0.25,
@@ -76,8 +85,8 @@ void bindMapAndPlan(py::module_& m) {
           "safe_distance [m], safe_ratio (S = ratio x StepSize, in [0.5, 0.8]), ceiling (absolute\n"
           "altitude [m]) and min_density [pts/m^2]. Never raises for a sparse map: see Analysis.ok.")
       .def("__repr__", [](const PyMap& s) {
-        return "<torrt.Map " + s.map->source() + ": " + std::to_string(s.map->size()) + " points, " +
-               toString(s.kind) + ">";
+        return "<torrt.Map " + s.map->source() + ": " + std::to_string(s.map->size()) + " points, " + toString(s.kind) +
+               ">";
       });
 
   m.def("load_map", &loadMapPy, py::arg("path"), py::arg("kind") = "airborne", py::arg("remove_outliers") = false,
@@ -98,15 +107,20 @@ void bindMapAndPlan(py::module_& m) {
 
   // ---- Analysis
   torrtClass<PyAnalysis>(m, "Analysis", "The map analysis (Algorithm 3). Lengths in metres, file frame.")
-      .def_property_readonly("ok", [](const PyAnalysis& s) { return s.a.ok; }, "False: the map cannot be planned on")
-      .def_property_readonly("failure", [](const PyAnalysis& s) { return s.a.failure; }, "why not, when not ok")
+      .def_property_readonly(
+          "ok", [](const PyAnalysis& s) { return s.a.ok; }, "False: the map cannot be planned on")
+      .def_property_readonly(
+          "failure", [](const PyAnalysis& s) { return s.a.failure; }, "why not, when not ok")
       .def_property_readonly("points", [](const PyAnalysis& s) { return s.a.points; })
-      .def_property_readonly("samples", [](const PyAnalysis& s) { return s.a.samples; }, "subsample size")
-      .def_property_readonly("density", [](const PyAnalysis& s) { return s.a.density_ptsm2; },
-                             "mean surface density [pts/m^2]")
-      .def_property_readonly("density_std", [](const PyAnalysis& s) { return s.a.density_std_ptsm2; }, "[pts/m^2]")
-      .def_property_readonly("bbox_density", [](const PyAnalysis& s) { return s.a.bbox_density_ptsm2; },
-                             "points / footprint area [pts/m^2]")
+      .def_property_readonly(
+          "samples", [](const PyAnalysis& s) { return s.a.samples; }, "subsample size")
+      .def_property_readonly(
+          "density", [](const PyAnalysis& s) { return s.a.density_ptsm2; }, "mean surface density [pts/m^2]")
+      .def_property_readonly(
+          "density_std", [](const PyAnalysis& s) { return s.a.density_std_ptsm2; }, "[pts/m^2]")
+      .def_property_readonly(
+          "bbox_density", [](const PyAnalysis& s) { return s.a.bbox_density_ptsm2; },
+          "points / footprint area [pts/m^2]")
       .def_property_readonly("density_class", [](const PyAnalysis& s) { return toString(s.a.density_class); })
       .def_property_readonly(
           "spacing",
@@ -121,17 +135,19 @@ void bindMapAndPlan(py::module_& m) {
             return d;
           },
           "nearest-neighbour spacing statistics of the subsample [m]")
-      .def_property_readonly("step_size_m", [](const PyAnalysis& s) { return s.a.step_size_m; }, "RRT StepSize [m]")
-      .def_property_readonly("safe_distance_m", [](const PyAnalysis& s) { return s.a.safe_distance_m; },
-                             "safe distance S [m]")
+      .def_property_readonly(
+          "step_size_m", [](const PyAnalysis& s) { return s.a.step_size_m; }, "RRT StepSize [m]")
+      .def_property_readonly(
+          "safe_distance_m", [](const PyAnalysis& s) { return s.a.safe_distance_m; }, "safe distance S [m]")
       .def_property_readonly("ground_z_m", [](const PyAnalysis& s) { return s.a.ground_z_m + s.offset.z(); })
       .def_property_readonly("top_z_m", [](const PyAnalysis& s) { return s.a.top_z_m + s.offset.z(); })
-      .def_property_readonly("cspace", [](const PyAnalysis& s) { return boxArray(s.a.cspace, s.offset); },
-                             "(2, 3): the C-space box, minimum and maximum corner [m]")
+      .def_property_readonly(
+          "cspace", [](const PyAnalysis& s) { return boxArray(s.a.cspace, s.offset); },
+          "(2, 3): the C-space box, minimum and maximum corner [m]")
       .def_property_readonly("map_kind", [](const PyAnalysis& s) { return toString(s.a.map_kind); })
       .def_property_readonly("seed", [](const PyAnalysis& s) { return s.a.seed; })
-      .def_property_readonly("analysis_time_s", [](const PyAnalysis& s) { return s.a.analysis_time_s; },
-                             "wall time [s]")
+      .def_property_readonly(
+          "analysis_time_s", [](const PyAnalysis& s) { return s.a.analysis_time_s; }, "wall time [s]")
       .def("__repr__", [](const PyAnalysis& s) {
         return "<torrt.Analysis " + std::string(s.a.ok ? "ok" : "FAIL") + ": density " +
                formatNumber(s.a.density_ptsm2) + " pts/m^2, StepSize " + formatNumber(s.a.step_size_m) + " m, S " +
@@ -141,23 +157,26 @@ void bindMapAndPlan(py::module_& m) {
   // ---- plan
   torrtClass<PyPlan>(m, "PlanResult", "What torrt.plan() found. Lengths in metres, file frame.")
       .def_property_readonly("solved", [](const PyPlan& s) { return s.result.solved(); })
-      .def_property_readonly("status", [](const PyPlan& s) { return toString(s.result.status); },
-                             "'solved', 'timeout', 'iteration_limit'")
-      .def_property_readonly("message", [](const PyPlan& s) { return s.result.message; },
-                             "why not solved ('' when solved)")
-      .def_property_readonly("path", [](const PyPlan& s) { return pathArray(s.result.path, s.context->map.map->offset()); },
-                             "(K, 3) float64: the certified RRT path, start first, goal last ((0, 3) unless solved)")
+      .def_property_readonly(
+          "status", [](const PyPlan& s) { return toString(s.result.status); }, "'solved', 'timeout', 'iteration_limit'")
+      .def_property_readonly(
+          "message", [](const PyPlan& s) { return s.result.message; }, "why not solved ('' when solved)")
+      .def_property_readonly(
+          "path", [](const PyPlan& s) { return pathArray(s.result.path, s.context->map.map->offset()); },
+          "(K, 3) float64: the certified RRT path, start first, goal last ((0, 3) unless solved)")
       .def_property_readonly("start", [](const PyPlan& s) { return vecArray(s.start_file); })
       .def_property_readonly("goal", [](const PyPlan& s) { return vecArray(s.goal_file); })
       .def_property_readonly("length_m", [](const PyPlan& s) { return s.result.length_m; })
       .def_property_readonly(
-          "min_clearance_m", [](const PyPlan& s) -> py::object {
+          "min_clearance_m",
+          [](const PyPlan& s) -> py::object {
             if (!s.has_truth) return py::none();
             return py::float_(s.truth.clearance_m);
           },
           "exact distance of the path from the map under its rule [m] (None unless solved)")
       .def_property_readonly(
-          "min_clearance_at", [](const PyPlan& s) -> py::object {
+          "min_clearance_at",
+          [](const PyPlan& s) -> py::object {
             if (!s.has_truth) return py::none();
             return vecArray(s.context->map.map->toFile(s.truth.at));
           },
@@ -166,13 +185,14 @@ void bindMapAndPlan(py::module_& m) {
       .def_property_readonly("iterations", [](const PyPlan& s) { return s.result.iterations; })
       .def_property_readonly("tree_size", [](const PyPlan& s) { return s.result.tree_size; })
       .def_property_readonly("collision_queries", [](const PyPlan& s) { return s.result.collision_queries; })
-      .def_property_readonly("planning_time_s", [](const PyPlan& s) { return s.result.planning_time_s; },
-                             "wall time of the search [s]")
+      .def_property_readonly(
+          "planning_time_s", [](const PyPlan& s) { return s.result.planning_time_s; }, "wall time of the search [s]")
       .def_property_readonly("step_size_m", [](const PyPlan& s) { return s.context->analysis.a.step_size_m; })
-      .def_property_readonly("safe_distance_m", [](const PyPlan& s) { return s.context->checker->safeDistance(); },
-                             "S [m]: every point of the path is at least this far from the map")
-      .def_property_readonly("analysis", [](const PyPlan& s) { return s.context->analysis; },
-                             "the map analysis the plan ran with")
+      .def_property_readonly(
+          "safe_distance_m", [](const PyPlan& s) { return s.context->checker->safeDistance(); },
+          "S [m]: every point of the path is at least this far from the map")
+      .def_property_readonly(
+          "analysis", [](const PyPlan& s) { return s.context->analysis; }, "the map analysis the plan ran with")
       .def("__repr__", [](const PyPlan& s) {
         return "<torrt.PlanResult " + toString(s.result.status) + ": " + std::to_string(s.result.path.size()) +
                " waypoints, " + formatNumber(s.result.length_m) + " m>";
@@ -206,36 +226,45 @@ void bindMapAndPlan(py::module_& m) {
   torrtClass<PyTrajectory>(m, "Trajectory",
                            "A certified, time-parameterised trajectory from torrt.smooth(). File frame, SI units.")
       .def_property_readonly("ok", [](const PyTrajectory& s) { return s.result.ok(); })
-      .def_property_readonly("status", [](const PyTrajectory& s) { return toString(s.result.status); },
-                             "'ok', 'repair_failed' (certified polyline fallback), 'limits_unreachable', "
-                             "'input_unsafe' (the last two: empty)")
+      .def_property_readonly(
+          "status", [](const PyTrajectory& s) { return toString(s.result.status); },
+          "'ok', 'repair_failed' (certified polyline fallback), 'limits_unreachable', "
+          "'input_unsafe' (the last two: empty)")
       .def_property_readonly("message", [](const PyTrajectory& s) { return s.result.message; })
       .def_property_readonly("empty", [](const PyTrajectory& s) { return s.result.trajectory.empty(); })
-      .def_property_readonly("certified", [](const PyTrajectory& s) { return s.result.certified; },
-                             "clearance >= S certified along the whole continuous curve")
+      .def_property_readonly(
+          "certified", [](const PyTrajectory& s) { return s.result.certified; },
+          "clearance >= S certified along the whole continuous curve")
       .def_property_readonly("fallback_used", [](const PyTrajectory& s) { return s.result.fallback_used; })
       .def_property_readonly("smoother", [](const PyTrajectory& s) { return toString(s.options.kind); })
       .def_property_readonly(
-          "waypoints", [](const PyTrajectory& s) { return pathArray(s.result.waypoints, s.context->map.map->offset()); },
+          "waypoints",
+          [](const PyTrajectory& s) { return pathArray(s.result.waypoints, s.context->map.map->offset()); },
           "(K, 3) float64: the (shortcut) waypoint path, the rows of torrt_plan's path.csv")
       .def_property_readonly("duration_s", [](const PyTrajectory& s) { return s.result.duration_s; })
-      .def_property_readonly("length_m", [](const PyTrajectory& s) { return s.result.trajectory_length_m; },
-                             "arc length of the trajectory [m]")
+      .def_property_readonly(
+          "length_m", [](const PyTrajectory& s) { return s.result.trajectory_length_m; },
+          "arc length of the trajectory [m]")
       .def_property_readonly("waypoints_length_m", [](const PyTrajectory& s) { return pathLength(s.result.waypoints); })
       .def_property_readonly("max_speed_mps", [](const PyTrajectory& s) { return s.result.max_speed_mps; })
       .def_property_readonly("max_accel_mps2", [](const PyTrajectory& s) { return s.result.max_accel_mps2; })
-      .def_property_readonly("min_clearance_m", [](const PyTrajectory& s) { return ifNotEmpty(s, s.truth.clearance_m); },
-                             "distance of the trajectory from the map [m]: exact for its 100 Hz chords less max|a| dt^2/8")
-      .def_property_readonly("min_clearance_t_s", [](const PyTrajectory& s) { return ifNotEmpty(s, s.truth.t_s); },
-                             "when the trajectory is closest to the map [s]")
-      .def_property_readonly("waypoints_min_clearance_m",
-                             [](const PyTrajectory& s) { return ifNotEmpty(s, s.waypoint_truth.clearance_m); },
-                             "exact distance of the waypoint polyline from the map [m]")
-      .def_property_readonly("safe_distance_m", [](const PyTrajectory& s) { return s.context->checker->safeDistance(); })
+      .def_property_readonly(
+          "min_clearance_m", [](const PyTrajectory& s) { return ifNotEmpty(s, s.truth.clearance_m); },
+          "distance of the trajectory from the map [m]: exact for its 100 Hz chords less max|a| dt^2/8")
+      .def_property_readonly(
+          "min_clearance_t_s", [](const PyTrajectory& s) { return ifNotEmpty(s, s.truth.t_s); },
+          "when the trajectory is closest to the map [s]")
+      .def_property_readonly(
+          "waypoints_min_clearance_m",
+          [](const PyTrajectory& s) { return ifNotEmpty(s, s.waypoint_truth.clearance_m); },
+          "exact distance of the waypoint polyline from the map [m]")
+      .def_property_readonly("safe_distance_m",
+                             [](const PyTrajectory& s) { return s.context->checker->safeDistance(); })
       .def_property_readonly("sample_rate_hz", [](const PyTrajectory& s) { return s.options.sample_rate_hz; })
       .def_property_readonly("seed", [](const PyTrajectory& s) { return s.result.seed; })
-      .def_property_readonly("columns", [](const PyTrajectory&) { return trajectoryCsvColumns(); },
-                             "the column names of sample(), those of trajectory.csv")
+      .def_property_readonly(
+          "columns", [](const PyTrajectory&) { return trajectoryCsvColumns(); },
+          "the column names of sample(), those of trajectory.csv")
       .def("sample", &sampleArray, py::arg("rate_hz") = py::none(),
            "(T, 12) float64 array in the trajectory.csv columns (t_s, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps,\n"
            "ax_mps2, ay_mps2, az_mps2, yaw_rad, yaw_rate_radps): rows at t = k / rate_hz and one exactly at\n"
@@ -287,7 +316,6 @@ void bindMapAndPlan(py::module_& m) {
         "  yaw                 'velocity' (face the direction of travel) or 'fixed' (fixed_yaw [rad])\n"
         "A trajectory that cannot meet the limits is a status (ok False, empty), not an error. Raises\n"
         "InvalidArgument for bad options. The GIL is released while smoothing.");
-
 }
 
 }  // namespace torrt_py

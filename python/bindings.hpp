@@ -101,7 +101,7 @@ struct PyFlight {
   EnergyUse energy;
   Vec3 offset{Vec3::Zero()};  ///< log frame -> file frame
   double start_time_s = 0.0;
-  std::string status;         ///< torrt_fly's: the simulation's, or the first failure found
+  std::string status;  ///< torrt_fly's: the simulation's, or the first failure found
   std::string message;
   std::optional<FlightClearance> clearance;
   std::optional<double> battery_wh;
@@ -122,8 +122,9 @@ py::array_t<double> vecArray(const Vec3& v);
 py::array_t<double> boxArray(const Aabb& box, const Vec3& offset);
 std::uint64_t u64Arg(const py::object& v, const char* name);
 /// The analysis keywords plan(), smooth() and Map.analyze() take, as analysis options.
-AnalysisOptions analysisKeywords(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
-                               double safe_ratio, std::optional<double> ceiling, double min_density);
+AnalysisOptions analysisKeywords(std::uint64_t seed, std::optional<double> step_size,
+                                 std::optional<double> safe_distance, double safe_ratio, std::optional<double> ceiling,
+                                 double min_density);
 /// The analysis of m with the options given (their map kind is the map's).
 PyAnalysis runAnalysis(const PyMap& m, const AnalysisOptions& given);
 /// The checker of a map and its analysis, as torrt_plan makes it; MapUnusable if the analysis failed.
@@ -149,11 +150,12 @@ PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std:
                       std::optional<double> safe_distance, double safe_ratio, std::optional<double> ceiling,
                       double min_density);
 PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_intensity, double gust_time_constant,
-               const py::object& seed_obj, double rate, double log_rate, double settle_time, const std::string& integrator,
-               double rtol, double atol, bool restart_each_tick, double motor_time_constant, double mass_ratio,
-               double inertia_ratio, double position_noise, double velocity_noise, double attitude_noise,
-               double rate_noise, bool paper_controller, const PyMap* map, std::optional<double> safe_distance,
-               std::optional<double> body_radius, std::optional<double> battery_wh);
+               const py::object& seed_obj, double rate, double log_rate, double settle_time,
+               const std::string& integrator, double rtol, double atol, bool restart_each_tick,
+               double motor_time_constant, double mass_ratio, double inertia_ratio, double position_noise,
+               double velocity_noise, double attitude_noise, double rate_noise, bool paper_controller, const PyMap* map,
+               std::optional<double> safe_distance, std::optional<double> body_radius,
+               std::optional<double> battery_wh);
 PyFlightCheck flightCheckPy(const PyTrajectory& traj, double wind_envelope, std::optional<double> gust_intensity,
                             const py::object& directions_obj, const py::object& seeds_obj, const py::object& seed_obj);
 py::dict cleaningDict(const CleaningReport& c);

@@ -16,17 +16,19 @@ std::string numText(double v) {
 }  // namespace
 
 PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_intensity, double gust_time_constant,
-               const py::object& seed_obj, double rate, double log_rate, double settle_time, const std::string& integrator,
-               double rtol, double atol, bool restart_each_tick, double motor_time_constant, double mass_ratio,
-               double inertia_ratio, double position_noise, double velocity_noise, double attitude_noise,
-               double rate_noise, bool paper_controller, const PyMap* map, std::optional<double> safe_distance,
-               std::optional<double> body_radius, std::optional<double> battery_wh) {
+               const py::object& seed_obj, double rate, double log_rate, double settle_time,
+               const std::string& integrator, double rtol, double atol, bool restart_each_tick,
+               double motor_time_constant, double mass_ratio, double inertia_ratio, double position_noise,
+               double velocity_noise, double attitude_noise, double rate_noise, bool paper_controller, const PyMap* map,
+               std::optional<double> safe_distance, std::optional<double> body_radius,
+               std::optional<double> battery_wh) {
   const std::uint64_t seed = u64Arg(seed_obj, "seed");
   SimOptions sim;
   sim.controller_rate_hz = rate;
   if (!(log_rate > 0.0) || !std::isfinite(log_rate))
     throw InvalidArgument("log_rate: must be a finite number > 0, got " + numText(log_rate));
-  if (!(rate > 0.0) || !std::isfinite(rate)) throw InvalidArgument("rate: must be a finite number > 0, got " + numText(rate));
+  if (!(rate > 0.0) || !std::isfinite(rate))
+    throw InvalidArgument("rate: must be a finite number > 0, got " + numText(rate));
   sim.log_every_n_ticks = std::max(1, static_cast<int>(std::lround(rate / log_rate)));
   sim.settle_time_s = settle_time;
   sim.integrator.method = parseIntegratorMethod(integrator, "integrator");
@@ -109,7 +111,7 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     out.message = why;
   };
   if (checker && !out.result.log.empty()) {
-    const PointCloudMap& pm = *map->views.as_read;  // clearances against the points as read
+    const PointCloudMap& pm = *map->views.as_read;   // clearances against the points as read
     const Vec3 to_local = out.offset - pm.offset();  // log frame -> the map's local frame
     FlightClearance fc;
     const Aabb& cspace = checker->cspace();
@@ -130,29 +132,31 @@ PyFlight flyPy(const py::object& traj, const py::object& wind, double gust_inten
     fc.planned_min_clearance_m = truth.path(fp.planned).clearance_m;
     const double s_m = fc.safe_distance_m, at_t = fc.min_clearance_t_s;
     if (fc.samples_outside_map > 0)
-      fail("outside_known_map", std::to_string(fc.samples_outside_map) +
-                                    " flown samples are outside the scanned map's footprint: their clearance is unknown");
+      fail("outside_known_map",
+           std::to_string(fc.samples_outside_map) +
+               " flown samples are outside the scanned map's footprint: their clearance is unknown");
     if (c.clearance_m < body_radius_m)
-      fail("collided", "the flown path came within " + formatNumber(c.clearance_m) + " m of the map, inside the body radius " +
-                           formatNumber(body_radius_m) + " m, at t = " + formatNumber(at_t) + " s");
+      fail("collided", "the flown path came within " + formatNumber(c.clearance_m) +
+                           " m of the map, inside the body radius " + formatNumber(body_radius_m) +
+                           " m, at t = " + formatNumber(at_t) + " s");
     if (c.clearance_m < s_m)
       fail("margin_violated", "the flown path came within " + formatNumber(c.clearance_m) +
-                                  " m of the map, closer than the safe distance " + formatNumber(s_m) + " m, at t = " +
-                                  formatNumber(at_t) + " s");
+                                  " m of the map, closer than the safe distance " + formatNumber(s_m) +
+                                  " m, at t = " + formatNumber(at_t) + " s");
     out.clearance = fc;
   }
   if (battery_wh && chargeLeftWh(*battery_wh, out.energy) < 0.0)
-    fail("battery_exhausted", "the flight needs " + formatNumber(out.energy.energy_Wh) + " Wh, more than the battery's " +
-                                  formatNumber(*battery_wh) + " Wh");
+    fail("battery_exhausted", "the flight needs " + formatNumber(out.energy.energy_Wh) +
+                                  " Wh, more than the battery's " + formatNumber(*battery_wh) + " Wh");
   return out;
 }
-
 
 PyFlightCheck flightCheckPy(const PyTrajectory& traj, double wind_envelope, std::optional<double> gust_intensity,
                             const py::object& directions_obj, const py::object& seeds_obj, const py::object& seed_obj) {
   if (!traj.plan)
-    throw InvalidArgument("trajectory: a flight check re-plans, so it needs a trajectory smoothed from a PlanResult "
-                          "(torrt.smooth(map, plan))");
+    throw InvalidArgument(
+        "trajectory: a flight check re-plans, so it needs a trajectory smoothed from a PlanResult "
+        "(torrt.smooth(map, plan))");
   if (traj.result.trajectory.empty())
     throw InvalidArgument("trajectory: empty (smoothing status " + toString(traj.result.status) + ")");
   PyFlightCheck out;
@@ -160,8 +164,10 @@ PyFlightCheck flightCheckPy(const PyTrajectory& traj, double wind_envelope, std:
   e.wind_mps = wind_envelope;
   e.gust_intensity_mps = gust_intensity.value_or(0.3 * wind_envelope);
   const std::uint64_t dirs = u64Arg(directions_obj, "envelope_directions"), seeds = u64Arg(seeds_obj, "envelope_seeds");
-  if (dirs < 1 || dirs > 360) throw InvalidArgument("envelope_directions: '" + std::to_string(dirs) + "' must be in [1, 360]");
-  if (seeds < 1 || seeds > 100) throw InvalidArgument("envelope_seeds: '" + std::to_string(seeds) + "' must be in [1, 100]");
+  if (dirs < 1 || dirs > 360)
+    throw InvalidArgument("envelope_directions: '" + std::to_string(dirs) + "' must be in [1, 360]");
+  if (seeds < 1 || seeds > 100)
+    throw InvalidArgument("envelope_seeds: '" + std::to_string(seeds) + "' must be in [1, 100]");
   e.directions = static_cast<int>(dirs);
   e.seeds_per_direction = static_cast<int>(seeds);
   e.seed = seed_obj.is_none() ? traj.plan->result.seed : u64Arg(seed_obj, "seed");
@@ -171,8 +177,8 @@ PyFlightCheck flightCheckPy(const PyTrajectory& traj, double wind_envelope, std:
   out.plan = *traj.plan;
   out.trajectory = traj;
   py::gil_scoped_release release;
-  out.result = flightCheck(traj.plan->result, traj.result, ctx.checker, *ctx.map.map, traj.plan->rrt, traj.options,
-                           out.options);
+  out.result =
+      flightCheck(traj.plan->result, traj.result, ctx.checker, *ctx.map.map, traj.plan->rrt, traj.options, out.options);
   if (out.result.margin_m > 0.0) {  // re-planned: the returned path and trajectory, as torrt_plan writes them
     out.plan.result = out.result.plan;
     finishPlan(out.plan);

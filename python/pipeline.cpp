@@ -125,9 +125,10 @@ double sampleRate(const PyTrajectory& t, std::optional<double> rate_hz) {
   // lost (Trajectory::sample merges a row within 1/1000 of a period of the end into it), so a
   // rate that leaves fewer than the start and the end rows is refused (cheap to try: <= 2 rows).
   if (!traj.empty() && rate * traj.duration() < 1.0 && traj.sample(1.0 / rate).size() < 2)
-    throw InvalidArgument("rate_hz: " + numberText(rate) + " Hz gives fewer than 2 rows over the trajectory's duration of " +
-                          numberText(traj.duration()) + " s (only the end); give rate_hz >= 1 / duration = " +
-                          numberText(1.0 / traj.duration()) + " Hz");
+    throw InvalidArgument(
+        "rate_hz: " + numberText(rate) + " Hz gives fewer than 2 rows over the trajectory's duration of " +
+        numberText(traj.duration()) +
+        " s (only the end); give rate_hz >= 1 / duration = " + numberText(1.0 / traj.duration()) + " Hz");
   return rate;
 }
 
@@ -155,7 +156,6 @@ void requireRealArray(const py::object& obj, const char* name) {
 
 // ---- the Python-side objects --------------------------------------------------------------
 
-
 namespace {
 AnalysisOptions analysisOptions(const PyMap& m, const AnalysisOptions& given) {
   AnalysisOptions a = given;
@@ -164,17 +164,21 @@ AnalysisOptions analysisOptions(const PyMap& m, const AnalysisOptions& given) {
   // Parameters that only make sense relative to the map, checked as torrt_plan checks them.
   if (const MapRelativeProblem p = mapRelativeProblem(*m.map, a); p.field != MapRelativeProblem::Field::None) {
     using Field = MapRelativeProblem::Field;
-    const char* name = p.field == Field::StepSize ? "step_size" : p.field == Field::SafeDistance ? "safe_distance" : "ceiling";
-    const double v = p.field == Field::StepSize ? *a.step_size_m : p.field == Field::SafeDistance ? *a.safe_distance_m : *a.ceiling_m;
+    const char* name = p.field == Field::StepSize       ? "step_size"
+                       : p.field == Field::SafeDistance ? "safe_distance"
+                                                        : "ceiling";
+    const double v = p.field == Field::StepSize       ? *a.step_size_m
+                     : p.field == Field::SafeDistance ? *a.safe_distance_m
+                                                      : *a.ceiling_m;
     throw InvalidArgument(std::string(name) + ": " + formatNumber(v) + " " + p.what);
   }
   return a;
 }
 }  // namespace
 
-
-AnalysisOptions analysisKeywords(std::uint64_t seed, std::optional<double> step_size, std::optional<double> safe_distance,
-                               double safe_ratio, std::optional<double> ceiling, double min_density) {
+AnalysisOptions analysisKeywords(std::uint64_t seed, std::optional<double> step_size,
+                                 std::optional<double> safe_distance, double safe_ratio, std::optional<double> ceiling,
+                                 double min_density) {
   AnalysisOptions a;
   a.seed = seed;
   a.step_size_m = step_size;
@@ -213,10 +217,6 @@ std::shared_ptr<PlanContext> planContext(const PyMap& m, const AnalysisOptions& 
 }
 }  // namespace
 
-
-
-
-
 py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rate_hz) {
   const double rate = sampleRate(t, rate_hz);
   std::vector<FlatState> samples;
@@ -225,7 +225,8 @@ py::array_t<double> sampleArray(const PyTrajectory& t, std::optional<double> rat
     if (!t.result.trajectory.empty()) samples = t.result.trajectory.sample(1.0 / rate);
   }
   const Vec3 off = t.context->map.map->offset();
-  py::array_t<double> out({static_cast<py::ssize_t>(samples.size()), static_cast<py::ssize_t>(kTrajectoryCsvColumnCount)});
+  py::array_t<double> out(
+      {static_cast<py::ssize_t>(samples.size()), static_cast<py::ssize_t>(kTrajectoryCsvColumnCount)});
   auto w = out.mutable_unchecked<2>();
   for (std::size_t i = 0; i < samples.size(); ++i) {
     FlatState s = samples[i];
@@ -426,17 +427,20 @@ PyTrajectory smoothPy(const PyMap& m, const py::object& path_or_plan, const std:
   if (py::isinstance<PyPlan>(path_or_plan)) {
     const PyPlan& plan = path_or_plan.cast<const PyPlan&>();
     if (plan.context->map.map != m.map) throw InvalidArgument("path: the plan was made on another map");
-    if (!plan.result.solved()) throw InvalidArgument("path: the plan is not solved (" + toString(plan.result.status) + ")");
+    if (!plan.result.solved())
+      throw InvalidArgument("path: the plan is not solved (" + toString(plan.result.status) + ")");
     if (step_size || safe_distance || ceiling)
-      throw InvalidArgument("step_size, safe_distance, ceiling: given with a plan, whose analysis smooth() reuses; "
-                            "pass plan.path to smooth under other parameters");
+      throw InvalidArgument(
+          "step_size, safe_distance, ceiling: given with a plan, whose analysis smooth() reuses; "
+          "pass plan.path to smooth under other parameters");
     PyTrajectory t = smoothImpl(plan.context, plan.result.path, smoother, max_speed, max_accel, max_vertical_speed,
                                 max_vertical_accel, sample_rate, yaw, fixed_yaw, seed.value_or(plan.result.seed));
     t.plan = plan;
     return t;
   }
   const Path path = pathFromArray(path_or_plan, "path", m.map->offset());
-  const AnalysisOptions ap = analysisKeywords(seed.value_or(1), step_size, safe_distance, safe_ratio, ceiling, min_density);
+  const AnalysisOptions ap =
+      analysisKeywords(seed.value_or(1), step_size, safe_distance, safe_ratio, ceiling, min_density);
   return smoothImpl(planContext(m, ap), path, smoother, max_speed, max_accel, max_vertical_speed, max_vertical_accel,
                     sample_rate, yaw, fixed_yaw, ap.seed);
 }

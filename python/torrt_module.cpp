@@ -16,14 +16,14 @@ PYBIND11_MODULE(_torrt, m) {
   g_error = makeException(m, "Error", py::make_tuple(runtime_error),
                           "Base of every error torrt raises on purpose; the message is the CLI's one line.");
   py::object error = py::reinterpret_borrow<py::object>(g_error);
-  g_invalid_argument = makeException(m, "InvalidArgument",
-                                     py::make_tuple(error, py::reinterpret_borrow<py::object>(PyExc_ValueError)),
-                                     "A parameter is out of its domain, or start/goal is not free "
-                                     "(torrt_plan exit code 2, usage_error).");
+  g_invalid_argument =
+      makeException(m, "InvalidArgument", py::make_tuple(error, py::reinterpret_borrow<py::object>(PyExc_ValueError)),
+                    "A parameter is out of its domain, or start/goal is not free "
+                    "(torrt_plan exit code 2, usage_error).");
   g_io_error = makeException(m, "IoError", py::make_tuple(error, py::reinterpret_borrow<py::object>(PyExc_OSError)),
                              "A file is missing, unreadable or malformed (exit code 3, file_error).");
-  g_map_error = makeException(m, "MapError", py::make_tuple(error),
-                              "The map has no usable points (exit code 3, file_error).");
+  g_map_error =
+      makeException(m, "MapError", py::make_tuple(error), "The map has no usable points (exit code 3, file_error).");
   py::object map_error = py::reinterpret_borrow<py::object>(g_map_error);
   g_map_unusable = makeException(m, "MapUnusable", py::make_tuple(map_error),
                                  "The map analysis failed: density at or below min_density, or a ceiling "
@@ -53,4 +53,3 @@ PYBIND11_MODULE(_torrt, m) {
 
   m.attr("__version__") = "0.1.0";
 }
-

@@ -4,7 +4,7 @@
 # Usage: scripts/install-deps.sh [--with-fuzz]   (run as root, or with sudo available)
 set -euo pipefail
 
-pkgs=(build-essential cmake pkg-config libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
+pkgs=(build-essential cmake pkg-config clang-format libeigen3-dev libpcl-dev liboctomap-dev libceres-dev
       libsundials-dev libgtest-dev libgmock-dev libompl-dev libbenchmark-dev
       libproj-dev proj-data proj-bin nlohmann-json3-dev  # geo: CRS transforms, mission files
       chromium zlib1g-dev  # headless browser for test_viewer (scene.html); zlib reads its screenshots

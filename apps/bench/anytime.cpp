@@ -66,7 +66,8 @@ std::string anytimeTable(const std::vector<AnytimeCurve>& curves, const std::vec
           ratios.push_back(best / c->reference_m);
         }
       }
-      o += " " + fmt(interpolatedQuantile(ratios, 0.5), 4) + " (" + std::to_string(have) + "/" + std::to_string(v.size()) + ") |";
+      o += " " + fmt(interpolatedQuantile(ratios, 0.5), 4) + " (" + std::to_string(have) + "/" +
+           std::to_string(v.size()) + ") |";
     }
     o += "\n";
   }

@@ -166,10 +166,10 @@ std::string backendTable(const std::vector<BackendRow>& rows) {
       "median underestimate [m] |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %s | %.2f %% (of %zu) | %.2f %% (of %zu) | %s |\n", r.name.c_str(),
-                  fmt(r.build_s, 3).c_str(), fmt(r.memory_mb, 3).c_str(), fmt(r.point_us, 3).c_str(),
-                  fmt(r.segment_us, 3).c_str(), 100 * r.false_free, r.exact_blocked, 100 * r.false_occupied, r.exact_free,
-                  fmt(r.underestimate_median_m, 3).c_str());
+    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %s | %.2f %% (of %zu) | %.2f %% (of %zu) | %s |\n",
+                  r.name.c_str(), fmt(r.build_s, 3).c_str(), fmt(r.memory_mb, 3).c_str(), fmt(r.point_us, 3).c_str(),
+                  fmt(r.segment_us, 3).c_str(), 100 * r.false_free, r.exact_blocked, 100 * r.false_occupied,
+                  r.exact_free, fmt(r.underestimate_median_m, 3).c_str());
     o += buf;
   }
   return o;
@@ -178,7 +178,9 @@ std::string backendTable(const std::vector<BackendRow>& rows) {
 Json backendJson(const BackendRow& r) {
   Json j = Json::object();
   j.set("backend", r.name).set("build_s", r.build_s).set("memory_mb", r.memory_mb).set("point_query_us", r.point_us);
-  j.set("segment_query_us", r.segment_us).set("false_free_rate", r.false_free).set("false_occupied_rate", r.false_occupied);
+  j.set("segment_query_us", r.segment_us)
+      .set("false_free_rate", r.false_free)
+      .set("false_occupied_rate", r.false_occupied);
   j.set("exact_blocked_points", r.exact_blocked).set("exact_free_points", r.exact_free);
   j.set("underestimate_median_m", r.underestimate_median_m);
   return j;

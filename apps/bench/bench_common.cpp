@@ -64,7 +64,8 @@ void Progress::step(const std::string& what) {
   ++done_;
   if (!enabled_) return;
   if (!tty_) {  // a log file: one line per 10 %
-    if (done_ * 10 / total_ != (done_ - 1) * 10 / total_) std::fprintf(stderr, "%zu/%zu %s\n", done_, total_, what.c_str());
+    if (done_ * 10 / total_ != (done_ - 1) * 10 / total_)
+      std::fprintf(stderr, "%zu/%zu %s\n", done_, total_, what.c_str());
     return;
   }
   const int width = 30;
@@ -81,7 +82,8 @@ double sampledMinClearance(const CollisionChecker& cc, const Path& path, double 
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const double len = (path[i + 1] - path[i]).norm();
     const int n = std::max(1, static_cast<int>(std::ceil(len / spacing_m)));
-    for (int k = 0; k <= n; ++k) best = std::min(best, cc.clearanceExact(path[i] + (path[i + 1] - path[i]) * (double(k) / n)));
+    for (int k = 0; k <= n; ++k)
+      best = std::min(best, cc.clearanceExact(path[i] + (path[i + 1] - path[i]) * (double(k) / n)));
   }
   return best;
 }

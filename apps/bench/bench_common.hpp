@@ -73,11 +73,11 @@ struct Run {
   bool certified = false;  // re-verified by torrt's certified checker (every edge)
   double time_s = kNaN;
   double length_m = kNaN, reference_m = kNaN;
-  double simplified_m = kNaN;       // OMPL's PathSimplifier (OMPL planners only)
+  double simplified_m = kNaN;  // OMPL's PathSimplifier (OMPL planners only)
   bool simplified_certified = false;
-  double smoothed_m = kNaN;         // smoothPath(Shortcut) on the certified path
-  double min_clearance_m = kNaN;    // sampled every 0.25 m with clearanceExact (certified checker)
-  std::uint64_t queries = 0;        // clearance / kd-tree distance evaluations
+  double smoothed_m = kNaN;       // smoothPath(Shortcut) on the certified path
+  double min_clearance_m = kNaN;  // sampled every 0.25 m with clearanceExact (certified checker)
+  std::uint64_t queries = 0;      // clearance / kd-tree distance evaluations
   std::size_t tree_size = 0;
   std::string status;
 };

@@ -44,16 +44,17 @@ std::vector<PlannerSpec> selectPlanners(const std::string& list) {
     bool any = false;
     for (const auto& p : all) {
       const bool match = t == "all" || t == lower(p.id) || t == lower(p.family) ||
-                         (t == "ompl" && p.family != "torrt") ||
-                         (t == "ours" && p.family != "torrt" && p.ours) || (t == "users" && !p.ours);
+                         (t == "ompl" && p.family != "torrt") || (t == "ours" && p.family != "torrt" && p.ours) ||
+                         (t == "users" && !p.ours);
       if (!match) continue;
       any = true;
       if (std::none_of(out.begin(), out.end(), [&](const PlannerSpec& q) { return q.id == p.id; })) out.push_back(p);
     }
     if (!any) {
 #if TORRT_HAVE_OMPL
-      throw cli::UsageError("--planners: '" + tok + "' is not a planner (all, torrt, ompl, ours, users, RRT, RRTConnect, "
-                       "RRTstar, InformedRRTstar, BITstar, or an id like RRTConnect/users)");
+      throw cli::UsageError("--planners: '" + tok +
+                            "' is not a planner (all, torrt, ompl, ours, users, RRT, RRTConnect, "
+                            "RRTstar, InformedRRTstar, BITstar, or an id like RRTConnect/users)");
 #else
       throw cli::UsageError("--planners: '" + tok + "' is not a planner (this build has no OMPL: only all, torrt)");
 #endif
@@ -102,8 +103,7 @@ ob::PlannerPtr makeOmplPlanner(const std::string& family, const ob::SpaceInforma
 }  // namespace
 
 Run runOmpl(const BenchContext& ctx, const CheckerPtr& cc, const OmplSetups& setups, const PlannerSpec& spec,
-            const Query& q, std::uint64_t seed, double anytime_s,
-            std::vector<std::pair<double, double>>* curve) {
+            const Query& q, std::uint64_t seed, double anytime_s, std::vector<std::pair<double, double>>* curve) {
   Run run;
   run.planner = spec.id;
   run.seed = seed;  // OMPL's RNG is process-global: seeded once in main() with --seed
@@ -132,10 +132,11 @@ Run runOmpl(const BenchContext& ctx, const CheckerPtr& cc, const OmplSetups& set
         if (curve) curve->emplace_back(t, cost.value());
       });
   const ob::PlannerTerminationCondition ptc =
-      anytime_s > 0 ? ob::timedPlannerTerminationCondition(anytime_s)
-                    : ob::plannerOrTerminationCondition(
-                          ob::timedPlannerTerminationCondition(ctx.max_time_s),
-                          ob::PlannerTerminationCondition([&] { return first_found.load() || pdef->hasExactSolution(); }));
+      anytime_s > 0
+          ? ob::timedPlannerTerminationCondition(anytime_s)
+          : ob::plannerOrTerminationCondition(
+                ob::timedPlannerTerminationCondition(ctx.max_time_s),
+                ob::PlannerTerminationCondition([&] { return first_found.load() || pdef->hasExactSolution(); }));
   const ob::PlannerStatus st = planner->solve(ptc);
   run.time_s = since(t0);
   if (anytime_s <= 0 && std::isfinite(first_s)) run.time_s = std::min(run.time_s, first_s);

@@ -17,7 +17,7 @@ struct PlannerSpec {
   std::string family;  // torrt, RRT, RRTConnect, RRTstar, InformedRRTstar, BITstar
   double goal_bias = 0.1;
   bool bidirectional = false;
-  bool ours = true;  // OMPL: certified adaptor (true) or "as users do" (false)
+  bool ours = true;                                // OMPL: certified adaptor (true) or "as users do" (false)
   RrtAlgorithm algorithm = RrtAlgorithm::OneTree;  // torrt: the variant (bidirectional sets Bidirectional)
 };
 

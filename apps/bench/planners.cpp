@@ -58,8 +58,10 @@ std::vector<Summary> summarise(const std::vector<Run>& runs) {
       clr.push_back(r->min_clearance_m);
       s.worst_clearance_m = std::min(s.worst_clearance_m, r->min_clearance_m);
       len.push_back(r->length_m / r->reference_m);
-      if (r->certified) ++s.certified;
-      else ++s.unsafe;
+      if (r->certified)
+        ++s.certified;
+      else
+        ++s.unsafe;
       if (std::isfinite(r->simplified_m)) {
         simp.push_back(r->simplified_m / r->reference_m);
         if (!r->simplified_certified) ++s.simplified_unsafe;
@@ -113,14 +115,14 @@ std::string summaryTable(const std::vector<Summary>& sums) {
       "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : sums) {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %zu/%zu (%.0f %%) | %zu%s | %s / %s | %s | %s | %s | %s | %s | %s / %s |\n",
-                  s.set.c_str(), s.planner.c_str(), s.certified, s.runs,
-                  s.runs ? 100.0 * double(s.certified) / double(s.runs) : 0.0, s.unsafe,
-                  s.simplified_unsafe ? (" (+" + std::to_string(s.simplified_unsafe) + " simpl.)").c_str() : "",
-                  fmt(s.time_median_s * 1e3, 3).c_str(), fmt(s.time_p90_s * 1e3, 3).c_str(), fmt(s.length_ratio, 3).c_str(),
-                  fmt(s.simplified_ratio, 3).c_str(), fmt(s.smoothed_ratio, 3).c_str(), fmt(s.queries_median, 3).c_str(),
-                  fmt(s.tree_median, 3).c_str(), fmt(s.min_clearance_median_m, 3).c_str(),
-                  fmt(s.worst_clearance_m, 3).c_str());
+    std::snprintf(
+        buf, sizeof buf, "| %s | %s | %zu/%zu (%.0f %%) | %zu%s | %s / %s | %s | %s | %s | %s | %s | %s / %s |\n",
+        s.set.c_str(), s.planner.c_str(), s.certified, s.runs,
+        s.runs ? 100.0 * double(s.certified) / double(s.runs) : 0.0, s.unsafe,
+        s.simplified_unsafe ? (" (+" + std::to_string(s.simplified_unsafe) + " simpl.)").c_str() : "",
+        fmt(s.time_median_s * 1e3, 3).c_str(), fmt(s.time_p90_s * 1e3, 3).c_str(), fmt(s.length_ratio, 3).c_str(),
+        fmt(s.simplified_ratio, 3).c_str(), fmt(s.smoothed_ratio, 3).c_str(), fmt(s.queries_median, 3).c_str(),
+        fmt(s.tree_median, 3).c_str(), fmt(s.min_clearance_median_m, 3).c_str(), fmt(s.worst_clearance_m, 3).c_str());
     o += buf;
   }
   return o;
@@ -142,7 +144,8 @@ std::string colorOf(const std::string& planner) {
   if (planner.find("/ours") != std::string::npos) return "#1f77b4";
   return "#ff7f0e";
 }
-CheckerPtr planningChecker(const MapModeOptions& o, const MapPtr& map, const CheckerOptions& c, const CheckerPtr& kdtree) {
+CheckerPtr planningChecker(const MapModeOptions& o, const MapPtr& map, const CheckerOptions& c,
+                           const CheckerPtr& kdtree) {
   if (o.planning_checker == "grid") {
     DistanceGridOptions go;
     go.cell_m = o.planning_cell_m;
@@ -200,18 +203,19 @@ int plannersMode(BenchRun& run, const MapModeOptions& o, const BenchMap& bm) {
     QuerySet qs;
     qs.name = name;
     CheckerOptions c = bm.options;
-    if (name == "low") c.cspace.max_m.z() = std::min(c.cspace.max_m.z(), bm.map->bounds().min_m.z() + o.ceiling_above_ground_m);
+    if (name == "low")
+      c.cspace.max_m.z() = std::min(c.cspace.max_m.z(), bm.map->bounds().min_m.z() + o.ceiling_above_ground_m);
     qs.checker = makeKdTreeChecker(bm.map, c);
     qs.planning = planningChecker(o, bm.map, c, qs.checker);
     const auto t0 = Clock::now();
     qs.queries = feasibleQueries(*qs.checker, o.queries, o.min_query_distance_m, o.grid_cell_m, run.seed);
     qs.generation_s = since(t0);
     if (!run.quiet)
-      std::cout << "set " << name << ": " << qs.queries.size() << " feasible queries (generated in " << fmt(qs.generation_s, 3)
-                << " s), C-space z <= " << fmt(c.cspace.max_m.z(), 4) << " (local)\n";
+      std::cout << "set " << name << ": " << qs.queries.size() << " feasible queries (generated in "
+                << fmt(qs.generation_s, 3) << " s), C-space z <= " << fmt(c.cspace.max_m.z(), 4) << " (local)\n";
     if (qs.queries.empty()) {
-      std::cerr << "torrt_bench: error: no feasible query pair >= " << o.min_query_distance_m << " m apart in set " << name
-                << "\n";
+      std::cerr << "torrt_bench: error: no feasible query pair >= " << o.min_query_distance_m << " m apart in set "
+                << name << "\n";
       return cli::kExitNoResult;
     }
     sets.push_back(std::move(qs));
@@ -238,7 +242,8 @@ int plannersMode(BenchRun& run, const MapModeOptions& o, const BenchMap& bm) {
           const std::uint64_t run_seed = run.seed + qi + 1000ULL * rep;
           if (spec.family == "torrt") r = runTorrt(ctx, qs.planning, qs.checker, spec, q, run_seed);
 #if TORRT_HAVE_OMPL
-          else r = runOmpl(ctx, qs.checker, setups, spec, q, run_seed);
+          else
+            r = runOmpl(ctx, qs.checker, setups, spec, q, run_seed);
 #endif
           r.set = qs.name;
           r.query = qi;
@@ -272,8 +277,7 @@ int plannersMode(BenchRun& run, const MapModeOptions& o, const BenchMap& bm) {
         bars.push_back({s.planner + " (" + fmt(pct, 3) + " % safe)", s.time_median_s * 1e3, colorOf(s.planner)});
       }
     SvgBarChartOptions chart;
-    chart.title = "median time to first solution, " + qs.name + " set, " +
-                  mapFileNames(run.args) + " (log scale)";
+    chart.title = "median time to first solution, " + qs.name + " set, " + mapFileNames(run.args) + " (log scale)";
     chart.unit = "ms";
     run.outputs.add(cli::out::timeChartSvg(qs.name), svgLogBarChart(bars, chart));
   }
@@ -281,8 +285,8 @@ int plannersMode(BenchRun& run, const MapModeOptions& o, const BenchMap& bm) {
   commitResults(run, cli::out::kSummaryMd, table);
   if (!run.quiet)
     std::cout << "wrote "
-              << cli::wroteLine(run.outputs.directory(), {cli::out::kResultsCsv, cli::out::kResultsJson, cli::out::kSummaryMd,
-                                                          cli::out::timeChartSvg("*")})
+              << cli::wroteLine(run.outputs.directory(), {cli::out::kResultsCsv, cli::out::kResultsJson,
+                                                          cli::out::kSummaryMd, cli::out::timeChartSvg("*")})
               << "\n";
   return cli::kExitOk;
 }

@@ -25,10 +25,10 @@ struct WarframeRun {
   std::size_t problem = 0;
   bool solved = false, certified = false, voxel_checked = false;
   double time_s = kNaN, optimal = kNaN, raw = kNaN, smoothed = kNaN, straight = kNaN;
-  double first = kNaN;    // path.csv length without --optimize-time (the smoothed first path)
-  std::string smoothing;  // smoothing status (or its message when not ok)
-  std::string algorithm;  // which trees grew (algorithmNote)
-  std::size_t rounds = 0; // anytime restarts
+  double first = kNaN;     // path.csv length without --optimize-time (the smoothed first path)
+  std::string smoothing;   // smoothing status (or its message when not ok)
+  std::string algorithm;   // which trees grew (algorithmNote)
+  std::size_t rounds = 0;  // anytime restarts
   double total_time_s = kNaN;
 };
 
@@ -44,13 +44,15 @@ std::vector<WarframeProblem> readScenario(const std::string& path) {
     for (std::string t; ls >> t;) tok.push_back(t);
     if (tok.empty() || tok[0] == "version" || tok.size() == 1) continue;
     const std::size_t o = tok.size() == 9 ? 1 : 0;  // an optional leading map name
-    if (tok.size() != 8 + o) throw IoError(path + ":" + std::to_string(line_no) + ": expected 8 numbers, got '" + line + "'");
+    if (tok.size() != 8 + o)
+      throw IoError(path + ":" + std::to_string(line_no) + ": expected 8 numbers, got '" + line + "'");
     double v[8];
     for (int i = 0; i < 8; ++i) {
       char* end = nullptr;
       v[i] = std::strtod(tok[o + static_cast<std::size_t>(i)].c_str(), &end);
       if (end == tok[o + static_cast<std::size_t>(i)].c_str() || *end != '\0' || !std::isfinite(v[i]))
-        throw IoError(path + ":" + std::to_string(line_no) + ": '" + tok[o + static_cast<std::size_t>(i)] + "' is not a number");
+        throw IoError(path + ":" + std::to_string(line_no) + ": '" + tok[o + static_cast<std::size_t>(i)] +
+                      "' is not a number");
     }
     out.push_back({Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), v[6]});
   }
@@ -150,16 +152,17 @@ std::vector<WarframeRun> runWarframe(const WarframeInput& in) {
           r.rounds = ar.rounds;
           SmoothingResult sm2 = smoothPath(ar.path, *cc, so);
           // As torrt_plan: a shortened path the smoother cannot use falls back to the first path.
-          if (!sm2.trajectory.empty()) sm = std::move(sm2);
-          else r.smoothing = toString(sm2.status) + " on the shortened path: first path kept";
+          if (!sm2.trajectory.empty())
+            sm = std::move(sm2);
+          else
+            r.smoothing = toString(sm2.status) + " on the shortened path: first path kept";
         }
         Path wp = sm.waypoints;
         r.smoothed = pathLength(wp);
         r.certified = certifiedPath(*cc, wp);
         for (Vec3& p : wp) p = map->toFile(p);
         r.voxel_checked = wp.size() >= 2 && (wp.front() - pr.start).norm() < 1e-9 &&
-                          (wp.back() - pr.goal).norm() < 1e-9 &&
-                          voxelClearance(voxels, wp) >= in.safe_voxels - 1e-6;
+                          (wp.back() - pr.goal).norm() < 1e-9 && voxelClearance(voxels, wp) >= in.safe_voxels - 1e-6;
         if (!r.voxel_checked) r.certified = false;
       } else {
         r.smoothing = toString(res.status);
@@ -180,11 +183,12 @@ std::string warframeTable(const std::vector<WarframeRun>& runs, double budget_s,
     by[r.map].push_back(&r);
     by["all"].push_back(&r);
   }
-  std::string o = "| map | problems | solved within " + fmt(budget_s) +
-                  " s | time median / p90 [ms] | path.csv / optimum median (p90) | " +
-                  (optimized ? "path.csv / optimum after --optimize-time, median (p90) | " : "") +
-                  "certified + voxel-checked | raw / optimum median | straight line / optimum median |\n|---|---|---|---|---|" +
-                  (optimized ? "---|" : "") + "---|---|---|\n";
+  std::string o =
+      "| map | problems | solved within " + fmt(budget_s) +
+      " s | time median / p90 [ms] | path.csv / optimum median (p90) | " +
+      (optimized ? "path.csv / optimum after --optimize-time, median (p90) | " : "") +
+      "certified + voxel-checked | raw / optimum median | straight line / optimum median |\n|---|---|---|---|---|" +
+      (optimized ? "---|" : "") + "---|---|---|\n";
   for (const auto& [name, v] : by) {
     std::vector<double> t, first, ratio, raw, straight;
     std::size_t solved = 0, checked = 0;
@@ -200,12 +204,14 @@ std::string warframeTable(const std::vector<WarframeRun>& runs, double budget_s,
     }
     char buf[768];
     const std::string opt_col =
-        optimized ? fmt(interpolatedQuantile(ratio, 0.5), 4) + " (" + fmt(interpolatedQuantile(ratio, 0.9), 4) + ") | " : "";
-    std::snprintf(buf, sizeof buf, "| %s | %zu | %zu (%.1f %%) | %s / %s | %s (%s) | %s%zu / %zu | %s | %s |\n", name.c_str(),
-                  v.size(), solved, 100.0 * double(solved) / double(v.size()), fmt(interpolatedQuantile(t, 0.5), 3).c_str(),
-                  fmt(interpolatedQuantile(t, 0.9), 3).c_str(), fmt(interpolatedQuantile(first, 0.5), 4).c_str(),
-                  fmt(interpolatedQuantile(first, 0.9), 4).c_str(), opt_col.c_str(), checked, solved,
-                  fmt(interpolatedQuantile(raw, 0.5), 4).c_str(), fmt(interpolatedQuantile(straight, 0.5), 4).c_str());
+        optimized ? fmt(interpolatedQuantile(ratio, 0.5), 4) + " (" + fmt(interpolatedQuantile(ratio, 0.9), 4) + ") | "
+                  : "";
+    std::snprintf(buf, sizeof buf, "| %s | %zu | %zu (%.1f %%) | %s / %s | %s (%s) | %s%zu / %zu | %s | %s |\n",
+                  name.c_str(), v.size(), solved, 100.0 * double(solved) / double(v.size()),
+                  fmt(interpolatedQuantile(t, 0.5), 3).c_str(), fmt(interpolatedQuantile(t, 0.9), 3).c_str(),
+                  fmt(interpolatedQuantile(first, 0.5), 4).c_str(), fmt(interpolatedQuantile(first, 0.9), 4).c_str(),
+                  opt_col.c_str(), checked, solved, fmt(interpolatedQuantile(raw, 0.5), 4).c_str(),
+                  fmt(interpolatedQuantile(straight, 0.5), 4).c_str());
     o += buf;
   }
   return o;
@@ -213,11 +219,12 @@ std::string warframeTable(const std::vector<WarframeRun>& runs, double budget_s,
 
 std::string warframeCsv(const std::vector<WarframeRun>& runs) {
   std::string csv =
-      "map,problem,solved,certified,time_s,optimal,raw,smoothed,straight,smoothing,first,voxel_checked,rounds,total_time_s,"
+      "map,problem,solved,certified,time_s,optimal,raw,smoothed,straight,smoothing,first,voxel_checked,rounds,total_"
+      "time_s,"
       "algorithm\n";
   for (const auto& r : runs)
-    csv += r.map + "," + std::to_string(r.problem) + "," + (r.solved ? "1" : "0") + "," + (r.certified ? "1" : "0") + "," +
-           fmt(r.time_s, 6) + "," + fmt(r.optimal, 9) + "," + fmt(r.raw, 9) + "," + fmt(r.smoothed, 9) + "," +
+    csv += r.map + "," + std::to_string(r.problem) + "," + (r.solved ? "1" : "0") + "," + (r.certified ? "1" : "0") +
+           "," + fmt(r.time_s, 6) + "," + fmt(r.optimal, 9) + "," + fmt(r.raw, 9) + "," + fmt(r.smoothed, 9) + "," +
            fmt(r.straight, 9) + "," + r.smoothing + "," + fmt(r.first, 9) + "," + (r.voxel_checked ? "1" : "0") + "," +
            std::to_string(r.rounds) + "," + fmt(r.total_time_s, 6) + "," + r.algorithm + "\n";
   return csv;
@@ -250,7 +257,11 @@ int warframeMode(BenchRun& run) {
   for (const auto& r : runs) {
     Json j = Json::object();
     j.set("map", r.map).set("problem", r.problem).set("solved", r.solved).set("certified", r.certified);
-    j.set("time_s", r.time_s).set("optimal", r.optimal).set("raw", r.raw).set("first", r.first).set("smoothed", r.smoothed);
+    j.set("time_s", r.time_s)
+        .set("optimal", r.optimal)
+        .set("raw", r.raw)
+        .set("first", r.first)
+        .set("smoothed", r.smoothed);
     j.set("voxel_checked", r.voxel_checked).set("rounds", r.rounds).set("algorithm", r.algorithm);
     jr.push(j);
   }

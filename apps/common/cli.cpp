@@ -52,7 +52,9 @@ int runMain(const char* program, int (*body)(int, char**), int argc, char** argv
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
 #endif
-  auto say = [&](const std::string& kind, const char* what) { std::cerr << program << ": " << kind << ": " << what << "\n"; };
+  auto say = [&](const std::string& kind, const char* what) {
+    std::cerr << program << ": " << kind << ": " << what << "\n";
+  };
   try {
     return body(argc, argv);
   } catch (const UsageError& e) {
@@ -102,7 +104,8 @@ double parseNumber(const std::string& flag, const std::string& text) {
   auto r = std::from_chars(b, t.data() + t.size(), v);
   // Whole text read as a number: inf, nan or beyond double's range (1e999) is not finite. Else
   // (hex "0x10", "12abc", "1,5", "") it is no decimal number at all.
-  const bool whole = !t.empty() && r.ptr == t.data() + t.size() && (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
+  const bool whole =
+      !t.empty() && r.ptr == t.data() + t.size() && (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
   if (!whole)
     throw UsageError("--" + flag + ": '" + shown(text) + "' is not a decimal number (e.g. 12, -0.5 or 2.5e3)");
   if (r.ec == std::errc::result_out_of_range && std::abs(std::strtod(t.c_str(), nullptr)) < 1.0)
@@ -124,7 +127,8 @@ Vec3 parseVec3(const std::string& flag, const std::string& text) {
     }
   }
   parts.push_back(cur);
-  if (parts.size() != 3) throw UsageError("--" + flag + ": '" + shown(text) + "' is not X,Y,Z (three comma-separated numbers)");
+  if (parts.size() != 3)
+    throw UsageError("--" + flag + ": '" + shown(text) + "' is not X,Y,Z (three comma-separated numbers)");
   return Vec3(parseNumber(flag, parts[0]), parseNumber(flag, parts[1]), parseNumber(flag, parts[2]));
 }
 
@@ -140,7 +144,8 @@ Aabb parseBox(const std::string& flag, const std::string& text) {
     }
   }
   if (v.size() != 6)
-    throw UsageError("--" + flag + ": '" + shown(text) + "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (six comma-separated numbers)");
+    throw UsageError("--" + flag + ": '" + shown(text) +
+                     "' is not XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (six comma-separated numbers)");
   const Aabb b(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]));
   if (!(b.min_m.array() < b.max_m.array()).all())
     throw UsageError("--" + flag + ": '" + shown(text) + "' has a minimum that is not below its maximum");
@@ -158,7 +163,8 @@ const FlagSpec* Args::find(const std::string& name) const {
 void Args::parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + shown(a) + "' (flags start with --; see --help)");
+    if (a.rfind("--", 0) != 0)
+      throw UsageError("unexpected argument '" + shown(a) + "' (flags start with --; see --help)");
     a = a.substr(2);
     std::string value;
     bool inline_value = false;
@@ -178,11 +184,12 @@ void Args::parse(int argc, char** argv) {
         if (i + 1 >= argc) throw UsageError("--" + a + " needs a value " + spec->value_name);
         value = argv[++i];
         // "--seed --out X": the next word is a flag, not the value the user forgot.
-        if (value.rfind("--", 0) == 0 && find(value.substr(2, value.find('=') == std::string::npos ? std::string::npos
-                                                                                                    : value.find('=') - 2)))
+        if (value.rfind("--", 0) == 0 &&
+            find(value.substr(2, value.find('=') == std::string::npos ? std::string::npos : value.find('=') - 2)))
           throw UsageError("--" + a + " needs a value " + spec->value_name + " (got the flag " + shown(value) + ")");
       }
-      if (spec->repeatable && value.find('\n') != std::string::npos) throw UsageError("--" + a + ": value holds a newline");
+      if (spec->repeatable && value.find('\n') != std::string::npos)
+        throw UsageError("--" + a + ": value holds a newline");
       values_[a] = values_.count(a) ? values_[a] + "\n" + value : value;
     }
   }
@@ -202,7 +209,8 @@ void Args::mergeConfigFile(const std::string& path) {
   std::map<std::string, std::string> from_file, from_line;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.find('\0') != std::string::npos) throw IoError(path + ": line " + std::to_string(line_no) + ": binary data");
+    if (line.find('\0') != std::string::npos)
+      throw IoError(path + ": line " + std::to_string(line_no) + ": binary data");
     const auto hash = commentAt(line);
     if (hash != std::string::npos) line = line.substr(0, hash);
     line = trim(line);
@@ -223,7 +231,8 @@ void Args::mergeConfigFile(const std::string& path) {
       throw IoError(path + ": line " + std::to_string(line_no) + ": key '" + key + "' repeated");
     if (spec->value_name.empty()) {
       if (value != "true" && value != "false")
-        throw IoError(path + ": line " + std::to_string(line_no) + ": " + key + ": '" + shown(value) + "' is not true/false");
+        throw IoError(path + ": line " + std::to_string(line_no) + ": " + key + ": '" + shown(value) +
+                      "' is not true/false");
       if (value == "false") {
         from_file[key] = "";
         continue;
@@ -294,8 +303,10 @@ std::string Args::help() const {
   std::string out;
   for (const auto& s : specs_) {
     std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
-    if (left.size() < 28) left.resize(28, ' ');
-    else left += "\n" + std::string(28, ' ');
+    if (left.size() < 28)
+      left.resize(28, ' ');
+    else
+      left += "\n" + std::string(28, ' ');
     out += left + s.help + "\n";
   }
   return out;

@@ -25,10 +25,10 @@ struct UsageError : std::runtime_error {
 };
 
 struct FlagSpec {
-  std::string name;       ///< without the leading "--"
-  std::string value_name; ///< empty for a boolean switch
+  std::string name;        ///< without the leading "--"
+  std::string value_name;  ///< empty for a boolean switch
   std::string help;
-  bool repeatable = false; ///< may be given several times (command line, or several config lines)
+  bool repeatable = false;  ///< may be given several times (command line, or several config lines)
 };
 
 class Args {

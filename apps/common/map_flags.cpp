@@ -142,16 +142,19 @@ std::optional<Json> restrictToCrop(MapAnalysis& analysis, const PointCloudMap& m
   cs.max_m.x() = std::min(cs.max_m.x(), plan_file.max_m.x() - off.x());
   cs.max_m.y() = std::min(cs.max_m.y(), plan_file.max_m.y() - off.y());
   return Json::object()
-      .set("box_m", Json::array({options.crop.min_m.x(), options.crop.min_m.y(), options.crop.max_m.x(), options.crop.max_m.y()}))
+      .set("box_m", Json::array({options.crop.min_m.x(), options.crop.min_m.y(), options.crop.max_m.x(),
+                                 options.crop.max_m.y()}))
       .set("keep_beyond_planning_box_m", keep)
       .set("required_clearance_m", s)
-      .set("planning_box_m", Json::array({plan_file.min_m.x(), plan_file.min_m.y(), plan_file.max_m.x(), plan_file.max_m.y()}))
-      .set("note", "points outside box_m were not loaded; the C-space is narrowed to planning_box_m, the largest "
-                   "clearance the run certifies (required_clearance_m: S, + the mission margin, + the flight check's "
-                   "largest margin) plus one height cell inside it, so every point a path could come within that "
-                   "clearance of was loaded: a reported clearance up to keep_beyond_planning_box_m is exact for the "
-                   "whole file, a larger one is exact for the loaded points and at least keep_beyond_planning_box_m "
-                   "for the whole file");
+      .set("planning_box_m",
+           Json::array({plan_file.min_m.x(), plan_file.min_m.y(), plan_file.max_m.x(), plan_file.max_m.y()}))
+      .set("note",
+           "points outside box_m were not loaded; the C-space is narrowed to planning_box_m, the largest "
+           "clearance the run certifies (required_clearance_m: S, + the mission margin, + the flight check's "
+           "largest margin) plus one height cell inside it, so every point a path could come within that "
+           "clearance of was loaded: a reported clearance up to keep_beyond_planning_box_m is exact for the "
+           "whole file, a larger one is exact for the loaded points and at least keep_beyond_planning_box_m "
+           "for the whole file");
 }
 
 }  // namespace torrt::cli

@@ -14,8 +14,9 @@ namespace torrt::cli {
 
 /// --classes, --drop-classes, --units, --vertical-units, --crop, and --crop-margin where the app
 /// has a corridor to centre it (`crop_margin`; `corridor_what` names it in the flag's help).
-std::vector<FlagSpec> mapReadFlags(bool crop_margin = true,
-                                   const std::string& corridor_what = "the box of start, goal and every --waypoints waypoint");
+std::vector<FlagSpec> mapReadFlags(
+    bool crop_margin = true,
+    const std::string& corridor_what = "the box of start, goal and every --waypoints waypoint");
 
 /// Throws UsageError "--FLAG: `why`" for the first of mapReadFlags() given (e.g. without --map).
 void rejectMapReadFlags(const Args& args, const std::string& why);

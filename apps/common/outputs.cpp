@@ -15,16 +15,20 @@ const std::vector<OutputFileInfo>& outputFiles() {
       {"torrt_plan", out::kPathCsv, "the certified waypoints x_m,y_m,z_m (file frame)"},
       {"torrt_plan", out::kTrajectoryCsv, "the smoothed trajectory sampled at --sample-rate (file frame)"},
       {"torrt_plan", out::kPlanJson, "map, analysis, parameters, result, smoothing and timing"},
-      {"torrt_plan", out::kScenePly, "the map in grey with the RRT path, the waypoints and the trajectory (double x, y, z, file frame)"},
-      {"torrt_plan", out::kSceneHtml, "the same scene in one offline browser page: map coloured by height, paths, numbers"},
+      {"torrt_plan", out::kScenePly,
+       "the map in grey with the RRT path, the waypoints and the trajectory (double x, y, z, file frame)"},
+      {"torrt_plan", out::kSceneHtml,
+       "the same scene in one offline browser page: map coloured by height, paths, numbers"},
       {"torrt_plan", out::kAnalysisJson, "with --analyze-only: the map and its analysis"},
-      {"torrt_plan", out::kMissionPlan, "with a known CRS: the QGroundControl mission (takeoff, waypoints, land/RTL, geofence)"},
+      {"torrt_plan", out::kMissionPlan,
+       "with a known CRS: the QGroundControl mission (takeoff, waypoints, land/RTL, geofence)"},
       {"torrt_plan", out::kMissionWaypoints, "with a known CRS: the same mission as QGC WPL 110 text"},
       {"torrt_plan", out::kPathGeoJson, "with a known CRS: path, waypoints and zones, RFC 7946 GeoJSON"},
       {"torrt_plan", out::kPathKml, "with a known CRS: path, waypoints and zones, KML 2.2"},
       {"torrt_fly", out::kFlightCsv, "the flown and the desired state over time"},
       {"torrt_fly", out::kFlightJson, "status, parameters, simulation, metrics, clearance, timing"},
-      {"torrt_fly", out::kFlightHtml, "offline browser page: the flown path coloured by tracking error over the map, time slider"},
+      {"torrt_fly", out::kFlightHtml,
+       "offline browser page: the flown path coloured by tracking error over the map, time slider"},
       {"torrt_fly", out::kTopViewSvg, "x-y plot of the planned and the flown path over the map's height raster"},
       {"torrt_fly", out::kSideViewSvg, "distance along the track vs z over the map's profile, with the S band"},
       {"torrt_fly", out::kTrackingErrorSvg, "|p - p_des| over time"},
@@ -61,17 +65,19 @@ std::string outputsHelp(const std::string& app) {
 }
 
 std::vector<std::string> removeStaleOutputs(const std::string& dir, const std::vector<std::string>& owned,
-                                            const std::vector<std::string>& written, const std::vector<std::string>& keep) {
+                                            const std::vector<std::string>& written,
+                                            const std::vector<std::string>& keep) {
   namespace fs = std::filesystem;
-  auto listed = [](const std::vector<std::string>& v, const std::string& n) { return std::find(v.begin(), v.end(), n) != v.end(); };
+  auto listed = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  };
   std::vector<std::string> removed;
   for (const auto& f : outputFiles()) {
     if (!listed(owned, f.app) || listed(written, f.name) || listed(keep, f.name) || listed(removed, f.name)) continue;
     const fs::path p = fs::path(dir) / f.name;
     std::error_code ec;
     if (!fs::is_regular_file(fs::symlink_status(p, ec))) continue;  // absent (or not a file torrt wrote)
-    if (!fs::remove(p, ec) || ec)
-      throw IoError("cannot remove the stale output '" + p.string() + "': " + ec.message());
+    if (!fs::remove(p, ec) || ec) throw IoError("cannot remove the stale output '" + p.string() + "': " + ec.message());
     removed.push_back(f.name);
   }
   return removed;

@@ -11,9 +11,9 @@ namespace out {
 inline constexpr const char* kPathCsv = "path.csv";              ///< certified waypoints, file frame
 inline constexpr const char* kTrajectoryCsv = "trajectory.csv";  ///< sampled trajectory, file frame
 inline constexpr const char* kPlanJson = "plan.json";            ///< map, analysis, parameters, result, timing
-inline constexpr const char* kScenePly = "scene.ply";            ///< map grey, RRT path red, waypoints blue, flown green
-inline constexpr const char* kSceneHtml = "scene.html";          ///< the same scene in a self-contained browser page
-inline constexpr const char* kAnalysisJson = "analysis.json";    ///< --analyze-only: the map and its analysis
+inline constexpr const char* kScenePly = "scene.ply";          ///< map grey, RRT path red, waypoints blue, flown green
+inline constexpr const char* kSceneHtml = "scene.html";        ///< the same scene in a self-contained browser page
+inline constexpr const char* kAnalysisJson = "analysis.json";  ///< --analyze-only: the map and its analysis
 // torrt_plan, when the map's CRS is known (--crs or the map file): docs/missions.md
 inline constexpr const char* kMissionPlan = "mission.plan";            ///< QGroundControl plan (JSON)
 inline constexpr const char* kMissionWaypoints = "mission.waypoints";  ///< QGC WPL 110 text
@@ -22,7 +22,7 @@ inline constexpr const char* kPathKml = "path.kml";                    ///< KML 
 // torrt_fly
 inline constexpr const char* kFlightCsv = "flight.csv";
 inline constexpr const char* kFlightJson = "flight.json";
-inline constexpr const char* kFlightHtml = "flight.html";        ///< the flight replayed in a browser page
+inline constexpr const char* kFlightHtml = "flight.html";  ///< the flight replayed in a browser page
 inline constexpr const char* kTopViewSvg = "top_view.svg";
 inline constexpr const char* kSideViewSvg = "side_view.svg";
 inline constexpr const char* kTrackingErrorSvg = "tracking_error.svg";

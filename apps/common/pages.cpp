@@ -74,8 +74,9 @@ PlanFolderMap planFolderMap(const std::string& plan_dir) {
     return out;
   }
   try {
-    out.map = source == kDefaultMapName ? PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName)
-                                        : loadMap(source);
+    out.map = source == kDefaultMapName
+                  ? PointCloudMap::fromPoints(generateCampus(), CleaningOptions{}, kDefaultMapName)
+                  : loadMap(source);
     out.note = source + ", from " + plan_json.string() + " (display only: --map reports the clearance)";
   } catch (const Error& e) {
     out.note = "none (" + plan_json.string() + " names " + source + ": " + e.what() + ")";

@@ -23,8 +23,8 @@ struct PlanPage {
   const SmoothingResult* smoothing = nullptr;
   std::string planner;
   double rrt_clearance_m = 0.0, waypoint_clearance_m = 0.0, trajectory_clearance_m = 0.0;
-  std::vector<SceneHtmlZone> zones;       ///< keep-out zones of the run, local frame (drawn orange)
-  std::vector<SceneHtmlFlight> flights;   ///< check flights of the run, local frame (time slider)
+  std::vector<SceneHtmlZone> zones;      ///< keep-out zones of the run, local frame (drawn orange)
+  std::vector<SceneHtmlFlight> flights;  ///< check flights of the run, local frame (time slider)
 };
 
 /// scene.html: the map coloured by height, the RRT path red, the waypoints blue, the trajectory

@@ -33,7 +33,8 @@ Json reportJson(const GeoTransformReport& r) {
   j.set("horizontal_ballpark", r.horizontal_ballpark);
   j.set("absolute_altitude", r.absolute_altitude);
   j.set("vertical_operation", r.vertical_operation.empty() ? Json() : Json(r.vertical_operation));
-  j.set("vertical_accuracy_m", r.absolute_altitude && r.vertical_accuracy_m >= 0 ? Json(r.vertical_accuracy_m) : Json());
+  j.set("vertical_accuracy_m",
+        r.absolute_altitude && r.vertical_accuracy_m >= 0 ? Json(r.vertical_accuracy_m) : Json());
   j.set("ellipsoid_operation", r.ellipsoid_operation.empty() ? Json() : Json(r.ellipsoid_operation));
   j.set("ellipsoid_accuracy_m",
         r.absolute_altitude && r.ellipsoid_accuracy_m >= 0 ? Json(r.ellipsoid_accuracy_m) : Json());
@@ -81,20 +82,25 @@ std::vector<PrismZone> localZones(const std::vector<MapZone>& zones, const Vec3&
 
 std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags) {
   const std::vector<FlagSpec> mission = {
-      {"crs", "CRS", "the map's CRS: EPSG:N, EPSG:H+V, WKT or a PROJ string (default: the map file's, e.g. LAS); "
-                     "writes the mission files"},
-      {"map-offset", "X,Y,Z", "added to the map file's coordinates to give the CRS's (a file stored with a local offset)"},
-      {"coords", "KIND", "map (default: --start/--goal in the map's frame) or lonlat (lon,lat,alt: WGS84 degrees, "
-                         "alt a map height)"},
+      {"crs", "CRS",
+       "the map's CRS: EPSG:N, EPSG:H+V, WKT or a PROJ string (default: the map file's, e.g. LAS); "
+       "writes the mission files"},
+      {"map-offset", "X,Y,Z",
+       "added to the map file's coordinates to give the CRS's (a file stored with a local offset)"},
+      {"coords", "KIND",
+       "map (default: --start/--goal in the map's frame) or lonlat (lon,lat,alt: WGS84 degrees, "
+       "alt a map height)"},
       {"position-uncertainty", "M", "GNSS position uncertainty the exported legs keep on top of S [m] (default 2.5)"},
       {"acceptance-radius", "M", "waypoint acceptance radius of the mission files [m], kept on top of S (default 1)"},
       {"mission-end", "KIND", "land (default: land at the goal) or rtl (return to launch)"},
       {"altitude-frame", "KIND", "relative (default: above home) or msl (only where the map's heights convert)"},
       {"autopilot", "KIND", "px4 (default), ardupilot or generic: the mission's firmwareType"},
-      {"home", "X,Y,Z", "the take-off point the mission's altitudes are relative to (map frame, or lon,lat,alt with "
-                        "--coords lonlat; default: the ground around the start, docs/missions.md)"},
-      {"geofence", "FILE", "GeoJSON keep-out/keep-in zones (Polygon/MultiPolygon; properties type, min_alt_m, "
-                           "max_alt_m, name): obstacles of the certified checker, and the mission's geoFence"},
+      {"home", "X,Y,Z",
+       "the take-off point the mission's altitudes are relative to (map frame, or lon,lat,alt with "
+       "--coords lonlat; default: the ground around the start, docs/missions.md)"},
+      {"geofence", "FILE",
+       "GeoJSON keep-out/keep-in zones (Polygon/MultiPolygon; properties type, min_alt_m, "
+       "max_alt_m, name): obstacles of the certified checker, and the mission's geoFence"},
   };
   auto at = std::find_if(flags.begin(), flags.end(), [](const FlagSpec& f) { return f.name == "out"; });
   at = flags.insert(at, mission.begin(), mission.end()) + static_cast<std::ptrdiff_t>(mission.size());
@@ -121,13 +127,18 @@ MissionSettings parseMissionSettings(const Args& args) {
   if (end != "land" && end != "rtl") throw UsageError("--mission-end: '" + end + "' is not land or rtl");
   s.end = end == "rtl" ? MissionEnd::ReturnToLaunch : MissionEnd::Land;
   const std::string frame = args.str("altitude-frame", "relative");
-  if (frame != "relative" && frame != "msl") throw UsageError("--altitude-frame: '" + frame + "' is not relative or msl");
+  if (frame != "relative" && frame != "msl")
+    throw UsageError("--altitude-frame: '" + frame + "' is not relative or msl");
   s.msl = frame == "msl";
   const std::string ap = args.str("autopilot", "px4");
-  if (ap == "px4") s.autopilot = Autopilot::Px4;
-  else if (ap == "ardupilot") s.autopilot = Autopilot::ArduPilot;
-  else if (ap == "generic") s.autopilot = Autopilot::Generic;
-  else throw UsageError("--autopilot: '" + ap + "' is not px4, ardupilot or generic");
+  if (ap == "px4")
+    s.autopilot = Autopilot::Px4;
+  else if (ap == "ardupilot")
+    s.autopilot = Autopilot::ArduPilot;
+  else if (ap == "generic")
+    s.autopilot = Autopilot::Generic;
+  else
+    throw UsageError("--autopilot: '" + ap + "' is not px4, ardupilot or generic");
   s.geofence = args.str("geofence");
   if (args.has("geofence") && s.geofence.empty()) throw UsageError("--geofence: empty file name");
   if (args.has("home")) s.home = args.vec3("home");
@@ -208,8 +219,8 @@ CheckerPtr PlanMission::plannerChecker(const MapPtr& map, CheckerOptions options
                        settings_.geofence);
     if (zp.inside) throw UsageError(std::string(flag) + " " + formatVec(p) + " is inside " + zone);
     throw UsageError(std::string(flag) + " " + formatVec(p) + " is " + formatNumber(zp.clearance_m) + " m from " +
-                     (z.kind == ZoneKind::Inclusion ? "the edge of " : "") + zone + ", closer than S + margin = " +
-                     formatNumber(required) + " m");
+                     (z.kind == ZoneKind::Inclusion ? "the edge of " : "") + zone +
+                     ", closer than S + margin = " + formatNumber(required) + " m");
   }
   auto checker = makeKdTreeChecker(map, options);
   return std::make_shared<const CollisionChecker>(checker->inflated(margin_m_));
@@ -237,28 +248,29 @@ std::string PlanMission::chooseHome(const PointCloudMap& map, const std::vector<
     // classes); a file without classes leaves the estimated rule.
     const bool classified = !paths.empty() && std::all_of(paths.begin(), paths.end(), mayCarryClasses);
     if (classified) try {
-      MapReadOptions o = read_options;
-      o.keep_classes = {2};
-      o.drop_classes.clear();
-      o.classes_requested = true;
-      o.progress = false;
-      const double r = 16.0;
-      const Vec3 shift = settings_.map_offset.value_or(Vec3::Zero());
-      const double inf = std::numeric_limits<double>::infinity();
-      o.crop = Aabb(Vec3(start.x() - r, start.y() - r, -inf) - Vec3(shift.x(), shift.y(), 0),
-                    Vec3(start.x() + r, start.y() + r, inf) - Vec3(shift.x(), shift.y(), 0));
-      RawCloud ground = readPointCloudFiles(paths, o);
-      for (Vec3& p : ground.points) p += shift;
-      g = classifiedGround(ground.points, start.x(), start.y());
-    } catch (const IoError&) {  // a PLY without a classification property: no ground class
-      g = GroundEstimate{};
-    }
+        MapReadOptions o = read_options;
+        o.keep_classes = {2};
+        o.drop_classes.clear();
+        o.classes_requested = true;
+        o.progress = false;
+        const double r = 16.0;
+        const Vec3 shift = settings_.map_offset.value_or(Vec3::Zero());
+        const double inf = std::numeric_limits<double>::infinity();
+        o.crop = Aabb(Vec3(start.x() - r, start.y() - r, -inf) - Vec3(shift.x(), shift.y(), 0),
+                      Vec3(start.x() + r, start.y() + r, inf) - Vec3(shift.x(), shift.y(), 0));
+        RawCloud ground = readPointCloudFiles(paths, o);
+        for (Vec3& p : ground.points) p += shift;
+        g = classifiedGround(ground.points, start.x(), start.y());
+      } catch (const IoError&) {  // a PLY without a classification property: no ground class
+        g = GroundEstimate{};
+      }
     if (!g.found) {
       g = estimatedGround(map.points(), start_local.x(), start_local.y());
       if (g.found) g.z_m = map.toFile(Vec3(0, 0, g.z_m)).z();
     }
     if (!g.found)
-      throw UsageError("--start: " + formatVec(start) + ": too few map points within 64 m to find the ground (home); "
+      throw UsageError("--start: " + formatVec(start) +
+                       ": too few map points within 64 m to find the ground (home); "
                        "give --home X,Y,Z");
     home_m_ = Vec3(start.x(), start.y(), g.z_m);
     home_rule_ = g.rule;
@@ -273,8 +285,9 @@ std::string PlanMission::chooseHome(const PointCloudMap& map, const std::vector<
   return "home " + formatVec(home_m_) + " (" + home_rule_ + ": " + home_how_ + ")" + b;
 }
 
-std::vector<std::string> PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
-                        const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const {
+std::vector<std::string> PlanMission::write(OutputSet& outputs, Json& plan, const PointCloudMap& map,
+                                            const Path& waypoints, const SmoothingResult& sm, double safe_distance_m,
+                                            double legs_clearance_m) const {
   const double required = safe_distance_m + margin_m_;
   if (!(legs_clearance_m >= required))
     throw std::runtime_error("mission legs keep " + formatNumber(legs_clearance_m) + " m, below the required " +
@@ -317,8 +330,9 @@ std::vector<std::string> PlanMission::write(OutputSet& outputs, Json& plan, cons
   home.set("rule", home_rule_);
   home.set("how", home_how_);
   home.set("start_above_home_m", start_above_home_m_);
-  home.set("note", "the mission's relative altitudes are heights above home: take off there, at that height "
-                   "(docs/missions.md); --home X,Y,Z names another take-off point");
+  home.set("note",
+           "the mission's relative altitudes are heights above home: take off there, at that height "
+           "(docs/missions.md); --home X,Y,Z names another take-off point");
   home.set("lat_deg", g.home.ll.lat_deg);
   home.set("lon_deg", g.home.ll.lon_deg);
   home.set("alt_msl_m", std::isfinite(g.home.alt_msl_m) ? Json(g.home.alt_msl_m) : Json());
@@ -371,9 +385,10 @@ std::vector<std::string> PlanMission::write(OutputSet& outputs, Json& plan, cons
     fence.set("zones", zones);
     fence.set("legs_min_clearance_m", legs);
     fence.set("trajectory_min_clearance_m", traj);
-    fence.set("rule", "zones are obstacles of the certified checker: the legs and the trajectory keep S + margin "
-                  "outside every exclusion prism and inside the inclusion prisms; the clearances are lower bounds "
-                  "(sampled every 0.01 m on the legs and at 100 Hz on the trajectory, less half the spacing)");
+    fence.set("rule",
+              "zones are obstacles of the certified checker: the legs and the trajectory keep S + margin "
+              "outside every exclusion prism and inside the inclusion prisms; the clearances are lower bounds "
+              "(sampled every 0.01 m on the legs and at 100 Hz on the trajectory, less half the spacing)");
     j.set("geofence", fence);
   }
   j.set("cruise_speed_mps", mission.cruise_speed_mps);
@@ -384,8 +399,9 @@ std::vector<std::string> PlanMission::write(OutputSet& outputs, Json& plan, cons
   if (r.horizontal_accuracy_m < 0)
     notes.push("horizontal: PROJ states no accuracy for '" + r.horizontal_operation +
                "': the margin holds none for it");
-  notes.push("takeoff (the climb from home to the start) and landing (the descent below the goal) or the "
-             "return to launch are flown by the autopilot outside the certified legs");
+  notes.push(
+      "takeoff (the climb from home to the start) and landing (the descent below the goal) or the "
+      "return to launch are flown by the autopilot outside the certified legs");
   j.set("notes", notes);
   Json files = Json::array();
   for (const std::string& f : missionOutputNames()) files.push(f);

@@ -32,16 +32,16 @@ namespace torrt::cli {
 std::vector<FlagSpec> withMissionFlags(std::vector<FlagSpec> flags);
 
 struct MissionSettings {
-  std::string crs;                      ///< --crs (empty: the map file's, if it states one)
-  std::optional<Vec3> map_offset;       ///< --map-offset: added to the map file's coordinates
-  bool lonlat = false;                  ///< --coords lonlat: --start/--goal are lon,lat,map height
-  double position_uncertainty_m = 2.5;  ///< --position-uncertainty
-  double acceptance_radius_m = 1.0;     ///< --acceptance-radius
-  MissionEnd end = MissionEnd::Land;    ///< --mission-end land|rtl
-  bool msl = false;                     ///< --altitude-frame msl (only where the datum converts)
-  Autopilot autopilot = Autopilot::Px4; ///< --autopilot px4|ardupilot|generic
-  std::string geofence;                 ///< --geofence FILE.geojson (needs a CRS)
-  std::optional<Vec3> home;             ///< --home: the take-off point as given (map frame or lon/lat)
+  std::string crs;                       ///< --crs (empty: the map file's, if it states one)
+  std::optional<Vec3> map_offset;        ///< --map-offset: added to the map file's coordinates
+  bool lonlat = false;                   ///< --coords lonlat: --start/--goal are lon,lat,map height
+  double position_uncertainty_m = 2.5;   ///< --position-uncertainty
+  double acceptance_radius_m = 1.0;      ///< --acceptance-radius
+  MissionEnd end = MissionEnd::Land;     ///< --mission-end land|rtl
+  bool msl = false;                      ///< --altitude-frame msl (only where the datum converts)
+  Autopilot autopilot = Autopilot::Px4;  ///< --autopilot px4|ardupilot|generic
+  std::string geofence;                  ///< --geofence FILE.geojson (needs a CRS)
+  std::optional<Vec3> home;              ///< --home: the take-off point as given (map frame or lon/lat)
 };
 /// Parses and range-checks the mission flags; throws UsageError naming the flag.
 MissionSettings parseMissionSettings(const Args& args);
@@ -83,17 +83,17 @@ class PlanMission {
   /// `legs_clearance_m` their exact clearance from the map; `safe_distance_m` the analysis' S.
   /// Returns the warnings for stderr (an --altitude-frame msl that falls back to relative).
   std::vector<std::string> write(OutputSet& outputs, Json& plan, const PointCloudMap& map, const Path& waypoints,
-             const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const;
+                                 const SmoothingResult& sm, double safe_distance_m, double legs_clearance_m) const;
 
  private:
   PlanMission(const MissionSettings& s, GeoTransform t) : settings_(s), transform_(std::move(t)) {}
   MissionSettings settings_;
   GeoTransform transform_;
-  std::vector<GeoZone> zones_;    ///< --geofence, WGS84 (for the exports)
+  std::vector<GeoZone> zones_;      ///< --geofence, WGS84 (for the exports)
   std::vector<MapZone> map_zones_;  ///< the same in map metres
-  std::string crs_source_;  ///< "--crs" or "map file"
-  Json given_ = Json::object();  ///< --start/--goal as given, with --coords lonlat
-  double accuracy_m_ = 0.0;      ///< the operation's stated accuracy that enters the margin
+  std::string crs_source_;          ///< "--crs" or "map file"
+  Json given_ = Json::object();     ///< --start/--goal as given, with --coords lonlat
+  double accuracy_m_ = 0.0;         ///< the operation's stated accuracy that enters the margin
   double margin_m_ = 0.0;
   Vec3 home_given_{Vec3::Zero()};  ///< --home converted to map metres (file frame), when given
   Vec3 home_m_{Vec3::Zero()};      ///< home, map metres (file frame): chooseHome

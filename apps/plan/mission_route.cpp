@@ -49,8 +49,9 @@ double tourCost(const std::vector<std::vector<double>>& c, const std::vector<std
 
 std::vector<FlagSpec> routeFlags() {
   return {
-      {"waypoints", "FILE", "CSV of intermediate waypoints visited in order between start and goal (x_m,y_m,z_m in the "
-                            "map's frame, or lon,lat,alt with --coords lonlat)"},
+      {"waypoints", "FILE",
+       "CSV of intermediate waypoints visited in order between start and goal (x_m,y_m,z_m in the "
+       "map's frame, or lon,lat,alt with --coords lonlat)"},
       {"order", "KIND", "given (default) or shortest: reorder the waypoints to the shortest mission (exact up to 8)"},
       {"return-home", "", "fly back to the start after the goal (closes the loop)"},
       {"stop-at-waypoints", "", "come to rest at every waypoint (default: fly through them)"},
@@ -72,7 +73,8 @@ RouteSettings parseRouteSettings(const Args& args) {
   return s;
 }
 
-std::optional<MissionRoute> MissionRoute::make(const RouteSettings& settings, bool lonlat, const GeoTransform* transform) {
+std::optional<MissionRoute> MissionRoute::make(const RouteSettings& settings, bool lonlat,
+                                               const GeoTransform* transform) {
   if (settings.file.empty() && !settings.return_home) return std::nullopt;
   MissionRoute r;
   r.settings_ = settings;
@@ -122,14 +124,14 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
   for (const Vec3& p : given_m_) node.push_back(map.toLocal(p));
   node.push_back(goal);
   for (std::size_t i = 1; i <= n; ++i) {
-    const std::string where = "--waypoints " + settings_.file + ": waypoint " + std::to_string(i) + " " +
-                              formatVec(given_m_[i - 1]) + ": ";
+    const std::string where =
+        "--waypoints " + settings_.file + ": waypoint " + std::to_string(i) + " " + formatVec(given_m_[i - 1]) + ": ";
     // A zone that blocks it is named (the map's clearance would say nothing of it).
     const ZoneProximity zp = zoneProximity(checker.zones(), node[i]);
     if (zp.zone >= 0 && zp.clearance_m < checker.safeDistance()) {
       const PrismZone& z = checker.zones()[static_cast<std::size_t>(zp.zone)];
-      const std::string zone = std::string(z.inclusion ? "inclusion" : "exclusion") + " zone " + std::to_string(zp.zone) +
-                               (z.name.empty() ? "" : " '" + z.name + "'");
+      const std::string zone = std::string(z.inclusion ? "inclusion" : "exclusion") + " zone " +
+                               std::to_string(zp.zone) + (z.name.empty() ? "" : " '" + z.name + "'");
       if (zp.inside && z.inclusion) throw UsageError(where + "outside every inclusion zone");
       if (zp.inside) throw UsageError(where + "inside " + zone);
       throw UsageError(where + formatNumber(zp.clearance_m) + " m from " + (z.inclusion ? "the edge of " : "") + zone +
@@ -251,8 +253,8 @@ PlanResult MissionRoute::solve(Planner& planner, const CollisionChecker& checker
     if (!r.solved()) {
       all.status = r.status;
       all.path.clear();
-      all.message = "leg " + std::to_string(k) + " (stop " + std::to_string(k) + " to stop " +
-                    std::to_string(k + 1) + "): " + r.message;
+      all.message = "leg " + std::to_string(k) + " (stop " + std::to_string(k) + " to stop " + std::to_string(k + 1) +
+                    "): " + r.message;
       return all;
     }
     if (l.path.size() < 2) {  // a point repeated in a row (waypoint = start, or twice): merged

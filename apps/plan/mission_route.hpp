@@ -61,14 +61,14 @@ class MissionRoute {
 
  private:
   RouteSettings settings_;
-  std::vector<Vec3> given_m_;   ///< the file's waypoints in map metres (file frame), file order
+  std::vector<Vec3> given_m_;       ///< the file's waypoints in map metres (file frame), file order
   std::vector<std::size_t> order_;  ///< indices into given_m_, flight order
   std::string order_rule_;
-  Path stops_;                  ///< local frame: start, waypoints in flight order, goal (, start)
+  Path stops_;  ///< local frame: start, waypoints in flight order, goal (, start)
   std::vector<PlanResult> legs_;
-  std::size_t merged_ = 0;      ///< zero-length legs dropped (a point repeated in a row)
+  std::size_t merged_ = 0;             ///< zero-length legs dropped (a point repeated in a row)
   std::vector<double> leg_lengths_m_;  ///< after shortcutting
-  std::vector<Path> leg_paths_;  ///< each leg after shortcutting
+  std::vector<Path> leg_paths_;        ///< each leg after shortcutting
   Path legs_path_;
 };
 

@@ -18,19 +18,25 @@ namespace torrt {
 
 std::string toString(DensityClass c) {
   switch (c) {
-    case DensityClass::TooSparse: return "too_sparse";
-    case DensityClass::Sparse: return "sparse";
-    case DensityClass::Low: return "low";
-    case DensityClass::Medium: return "medium";
-    case DensityClass::High: return "high";
-    case DensityClass::ExtremelyDense: return "extremely_dense";
+    case DensityClass::TooSparse:
+      return "too_sparse";
+    case DensityClass::Sparse:
+      return "sparse";
+    case DensityClass::Low:
+      return "low";
+    case DensityClass::Medium:
+      return "medium";
+    case DensityClass::High:
+      return "high";
+    case DensityClass::ExtremelyDense:
+      return "extremely_dense";
   }
   return "unknown";
 }
 
 DensityClass classifyDensity(double d, double lower_bound) {
   if (!(d > lower_bound)) return DensityClass::TooSparse;  // the paper: delta <= bound -> FAIL
-  if (d < 1.0) return DensityClass::Sparse;  // also (bound, 0.5): sparser than the paper's table
+  if (d < 1.0) return DensityClass::Sparse;                // also (bound, 0.5): sparser than the paper's table
   if (d < 2.0) return DensityClass::Low;
   if (d < 5.0) return DensityClass::Medium;
   if (d < 10.0) return DensityClass::High;
@@ -93,14 +99,18 @@ std::vector<std::size_t> sampleIndices(std::size_t n, std::size_t m, std::uint64
 void AnalysisOptions::validate() const {
   if (!(sample_fraction > 0.0 && sample_fraction <= 1.0)) bad("sample_fraction", sample_fraction, "must be in (0, 1]");
   if (k_neighbours < 1 || k_neighbours > 256) bad("k_neighbours", k_neighbours, "must be in [1, 256]");
-  if (!std::isfinite(density_radius_m) || !(density_radius_m > 0.0)) bad("density_radius_m", density_radius_m, "must be > 0");
-  if (!std::isfinite(min_density_ptsm2) || min_density_ptsm2 < 0.0) bad("min_density_ptsm2", min_density_ptsm2, "must be >= 0");
+  if (!std::isfinite(density_radius_m) || !(density_radius_m > 0.0))
+    bad("density_radius_m", density_radius_m, "must be > 0");
+  if (!std::isfinite(min_density_ptsm2) || min_density_ptsm2 < 0.0)
+    bad("min_density_ptsm2", min_density_ptsm2, "must be >= 0");
   if (!(safe_ratio >= 0.5 && safe_ratio <= 0.8)) bad("safe_ratio", safe_ratio, "must be in [0.5, 0.8] (paper eq. 1)");
-  if (step_size_m && (!std::isfinite(*step_size_m) || !(*step_size_m > 0.0))) bad("step_size_m", *step_size_m, "must be > 0");
+  if (step_size_m && (!std::isfinite(*step_size_m) || !(*step_size_m > 0.0)))
+    bad("step_size_m", *step_size_m, "must be > 0");
   if (safe_distance_m && (!std::isfinite(*safe_distance_m) || !(*safe_distance_m > 0.0)))
     bad("safe_distance_m", *safe_distance_m, "must be > 0");
   if (ceiling_m && !std::isfinite(*ceiling_m)) bad("ceiling_m", *ceiling_m, "must be finite");
-  if (!std::isfinite(coordinate_step_m) || coordinate_step_m < 0.0) bad("coordinate_step_m", coordinate_step_m, "must be >= 0");
+  if (!std::isfinite(coordinate_step_m) || coordinate_step_m < 0.0)
+    bad("coordinate_step_m", coordinate_step_m, "must be >= 0");
   if (bounds_m && (!bounds_m->min_m.allFinite() || !bounds_m->max_m.allFinite() ||
                    (bounds_m->min_m.array() > bounds_m->max_m.array()).any()))
     throw InvalidArgument("bounds_m: must be finite with min <= max on every axis");
@@ -132,7 +142,8 @@ MapRelativeProblem mapRelativeProblem(const PointCloudMap& map, const AnalysisOp
   using Field = MapRelativeProblem::Field;
   const double diag = map.bounds().size().norm();
   if (opt.step_size_m && *opt.step_size_m > diag)
-    return {Field::StepSize, "m is larger than the map (diagonal " + std::to_string(static_cast<long>(std::ceil(diag))) + " m)"};
+    return {Field::StepSize,
+            "m is larger than the map (diagonal " + std::to_string(static_cast<long>(std::ceil(diag))) + " m)"};
   if (opt.safe_distance_m && *opt.safe_distance_m > 0.5 * diag)
     return {Field::SafeDistance, "m is more than half the map's diagonal"};
   if (opt.ceiling_m && *opt.ceiling_m > map.toFile(map.bounds().max_m).z() + 1000.0)
@@ -234,8 +245,9 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   // On airborne maps nothing within S of the ground is free: the floor starts there.
   a.cspace.min_m = Vec3(b.min_m.x(), b.min_m.y(),
                         opt.map_kind == MapKind::Airborne ? a.ground_z_m + a.safe_distance_m : b.min_m.z());
-  a.cspace.max_m = Vec3(b.max_m.x(), b.max_m.y(),
-                        opt.map_kind == MapKind::Airborne ? a.top_z_m + a.safe_distance_m + a.step_size_m : b.max_m.z());
+  a.cspace.max_m =
+      Vec3(b.max_m.x(), b.max_m.y(),
+           opt.map_kind == MapKind::Airborne ? a.top_z_m + a.safe_distance_m + a.step_size_m : b.max_m.z());
   if (opt.bounds_m) {
     // A given box; on airborne maps the floor stays at least S over the ground.
     const Aabb local(map.toLocal(opt.bounds_m->min_m), map.toLocal(opt.bounds_m->max_m));
@@ -252,10 +264,11 @@ MapAnalysis analyzeMap(const PointCloudMap& map, const AnalysisOptions& opt) {
   const double largest_extent = ext.maxCoeff();
   char why[320];
   if (step > kPrecisionErrorFraction * s_m) {
-    std::snprintf(why, sizeof why,
-                  "the file's float32 coordinates are %.3g m apart at its largest coordinate, more than %.2f x S = %.3g m "
-                  "(lost float precision: a wrong byte order, or coordinates too large for float32?)",
-                  step, kPrecisionErrorFraction, kPrecisionErrorFraction * s_m);
+    std::snprintf(
+        why, sizeof why,
+        "the file's float32 coordinates are %.3g m apart at its largest coordinate, more than %.2f x S = %.3g m "
+        "(lost float precision: a wrong byte order, or coordinates too large for float32?)",
+        step, kPrecisionErrorFraction, kPrecisionErrorFraction * s_m);
     a.ok = false;
     a.failure = why;
   } else if (n >= 2 && largest_extent < kMinPlausibleExtentM) {

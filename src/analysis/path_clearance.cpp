@@ -49,7 +49,10 @@ void columnCandidate(const Vec3& a, const Vec3& d, const Vec3& q, Closest& best)
   double lo = 0.0, hi = 1.0;
   if (d.z() != 0.0) {
     const double tc = (q.z() - a.z()) / d.z();
-    if (d.z() > 0.0) hi = std::min(hi, tc); else lo = std::max(lo, tc);
+    if (d.z() > 0.0)
+      hi = std::min(hi, tc);
+    else
+      lo = std::max(lo, tc);
   } else if (a.z() > q.z()) {
     lo = 1.0, hi = 0.0;  // wholly above the top
   }
@@ -186,7 +189,8 @@ struct ClearanceIndex::Impl {
   PathClearance query(const Path& path) const {
     const Aabb box = boxOf(path, "ClearanceIndex");
     const Vec3 tol = Vec3::Constant(1e-9 * (1.0 + region.size().maxCoeff()));
-    if (!(box.min_m.array() >= (region.min_m - tol).array()).all() || !(box.max_m.array() <= (region.max_m + tol).array()).all())
+    if (!(box.min_m.array() >= (region.min_m - tol).array()).all() ||
+        !(box.max_m.array() <= (region.max_m + tol).array()).all())
       throw InvalidArgument("ClearanceIndex: the path leaves the indexed region");
     // Searches with a growing reach: a pass that finds anything closer than its reach is exact
     // (every closer point lies within the reach of some segment's box); otherwise the reach
@@ -209,8 +213,10 @@ struct ClearanceIndex::Impl {
           // Outside the segment's box grown by the reach, a point is farther than the best so far;
           // so is a column whose top is below it (a column reaches down through the heights).
           if (q.x() < lo.x() || q.x() > hi.x() || q.y() < lo.y() || q.y() > hi.y() || q.z() < lo.z()) return;
-          if (airborne) columnCandidate(a, d, q, best);
-          else if (q.z() <= hi.z()) pointCandidate(a, d, q, 0.0, 1.0, best);
+          if (airborne)
+            columnCandidate(a, d, q, best);
+          else if (q.z() <= hi.z())
+            pointCandidate(a, d, q, 0.0, 1.0, best);
         });
         if (best.d2 < before) {
           best_seg = s;
@@ -281,8 +287,10 @@ TrajectoryClearance trajectoryClearance(const PointCloudMap& map, MapKind kind, 
                                         double max_accel_mps2, double dt_s, double cap_m) {
   if (trajectory.empty()) throw InvalidArgument("trajectoryClearance: the trajectory is empty");
   Path samples;
-  for (const FlatState& s : trajectory.sample(dt_s > 0.0 && std::isfinite(dt_s) ? dt_s : 1.0)) samples.push_back(s.p_w_m);
-  return ClearanceIndex(map, kind, boxOf(samples, "trajectoryClearance"), cap_m).trajectory(trajectory, max_accel_mps2, dt_s);
+  for (const FlatState& s : trajectory.sample(dt_s > 0.0 && std::isfinite(dt_s) ? dt_s : 1.0))
+    samples.push_back(s.p_w_m);
+  return ClearanceIndex(map, kind, boxOf(samples, "trajectoryClearance"), cap_m)
+      .trajectory(trajectory, max_accel_mps2, dt_s);
 }
 
 }  // namespace torrt

@@ -54,7 +54,8 @@ inline void meetGroups(const Group* groups, std::size_t g0, std::size_t g1, cons
     const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
     __m128i* w = reinterpret_cast<__m128i*>(tally[g].within);
     _mm_store_si128(w, _mm_sub_epi32(_mm_load_si128(w), _mm_castps_si128(_mm_cmplt_ps(d2, vr2))));  // -1 = true
-    const __m128 self = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(e.point)), vk));
+    const __m128 self =
+        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(e.point)), vk));
     const __m128 other = _mm_or_ps(_mm_and_ps(self, inf), _mm_andnot_ps(self, d2));
     _mm_store_ps(tally[g].near, _mm_min_ps(_mm_load_ps(tally[g].near), other));
   }
@@ -126,8 +127,8 @@ struct CellGrid {
 /// sample listed (and the visitors see only their points): a pass for a few samples then reads
 /// a few runs.
 template <class Visitor>
-SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples, double r,
-                        unsigned threads, Visitor&& visitor, const std::vector<Aabb>* runs = nullptr) {
+SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const std::vector<std::size_t>& samples,
+                        double r, unsigned threads, Visitor&& visitor, const std::vector<Aabb>* runs = nullptr) {
   const std::size_t m = samples.size();
   // Cells of r: a point then meets ~5 sample discs on a surface, and the lists stay small
   // enough for the caches.
@@ -180,9 +181,10 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
   std::vector<std::uint32_t> slot(groups * kLanes);  // entry -> sample
   detail::runThreads(lt, [&](unsigned t) {
     const detail::Share g = detail::shareOf(groups, t, lt);
-    std::fill(listed.begin() + static_cast<std::ptrdiff_t>(g.lo), listed.begin() + static_cast<std::ptrdiff_t>(g.hi), padding);
-    std::fill(slot.begin() + static_cast<std::ptrdiff_t>(g.lo * kLanes), slot.begin() + static_cast<std::ptrdiff_t>(g.hi * kLanes),
-              kNoSample);
+    std::fill(listed.begin() + static_cast<std::ptrdiff_t>(g.lo), listed.begin() + static_cast<std::ptrdiff_t>(g.hi),
+              padding);
+    std::fill(slot.begin() + static_cast<std::ptrdiff_t>(g.lo * kLanes),
+              slot.begin() + static_cast<std::ptrdiff_t>(g.hi * kLanes), kNoSample);
   });
   detail::runThreads(lt, [&](unsigned t) {
     const detail::Share s = detail::shareOf(m, t, lt);
@@ -216,17 +218,22 @@ SampleStats sampleStats(const std::vector<Vec3f>& pts, const Aabb& bounds, const
     std::vector<std::uint32_t> sat(w * (static_cast<std::size_t>(grid.ny) + 1), 0);
     for (long j = 0; j < grid.ny; ++j)
       for (long i = 0; i < grid.nx; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j * grid.nx + i), at = static_cast<std::size_t>(j + 1) * w + static_cast<std::size_t>(i + 1);
+        const std::size_t c = static_cast<std::size_t>(j * grid.nx + i),
+                          at = static_cast<std::size_t>(j + 1) * w + static_cast<std::size_t>(i + 1);
         sat[at] = (start[c + 1] > start[c] ? 1u : 0u) + sat[at - 1] + sat[at - w] - sat[at - w - 1];
       }
     for (std::size_t run = 0; run < runs->size(); ++run) {
       const Aabb& b = (*runs)[run];
-      const std::size_t i0 = static_cast<std::size_t>(grid.cx(b.min_m.x())), i1 = static_cast<std::size_t>(grid.cx(b.max_m.x())) + 1;
-      const std::size_t j0 = static_cast<std::size_t>(grid.cy(b.min_m.y())), j1 = static_cast<std::size_t>(grid.cy(b.max_m.y())) + 1;
+      const std::size_t i0 = static_cast<std::size_t>(grid.cx(b.min_m.x())),
+                        i1 = static_cast<std::size_t>(grid.cx(b.max_m.x())) + 1;
+      const std::size_t j0 = static_cast<std::size_t>(grid.cy(b.min_m.y())),
+                        j1 = static_cast<std::size_t>(grid.cy(b.max_m.y())) + 1;
       if (sat[j1 * w + i1] + sat[j0 * w + i0] == sat[j0 * w + i1] + sat[j1 * w + i0]) continue;  // no listed cell
       const std::size_t lo = run * PointCloudMap::kRunLength, hi = std::min(n, lo + PointCloudMap::kRunLength);
-      if (!ranges.empty() && ranges.back().hi == lo) ranges.back().hi = hi;
-      else ranges.push_back({lo, hi});
+      if (!ranges.empty() && ranges.back().hi == lo)
+        ranges.back().hi = hi;
+      else
+        ranges.push_back({lo, hi});
     }
   }
   std::size_t reading = 0;
@@ -309,8 +316,10 @@ class HeightQuantiles {
     }
     void cut() {
       const auto mid = kept.begin() + static_cast<std::ptrdiff_t>(want - 1);
-      if (low) std::nth_element(kept.begin(), mid, kept.end());
-      else std::nth_element(kept.begin(), mid, kept.end(), std::greater<float>());
+      if (low)
+        std::nth_element(kept.begin(), mid, kept.end());
+      else
+        std::nth_element(kept.begin(), mid, kept.end(), std::greater<float>());
       threshold = *mid;
       kept.resize(want);
     }
@@ -327,9 +336,10 @@ class HeightQuantiles {
   /// For the `n` points the visitors will see between them.
   HeightQuantiles(std::size_t n, double q_low, double q_high, unsigned threads) : ends_(threads) {
     const double q[2] = {q_low, q_high};
-    for (int w = 0; w < 2; ++w) rank_[w] = n == 0 ? 0 : std::min(n - 1, static_cast<std::size_t>(q[w] * double(n - 1) + 0.5));
+    for (int w = 0; w < 2; ++w)
+      rank_[w] = n == 0 ? 0 : std::min(n - 1, static_cast<std::size_t>(q[w] * double(n - 1) + 0.5));
     for (Ends& e : ends_) {
-      e.low.init(rank_[0] + 1, true);  // ranks 0 .. rank_low
+      e.low.init(rank_[0] + 1, true);                 // ranks 0 .. rank_low
       e.high.init(n == 0 ? 1 : n - rank_[1], false);  // ranks rank_high .. n - 1
     }
   }

@@ -16,11 +16,16 @@ namespace torrt {
 
 std::string toString(PointStatus s) {
   switch (s) {
-    case PointStatus::Free: return "free";
-    case PointStatus::OutOfRange: return "out_of_range";
-    case PointStatus::TooClose: return "too_close";
-    case PointStatus::BelowSurface: return "below_surface";
-    case PointStatus::Uncertified: return "uncertified";
+    case PointStatus::Free:
+      return "free";
+    case PointStatus::OutOfRange:
+      return "out_of_range";
+    case PointStatus::TooClose:
+      return "too_close";
+    case PointStatus::BelowSurface:
+      return "below_surface";
+    case PointStatus::Uncertified:
+      return "uncertified";
   }
   return "unknown";
 }
@@ -77,8 +82,10 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const DistanceBackend> backen
   std::thread voxel_thread;
   const auto build_voxels = [&] { sh->voxels.emplace(*map, options.map_kind, options.safe_distance_m); };
   if (search) {
-    if (map->size() >= 1000000) voxel_thread = std::thread(build_voxels);
-    else build_voxels();
+    if (map->size() >= 1000000)
+      voxel_thread = std::thread(build_voxels);
+    else
+      build_voxels();
   }
   struct Join {
     std::thread& t;
@@ -161,15 +168,14 @@ PointCheck CollisionChecker::checkPoint(const Vec3& p) const {
   return r;
 }
 
-SegmentCheck CollisionChecker::checkSegment(const Vec3& a, const Vec3& b) const {
-  return checkSegment(a, -1.0, b);
-}
+SegmentCheck CollisionChecker::checkSegment(const Vec3& a, const Vec3& b) const { return checkSegment(a, -1.0, b); }
 
 SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b) const {
   return checkSegment(a, clearance_a, b, -1.0);
 }
 
-SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b, double clearance_b) const {
+SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, const Vec3& b,
+                                            double clearance_b) const {
   shared_->segment_checks.fetch_add(1, std::memory_order_relaxed);
   SegmentCheck r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -232,7 +238,7 @@ SegmentCheck CollisionChecker::checkSegment(const Vec3& a, double clearance_a, c
   // Of the two halves a query leaves, the one beside the smaller clearance goes first: that is
   // where a blocked segment is found soonest (a free one makes the same queries in any order).
   struct Gap {
-    double lo, hi;    // along the segment
+    double lo, hi;      // along the segment
     double c_lo, c_hi;  // clearance at the centres of the balls that bound it
   };
   Gap stack[64];
@@ -327,7 +333,8 @@ double pathMinClearance(const CollisionChecker& checker, const Path& path, doubl
     if (i + 1 == path.size()) break;
     const double len = (path[i + 1] - path[i]).norm();
     const int n = static_cast<int>(std::ceil(len / spacing_m));
-    for (int k = 1; k < n; ++k) best = std::min(best, checker.clearance(path[i] + (path[i + 1] - path[i]) * (double(k) / n)));
+    for (int k = 1; k < n; ++k)
+      best = std::min(best, checker.clearance(path[i] + (path[i + 1] - path[i]) * (double(k) / n)));
   }
   return best;
 }

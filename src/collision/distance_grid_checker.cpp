@@ -53,7 +53,8 @@ void transform1d(const float* f, std::size_t stride, int n, float* d, std::vecto
   for (int q = 0; q < n; ++q) {
     while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
     const int vj = v[static_cast<std::size_t>(j)];
-    d[static_cast<std::size_t>(q) * stride] = static_cast<float>(double(q - vj) * (q - vj) + tmp[static_cast<std::size_t>(vj)]);
+    d[static_cast<std::size_t>(q) * stride] =
+        static_cast<float>(double(q - vj) * (q - vj) + tmp[static_cast<std::size_t>(vj)]);
   }
 }
 
@@ -70,8 +71,9 @@ class DistanceGrid final : public DistanceBackend {
       cells *= n_[a];
     }
     if (cells > double(gopt.max_cells))
-      throw InvalidArgument("cell_m: " + std::to_string(h_) + " gives " + std::to_string(static_cast<long long>(cells)) +
-                            " cells, above max_cells " + std::to_string(gopt.max_cells));
+      throw InvalidArgument("cell_m: " + std::to_string(h_) + " gives " +
+                            std::to_string(static_cast<long long>(cells)) + " cells, above max_cells " +
+                            std::to_string(gopt.max_cells));
     const float inf = std::numeric_limits<float>::infinity();
     dist_.assign(static_cast<std::size_t>(cells), inf);
     for (const auto& q : map_->points()) dist_[index(cellOf(q.cast<double>()))] = 0.0f;
@@ -113,9 +115,7 @@ class DistanceGrid final : public DistanceBackend {
     int i, j, k;
   };
   Cell cellOf(const Vec3& p) const {
-    auto c = [&](int a) {
-      return std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / h_)), 0, n_[a] - 1);
-    };
+    auto c = [&](int a) { return std::clamp(static_cast<int>(std::floor((p[a] - origin_[a]) / h_)), 0, n_[a] - 1); };
     return {c(0), c(1), c(2)};
   }
   std::size_t index(const Cell& c) const {

@@ -30,8 +30,9 @@ HeightField::HeightField(const std::vector<Vec3f>& points, const Aabb& bounds, d
     l.x0 = x0_;
     l.y0 = y0_;
     l.span = span;
-    l.top.assign(static_cast<std::size_t>(l.bw) * static_cast<std::size_t>((ny + b - 1) / b) * static_cast<std::size_t>(b * b),
-                 -std::numeric_limits<float>::infinity());
+    l.top.assign(
+        static_cast<std::size_t>(l.bw) * static_cast<std::size_t>((ny + b - 1) / b) * static_cast<std::size_t>(b * b),
+        -std::numeric_limits<float>::infinity());
     return l;
   };
   Level l0 = make(nx_, ny_, cell_, 2);
@@ -85,11 +86,15 @@ __attribute__((target("avx2"))) void liftedMax2Avx2(float* out, const float* a, 
 }
 void liftedMax2(float* out, const float* a, const float* b, int n, float lift) {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) liftedMax2Avx2(out, a, b, n, lift);
-  else liftedMax2Baseline(out, a, b, n, lift);
+  if (avx2)
+    liftedMax2Avx2(out, a, b, n, lift);
+  else
+    liftedMax2Baseline(out, a, b, n, lift);
 }
 #else
-void liftedMax2(float* out, const float* a, const float* b, int n, float lift) { liftedMax2Baseline(out, a, b, n, lift); }
+void liftedMax2(float* out, const float* a, const float* b, int n, float lift) {
+  liftedMax2Baseline(out, a, b, n, lift);
+}
 #endif
 }  // namespace
 
@@ -114,7 +119,8 @@ void HeightField::prepareSurelyWithin(double s) {
   detail::runThreads(threads, [&](unsigned t) {
     const detail::Share share = detail::shareOf(static_cast<std::size_t>(L.ny), t, threads);
     for (int j = static_cast<int>(share.lo); j < static_cast<int>(share.hi); ++j)
-      for (int i = 0; i < L.nx; ++i) rows[static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(i + r)] = L.at(i, j);
+      for (int i = 0; i < L.nx; ++i)
+        rows[static_cast<std::size_t>(j + r) * w + static_cast<std::size_t>(i + r)] = L.at(i, j);
   });
   // The kernel by |dj| >= 0, then |di| >= 0: the offsets (+-di, +-dj) share a lift.
   struct Offset {
@@ -125,7 +131,8 @@ void HeightField::prepareSurelyWithin(double s) {
   for (int dj = 0; dj <= r; ++dj)
     for (int di = 0; di <= r; ++di) {
       const double dmax = L.span * std::hypot(di + 1.0, dj + 1.0);
-      if (dmax < s) kernel[static_cast<std::size_t>(dj)].push_back({di, static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01)});
+      if (dmax < s)
+        kernel[static_cast<std::size_t>(dj)].push_back({di, static_cast<float>(std::sqrt(s * s - dmax * dmax) - 0.01)});
     }
   // Rows split between two threads on large rasters: each output row is written by one only.
   // Per output row and dj, the larger of the rows dj above and dj below, once; then each di of
@@ -190,7 +197,10 @@ void HeightField::search(int level, int i, int j, double px, double py, double p
     return;
   }
   // Children nearest first, so that `best` shrinks early and prunes the rest.
-  struct Child { int i, j; double d; };
+  struct Child {
+    int i, j;
+    double d;
+  };
   Child ch[4];
   int n = 0;
   const Level& C = levels_[static_cast<std::size_t>(level - 1)];
@@ -217,7 +227,10 @@ double HeightField::columnDistance(const Vec3& p, double cap, double reject_belo
     const Level& L = levels_[static_cast<std::size_t>(lv)];
     if (fx >= 0 && fy >= 0 && fx < L.nx && fy < L.ny) {
       const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
-      struct Node { int i, j; double d2; };
+      struct Node {
+        int i, j;
+        double d2;
+      };
       Node nb[9];
       int n = 0;
       for (int j = std::max(0, j0 - 1); j <= std::min(L.ny - 1, j0 + 1); ++j)

@@ -42,7 +42,8 @@ class HeightField {
     if (within_.empty()) return false;
     const double fx = (p.x() - x0_) * within_inv_span_, fy = (p.y() - y0_) * within_inv_span_;
     if (!(fx >= 0 && fy >= 0 && fx < within_nx_ && fy < within_ny_)) return false;
-    return p.z() < within_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(within_nx_) + static_cast<std::size_t>(fx)];
+    return p.z() <
+           within_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(within_nx_) + static_cast<std::size_t>(fx)];
   }
   double cellSize() const { return cell_; }
   std::size_t cells() const { return static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_); }
@@ -50,13 +51,14 @@ class HeightField {
  private:
   struct Level {
     int nx = 0, ny = 0;
-    int shift = 1;           // stored in blocks of 2^shift x 2^shift nodes (row-major inside a block)
-    int bw = 0;              // blocks per row
-    std::vector<float> top;  // max z in the node, -inf when empty (also the padding to whole blocks)
+    int shift = 1;                    // stored in blocks of 2^shift x 2^shift nodes (row-major inside a block)
+    int bw = 0;                       // blocks per row
+    std::vector<float> top;           // max z in the node, -inf when empty (also the padding to whole blocks)
     double x0 = 0, y0 = 0, span = 1;  // node (i, j) covers [x0 + i span, x0 + (i+1) span) x ...
     std::size_t index(int i, int j) const {
       const int m = (1 << shift) - 1;
-      return ((static_cast<std::size_t>(j >> shift) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i >> shift))
+      return ((static_cast<std::size_t>(j >> shift) * static_cast<std::size_t>(bw) +
+               static_cast<std::size_t>(i >> shift))
               << (2 * shift)) |
              static_cast<std::size_t>(((j & m) << shift) | (i & m));
     }
@@ -64,7 +66,8 @@ class HeightField {
     /// Block (i, j): with shift 1 the four children (2i + (k & 1), 2j + (k >> 1)) of node (i, j)
     /// of the level above; with shift 2 the 4 x 4 grandchildren, row by row.
     const float* block(int i, int j) const {
-      return top.data() + ((static_cast<std::size_t>(j) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i)) << (2 * shift));
+      return top.data() + ((static_cast<std::size_t>(j) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(i))
+                           << (2 * shift));
     }
     /// Squared horizontal distance from (px, py) to node (i, j)'s rectangle.
     double gap2(int i, int j, double px, double py) const {
@@ -106,7 +109,7 @@ class HeightField {
   double leafBlockBound2(int i, int j, const Vec3& p) const;
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 0, ny_ = 0;
-  int local_level_ = 0;  // columnDistance starts on this level around p
+  int local_level_ = 0;        // columnDistance starts on this level around p
   std::vector<Level> levels_;  // levels_[0] is the finest
   std::vector<float> within_;  // surelyWithin() heights per cell
   int within_nx_ = 0, within_ny_ = 0;

@@ -25,7 +25,8 @@ class OccupancyVoxels {
     const double fx = (p.x() - origin_.x()) * inv_h_, fy = (p.y() - origin_.y()) * inv_h_,
                  fz = (p.z() - origin_.z()) * inv_h_;
     if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < n_[0] && fy < n_[1] && fz < n_[2])) return false;
-    const std::size_t i = static_cast<std::size_t>(fx), j = static_cast<std::size_t>(fy), k = static_cast<std::size_t>(fz);
+    const std::size_t i = static_cast<std::size_t>(fx), j = static_cast<std::size_t>(fy),
+                      k = static_cast<std::size_t>(fz);
     return occ_[(k * static_cast<std::size_t>(n_[1]) + j) * static_cast<std::size_t>(n_[0]) + i] != 0;
   }
 

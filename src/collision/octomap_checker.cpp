@@ -32,8 +32,8 @@ class OctomapBackend final : public DistanceBackend {
     const double range = 32767.0 * oopt_.resolution_m;
     const Aabb& b = map.bounds();
     if (b.min_m.cwiseAbs().maxCoeff() >= range || b.max_m.cwiseAbs().maxCoeff() >= range)
-      throw InvalidArgument("resolution_m: " + std::to_string(oopt_.resolution_m) +
-                            " is too fine for a map reaching " + std::to_string(b.max_m.cwiseAbs().maxCoeff()) + " m");
+      throw InvalidArgument("resolution_m: " + std::to_string(oopt_.resolution_m) + " is too fine for a map reaching " +
+                            std::to_string(b.max_m.cwiseAbs().maxCoeff()) + " m");
     for (const auto& q : map.points()) tree_.updateNode(octomap::point3d(q.x(), q.y(), q.z()), true, true);
     tree_.updateInnerOccupancy();
     tree_.prune();

@@ -59,8 +59,7 @@ bool insidePolygon(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector
   for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
     const Eigen::Vector2d& a = ring[i];
     const Eigen::Vector2d& b = ring[j];
-    if ((a.y() > q.y()) != (b.y() > q.y()) &&
-        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
       in = !in;
   }
   // The boundary counts as inside (a point on an edge is at distance 0 either way).

@@ -55,15 +55,24 @@ std::size_t utf8Length(const std::string& s, std::size_t i) {
   if (c < 0x80) return 1;
   std::size_t n = 0;
   unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
-  if (c >= 0xC2 && c <= 0xDF) n = 2;
-  else if (c == 0xE0) n = 3, lo = 0xA0;
-  else if (c >= 0xE1 && c <= 0xEC) n = 3;
-  else if (c == 0xED) n = 3, hi = 0x9F;
-  else if (c >= 0xEE && c <= 0xEF) n = 3;
-  else if (c == 0xF0) n = 4, lo = 0x90;
-  else if (c >= 0xF1 && c <= 0xF3) n = 4;
-  else if (c == 0xF4) n = 4, hi = 0x8F;
-  else return 0;
+  if (c >= 0xC2 && c <= 0xDF)
+    n = 2;
+  else if (c == 0xE0)
+    n = 3, lo = 0xA0;
+  else if (c >= 0xE1 && c <= 0xEC)
+    n = 3;
+  else if (c == 0xED)
+    n = 3, hi = 0x9F;
+  else if (c >= 0xEE && c <= 0xEF)
+    n = 3;
+  else if (c == 0xF0)
+    n = 4, lo = 0x90;
+  else if (c >= 0xF1 && c <= 0xF3)
+    n = 4;
+  else if (c == 0xF4)
+    n = 4, hi = 0x8F;
+  else
+    return 0;
   if (i + n > s.size()) return 0;
   if (b(i + 1) < lo || b(i + 1) > hi) return 0;
   for (std::size_t k = 2; k < n; ++k)
@@ -89,12 +98,28 @@ std::string jsonEscape(const std::string& s) {
     }
     const unsigned char c = static_cast<unsigned char>(s[i]);
     switch (c) {
-      case '"': out += "\\\""; ++i; continue;
-      case '\\': out += "\\\\"; ++i; continue;
-      case '\n': out += "\\n"; ++i; continue;
-      case '\r': out += "\\r"; ++i; continue;
-      case '\t': out += "\\t"; ++i; continue;
-      default: break;
+      case '"':
+        out += "\\\"";
+        ++i;
+        continue;
+      case '\\':
+        out += "\\\\";
+        ++i;
+        continue;
+      case '\n':
+        out += "\\n";
+        ++i;
+        continue;
+      case '\r':
+        out += "\\r";
+        ++i;
+        continue;
+      case '\t':
+        out += "\\t";
+        ++i;
+        continue;
+      default:
+        break;
     }
     // Control characters, and bytes that are not UTF-8 (e.g. a Latin-1 file name), are written as
     // the code point of the same value: the document stays valid JSON, and the byte readable.
@@ -129,14 +154,29 @@ void Json::dumpTo(std::string& out, int indent) const {
   const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
   const std::string close_pad(static_cast<std::size_t>(indent), ' ');
   switch (type_) {
-    case Type::Null: out += "null"; break;
-    case Type::Bool: out += b_ ? "true" : "false"; break;
-    case Type::Int: out += std::to_string(i_); break;
-    case Type::UInt: out += std::to_string(u_); break;
-    case Type::Double: out += formatNumber(d_); break;
-    case Type::String: out += '"' + jsonEscape(s_) + '"'; break;
+    case Type::Null:
+      out += "null";
+      break;
+    case Type::Bool:
+      out += b_ ? "true" : "false";
+      break;
+    case Type::Int:
+      out += std::to_string(i_);
+      break;
+    case Type::UInt:
+      out += std::to_string(u_);
+      break;
+    case Type::Double:
+      out += formatNumber(d_);
+      break;
+    case Type::String:
+      out += '"' + jsonEscape(s_) + '"';
+      break;
     case Type::Array: {
-      if (items_.empty()) { out += "[]"; break; }
+      if (items_.empty()) {
+        out += "[]";
+        break;
+      }
       bool scalars = true;
       for (const auto& it : items_)
         if (it.type_ == Type::Array || it.type_ == Type::Object) scalars = false;
@@ -159,7 +199,10 @@ void Json::dumpTo(std::string& out, int indent) const {
       break;
     }
     case Type::Object: {
-      if (members_.empty()) { out += "{}"; break; }
+      if (members_.empty()) {
+        out += "{}";
+        break;
+      }
       out += "{\n";
       for (std::size_t i = 0; i < members_.size(); ++i) {
         out += pad + '"' + jsonEscape(members_[i].first) + "\": ";

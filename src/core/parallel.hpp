@@ -20,9 +20,7 @@ inline unsigned passThreads(std::size_t n, std::size_t min_items) {
 struct Share {
   std::size_t lo, hi;
 };
-inline Share shareOf(std::size_t n, unsigned t, unsigned threads) {
-  return {n * t / threads, n * (t + 1) / threads};
-}
+inline Share shareOf(std::size_t n, unsigned t, unsigned threads) { return {n * t / threads, n * (t + 1) / threads}; }
 
 /// Calls f(t) for t = 0 .. threads - 1, t = 0 on the calling thread, and returns when all have
 /// ended. An exception thrown by any call is rethrown here (the first one, by thread number).

@@ -41,8 +41,8 @@ void QuadrotorParams::validate() const {
                           std::to_string(motor_time_constant_s));
   if (4.0 * rotorThrustMaxN() <= hoverThrustN())
     throw InvalidArgument("QuadrotorParams: rotors cannot lift the vehicle (4 * max rotor thrust " +
-                          std::to_string(4.0 * rotorThrustMaxN()) + " N <= weight " +
-                          std::to_string(hoverThrustN()) + " N)");
+                          std::to_string(4.0 * rotorThrustMaxN()) + " N <= weight " + std::to_string(hoverThrustN()) +
+                          " N)");
 }
 
 Mat4 QuadrotorParams::allocationMatrix() const {
@@ -55,8 +55,8 @@ Mat4 QuadrotorParams::allocationMatrix() const {
   Mat4 A;
   for (int i = 0; i < 4; ++i) {
     A(0, i) = 1.0;
-    A(1, i) = ys[i];    // Mx = sum y_i f_i   (r x f with f along +z: (y f, -x f, 0))
-    A(2, i) = -xs[i];   // My = -sum x_i f_i
+    A(1, i) = ys[i];   // Mx = sum y_i f_i   (r x f with f along +z: (y f, -x f, 0))
+    A(2, i) = -xs[i];  // My = -sum x_i f_i
     A(3, i) = spin[i] * k;
   }
   return A;
@@ -170,8 +170,8 @@ FlatState flatStateFromQuadState(const QuadState& x, const Vec3& a_w_mps2) {
 
 // ---- equations of motion ---------------------------------------------------------------------
 
-QuadState::Vector quadrotorDerivative(const QuadrotorParams& params, const QuadState::Vector& x,
-                                      const Wrench& wrench, const Vec3& wind_w_mps) {
+QuadState::Vector quadrotorDerivative(const QuadrotorParams& params, const QuadState::Vector& x, const Wrench& wrench,
+                                      const Vec3& wind_w_mps) {
   QuadState::Vector dx;
   const Vec3 v = x.segment<3>(3);
   const double qw = x(6), qx = x(7), qy = x(8), qz = x(9);

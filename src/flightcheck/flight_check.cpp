@@ -109,8 +109,7 @@ void WindEnvelope::validate() const {
   if (seeds_per_direction < 1 || seeds_per_direction > 100)
     throw InvalidArgument("WindEnvelope: seeds_per_direction must be in [1, 100], got " +
                           std::to_string(seeds_per_direction));
-  if (!std::isfinite(first_direction_rad))
-    throw InvalidArgument("WindEnvelope: first_direction_rad must be finite");
+  if (!std::isfinite(first_direction_rad)) throw InvalidArgument("WindEnvelope: first_direction_rad must be finite");
 }
 
 void FlightCheckOptions::validate() const {
@@ -124,10 +123,14 @@ void FlightCheckOptions::validate() const {
 
 std::string toString(FlightCheckStatus s) {
   switch (s) {
-    case FlightCheckStatus::Passed: return "passed";
-    case FlightCheckStatus::MarginLimit: return "margin_limit";
-    case FlightCheckStatus::ReplanFailed: return "replan_failed";
-    case FlightCheckStatus::FlightFailed: return "flight_failed";
+    case FlightCheckStatus::Passed:
+      return "passed";
+    case FlightCheckStatus::MarginLimit:
+      return "margin_limit";
+    case FlightCheckStatus::ReplanFailed:
+      return "replan_failed";
+    case FlightCheckStatus::FlightFailed:
+      return "flight_failed";
   }
   return "unknown";
 }
@@ -167,8 +170,10 @@ FlightCheckResult flightCheck(const PlanResult& plan, const SmoothingResult& smo
       std::ostringstream os;
       os << "the flight in wind (" << num(f->wind_w_mps.x()) << ", " << num(f->wind_w_mps.y()) << ") m/s, gust seed "
          << f->seed << ", ";
-      if (f->status != SimStatus::Completed) os << toString(f->status) << ": " << f->message;
-      else os << "left the scanned map (" << f->samples_outside_map << " samples outside its footprint)";
+      if (f->status != SimStatus::Completed)
+        os << toString(f->status) << ": " << f->message;
+      else
+        os << "left the scanned map (" << f->samples_outside_map << " samples outside its footprint)";
       out.message = os.str();
       return out;
     }
@@ -179,14 +184,16 @@ FlightCheckResult flightCheck(const PlanResult& plan, const SmoothingResult& smo
       return out;
     }
     // Raise the margin by what was missing, and at least to the largest tracking error seen.
-    const double next = std::ceil(std::max(margin + (S - round.worst_clearance_m), round.worst_error_m) * 100.0) / 100.0;
+    const double next =
+        std::ceil(std::max(margin + (S - round.worst_clearance_m), round.worst_error_m) * 100.0) / 100.0;
     const double raised = std::max(next, margin + 0.01);
     if (raised > max_margin || k + 1 == options.max_rounds) {
       out.status = FlightCheckStatus::MarginLimit;
-      out.message = "a flight came " + num(round.worst_clearance_m) + " m from the map (S = " + num(S) +
-                    " m) with a margin of " + num(margin) + " m; " +
-                    (raised > max_margin ? "the next margin " + num(raised) + " m is above the limit " + num(max_margin) + " m"
-                                         : "no rounds left (" + std::to_string(options.max_rounds) + ")");
+      out.message =
+          "a flight came " + num(round.worst_clearance_m) + " m from the map (S = " + num(S) + " m) with a margin of " +
+          num(margin) + " m; " +
+          (raised > max_margin ? "the next margin " + num(raised) + " m is above the limit " + num(max_margin) + " m"
+                               : "no rounds left (" + std::to_string(options.max_rounds) + ")");
       return out;
     }
     const auto wide = std::make_shared<const CollisionChecker>(checker->inflated(raised));
@@ -199,8 +206,9 @@ FlightCheckResult flightCheck(const PlanResult& plan, const SmoothingResult& smo
       out.status = FlightCheckStatus::ReplanFailed;
       if (again.status == PlanStatus::InvalidStart || again.status == PlanStatus::InvalidGoal) {
         const bool s = again.status == PlanStatus::InvalidStart;
-        out.message = std::string("the ") + (s ? "start" : "goal") + " does not have the clearance the margin needs " + at +
-                      "its clearance is " + num(pathClearance(map, checker->mapKind(), Path{s ? start : goal}).clearance_m) + " m";
+        out.message = std::string("the ") + (s ? "start" : "goal") + " does not have the clearance the margin needs " +
+                      at + "its clearance is " +
+                      num(pathClearance(map, checker->mapKind(), Path{s ? start : goal}).clearance_m) + " m";
       } else {
         out.message = "no path " + at + again.message;
       }

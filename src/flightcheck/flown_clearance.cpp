@@ -6,7 +6,8 @@
 
 namespace torrt {
 
-FlownPath flownPath(const std::vector<FlightSample>& log, const Vec3& to_local, const Aabb& footprint, double ceiling_z_m) {
+FlownPath flownPath(const std::vector<FlightSample>& log, const Vec3& to_local, const Aabb& footprint,
+                    double ceiling_z_m) {
   FlownPath f;
   f.flown.reserve(log.size());
   f.planned.reserve(log.size());
@@ -32,8 +33,8 @@ FlownPath flownPath(const std::vector<FlightSample>& log, const Vec3& to_local, 
 
 FlownClearance measureFlight(const ClearanceIndex& truth, const Path& flown, const std::vector<double>& t_s) {
   if (flown.empty() || t_s.size() != flown.size())
-    throw InvalidArgument("measureFlight: " + std::to_string(flown.size()) + " samples and " + std::to_string(t_s.size()) +
-                          " times (at least one sample, a time each)");
+    throw InvalidArgument("measureFlight: " + std::to_string(flown.size()) + " samples and " +
+                          std::to_string(t_s.size()) + " times (at least one sample, a time each)");
   FlownClearance out;
   out.flown = truth.path(flown);
   const std::size_t i = out.flown.segment, j = std::min(i + 1, t_s.size() - 1);

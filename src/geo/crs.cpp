@@ -32,9 +32,7 @@ std::string nameOf(const PJ* obj) {
 }
 
 // proj_trans reports a failure as HUGE_VAL (infinite) coordinates.
-bool finite(const PJ_COORD& c) {
-  return std::isfinite(c.xyzt.x) && std::isfinite(c.xyzt.y) && std::isfinite(c.xyzt.z);
-}
+bool finite(const PJ_COORD& c) { return std::isfinite(c.xyzt.x) && std::isfinite(c.xyzt.y) && std::isfinite(c.xyzt.z); }
 
 // Metres per unit of the CRS's axis `axis`; 1 when PROJ cannot say.
 double axisUnitM(PJ_CONTEXT* ctx, const PJ* crs, int axis) {
@@ -43,8 +41,7 @@ double axisUnitM(PJ_CONTEXT* ctx, const PJ* crs, int axis) {
     return 1.0;
   }
   double factor = 1.0;
-  if (!proj_cs_get_axis_info(ctx, cs.get(), axis, nullptr, nullptr, nullptr, &factor, nullptr, nullptr,
-                             nullptr)) {
+  if (!proj_cs_get_axis_info(ctx, cs.get(), axis, nullptr, nullptr, nullptr, &factor, nullptr, nullptr, nullptr)) {
     return 1.0;
   }
   return factor > 0.0 ? factor : 1.0;
@@ -88,9 +85,8 @@ PjPtr operationAt(PJ_CONTEXT* ctx, const PJ* source, const char* target_text, co
 PJ_COORD transformOrThrow(PJ* op, PJ_DIRECTION dir, const PJ_COORD& in, const char* what) {
   const PJ_COORD out = proj_trans(op, dir, in);
   if (!finite(out)) {
-    throw InvalidArgument(std::string("GeoTransform: ") + what + " failed at (" + std::to_string(in.xyzt.x) +
-                          ", " + std::to_string(in.xyzt.y) +
-                          "): outside the CRS's area or the operation's grids");
+    throw InvalidArgument(std::string("GeoTransform: ") + what + " failed at (" + std::to_string(in.xyzt.x) + ", " +
+                          std::to_string(in.xyzt.y) + "): outside the CRS's area or the operation's grids");
   }
   return out;
 }
@@ -161,8 +157,7 @@ void GeoTransform::Impl::setUpVertical(PJ* crs, const Vec3& reference_m) {
                          "ellipsoid heights";
 }
 
-GeoTransform::GeoTransform(const std::string& crs_text, const Vec3& reference_m)
-    : impl_(std::make_unique<Impl>()) {
+GeoTransform::GeoTransform(const std::string& crs_text, const Vec3& reference_m) : impl_(std::make_unique<Impl>()) {
   Impl& im = *impl_;
   PJ_CONTEXT* c = im.ctx.get();
   if (!c) {
@@ -177,9 +172,8 @@ GeoTransform::GeoTransform(const std::string& crs_text, const Vec3& reference_m)
     throw InvalidArgument("GeoTransform: PROJ does not know the CRS '" + shown + "'");
   }
   im.report.source_crs_name = nameOf(crs.get());
-  PjPtr horizontal_crs(proj_get_type(crs.get()) == PJ_TYPE_COMPOUND_CRS
-                           ? proj_crs_get_sub_crs(c, crs.get(), 0)
-                           : proj_clone(c, crs.get()));
+  PjPtr horizontal_crs(proj_get_type(crs.get()) == PJ_TYPE_COMPOUND_CRS ? proj_crs_get_sub_crs(c, crs.get(), 0)
+                                                                        : proj_clone(c, crs.get()));
   PjPtr projected = horizontal_crs ? projectedPart(c, horizontal_crs.get()) : nullptr;
   if (!projected) {
     throw InvalidArgument("GeoTransform: the CRS '" + shown +
@@ -199,8 +193,7 @@ GeoTransform::GeoTransform(const std::string& crs_text, const Vec3& reference_m)
   const char* def = proj_as_proj_string(c, im.horizontal.get(), PJ_PROJ_5, nullptr);
   im.report.horizontal_definition = def ? def : "";
   im.report.horizontal_accuracy_m = proj_coordoperation_get_accuracy(c, im.horizontal.get());
-  im.report.horizontal_ballpark =
-      proj_coordoperation_has_ballpark_transformation(c, im.horizontal.get()) != 0;
+  im.report.horizontal_ballpark = proj_coordoperation_has_ballpark_transformation(c, im.horizontal.get()) != 0;
   im.setUpVertical(crs.get(), reference_m);
 }
 
@@ -213,15 +206,15 @@ bool GeoTransform::hasAbsoluteAltitude() const { return impl_->report.absolute_a
 
 LonLat GeoTransform::toLonLat(const Vec3& p_m) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  const PJ_COORD out = transformOrThrow(impl_->horizontal.get(), PJ_FWD,
-                                        impl_->source(Vec3(p_m.x(), p_m.y(), 0.0)), "toLonLat");
+  const PJ_COORD out =
+      transformOrThrow(impl_->horizontal.get(), PJ_FWD, impl_->source(Vec3(p_m.x(), p_m.y(), 0.0)), "toLonLat");
   return LonLat{out.lp.lam, out.lp.phi};
 }
 
 Vec3 GeoTransform::fromLonLat(const LonLat& ll, double z_map_m) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  const PJ_COORD out = transformOrThrow(impl_->horizontal.get(), PJ_INV,
-                                        proj_coord(ll.lon_deg, ll.lat_deg, 0.0, 0.0), "fromLonLat");
+  const PJ_COORD out =
+      transformOrThrow(impl_->horizontal.get(), PJ_INV, proj_coord(ll.lon_deg, ll.lat_deg, 0.0, 0.0), "fromLonLat");
   return Vec3(out.xyzt.x * impl_->h_unit_m, out.xyzt.y * impl_->h_unit_m, z_map_m);
 }
 
@@ -241,8 +234,8 @@ Vec3 GeoTransform::fromLonLatMsl(const LonLat& ll, double msl_m) const {
   impl_->requireAbsolute("fromLonLatMsl");
   const Vec3 horizontal = fromLonLat(ll, 0.0);
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  const PJ_COORD out = transformOrThrow(impl_->to_msl.get(), PJ_INV,
-                                        proj_coord(ll.lon_deg, ll.lat_deg, msl_m, 0.0), "fromLonLatMsl");
+  const PJ_COORD out =
+      transformOrThrow(impl_->to_msl.get(), PJ_INV, proj_coord(ll.lon_deg, ll.lat_deg, msl_m, 0.0), "fromLonLatMsl");
   return Vec3(horizontal.x(), horizontal.y(), out.xyzt.z * impl_->v_unit_m);
 }
 

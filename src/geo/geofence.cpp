@@ -40,14 +40,12 @@ LonLat readPosition(const Json& p, const FenceErrors& err, std::size_t f, const 
 }
 
 // One GeoJSON Polygon's coordinates -> the exterior ring, not closed.
-std::vector<LonLat> readPolygon(const Json& rings, const FenceErrors& err, std::size_t f,
-                                const std::string& field) {
+std::vector<LonLat> readPolygon(const Json& rings, const FenceErrors& err, std::size_t f, const std::string& field) {
   if (!rings.is_array() || rings.empty()) {
     err.fail(f, field, "expected an array of linear rings, got " + shown(rings));
   }
   if (rings.size() > 1) {
-    err.fail(f, field,
-             "polygons with holes are not supported (" + std::to_string(rings.size() - 1) + " hole(s))");
+    err.fail(f, field, "polygons with holes are not supported (" + std::to_string(rings.size() - 1) + " hole(s))");
   }
   const Json& ring = rings[0];
   const std::string rfield = field + "[0]";
@@ -65,8 +63,7 @@ std::vector<LonLat> readPolygon(const Json& rings, const FenceErrors& err, std::
   return out;
 }
 
-double readAltitude(const Json& props, const char* key, double fallback, const FenceErrors& err,
-                    std::size_t f) {
+double readAltitude(const Json& props, const char* key, double fallback, const FenceErrors& err, std::size_t f) {
   if (!props.contains(key) || props[key].is_null()) {
     return fallback;
   }
@@ -87,9 +84,8 @@ void readFeature(const Json& feature, std::size_t f, const FenceErrors& err, std
     err.fail(f, "geometry", "expected a Polygon or MultiPolygon geometry, got " + shown(geometry));
   }
   static const Json kEmpty = Json::object();
-  const Json& props = (!bare && feature.contains("properties") && feature["properties"].is_object())
-                          ? feature["properties"]
-                          : kEmpty;
+  const Json& props =
+      (!bare && feature.contains("properties") && feature["properties"].is_object()) ? feature["properties"] : kEmpty;
   if (!bare && feature.contains("properties") && !feature["properties"].is_null() &&
       !feature["properties"].is_object()) {
     err.fail(f, "properties", "expected an object, got " + shown(feature["properties"]));

@@ -15,8 +15,7 @@ namespace geo_detail {
 std::string fixed(double v, int decimals) {
   const double r = rounded(v, decimals);
   char buf[64];
-  const auto res =
-      std::to_chars(buf, buf + sizeof buf, r == 0.0 ? 0.0 : r, std::chars_format::fixed, decimals);
+  const auto res = std::to_chars(buf, buf + sizeof buf, r == 0.0 ? 0.0 : r, std::chars_format::fixed, decimals);
   return std::string(buf, res.ptr);
 }
 
@@ -109,8 +108,7 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
   g.zones = mission.zones;
   const bool absolute = transform.hasAbsoluteAltitude();
   g.has_ellipsoid_heights = absolute;
-  g.altitude_frame =
-      absolute && mission.absolute_altitude ? AltitudeFrame::Msl : AltitudeFrame::RelativeToHome;
+  g.altitude_frame = absolute && mission.absolute_altitude ? AltitudeFrame::Msl : AltitudeFrame::RelativeToHome;
 
   const auto convert = [&](const Vec3& p_m) {
     GeoWaypoint w;
@@ -124,8 +122,8 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
   };
   const Vec3& start = mission.waypoints_m.front();
   const bool home_xy = std::isfinite(mission.home_x_m) && std::isfinite(mission.home_y_m);
-  g.home = convert(Vec3(home_xy ? mission.home_x_m : start.x(), home_xy ? mission.home_y_m : start.y(),
-                        mission.home_height_m));
+  g.home = convert(
+      Vec3(home_xy ? mission.home_x_m : start.x(), home_xy ? mission.home_y_m : start.y(), mission.home_height_m));
   for (std::size_t i = 0; i < mission.waypoints_m.size(); ++i) {
     GeoWaypoint w = convert(mission.waypoints_m[i]);
     if (mission.ground_heights_m.size() == mission.waypoints_m.size())
@@ -139,8 +137,7 @@ GeoMission georeference(const Mission& mission, const GeoTransform& transform) {
         "absolute altitudes were asked for but the datum does not convert: the mission "
         "files use altitudes relative to home (MAV_FRAME_GLOBAL_RELATIVE_ALT)");
   }
-  g.notes.push_back("mission.plan, mission.waypoints: altitudes " +
-                    geo_detail::altitudeFrameName(g.altitude_frame));
+  g.notes.push_back("mission.plan, mission.waypoints: altitudes " + geo_detail::altitudeFrameName(g.altitude_frame));
   g.notes.push_back(absolute ? "path.kml: altitudeMode absolute (above mean sea level, EGM96); path.geojson: "
                                "heights above the WGS84 ellipsoid"
                              : "path.kml: altitudeMode relativeToGround with altitudes relative to home; "

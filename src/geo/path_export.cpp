@@ -88,11 +88,11 @@ std::string pathGeoJson(const GeoMission& m) {
     line.push_back(position(m, w));
     rel.push_back(rounded(w.alt_rel_home_m, kMetreDecimals));
   }
-  features.push_back(feature(
-      Json{{"type", "LineString"}, {"coordinates", line}},
-      Json{{"role", "path"}, {"name", m.name}, {"altitude_reference", reference}, {"alt_rel_home_m", rel}}));
-  features.push_back(feature(Json{{"type", "Point"}, {"coordinates", position(m, m.home)}},
-                             pointProperties(m, m.home, "home")));
+  features.push_back(
+      feature(Json{{"type", "LineString"}, {"coordinates", line}},
+              Json{{"role", "path"}, {"name", m.name}, {"altitude_reference", reference}, {"alt_rel_home_m", rel}}));
+  features.push_back(
+      feature(Json{{"type", "Point"}, {"coordinates", position(m, m.home)}}, pointProperties(m, m.home, "home")));
   for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
     Json props = pointProperties(m, m.waypoints[i], "waypoint");
     props["index"] = i;
@@ -101,8 +101,7 @@ std::string pathGeoJson(const GeoMission& m) {
   for (const GeoZone& z : m.zones) {
     Json ring = Json::array();
     for (const LonLat& ll : geo_detail::closedCounterClockwise(z.ring)) {
-      ring.push_back(
-          Json::array({rounded(ll.lon_deg, kDegreeDecimals), rounded(ll.lat_deg, kDegreeDecimals)}));
+      ring.push_back(Json::array({rounded(ll.lon_deg, kDegreeDecimals), rounded(ll.lat_deg, kDegreeDecimals)}));
     }
     Json props{{"role", "zone"},
                {"type", z.kind == ZoneKind::Inclusion ? "inclusion" : "exclusion"},

@@ -101,8 +101,7 @@ Json geoFenceJson(const GeoMission& m) {
   for (const GeoZone& z : m.zones) {
     Json ring = Json::array();
     for (const LonLat& ll : z.ring) {  // QGC polygons are [lat, lon] and not closed
-      ring.push_back(
-          Json::array({rounded(ll.lat_deg, kDegreeDecimals), rounded(ll.lon_deg, kDegreeDecimals)}));
+      ring.push_back(Json::array({rounded(ll.lat_deg, kDegreeDecimals), rounded(ll.lon_deg, kDegreeDecimals)}));
     }
     polygons.push_back(Json{{"inclusion", z.kind == ZoneKind::Inclusion}, {"polygon", ring}, {"version", 1}});
   }

@@ -18,15 +18,16 @@ namespace {
 
 using map_format::fail;
 using map_format::lowerAscii;
-using map_format::printable;
 using map_format::PointSink;
+using map_format::printable;
 
 }  // namespace
 
 std::string classList(const ClassCounts& counts) {
   std::string s;
   for (int c = 0; c < 256; ++c)
-    if (const auto n = counts[static_cast<std::size_t>(c)]) s += (s.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(n);
+    if (const auto n = counts[static_cast<std::size_t>(c)])
+      s += (s.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(n);
   return s;
 }
 
@@ -147,7 +148,8 @@ RawCloud readLasCloud(const std::string& path, const io_detail::MappedFile& file
                      factorText(options.unit_to_m) + " m) does not apply");
     if (crs.horizontal_unit_stated && !sameFactor(h, options.unit_to_m))
       fail(path, "the file states " + factorText(h) + " m per horizontal unit, the given unit is " +
-                     factorText(options.unit_to_m) + " m (the file's unit is used; drop the unit option or fix the file)");
+                     factorText(options.unit_to_m) +
+                     " m (the file's unit is used; drop the unit option or fix the file)");
     if (!crs.horizontal_unit_stated) {
       h = options.unit_to_m;
       out.units_note += "; horizontal unit given: " + factorText(h) + " m";
@@ -157,7 +159,8 @@ RawCloud readLasCloud(const std::string& path, const io_detail::MappedFile& file
   if (options.vertical_unit_to_m > 0) {
     if (crs.vertical_unit_stated && !sameFactor(v, options.vertical_unit_to_m))
       fail(path, "the file states " + factorText(v) + " m per vertical unit, the given vertical unit is " +
-                     factorText(options.vertical_unit_to_m) + " m (the file's unit is used; drop the option or fix the file)");
+                     factorText(options.vertical_unit_to_m) +
+                     " m (the file's unit is used; drop the option or fix the file)");
     if (!crs.vertical_unit_stated) {
       v = options.vertical_unit_to_m;
       out.units_note += "; vertical unit given: " + factorText(v) + " m";
@@ -170,13 +173,13 @@ RawCloud readLasCloud(const std::string& path, const io_detail::MappedFile& file
   // The decoded points go to the filter in blocks, each part of the body (decodeRecords: two on a
   // large file) with class counts of its own.
   ClassCounts kept_part[2] = {}, dropped_part[2] = {};
-  map_format::decodeRecords(static_cast<std::size_t>(info.header.point_count), filter,
-                            [&](std::size_t lo, std::size_t hi, PointSink& part) {
-                              const int k = &part == &filter ? 0 : 1;  // the first part, or the fork's
-                              LasBlocks blocks(part, kept_part[k]);
-                              las_detail::decodeLasPoints(file.data(), info.header, lopt, dropped_part[k], blocks, lo, hi);
-                              blocks.flush();
-                            });
+  map_format::decodeRecords(
+      static_cast<std::size_t>(info.header.point_count), filter, [&](std::size_t lo, std::size_t hi, PointSink& part) {
+        const int k = &part == &filter ? 0 : 1;  // the first part, or the fork's
+        LasBlocks blocks(part, kept_part[k]);
+        las_detail::decodeLasPoints(file.data(), info.header, lopt, dropped_part[k], blocks, lo, hi);
+        blocks.flush();
+      });
   for (std::size_t c = 0; c < 256; ++c) {
     kept[c] += kept_part[0][c] + kept_part[1][c];
     dropped[c] += dropped_part[0][c] + dropped_part[1][c];
@@ -217,10 +220,14 @@ RawCloud readOne(const std::string& path, const MapReadOptions& options, ClassCo
     for (std::uint8_t c : options.keep_classes) classes.keep[c] = true;
     for (std::uint8_t c : options.drop_classes) classes.keep[c] = false;
     RawCloud read;
-    if (ext == ".ply") read = map_format::readPly(path, data, filter, &classes);
-    else if (ext == ".pcd") read = map_format::readPcd(path, data, filter);
-    else if (ext == ".3dmap") read = read3dmap(path, data, filter);
-    else read = readXyz(path, data.substr(data.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0), filter);  // without a BOM
+    if (ext == ".ply")
+      read = map_format::readPly(path, data, filter, &classes);
+    else if (ext == ".pcd")
+      read = map_format::readPcd(path, data, filter);
+    else if (ext == ".3dmap")
+      read = read3dmap(path, data, filter);
+    else
+      read = readXyz(path, data.substr(data.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0), filter);  // without a BOM
     read.unit_to_m = out.unit_to_m;
     read.vertical_unit_to_m = out.vertical_unit_to_m;
     out = std::move(read);

@@ -30,7 +30,7 @@ constexpr std::size_t kBackgroundBytes = std::size_t{1} << 20;
 struct OutputSet::File {
   std::string name;
   fs::path tmp;
-  std::string content;              ///< until it is written
+  std::string content;               ///< until it is written
   std::future<std::string> written;  ///< a background write's outcome
   bool started = false;              ///< whether a write to tmp began (tmp may exist)
 };

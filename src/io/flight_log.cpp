@@ -78,7 +78,8 @@ SvgRaster mapHeightRaster(const PointCloudMap& map, int max_cells) {
   r.ny = std::clamp(static_cast<int>(std::ceil(b.size().y() / r.cell_y)), 1, max_cells);
   r.x0 = b.min_m.x() + off.x();
   r.y0 = b.min_m.y() + off.y();
-  r.values.assign(static_cast<std::size_t>(r.nx) * static_cast<std::size_t>(r.ny), std::numeric_limits<double>::quiet_NaN());
+  r.values.assign(static_cast<std::size_t>(r.nx) * static_cast<std::size_t>(r.ny),
+                  std::numeric_limits<double>::quiet_NaN());
   for (const Vec3f& p : map.points()) {
     const int ix = std::clamp(static_cast<int>((p.x() - b.min_m.x()) / r.cell_x), 0, r.nx - 1);
     const int iy = std::clamp(static_cast<int>((p.y() - b.min_m.y()) / r.cell_y), 0, r.ny - 1);
@@ -95,9 +96,7 @@ std::vector<double> mapProfile(const PointCloudMap& map, const std::vector<Vec3>
   // Points bucketed on an xy grid of cell radius_m (local frame), sorted by cell.
   const Aabb& b = map.bounds();
   const double c = radius_m;
-  const auto n_of = [&](double ext) {
-    return static_cast<std::size_t>(std::min(std::floor(ext / c) + 1.0, 1e6));
-  };
+  const auto n_of = [&](double ext) { return static_cast<std::size_t>(std::min(std::floor(ext / c) + 1.0, 1e6)); };
   std::size_t nx = n_of(b.size().x()), ny = n_of(b.size().y());
   double cell = c;
   while (nx * ny > 4'000'000) {  // a coarse grid for a radius far below the map's size
@@ -125,8 +124,10 @@ std::vector<double> mapProfile(const PointCloudMap& map, const std::vector<Vec3>
     double best = -std::numeric_limits<double>::infinity();
     if (s.x() + radius_m >= b.min_m.x() && s.x() - radius_m <= b.max_m.x() && s.y() + radius_m >= b.min_m.y() &&
         s.y() - radius_m <= b.max_m.y()) {
-      const std::size_t x_lo = cellOf(s.x() - radius_m, b.min_m.x(), nx), x_hi = cellOf(s.x() + radius_m, b.min_m.x(), nx);
-      const std::size_t y_lo = cellOf(s.y() - radius_m, b.min_m.y(), ny), y_hi = cellOf(s.y() + radius_m, b.min_m.y(), ny);
+      const std::size_t x_lo = cellOf(s.x() - radius_m, b.min_m.x(), nx),
+                        x_hi = cellOf(s.x() + radius_m, b.min_m.x(), nx);
+      const std::size_t y_lo = cellOf(s.y() - radius_m, b.min_m.y(), ny),
+                        y_hi = cellOf(s.y() + radius_m, b.min_m.y(), ny);
       for (std::size_t iy = y_lo; iy <= y_hi; ++iy)
         for (std::size_t ix = x_lo; ix <= x_hi; ++ix)
           for (std::size_t k = start[iy * nx + ix]; k < start[iy * nx + ix + 1]; ++k) {

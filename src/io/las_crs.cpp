@@ -10,16 +10,26 @@ namespace torrt {
 
 double epsgLinearUnitToM(int code) {
   switch (code) {
-    case 9001: return 1.0;                   // metre
-    case 9002: return 0.3048;                // international foot
-    case 9003: return 1200.0 / 3937.0;       // US survey foot
-    case 9005: return 0.3047972654;          // Clarke's foot
-    case 9014: return 1.8288;                // fathom
-    case 9030: return 1852.0;                // nautical mile
-    case 9036: return 1000.0;                // kilometre
-    case 9093: return 1609.344;              // statute mile
-    case 9096: return 0.9144;                // yard
-    default: return 0.0;
+    case 9001:
+      return 1.0;  // metre
+    case 9002:
+      return 0.3048;  // international foot
+    case 9003:
+      return 1200.0 / 3937.0;  // US survey foot
+    case 9005:
+      return 0.3047972654;  // Clarke's foot
+    case 9014:
+      return 1.8288;  // fathom
+    case 9030:
+      return 1852.0;  // nautical mile
+    case 9036:
+      return 1000.0;  // kilometre
+    case 9093:
+      return 1609.344;  // statute mile
+    case 9096:
+      return 0.9144;  // yard
+    default:
+      return 0.0;
   }
 }
 
@@ -72,12 +82,12 @@ GeoKeys readGeoKeys(const std::string& path, const std::uint8_t* data, const Las
       k.proj_unit_size = f64(data + doubles->data_offset + 8 * static_cast<std::uint64_t>(value));
       continue;
     }
-    int* target = id == 1024 ? &k.model_type
-                : id == 2048 ? &k.geographic_type
-                : id == 3072 ? &k.projected_type
-                : id == 3076 ? &k.proj_units
-                : id == 4099 ? &k.vertical_units
-                             : nullptr;
+    int* target = id == 1024   ? &k.model_type
+                  : id == 2048 ? &k.geographic_type
+                  : id == 3072 ? &k.projected_type
+                  : id == 3076 ? &k.proj_units
+                  : id == 4099 ? &k.vertical_units
+                               : nullptr;
     if (!target) continue;
     if (location != 0)
       fail(path, "GeoKey " + std::to_string(id) + ": stored in tag " + std::to_string(location) +
@@ -95,7 +105,8 @@ double keyUnit(const std::string& path, const char* key, int code, double user_s
     return user_size;
   }
   const double f = epsgLinearUnitToM(code);
-  if (f == 0) fail(path, std::string("GeoKey ") + key + " = " + std::to_string(code) + ": not a linear unit torrt knows");
+  if (f == 0)
+    fail(path, std::string("GeoKey ") + key + " = " + std::to_string(code) + ": not a linear unit torrt knows");
   return f;
 }
 
@@ -140,11 +151,12 @@ LasCrs parseLasCrs(const std::string& path, const std::uint8_t* data, const LasI
   const Stated& h = wkt_first ? (wkt_h.factor > 0 ? wkt_h : key_h) : (key_h.factor > 0 ? key_h : wkt_h);
   const Stated& v = wkt_first ? (wkt_v.factor > 0 ? wkt_v : key_v) : (key_v.factor > 0 ? key_v : wkt_v);
 
-  const int key_epsg = keys.projected_type > 0 && keys.projected_type < kUserDefined ? keys.projected_type
+  const int key_epsg = keys.projected_type > 0 && keys.projected_type < kUserDefined     ? keys.projected_type
                        : keys.geographic_type > 0 && keys.geographic_type < kUserDefined ? keys.geographic_type
-                                                                                       : 0;
+                                                                                         : 0;
   crs.epsg = wkt_first ? (wkt.epsg ? wkt.epsg : key_epsg) : (key_epsg ? key_epsg : wkt.epsg);
-  const bool key_geographic = keys.model_type == 2 || (keys.model_type == 0 && keys.geographic_type && !keys.projected_type);
+  const bool key_geographic =
+      keys.model_type == 2 || (keys.model_type == 0 && keys.geographic_type && !keys.projected_type);
   crs.geographic = wkt_first ? wkt.geographic : (keys.present ? key_geographic : wkt.geographic);
 
   crs.horizontal_unit_stated = h.factor > 0;
@@ -154,7 +166,8 @@ LasCrs parseLasCrs(const std::string& path, const std::uint8_t* data, const LasI
   const std::string unstated = crs.geographic ? "angles (geographic CRS), factor 1" : "not stated (1 m assumed)";
   crs.units_note = "horizontal: " + (crs.horizontal_unit_stated ? h.from + " (" + metres(h.factor) + ")" : unstated) +
                    "; vertical: " +
-                   (crs.vertical_unit_stated ? v.from + " (" + metres(v.factor) + ")" : std::string("not stated, same as horizontal"));
+                   (crs.vertical_unit_stated ? v.from + " (" + metres(v.factor) + ")"
+                                             : std::string("not stated, same as horizontal"));
   return crs;
 }
 

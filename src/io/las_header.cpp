@@ -105,8 +105,7 @@ std::uint64_t pointCount(const std::string& path, const std::uint8_t* data, int 
 }  // namespace
 
 LasInfo parseLasStructure(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  if (size < 4 || std::memcmp(data, "LASF", 4) != 0)
-    fail(path, "not a LAS file: file signature is not 'LASF'");
+  if (size < 4 || std::memcmp(data, "LASF", 4) != 0) fail(path, "not a LAS file: file signature is not 'LASF'");
   if (size < headerBytes(0))
     fail(path, "file is " + std::to_string(size) + " bytes, shorter than a LAS public header (227 bytes)");
   LasInfo info;
@@ -114,8 +113,8 @@ LasInfo parseLasStructure(const std::string& path, const std::uint8_t* data, std
   h.version_major = data[24];
   h.version_minor = data[25];
   if (h.version_major != 1 || h.version_minor > 4)
-    fail(path, "LAS header: unknown version " + std::to_string(h.version_major) + "." + std::to_string(h.version_minor) +
-                   " (torrt reads 1.0-1.4)");
+    fail(path, "LAS header: unknown version " + std::to_string(h.version_major) + "." +
+                   std::to_string(h.version_minor) + " (torrt reads 1.0-1.4)");
   h.header_size = u16(data + 94);
   const std::size_t need = headerBytes(h.version_minor);
   if (h.header_size < need)
@@ -131,7 +130,8 @@ LasInfo parseLasStructure(const std::string& path, const std::uint8_t* data, std
   h.vlr_count = u32(data + 100);
   const int raw_format = data[104];
   h.record_length = u16(data + 105);
-  if (raw_format & 0xC0) failLaz(path, "point data format byte " + std::to_string(raw_format) + " has a compression bit set");
+  if (raw_format & 0xC0)
+    failLaz(path, "point data format byte " + std::to_string(raw_format) + " has a compression bit set");
   h.point_format = raw_format;
   if (h.point_format > 10)
     fail(path, "LAS header: unknown point data format " + std::to_string(h.point_format) + " (torrt reads 0-10)");

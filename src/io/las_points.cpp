@@ -19,8 +19,8 @@ bool allFinite(const LasHeader& h) {
 
 template <bool kCheckFinite>
 void decode(const std::uint8_t* rec, std::uint64_t count, const LasHeader& h, std::size_t class_byte,
-            std::uint8_t class_mask, const std::array<bool, 256>& keep, std::array<std::uint64_t, 256>& dropped_by_class,
-            las_detail::LasPointSink& sink) {
+            std::uint8_t class_mask, const std::array<bool, 256>& keep,
+            std::array<std::uint64_t, 256>& dropped_by_class, las_detail::LasPointSink& sink) {
   using namespace las_detail;
   const double sx = h.scale.x(), sy = h.scale.y(), sz = h.scale.z();
   const double ox = h.offset.x(), oy = h.offset.y(), oz = h.offset.z();

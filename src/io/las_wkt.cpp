@@ -15,8 +15,8 @@ namespace {
 
 /// KEYWORD[arg, arg, ...]: an argument is a quoted string, a bare number/word, or a child node.
 struct Node {
-  std::string keyword;                       ///< upper-case
-  std::vector<std::string> values;           ///< the non-node arguments, in order
+  std::string keyword;              ///< upper-case
+  std::vector<std::string> values;  ///< the non-node arguments, in order
   std::vector<std::unique_ptr<Node>> children;
 };
 

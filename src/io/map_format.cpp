@@ -15,7 +15,6 @@ std::string lowerAscii(std::string s) {
   return s;
 }
 
-
 void fail(const std::string& path, const std::string& what) { throw IoError(path + ": " + what); }
 
 std::string printable(const std::string& s) { return printableExcerpt(s, 40); }

@@ -103,8 +103,8 @@ void decodeRecords(std::size_t n, PointSink& sink, Decode&& decode) {
 struct ClassFilter {
   std::array<bool, 256> keep{};
   std::array<std::array<std::uint64_t, 256>, 2> kept{}, dropped{};
-  bool found = false;         ///< set by the reader: the file carries a classification
-  std::string property;       ///< its name in the file (found), or what the file has instead (not found)
+  bool found = false;    ///< set by the reader: the file carries a classification
+  std::string property;  ///< its name in the file (found), or what the file has instead (not found)
 };
 
 /// A whole .ply file in memory: validated, then its vertices decoded from the same bytes into

@@ -27,8 +27,8 @@ namespace {
 
 using map_format::fail;
 using map_format::lowerAscii;
-using map_format::printable;
 using map_format::PointSink;
+using map_format::printable;
 
 using file_read::ClassCounts;
 using file_read::classList;
@@ -80,7 +80,8 @@ double parseUnitToM(const std::string& text, const std::string& what) {
   double v = 0;
   const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
   if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v) || v <= 0 || v > 1e7)
-    throw InvalidArgument(what + ": '" + printable(text) + "' is not m, ft, us-ft or a positive number of metres per unit");
+    throw InvalidArgument(what + ": '" + printable(text) +
+                          "' is not m, ft, us-ft or a positive number of metres per unit");
   return v;
 }
 
@@ -114,7 +115,8 @@ std::vector<std::string> expandMapPaths(const std::vector<std::string>& paths) {
     }
     std::vector<std::string> found;
     for (const auto& e : fs::directory_iterator(p, ec))
-      if (e.is_regular_file(ec) && isMapExtension(lowerAscii(e.path().extension().string()))) found.push_back(e.path().string());
+      if (e.is_regular_file(ec) && isMapExtension(lowerAscii(e.path().extension().string())))
+        found.push_back(e.path().string());
     if (ec) fail(p, "cannot list the directory: " + ec.message());
     if (found.empty()) fail(p, "directory holds no map file (.ply .pcd .xyz .txt .csv .3dmap .las)");
     std::sort(found.begin(), found.end());
@@ -158,8 +160,8 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
   if (paths.empty()) throw IoError("no map file given");
   ClassCounts kept{}, dropped{};
   RawCloud all;
-  bool any_classes = false;        // a file carried a classification (LAS, PLY with the property)
-  std::size_t unclassified = 0;    // files that carry none
+  bool any_classes = false;      // a file carried a classification (LAS, PLY with the property)
+  std::size_t unclassified = 0;  // files that carry none
   const bool show = options.progress && isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
   bool shown = false;
@@ -202,7 +204,8 @@ RawCloud readInto(const std::vector<std::string>& paths, const MapReadOptions& o
     points = counting.count;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (show && s > 1.0) {
-      std::fprintf(stderr, "\rreading map: %zu/%zu files, %.1f M points, %.1f s ", i + 1, paths.size(), points / 1e6, s);
+      std::fprintf(stderr, "\rreading map: %zu/%zu files, %.1f M points, %.1f s ", i + 1, paths.size(), points / 1e6,
+                   s);
       std::fflush(stderr);
       shown = true;
     }
@@ -272,10 +275,10 @@ class BoundsPass final : public PointSink {
  public:
   struct File {
     bool reread = false;
-    std::vector<Vec3f> local;   ///< the binary files' points less `guess`: `used` of them so far
+    std::vector<Vec3f> local;  ///< the binary files' points less `guess`: `used` of them so far
     std::size_t used = 0;
-    bool local_ok = true;       ///< no point beyond float's reach of `guess`
-    std::vector<Vec3> points;   ///< the text files' points
+    bool local_ok = true;      ///< no point beyond float's reach of `guess`
+    std::vector<Vec3> points;  ///< the text files' points
   };
   void begin(std::size_t declared, bool rereadable) override {
     files.emplace_back();
@@ -392,9 +395,10 @@ LocalCloud readLocal(const std::vector<std::string>& paths, const MapReadOptions
   bounds.finish();
   c.source = sourceName(c.info.files);
   if (bounds.bounds.empty())
-    throw MapError(c.source + ": no usable points (" + std::to_string(c.info.non_finite_dropped) + " non-finite dropped" +
-                   (c.info.crop_dropped ? ", " + std::to_string(c.info.crop_dropped) + " outside the crop box" : std::string()) +
-                   (c.info.class_dropped ? ", " + std::to_string(c.info.class_dropped) + " by class" : std::string()) + ")");
+    throw MapError(
+        c.source + ": no usable points (" + std::to_string(c.info.non_finite_dropped) + " non-finite dropped" +
+        (c.info.crop_dropped ? ", " + std::to_string(c.info.crop_dropped) + " outside the crop box" : std::string()) +
+        (c.info.class_dropped ? ", " + std::to_string(c.info.class_dropped) + " by class" : std::string()) + ")");
   c.offset = chooseMapOffset(bounds.bounds);
   LocalPass local(c.points, c.offset, c.source);
   MapReadOptions quiet = options;
@@ -402,8 +406,10 @@ LocalCloud readLocal(const std::vector<std::string>& paths, const MapReadOptions
   for (std::size_t i = 0; i < bounds.files.size(); ++i) {
     BoundsPass::File& f = bounds.files[i];
     if (f.reread && f.local_ok && bounds.guess == c.offset) {  // converted already, exactly so
-      if (c.points.empty()) c.points = std::move(f.local);
-      else c.points.insert(c.points.end(), f.local.begin(), f.local.end());
+      if (c.points.empty())
+        c.points = std::move(f.local);
+      else
+        c.points.insert(c.points.end(), f.local.begin(), f.local.end());
       std::vector<Vec3f>().swap(f.local);
       continue;
     }
@@ -446,15 +452,16 @@ MapViews loadMapViews(const std::string& path, const CleaningOptions& cleaning, 
   return loadMapViews(std::vector<std::string>{path}, cleaning, MapReadOptions{}, file_info);
 }
 
-MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning, const MapReadOptions& options,
-                      RawCloud* file_info) {
+MapViews loadMapViews(const std::vector<std::string>& paths, const CleaningOptions& cleaning,
+                      const MapReadOptions& options, RawCloud* file_info) {
   cleaning.validate();
   LocalCloud c = readLocal(paths, options);
   if (file_info) *file_info = c.info;
   return makeMapViews(std::move(c.points), c.offset, cleaning, c.source, c.info.non_finite_dropped);
 }
 
-void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map, const std::string& flag) {
+void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const PointCloudMap& map,
+                    const std::string& flag) {
   if (!options.bounds_m && file_info.declared_bounds) {
     options.bounds_m = file_info.declared_bounds;
     options.bounds_known_space = true;

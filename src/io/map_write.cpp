@@ -40,7 +40,8 @@ std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const st
     for (std::size_t i = 0; i + 1 < cp.points.size(); ++i) {
       const double len = (cp.points[i + 1] - cp.points[i]).norm();
       const int n = std::max(1, static_cast<int>(std::ceil(len / path_spacing_m)));
-      for (int k = 0; k < n; ++k) path_pts.emplace_back(cp.points[i] + (cp.points[i + 1] - cp.points[i]) * (double(k) / n), &cp);
+      for (int k = 0; k < n; ++k)
+        path_pts.emplace_back(cp.points[i] + (cp.points[i + 1] - cp.points[i]) * (double(k) / n), &cp);
     }
     if (!cp.points.empty()) path_pts.emplace_back(cp.points.back(), &cp);
   }
@@ -48,9 +49,10 @@ std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const st
   // A map without an offset has its file's coordinates as its float points: float keeps them
   // exactly (the paths to float precision), in 15 bytes a point instead of 27.
   const bool as_float = off.isZero();
-  std::string out = std::string("ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n") +
-                    (as_float ? "comment x, y, z are float, in the map file's frame: nothing to add\n"
-                              : "comment x, y, z are double, in the map file's frame: nothing to add\n");
+  std::string out =
+      std::string("ply\nformat binary_little_endian 1.0\ncomment torrt scene: map grey, paths coloured\n") +
+      (as_float ? "comment x, y, z are float, in the map file's frame: nothing to add\n"
+                : "comment x, y, z are double, in the map file's frame: nothing to add\n");
   const std::vector<Vec3f>& grey = cloud.points_m;
   if (grey.size() < cloud.total) {
     char note[160];
@@ -60,7 +62,8 @@ std::string scenePly(const PointCloudMap& map, const SceneCloud& cloud, const st
   }
   const char* type = as_float ? "float" : "double";
   out += "element vertex " + std::to_string(grey.size() + path_pts.size()) + "\nproperty " + type + " x\nproperty " +
-         type + " y\nproperty " + type + " z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+         type + " y\nproperty " + type +
+         " z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
   // Records written in place into the sized string, not appended field by field.
   const std::size_t xyz = as_float ? 12 : 24, record = xyz + 3;
   std::size_t at = out.size();
@@ -101,13 +104,17 @@ std::string pointsPly(const std::vector<Vec3f>& points, const std::string& comme
          "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   out.reserve(out.size() + 12 * points.size());
   for (const auto& p : points) {
-    putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
+    putFloat(out, p.x());
+    putFloat(out, p.y());
+    putFloat(out, p.z());
   }
   return out;
 }
 
 namespace {
-std::string mapFileExtension(const std::string& file_name) { return map_format::lowerAscii(fs::path(file_name).extension().string()); }
+std::string mapFileExtension(const std::string& file_name) {
+  return map_format::lowerAscii(fs::path(file_name).extension().string());
+}
 
 /// The shortest text that reads back to exactly v.
 void putShortest(std::string& out, double v) {
@@ -149,9 +156,13 @@ std::string mapFileText(const PointCloudMap& map, const std::string& file_name, 
     for (const auto& p : map.points()) {
       if (wide) {
         const Vec3 q = p.cast<double>() + off;  // exact: a float plus a round offset
-        putDouble(out, q.x()); putDouble(out, q.y()); putDouble(out, q.z());
+        putDouble(out, q.x());
+        putDouble(out, q.y());
+        putDouble(out, q.z());
       } else {
-        putFloat(out, p.x()); putFloat(out, p.y()); putFloat(out, p.z());
+        putFloat(out, p.x());
+        putFloat(out, p.y());
+        putFloat(out, p.z());
       }
     }
     return out;
@@ -162,8 +173,10 @@ std::string mapFileText(const PointCloudMap& map, const std::string& file_name, 
   for (const auto& p : map.points()) {
     for (int a = 0; a < 3; ++a) {
       if (a) out += sep;
-      if (off[a] != 0.0) putShortest(out, double(p[a]) + off[a]);
-      else putShortest(out, p[a]);
+      if (off[a] != 0.0)
+        putShortest(out, double(p[a]) + off[a]);
+      else
+        putShortest(out, p[a]);
     }
     out += '\n';
   }

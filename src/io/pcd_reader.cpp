@@ -18,7 +18,7 @@ struct PcdLayout {
   std::size_t body = 0;
   unsigned long long points = 0, point_bytes = 0, axis[3] = {0, 0, 0};
   std::size_t column[3] = {0, 0, 0};  ///< ascii: the value index of each axis in a row
-  char type[3] = {'F', 'F', 'F'};      ///< F, I or U
+  char type[3] = {'F', 'F', 'F'};     ///< F, I or U
   int size[3] = {4, 4, 4};
   unsigned long long field_bytes[3] = {4, 4, 4};  ///< SIZE x COUNT of each axis' field
   /// True if an axis is float32: the file rounds coordinates to float32 (RawCloud::coordinate_step_m).
@@ -30,7 +30,8 @@ struct PcdLayout {
 };
 
 void validatePcd(const std::string& path, std::string_view data, std::string& format, PcdLayout& layout) {
-  Header h = readHeader(path, data, [](const std::string& l) { return l.rfind("DATA", 0) == 0; }, "DATA");
+  Header h = readHeader(
+      path, data, [](const std::string& l) { return l.rfind("DATA", 0) == 0; }, "DATA");
   requireCanonical(path, h, {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS"});
   std::vector<std::string> fields, sizes, counts, types;
   unsigned long long width = 0, height = 1, points = 0;
@@ -41,12 +42,17 @@ void validatePcd(const std::string& path, std::string_view data, std::string& fo
     const std::string& key = w[0];
     auto num = [&](unsigned long long& v) {
       if (w.size() != 2 || !parseCount(w[1], v))
-        fail(path, "header line " + std::to_string(i + 1) + ": " + key + " has a bad value '" + printable(h.lines[i]) + "'");
+        fail(path,
+             "header line " + std::to_string(i + 1) + ": " + key + " has a bad value '" + printable(h.lines[i]) + "'");
     };
-    if (key == "FIELDS") fields.assign(w.begin() + 1, w.end());
-    else if (key == "SIZE") sizes.assign(w.begin() + 1, w.end());
-    else if (key == "COUNT") counts.assign(w.begin() + 1, w.end());
-    else if (key == "TYPE") types.assign(w.begin() + 1, w.end());
+    if (key == "FIELDS")
+      fields.assign(w.begin() + 1, w.end());
+    else if (key == "SIZE")
+      sizes.assign(w.begin() + 1, w.end());
+    else if (key == "COUNT")
+      counts.assign(w.begin() + 1, w.end());
+    else if (key == "TYPE")
+      types.assign(w.begin() + 1, w.end());
     else if (key == "VIEWPOINT") {
       double v;
       bool ok = w.size() == 8;
@@ -55,11 +61,15 @@ void validatePcd(const std::string& path, std::string_view data, std::string& fo
         ok = r.ec == std::errc() && r.ptr == w[k].data() + w[k].size();
       }
       if (!ok) fail(path, "header line " + std::to_string(i + 1) + ": VIEWPOINT needs 7 numbers");
-    }
-    else if (key == "WIDTH") { num(width); have_width = true; }
-    else if (key == "HEIGHT") num(height);
-    else if (key == "POINTS") { num(points); have_points = true; }
-    else if (key == "DATA") {
+    } else if (key == "WIDTH") {
+      num(width);
+      have_width = true;
+    } else if (key == "HEIGHT")
+      num(height);
+    else if (key == "POINTS") {
+      num(points);
+      have_points = true;
+    } else if (key == "DATA") {
       if (w.size() != 2) fail(path, "header: DATA line has no type");
       format = w[1];
       if (format != "ascii" && format != "binary" && format != "binary_compressed")
@@ -76,10 +86,12 @@ void validatePcd(const std::string& path, std::string_view data, std::string& fo
   if (points == 0) fail(path, "header: POINTS is 0 (no points)");
   if (height != 0 && width > 0 && points != width * height)
     fail(path, "header: POINTS " + std::to_string(points) + " != WIDTH*HEIGHT " + std::to_string(width * height));
-  if (sizes.size() != fields.size()) fail(path, "header: SIZE has " + std::to_string(sizes.size()) +
-                                                    " entries for " + std::to_string(fields.size()) + " FIELDS");
+  if (sizes.size() != fields.size())
+    fail(path, "header: SIZE has " + std::to_string(sizes.size()) + " entries for " + std::to_string(fields.size()) +
+                   " FIELDS");
   if (types.size() != fields.size())
-    fail(path, "header: TYPE has " + std::to_string(types.size()) + " entries for " + std::to_string(fields.size()) + " FIELDS");
+    fail(path, "header: TYPE has " + std::to_string(types.size()) + " entries for " + std::to_string(fields.size()) +
+                   " FIELDS");
   unsigned long long point_bytes = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     // SIZE must fit TYPE: PCL reads past the field otherwise (heap overflow found by fuzzing).
@@ -115,7 +127,8 @@ void validatePcd(const std::string& path, std::string_view data, std::string& fo
   if (format == "binary") {
     if (points * point_bytes > body)
       fail(path, "truncated: header declares " + std::to_string(points) + " points (" +
-                     std::to_string(points * point_bytes) + " bytes) but only " + std::to_string(body) + " bytes follow");
+                     std::to_string(points * point_bytes) + " bytes) but only " + std::to_string(body) +
+                     " bytes follow");
   } else if (format == "binary_compressed") {
     if (body < 8) fail(path, "truncated: binary_compressed body has no size fields");
     std::uint32_t sizes2[2];
@@ -128,10 +141,12 @@ void validatePcd(const std::string& path, std::string_view data, std::string& fo
                      std::to_string(points * point_bytes));
   } else {
     if (points > body / 2 + 1)
-      fail(path, "header claims " + std::to_string(points) + " points but the body has only " + std::to_string(body) + " bytes");
+      fail(path, "header claims " + std::to_string(points) + " points but the body has only " + std::to_string(body) +
+                     " bytes");
     const std::size_t have = countDataLines(data, h.body_offset);
     if (have < points)
-      fail(path, "truncated: header declares " + std::to_string(points) + " points, body has " + std::to_string(have) + " rows");
+      fail(path, "truncated: header declares " + std::to_string(points) + " points, body has " + std::to_string(have) +
+                     " rows");
     std::size_t values = 0;
     std::vector<std::string> names;
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -215,7 +230,8 @@ RawCloud readAsciiBody(const std::string& path, std::string_view data, const Pcd
 /// LZF (liblzf's format, which PCL's binary_compressed bodies use) of `in` into exactly `out_size`
 /// bytes. Every literal run and back reference is checked against both buffers: a corrupted body
 /// is an error naming the file, never a read or write outside them.
-std::vector<char> lzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size, std::size_t out_size) {
+std::vector<char> lzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size,
+                                std::size_t out_size) {
   // Nothing is allocated for a size the data cannot hold: three LZF bytes give at most 264.
   if (out_size > 88 * in_size + 32)
     fail(path, "corrupted binary_compressed body: " + std::to_string(in_size) + " compressed bytes cannot hold the " +
@@ -266,7 +282,8 @@ RawCloud readCompressedBody(const std::string& path, std::string_view data, cons
   for (unsigned long long k = 0; k < layout.points; ++k) {
     double v[3];
     for (int a = 0; a < 3; ++a)
-      v[a] = binaryValue(raw.data() + layout.points * layout.axis[a] + k * layout.field_bytes[a], layout.type[a], layout.size[a]);
+      v[a] = binaryValue(raw.data() + layout.points * layout.axis[a] + k * layout.field_bytes[a], layout.type[a],
+                         layout.size[a]);
     sink.add(v[0], v[1], v[2]);
   }
   return out;

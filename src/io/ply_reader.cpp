@@ -30,10 +30,10 @@ std::size_t skipAsciiRows(std::string_view data, std::size_t pos, unsigned long 
 }
 
 int plyTypeSize(const std::string& t) {
-  static const std::pair<const char*, int> types[] = {
-      {"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
-      {"int16", 2},  {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+  static const std::pair<const char*, int> types[] = {{"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},
+                                                      {"short", 2}, {"ushort", 2},  {"int16", 2},  {"uint16", 2},
+                                                      {"int", 4},   {"uint", 4},    {"int32", 4},  {"uint32", 4},
+                                                      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& [n, s] : types)
     if (t == n) return s;
   return 0;
@@ -56,7 +56,6 @@ struct PlyLayout {
   std::size_t vertex = 0;  // index into elements
   std::size_t body = 0;    // byte offset of the body
 };
-
 
 /// For an ASCII row of element `e`: the token index of each property (a list's index is its
 /// count's), or the number of tokens the row needs (> tokens.size()) if it is short, or -1 for a
@@ -123,7 +122,8 @@ void checkAsciiListRows(const std::string& path, std::string_view data, std::siz
 
 PlyLayout validatePly(const std::string& path, std::string_view data) {
   if (data.compare(0, 3, "ply") != 0) fail(path, "not a PLY file (first line is not 'ply')");
-  Header h = readHeader(path, data, [](const std::string& l) { return l == "end_header"; }, "end_header");
+  Header h = readHeader(
+      path, data, [](const std::string& l) { return l == "end_header"; }, "end_header");
   requireCanonical(path, h, {"format"});
   PlyLayout layout;
   layout.body = h.body_offset;
@@ -136,7 +136,8 @@ PlyLayout validatePly(const std::string& path, std::string_view data) {
       if (w.size() < 2) fail(path, "header line " + std::to_string(i + 1) + ": format has no value");
       format = w[1];
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-        fail(path, "header: format '" + printable(format) + "' is not ascii, binary_little_endian or binary_big_endian");
+        fail(path,
+             "header: format '" + printable(format) + "' is not ascii, binary_little_endian or binary_big_endian");
     } else if (w[0] == "element") {
       Element e;
       if (w.size() != 3 || !parseCount(w[2], e.count))
@@ -176,8 +177,9 @@ PlyLayout validatePly(const std::string& path, std::string_view data) {
     }
   if (!vertex) fail(path, "header: no 'element vertex'");
   if (vertex->row_bytes < 0 && format != "ascii")
-    fail(path, "header: binary element vertex has a list property (read in ASCII PLY only: convert the file, or drop "
-               "the list)");
+    fail(path,
+         "header: binary element vertex has a list property (read in ASCII PLY only: convert the file, or drop "
+         "the list)");
   for (const char* axis : {"x", "y", "z"}) {
     const auto it = std::find(vertex->props.begin(), vertex->props.end(), axis);
     if (it == vertex->props.end()) fail(path, std::string("header: element vertex has no property '") + axis + "'");
@@ -199,8 +201,10 @@ PlyLayout validatePly(const std::string& path, std::string_view data) {
     std::size_t pos = h.body_offset;
     for (const auto& e : elements) {
       if (&e == vertex) {
-        if (e.row_bytes >= 0) checkAsciiRows(path, data, pos, lineOf(data, pos), e.count, e.props.size(), e.props);
-        else checkAsciiListRows(path, data, pos, e);
+        if (e.row_bytes >= 0)
+          checkAsciiRows(path, data, pos, lineOf(data, pos), e.count, e.props.size(), e.props);
+        else
+          checkAsciiListRows(path, data, pos, e);
         break;
       }
       pos = skipAsciiRows(data, pos, e.count);
@@ -438,8 +442,9 @@ void readBinaryVertices(const std::string& path, std::string_view data, const Pl
   }
   for (unsigned long long k = 0; k < v.count; ++k) {
     const char* rec = data.data() + pos + k * row;
-    out.add(readCoordinate(rec + offset[0], type[0], size[0], big), readCoordinate(rec + offset[1], type[1], size[1], big),
-         readCoordinate(rec + offset[2], type[2], size[2], big));
+    out.add(readCoordinate(rec + offset[0], type[0], size[0], big),
+            readCoordinate(rec + offset[1], type[1], size[1], big),
+            readCoordinate(rec + offset[2], type[2], size[2], big));
   }
 }
 
@@ -480,9 +485,10 @@ void readAsciiVertices(const std::string& path, std::string_view data, const Ply
       if (integer[a]) {
         c[a] = parseDouble(tb, te);
         if (!(c[a] == std::floor(c[a]) && c[a] >= lo[a] && c[a] <= hi[a]))
-          fail(path, "vertex " + std::to_string(r) + ": " +
-                         std::string(1, static_cast<char>('x' + a)) + " '" + printable(std::string(tb, te)) + "' is not an integer of its type (" +
-                         std::to_string(static_cast<long long>(lo[a])) + " to " + std::to_string(static_cast<long long>(hi[a])) + ")");
+          fail(path, "vertex " + std::to_string(r) + ": " + std::string(1, static_cast<char>('x' + a)) + " '" +
+                         printable(std::string(tb, te)) + "' is not an integer of its type (" +
+                         std::to_string(static_cast<long long>(lo[a])) + " to " +
+                         std::to_string(static_cast<long long>(hi[a])) + ")");
       } else {
         c[a] = wide[a] ? parseDouble(tb, te) : static_cast<double>(parseFloat(tb, te));
       }
@@ -515,8 +521,10 @@ RawCloud readPly(const std::string& path, std::string_view data, PointSink& sink
     classes->found = cls.present;
     classes->property = cls.present ? cls.type + " " + cls.name : "vertex properties: " + propertyList(v);
   }
-  if (layout.format == "ascii") readAsciiVertices(path, data, layout, sink, classes);
-  else readBinaryVertices(path, data, layout, sink, classes);
+  if (layout.format == "ascii")
+    readAsciiVertices(path, data, layout, sink, classes);
+  else
+    readBinaryVertices(path, data, layout, sink, classes);
   return out;
 }
 

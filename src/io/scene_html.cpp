@@ -39,8 +39,8 @@ void validate(const SceneHtml& s) {
   for (const auto& f : s.flights) {
     if (f.position_m.size() != f.t_s.size() || f.value.size() != f.t_s.size())
       throw InvalidArgument("sceneHtml: flight '" + f.name + "' has " + std::to_string(f.t_s.size()) + " times, " +
-                            std::to_string(f.position_m.size()) + " positions and " +
-                            std::to_string(f.value.size()) + " values");
+                            std::to_string(f.position_m.size()) + " positions and " + std::to_string(f.value.size()) +
+                            " values");
     for (std::size_t i = 0; i < f.t_s.size(); ++i) {
       requireFinite(f.position_m[i], "flight '" + f.name + "'");
       if (!std::isfinite(f.t_s[i]) || (i > 0 && f.t_s[i] < f.t_s[i - 1]))
@@ -134,16 +134,19 @@ Json mapJson(const SceneCloud& cloud, const ScenePageMap& m) {
 Json overlaysJson(const SceneHtml& s, const Vec3& origin) {
   Json lines = Json::array();
   for (const auto& l : s.polylines)
-    lines.push(Json::object()
-                   .set("name", l.name)
-                   .set("rgb", Json::array({static_cast<double>(l.r), static_cast<double>(l.g), static_cast<double>(l.b)}))
-                   .set("xyz", float32Base64(l.points_m, origin)));
+    lines.push(
+        Json::object()
+            .set("name", l.name)
+            .set("rgb", Json::array({static_cast<double>(l.r), static_cast<double>(l.g), static_cast<double>(l.b)}))
+            .set("xyz", float32Base64(l.points_m, origin)));
   Json zones = Json::array();
   for (const auto& z : s.zones) {
     Json xy = Json::array();
     for (const auto& v : z.polygon_m) xy.push(v.x() - origin.x()).push(v.y() - origin.y());
-    zones.push(Json::object().set("name", z.name).set("xy", xy).set(
-        "z", Json::array({z.z_min_m - origin.z(), z.z_max_m - origin.z()})));
+    zones.push(Json::object()
+                   .set("name", z.name)
+                   .set("xy", xy)
+                   .set("z", Json::array({z.z_min_m - origin.z(), z.z_max_m - origin.z()})));
   }
   Json flights = Json::array();
   for (const auto& f : s.flights)
@@ -172,7 +175,8 @@ std::vector<Vec3f> decimateScenePoints(const std::vector<Vec3f>& points, std::si
 
 void encodeScenePage(SceneCloud& cloud) {
   if (cloud.points_m.empty()) return;
-  cloud.page = std::make_shared<const ScenePageMap>(pageMap(cloud.points_m, scene_html::boundsOf(cloud.points_m).center()));
+  cloud.page =
+      std::make_shared<const ScenePageMap>(pageMap(cloud.points_m, scene_html::boundsOf(cloud.points_m).center()));
 }
 
 SceneCloud decimateScene(const std::vector<Vec3f>& points, std::size_t max_points) {
@@ -207,12 +211,14 @@ std::string sceneHtml(const SceneHtml& scene) {
   html += "<title>torrt scene</title>\n<style>\n";
   html += scene_html::viewerStyle();
   html += "</style>\n</head>\n<body>\n<canvas id=\"view\"></canvas>\n";
-  html += "<div id=\"panel\"><h1 id=\"title\"></h1><div id=\"legend\"></div><table id=\"stats\"></table>"
-          "<p id=\"help\">drag: orbit &middot; right-drag, shift-drag or two fingers: pan &middot; "
-          "wheel or pinch: zoom &middot; R: reset &middot; T: top view &middot; H: hide this panel</p></div>\n";
-  html += "<div id=\"timebar\" hidden><button id=\"play\" type=\"button\">play</button>"
-          "<input id=\"time\" type=\"range\" min=\"0\" max=\"1000\" value=\"1000\"><span id=\"time-label\"></span>"
-          "</div>\n";
+  html +=
+      "<div id=\"panel\"><h1 id=\"title\"></h1><div id=\"legend\"></div><table id=\"stats\"></table>"
+      "<p id=\"help\">drag: orbit &middot; right-drag, shift-drag or two fingers: pan &middot; "
+      "wheel or pinch: zoom &middot; R: reset &middot; T: top view &middot; H: hide this panel</p></div>\n";
+  html +=
+      "<div id=\"timebar\" hidden><button id=\"play\" type=\"button\">play</button>"
+      "<input id=\"time\" type=\"range\" min=\"0\" max=\"1000\" value=\"1000\"><span id=\"time-label\"></span>"
+      "</div>\n";
   html += "<pre id=\"render-status\">{\"status\":\"not run\"}</pre>\n";
   html += "<script type=\"application/json\" id=\"scene-data\">\n";
   html += scriptSafe(data.dump());

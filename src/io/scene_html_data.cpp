@@ -47,8 +47,8 @@ class CellSet {
 /// Number of distinct cells of size s among the points, counting stops once it exceeds
 /// stop_above (cell indices fit 21 bits per axis). With kept, the first point of each cell is appended to it. For
 /// grids too large for a bitmap.
-std::size_t cellCountSparse(const std::vector<Vec3f>& pts, const Vec3& lo, double s,
-                            std::size_t stop_above, std::vector<Vec3f>* kept) {
+std::size_t cellCountSparse(const std::vector<Vec3f>& pts, const Vec3& lo, double s, std::size_t stop_above,
+                            std::vector<Vec3f>* kept) {
   CellSet cells(std::min(pts.size() + 1, stop_above + 1));
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const Vec3f& p = pts[k];
@@ -115,8 +115,9 @@ class DenseCells {
   std::uint64_t cell(const Vec3f& p) const {
     std::uint64_t c[3];
     for (int a = 0; a < 3; ++a)
-      c[a] = std::min(static_cast<std::uint64_t>(static_cast<std::int64_t>((static_cast<double>(p[a]) - lo_[a]) * inv_)),
-                      dims_[a] - 1);  // >= 0: inside the box
+      c[a] =
+          std::min(static_cast<std::uint64_t>(static_cast<std::int64_t>((static_cast<double>(p[a]) - lo_[a]) * inv_)),
+                   dims_[a] - 1);  // >= 0: inside the box
     return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
   }
 

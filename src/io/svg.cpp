@@ -21,11 +21,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -56,7 +65,8 @@ std::string rasterColor(int level) {
   const int i = std::min(static_cast<int>(u), 3);
   const double f = u - i;
   char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(stops[i][0] + (stops[i + 1][0] - stops[i][0]) * f)),
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x",
+                static_cast<int>(std::lround(stops[i][0] + (stops[i + 1][0] - stops[i][0]) * f)),
                 static_cast<int>(std::lround(stops[i][1] + (stops[i + 1][1] - stops[i][1]) * f)),
                 static_cast<int>(std::lround(stops[i][2] + (stops[i + 1][2] - stops[i][2]) * f)));
   return buf;
@@ -176,9 +186,10 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
     const double bx = left + pw + 14, bw = 14, bh = ph;
     out += "<g shape-rendering=\"crispEdges\">\n";
     for (int lv = 0; lv < kRasterLevels; ++lv) {
-      const double ya = top + bh * (1.0 - (lv + 1.0) / kRasterLevels), yb = top + bh * (1.0 - lv / double(kRasterLevels));
-      out += "<rect x=\"" + num(bx) + "\" y=\"" + num(ya) + "\" width=\"" + num(bw) + "\" height=\"" +
-             num(yb - ya) + "\" fill=\"" + rasterColor(lv) + "\"/>\n";
+      const double ya = top + bh * (1.0 - (lv + 1.0) / kRasterLevels),
+                   yb = top + bh * (1.0 - lv / double(kRasterLevels));
+      out += "<rect x=\"" + num(bx) + "\" y=\"" + num(ya) + "\" width=\"" + num(bw) + "\" height=\"" + num(yb - ya) +
+             "\" fill=\"" + rasterColor(lv) + "\"/>\n";
     }
     out += "</g>\n<rect x=\"" + num(bx) + "\" y=\"" + num(top) + "\" width=\"" + num(bw) + "\" height=\"" + num(bh) +
            "\" fill=\"none\" stroke=\"black\"/>\n";
@@ -186,24 +197,26 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
     for (double v = std::ceil(r_lo / ts) * ts; v <= r_hi + 1e-9 * ts; v += ts) {
       const double y = top + bh * (1.0 - (v - r_lo) / span);
       out += "<line x1=\"" + num(bx + bw) + "\" y1=\"" + num(y) + "\" x2=\"" + num(bx + bw + 4) + "\" y2=\"" + num(y) +
-             "\" stroke=\"black\"/>\n<text x=\"" + num(bx + bw + 6) + "\" y=\"" + num(y + 4) + "\">" + tickLabel(v, ts) +
-             "</text>\n";
+             "\" stroke=\"black\"/>\n<text x=\"" + num(bx + bw + 6) + "\" y=\"" + num(y + 4) + "\">" +
+             tickLabel(v, ts) + "</text>\n";
     }
     const double lx = bx + bw + 44, ly = top + bh / 2;
-    out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" text-anchor=\"middle\" transform=\"rotate(-90 " + num(lx) +
-           " " + num(ly) + ")\">" + escape(r.label) + "</text>\n";
+    out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" text-anchor=\"middle\" transform=\"rotate(-90 " +
+           num(lx) + " " + num(ly) + ")\">" + escape(r.label) + "</text>\n";
   }
   // Grid and ticks.
   const double xs = niceStep(x1 - x0, 8), ys = niceStep(y1 - y0, 6);
   out += "<g stroke=\"#dddddd\" stroke-width=\"1\">\n";
   std::string labels;
   for (double v = std::ceil(x0 / xs) * xs; v <= x1 + 1e-9 * xs; v += xs) {
-    out += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(top) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(top + ph) + "\"/>\n";
+    out += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(top) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(top + ph) +
+           "\"/>\n";
     labels += "<text x=\"" + num(X(v)) + "\" y=\"" + num(top + ph + 16) + "\" text-anchor=\"middle\">" +
               tickLabel(v, xs) + "</text>\n";
   }
   for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-9 * ys; v += ys) {
-    out += "<line x1=\"" + num(left) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(left + pw) + "\" y2=\"" + num(Y(v)) + "\"/>\n";
+    out += "<line x1=\"" + num(left) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(left + pw) + "\" y2=\"" + num(Y(v)) +
+           "\"/>\n";
     labels += "<text x=\"" + num(left - 6) + "\" y=\"" + num(Y(v) + 4) + "\" text-anchor=\"end\">" + tickLabel(v, ys) +
               "</text>\n";
   }
@@ -269,8 +282,9 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
   // About 7 px per character at font-size 12; the box grows to the left for long labels.
   const double legend_x = left + pw - 150 - std::max(0.0, 7.0 * static_cast<double>(longest) - 110.0);
   if (entries > 0)
-    out += "<rect x=\"" + num(legend_x - 6) + "\" y=\"" + num(top + 2) + "\" width=\"" + num(left + pw - 2 - (legend_x - 6)) +
-           "\" height=\"" + num(16.0 * entries + 4) + "\" fill=\"white\" fill-opacity=\"0.85\"/>\n";
+    out += "<rect x=\"" + num(legend_x - 6) + "\" y=\"" + num(top + 2) + "\" width=\"" +
+           num(left + pw - 2 - (legend_x - 6)) + "\" height=\"" + num(16.0 * entries + 4) +
+           "\" fill=\"white\" fill-opacity=\"0.85\"/>\n";
   for (const auto& s : series) {
     if (s.label.empty()) continue;
     if (!s.fill.empty()) {
@@ -280,8 +294,8 @@ std::string svgLinePlot(const std::vector<SvgSeries>& series, const SvgPlotOptio
       ly += 16;
       continue;
     }
-    out += "<line x1=\"" + num(legend_x) + "\" y1=\"" + num(ly - 4) + "\" x2=\"" + num(legend_x + 30) +
-           "\" y2=\"" + num(ly - 4) + "\" stroke=\"" + escape(s.color) + "\" stroke-width=\"2\"" +
+    out += "<line x1=\"" + num(legend_x) + "\" y1=\"" + num(ly - 4) + "\" x2=\"" + num(legend_x + 30) + "\" y2=\"" +
+           num(ly - 4) + "\" stroke=\"" + escape(s.color) + "\" stroke-width=\"2\"" +
            (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
     out += "<text x=\"" + num(legend_x + 36) + "\" y=\"" + num(ly) + "\">" + escape(s.label) + "</text>\n";
     ly += 16;
@@ -306,7 +320,8 @@ std::string svgLogBarChart(const std::vector<SvgBar>& bars, const SvgBarChartOpt
   std::string o;
   char buf[512];
   o += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(label_w + plot_w + 80) + "\" height=\"" +
-       std::to_string(h) + "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+       std::to_string(h) +
+       "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   o += "<text x=\"10\" y=\"24\" font-size=\"15\">" + escape(options.title) + "</text>\n";
   for (double d = d0; d <= d1 + 1e-9; d += 1) {
     const double x = xOf(std::pow(10.0, d));

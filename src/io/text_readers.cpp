@@ -59,7 +59,8 @@ std::string decimalCommaSign(const char* p, const char* end) {
     if (q < e && (line[q] == '+' || line[q] == '-')) ++q;
     if (e != line.size() || b != 0)  // a comma-separated field
       if (q + 1 < e && line[q] == '0' && digit(line[q + 1]))
-        return "a comma-separated field '" + line.substr(b, e - b) + "' has a leading zero, as the decimals of a decimal comma do";
+        return "a comma-separated field '" + line.substr(b, e - b) +
+               "' has a leading zero, as the decimals of a decimal comma do";
     b = e + 1;
   }
   return "";
@@ -107,7 +108,8 @@ RawCloud readXyz(const std::string& path, std::string_view data, PointSink& sink
       double extra;
       const char* c2 = cur;
       if (!parseDouble(c2, end, extra))
-        fail(path, "line " + std::to_string(line_no) + ": non-numeric value '" + printable(std::string(cur, end)) + "'");
+        fail(path,
+             "line " + std::to_string(line_no) + ": non-numeric value '" + printable(std::string(cur, end)) + "'");
     }
     header_allowed = false;
     sink.add(v[0], v[1], v[2]);
@@ -122,10 +124,10 @@ RawCloud read3dmap(const std::string& path, std::string_view data, PointSink& si
   std::istringstream in{std::string(data)};
   std::string tag;
   long long nx = 0, ny = 0, nz = 0;
-  if (!(in >> tag >> nx >> ny >> nz) || tag != "voxel")
-    fail(path, "line 1: expected 'voxel X Y Z'");
+  if (!(in >> tag >> nx >> ny >> nz) || tag != "voxel") fail(path, "line 1: expected 'voxel X Y Z'");
   if (nx <= 0 || ny <= 0 || nz <= 0 || nx > 100000 || ny > 100000 || nz > 100000)
-    fail(path, "line 1: bad voxel grid size " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz));
+    fail(path,
+         "line 1: bad voxel grid size " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz));
   long long x, y, z;
   std::size_t line = 1;
   while (in >> x) {

@@ -73,7 +73,8 @@ std::vector<FlatState> parseTrajectoryCsv(const std::string& text, const std::st
         for (int c = 0; c < kColumns; ++c)
           if (fields[f] == names[static_cast<std::size_t>(c)]) {
             if (index[static_cast<std::size_t>(c)] >= 0)
-              throw IoError(source + ": line " + std::to_string(line_no) + ": column '" + fields[f] + "' appears twice");
+              throw IoError(source + ": line " + std::to_string(line_no) + ": column '" + fields[f] +
+                            "' appears twice");
             index[static_cast<std::size_t>(c)] = static_cast<int>(f);
           }
       for (int c = 0; c < kRequired; ++c)

@@ -48,7 +48,8 @@ struct PointCloudMap::Impl {
     std::call_once(tree_once, [this] {
       auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
       cloud->resize(points.size());
-      for (std::size_t i = 0; i < points.size(); ++i) (*cloud)[i] = pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z());
+      for (std::size_t i = 0; i < points.size(); ++i)
+        (*cloud)[i] = pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z());
       auto t = std::make_unique<pcl::KdTreeFLANN<pcl::PointXYZ>>(false);  // unsorted: enough for k=1 and counts
       t->setInputCloud(cloud);
       tree = std::move(t);
@@ -78,10 +79,10 @@ Vec3 offsetOf(const Vec3& lo, const Vec3& hi) {
 
 /// The finite points of points_file in the local frame; counts the non-finite ones into
 /// non_finite_dropped. Throws MapError if none is left or a point is extreme.
-std::vector<Vec3f> localPoints(std::vector<Vec3> points_file, const std::string& source, std::size_t& non_finite_dropped,
-                               Vec3& offset) {
-  const auto finite_end = std::remove_if(points_file.begin(), points_file.end(),
-                                         [](const Vec3& p) { return !p.allFinite(); });
+std::vector<Vec3f> localPoints(std::vector<Vec3> points_file, const std::string& source,
+                               std::size_t& non_finite_dropped, Vec3& offset) {
+  const auto finite_end =
+      std::remove_if(points_file.begin(), points_file.end(), [](const Vec3& p) { return !p.allFinite(); });
   non_finite_dropped += static_cast<std::size_t>(points_file.end() - finite_end);
   points_file.erase(finite_end, points_file.end());
   if (points_file.empty())
@@ -133,7 +134,9 @@ std::vector<std::uint32_t> exactDuplicates(const std::vector<Vec3f>& pts) {
   int bits = 0;
   while ((n >> bits) > 32768 && bits < 16) ++bits;
   const std::size_t buckets = std::size_t{1} << bits;
-  const auto bucketOf = [bits](std::uint64_t h) { return bits ? static_cast<std::size_t>(h >> (64 - bits)) : std::size_t{0}; };
+  const auto bucketOf = [bits](std::uint64_t h) {
+    return bits ? static_cast<std::size_t>(h >> (64 - bits)) : std::size_t{0};
+  };
   const unsigned threads = detail::passThreads(n, 1000000);
   const auto parallel = [threads](auto&& f) { detail::runThreads(threads, f); };
   struct Entry {
@@ -211,8 +214,10 @@ std::vector<std::uint32_t> exactDuplicates(const std::vector<Vec3f>& pts) {
               break;
             }
           }
-          if (dup) duplicates[t].push_back(e.index);
-          else slot[k] = j + 1;
+          if (dup)
+            duplicates[t].push_back(e.index);
+          else
+            slot[k] = j + 1;
         }
     }
   });
@@ -223,7 +228,11 @@ std::vector<std::uint32_t> exactDuplicates(const std::vector<Vec3f>& pts) {
 }
 
 std::vector<Vec3f> voxelDownsample(const std::vector<Vec3f>& pts, double voxel) {
-  struct Acc { Eigen::Vector3d sum{Eigen::Vector3d::Zero()}; std::size_t n = 0; std::size_t order = 0; };
+  struct Acc {
+    Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
+    std::size_t n = 0;
+    std::size_t order = 0;
+  };
   std::unordered_map<std::uint64_t, Acc> cells;
   cells.reserve(pts.size());
   for (const auto& p : pts) {
@@ -273,7 +282,8 @@ std::vector<Aabb> compactRuns(std::vector<Vec3f>& pts, const std::vector<std::ui
   }
   std::vector<std::vector<Vec3f>> aside(threads);  // aside[t]: sources [place[t + 1], source[t + 1])
   for (unsigned t = 0; t + 1 < threads; ++t)
-    aside[t].assign(pts.begin() + static_cast<std::ptrdiff_t>(place[t + 1]), pts.begin() + static_cast<std::ptrdiff_t>(source[t + 1]));
+    aside[t].assign(pts.begin() + static_cast<std::ptrdiff_t>(place[t + 1]),
+                    pts.begin() + static_cast<std::ptrdiff_t>(source[t + 1]));
   Vec3f* data = pts.data();
   detail::runThreads(threads, [&](unsigned t) {
     const std::size_t limit = t + 1 < threads ? place[t + 1] : n;  // sources from here on are aside
@@ -285,9 +295,11 @@ std::vector<Aabb> compactRuns(std::vector<Vec3f>& pts, const std::vector<std::ui
         const std::size_t to = std::min(j < drop.size() ? std::size_t{drop[j]} : n, s + (run_end - o));
         for (std::size_t from = s; from < to;) {  // from the array, or from aside past `limit`
           const std::size_t upto = from < limit ? std::min(to, limit) : to;
-          if (from < limit) std::copy(data + from, data + upto, data + o);
-          else std::copy(aside[t].begin() + static_cast<std::ptrdiff_t>(from - limit),
-                         aside[t].begin() + static_cast<std::ptrdiff_t>(upto - limit), data + o);
+          if (from < limit)
+            std::copy(data + from, data + upto, data + o);
+          else
+            std::copy(aside[t].begin() + static_cast<std::ptrdiff_t>(from - limit),
+                      aside[t].begin() + static_cast<std::ptrdiff_t>(upto - limit), data + o);
           o += upto - from;
           from = upto;
         }
@@ -371,8 +383,8 @@ MapPtr PointCloudMap::fromPoints(const std::vector<Vec3f>& points_file, const Cl
   return fromPoints(std::move(pts), options, std::move(source_name), 0);
 }
 
-MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOptions& options,
-                                 std::string source_name, std::size_t non_finite_dropped) {
+MapPtr PointCloudMap::fromPoints(std::vector<Vec3> points_file, const CleaningOptions& options, std::string source_name,
+                                 std::size_t non_finite_dropped) {
   options.validate();
   Vec3 offset;
   std::vector<Vec3f> pts = localPoints(std::move(points_file), source_name, non_finite_dropped, offset);
@@ -421,8 +433,8 @@ MapViews makeMapViews(std::vector<Vec3> points_file, const CleaningOptions& opti
   return makeMapViews(std::move(pts), offset, options, std::move(source_name), non_finite_dropped);
 }
 
-MapViews makeMapViews(std::vector<Vec3f> pts, const Vec3& offset, const CleaningOptions& options, std::string source_name,
-                      std::size_t non_finite_dropped) {
+MapViews makeMapViews(std::vector<Vec3f> pts, const Vec3& offset, const CleaningOptions& options,
+                      std::string source_name, std::size_t non_finite_dropped) {
   options.validate();
   CleaningOptions as_read;
   as_read.drop_duplicates = options.drop_duplicates;
@@ -454,7 +466,8 @@ MapViews makeMapViews(std::vector<Vec3f> pts, const Vec3& offset, const Cleaning
     // largest local coordinate cover it.
     const Aabb& b = v.as_read->bounds();
     const double largest = std::max(b.min_m.cwiseAbs().maxCoeff(), b.max_m.cwiseAbs().maxCoeff());
-    v.inflation_m = std::sqrt(3.0) * (options.voxel_size_m + 4.0 * double(std::numeric_limits<float>::epsilon()) * largest);
+    v.inflation_m =
+        std::sqrt(3.0) * (options.voxel_size_m + 4.0 * double(std::numeric_limits<float>::epsilon()) * largest);
   }
   return v;
 }

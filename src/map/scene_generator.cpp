@@ -12,7 +12,8 @@ void CampusOptions::validate() const {
     throw InvalidArgument("ground_spacing_m: " + std::to_string(ground_spacing_m) + " must be in [0.1, 10]");
   if (!(wall_spacing_m >= 0.1 && wall_spacing_m <= 10.0))
     throw InvalidArgument("wall_spacing_m: " + std::to_string(wall_spacing_m) + " must be in [0.1, 10]");
-  if (!(noise_m >= 0.0 && noise_m <= 1.0)) throw InvalidArgument("noise_m: " + std::to_string(noise_m) + " must be in [0, 1]");
+  if (!(noise_m >= 0.0 && noise_m <= 1.0))
+    throw InvalidArgument("noise_m: " + std::to_string(noise_m) + " must be in [0, 1]");
 }
 
 const std::vector<Building>& campusBuildings() {
@@ -21,9 +22,8 @@ const std::vector<Building>& campusBuildings() {
       {170, 60, 210, 100, 40},   // blocks preset 1 (the straight line passes over its middle)
       {110, 180, 140, 215, 45},  // blocks preset 2
       {160, 160, 175, 175, 30},  // a pavilion in the way of preset 3
-      {20, 20, 70, 60, 18},      {20, 90, 60, 150, 25}, {210, 180, 260, 250, 50}, // the tallest block
-      {80, 60, 110, 110, 12},    {190, 10, 240, 40, 22}, {30, 230, 80, 262, 30},
-      {150, 225, 190, 260, 15},
+      {20, 20, 70, 60, 18},     {20, 90, 60, 150, 25},  {210, 180, 260, 250, 50},  // the tallest block
+      {80, 60, 110, 110, 12},   {190, 10, 240, 40, 22}, {30, 230, 80, 262, 30},   {150, 225, 190, 260, 15},
   };
   return b;
 }
@@ -91,7 +91,8 @@ std::vector<Vec3f> generateCampus(const CampusOptions& opt) {
     // Flat roof with a parapet-free edge, plus a small rooftop plant room on large roofs.
     for (double y = b.y0; y <= b.y1; y += g)
       for (double x = b.x0; x <= b.x1; x += g) {
-        const bool plant = (b.x1 - b.x0) > 35 && std::abs(x - 0.5 * (b.x0 + b.x1)) < 5 && std::abs(y - 0.5 * (b.y0 + b.y1)) < 5;
+        const bool plant =
+            (b.x1 - b.x0) > 35 && std::abs(x - 0.5 * (b.x0 + b.x1)) < 5 && std::abs(y - 0.5 * (b.y0 + b.y1)) < 5;
         add(x, y, top + (plant ? 2.0 : 0.0));
       }
     // Four walls.

@@ -77,8 +77,10 @@ bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State*
   counts_->motion_checks.fetch_add(1, std::memory_order_relaxed);
   const SegmentCheck sc = checker_->checkSegment(toVec3(s1), toVec3(s2));
   counts_->distance_queries.fetch_add(sc.queries, std::memory_order_relaxed);
-  if (sc.free) ++valid_;
-  else ++invalid_;
+  if (sc.free)
+    ++valid_;
+  else
+    ++invalid_;
   return sc.free;
 }
 
@@ -102,7 +104,10 @@ bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State*
 
 NearestPointValidityChecker::NearestPointValidityChecker(const ob::SpaceInformationPtr& si, MapPtr map,
                                                          double safe_distance_m, CheckCountsPtr counts)
-    : ob::StateValidityChecker(si), map_(std::move(map)), safe_distance_m_(safe_distance_m), counts_(std::move(counts)) {
+    : ob::StateValidityChecker(si),
+      map_(std::move(map)),
+      safe_distance_m_(safe_distance_m),
+      counts_(std::move(counts)) {
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
@@ -139,7 +144,8 @@ OmplSetup setupAsUsersDo(MapPtr map, const Aabb& cspace, double safe_distance_m,
     throw InvalidArgument("resolution: " + std::to_string(resolution) + " must be in (0, 1]");
   if (!counts) counts = std::make_shared<CheckCounts>();
   auto si = std::make_shared<ob::SpaceInformation>(makeStateSpace(cspace));
-  si->setStateValidityChecker(std::make_shared<NearestPointValidityChecker>(si, std::move(map), safe_distance_m, counts));
+  si->setStateValidityChecker(
+      std::make_shared<NearestPointValidityChecker>(si, std::move(map), safe_distance_m, counts));
   si->setStateValidityCheckingResolution(resolution);
   si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
   si->setup();

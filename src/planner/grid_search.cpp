@@ -14,7 +14,8 @@ struct Key {
 };
 struct KeyHash {
   std::size_t operator()(const Key& k) const {
-    return static_cast<std::size_t>((static_cast<std::int64_t>(k.x) * 73856093) ^ (static_cast<std::int64_t>(k.y) * 19349663) ^
+    return static_cast<std::size_t>((static_cast<std::int64_t>(k.x) * 73856093) ^
+                                    (static_cast<std::int64_t>(k.y) * 19349663) ^
                                     (static_cast<std::int64_t>(k.z) * 83492791));
   }
 };

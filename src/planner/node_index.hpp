@@ -100,7 +100,8 @@ class NodeIndex {
     tx_.clear();
     ty_.clear();
     tz_.clear();
-    while (trees_.size() >= 2 && trees_[trees_.size() - 2].hi - trees_[trees_.size() - 2].lo <= trees_.back().hi - trees_.back().lo) {
+    while (trees_.size() >= 2 &&
+           trees_[trees_.size() - 2].hi - trees_[trees_.size() - 2].lo <= trees_.back().hi - trees_.back().lo) {
       trees_[trees_.size() - 2].hi = trees_.back().hi;
       trees_.pop_back();
     }
@@ -127,7 +128,8 @@ class NodeIndex {
     for (int a = 1; a < 3; ++a)
       if (mx[a] - mn[a] > mx[ax] - mn[ax]) ax = a;
     const std::size_t mid = lo + (hi - lo) / 2;
-    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(lo), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(lo),
+                     order_.begin() + static_cast<std::ptrdiff_t>(mid),
                      order_.begin() + static_cast<std::ptrdiff_t>(hi), [&](std::uint32_t a, std::uint32_t b) {
                        const float va = pts_[a].c[ax], vb = pts_[b].c[ax];
                        return va < vb || (va == vb && a < b);
@@ -163,9 +165,9 @@ class NodeIndex {
   std::vector<P> pts_;
   std::vector<std::uint32_t> order_;
   std::vector<std::uint8_t> axis_;
-  std::size_t indexed_ = 0;   // nodes [0, indexed_) are in trees_
+  std::size_t indexed_ = 0;  // nodes [0, indexed_) are in trees_
   std::vector<Range> trees_;
-  std::vector<float> tx_, ty_, tz_;          // pts_[indexed_, size) again, for scanTail
+  std::vector<float> tx_, ty_, tz_;         // pts_[indexed_, size) again, for scanTail
   mutable std::vector<std::int32_t> bits_;  // scratch for scanTail
 };
 

@@ -14,12 +14,18 @@ namespace torrt {
 
 std::string toString(PlanStatus s) {
   switch (s) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::Timeout: return "timeout";
-    case PlanStatus::IterationLimit: return "iteration_limit";
-    case PlanStatus::Stopped: return "stopped";
-    case PlanStatus::InvalidStart: return "invalid_start";
-    case PlanStatus::InvalidGoal: return "invalid_goal";
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::Timeout:
+      return "timeout";
+    case PlanStatus::IterationLimit:
+      return "iteration_limit";
+    case PlanStatus::Stopped:
+      return "stopped";
+    case PlanStatus::InvalidStart:
+      return "invalid_start";
+    case PlanStatus::InvalidGoal:
+      return "invalid_goal";
   }
   return "unknown";
 }
@@ -33,7 +39,8 @@ std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3&
   const Vec3 q = p + shown_offset;
   const Aabb box(cs.min_m + shown_offset, cs.max_m + shown_offset);
   if (!cs.contains(p)) {
-    std::snprintf(buf, sizeof buf, "%s (%.3f, %.3f, %.3f) is outside the C-space [%.3f, %.3f] x [%.3f, %.3f] x [%.3f, %.3f]",
+    std::snprintf(buf, sizeof buf,
+                  "%s (%.3f, %.3f, %.3f) is outside the C-space [%.3f, %.3f] x [%.3f, %.3f] x [%.3f, %.3f]",
                   which.c_str(), q.x(), q.y(), q.z(), box.min_m.x(), box.max_m.x(), box.min_m.y(), box.max_m.y(),
                   box.min_m.z(), box.max_m.z());
     return buf;
@@ -49,21 +56,23 @@ std::string describeEndpointProblem(const CollisionChecker& checker, const Vec3&
       std::snprintf(buf, sizeof buf,
                     "%s (%.3f, %.3f, %.3f) is on the C-space floor z = %.3f m (%.4f m above it; clearance %.4f m): "
                     "start and goal need clearance >= S + %.3f m = %.3f m to be certified; raise it by at least %.3f m",
-                    which.c_str(), q.x(), q.y(), q.z(), box.min_m.z(), above_floor, pc.clearance_m, checker.minAdvance(),
-                    need, std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
+                    which.c_str(), q.x(), q.y(), q.z(), box.min_m.z(), above_floor, pc.clearance_m,
+                    checker.minAdvance(), need, std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
     } else {
-      std::snprintf(buf, sizeof buf,
-                    "%s (%.3f, %.3f, %.3f) is on the boundary of the free space: clearance %.4f m is less than S + %.3f m "
-                    "= %.3f m, the least a certified start or goal needs; move it at least %.3f m away from the map",
-                    which.c_str(), q.x(), q.y(), q.z(), pc.clearance_m, checker.minAdvance(), need,
-                    std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
+      std::snprintf(
+          buf, sizeof buf,
+          "%s (%.3f, %.3f, %.3f) is on the boundary of the free space: clearance %.4f m is less than S + %.3f m "
+          "= %.3f m, the least a certified start or goal needs; move it at least %.3f m away from the map",
+          which.c_str(), q.x(), q.y(), q.z(), pc.clearance_m, checker.minAdvance(), need,
+          std::ceil((need - pc.clearance_m) * 1e3) / 1e3);
     }
     return buf;
   }
   if (pc.status == PointStatus::BelowSurface) {
-    std::snprintf(buf, sizeof buf,
-                  "%s (%.3f, %.3f, %.3f) is under the sampled surface (airborne map: inside a structure or below ground)",
-                  which.c_str(), q.x(), q.y(), q.z());
+    std::snprintf(
+        buf, sizeof buf,
+        "%s (%.3f, %.3f, %.3f) is under the sampled surface (airborne map: inside a structure or below ground)",
+        which.c_str(), q.x(), q.y(), q.z());
   } else {
     std::snprintf(buf, sizeof buf, "%s (%.3f, %.3f, %.3f) is in collision: clearance %.3f m < safe distance %.3f m",
                   which.c_str(), q.x(), q.y(), q.z(), checker.clearanceExact(p), checker.safeDistance());
@@ -79,19 +88,25 @@ void RrtOptions::validate() const {
   };
   if (!std::isfinite(step_size_m) || !(step_size_m > 0.0)) bad("step_size_m", step_size_m, "must be > 0");
   if (!std::isfinite(goal_bias) || goal_bias < 0.0 || goal_bias > 1.0) bad("goal_bias", goal_bias, "must be in [0, 1]");
-  if (!std::isfinite(max_time_s) || !(max_time_s > 0.0)) bad("max_time_s", max_time_s, "must be a finite number > 0 [s]");
+  if (!std::isfinite(max_time_s) || !(max_time_s > 0.0))
+    bad("max_time_s", max_time_s, "must be a finite number > 0 [s]");
   if (max_iterations == 0) bad("max_iterations", 0, "must be > 0");
   if (greedy_steps < 1) bad("greedy_steps", greedy_steps, "must be >= 1");
   if (random_steps < 0) bad("random_steps", random_steps, "must be >= 0 (0 = auto)");
-  if (free_space_tries < 0 || free_space_tries > 1000) bad("free_space_tries", free_space_tries, "must be in [0, 1000]");
+  if (free_space_tries < 0 || free_space_tries > 1000)
+    bad("free_space_tries", free_space_tries, "must be in [0, 1000]");
 }
 
 std::string toString(RrtAlgorithm a) {
   switch (a) {
-    case RrtAlgorithm::Auto: return "auto";
-    case RrtAlgorithm::OneTree: return "one-tree";
-    case RrtAlgorithm::Bidirectional: return "bidirectional";
-    case RrtAlgorithm::Paper: return "paper";
+    case RrtAlgorithm::Auto:
+      return "auto";
+    case RrtAlgorithm::OneTree:
+      return "one-tree";
+    case RrtAlgorithm::Bidirectional:
+      return "bidirectional";
+    case RrtAlgorithm::Paper:
+      return "paper";
   }
   return "unknown";
 }
@@ -117,9 +132,12 @@ std::string algorithmNote(RrtAlgorithm a, const RrtOptions& o, const PlanResult&
   switch (a) {
     case RrtAlgorithm::Paper:
       return "Algorithms 1-2 as stated: one tree, uniform samples, one StepSize per extension";
-    case RrtAlgorithm::OneTree: return "one target-oriented tree (asked for)";
-    case RrtAlgorithm::Bidirectional: return "start and goal trees from the first iteration (asked for)";
-    case RrtAlgorithm::Auto: break;
+    case RrtAlgorithm::OneTree:
+      return "one target-oriented tree (asked for)";
+    case RrtAlgorithm::Bidirectional:
+      return "start and goal trees from the first iteration (asked for)";
+    case RrtAlgorithm::Auto:
+      break;
   }
   if (r.goal_tree_from_iteration > 0)
     return "one target-oriented tree found no path in " + std::to_string(o.goal_tree_after) +
@@ -145,7 +163,11 @@ using detail::RrtTree;
 class Search {
  public:
   Search(const CollisionChecker& checker, const RrtOptions& options, const StopCondition& stop)
-      : cc_(checker), opt_(options), stop_(stop), rng_(options.seed), random_steps_(options.randomSteps(checker.mapKind())) {
+      : cc_(checker),
+        opt_(options),
+        stop_(stop),
+        rng_(options.seed),
+        random_steps_(options.randomSteps(checker.mapKind())) {
     res_.seed = options.seed;
     two_trees_ = options.bidirectional;
   }

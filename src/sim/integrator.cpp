@@ -61,9 +61,9 @@ struct OdeIntegrator::Impl {
   SUNLinearSolver LS = nullptr;
   SUNNonlinearSolver NLS = nullptr;
   Eigen::VectorXd y_buf, ydot_buf;
-  std::string error;          // last CVODE message (from the error handler)
-  std::string last_error;     // what lastError() reports
-  long steps_before = 0;      // counters accumulated over reinitialisations
+  std::string error;       // last CVODE message (from the error handler)
+  std::string last_error;  // what lastError() reports
+  long steps_before = 0;   // counters accumulated over reinitialisations
   long rhs_before = 0;
   double t = 0.0;
 
@@ -105,7 +105,8 @@ struct OdeIntegrator::Impl {
 
 OdeIntegrator::OdeIntegrator(int dimension, Rhs rhs, const IntegratorOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  if (dimension <= 0) throw InvalidArgument("OdeIntegrator: dimension must be positive, got " + std::to_string(dimension));
+  if (dimension <= 0)
+    throw InvalidArgument("OdeIntegrator: dimension must be positive, got " + std::to_string(dimension));
   if (!rhs) throw InvalidArgument("OdeIntegrator: rhs must be callable");
   options.validate();
   Impl& m = *impl_;

@@ -35,8 +35,8 @@ SampledTrajectory::SampledTrajectory(std::vector<FlatState> samples) : samples_(
 FlatState SampledTrajectory::evaluate(double t_s) const {
   if (samples_.size() == 1 || t_s < samples_.front().t_s) return hold(samples_.front(), t_s);
   if (t_s >= samples_.back().t_s) return hold(samples_.back(), t_s);
-  const auto it = std::upper_bound(samples_.begin(), samples_.end(), t_s,
-                                   [](double t, const FlatState& s) { return t < s.t_s; });
+  const auto it =
+      std::upper_bound(samples_.begin(), samples_.end(), t_s, [](double t, const FlatState& s) { return t < s.t_s; });
   const FlatState& b = *it;
   const FlatState& a = *(it - 1);
   const double h = b.t_s - a.t_s;
@@ -51,8 +51,7 @@ FlatState SampledTrajectory::evaluate(double t_s) const {
   out.v_w_mps = (d00 * a.p_w_m + d10 * h * a.v_w_mps + d01 * b.p_w_m + d11 * h * b.v_w_mps) / h;
   out.a_w_mps2 = (1.0 - s) * a.a_w_mps2 + s * b.a_w_mps2;
   const double yaw_b = a.yaw_rad + wrapAngle(b.yaw_rad - a.yaw_rad);
-  out.yaw_rad =
-      wrapAngle(h00 * a.yaw_rad + h10 * h * a.yaw_rate_radps + h01 * yaw_b + h11 * h * b.yaw_rate_radps);
+  out.yaw_rad = wrapAngle(h00 * a.yaw_rad + h10 * h * a.yaw_rate_radps + h01 * yaw_b + h11 * h * b.yaw_rate_radps);
   out.yaw_rate_radps = (d00 * a.yaw_rad + d10 * h * a.yaw_rate_radps + d01 * yaw_b + d11 * h * b.yaw_rate_radps) / h;
   return out;
 }

@@ -11,20 +11,25 @@ namespace torrt {
 
 std::string toString(SimStatus s) {
   switch (s) {
-    case SimStatus::Completed: return "completed";
-    case SimStatus::Diverged: return "diverged";
-    case SimStatus::IntegratorFailed: return "integrator_failed";
+    case SimStatus::Completed:
+      return "completed";
+    case SimStatus::Diverged:
+      return "diverged";
+    case SimStatus::IntegratorFailed:
+      return "integrator_failed";
   }
   return "unknown";
 }
 
 void SimOptions::validate() const {
   if (!(controller_rate_hz > 0.0) || !std::isfinite(controller_rate_hz) || controller_rate_hz > 1e6)
-    throw InvalidArgument("SimOptions: controller_rate_hz must be in (0, 1e6], got " + std::to_string(controller_rate_hz));
+    throw InvalidArgument("SimOptions: controller_rate_hz must be in (0, 1e6], got " +
+                          std::to_string(controller_rate_hz));
   if (!(settle_time_s >= 0.0) || !std::isfinite(settle_time_s))
     throw InvalidArgument("SimOptions: settle_time_s must be >= 0, got " + std::to_string(settle_time_s));
   if (!(max_position_error_m > 0.0))
-    throw InvalidArgument("SimOptions: max_position_error_m must be positive, got " + std::to_string(max_position_error_m));
+    throw InvalidArgument("SimOptions: max_position_error_m must be positive, got " +
+                          std::to_string(max_position_error_m));
   if (!(max_tilt_rad > 0.0))
     throw InvalidArgument("SimOptions: max_tilt_rad must be positive, got " + std::to_string(max_tilt_rad));
   if (log_every_n_ticks < 1)

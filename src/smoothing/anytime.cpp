@@ -10,10 +10,12 @@
 namespace torrt {
 
 void AnytimeOptions::validate() const {
-  if (!std::isfinite(time_s) || !(time_s > 0.0)) throw InvalidArgument("time_s: " + std::to_string(time_s) + " must be > 0");
+  if (!std::isfinite(time_s) || !(time_s > 0.0))
+    throw InvalidArgument("time_s: " + std::to_string(time_s) + " must be > 0");
   if (shortcut_passes < 1 || shortcut_passes > 100)
     throw InvalidArgument("shortcut_passes: " + std::to_string(shortcut_passes) + " must be in [1, 100]");
-  if (random_iterations < 0) throw InvalidArgument("random_iterations: " + std::to_string(random_iterations) + " must be >= 0");
+  if (random_iterations < 0)
+    throw InvalidArgument("random_iterations: " + std::to_string(random_iterations) + " must be >= 0");
 }
 
 namespace {

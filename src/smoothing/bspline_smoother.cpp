@@ -63,8 +63,8 @@ CurveOutcome bsplineCurve(const Path& waypoints, const CollisionChecker& checker
         base.push_back(i);
       }
     CurveCertificate cert;
-    if (settleCurve(timedBSpline(q, opt.limits, opt.retime_iterations), checker, opt.max_duration_s, "B-spline",
-                    "span", out, &cert))
+    if (settleCurve(timedBSpline(q, opt.limits, opt.retime_iterations), checker, opt.max_duration_s, "B-spline", "span",
+                    out, &cert))
       return out;
     if (res.repairs >= opt.repair.max_repairs) return out;
     const std::size_t lo = base[cert.piece], hi = base[std::min(cert.piece + 3, base.size() - 1)];

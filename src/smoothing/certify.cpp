@@ -147,8 +147,7 @@ bool withinLimits(const LimitBounds& b, const KinematicLimits& l) {
   return ok;
 }
 
-CurveCertificate certifyTrajectory(const Trajectory& trajectory, const CollisionChecker& checker,
-                                   double min_margin_m) {
+CurveCertificate certifyTrajectory(const Trajectory& trajectory, const CollisionChecker& checker, double min_margin_m) {
   CurveCertificate cert;
   cert.min_clearance_m = std::numeric_limits<double>::infinity();
   const double s = checker.safeDistance();

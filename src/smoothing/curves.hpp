@@ -37,11 +37,11 @@ inline std::string tooLongWhy(double duration_s, double max_duration_s) {
 /// What a curve smoother produced: a certified curve, or why not.
 struct CurveOutcome {
   bool certified = false;
-  bool too_long = false;          ///< meeting the limits needs more than max_duration_s
-  Trajectory trajectory;          ///< the certified curve
-  Path waypoints;                 ///< the polyline the curve was built on
+  bool too_long = false;  ///< meeting the limits needs more than max_duration_s
+  Trajectory trajectory;  ///< the certified curve
+  Path waypoints;         ///< the polyline the curve was built on
   double min_clearance_m = 0.0;
-  std::string why;                ///< the last failure, for the result message
+  std::string why;  ///< the last failure, for the result message
 };
 
 /// Uniformly stretches time so the certified bounds meet the limits (exact for polynomials:
@@ -60,9 +60,8 @@ std::vector<double> retimeToLimits(const TimedCurve& curve, std::vector<double> 
 /// The step after building a curve: too long for max_duration_s (out.too_long), certified along its
 /// whole length (out.certified, out.trajectory) or neither (out.why names `what`, the failing
 /// `piece_name` and where). Returns true when the curve is settled (too long or certified).
-bool settleCurve(Trajectory trajectory, const CollisionChecker& checker, double max_duration_s,
-                 const std::string& what, const std::string& piece_name, CurveOutcome& out,
-                 CurveCertificate* certificate);
+bool settleCurve(Trajectory trajectory, const CollisionChecker& checker, double max_duration_s, const std::string& what,
+                 const std::string& piece_name, CurveOutcome& out, CurveCertificate* certificate);
 
 /// Min-snap through the chamfered shortcut polyline, with time allocation, retiming and repairs
 /// (min_snap_smoother.cpp). Adds its solver numbers and repairs to `res`.

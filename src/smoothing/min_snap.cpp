@@ -34,8 +34,8 @@ const UnitBasis& unitBasis() {
       for (int k = r; k < 8; ++k) {
         double f = 1.0;
         for (int j = 0; j < r; ++j) f *= static_cast<double>(k - j);  // k!/(k-r)!
-        if (k == r) a1(r, k) = f;                                      // derivative r at u = 0
-        a1(4 + r, k) = f;                                              // derivative r at u = 1
+        if (k == r) a1(r, k) = f;                                     // derivative r at u = 0
+        a1(4 + r, k) = f;                                             // derivative r at u = 1
       }
     }
     Mat8 q1 = Mat8::Zero();
@@ -198,8 +198,7 @@ namespace {
 // J(x) = (snap(T) + rho sum T) / scale with T_i = exp(x_i): log-times keep T > 0 unconstrained.
 class SnapTimeCost final : public ceres::FirstOrderFunction {
  public:
-  SnapTimeCost(const Path& waypoints, double rho, double scale)
-      : waypoints_(waypoints), rho_(rho), scale_(scale) {}
+  SnapTimeCost(const Path& waypoints, double rho, double scale) : waypoints_(waypoints), rho_(rho), scale_(scale) {}
 
   bool Evaluate(const double* x, double* cost, double* gradient) const override {
     const int n = NumParameters();

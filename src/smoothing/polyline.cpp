@@ -15,8 +15,10 @@ Trajectory polylineTrajectory(const Path& path, const KinematicLimits& limits) {
     if (!w.empty() && (p - w.back()).norm() <= 1e-12) continue;
     if (w.size() >= 2) {
       const Vec3 a = w.back() - w[w.size() - 2], b = p - w.back();
-      if (a.cross(b).norm() <= 1e-9 * a.norm() * b.norm() && a.dot(b) > 0.0) w.back() = p;
-      else w.push_back(p);
+      if (a.cross(b).norm() <= 1e-9 * a.norm() * b.norm() && a.dot(b) > 0.0)
+        w.back() = p;
+      else
+        w.push_back(p);
     } else {
       w.push_back(p);
     }

@@ -63,8 +63,7 @@ Path densifyPath(const Path& path, double spacing_m) {
 void ShortcutOptions::validate() const {
   if (!std::isfinite(densify_spacing_m) || densify_spacing_m < 0.0)
     throw InvalidArgument("shortcut densify_spacing_m: must be >= 0 (0 = auto), got " + num(densify_spacing_m));
-  if (!std::isfinite(margin_m))
-    throw InvalidArgument("shortcut margin_m: must be finite, got " + num(margin_m));
+  if (!std::isfinite(margin_m)) throw InvalidArgument("shortcut margin_m: must be finite, got " + num(margin_m));
   if (random_iterations < 0)
     throw InvalidArgument("shortcut random_iterations: must be >= 0, got " + std::to_string(random_iterations));
   if (passes < 1 || passes > 100)

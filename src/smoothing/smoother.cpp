@@ -18,10 +18,14 @@ using detail::tooLongWhy;
 
 std::string toString(SmootherKind kind) {
   switch (kind) {
-    case SmootherKind::None: return "none";
-    case SmootherKind::Shortcut: return "shortcut";
-    case SmootherKind::BSpline: return "bspline";
-    case SmootherKind::MinSnap: return "minsnap";
+    case SmootherKind::None:
+      return "none";
+    case SmootherKind::Shortcut:
+      return "shortcut";
+    case SmootherKind::BSpline:
+      return "bspline";
+    case SmootherKind::MinSnap:
+      return "minsnap";
   }
   return "unknown";
 }
@@ -36,10 +40,14 @@ SmootherKind parseSmootherKind(const std::string& text, const std::string& field
 
 std::string toString(SmoothingStatus status) {
   switch (status) {
-    case SmoothingStatus::Ok: return "ok";
-    case SmoothingStatus::RepairFailed: return "repair_failed";
-    case SmoothingStatus::LimitsUnreachable: return "limits_unreachable";
-    case SmoothingStatus::InputUnsafe: return "input_unsafe";
+    case SmoothingStatus::Ok:
+      return "ok";
+    case SmoothingStatus::RepairFailed:
+      return "repair_failed";
+    case SmoothingStatus::LimitsUnreachable:
+      return "limits_unreachable";
+    case SmoothingStatus::InputUnsafe:
+      return "input_unsafe";
   }
   return "unknown";
 }
@@ -79,7 +87,8 @@ void SmoothingOptions::validate() const {
   limits.validate("limits.");
   shortcut.validate();
   auto requireNonNegative = [](double v, const char* field) {
-    if (!std::isfinite(v) || v < 0.0) throw InvalidArgument(std::string(field) + ": must be >= 0 and finite, got " + num(v));
+    if (!std::isfinite(v) || v < 0.0)
+      throw InvalidArgument(std::string(field) + ": must be >= 0 and finite, got " + num(v));
   };
   auto requireCount = [](int v, const char* field) {
     if (v < 0) throw InvalidArgument(std::string(field) + ": must be >= 0, got " + std::to_string(v));
@@ -156,8 +165,7 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     res.min_clearance_m = wp_cert.min_clearance_m;
     fillStats(res, res.trajectory);
     res.message = message;
-    if (res.duration_s > opt.max_duration_s)
-      tooLong(tooLongWhy(res.duration_s, opt.max_duration_s));
+    if (res.duration_s > opt.max_duration_s) tooLong(tooLongWhy(res.duration_s, opt.max_duration_s));
   };
 
   if (opt.kind == SmootherKind::None || opt.kind == SmootherKind::Shortcut) {
@@ -167,8 +175,9 @@ SmoothingResult smoothPath(const Path& rrt_path, const CollisionChecker& checker
     return finish(res);
   }
 
-  const detail::CurveOutcome co = opt.kind == SmootherKind::MinSnap ? detail::minSnapCurve(waypoints, checker, opt, res)
-                                                                    : detail::bsplineCurve(waypoints, checker, opt, res);
+  const detail::CurveOutcome co = opt.kind == SmootherKind::MinSnap
+                                      ? detail::minSnapCurve(waypoints, checker, opt, res)
+                                      : detail::bsplineCurve(waypoints, checker, opt, res);
   if (co.certified && !co.too_long) {
     res.status = SmoothingStatus::Ok;
     res.trajectory = co.trajectory;

@@ -49,7 +49,8 @@ Trajectory::Trajectory(std::vector<PolyPiece> pieces, YawMode yaw_mode, double f
       os << "trajectory piece " << i << ": duration_s must be > 0 and finite, got " << d;
       throw InvalidArgument(os.str());
     }
-    if (pieces_[i].coeffs.cols() < 1) throw InvalidArgument("trajectory piece " + std::to_string(i) + ": no coefficients");
+    if (pieces_[i].coeffs.cols() < 1)
+      throw InvalidArgument("trajectory piece " + std::to_string(i) + ": no coefficients");
     starts_s_.push_back(t);
     t += d;
   }
@@ -157,10 +158,9 @@ Trajectory Trajectory::timeScaled(double alpha) const {
 double Trajectory::arcLength() const {
   // 5-point Gauss-Legendre on 16 sub-intervals per piece: exact for the smooth speeds here to far
   // below a millimetre on typical pieces.
-  static const double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                               0.9061798459386640};
-  static const double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                               0.4786286704993665, 0.2369268850561891};
+  static const double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+  static const double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                               0.2369268850561891};
   constexpr int kSub = 16;
   double len = 0.0;
   for (const auto& piece : pieces_) {

@@ -77,7 +77,8 @@ TEST(PathClearance, NearAndFarReachesOnAMapOfManyRuns) {
   std::vector<Vec3> pts;
   for (int j = 0; j <= 134; ++j)
     for (int i = 0; i <= 134; ++i)
-      if (std::max(std::abs(3.0 * i - 200.0), std::abs(3.0 * j - 200.0)) > 80.0) pts.emplace_back(3.0 * i, 3.0 * j, 0.0);
+      if (std::max(std::abs(3.0 * i - 200.0), std::abs(3.0 * j - 200.0)) > 80.0)
+        pts.emplace_back(3.0 * i, 3.0 * j, 0.0);
   for (int k = 0; k <= 60; ++k) pts.emplace_back(200.0, 200.0, 0.5 * k);
   for (int k = 0; k <= 24; ++k) pts.emplace_back(205.0, 195.0, 0.5 * k);
   const MapPtr m = mapOf(pts);
@@ -93,7 +94,8 @@ TEST(PathClearance, NearAndFarReachesOnAMapOfManyRuns) {
   const Aabb whole(m->bounds().min_m, m->bounds().max_m + Vec3(0, 0, 150));
   for (MapKind kind : {MapKind::Full3d, MapKind::Airborne}) {
     std::vector<double> sampled;
-    for (const Path& path : paths) sampled.push_back(std::min(100.0, test::bruteMinClearance(m->points(), kind, path, 0.05)));
+    for (const Path& path : paths)
+      sampled.push_back(std::min(100.0, test::bruteMinClearance(m->points(), kind, path, 0.05)));
     for (const bool covers : {false, true}) {
       const ClearanceIndex index(*m, kind, covers ? whole : region);
       for (std::size_t p = 0; p < paths.size(); ++p) {

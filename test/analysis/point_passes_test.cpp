@@ -86,7 +86,8 @@ TEST(SampleStats, ReadingOnlyTheRunsNearTheSamplesChangesNothing) {
         std::vector<std::size_t> samples(m);
         for (std::size_t& s : samples) s = rng.below(map->size());
         const SampleStats all = sampleStats(map->points(), map->bounds(), samples, r, threads, nothing);
-        const SampleStats near = sampleStats(map->points(), map->bounds(), samples, r, threads, nothing, &map->runBoxes());
+        const SampleStats near =
+            sampleStats(map->points(), map->bounds(), samples, r, threads, nothing, &map->runBoxes());
         EXPECT_EQ(near.count, all.count) << "r " << r << ", " << m << " samples, " << threads << " threads";
         EXPECT_EQ(near.nn_d2, all.nn_d2) << "r " << r << ", " << m << " samples, " << threads << " threads";
       }

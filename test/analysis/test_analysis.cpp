@@ -19,17 +19,17 @@ MapPtr plane(double spacing, double size, double jitter, std::uint64_t seed = 1)
   std::vector<Vec3f> pts;
   for (double x = 0; x < size; x += spacing)
     for (double y = 0; y < size; y += spacing)
-      pts.emplace_back(float(x + jitter * rng.uniform(-0.5, 0.5) * spacing), float(y + jitter * rng.uniform(-0.5, 0.5) * spacing),
-                       float(0.02 * rng.normal()));
+      pts.emplace_back(float(x + jitter * rng.uniform(-0.5, 0.5) * spacing),
+                       float(y + jitter * rng.uniform(-0.5, 0.5) * spacing), float(0.02 * rng.normal()));
   return PointCloudMap::fromPoints(pts, CleaningOptions{}, "plane");
 }
 }  // namespace
 
 TEST(Analysis, DensityOfAKnownPlane) {
   // 0.5 m grid: 4 pts/m^2 (medium); 0.25 m: 16 pts/m^2 (extremely dense).
-  for (const auto& [spacing, density, cls] : {std::tuple{0.5, 4.0, DensityClass::Medium},
-                                              std::tuple{0.25, 16.0, DensityClass::ExtremelyDense},
-                                              std::tuple{1.2, 1.0 / 1.44, DensityClass::Sparse}}) {
+  for (const auto& [spacing, density, cls] :
+       {std::tuple{0.5, 4.0, DensityClass::Medium}, std::tuple{0.25, 16.0, DensityClass::ExtremelyDense},
+        std::tuple{1.2, 1.0 / 1.44, DensityClass::Sparse}}) {
     const MapAnalysis a = analyzeMap(*plane(spacing, 120, 0.3), AnalysisOptions{});
     // r = 2 m holds only ~9 points at 1.2 m spacing: the estimate is then within ~12 % (edges, discreteness).
     EXPECT_NEAR(a.density_ptsm2, density, 0.12 * density) << spacing;

@@ -17,7 +17,8 @@ namespace {
 
 TEST(PlanJsonNames, ResultFiguresDescribePathCsv) {
   const std::string dir = torrt::test::tempDir("plan_json_names");
-  const auto r = torrt::test::runCommand(torrt::test::torrtPlanCommand("--preset 1 --seed 3 --quiet --out '" + dir + "'"));
+  const auto r =
+      torrt::test::runCommand(torrt::test::torrtPlanCommand("--preset 1 --seed 3 --quiet --out '" + dir + "'"));
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(torrt::test::slurp(dir + "/plan.json"));
   const nlohmann::json& res = j.at("result");
@@ -36,8 +37,8 @@ TEST(PlanJsonNames, ResultFiguresDescribePathCsv) {
   torrt::Path p;
   for (const auto& q : path) p.push_back(torrt::Vec3(q.x, q.y, q.z));
   const double reported = res.at("min_clearance_m").get<double>();
-  const double brute =
-      torrt::test::bruteMinClearance(torrt::test::campusMap()->points(), torrt::MapKind::Airborne, p, 0.02, reported + 1.0);
+  const double brute = torrt::test::bruteMinClearance(torrt::test::campusMap()->points(), torrt::MapKind::Airborne, p,
+                                                      0.02, reported + 1.0);
   EXPECT_NEAR(reported, brute, 0.01 + 2e-4);  // samples every 0.02 m (1-Lipschitz: 0.01 m), path.csv 0.1 mm
 }
 

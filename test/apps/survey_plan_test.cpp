@@ -22,16 +22,20 @@ namespace {
 
 using P = torrt::test::ScenePoint;
 std::vector<P> scene() { return torrt::test::pillarWallScene(); }
-std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { return torrt::test::sceneXyz(pts, metres_per_unit, 4); }
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) {
+  return torrt::test::sceneXyz(pts, metres_per_unit, 4);
+}
 std::vector<P> pathCsv(const std::string& file) { return torrt::test::csvPoints(file, 0); }
-double clearance(const std::vector<P>& path, const std::vector<P>& pts) { return torrt::test::bruteSegmentClearance(path, pts); }
+double clearance(const std::vector<P>& path, const std::vector<P>& pts) {
+  return torrt::test::bruteSegmentClearance(path, pts);
+}
 std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_plan"); }
 
 using torrt::test::slurp;
 
-torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
-
-
+torrt::test::CommandResult plan(const std::string& args) {
+  return torrt::test::runCommand(torrt::test::torrtPlanCommand(args));
+}
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
@@ -45,9 +49,6 @@ double jsonNumber(const std::string& json, const std::string& key, const std::st
   if (json[v] == '[') ++v;  // an array: its first number
   return std::stod(json.substr(v));
 }
-
-
-
 
 class SurveyPlan : public ::testing::Test {
  protected:
@@ -76,7 +77,7 @@ TEST_F(SurveyPlan, CroppedPlanReportsTheClearanceOfTheWholeMap) {
   const double reported = jsonNumber(j, "min_clearance_m", "result");
   const double truth = clearance(path, pts);  // against every point of the file, cropped or not
   EXPECT_GE(reported, 1.2);
-  EXPECT_LT(reported, keep);  // within the exact range of a cropped map's clearance
+  EXPECT_LT(reported, keep);           // within the exact range of a cropped map's clearance
   EXPECT_NEAR(reported, truth, 2e-4);  // path.csv rounds to 0.1 mm
   // The path stays inside the planning box: S + one cell inside the crop.
   for (const P& p : path) {
@@ -86,11 +87,15 @@ TEST_F(SurveyPlan, CroppedPlanReportsTheClearanceOfTheWholeMap) {
   // A start closer to the crop's edge than S + one cell: a one-line usage error.
   const auto narrow = plan("--map '" + map + "'" + common + " --crop 4.5,0,60,30 --out '" + dir + "/narrow'");
   EXPECT_EQ(narrow.code, 2);
-  EXPECT_NE(lastErrorLine(narrow.err).find("within S + one height cell (1.350 m) of the crop's edge"), std::string::npos) << narrow.err;
+  EXPECT_NE(lastErrorLine(narrow.err).find("within S + one height cell (1.350 m) of the crop's edge"),
+            std::string::npos)
+      << narrow.err;
   // An explicit box, and a path high over the floor: a clearance above S + one cell is exact
   // against the loaded points; against the whole file it is at least S + one cell.
-  const auto box = plan("--map '" + map + "' --map-kind full3d --start 5,15,6 --goal 55,15,6 --step-size 2 --safe-dist 1.2 "
-                        "--quiet --crop 0,5,60,25 --out '" + dir + "/box'");
+  const auto box = plan("--map '" + map +
+                        "' --map-kind full3d --start 5,15,6 --goal 55,15,6 --step-size 2 --safe-dist 1.2 "
+                        "--quiet --crop 0,5,60,25 --out '" +
+                        dir + "/box'");
   ASSERT_EQ(box.code, 0) << box.err;
   const double box_reported = jsonNumber(slurp(dir + "/box/plan.json"), "min_clearance_m", "result");
   const double box_truth = clearance(pathCsv(dir + "/box/path.csv"), pts);
@@ -106,9 +111,11 @@ TEST_F(SurveyPlan, TilesFromRepeatedMapADirectoryOrConfigLinesAreOneMap) {
   write(dir + "/tiles/e.xyz", xyz(east));
   const std::string q = " --analyze-only --quiet";
   const auto one = plan("--map '" + map + "'" + q + " --out '" + dir + "/one'");
-  const auto two = plan("--map '" + dir + "/tiles/w.xyz' --map '" + dir + "/tiles/e.xyz'" + q + " --out '" + dir + "/two'");
+  const auto two =
+      plan("--map '" + dir + "/tiles/w.xyz' --map '" + dir + "/tiles/e.xyz'" + q + " --out '" + dir + "/two'");
   const auto d = plan("--map '" + dir + "/tiles'" + q + " --out '" + dir + "/dir'");
-  write(dir + "/c.yaml", "map: " + dir + "/tiles/w.xyz\nmap: " + dir + "/tiles/e.xyz\nanalyze-only: true\nquiet: true\n");
+  write(dir + "/c.yaml",
+        "map: " + dir + "/tiles/w.xyz\nmap: " + dir + "/tiles/e.xyz\nanalyze-only: true\nquiet: true\n");
   const auto cfg = plan("--config '" + dir + "/c.yaml' --out '" + dir + "/cfg'");
   for (const auto* r : {&one, &two, &d, &cfg}) ASSERT_EQ(r->code, 0) << r->err;
   const double n = jsonNumber(slurp(dir + "/one/analysis.json"), "points");
@@ -164,7 +171,8 @@ TEST_F(SurveyPlan, BadSurveyFlagsAreOneLineErrors) {
   const auto c = plan("--drop-classes 7" + m);
   EXPECT_EQ(c.code, 3) << c.err;
   EXPECT_NE(lastErrorLine(c.err).find("scene.xyz: a class filter was requested, but xyz files carry no classification"),
-            std::string::npos) << c.err;
+            std::string::npos)
+      << c.err;
   const auto emb = plan("--units ft --analyze-only --quiet --out '" + dir + "/e2'");
   EXPECT_EQ(emb.code, 2);
   EXPECT_NE(lastErrorLine(emb.err).find("--units: applies to a --map file"), std::string::npos) << emb.err;
@@ -200,9 +208,10 @@ TEST_F(SurveyPlan, ACropHoldsTheMissionMarginNotOnlyS) {
   char ends[160];
   const auto run = [&](double goal_x, const std::string& crop, const std::string& name) {
     std::snprintf(ends, sizeof ends, " --start %.1f,%.1f,5 --goal %.1f,%.1f,5", ox + 5, oy + 15, ox + goal_x, oy + 8);
-    return plan("--map '" + rd_map + "' --crs EPSG:28992 --map-kind full3d --step-size 2 --safe-dist 1.2 "
-                "--position-uncertainty 1 --acceptance-radius 0.5 --ceiling 14 --quiet" + std::string(ends) + crop + " --out '" +
-                dir + "/" + name + "'");
+    return plan("--map '" + rd_map +
+                "' --crs EPSG:28992 --map-kind full3d --step-size 2 --safe-dist 1.2 "
+                "--position-uncertainty 1 --acceptance-radius 0.5 --ceiling 14 --quiet" +
+                std::string(ends) + crop + " --out '" + dir + "/" + name + "'");
   };
   char crop[128];
   std::snprintf(crop, sizeof crop, " --crop %.1f,%.1f,%.1f,%.1f", ox - 1, oy - 1, ox + 29.5, oy + 31);
@@ -266,18 +275,24 @@ TEST_F(SurveyPlan, AMissingTileIsUnknownSpaceNotFree) {
     for (int k = 0; k <= 200; ++k) {
       const double t = k / 200.0;
       const double x = path[i].x + t * (path[i + 1].x - path[i].x), y = path[i].y + t * (path[i + 1].y - path[i].y);
-      EXPECT_GE(std::hypot(std::max(0.0, 40 - x), std::max(0.0, 40 - y)), 3.0 - 1e-3) << "segment " << i << " at " << x << "," << y;
+      EXPECT_GE(std::hypot(std::max(0.0, 40 - x), std::max(0.0, 40 - y)), 3.0 - 1e-3)
+          << "segment " << i << " at " << x << "," << y;
     }
   // A goal in the missing tile: a one-line error naming the hole, and no files.
-  const auto in_hole = plan("--map '" + dir + "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "
-                            "--ceiling 30 --quiet --out '" + dir + "/in_hole'");
+  const auto in_hole = plan("--map '" + dir +
+                            "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "
+                            "--ceiling 30 --quiet --out '" +
+                            dir + "/in_hole'");
   EXPECT_EQ(in_hole.code, 2) << in_hole.err;
   EXPECT_NE(lastErrorLine(in_hole.err).find("--goal 60,60,8 is inside an unscanned area of the map (hole"),
-            std::string::npos) << in_hole.err;
+            std::string::npos)
+      << in_hole.err;
   EXPECT_FALSE(fs::exists(dir + "/in_hole/plan.json"));
   // --holes free: the user says the area is open; plan.json records it.
-  const auto free_run = plan("--map '" + dir + "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "
-                             "--ceiling 30 --holes free --quiet --out '" + dir + "/free'");
+  const auto free_run = plan("--map '" + dir +
+                             "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "
+                             "--ceiling 30 --holes free --quiet --out '" +
+                             dir + "/free'");
   ASSERT_EQ(free_run.code, 0) << free_run.err;
   EXPECT_NE(slurp(dir + "/free/plan.json").find("\"holes\": \"free\""), std::string::npos);
   // The complete scan has no hole.

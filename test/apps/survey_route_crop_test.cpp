@@ -24,19 +24,19 @@ namespace {
 
 using P = torrt::test::ScenePoint;
 std::vector<P> scene() { return torrt::test::pillarWallScene(); }
-std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { return torrt::test::sceneXyz(pts, metres_per_unit, 4); }
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) {
+  return torrt::test::sceneXyz(pts, metres_per_unit, 4);
+}
 std::vector<P> pathCsv(const std::string& file) { return torrt::test::csvPoints(file, 0); }
 std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_plan"); }
 
 using torrt::test::slurp;
 
-torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
-
-
+torrt::test::CommandResult plan(const std::string& args) {
+  return torrt::test::runCommand(torrt::test::torrtPlanCommand(args));
+}
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-
 
 bool inBox(const P& p, const json& box) {
   return p.x >= box[0].get<double>() && p.y >= box[1].get<double>() && p.x <= box[2].get<double>() &&
@@ -56,8 +56,10 @@ TEST_F(SurveyRouteCrop, CropMarginKeepsEveryWaypointInThePlanningBox) {
   // the waypoints at y = 22 and y = 8 outside the C-space.
   write(dir + "/wp.csv", "x_m,y_m,z_m\n15,22,4\n45,8,4\n");
   const std::vector<P> wps = {{15, 22, 4}, {45, 8, 4}};
-  const std::string common = "--map '" + map + "' --map-kind full3d --start 5,15,4 --goal 55,15,4 --step-size 2 "
-                             "--safe-dist 1.2 --waypoints '" + dir + "/wp.csv' --quiet";
+  const std::string common = "--map '" + map +
+                             "' --map-kind full3d --start 5,15,4 --goal 55,15,4 --step-size 2 "
+                             "--safe-dist 1.2 --waypoints '" +
+                             dir + "/wp.csv' --quiet";
   for (const bool home : {false, true}) {
     const std::string out = dir + (home ? "/home" : "/route");
     const auto r = plan(common + (home ? " --return-home" : "") + " --crop-margin 4 --out '" + out + "'");
@@ -97,7 +99,8 @@ TEST_F(SurveyRouteCrop, CropMarginKeepsEveryWaypointInThePlanningBox) {
 TEST_F(SurveyRouteCrop, LonLatPointsMeetTheCropInTheMapFrame) {
   // The scene placed in RD New (EPSG:28992). The lon/lat of two map points: home (the start's
   // position) of a plan in map coordinates, one plan from each end.
-  const std::string geo = "--map '" + map + "' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d "
+  const std::string geo = "--map '" + map +
+                          "' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d "
                           "--step-size 2 --safe-dist 1.2 --quiet";
   auto lonLatOf = [&](const std::string& from, const std::string& to, const std::string& out) {
     const auto r = plan(geo + " --start " + from + " --goal " + to + " --out '" + dir + "/" + out + "'");
@@ -149,8 +152,8 @@ TEST_F(SurveyRouteCrop, ExportMapNeverOverwritesAnyTile) {
   EXPECT_EQ(slurp(e), before_e);
   EXPECT_FALSE(fs::exists(dir + "/o"));
   // Another name beside the tiles is written, and its note names both tiles on one line.
-  const auto ok = plan("--map '" + dir + "/tiles' --analyze-only --quiet --export-map '" + dir + "/merged.xyz' --out '" +
-                       dir + "/o'");
+  const auto ok = plan("--map '" + dir + "/tiles' --analyze-only --quiet --export-map '" + dir +
+                       "/merged.xyz' --out '" + dir + "/o'");
   ASSERT_EQ(ok.code, 0) << ok.err;
   std::istringstream in(slurp(dir + "/merged.xyz"));
   std::string first;

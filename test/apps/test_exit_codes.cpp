@@ -97,9 +97,9 @@ TEST(ExitCodes, ReadmeTableMatchesTheCodeTable) {
 TEST(ExitCodes, EstablishedCodesKeepTheirNumbers) {
   const std::vector<Row> documented = readmeTable(torrt::test::slurp(TORRT_SOURCE_DIR "/README.md"));
   ASSERT_GE(documented.size(), 12u);
-  const std::vector<std::string> names = {"ok",           "internal_error", "usage_error",     "file_error",
-                                          "no_result",    "map_unusable",   "out_of_memory",   "margin_violated",
-                                          "collided",     "outside_known_map", "battery_exhausted", "retry_limit"};
+  const std::vector<std::string> names = {"ok",        "internal_error",    "usage_error",       "file_error",
+                                          "no_result", "map_unusable",      "out_of_memory",     "margin_violated",
+                                          "collided",  "outside_known_map", "battery_exhausted", "retry_limit"};
   for (std::size_t i = 0; i < names.size(); ++i) {
     EXPECT_EQ(std::get<0>(documented[i]), static_cast<int>(i));
     EXPECT_EQ(std::get<1>(documented[i]), names[i]);
@@ -158,18 +158,21 @@ TEST(ExitCodes, PlyClassesFilterLikeLasAndAMissingClassificationIsAFileError) {
   EXPECT_EQ(jsonInt(dj, "class_dropped"), 2) << dj;  // noise 7 and 18, by default
   EXPECT_NE(dj.find("\"classes_requested\": false"), std::string::npos) << dj;
   EXPECT_NE(dj.find("dropped {7: 1, 18: 1}"), std::string::npos) << dj;
-  const auto two = torrt::test::runCommand(torrt::test::torrtPlanCommand("--map '" + ply + "' --classes 2" + q + "/two'"));
+  const auto two =
+      torrt::test::runCommand(torrt::test::torrtPlanCommand("--map '" + ply + "' --classes 2" + q + "/two'"));
   ASSERT_EQ(two.code, 0) << two.err;
   const std::string tj = torrt::test::slurp(dir + "/two/analysis.json");
   EXPECT_EQ(jsonInt(tj, "class_dropped"), static_cast<long long>(wall + 2)) << tj;
   EXPECT_NE(tj.find("\"classes_requested\": true"), std::string::npos) << tj;
   EXPECT_NE(tj.find("kept classes {2: " + std::to_string(floor) + "}"), std::string::npos) << tj;
   const std::string plain = classedPly(dir + "/plain.ply", false, floor, wall);
-  const auto bad = torrt::test::runCommand(torrt::test::torrtPlanCommand("--map '" + plain + "' --classes 2" + q + "/bad'"));
+  const auto bad =
+      torrt::test::runCommand(torrt::test::torrtPlanCommand("--map '" + plain + "' --classes 2" + q + "/bad'"));
   EXPECT_EQ(bad.code, 3) << bad.err;
-  EXPECT_NE(torrt::test::lastErrorLine(bad.err, "torrt_plan")
-                .find(plain + ": a class filter was requested, but this PLY file has no vertex property 'classification' "
-                              "(vertex properties: x, y, z)"),
-            std::string::npos)
+  EXPECT_NE(
+      torrt::test::lastErrorLine(bad.err, "torrt_plan")
+          .find(plain + ": a class filter was requested, but this PLY file has no vertex property 'classification' "
+                        "(vertex properties: x, y, z)"),
+      std::string::npos)
       << bad.err;
 }

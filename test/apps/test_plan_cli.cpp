@@ -13,7 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 using CliRun = torrt::test::CommandResult;
 using torrt::test::slurp;
 
@@ -49,9 +48,12 @@ TEST(PlanCli, PresetWritesAllOutputs) {
   EXPECT_EQ(slurp(dir + "/scene.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
   const std::string page = slurp(dir + "/scene.html");
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
-  for (const char* key : {"\"total\": 352663", "\"RRT path length\"", "\"safe distance S\"", "\"name\": \"trajectory\""})
+  for (const char* key :
+       {"\"total\": 352663", "\"RRT path length\"", "\"safe distance S\"", "\"name\": \"trajectory\""})
     EXPECT_NE(page.find(key), std::string::npos) << key;
-  EXPECT_EQ(slurp(dir + "/trajectory.csv").rfind("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps\n", 0), 0u);
+  EXPECT_EQ(slurp(dir + "/trajectory.csv")
+                .rfind("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,yaw_rad,yaw_rate_radps\n", 0),
+            0u);
   EXPECT_NE(json.find("\"smoothing_status\": \"ok\""), std::string::npos);
   EXPECT_NE(r.out.find("solved"), std::string::npos);
 }
@@ -84,11 +86,13 @@ TEST(PlanCli, OwnXyzFileAndConfig) {
     std::ofstream f(dir + "/ground.xyz");
     f << "x,y,z\n";
     for (int i = 0; i <= 100; ++i)
-      for (int j = 0; j <= 100; ++j) f << i * 0.5 << "," << j * 0.5 << "," << ((i > 40 && i < 60 && j < 80) ? 8 : 0) << "\n";
+      for (int j = 0; j <= 100; ++j)
+        f << i * 0.5 << "," << j * 0.5 << "," << ((i > 40 && i < 60 && j < 80) ? 8 : 0) << "\n";
   }
   {
     std::ofstream c(dir + "/cfg.yaml");
-    c << "# a config\nmap: " << dir << "/ground.xyz\nstart: 5,25,5\ngoal: 45,25,5\nsafe_dist: 2.0\nceiling: 12\nseed: 4\n";
+    c << "# a config\nmap: " << dir
+      << "/ground.xyz\nstart: 5,25,5\ngoal: 45,25,5\nsafe_dist: 2.0\nceiling: 12\nseed: 4\n";
   }
   const CliRun r = plan("--config '" + dir + "/cfg.yaml' --out '" + dir + "/o'");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -163,8 +167,10 @@ TEST(PlanCli, ExitCodesAndOneLineErrors) {
 TEST(PlanCli, AlgorithmBoundsAndOptimizationAreRecorded) {
   const std::string dir = torrt::test::tempDir("cli_alg");
   // The paper's algorithm, a box inside the campus footprint with a high top, 3 restarts.
-  const CliRun r = plan("--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
-                        "--quiet --out '" + dir + "/a'");
+  const CliRun r = plan(
+      "--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
+      "--quiet --out '" +
+      dir + "/a'");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string j = slurp(dir + "/a/plan.json");
   EXPECT_NE(j.find("\"name\": \"paper\""), std::string::npos) << j.substr(0, 2000);
@@ -182,8 +188,10 @@ TEST(PlanCli, AlgorithmBoundsAndOptimizationAreRecorded) {
     EXPECT_EQ(cs.at("min_m").at(1).get<double>(), 5.0) << cs.dump();
   }
   // The round cap ends the run: the same bytes again.
-  const CliRun r2 = plan("--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
-                         "--quiet --out '" + dir + "/b'");
+  const CliRun r2 = plan(
+      "--preset 1 --algorithm paper --bounds 5,5,0,265,265,120 --optimize-time 60 --optimize-rounds 3 "
+      "--quiet --out '" +
+      dir + "/b'");
   ASSERT_EQ(r2.code, 0) << r2.err;
   EXPECT_EQ(slurp(dir + "/a/path.csv"), slurp(dir + "/b/path.csv"));
   EXPECT_EQ(slurp(dir + "/a/trajectory.csv"), slurp(dir + "/b/trajectory.csv"));
@@ -203,7 +211,7 @@ TEST(PlanCli, RealMapInUtmCoordinates) {
   // ISPRS Stuttgart: absolute UTM coordinates in, UTM coordinates out.
   const std::string dir = torrt::test::tempDir("cli") + "/utm";
   const CliRun r = plan("--map '" + torrt::test::dataFile("CSite3_orig-utm.pcd") +
-                     "' --start 512100,5403200,350 --goal 512450,5403400,350 --out '" + dir + "'");
+                        "' --start 512100,5403200,350 --goal 512450,5403400,350 --out '" + dir + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(dir + "/path.csv");
   EXPECT_EQ(csv.rfind("x_m,y_m,z_m\n512100.0000,5403200.0000,350.0000\n", 0), 0u) << csv.substr(0, 100);

@@ -130,7 +130,8 @@ double prismDistance(const std::vector<torrt::Vec3>& ring, double lo, double hi,
   double edge = 1e300;
   for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
     const auto &a = ring[i], &b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y())) in = !in;
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()))
+      in = !in;
     const double ex = b.x() - a.x(), ey = b.y() - a.y();
     const double t = std::clamp(((p.x() - a.x()) * ex + (p.y() - a.y()) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
     edge = std::min(edge, std::hypot(a.x() + t * ex - p.x(), a.y() + t * ey - p.y()));
@@ -175,7 +176,8 @@ class PlanMission : public ::testing::Test {
   void SetUp() override {
     TORRT_REQUIRE_DATA_FILE("ahn3_delft_merged.ply");
     if (!haveCs2cs()) {
-      if (torrt::test::dataRequired()) GTEST_FAIL() << "cs2cs (Debian proj-bin) not installed and TORRT_REQUIRE_DATA is set";
+      if (torrt::test::dataRequired())
+        GTEST_FAIL() << "cs2cs (Debian proj-bin) not installed and TORRT_REQUIRE_DATA is set";
       GTEST_SKIP() << "cs2cs (Debian proj-bin) not installed: no independent PROJ check";
     }
     map_file_ = torrt::test::dataFile("ahn3_delft_merged.ply");
@@ -191,8 +193,10 @@ class PlanMission : public ::testing::Test {
 
 TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
   const std::string out = dir_ + "/o";
-  const auto r = plan(ahn3("--position-uncertainty 0.5 --acceptance-radius 0.5 --start 84998.8,447503.3,16 "
-                           "--goal 84886.8,447636.3,16 --ceiling 20 --seed 2 --out '" + out + "'"));
+  const auto r =
+      plan(ahn3("--position-uncertainty 0.5 --acceptance-radius 0.5 --start 84998.8,447503.3,16 "
+                "--goal 84886.8,447636.3,16 --ceiling 20 --seed 2 --out '" +
+                out + "'"));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::vector<torrt::Vec3> path = readPathCsv(out + "/path.csv");
   ASSERT_GE(path.size(), 3u) << "the query is meant to need a detour";
@@ -218,7 +222,8 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
   ASSERT_TRUE(map);
   torrt::Path legs;
   for (const auto& p : path) legs.push_back(map->toLocal(p - kAhn3Offset));
-  const double brute = torrt::test::bruteMinClearance(map->points(), torrt::MapKind::Airborne, legs, 0.05, required + 1);
+  const double brute =
+      torrt::test::bruteMinClearance(map->points(), torrt::MapKind::Airborne, legs, 0.05, required + 1);
   EXPECT_GE(brute, required - 1e-3);
   EXPECT_GE(m.at("clearance").at("legs_min_clearance_m").get<double>(), required);
 
@@ -240,13 +245,14 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
   const json& mission = qgc.at("mission");
   EXPECT_EQ(mission.at("version"), 2);
   EXPECT_TRUE(mission.at("plannedHomePosition")[2].is_null()) << "no MSL altitude is known for RD New + NAP offline";
-  EXPECT_LT(metresApart(proj.front(), mission.at("plannedHomePosition")[0], mission.at("plannedHomePosition")[1]), 0.01);
+  EXPECT_LT(metresApart(proj.front(), mission.at("plannedHomePosition")[0], mission.at("plannedHomePosition")[1]),
+            0.01);
   const json& items = mission.at("items");
   ASSERT_EQ(items.size(), path.size() + 1);
   EXPECT_EQ(items.front().at("command"), 22);
   EXPECT_EQ(items.back().at("command"), 21);
-  const double speed = pj.at("smoothing").at("trajectory_length_m").get<double>() /
-                       pj.at("smoothing").at("duration_s").get<double>();
+  const double speed =
+      pj.at("smoothing").at("trajectory_length_m").get<double>() / pj.at("smoothing").at("duration_s").get<double>();
   EXPECT_NEAR(mission.at("cruiseSpeed").get<double>(), speed, 1e-3);
   for (std::size_t i = 0; i < path.size(); ++i) {
     const json& it = items[i];
@@ -301,7 +307,8 @@ TEST_F(PlanMission, FourExportsMatchProjWithinOneCentimetre) {
 
   // path.kml: one LineString "lon,lat,alt ..." relativeToGround, heights above the scanned ground.
   const std::string kml = torrt::test::slurp(out + "/path.kml");
-  EXPECT_EQ(kml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">", 0), 0u);
+  EXPECT_EQ(kml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">", 0),
+            0u);
   const auto a = kml.find("<coordinates>"), b = kml.find("</coordinates>");
   ASSERT_NE(a, std::string::npos);
   EXPECT_NE(kml.substr(0, a).find("<altitudeMode>relativeToGround</altitudeMode>"), std::string::npos);
@@ -330,8 +337,10 @@ TEST_F(PlanMission, LonLatStartAndGoalLandOnTheirRdNewPoints) {
   std::snprintf(s, sizeof s, "%.11f,%.11f,16", ll[0].lon, ll[0].lat);
   std::snprintf(g, sizeof g, "%.11f,%.11f,16", ll[1].lon, ll[1].lat);
   const std::string out = dir_ + "/ll";
-  const auto r = plan(ahn3(std::string("--coords lonlat --start ") + s + " --goal " + g +
-                           " --ceiling 20 --position-uncertainty 0.5 --acceptance-radius 0.5 --mission-end rtl --seed 2 --out '" + out + "'"));
+  const auto r =
+      plan(ahn3(std::string("--coords lonlat --start ") + s + " --goal " + g +
+                " --ceiling 20 --position-uncertainty 0.5 --acceptance-radius 0.5 --mission-end rtl --seed 2 --out '" +
+                out + "'"));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::vector<torrt::Vec3> path = readPathCsv(out + "/path.csv");
   ASSERT_GE(path.size(), 2u);
@@ -360,7 +369,8 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
 
   // The same ground placed in RD New: the default margin is S + GNSS 2.5 m + acceptance 1 m + the
   // operation's stated 1 m, and the planner keeps it.
-  const auto geo = plan("--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
+  const auto geo = plan("--map '" + dir +
+                        "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
                         "--start 85005,447005,10 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --quiet --out '" +
                         dir + "/geo'");
   ASSERT_EQ(geo.code, 0) << geo.err;
@@ -372,9 +382,11 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
   // --altitude-frame msl asks: MAV frame 0 with the EGM96 heights, home's altitude known, GeoJSON
   // with ellipsoid heights (against cs2cs) and KML absolute.
   if (haveCs2cs()) {
-    const auto msl = plan("--map '" + dir + "/ground.xyz' --map-offset 500000,5760000,40 --crs EPSG:32631+5773 "
+    const auto msl = plan("--map '" + dir +
+                          "/ground.xyz' --map-offset 500000,5760000,40 --crs EPSG:32631+5773 "
                           "--altitude-frame msl --start 500005,5760005,50 --goal 500035,5760035,50 --ceiling 60 "
-                          "--safe-dist 2 --position-uncertainty 0.5 --quiet --out '" + dir + "/msl'");
+                          "--safe-dist 2 --position-uncertainty 0.5 --quiet --out '" +
+                          dir + "/msl'");
     ASSERT_EQ(msl.code, 0) << msl.err;
     const json mp = json::parse(torrt::test::slurp(dir + "/msl/mission.plan"));
     EXPECT_EQ(mp.at("mission").at("plannedHomePosition")[2], 40.0);
@@ -385,9 +397,11 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
     EXPECT_EQ(json::parse(torrt::test::slurp(dir + "/msl/plan.json")).at("mission").at("altitude_frame"), "msl");
     // Relative altitudes over the same datum: home's mean-sea-level height is still known, and
     // both files give it where QGroundControl reads home (plannedHomePosition; WPL row 0, frame 0).
-    const auto rel = plan("--map '" + dir + "/ground.xyz' --map-offset 500000,5760000,40 --crs EPSG:32631+5773 "
+    const auto rel = plan("--map '" + dir +
+                          "/ground.xyz' --map-offset 500000,5760000,40 --crs EPSG:32631+5773 "
                           "--start 500005,5760005,50 --goal 500035,5760035,50 --ceiling 60 --safe-dist 2 "
-                          "--position-uncertainty 0.5 --quiet --out '" + dir + "/rel'");
+                          "--position-uncertainty 0.5 --quiet --out '" +
+                          dir + "/rel'");
     ASSERT_EQ(rel.code, 0) << rel.err;
     const json rp = json::parse(torrt::test::slurp(dir + "/rel/mission.plan"));
     EXPECT_EQ(rp.at("mission").at("plannedHomePosition")[2], 40.0);
@@ -413,24 +427,28 @@ TEST(PlanMissionFlags, ErrorsNameTheFlagAndNoMissionWithoutCrs) {
     ASSERT_EQ(p0.size(), 3u);
     EXPECT_NEAR(p0[2].get<double>(), h, 0.01) << "ellipsoid height";
     EXPECT_LT(metresApart(LatLon{lat, lon}, p0[1], p0[0]), 0.01);
-    EXPECT_NE(torrt::test::slurp(dir + "/msl/path.kml").find("<altitudeMode>absolute</altitudeMode>"), std::string::npos);
+    EXPECT_NE(torrt::test::slurp(dir + "/msl/path.kml").find("<altitudeMode>absolute</altitudeMode>"),
+              std::string::npos);
   }
 
   // Same inputs, same bytes, in every mission file.
-  const auto again = plan("--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
+  const auto again = plan("--map '" + dir +
+                          "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
                           "--start 85005,447005,10 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --quiet --out '" +
                           dir + "/geo2'");
   ASSERT_EQ(again.code, 0) << again.err;
   for (const char* f : {"mission.plan", "mission.waypoints", "path.geojson", "path.kml", "path.csv"})
     EXPECT_EQ(torrt::test::slurp(dir + "/geo/" + f), torrt::test::slurp(dir + "/geo2/" + f)) << f;
-  const auto near = plan("--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
-                         "--start 85005,447005,5 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --out '" + dir +
-                         "/never'");
+  const auto near = plan("--map '" + dir +
+                         "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
+                         "--start 85005,447005,5 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --out '" +
+                         dir + "/never'");
   EXPECT_EQ(near.code, 2) << "5 m above the ground is within S + margin = 6.5 m";
   EXPECT_NE(near.err.find("--start"), std::string::npos) << near.err;
 
   // Geofence files: missing, and malformed, are file errors naming the file and the field.
-  const std::string geo_base = "--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
+  const std::string geo_base = "--map '" + dir +
+                               "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 "
                                "--start 85005,447005,10 --goal 85035,447035,10 --ceiling 20 --safe-dist 2 --out '" +
                                dir + "/never' ";
   const auto missing = plan(geo_base + "--geofence '" + dir + "/nofile.geojson'");
@@ -477,8 +495,8 @@ TEST_F(PlanMission, KeepOutWallAcrossTheStraightLineIsKeptAtSPlusMargin) {
   std::vector<torrt::Vec3> wall;
   for (const auto& [a, b] : std::vector<std::pair<double, double>>{{-5, -30}, {5, -30}, {5, 30}, {-5, 30}})
     wall.push_back(mid + a * d + b * n);
-  std::ofstream(dir_ + "/wall.geojson")
-      << fenceGeoJson(wall, "{\"name\": \"wall\", \"min_alt_m\": 0, \"max_alt_m\": 100}", dir_);
+  std::ofstream(dir_ + "/wall.geojson") << fenceGeoJson(
+      wall, "{\"name\": \"wall\", \"min_alt_m\": 0, \"max_alt_m\": 100}", dir_);
   const std::string ends = "--start 84828,447442,28 --goal 85048,447612,28 --seed 1 ";
   const auto open = plan(ahn3(ends + "--out '" + dir_ + "/open'"));
   ASSERT_EQ(open.code, 0) << open.err;
@@ -514,15 +532,16 @@ TEST_F(PlanMission, KeepOutWallAcrossTheStraightLineIsKeptAtSPlusMargin) {
   EXPECT_EQ(gj.at("features").back().at("properties").at("role"), "zone");
 
   // A start inside the zone, or too close to it, is a usage error naming the zone.
-  const std::string m = "--start " + std::to_string(mid.x()) + "," + std::to_string(mid.y()) + ",28 --goal 85048,447612,28 ";
+  const std::string m =
+      "--start " + std::to_string(mid.x()) + "," + std::to_string(mid.y()) + ",28 --goal 85048,447612,28 ";
   const auto inside = plan(ahn3(m + "--geofence '" + dir_ + "/wall.geojson' --out '" + dir_ + "/never'"));
   EXPECT_EQ(inside.code, 2);
   EXPECT_NE(inside.err.find("--start"), std::string::npos) << inside.err;
   EXPECT_NE(inside.err.find("inside exclusion zone 0 'wall'"), std::string::npos) << inside.err;
   const torrt::Vec3 near = mid - (5 + 3) * d;  // 3 m from the wall's face, inside S + margin
-  const auto close = plan(ahn3("--start " + std::to_string(near.x()) + "," + std::to_string(near.y()) +
-                               ",28 --goal 85048,447612,28 --geofence '" + dir_ + "/wall.geojson' --out '" + dir_ +
-                               "/never'"));
+  const auto close =
+      plan(ahn3("--start " + std::to_string(near.x()) + "," + std::to_string(near.y()) +
+                ",28 --goal 85048,447612,28 --geofence '" + dir_ + "/wall.geojson' --out '" + dir_ + "/never'"));
   EXPECT_EQ(close.code, 2);
   EXPECT_NE(close.err.find("m from exclusion zone 0 'wall'"), std::string::npos) << close.err;
   EXPECT_FALSE(fs::exists(dir_ + "/never"));
@@ -683,8 +702,10 @@ TEST(PlanMissionRoute, MapFrameWaypointsWithoutCrsAndTheOrderHeuristicAboveEight
     for (const auto& w : wps) f << w.x() << "," << w.y() << "," << w.z() << "\n";
   }
   const torrt::Vec3 start(3, 3, 6), goal(57, 3, 6);
-  const std::string base = "--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --ceiling 12 --safe-dist 2 "
-                           "--quiet --waypoints '" + dir + "/wps.csv' ";
+  const std::string base = "--map '" + dir +
+                           "/ground.xyz' --start 3,3,6 --goal 57,3,6 --ceiling 12 --safe-dist 2 "
+                           "--quiet --waypoints '" +
+                           dir + "/wps.csv' ";
   const auto r = plan(base + "--order shortest --out '" + dir + "/o'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/o/mission.plan")) << "no CRS, no mission files";
@@ -720,8 +741,8 @@ TEST(PlanMissionRoute, MapFrameWaypointsWithoutCrsAndTheOrderHeuristicAboveEight
   EXPECT_NEAR(found, tour(order), 1e-3);
   EXPECT_LE(found, given + 1e-6);
   EXPECT_GE(found, best - 1e-6);
-  std::cout << "order heuristic: " << found << " m, optimum " << best << " m (" << found / best
-            << "x), file order " << given << " m\n";
+  std::cout << "order heuristic: " << found << " m, optimum " << best << " m (" << found / best << "x), file order "
+            << given << " m\n";
 
   // Flag errors.
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
@@ -730,15 +751,17 @@ TEST(PlanMissionRoute, MapFrameWaypointsWithoutCrsAndTheOrderHeuristicAboveEight
            {"--return-home --wind-envelope 3", "--wind-envelope: not with --waypoints or --return-home"},
            {"--return-home --optimize-time 1", "--optimize-time: not with --waypoints or --return-home"},
        }) {
-    const auto e = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 " + args + " --out '" + dir +
-                        "/never'");
+    const auto e =
+        plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 " + args + " --out '" + dir + "/never'");
     EXPECT_EQ(e.code, 2) << args;
     EXPECT_NE(e.err.find(says), std::string::npos) << args << "\n" << e.err;
   }
-  const auto e1 = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --order shortest --out '" + dir + "/never'");
+  const auto e1 =
+      plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --order shortest --out '" + dir + "/never'");
   EXPECT_EQ(e1.code, 2);
   EXPECT_NE(e1.err.find("--order shortest: needs --waypoints"), std::string::npos) << e1.err;
-  const auto e2 = plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --stop-at-waypoints --out '" + dir + "/never'");
+  const auto e2 =
+      plan("--map '" + dir + "/ground.xyz' --start 3,3,6 --goal 57,3,6 --stop-at-waypoints --out '" + dir + "/never'");
   EXPECT_EQ(e2.code, 2);
   EXPECT_NE(e2.err.find("--stop-at-waypoints: needs"), std::string::npos) << e2.err;
   EXPECT_FALSE(fs::exists(dir + "/never"));
@@ -762,7 +785,8 @@ TEST(PlanMissionHome, HomeIsTheGroundUnderATreeOrTheGivenPoint) {
     std::ofstream f(dir + "/tree.xyz");
     for (const torrt::Vec3f& p : pts) f << p.x() << " " << p.y() << " " << p.z() << "\n";
   }
-  const std::string base = "--map '" + dir + "/tree.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d "
+  const std::string base = "--map '" + dir +
+                           "/tree.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d "
                            "--start 85010,447010,14 --goal 85035,447035,14 --ceiling 20 --safe-dist 1 "
                            "--position-uncertainty 1 --acceptance-radius 0.5 --quiet ";
   const auto flownFromGround = [&](const std::string& out, double takeoff_z) {
@@ -826,8 +850,10 @@ TEST(PlanMissionHome, HomeIsTheGroundUnderATreeOrTheGivenPoint) {
   // --altitude-frame msl where the heights do not convert: said on stderr, not only in plan.json.
   const auto msl = plan(base + "--altitude-frame msl --out '" + dir + "/msl'");
   ASSERT_EQ(msl.code, 0) << msl.err;
-  EXPECT_NE(msl.err.find("warning: --altitude-frame msl: the map's heights do not convert"), std::string::npos) << msl.err;
-  EXPECT_EQ(json::parse(torrt::test::slurp(dir + "/msl/plan.json")).at("mission").at("altitude_frame"), "relative_to_home");
+  EXPECT_NE(msl.err.find("warning: --altitude-frame msl: the map's heights do not convert"), std::string::npos)
+      << msl.err;
+  EXPECT_EQ(json::parse(torrt::test::slurp(dir + "/msl/plan.json")).at("mission").at("altitude_frame"),
+            "relative_to_home");
   const json gp = json::parse(torrt::test::slurp(dir + "/given/plan.json"));
   EXPECT_EQ(gp.at("mission").at("home").at("rule"), "--home");
   EXPECT_DOUBLE_EQ(gp.at("mission").at("home").at("start_above_home_m").get<double>(), 15.0);
@@ -848,13 +874,16 @@ TEST(PlanMissionMessages, EndpointErrorsAreInTheFrameTheUserTyped) {
     for (int i = 0; i <= 80; ++i)
       for (int j = 0; j <= 80; ++j) f << i * 0.5 << " " << j * 0.5 << " " << (i == 40 && j == 40 ? 3 : 0) << "\n";
   }
-  const std::string base = "--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --ceiling 20 "
+  const std::string base = "--map '" + dir +
+                           "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --ceiling 20 "
                            "--safe-dist 1 --position-uncertainty 0.5 --acceptance-radius 0.5 --quiet ";
   const auto out = plan(base + "--start 85005,447005,10 --goal 85100,447010,10 --out '" + dir + "/o'");
   EXPECT_EQ(out.code, 2);
   const std::string line = torrt::test::lastErrorLine(out.err, "torrt_plan");
   EXPECT_NE(line.find("--goal (85100.000, 447010.000, 10.000) is outside the C-space [85000.000, 85040.000] x "
-                      "[447000.000, 447040.000]"), std::string::npos) << out.err;
+                      "[447000.000, 447040.000]"),
+            std::string::npos)
+      << out.err;
   EXPECT_EQ(line.find("local frame"), std::string::npos) << out.err;
   if (!haveCs2cs()) GTEST_SKIP() << "cs2cs (proj-bin) is not installed: no lon/lat check";
   const std::vector<LatLon> ll = cs2csForward({torrt::Vec3(85005, 447005, 0), torrt::Vec3(85035, 447035, 0)}, dir);
@@ -882,22 +911,25 @@ TEST(PlanMissionRoute, ZonesAreNamedAndRepeatedStopsMerge) {
     for (int i = 0; i <= 80; ++i)
       for (int j = 0; j <= 80; ++j) f << i * 0.5 << " " << j * 0.5 << " 0\n";
   }
-  const std::string base = "--map '" + dir + "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --ceiling 20 "
+  const std::string base = "--map '" + dir +
+                           "/ground.xyz' --map-offset 85000,447000,0 --crs EPSG:28992 --ceiling 20 "
                            "--safe-dist 1 --position-uncertainty 0.5 --acceptance-radius 0.5 --quiet "
                            "--start 85005,447005,10 --goal 85035,447035,10 ";
-  const std::vector<torrt::Vec3> pond = {{85015, 447015, 0}, {85025, 447015, 0}, {85025, 447025, 0}, {85015, 447025, 0}};
+  const std::vector<torrt::Vec3> pond = {
+      {85015, 447015, 0}, {85025, 447015, 0}, {85025, 447025, 0}, {85015, 447025, 0}};
   std::ofstream(dir + "/pond.geojson") << fenceGeoJson(pond, "{\"name\": \"pond\", \"type\": \"exclusion\"}", dir);
-  const std::vector<torrt::Vec3> yard = {{84999, 446999, 0}, {85039.2, 446999, 0}, {85039.2, 447039.2, 0}, {84999, 447039.2, 0}};
+  const std::vector<torrt::Vec3> yard = {
+      {84999, 446999, 0}, {85039.2, 446999, 0}, {85039.2, 447039.2, 0}, {84999, 447039.2, 0}};
   std::ofstream(dir + "/yard.geojson") << fenceGeoJson(yard, "{\"name\": \"yard\", \"type\": \"inclusion\"}", dir);
   std::ofstream(dir + "/in_pond.csv") << "x_m,y_m,z_m\n85020,447020,10\n";
-  const auto in_pond = plan(base + "--geofence '" + dir + "/pond.geojson' --waypoints '" + dir + "/in_pond.csv' --out '" +
-                            dir + "/p'");
+  const auto in_pond =
+      plan(base + "--geofence '" + dir + "/pond.geojson' --waypoints '" + dir + "/in_pond.csv' --out '" + dir + "/p'");
   EXPECT_EQ(in_pond.code, 2);
   EXPECT_NE(in_pond.err.find("waypoint 1 85020,447020,10: inside exclusion zone 0 'pond'"), std::string::npos)
       << in_pond.err;
   std::ofstream(dir + "/outside.csv") << "x_m,y_m,z_m\n85039.5,447020,10\n";
-  const auto outside = plan(base + "--geofence '" + dir + "/yard.geojson' --waypoints '" + dir + "/outside.csv' --out '" +
-                            dir + "/y'");
+  const auto outside =
+      plan(base + "--geofence '" + dir + "/yard.geojson' --waypoints '" + dir + "/outside.csv' --out '" + dir + "/y'");
   EXPECT_EQ(outside.code, 2);
   EXPECT_NE(outside.err.find("waypoint 1 85039.5,447020,10: outside every inclusion zone"), std::string::npos)
       << outside.err;

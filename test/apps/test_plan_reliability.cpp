@@ -28,7 +28,9 @@ namespace {
 
 const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
 
-torrt::test::CommandResult plan(const std::string& args) { return torrt::test::runCommand(torrt::test::torrtPlanCommand(args)); }
+torrt::test::CommandResult plan(const std::string& args) {
+  return torrt::test::runCommand(torrt::test::torrtPlanCommand(args));
+}
 
 void writeXyz(const std::string& file, const std::vector<Vec3f>& pts) {
   std::ofstream f(file);
@@ -75,8 +77,10 @@ std::vector<Vec3f> floorPoints() {
 void expectCertifiedAgainstPointsAsRead(const std::vector<Vec3f>& pts, const std::string& extra) {
   const std::string dir = torrt::test::tempDir("clean");
   writeXyz(dir + "/m.xyz", pts);
-  const auto r = plan("--map '" + dir + "/m.xyz' --map-kind full3d --safe-dist 2 --min-density 0.01 --ceiling 14 --start 2,9.5,10 "
-                      "--goal 38,9.5,10 --quiet " + extra + " --out '" + dir + "/o'");
+  const auto r = plan("--map '" + dir +
+                      "/m.xyz' --map-kind full3d --safe-dist 2 --min-density 0.01 --ceiling 14 --start 2,9.5,10 "
+                      "--goal 38,9.5,10 --quiet " +
+                      extra + " --out '" + dir + "/o'");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = slurp(dir + "/o/plan.json");
   const Path path = csvPoints(slurp(dir + "/o/path.csv"), 0);
@@ -137,7 +141,8 @@ TEST(PlanExport, ExportedMapReloadsToTheSameMapInTheFileFrame) {
       f << buf;
     }
   }
-  const std::string q = "--map '" + dir + "/utm.xyz' --start 480005,5426010,9 --goal 480035,5426010,9 --ceiling 20 --quiet";
+  const std::string q =
+      "--map '" + dir + "/utm.xyz' --start 480005,5426010,9 --goal 480035,5426010,9 --ceiling 20 --quiet";
   ASSERT_EQ(plan(q + " --export-map M.PLY --out '" + dir + "/run'").code, 0);
   ASSERT_EQ(plan(q + " --export-map '" + dir + "/m.XYZ' --out '" + dir + "/run2'").code, 0);
   ASSERT_EQ(plan(q + " --export-map '" + dir + "/m.csv' --out '" + dir + "/run3'").code, 0);
@@ -186,7 +191,8 @@ TEST(PlanOutputs, ANewRunRemovesTheStaleOutputsOfAnOtherRunOnly) {
   ASSERT_EQ(plan("--preset 1 --quiet --export-map campus.xyz --out '" + out + "'").code, 0);
   std::ofstream(out + "/notes.txt") << "mine\n";
   ASSERT_EQ(torrt::test::runCommand("'" + kFly + "' --trajectory '" + out + "' --quiet").code, 0);
-  for (const char* f : {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg", "plan.json"})
+  for (const char* f :
+       {"flight.csv", "flight.json", "top_view.svg", "side_view.svg", "tracking_error.svg", "plan.json"})
     EXPECT_TRUE(has(f)) << f;
   // A second flight replaces the flight files only.
   ASSERT_EQ(torrt::test::runCommand("'" + kFly + "' --trajectory '" + out + "' --quiet --seed 2").code, 0);
@@ -205,7 +211,8 @@ TEST(PlanOutputs, ANewRunRemovesTheStaleOutputsOfAnOtherRunOnly) {
   EXPECT_TRUE(has("path.csv"));
   // An analysis of another map: the campus plan and analysis go.
   writeXyz(dir + "/floor.xyz", floorPoints());
-  ASSERT_EQ(plan("--map '" + dir + "/floor.xyz' --analyze-only --quiet --min-density 0.01 --out '" + out + "'").code, 0);
+  ASSERT_EQ(plan("--map '" + dir + "/floor.xyz' --analyze-only --quiet --min-density 0.01 --out '" + out + "'").code,
+            0);
   for (const char* f : {"path.csv", "trajectory.csv", "plan.json", "scene.ply"}) EXPECT_FALSE(has(f)) << f;
   EXPECT_NE(slurp(out + "/analysis.json").find("floor.xyz"), std::string::npos);
   // ... and a plan of the campus removes that analysis.
@@ -243,7 +250,8 @@ TEST(PlanEndpoints, OnTheCSpaceFloorRefusedJustAbovePlanned) {
   EXPECT_FALSE(fs::exists(dir + "/never"));
   for (int seed = 1; seed <= 8; ++seed) {
     const std::string out = dir + "/s" + std::to_string(seed);
-    const auto r = plan(map + "--start 5,10,3.031 --goal 35,10,3.031 --seed " + std::to_string(seed) + " --out '" + out + "'");
+    const auto r =
+        plan(map + "--start 5,10,3.031 --goal 35,10,3.031 --seed " + std::to_string(seed) + " --out '" + out + "'");
     ASSERT_EQ(r.code, 0) << "seed " << seed << ": " << r.err;
     const std::string json = slurp(out + "/plan.json");
     const double duration = jsonNumber(json, "duration_s");
@@ -271,8 +279,8 @@ TEST(PlanMapText, DecimalCommaCsvIsRefusedNotPlannedThrough) {
         f << row;
       }
   }
-  const auto r = plan("--map '" + dir + "/roof.csv' --start 5,10,6 --goal 35,10,6 --ceiling 30 --quiet --out '" + dir +
-                      "/never'");
+  const auto r =
+      plan("--map '" + dir + "/roof.csv' --start 5,10,6 --goal 35,10,6 --ceiling 30 --quiet --out '" + dir + "/never'");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("roof.csv: line 2: '0,00;0,00;0,00' looks like decimal commas"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/never"));
@@ -318,14 +326,17 @@ TEST(PlanMapPrecision, ImplausibleExtentIsANamedError) {
 TEST(PlanMapPrecision, LostFloatPrecisionIsNamed) {
   const std::string dir = torrt::test::tempDir("prec");
   writeFloatPly(dir + "/far.ply", floorAt(4.0e7, 4.0e7), "binary_little_endian");  // float32 steps of 4 m
-  const auto r = plan("--map '" + dir + "/far.ply' --start 40000005,40000010,6 --goal 40000035,40000010,6 --quiet --out '" +
-                      dir + "/never'");
+  const auto r =
+      plan("--map '" + dir + "/far.ply' --start 40000005,40000010,6 --goal 40000035,40000010,6 --quiet --out '" + dir +
+           "/never'");
   EXPECT_EQ(r.code, 5) << r.err;
   EXPECT_NE(r.err.find("float32 coordinates are 4 m apart"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/never"));
   writeFloatPly(dir + "/utm.ply", floorAt(480000.0, 5426000.0), "binary_little_endian");  // steps of 0.5 m
-  const auto ok = plan("--map '" + dir + "/utm.ply' --start 480005,5426010,14 --goal 480035,5426010,14 --ceiling 30 "
-                       "--quiet --out '" + dir + "/o'");
+  const auto ok = plan("--map '" + dir +
+                       "/utm.ply' --start 480005,5426010,14 --goal 480035,5426010,14 --ceiling 30 "
+                       "--quiet --out '" +
+                       dir + "/o'");
   ASSERT_EQ(ok.code, 0) << ok.err;
   const std::string json = slurp(dir + "/o/plan.json");
   EXPECT_NE(json.find("\"warnings\""), std::string::npos);
@@ -337,7 +348,8 @@ TEST(PlanMapPrecision, IsprsFloat32UtmMapsStillLoad) {
   TORRT_REQUIRE_REAL_MAPS();
   const std::string dir = torrt::test::tempDir("prec");
   for (const char* name : {"CSite1_red1-utm.pcd", "CSite3_orig-utm.pcd"}) {
-    const auto r = plan("--map '" + torrt::test::dataFile(name) + "' --analyze-only --quiet --out '" + dir + "/" + name + "'");
+    const auto r =
+        plan("--map '" + torrt::test::dataFile(name) + "' --analyze-only --quiet --out '" + dir + "/" + name + "'");
     ASSERT_EQ(r.code, 0) << name << ": " << r.err;
     EXPECT_NE(slurp(dir + "/" + name + "/analysis.json").find("lost float precision"), std::string::npos) << name;
   }
@@ -348,12 +360,14 @@ TEST(PlanConfig, HashInValuesBomAndWhereAValueCameFrom) {
   fs::create_directories(dir + "/run#1");
   writeXyz(dir + "/run#1/floor.xyz", floorPoints());
   // '#' inside a value is part of it; ' #' starts a comment; a UTF-8 BOM is skipped.
-  std::ofstream(dir + "/a.yaml") << "\xEF\xBB\xBF# site\nmap: " << dir << "/run#1/floor.xyz   # the floor\nmin_density: 0.01\n";
+  std::ofstream(dir + "/a.yaml") << "\xEF\xBB\xBF# site\nmap: " << dir
+                                 << "/run#1/floor.xyz   # the floor\nmin_density: 0.01\n";
   const auto r = plan("--config '" + dir + "/a.yaml' --analyze-only --quiet --out '" + dir + "/o'");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(dir + "/o/analysis.json").find("run#1/floor.xyz"), std::string::npos);
   // A BOM before a bad key is shown as such, not as '???'.
-  std::ofstream(dir + "/b.yaml") << "\xEF\xBB\xBF" << "stepsize: 3\n";
+  std::ofstream(dir + "/b.yaml") << "\xEF\xBB\xBF"
+                                 << "stepsize: 3\n";
   const auto b = plan("--config '" + dir + "/b.yaml' --analyze-only --quiet");
   EXPECT_EQ(b.code, 3);
   EXPECT_NE(b.err.find("unknown key 'stepsize'"), std::string::npos) << b.err;
@@ -362,7 +376,8 @@ TEST(PlanConfig, HashInValuesBomAndWhereAValueCameFrom) {
   std::ofstream(dir + "/c.yaml") << "seed: 2\nmap: relative/site.ply\n";
   const auto c = plan("--config '" + dir + "/c.yaml' --analyze-only --quiet");
   EXPECT_EQ(c.code, 3);
-  EXPECT_NE(c.err.find("relative/site.ply: no such file (--map from config " + dir + "/c.yaml line 2"), std::string::npos)
+  EXPECT_NE(c.err.find("relative/site.ply: no such file (--map from config " + dir + "/c.yaml line 2"),
+            std::string::npos)
       << c.err;
 }
 
@@ -397,7 +412,8 @@ TEST(PlanConfig, MalformedFilesAreFileErrorsNamingTheLine) {
       {"nocolon.yaml", "preset: 1\nseed 3\n", "nocolon.yaml: line 2: expected 'key: value', got 'seed 3'"},
       {"repeated.yaml", "preset: 1\nseed: 3\n# a comment\nseed: 4\n", "repeated.yaml: line 4: key 'seed' repeated"},
       {"bool.yaml", "preset: 1\nquiet: yes\n", "bool.yaml: line 2: quiet: 'yes' is not true/false"},
-      {"binary.yaml", std::string("preset: 1\nseed: 3\nsm") + '\0' + "other: none\n", "binary.yaml: line 3: binary data"},
+      {"binary.yaml", std::string("preset: 1\nseed: 3\nsm") + '\0' + "other: none\n",
+       "binary.yaml: line 3: binary data"},
   };
   for (const Case& c : cases) {
     {
@@ -439,7 +455,8 @@ TEST(PlanMapText, AMapOfDuplicatesOnlyIsUnusable) {
   for (const std::string mode : {"--analyze-only", "--start 1,2,8 --goal 1,2,9"}) {
     const auto r = plan("--map '" + dir + "/dups.xyz' " + mode + " --out '" + dir + "/o'");
     EXPECT_EQ(r.code, 5) << mode << "\n" << r.err;
-    EXPECT_NE(r.err.find("is unusable: surface density 0.000 pts/m^2 is at or below the lower bound"), std::string::npos)
+    EXPECT_NE(r.err.find("is unusable: surface density 0.000 pts/m^2 is at or below the lower bound"),
+              std::string::npos)
         << mode << " said: " << r.err;
     if (mode == "--analyze-only") {
       EXPECT_NE(r.out.find("1 points (0 non-finite, 2 duplicates dropped)"), std::string::npos) << r.out;
@@ -454,7 +471,8 @@ TEST(PlanLimits, UnreachableSpeedLimitsAreNoResultAndWriteNothing) {
   // exit 4 (no result) and no files; the path is found, so this is the smoother's refusal.
   const std::string dir = torrt::test::tempDir("limits");
   for (const std::string smoother : {"minsnap", "bspline"}) {
-    const auto r = plan("--preset 1 --seed 1 --max-speed 0.001 --smoother " + smoother + " --quiet --out '" + dir + "/" + smoother + "'");
+    const auto r = plan("--preset 1 --seed 1 --max-speed 0.001 --smoother " + smoother + " --quiet --out '" + dir +
+                        "/" + smoother + "'");
     EXPECT_EQ(r.code, 4) << smoother << "\n" << r.err;
     EXPECT_NE(r.err.find("limits_unreachable"), std::string::npos) << smoother << " said: " << r.err;
     EXPECT_NE(r.err.find("max_duration_s 36000"), std::string::npos) << smoother << " said: " << r.err;

@@ -21,7 +21,9 @@ namespace {
 const std::string kBench = TORRT_BINARY_DIR "/apps/torrt_bench";
 using torrt::test::slurp;
 
-torrt::test::CommandResult bench(const std::string& args) { return torrt::test::runCommand("'" + kBench + "' " + args); }
+torrt::test::CommandResult bench(const std::string& args) {
+  return torrt::test::runCommand("'" + kBench + "' " + args);
+}
 
 /// A 240 x 60 m ground every metre and a 12 m wall across x = 120 with a gap at y in [25, 37],
 /// as one file and as two tiles split at x = 120, in `metres_per_unit` units.
@@ -60,7 +62,8 @@ TEST(BenchMapFlags, TilesAndFeetGiveTheMergedMetreMapsQueries) {
   writeMaps(dir, 0.3048, "wall_ft");
   const auto one = bench("--map '" + dir + "/wall.xyz'" + kRun + " --out '" + dir + "/one'");
   ASSERT_EQ(one.code, 0) << one.err;
-  const auto two = bench("--map '" + dir + "/wall_w.xyz' --map '" + dir + "/wall_e.xyz'" + kRun + " --out '" + dir + "/two'");
+  const auto two =
+      bench("--map '" + dir + "/wall_w.xyz' --map '" + dir + "/wall_e.xyz'" + kRun + " --out '" + dir + "/two'");
   ASSERT_EQ(two.code, 0) << two.err;
   const auto ft = bench("--map '" + dir + "/wall_ft.xyz' --units ft" + kRun + " --out '" + dir + "/ft'");
   ASSERT_EQ(ft.code, 0) << ft.err;

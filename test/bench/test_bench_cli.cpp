@@ -109,7 +109,8 @@ TEST(BenchCli, WarframeSampleIsSolvedAndNearTheOptimum) {
   const std::string dir = torrt::test::tempDir("bench_wf");
   fs::create_symlink(wf + "/Simple.3dmap", dir + "/Simple.3dmap");
   fs::create_symlink(wf + "/Simple.3dmap.3dscen", dir + "/Simple.3dmap.3dscen");
-  const CliRun r = bench("--warframe '" + dir + "' --problems 10 --warframe-optimize 0.1 --quiet --out '" + dir + "/out'");
+  const CliRun r =
+      bench("--warframe '" + dir + "' --problems 10 --warframe-optimize 0.1 --quiet --out '" + dir + "/out'");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(dir + "/out/warframe.csv");
   std::istringstream in(csv);
@@ -146,8 +147,8 @@ TEST(BenchCli, OutOfMemoryHasItsOwnExitCode) {
   GTEST_SKIP() << "AddressSanitizer aborts on allocation failure instead of throwing std::bad_alloc";
 #endif
   const std::string out = torrt::test::tempDir("bench_oom") + "/never";
-  const CliRun r = bench("--map '" + smallMap() + "' --compare-backends --backend-points 2000000000000 --quiet --out '" +
-                         out + "'");
+  const CliRun r =
+      bench("--map '" + smallMap() + "' --compare-backends --backend-points 2000000000000 --quiet --out '" + out + "'");
   EXPECT_EQ(r.code, 6) << r.err;
   EXPECT_NE(r.err.find("torrt_bench: error: out of memory"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));

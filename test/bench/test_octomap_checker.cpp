@@ -64,8 +64,7 @@ TEST(OctomapChecker, AcceptedSegmentsKeepTheSafeDistanceByBruteForce) {
       continue;
     }
     ++accepted;
-    const double brute =
-        test::bruteMinClearance(map->points(), cc->mapKind(), {a, b}, 0.05, cc->safeDistance() + 1.0);
+    const double brute = test::bruteMinClearance(map->points(), cc->mapKind(), {a, b}, 0.05, cc->safeDistance() + 1.0);
     EXPECT_GE(brute, cc->safeDistance() - 1e-6) << formatVec(a) << " -> " << formatVec(b);
   }
   EXPECT_GT(accepted, 5);

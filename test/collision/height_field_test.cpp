@@ -58,8 +58,10 @@ TEST(HeightField, DilationEqualsItsDefinitionInEveryCell) {
           continue;
         }
         const double below = std::nextafter(want, -std::numeric_limits<float>::infinity());
-        EXPECT_TRUE(field.surelyWithin(Vec3(centre.x(), centre.y(), below))) << "cell " << i << ", " << j << ", s " << s;
-        EXPECT_FALSE(field.surelyWithin(Vec3(centre.x(), centre.y(), want))) << "cell " << i << ", " << j << ", s " << s;
+        EXPECT_TRUE(field.surelyWithin(Vec3(centre.x(), centre.y(), below)))
+            << "cell " << i << ", " << j << ", s " << s;
+        EXPECT_FALSE(field.surelyWithin(Vec3(centre.x(), centre.y(), want)))
+            << "cell " << i << ", " << j << ", s " << s;
       }
   }
 }

@@ -117,7 +117,8 @@ TEST(CheckerViews, ShortcutsHonourTheMinimumAdvanceRatio) {
   EXPECT_GT(bent.length_after_m, 20.5) << "the shortcut ignored min_advance_ratio";
   const CollisionChecker strict = coarse.inflated(0.25);
   for (std::size_t i = 0; i + 1 < bent.path.size(); ++i)
-    EXPECT_TRUE(strict.checkSegment(bent.path[i], bent.path[i + 1]).free || coarse.checkSegment(bent.path[i], bent.path[i + 1]).free);
+    EXPECT_TRUE(strict.checkSegment(bent.path[i], bent.path[i + 1]).free ||
+                coarse.checkSegment(bent.path[i], bent.path[i + 1]).free);
 }
 
 TEST(CheckerViews, CertifiedPrefixStopsBeforeTheObstacle) {
@@ -133,7 +134,8 @@ TEST(CheckerViews, CertifiedPrefixStopsBeforeTheObstacle) {
     EXPECT_GE(world->exactDistance(Vec3(0, -10 + 11.9 * f, 0)), 1.0 - 1e-9);
   // Along the wall (balls of radius 0.5 at S = 1.5): free with the default ratio, cut short
   // after one ball by a ratio of 1.
-  EXPECT_TRUE(CollisionChecker(wallAtY2(), wallOptions(1.5, 0.01)).certifiedPrefix(Vec3(-20, 0, 0), Vec3(20, 0, 0)).free);
+  EXPECT_TRUE(
+      CollisionChecker(wallAtY2(), wallOptions(1.5, 0.01)).certifiedPrefix(Vec3(-20, 0, 0), Vec3(20, 0, 0)).free);
   const CollisionChecker coarse(wallAtY2(), wallOptions(1.5, 1.0));
   const PrefixCheck cut = coarse.certifiedPrefix(Vec3(-20, 0, 0), Vec3(20, 0, 0));
   EXPECT_FALSE(cut.free);

@@ -102,7 +102,8 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
     if (sc.free) {
       ++free_count;
       // Certification says every point is >= S: the certified lower bound shows it to 1e-6.
-      ASSERT_GE(bracket.lower, s - 1e-6) << "certified segment comes too close: " << formatVec(a) << " -> " << formatVec(e);
+      ASSERT_GE(bracket.lower, s - 1e-6) << "certified segment comes too close: " << formatVec(a) << " -> "
+                                         << formatVec(e);
     } else {
       ++blocked_count;
       if (sc.reason == PointStatus::TooClose || sc.reason == PointStatus::BelowSurface) {
@@ -120,7 +121,9 @@ void checkAgainstOracle(const MapPtr& map, MapKind kind, double s, std::uint64_t
 
 }  // namespace
 
-TEST(Collision, Full3dMatchesOracleExactly) { checkAgainstOracle(randomCloud(1, 3000), MapKind::Full3d, 1.5, 11, 400, 300, 1e-4); }
+TEST(Collision, Full3dMatchesOracleExactly) {
+  checkAgainstOracle(randomCloud(1, 3000), MapKind::Full3d, 1.5, 11, 400, 300, 1e-4);
+}
 
 TEST(Collision, AirborneIsACertifiedLowerBound) {
   // The surface grid cell is S/8: the bound is at most a cell diagonal below the exact value.
@@ -324,7 +327,8 @@ TEST(PathMinClearance, IsTheCheckersClearanceAtTheBruteForceSamples) {
     EXPECT_GT(close, 0) << toString(kind);
   }
   // A single vertex is its point's clearance.
-  const MapPtr one = PointCloudMap::fromPoints(std::vector<Vec3f>{Vec3f(0, 0, 0), Vec3f(40, 40, 0)}, CleaningOptions{}, "two");
+  const MapPtr one =
+      PointCloudMap::fromPoints(std::vector<Vec3f>{Vec3f(0, 0, 0), Vec3f(40, 40, 0)}, CleaningOptions{}, "two");
   CheckerOptions o;
   o.safe_distance_m = 1.0;
   o.map_kind = MapKind::Full3d;

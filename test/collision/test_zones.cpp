@@ -32,7 +32,9 @@ PrismZone zone(bool inclusion, double lo, double hi) {
 }
 
 // Inside the L by its own definition (two rectangles), not by insidePolygon.
-bool inL(double x, double y) { return (x >= 0 && x <= 10 && y >= 0 && y <= 5) || (x >= 0 && x <= 5 && y >= 0 && y <= 10); }
+bool inL(double x, double y) {
+  return (x >= 0 && x <= 10 && y >= 0 && y <= 5) || (x >= 0 && x <= 5 && y >= 0 && y <= 10);
+}
 
 // Brute force: the distance from p to the points of a grid (step h) over [-6, 16]^2 x [zlo, zhi]
 // that are in the forbidden set. Every grid point is in the set, so the answer is >= the true
@@ -121,9 +123,9 @@ TEST(Zones, CheckerCertifiesSegmentsAgainstTheZonesByBruteForce) {
   CheckerOptions o = test::sphereWorldOptions(1.0, Aabb(Vec3(-20, -20, -20), Vec3(30, 30, 30)));
   o.zones = {zone(false, 2, 8)};
   const CollisionChecker cc(far, o);
-  EXPECT_FALSE(cc.isFree(Vec3(2, 2, 5)));                      // inside the prism
-  EXPECT_FALSE(cc.isFree(Vec3(10.5, 2, 5)));                   // 0.5 m from it
-  EXPECT_TRUE(cc.isFree(Vec3(11.5, 2, 5)));                    // 1.5 m from it
+  EXPECT_FALSE(cc.isFree(Vec3(2, 2, 5)));                              // inside the prism
+  EXPECT_FALSE(cc.isFree(Vec3(10.5, 2, 5)));                           // 0.5 m from it
+  EXPECT_TRUE(cc.isFree(Vec3(11.5, 2, 5)));                            // 1.5 m from it
   EXPECT_FALSE(cc.checkSegment(Vec3(-5, 2, 5), Vec3(15, 2, 5)).free);  // through it
   EXPECT_TRUE(cc.checkSegment(Vec3(-5, 2, 9.5), Vec3(15, 2, 9.5)).free) << "1.5 m above its top";
   EXPECT_TRUE(cc.checkSegment(Vec3(15, 7, 5), Vec3(6.5, 6.5, 5)).free) << "into the notch, >= 1.5 m from the walls";

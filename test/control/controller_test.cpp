@@ -9,7 +9,6 @@
 namespace torrt {
 namespace {
 
-
 TEST(Controller, PaperExactModeIsEquations8To11) {
   QuadrotorParams model;
   ControllerOptions o;
@@ -31,8 +30,8 @@ TEST(Controller, PaperExactModeIsEquations8To11) {
   const ControllerGains& k = o.gains;
   const double g = model.gravity_mps2;
   // eq. 8
-  const Vec3 a = r.a_w_mps2 + k.kv_pos_per_s.cwiseProduct(r.v_w_mps - x.v_w_mps) +
-                 k.kp_pos_per_s2.cwiseProduct(r.p_w_m - x.p_w_m);
+  const Vec3 a =
+      r.a_w_mps2 + k.kv_pos_per_s.cwiseProduct(r.v_w_mps - x.v_w_mps) + k.kp_pos_per_s2.cwiseProduct(r.p_w_m - x.p_w_m);
   EXPECT_LT((u.a_cmd_w_mps2 - a).norm(), 1e-12);
   // eq. 9
   const double phi = (a.x() * std::sin(r.yaw_rad) - a.y() * std::cos(r.yaw_rad)) / g;
@@ -45,9 +44,9 @@ TEST(Controller, PaperExactModeIsEquations8To11) {
   // eq. 11 with omega_des = (0, 0, psi_dot_des)
   const Vec3 el = eulerFromQuaternion(x.q_wb);
   const Vec3 el_des(phi, theta, r.yaw_rad);
-  const Vec3 M = model.inertia_kgm2.cwiseProduct(
-      k.kv_att_per_s.cwiseProduct(Vec3(0, 0, r.yaw_rate_radps) - x.omega_b_radps) +
-      k.kp_att_per_s2.cwiseProduct(el_des - el));
+  const Vec3 M =
+      model.inertia_kgm2.cwiseProduct(k.kv_att_per_s.cwiseProduct(Vec3(0, 0, r.yaw_rate_radps) - x.omega_b_radps) +
+                                      k.kp_att_per_s2.cwiseProduct(el_des - el));
   EXPECT_LT((u.wrench_cmd.moment_b_Nm - M).norm(), 1e-12);
   // (This deliberately large attitude error saturates the rotors; wrench_applied reports what
   // they can do, see MotorMixing tests.)

@@ -20,9 +20,7 @@ TEST(Json, UnsignedSeedsKeepTheirFullRange) {
   EXPECT_NE(o.dump().find("\"seed\": 18000000000000000000"), std::string::npos) << o.dump();
 }
 
-TEST(Json, EscapesControlsAndQuotes) {
-  EXPECT_EQ(jsonEscape("a\"b\\c\nd\te\x01"), "a\\\"b\\\\c\\nd\\te\\u0001");
-}
+TEST(Json, EscapesControlsAndQuotes) { EXPECT_EQ(jsonEscape("a\"b\\c\nd\te\x01"), "a\\\"b\\\\c\\nd\\te\\u0001"); }
 
 TEST(Json, WellFormedUtf8PassesThrough) {
   const std::string s = "Delft \xC3\xA9t\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9A\x81";  // é, €, 🚁
@@ -34,7 +32,9 @@ TEST(Json, BytesThatAreNotUtf8BecomeCodePoints) {
   // and a sequence cut off at the end: each byte that is not part of well-formed UTF-8 is
   // written as \u00XX, so the document is valid JSON whatever the file name was.
   EXPECT_EQ(jsonEscape("caf\xE9.ply"), "caf\\u00e9.ply");
-  EXPECT_EQ(jsonEscape("a\x80" "b"), "a\\u0080b");
+  EXPECT_EQ(jsonEscape("a\x80"
+                       "b"),
+            "a\\u0080b");
   EXPECT_EQ(jsonEscape("\xC0\xAF"), "\\u00c0\\u00af");
   EXPECT_EQ(jsonEscape("\xED\xA0\x80"), "\\u00ed\\u00a0\\u0080");
   EXPECT_EQ(jsonEscape("x\xE2\x82"), "x\\u00e2\\u0082");

@@ -11,9 +11,8 @@
 namespace torrt {
 namespace {
 
-
-Eigen::VectorXd integrateOpenLoop(const QuadrotorParams& params, const QuadState& x0, const Wrench& w,
-                                  const Vec3& wind, double t_end, const IntegratorOptions& opts = {}) {
+Eigen::VectorXd integrateOpenLoop(const QuadrotorParams& params, const QuadState& x0, const Wrench& w, const Vec3& wind,
+                                  double t_end, const IntegratorOptions& opts = {}) {
   OdeIntegrator integ(
       QuadState::kSize,
       [&](double, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {

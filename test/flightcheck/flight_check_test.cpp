@@ -154,7 +154,8 @@ TEST(FlightCheck, AWeakTrackerGetsAMarginThatHoldsInOtherWinds) {
   EXPECT_GE(r.worst_clearance_m, an.safe_distance_m);
   // The returned path and trajectory are certified at S + margin by the raised checker.
   const CollisionChecker wide = checker->inflated(r.margin_m);
-  for (std::size_t i = 0; i + 1 < r.plan.path.size(); ++i) EXPECT_TRUE(wide.checkSegment(r.plan.path[i], r.plan.path[i + 1]).free);
+  for (std::size_t i = 0; i + 1 < r.plan.path.size(); ++i)
+    EXPECT_TRUE(wide.checkSegment(r.plan.path[i], r.plan.path[i + 1]).free);
   EXPECT_TRUE(r.smoothing.certified);
   // Other winds, other seeds: brute force on every flight.
   for (const double deg : {22.5, 112.5, 202.5, 292.5}) {
@@ -224,8 +225,9 @@ TEST(FlightEstimate, StillAirEnergyIsTheFlightsRotorPower) {
   const PowerModel& pm = m.power;
   const double T = m.vehicle.mass_kg * m.vehicle.gravity_mps2 / 4.0;
   const double A = kPi * pm.rotor_radius_m * pm.rotor_radius_m;
-  const double P = 4.0 * std::pow(T, 1.5) / (pm.figure_of_merit * pm.drive_efficiency * std::sqrt(2.0 * pm.air_density_kgpm3 * A)) +
-                   pm.avionics_W;
+  const double P =
+      4.0 * std::pow(T, 1.5) / (pm.figure_of_merit * pm.drive_efficiency * std::sqrt(2.0 * pm.air_density_kgpm3 * A)) +
+      pm.avionics_W;
   const double duration = 10.0 + m.sim.settle_time_s;
   EXPECT_NEAR(e.energy.duration_s, duration, 0.011);
   EXPECT_NEAR(e.energy.mean_power_W, P, 0.01 * P);
@@ -234,7 +236,8 @@ TEST(FlightEstimate, StillAirEnergyIsTheFlightsRotorPower) {
 
 TEST(FlightCheckCli, PlanJsonGivesTheStillAirEnergyTorrtFlyMeasures) {
   const std::string dir = test::tempDir("fc_energy");
-  const auto plan = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 1 --quiet --out '" + dir + "'");
+  const auto plan =
+      test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 1 --quiet --out '" + dir + "'");
   ASSERT_EQ(plan.code, 0) << plan.err;
   const auto fly = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_fly' --trajectory '" + dir + "' --quiet");
   ASSERT_EQ(fly.code, 0) << fly.err;
@@ -279,9 +282,10 @@ TEST(FlightCheckCli, AhnLowAltitudeFlightsKeepSInWindsTheCheckNeverFlew) {
     // Every wind on the first query; the strongest on the second.
     const std::vector<Wind> winds = qi == 0 ? all : std::vector<Wind>{all.back()};
     const std::string dir = test::tempDir("fc_ahn") + "/q" + std::to_string(qi++);
-    const auto plan = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --map '" + map_path + "' --start " +
-                                       q.start + " --goal " + q.goal + " --seed 5 --step-size 5 --safe-dist 3 --ceiling " +
-                                       q.ceiling + " --wind-envelope 8 --gust-intensity 2.5 --quiet --out '" + dir + "'");
+    const auto plan =
+        test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --map '" + map_path + "' --start " +
+                         q.start + " --goal " + q.goal + " --seed 5 --step-size 5 --safe-dist 3 --ceiling " +
+                         q.ceiling + " --wind-envelope 8 --gust-intensity 2.5 --quiet --out '" + dir + "'");
     ASSERT_EQ(plan.code, 0) << plan.err;
     for (const auto& w : winds) {
       const double a = w.deg * kPi / 180.0;

@@ -46,7 +46,8 @@ TEST(FlyBounds, OverlongFlightsAreRefusedUpFront) {
       {"--trajectory '" + long_file + "'", 3, "more than the 7200 s bound"},
       {"--trajectory '" + ok_file + "' --settle-time 1e9", 2, "--settle-time: 1e9 s is above"},
       {"--trajectory '" + ok_file + "' --rate 1e6", 2, "--rate: 1e6 Hz"},
-      {"--trajectory '" + ok_file + "' --settle-time 7000 --rate 20000 --log-rate 20000", 2, "--log-rate: 20000 Hz over"},
+      {"--trajectory '" + ok_file + "' --settle-time 7000 --rate 20000 --log-rate 20000", 2,
+       "--log-rate: 20000 Hz over"},
   };
   for (const auto& c : cases) {
     const std::string out = dir + "/never";
@@ -66,8 +67,8 @@ TEST(FlyBounds, MemoryExhaustionIsExitSix) {
   // address-space limit: the documented out-of-memory code, not "internal error".
   const std::string dir = torrt::test::tempDir("fly_oom");
   const std::string file = hoverCsv(dir, 7000.0);
-  const auto r = torrt::test::runCommand("ulimit -v 200000; '" + kFly + "' --trajectory '" + file + "' --quiet --out '" +
-                                         dir + "/never'");
+  const auto r = torrt::test::runCommand("ulimit -v 200000; '" + kFly + "' --trajectory '" + file +
+                                         "' --quiet --out '" + dir + "/never'");
   EXPECT_EQ(r.code, 6) << r.err;
   EXPECT_NE(r.err.find("torrt_fly: error: out of memory"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/never"));

@@ -88,9 +88,12 @@ TEST(FlyCli, NumberFlagsSayWhatIsWrongWithTheText) {
   const std::string dir = torrt::test::tempDir("fly_numbers");
   const std::string traj = goodTrajectory(dir);
   const std::pair<const char*, const char*> cases[] = {
-      {"0x10", "--battery-wh: '0x10' is not a decimal number"},  {"12abc", "--battery-wh: '12abc' is not a decimal number"},
-      {"1,5", "--battery-wh: '1,5' is not a decimal number"},    {"inf", "--battery-wh: 'inf' is not a finite number"},
-      {"nan", "--battery-wh: 'nan' is not a finite number"},     {"1e999", "--battery-wh: '1e999' is not a finite number"},
+      {"0x10", "--battery-wh: '0x10' is not a decimal number"},
+      {"12abc", "--battery-wh: '12abc' is not a decimal number"},
+      {"1,5", "--battery-wh: '1,5' is not a decimal number"},
+      {"inf", "--battery-wh: 'inf' is not a finite number"},
+      {"nan", "--battery-wh: 'nan' is not a finite number"},
+      {"1e999", "--battery-wh: '1e999' is not a finite number"},
   };
   for (const auto& [value, needle] : cases) {
     const RunResult r = fly("--trajectory '" + traj + "' --battery-wh '" + value + "' --out '" + dir + "/o'", dir);
@@ -135,7 +138,7 @@ TEST(FlyCli, MalformedTrajectoriesExitThreeWithOneLineErrorsAndNoOutput) {
     EXPECT_NE(r.err.find(c.expect1), std::string::npos) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(c.expect2), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;  // one line
-    EXPECT_FALSE(fs::exists(dir + "/out")) << c.name;  // no partial output
+    EXPECT_FALSE(fs::exists(dir + "/out")) << c.name;                                       // no partial output
   }
   const std::string dir = torrt::test::tempDir("fly_missing");
   const RunResult r = fly("--trajectory '" + dir + "/nope.csv'", dir);
@@ -149,10 +152,12 @@ TEST(FlyCli, FliesAndWritesEveryOutput) {
   // A torrt_plan-style directory as input: outputs go beside trajectory.csv by default.
   const RunResult r = fly("--trajectory '" + dir + "' --quiet", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"flight.csv", "flight.json", "flight.html", "top_view.svg", "side_view.svg", "tracking_error.svg"})
+  for (const char* f :
+       {"flight.csv", "flight.json", "flight.html", "top_view.svg", "side_view.svg", "tracking_error.svg"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   // Without --map and without a plan.json beside the trajectory the page says it has no map.
-  EXPECT_NE(slurp(dir + "/flight.html").find("none (no --map and no plan.json beside the trajectory)"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/flight.html").find("none (no --map and no plan.json beside the trajectory)"),
+            std::string::npos);
   EXPECT_EQ(slurp(dir + "/top_view.svg").find("map height"), std::string::npos);
   const std::string csv = slurp(dir + "/flight.csv");
   EXPECT_EQ(csv.rfind("t_s,x_m,y_m,z_m,xd_m,yd_m,zd_m,", 0), 0u);
@@ -170,7 +175,8 @@ TEST(FlyCli, FliesAndWritesEveryOutput) {
 TEST(FlyCli, SameSeedGivesByteIdenticalOutputs) {
   const std::string dir = torrt::test::tempDir("fly_det");
   const std::string traj = goodTrajectory(dir);
-  const std::string args = "--trajectory '" + traj + "' --out '" + dir + "/out' --wind 3,-2,0 --gust-intensity 1.5 "
+  const std::string args = "--trajectory '" + traj + "' --out '" + dir +
+                           "/out' --wind 3,-2,0 --gust-intensity 1.5 "
                            "--position-noise 0.01 --seed 9 --quiet";
   ASSERT_EQ(fly(args, dir).code, 0);
   const std::string csv1 = slurp(dir + "/out/flight.csv"), json1 = slurp(dir + "/out/flight.json");
@@ -182,8 +188,9 @@ TEST(FlyCli, SameSeedGivesByteIdenticalOutputs) {
   EXPECT_EQ(svg1, slurp(dir + "/out/top_view.svg"));
   EXPECT_NE(json1.find("\"timing\""), std::string::npos);
   // Another seed: other gusts, another flight.
-  ASSERT_EQ(fly("--trajectory '" + traj + "' --out '" + dir + "/out2' --wind 3,-2,0 --gust-intensity 1.5 "
-                "--position-noise 0.01 --seed 10 --quiet",
+  ASSERT_EQ(fly("--trajectory '" + traj + "' --out '" + dir +
+                    "/out2' --wind 3,-2,0 --gust-intensity 1.5 "
+                    "--position-noise 0.01 --seed 10 --quiet",
                 dir)
                 .code,
             0);
@@ -227,7 +234,8 @@ TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
   const std::string dir = torrt::test::tempDir("fly_map");
   const std::string map = groundMap(dir);
   const std::string traj = goodTrajectory(dir);  // z 10 -> 12: 4 m above the 6 m block
-  RunResult r = fly("--trajectory '" + traj + "' --map '" + map + "' --safe-dist 2 --out '" + dir + "/hi' --quiet", dir);
+  RunResult r =
+      fly("--trajectory '" + traj + "' --map '" + map + "' --safe-dist 2 --out '" + dir + "/hi' --quiet", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   std::string json = slurp(dir + "/hi/flight.json");
   EXPECT_NE(json.find("\"collided\": false"), std::string::npos) << json;
@@ -260,7 +268,9 @@ TEST(FlyCli, MapClearanceIsReportedAndACloseFlightCollides) {
   EXPECT_EQ(r.code, 9) << r.err;
   EXPECT_NE(slurp(dir + "/ou/flight.json").find("\"status\": \"outside_known_map\""), std::string::npos);
   // A battery too small for the flight: battery_exhausted, exit 10.
-  r = fly("--trajectory '" + traj + "' --map '" + map + "' --safe-dist 2 --battery-wh 0.01 --out '" + dir + "/bat' --quiet", dir);
+  r = fly(
+      "--trajectory '" + traj + "' --map '" + map + "' --safe-dist 2 --battery-wh 0.01 --out '" + dir + "/bat' --quiet",
+      dir);
   EXPECT_EQ(r.code, 10) << r.err;
   EXPECT_NE(slurp(dir + "/bat/flight.json").find("\"battery_exhausted\""), std::string::npos);
   // A broken map file is a file error.
@@ -313,7 +323,8 @@ TEST(FlyCli, PlanSmoothFlyOnARealUtmMapKeepsTheClearance) {
   ASSERT_FALSE(sm.trajectory.empty()) << sm.message;
   const std::string dir = torrt::test::tempDir("fly_utm");
   write(dir + "/trajectory.csv", trajectoryCsv(sm.trajectory, 100.0, map->offset()));
-  const RunResult r = fly("--trajectory '" + dir + "' --map '" + map_path + "' --wind 3,2,0 --gust-intensity 1 --quiet", dir);
+  const RunResult r =
+      fly("--trajectory '" + dir + "' --map '" + map_path + "' --wind 3,2,0 --gust-intensity 1 --quiet", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = slurp(dir + "/flight.json");
   EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos) << json;
@@ -328,8 +339,8 @@ TEST(FlyCli, ReadmePlanThenFlyChain) {
   const std::string plan = TORRT_BINARY_DIR "/apps/torrt_plan";
   if (!fs::exists(plan)) GTEST_SKIP() << plan << " not built";
   const std::string dir = torrt::test::tempDir("fly_chain");
-  const std::string cmd = "'" + plan + "' --max-time 600 --preset 1 --export-map campus.ply --out '" + dir + "/run' --quiet >'" +
-                          dir + "/plan.txt' 2>&1";
+  const std::string cmd = "'" + plan + "' --max-time 600 --preset 1 --export-map campus.ply --out '" + dir +
+                          "/run' --quiet >'" + dir + "/plan.txt' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir + "/plan.txt");
   ASSERT_TRUE(fs::exists(dir + "/run/trajectory.csv"));
   const RunResult r = fly("--trajectory '" + dir + "/run' --map '" + dir + "/run/campus.ply' --quiet", dir);

@@ -23,9 +23,13 @@ namespace {
 
 using P = torrt::test::ScenePoint;
 std::vector<P> scene() { return torrt::test::pillarWallScene(); }
-std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) { return torrt::test::sceneXyz(pts, metres_per_unit, 5); }
+std::string xyz(const std::vector<P>& pts, double metres_per_unit = 1.0) {
+  return torrt::test::sceneXyz(pts, metres_per_unit, 5);
+}
 std::vector<P> flown(const std::string& file) { return torrt::test::csvPoints(file, 1); }
-double clearance(const std::vector<P>& path, const std::vector<P>& pts) { return torrt::test::bruteSegmentClearance(path, pts); }
+double clearance(const std::vector<P>& path, const std::vector<P>& pts) {
+  return torrt::test::bruteSegmentClearance(path, pts);
+}
 std::string lastErrorLine(const std::string& err) { return torrt::test::lastErrorLine(err, "torrt_fly"); }
 
 const std::string kFly = TORRT_BINARY_DIR "/apps/torrt_fly";
@@ -83,11 +87,13 @@ TEST_F(FlyMapFlags, FeetTilesAndACropGiveTheMetreMapsClearance) {
   write(dir + "/tiles/w.xyz", xyz(west));
   write(dir + "/tiles/e.xyz", xyz(east));
   for (const auto& [maps, out] : std::vector<std::pair<std::string, std::string>>{
-           {"--map '" + dir + "/tiles/w.xyz' --map '" + dir + "/tiles/e.xyz'", "two"}, {"--map '" + dir + "/tiles'", "dir"}}) {
+           {"--map '" + dir + "/tiles/w.xyz' --map '" + dir + "/tiles/e.xyz'", "two"},
+           {"--map '" + dir + "/tiles'", "dir"}}) {
     const json t = flight(maps, out);
     EXPECT_EQ(t.at("clearance").at("min_clearance_m").get<double>(), c) << out;
     EXPECT_EQ(t.at("clearance").at("planned_min_clearance_m").get<double>(),
-              whole.at("clearance").at("planned_min_clearance_m").get<double>()) << out;
+              whole.at("clearance").at("planned_min_clearance_m").get<double>())
+        << out;
     EXPECT_EQ(t.at("map").at("points").get<double>(), double(pts.size())) << out;
     EXPECT_EQ(t.at("map").at("file").at("files").size(), 2u) << out;
     EXPECT_EQ(t.at("clearance").at("map").get<std::string>().find('\n'), std::string::npos) << out;
@@ -121,7 +127,8 @@ TEST_F(FlyMapFlags, BadMapFlagsAreOneLineErrors) {
       {" --crop-margin -1", "--crop-margin: '-1' must be > 0 m"},
       // The trajectory runs along y = 15 from x = 5: a 0.5 m margin is narrower than S + one cell
       // on each side, and a crop from x = 6 leaves the start out.
-      {" --safe-dist 1.2 --crop-margin 0.5", "--crop/--crop-margin: the crop is narrower than 2 x (S + one height cell)"},
+      {" --safe-dist 1.2 --crop-margin 0.5",
+       "--crop/--crop-margin: the crop is narrower than 2 x (S + one height cell)"},
       {" --safe-dist 1.2 --crop 6,0,60,30", "--crop/--crop-margin: 5,15,1.3 is within S + one height cell"},
   };
   for (const auto& [flags, needle] : cases) {

@@ -32,9 +32,11 @@ TEST(FlyOffset, APlanMadeWithAMapOffsetIsFlownOverTheOffsetMap) {
   std::ofstream(map) << torrt::test::sceneXyz(pts, 1.0, 4);
   // The scene stored with a local origin: RD New is the file's coordinates + 85000,447000,0.
   const auto plan = torrt::test::runCommand(torrt::test::torrtPlanCommand(
-      "--map '" + map + "' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d --safe-dist 1 "
+      "--map '" + map +
+      "' --map-offset 85000,447000,0 --crs EPSG:28992 --map-kind full3d --safe-dist 1 "
       "--position-uncertainty 0.5 --acceptance-radius 0.5 --start 85005,447015,6 --goal 85055,447015,6 --ceiling 20 "
-      "--quiet --out '" + dir + "/run'"));
+      "--quiet --out '" +
+      dir + "/run'"));
   ASSERT_EQ(plan.code, 0) << plan.err;
 
   // No --map-offset: the plan.json beside the trajectory gives it.
@@ -45,14 +47,16 @@ TEST(FlyOffset, APlanMadeWithAMapOffsetIsFlownOverTheOffsetMap) {
   const double measured = j.at("clearance").at("min_clearance_m").get<double>();
   std::vector<P> flown = torrt::test::csvPoints(dir + "/run/flight.csv", 1);
   ASSERT_GE(flown.size(), 2u);
-  for (P& p : flown) p.x -= 85000, p.y -= 447000;  // back to the file's frame
+  for (P& p : flown) p.x -= 85000, p.y -= 447000;                               // back to the file's frame
   EXPECT_NEAR(measured, torrt::test::bruteSegmentClearance(flown, pts), 2e-3);  // flight.csv rounds positions
   EXPECT_GE(measured, 1.0);
 
   // The wrong offset (none): every flown sample is outside the known map; the clearance was not
   // measured, so it is null, not a number.
-  const auto wrong = fly("--trajectory '" + dir + "/run' --map '" + map + "' --map-offset 0,0,0 --map-kind full3d "
-                         "--safe-dist 1 --quiet --out '" + dir + "/wrong'");
+  const auto wrong = fly("--trajectory '" + dir + "/run' --map '" + map +
+                         "' --map-offset 0,0,0 --map-kind full3d "
+                         "--safe-dist 1 --quiet --out '" +
+                         dir + "/wrong'");
   EXPECT_EQ(wrong.code, 9) << wrong.err;
   const json w = json::parse(torrt::test::slurp(dir + "/wrong/flight.json"));
   EXPECT_EQ(w.at("status"), "outside_known_map");

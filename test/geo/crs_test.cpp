@@ -56,10 +56,8 @@ double groundDistanceM(const LonLat& a, double lat_deg, double lon_deg) {
 }
 
 // AHN3-like points around Delft in RD New (EPSG:28992), metres.
-const std::vector<Vec3> kDelft = {{85000.0, 446000.0, 0.0},
-                                  {85123.456, 446789.012, 12.5},
-                                  {84000.0, 447500.0, -3.0},
-                                  {86250.75, 445010.25, 60.0}};
+const std::vector<Vec3> kDelft = {
+    {85000.0, 446000.0, 0.0}, {85123.456, 446789.012, 12.5}, {84000.0, 447500.0, -3.0}, {86250.75, 445010.25, 60.0}};
 
 }  // namespace
 
@@ -110,8 +108,7 @@ TEST(GeoTransform, NapHeightsWithoutTheirGridAreNotMadeAbsolute) {
   const GeoTransform compound("EPSG:28992+5709", kDelft.front());
   const GeoTransform plain("EPSG:28992", kDelft.front());
   EXPECT_FALSE(compound.hasAbsoluteAltitude());
-  EXPECT_NE(compound.report().vertical_note.find("NAP"), std::string::npos)
-      << compound.report().vertical_note;
+  EXPECT_NE(compound.report().vertical_note.find("NAP"), std::string::npos) << compound.report().vertical_note;
   for (const Vec3& p : kDelft) {
     const LonLat a = compound.toLonLat(p);
     const LonLat b = plain.toLonLat(p);

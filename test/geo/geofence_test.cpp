@@ -78,36 +78,29 @@ TEST(GeofenceReader, ErrorsNameTheFileTheFeatureAndTheField) {
       {"{\"type\": ", "fence.geojson: not valid JSON"},
       {R"({"type": "FeatureCollection", "features": 3})", "fence.geojson: field 'features'"},
       {oneFeature("{}", "null"), "feature 1: field 'geometry'"},
-      {oneFeature("{}", R"({"type": "Point", "coordinates": [4.3, 52.0]})"),
-       "feature 1: field 'geometry.type'"},
+      {oneFeature("{}", R"({"type": "Point", "coordinates": [4.3, 52.0]})"), "feature 1: field 'geometry.type'"},
       {oneFeature(R"({"type": "forbidden"})", kSquare), "feature 1: field 'properties.type'"},
       {oneFeature(R"({"min_alt_m": "low"})", kSquare), "feature 1: field 'properties.min_alt_m'"},
-      {oneFeature(R"({"min_alt_m": 50, "max_alt_m": 10})", kSquare),
-       "feature 1: field 'properties.max_alt_m'"},
+      {oneFeature(R"({"min_alt_m": 50, "max_alt_m": 10})", kSquare), "feature 1: field 'properties.max_alt_m'"},
       {oneFeature(R"({"name": 7})", kSquare), "feature 1: field 'properties.name'"},
       {oneFeature("[]", kSquare), "feature 1: field 'properties'"},
       {oneFeature(
            "{}",
            R"({"type": "Polygon", "coordinates": [[[4.36, 51.99], [4.38, 51.99], [4.38, 52.01], [4.37, 52.0]]]})"),
        "feature 1: field 'geometry.coordinates[0]': the ring is not closed"},
-      {oneFeature("{}",
-                  R"({"type": "Polygon", "coordinates": [[[4.36, 51.99], [4.38, 51.99], [4.36, 51.99]]]})"),
+      {oneFeature("{}", R"({"type": "Polygon", "coordinates": [[[4.36, 51.99], [4.38, 51.99], [4.36, 51.99]]]})"),
        "feature 1: field 'geometry.coordinates[0]': a linear ring needs at least 4"},
       {oneFeature(
-           "{}",
-           R"({"type": "Polygon", "coordinates": [[[52.0, 95.0], [4.38, 51.99], [4.38, 52.01], [52.0, 95.0]]]})"),
+           "{}", R"({"type": "Polygon", "coordinates": [[[52.0, 95.0], [4.38, 51.99], [4.38, 52.01], [52.0, 95.0]]]})"),
        "feature 1: field 'geometry.coordinates[0][0]': longitude/latitude out of range"},
       {oneFeature(
-           "{}",
-           R"({"type": "Polygon", "coordinates": [[[4.36, "x"], [4.38, 51.99], [4.38, 52.01], [4.36, 51.99]]]})"),
+           "{}", R"({"type": "Polygon", "coordinates": [[[4.36, "x"], [4.38, 51.99], [4.38, 52.01], [4.36, 51.99]]]})"),
        "feature 1: field 'geometry.coordinates[0][0]': expected a position"},
-      {oneFeature(
-           "{}",
-           R"({"type": "Polygon", "coordinates": [[[4.36, 51.99], [4.38, 51.99], [4.38, 52.01], [4.36, 51.99]],
+      {oneFeature("{}",
+                  R"({"type": "Polygon", "coordinates": [[[4.36, 51.99], [4.38, 51.99], [4.38, 52.01], [4.36, 51.99]],
                               [[4.37, 52.0], [4.371, 52.0], [4.371, 52.001], [4.37, 52.0]]]})"),
        "feature 1: field 'geometry.coordinates': polygons with holes are not supported"},
-      {oneFeature("{}", R"({"type": "MultiPolygon", "coordinates": []})"),
-       "feature 1: field 'geometry.coordinates'"},
+      {oneFeature("{}", R"({"type": "MultiPolygon", "coordinates": []})"), "feature 1: field 'geometry.coordinates'"},
   };
   for (const Case& c : cases) {
     const std::string msg = errorOf(c.text);
@@ -120,8 +113,7 @@ TEST(GeofenceReader, ErrorsNameTheFileTheFeatureAndTheField) {
 TEST(GeofenceReader, ZonesConvertToMapMetres) {
   const GeoTransform t("EPSG:28992", Vec3(85000.0, 446000.0, 0.0));
   // A zone drawn from known RD New corners, read back through GeoJSON.
-  const std::vector<Vec3> corners = {
-      {85000.0, 446000.0, 0.0}, {85200.0, 446000.0, 0.0}, {85200.0, 446150.0, 0.0}};
+  const std::vector<Vec3> corners = {{85000.0, 446000.0, 0.0}, {85200.0, 446000.0, 0.0}, {85200.0, 446150.0, 0.0}};
   std::string ring;
   for (const Vec3& c : corners) {
     const LonLat ll = t.toLonLat(c);

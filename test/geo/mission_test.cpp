@@ -26,10 +26,8 @@ namespace {
 // A mission over Delft in RD New: map heights in NAP, home on the ground at -2 m NAP.
 Mission delftMission() {
   Mission m;
-  m.waypoints_m = {{85000.0, 446000.0, 8.0},
-                   {85040.0, 446030.0, 20.0},
-                   {85100.0, 446100.0, 25.5},
-                   {85160.0, 446180.0, 12.25}};
+  m.waypoints_m = {
+      {85000.0, 446000.0, 8.0}, {85040.0, 446030.0, 20.0}, {85100.0, 446100.0, 25.5}, {85160.0, 446180.0, 12.25}};
   m.home_height_m = -2.0;
   m.cruise_speed_mps = 6.0;
   m.hover_speed_mps = 3.0;
@@ -242,8 +240,7 @@ TEST(PathGeoJson, IsRfc7946) {
     EXPECT_NEAR(line[i][0].get<double>(), ll.lon_deg, 1e-8);  // longitude first
     EXPECT_NEAR(line[i][1].get<double>(), ll.lat_deg, 1e-8);
   }
-  EXPECT_NE(f[0]["properties"]["altitude_reference"].get<std::string>().find("relative to home"),
-            std::string::npos);
+  EXPECT_NE(f[0]["properties"]["altitude_reference"].get<std::string>().find("relative to home"), std::string::npos);
   EXPECT_NEAR(f[0]["properties"]["alt_rel_home_m"][2].get<double>(), 27.5, 1e-9);
   EXPECT_EQ(f[1]["properties"]["role"], "home");
   EXPECT_EQ(f[1]["geometry"]["type"], "Point");
@@ -391,7 +388,8 @@ TEST(MissionExports, PositionsAgreeWithCs2csWithinOneCentimetre) {
 
   const json plan = json::parse(qgcPlanJson(g));
   const json& m = plan.at("mission");
-  EXPECT_LT(metresApart(proj[0], m.at("plannedHomePosition")[0], m.at("plannedHomePosition")[1]), 0.01);  // home below the start
+  EXPECT_LT(metresApart(proj[0], m.at("plannedHomePosition")[0], m.at("plannedHomePosition")[1]),
+            0.01);                    // home below the start
   const json& items = m.at("items");  // takeoff (at the start), waypoints 1..n-1, land
   ASSERT_EQ(items.size(), n + 1);
   for (std::size_t i = 0; i < n; ++i) {

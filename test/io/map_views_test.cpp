@@ -73,8 +73,10 @@ TEST(MapViews, ProfileIsTheHighestPointWithinTheRadius) {
         const Vec3 q = map->toFile(p.cast<double>());
         if ((q - stations[i]).head<2>().norm() <= radius) best = std::max(best, q.z());
       }
-      if (std::isfinite(best)) EXPECT_NEAR(got[i], best, 1e-4) << "station " << i << " radius " << radius;
-      else EXPECT_TRUE(std::isnan(got[i])) << "station " << i << " radius " << radius;
+      if (std::isfinite(best))
+        EXPECT_NEAR(got[i], best, 1e-4) << "station " << i << " radius " << radius;
+      else
+        EXPECT_TRUE(std::isnan(got[i])) << "station " << i << " radius " << radius;
     }
     EXPECT_TRUE(std::isnan(got.back()));
   }
@@ -122,7 +124,7 @@ TEST(MapViews, FlightPlotsDrawTheMapWhenGiven) {
   EXPECT_NE(with_map[1].second.find("highest point within S"), std::string::npos);
   EXPECT_NE(with_map[1].second.find("planned z \u00b1 S"), std::string::npos);
   EXPECT_EQ(countOf(with_map[1].second, "<polygon "), 3u);  // two profiles and the S band
-  EXPECT_EQ(with_map[2].second, plain[2].second);            // the error plot has no map
+  EXPECT_EQ(with_map[2].second, plain[2].second);           // the error plot has no map
   EXPECT_EQ(with_map, flightPlots(res, map.get(), 3.0));
 }
 

@@ -23,7 +23,8 @@ constexpr std::size_t kPoints = 2'300'000;  // above decodeRecords' 2^21
 /// Float x, y, z and an intensity byte in between (rows of 13 bytes), distinct points on a
 /// 1200 m x 1000 m terrain around `origin`; rows in `bad` hold a NaN. A binary PLY, or with `pcd`
 /// the same records as a binary PCD.
-std::string writeCloud(const std::string& path, const Vec3& origin, const std::vector<std::size_t>& bad, bool pcd = false) {
+std::string writeCloud(const std::string& path, const Vec3& origin, const std::vector<std::size_t>& bad,
+                       bool pcd = false) {
   std::ofstream out(path, std::ios::binary);
   if (pcd)
     out << "VERSION 0.7\nFIELDS x intensity y z\nSIZE 4 1 4 4\nTYPE F U F F\nCOUNT 1 1 1 1\nWIDTH " << kPoints
@@ -71,9 +72,10 @@ void expectSamePoints(const PointCloudMap& map, const std::vector<Vec3f>& want) 
   ASSERT_EQ(map.size(), want.size());
   std::size_t wrong = 0;
   for (std::size_t i = 0; i < want.size(); ++i)
-    if ((map.toFile(map.points()[i].cast<double>()) - want[i].cast<double>()).cwiseAbs().maxCoeff() > 1e-3 && ++wrong < 5)
-      ADD_FAILURE() << "point " << i << " is " << map.toFile(map.points()[i].cast<double>()).transpose() << ", the file has "
-                    << want[i].transpose();
+    if ((map.toFile(map.points()[i].cast<double>()) - want[i].cast<double>()).cwiseAbs().maxCoeff() > 1e-3 &&
+        ++wrong < 5)
+      ADD_FAILURE() << "point " << i << " is " << map.toFile(map.points()[i].cast<double>()).transpose()
+                    << ", the file has " << want[i].transpose();
   EXPECT_EQ(wrong, 0u);
 }
 

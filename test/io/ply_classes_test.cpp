@@ -34,8 +34,8 @@ std::vector<ClassedPoint> samplePoints() {
   const int classes[] = {1, 2, 2, 7, 6, 18, 2, 9, 7, 26, 1, 0, 2};
   std::vector<ClassedPoint> pts;
   for (std::size_t i = 0; i < std::size(classes); ++i)
-    pts.push_back({Vec3(static_cast<double>(i), 2.0 * static_cast<double>(i) + 1.0, 10.0 - static_cast<double>(i)),
-                   classes[i]});
+    pts.push_back(
+        {Vec3(static_cast<double>(i), 2.0 * static_cast<double>(i) + 1.0, 10.0 - static_cast<double>(i)), classes[i]});
   return pts;
 }
 
@@ -57,7 +57,8 @@ std::string header(const std::string& format, std::size_t n, const std::string& 
 }
 
 /// An ASCII PLY of the points with the class property `class_prop` ("property uchar classification").
-std::string asciiPly(const std::vector<ClassedPoint>& pts, const std::string& class_prop = "property uchar classification") {
+std::string asciiPly(const std::vector<ClassedPoint>& pts,
+                     const std::string& class_prop = "property uchar classification") {
   std::ostringstream s;
   s << header("ascii", pts.size(), class_prop);
   for (std::size_t i = 0; i < pts.size(); ++i)
@@ -66,11 +67,12 @@ std::string asciiPly(const std::vector<ClassedPoint>& pts, const std::string& cl
 }
 
 /// The same as binary little-endian, the class a uchar (or a float with `float_class`).
-std::string binaryPly(const std::vector<ClassedPoint>& pts, const std::string& class_prop = "property uchar classification",
-                      bool float_class = false) {
+std::string binaryPly(const std::vector<ClassedPoint>& pts,
+                      const std::string& class_prop = "property uchar classification", bool float_class = false) {
   std::string s = header("binary_little_endian", pts.size(), class_prop);
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const float v[3] = {static_cast<float>(pts[i].p.x()), static_cast<float>(pts[i].p.y()), static_cast<float>(pts[i].p.z())};
+    const float v[3] = {static_cast<float>(pts[i].p.x()), static_cast<float>(pts[i].p.y()),
+                        static_cast<float>(pts[i].p.z())};
     s.append(reinterpret_cast<const char*>(v), 12);
     const std::uint16_t intensity = static_cast<std::uint16_t>(100 + i);
     s.append(reinterpret_cast<const char*>(&intensity), 2);
@@ -159,13 +161,14 @@ TEST_F(PlyClasses, ClassPropertyNamesTypesAndBadValues) {
   const auto pts = samplePoints();
   const auto want = keptPoints(pts, {2}, {});
   // PDAL's sized type names, and CloudCompare's float scalar field.
-  expectPoints(readPointCloudFile(write("u8.ply", binaryPly(pts, "property uint8 classification")), keepOnly({2})), want,
-               "uint8");
-  expectPoints(readPointCloudFile(write("cc.ply", binaryPly(pts, "property float scalar_Classification", true)),
-                                  keepOnly({2})),
-               want, "CloudCompare float");
-  expectPoints(readPointCloudFile(write("cc.txt.ply", asciiPly(pts, "property float scalar_Classification")), keepOnly({2})),
-               want, "CloudCompare ascii");
+  expectPoints(readPointCloudFile(write("u8.ply", binaryPly(pts, "property uint8 classification")), keepOnly({2})),
+               want, "uint8");
+  expectPoints(
+      readPointCloudFile(write("cc.ply", binaryPly(pts, "property float scalar_Classification", true)), keepOnly({2})),
+      want, "CloudCompare float");
+  expectPoints(
+      readPointCloudFile(write("cc.txt.ply", asciiPly(pts, "property float scalar_Classification")), keepOnly({2})),
+      want, "CloudCompare ascii");
   expectPoints(readPointCloudFile(write("int.ply", asciiPly(pts, "property int Classification")), keepOnly({2})), want,
                "int");
   // A value that is no class code is an error naming the file, the vertex and the value.
@@ -184,8 +187,9 @@ TEST_F(PlyClasses, ClassPropertyNamesTypesAndBadValues) {
   const std::string n = write("neg.ply", asciiPly(bad, "property short classification"));
   EXPECT_THROW(readPointCloudFile(n), IoError);
   // A row of a dropped class is checked all the same: an int coordinate of 1.5 is refused.
-  const std::string d = write("dropped.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty int x\nproperty int y\n"
-                                             "property int z\nproperty uchar classification\nend_header\n1 2 3 2\n1.5 2 3 7\n");
+  const std::string d = write("dropped.ply",
+                              "ply\nformat ascii 1.0\nelement vertex 2\nproperty int x\nproperty int y\n"
+                              "property int z\nproperty uchar classification\nend_header\n1 2 3 2\n1.5 2 3 7\n");
   try {
     readPointCloudFile(d);
     ADD_FAILURE() << "accepted x 1.5 of type int";
@@ -195,9 +199,10 @@ TEST_F(PlyClasses, ClassPropertyNamesTypesAndBadValues) {
 }
 
 TEST_F(PlyClasses, APlyWithoutClassificationKeepsEveryPointAndRefusesAClassRequest) {
-  const std::string path = write("plain.ply",
-                                 "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                                 "property uchar label\nend_header\n0 0 0 7\n1 0 0 18\n2 0 0 2\n");
+  const std::string path =
+      write("plain.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "property uchar label\nend_header\n0 0 0 7\n1 0 0 18\n2 0 0 2\n");
   const RawCloud c = readPointCloudFile(path);
   EXPECT_EQ(c.points.size(), 3u);  // `label` is no ASPRS class: nothing dropped
   EXPECT_TRUE(c.classes_note.empty()) << c.classes_note;
@@ -304,15 +309,15 @@ TEST_F(PlyClasses, ALargeBinaryPlyDecodedOnTwoThreadsDropsAndCountsTheSameClasse
   keep_all.remove_outliers = false;
   const MapPtr m = loadMap({path}, keep_all, MapReadOptions{}, &info);
   EXPECT_EQ(info.class_dropped, noise);
-  EXPECT_NE(info.classes_note.find("kept classes {1: " + std::to_string(want.size() - ground) + ", 2: " +
-                                   std::to_string(ground) + "}"),
+  EXPECT_NE(info.classes_note.find("kept classes {1: " + std::to_string(want.size() - ground) +
+                                   ", 2: " + std::to_string(ground) + "}"),
             std::string::npos)
       << info.classes_note;
   ASSERT_EQ(m->size(), want.size());
   std::size_t wrong = 0;
   for (std::size_t i = 0; i < want.size(); ++i)
     if ((m->toFile(m->points()[i].cast<double>()) - want[i].cast<double>()).cwiseAbs().maxCoeff() > 1e-3 && ++wrong < 5)
-      ADD_FAILURE() << "point " << i << " is " << m->toFile(m->points()[i].cast<double>()).transpose() << ", the file has "
-                    << want[i].transpose();
+      ADD_FAILURE() << "point " << i << " is " << m->toFile(m->points()[i].cast<double>()).transpose()
+                    << ", the file has " << want[i].transpose();
   EXPECT_EQ(wrong, 0u);
 }

@@ -71,7 +71,8 @@ TEST(RdNewPrecision, DoublePlyPointsAndPathEndsStayWithinAMillimetre) {
   const torrt::Vec3 start(190.8 + ox, 91.3 + oy, 12.89), goal(78.8 + ox, 224.3 + oy, 7.89);
   char cmd[1024];
   std::snprintf(cmd, sizeof cmd,
-                "'%s/apps/torrt_plan' --max-time 600 --map '%s' --start %.4f,%.4f,%.4f --goal %.4f,%.4f,%.4f --seed 5 --step-size 5 "
+                "'%s/apps/torrt_plan' --max-time 600 --map '%s' --start %.4f,%.4f,%.4f --goal %.4f,%.4f,%.4f --seed 5 "
+                "--step-size 5 "
                 "--safe-dist 3 --ceiling 13.394 --smoother shortcut --quiet --out '%s/plan'",
                 TORRT_BINARY_DIR, file.c_str(), start.x(), start.y(), start.z(), goal.x(), goal.y(), goal.z(),
                 dir.c_str());

@@ -41,7 +41,8 @@ void expectIoError(const std::string& path, const std::string& needle, const Map
 std::string intBytes(long long v, int bytes, bool big) {
   std::string out(static_cast<std::size_t>(bytes), '\0');
   const auto u = static_cast<unsigned long long>(v);
-  for (int i = 0; i < bytes; ++i) out[static_cast<std::size_t>(big ? bytes - 1 - i : i)] = static_cast<char>((u >> (8 * i)) & 0xff);
+  for (int i = 0; i < bytes; ++i)
+    out[static_cast<std::size_t>(big ? bytes - 1 - i : i)] = static_cast<char>((u >> (8 * i)) & 0xff);
   return out;
 }
 
@@ -50,10 +51,17 @@ struct IntType {
   int bytes;
   long long lo, hi;
 };
-const IntType kPlyInts[] = {{"char", 1, -128, 127},           {"uchar", 1, 0, 255},        {"int8", 1, -128, 127},
-                            {"uint8", 1, 0, 255},             {"short", 2, -32768, 32767}, {"ushort", 2, 0, 65535},
-                            {"int16", 2, -32768, 32767},      {"uint16", 2, 0, 65535},     {"int", 4, -2147483648LL, 2147483647LL},
-                            {"uint", 4, 0, 4294967295LL},     {"int32", 4, -2147483648LL, 2147483647LL},
+const IntType kPlyInts[] = {{"char", 1, -128, 127},
+                            {"uchar", 1, 0, 255},
+                            {"int8", 1, -128, 127},
+                            {"uint8", 1, 0, 255},
+                            {"short", 2, -32768, 32767},
+                            {"ushort", 2, 0, 65535},
+                            {"int16", 2, -32768, 32767},
+                            {"uint16", 2, 0, 65535},
+                            {"int", 4, -2147483648LL, 2147483647LL},
+                            {"uint", 4, 0, 4294967295LL},
+                            {"int32", 4, -2147483648LL, 2147483647LL},
                             {"uint32", 4, 0, 4294967295LL}};
 
 class SurveyFormats : public ::testing::Test {
@@ -67,8 +75,8 @@ TEST_F(SurveyFormats, PlyIntegerCoordinatesEveryTypeAndByteOrder) {
       // x at the type's minimum, y at its maximum, z in between; an extra uchar after z.
       const long long xs[3] = {t.lo, t.hi, (t.lo + t.hi) / 2};
       std::string h = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                      " 1.0\nelement vertex 2\nproperty " + t.name + " x\nproperty " + t.name + " y\nproperty " + t.name +
-                      " z\nproperty uchar q\nend_header\n";
+                      " 1.0\nelement vertex 2\nproperty " + t.name + " x\nproperty " + t.name + " y\nproperty " +
+                      t.name + " z\nproperty uchar q\nend_header\n";
       for (int r = 0; r < 2; ++r) {
         for (long long v : xs) h += intBytes(r ? v / 3 : v, t.bytes, big);
         h += intBytes(200, 1, big);
@@ -82,17 +90,19 @@ TEST_F(SurveyFormats, PlyIntegerCoordinatesEveryTypeAndByteOrder) {
 }
 
 TEST_F(SurveyFormats, PlyAsciiIntegerCoordinatesAreChecked) {
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty int x\nproperty short y\nproperty uchar z\nend_header\n";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty int x\nproperty short y\nproperty uchar z\nend_header\n";
   const RawCloud c = readPointCloudFile(writeFile(dir, "a.ply", head + "-2147483648 -32768 255\n7 8 9\n"));
   ASSERT_EQ(c.points.size(), 2u);
   EXPECT_EQ(c.points[0], Vec3(-2147483648.0, -32768.0, 255.0));
   expectIoError(writeFile(dir, "frac.ply", head + "1 2 3\n1.5 2 3\n"), "vertex 2: x '1.5' is not an integer");
-  expectIoError(writeFile(dir, "range.ply", head + "1 2 3\n1 2 256\n"), "z '256' is not an integer of its type (0 to 255)");
+  expectIoError(writeFile(dir, "range.ply", head + "1 2 3\n1 2 256\n"),
+                "z '256' is not an integer of its type (0 to 255)");
 }
 
 std::string pcdHeader(const std::string& size, const std::string& type, std::size_t points, const std::string& data) {
-  return "VERSION 0.7\nFIELDS x y z i\nSIZE " + size + "\nTYPE " + type + "\nCOUNT 1 1 1 1\nWIDTH " + std::to_string(points) +
-         "\nHEIGHT 1\nPOINTS " + std::to_string(points) + "\nDATA " + data + "\n";
+  return "VERSION 0.7\nFIELDS x y z i\nSIZE " + size + "\nTYPE " + type + "\nCOUNT 1 1 1 1\nWIDTH " +
+         std::to_string(points) + "\nHEIGHT 1\nPOINTS " + std::to_string(points) + "\nDATA " + data + "\n";
 }
 
 TEST_F(SurveyFormats, PcdBinaryDoubleAndIntegerCoordinates) {
@@ -110,7 +120,8 @@ TEST_F(SurveyFormats, PcdBinaryDoubleAndIntegerCoordinates) {
     EXPECT_EQ(c.points[0], Vec3(431234.567, 5412345.678, -12.345));
   }
   // Integers of each SIZE, signed and unsigned.
-  for (const auto& [type, size] : std::vector<std::pair<std::string, int>>{{"I", 1}, {"I", 2}, {"I", 4}, {"I", 8}, {"U", 1}, {"U", 2}, {"U", 4}, {"U", 8}}) {
+  for (const auto& [type, size] : std::vector<std::pair<std::string, int>>{
+           {"I", 1}, {"I", 2}, {"I", 4}, {"I", 8}, {"U", 1}, {"U", 2}, {"U", 4}, {"U", 8}}) {
     const std::string s = std::to_string(size);
     std::string b = pcdHeader(s + " " + s + " " + s + " 1", type + " " + type + " " + type + " U", 1, "binary");
     const long long top = size == 8 ? (1LL << 52) : (1LL << (8 * size - (type == "I" ? 1 : 0))) - 1;
@@ -124,8 +135,8 @@ TEST_F(SurveyFormats, PcdBinaryDoubleAndIntegerCoordinates) {
 }
 
 TEST_F(SurveyFormats, PcdAsciiDoubleAndInteger) {
-  const RawCloud d = readPointCloudFile(
-      writeFile(dir, "a8.pcd", pcdHeader("8 8 8 4", "F F F F", 2, "ascii") + "431234.567 5412345.678 -12.345 1\n1 2 3 4\n"));
+  const RawCloud d = readPointCloudFile(writeFile(
+      dir, "a8.pcd", pcdHeader("8 8 8 4", "F F F F", 2, "ascii") + "431234.567 5412345.678 -12.345 1\n1 2 3 4\n"));
   ASSERT_EQ(d.points.size(), 2u);
   EXPECT_EQ(d.points[0], Vec3(431234.567, 5412345.678, -12.345));
   const RawCloud i = readPointCloudFile(
@@ -133,7 +144,8 @@ TEST_F(SurveyFormats, PcdAsciiDoubleAndInteger) {
   ASSERT_EQ(i.points.size(), 1u);
   EXPECT_EQ(i.points[0], Vec3(-2147483648.0, -32768.0, 255.0));
   // float32 ascii stays what it was: the float nearest the text.
-  const RawCloud f = readPointCloudFile(writeFile(dir, "a4.pcd", pcdHeader("4 4 4 4", "F F F F", 1, "ascii") + "0.1 1e-3 5412345.678 0\n"));
+  const RawCloud f = readPointCloudFile(
+      writeFile(dir, "a4.pcd", pcdHeader("4 4 4 4", "F F F F", 1, "ascii") + "0.1 1e-3 5412345.678 0\n"));
   EXPECT_EQ(f.points.at(0), Vec3(double(0.1f), double(1e-3f), double(5412345.678f)));
   expectIoError(writeFile(dir, "af.pcd", pcdHeader("4 4 4 4", "I F F F", 1, "ascii") + "2.5 1 1 0\n"),
                 "point 1: x '2.5' is not an integer of TYPE I SIZE 4");
@@ -189,8 +201,9 @@ TEST_F(SurveyFormats, PcdBinaryCompressedAnyTypeFieldByField) {
                 "corrupted binary_compressed body: the data ends before the uncompressed size");
   expectIoError(writeFile(dir, "l.pcd", compressedPcd("F F F F", std::string(1, char(31)) + raw.substr(0, 20), 2, 40)),
                 "corrupted binary_compressed body: a literal run passes the end of the data");
-  expectIoError(writeFile(dir, "o.pcd", compressedPcd("F F F F", lzfLiterals(raw) + lzfLiterals(raw.substr(0, 4)), 2, 40)),
-                "corrupted binary_compressed body: a literal run passes the uncompressed size");
+  expectIoError(
+      writeFile(dir, "o.pcd", compressedPcd("F F F F", lzfLiterals(raw) + lzfLiterals(raw.substr(0, 4)), 2, 40)),
+      "corrupted binary_compressed body: a literal run passes the uncompressed size");
 }
 
 TEST_F(SurveyFormats, UnitsScaleFilesWithoutMetadata) {
@@ -243,8 +256,9 @@ TEST_F(SurveyFormats, TilesMergeInOrderAndADirectoryReadsItsMapFilesSorted) {
   const std::string tiles = dir + "/tiles";
   fs::create_directories(tiles);
   const std::string b = writeFile(tiles, "b.xyz", "10 0 0\n11 0 0\n");
-  const std::string a = writeFile(tiles, "a.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty int y\n"
-                                                  "property int z\nend_header\n1 2 3\n");
+  const std::string a = writeFile(tiles, "a.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty int y\n"
+                                  "property int z\nend_header\n1 2 3\n");
   writeFile(tiles, "notes.md", "not a map");
   const std::vector<std::string> paths = expandMapPaths({tiles});
   ASSERT_EQ(paths, (std::vector<std::string>{a, b}));
@@ -306,7 +320,7 @@ TEST_F(SurveyFormats, ATextFileInAMapDirectoryThatHoldsNoPointIsAnErrorNamingIt)
   const std::string tiles = dir + "/readme_tiles";
   fs::create_directories(tiles);
   const std::string a = writeFile(tiles, "a.xyz", "1 2 3\n4 5 6\n");
-  writeFile(tiles, "notes.md", "# Survey tiles\n");    // other extensions stay ignored
+  writeFile(tiles, "notes.md", "# Survey tiles\n");  // other extensions stay ignored
   writeFile(tiles, "meta.json", "{\"crs\": \"EPSG:28992\"}\n");
   EXPECT_EQ(expandMapPaths({tiles}), (std::vector<std::string>{a}));
   // A header line and comments, but no line of numbers: not a map.
@@ -319,7 +333,8 @@ TEST_F(SurveyFormats, ATextFileInAMapDirectoryThatHoldsNoPointIsAnErrorNamingIt)
       const std::string what = e.what();
       EXPECT_EQ(what.rfind(file + ": ", 0), 0u) << what;
       EXPECT_NE(what.find(needle), std::string::npos) << what;
-      EXPECT_NE(what.find("not a map file? remove it from the directory or give the tiles one by one"), std::string::npos)
+      EXPECT_NE(what.find("not a map file? remove it from the directory or give the tiles one by one"),
+                std::string::npos)
           << what;
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }

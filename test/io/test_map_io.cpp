@@ -80,18 +80,22 @@ TEST_F(MapIo, PlyBinaryLittleAndBigEndian) {
 }
 
 TEST_F(MapIo, PlyAscii) {
-  std::string s = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-  for (const auto& p : somePoints()) s += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  std::string s =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const auto& p : somePoints())
+    s += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
   const RawCloud c = readPointCloudFile(writeFile(dir, "a.PLY", s));
   expectPoints(c, somePoints());
   EXPECT_EQ(c.format, "ply-ascii");
 }
 
 TEST_F(MapIo, PcdAsciiAndBinary) {
-  std::string head = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\n"
-                     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
+  std::string head =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
   std::string ascii = head + "DATA ascii\n";
-  for (const auto& p : somePoints()) ascii += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  for (const auto& p : somePoints())
+    ascii += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
   expectPoints(readPointCloudFile(writeFile(dir, "a.pcd", ascii)), somePoints());
   std::string bin = head + "DATA binary\n";
   for (const auto& p : somePoints()) bin.append(reinterpret_cast<const char*>(p.data()), 12);
@@ -106,9 +110,11 @@ TEST_F(MapIo, PcdBinaryCompressedRealMap) {
 }
 
 TEST_F(MapIo, XyzVariants) {
-  expectPoints(readPointCloudFile(writeFile(dir, "w.xyz", "0 0 0\n1\t2 3\n-4.5 2.25 10 99\n100 200 30\n")), somePoints());
-  expectPoints(readPointCloudFile(writeFile(dir, "c.csv", "x,y,z\n0,0,0\n1,2,3\n# comment\n-4.5,2.25,10\n\n100,200,30\r\n")),
+  expectPoints(readPointCloudFile(writeFile(dir, "w.xyz", "0 0 0\n1\t2 3\n-4.5 2.25 10 99\n100 200 30\n")),
                somePoints());
+  expectPoints(
+      readPointCloudFile(writeFile(dir, "c.csv", "x,y,z\n0,0,0\n1,2,3\n# comment\n-4.5,2.25,10\n\n100,200,30\r\n")),
+      somePoints());
 }
 
 // Decimal commas would be read as other numbers ("0,50;0,00;0,00" as 0, 50, 0): refused, saying so.
@@ -131,26 +137,33 @@ TEST_F(MapIo, DecimalCommasAreRefusedSayingSo) {
     }
   }
   // Commas as separators, with or without spaces, and decimal points stay fine.
-  expectPoints(readPointCloudFile(writeFile(dir, "ok.csv", "0, 0, 0\n1.0, 2.0, 3.0\n-4.5,2.25,10\n100,200,30\n")), somePoints());
+  expectPoints(readPointCloudFile(writeFile(dir, "ok.csv", "0, 0, 0\n1.0, 2.0, 3.0\n-4.5,2.25,10\n100,200,30\n")),
+               somePoints());
   expectPoints(readPointCloudFile(writeFile(dir, "ok.txt", "0;0;0\n1;2;3\n-4.5;2.25;10\n100;200;30\n")), somePoints());
 }
 
 // A vertex list property in ASCII PLY is read past (its count says how many values follow); a row
 // that does not fit says what the properties need. A UTF-8 BOM before a text map is skipped.
 TEST_F(MapIo, PlyAsciiVertexListsAndTextBom) {
-  const RawCloud c = readPointCloudFile(writeFile(dir, "l.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
-                                                                 "property list uchar int n\nproperty float y\nproperty float z\n"
-                                                                 "end_header\n1 2 7 7 2 3\n4 0 5 6\n"));
+  const RawCloud c = readPointCloudFile(writeFile(dir, "l.ply",
+                                                  "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                                  "property list uchar int n\nproperty float y\nproperty float z\n"
+                                                  "end_header\n1 2 7 7 2 3\n4 0 5 6\n"));
   ASSERT_EQ(c.points.size(), 2u);
   EXPECT_EQ(c.points[0], Vec3(1, 2, 3));
   EXPECT_EQ(c.points[1], Vec3(4, 5, 6));
-  expectIoError(writeFile(dir, "l2.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                         "property float z\nproperty list uchar int n\nend_header\n0 0 0 3 1 2\n"),
+  expectIoError(writeFile(dir, "l2.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                          "property float z\nproperty list uchar int n\nend_header\n0 0 0 3 1 2\n"),
                 "line 9: 6 values, but the vertex properties (x, y, z, list n) with this row's list counts need 7");
-  expectIoError(writeFile(dir, "l3.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
-                                         "property float y\nproperty float z\nproperty list uchar int n\nend_header\n"),
+  expectIoError(writeFile(dir, "l3.ply",
+                          "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                          "property float y\nproperty float z\nproperty list uchar int n\nend_header\n"),
                 "read in ASCII PLY only");
-  expectPoints(readPointCloudFile(writeFile(dir, "bom.xyz", "\xEF\xBB\xBF" "0 0 0\n1 2 3\n-4.5 2.25 10\n100 200 30\n")), somePoints());
+  expectPoints(readPointCloudFile(writeFile(dir, "bom.xyz",
+                                            "\xEF\xBB\xBF"
+                                            "0 0 0\n1 2 3\n-4.5 2.25 10\n100 200 30\n")),
+               somePoints());
   EXPECT_EQ(printableExcerpt("\xEF\xBB\xBFkey\x01"), "<UTF-8 BOM>key?");
 }
 
@@ -178,73 +191,105 @@ TEST_F(MapIo, Rejections) {
   expectIoError(writeFile(dir, "t.ply", full.substr(0, full.size() - 5)), "truncated");
   expectIoError(writeFile(dir, "huge.ply", plyBinary(somePoints(), false, 1000000000000L)), "vertex");
   expectIoError(writeFile(dir, "nohdr.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"), "end_header");
-  expectIoError(writeFile(dir, "noz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"),
-                "'z'");
+  expectIoError(
+      writeFile(dir, "noz.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"),
+      "'z'");
   expectIoError(writeFile(dir, "garbage.ply", std::string("\x7f\x45LF\x01\x02\x03", 7)), "not a PLY file");
   expectIoError(writeFile(dir, "bad.xyz", "1 2 3\n4 five 6\n"), "line 2");
   expectIoError(writeFile(dir, "bad2.xyz", "1 2 3\n4 5 6 abc\n"), "non-numeric");
-  const std::string pcd_head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n";
+  const std::string pcd_head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA "
+      "binary\n";
   expectIoError(writeFile(dir, "t.pcd", pcd_head + std::string(100, '\0')), "truncated");
-  expectIoError(writeFile(dir, "huge.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000000\n"
-                                           "HEIGHT 1\nPOINTS 1000000000000\nDATA ascii\n1 2 3\n"), "POINTS");
-  expectIoError(writeFile(dir, "nox.pcd", "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
-                                          "POINTS 1\nDATA ascii\n1 2 3\n"), "'x'");
-  expectIoError(writeFile(dir, "short.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
-                                            "POINTS 3\nDATA ascii\n1 2 3\n"), "truncated");
+  expectIoError(writeFile(dir, "huge.pcd",
+                          "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000000\n"
+                          "HEIGHT 1\nPOINTS 1000000000000\nDATA ascii\n1 2 3\n"),
+                "POINTS");
+  expectIoError(writeFile(dir, "nox.pcd",
+                          "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                          "POINTS 1\nDATA ascii\n1 2 3\n"),
+                "'x'");
+  expectIoError(writeFile(dir, "short.pcd",
+                          "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                          "POINTS 3\nDATA ascii\n1 2 3\n"),
+                "truncated");
 }
 
 TEST_F(MapIo, NonNumericAsciiBodiesAreRejected) {
-  expectIoError(writeFile(dir, "nn.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                                         "property float z\nend_header\n1 2 abc\n4 5 6\n"), "line 8: 'abc' is not a number");
-  expectIoError(writeFile(dir, "few.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                                          "property float z\nend_header\n1 2\n4 5 6\n"), "2 values, header declares 3");
-  expectIoError(writeFile(dir, "nn.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
-                                         "POINTS 2\nDATA ascii\n1 2 3\n4 x 6\n"), "'x' is not a number (field y)");
+  expectIoError(writeFile(dir, "nn.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                          "property float z\nend_header\n1 2 abc\n4 5 6\n"),
+                "line 8: 'abc' is not a number");
+  expectIoError(writeFile(dir, "few.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                          "property float z\nend_header\n1 2\n4 5 6\n"),
+                "2 values, header declares 3");
+  expectIoError(writeFile(dir, "nn.pcd",
+                          "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                          "POINTS 2\nDATA ascii\n1 2 3\n4 x 6\n"),
+                "'x' is not a number (field y)");
   // nan is a number here: it is dropped and counted, not an error.
-  const RawCloud c = readPointCloudFile(writeFile(dir, "nan.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
-                                                                  "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\nnan nan nan\n"));
+  const RawCloud c =
+      readPointCloudFile(writeFile(dir, "nan.pcd",
+                                   "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                   "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\nnan nan nan\n"));
   EXPECT_EQ(c.points.size(), 1u);
   EXPECT_EQ(c.non_finite_dropped, 1u);
 }
 
 TEST_F(MapIo, FuzzCrashersAreCleanErrors) {
   // fuzz_map_loader found PCL reading past a 1-byte "float" field (PCD with SIZE 1 and no TYPE).
-  expectIoError(writeFile(dir, "size1.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE  1 1 1\nWIDTH 2\nHEIGHT 1\n"
-                                            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n"), "TYPE");
-  expectIoError(writeFile(dir, "u8.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
-                                         "POINTS 1\nDATA ascii\n1 2 3\n"), "field 'x' has TYPE 'F' with SIZE '1'");
+  expectIoError(writeFile(dir, "size1.pcd",
+                          "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE  1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                          "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n"),
+                "TYPE");
+  expectIoError(writeFile(dir, "u8.pcd",
+                          "VERSION 0.7\nFIELDS x y z\nSIZE 1 1 1\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                          "POINTS 1\nDATA ascii\n1 2 3\n"),
+                "field 'x' has TYPE 'F' with SIZE '1'");
   // ... and PCL's header parser dereferencing null on NUL bytes and repeated keywords.
   for (const char* seed : {"regress_pcd_header_nul", "regress_pcd_size1"}) {
     const std::string bytes = readTextFile(std::string(TORRT_SOURCE_DIR) + "/fuzz/corpus/map/" + seed);
     expectIoError(writeFile(dir, std::string(seed) + ".pcd", bytes.substr(1)), "header");
   }
-  expectIoError(writeFile(dir, "rep.pcd", "VERSION 0.7\nFIELDS x y z\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                          "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"), "FIELDS repeated");
-  expectIoError(writeFile(dir, "vp.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
-                                         "VIEWPOINT 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n"), "VIEWPOINT");
+  expectIoError(writeFile(dir, "rep.pcd",
+                          "VERSION 0.7\nFIELDS x y z\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                          "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+                "FIELDS repeated");
+  expectIoError(writeFile(dir, "vp.pcd",
+                          "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                          "VIEWPOINT 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+                "VIEWPOINT");
   // ... and PCL's binary reader crashing (SEGV) on a well-formed 2-point body holding newline
   // bytes: torrt reads binary PCD bodies itself, from the validated layout.
   {
-    const std::string bytes = readTextFile(std::string(TORRT_SOURCE_DIR) + "/fuzz/corpus/map/regress_pcd_binary_newlines");
+    const std::string bytes =
+        readTextFile(std::string(TORRT_SOURCE_DIR) + "/fuzz/corpus/map/regress_pcd_binary_newlines");
     const RawCloud c = readPointCloudFile(writeFile(dir, "nl.pcd", bytes.substr(1)));
     EXPECT_EQ(c.format, "pcd-binary");
     EXPECT_EQ(c.points.size() + c.non_finite_dropped, 2u);
   }
   // Coordinates PCL would silently read as 0 are read by torrt (test/io/survey_formats_test.cpp).
-  EXPECT_EQ(readPointCloudFile(writeFile(dir, "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\n"
-                                                       "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")).points.at(0),
+  EXPECT_EQ(readPointCloudFile(writeFile(dir, "d.pcd",
+                                         "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\n"
+                                         "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"))
+                .points.at(0),
             Vec3(1, 2, 3));
-  EXPECT_EQ(readPointCloudFile(writeFile(dir, "i.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
-                                                       "property int y\nproperty int z\nend_header\n1 2 3\n")).points.at(0),
+  EXPECT_EQ(readPointCloudFile(writeFile(dir, "i.ply",
+                                         "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
+                                         "property int y\nproperty int z\nend_header\n1 2 3\n"))
+                .points.at(0),
             Vec3(1, 2, 3));
 }
 
 // Double coordinates (what --export-map writes for maps with an offset) keep UTM precision, in
 // ASCII and in both byte orders.
 TEST_F(MapIo, PlyDoubleCoordinates) {
-  const RawCloud a = readPointCloudFile(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\n"
-                                                                 "property double y\nproperty float z\nend_header\n"
-                                                                 "480000.123456 5426000.654321 2.5\n"));
+  const RawCloud a = readPointCloudFile(writeFile(dir, "d.ply",
+                                                  "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\n"
+                                                  "property double y\nproperty float z\nend_header\n"
+                                                  "480000.123456 5426000.654321 2.5\n"));
   ASSERT_EQ(a.points.size(), 1u);
   EXPECT_EQ(a.points[0], Vec3(480000.123456, 5426000.654321, 2.5));
   for (const bool big : {false, true}) {
@@ -368,7 +413,8 @@ TEST_F(MapIo, OutputSetMakesANewFolderForLargeFilesAndRemovesItIfDropped) {
 TEST(Json, OrderedDeterministicAndEscaped) {
   Json j = Json::object();
   j.set("b", 1).set("a", 0.1).set("s", "q\"\n").set("nan", std::nan("")).set("v", Json::array({1.5, 2.0}));
-  EXPECT_EQ(j.dump(), "{\n  \"b\": 1,\n  \"a\": 0.1,\n  \"s\": \"q\\\"\\n\",\n  \"nan\": null,\n  \"v\": [1.5, 2]\n}\n");
+  EXPECT_EQ(j.dump(),
+            "{\n  \"b\": 1,\n  \"a\": 0.1,\n  \"s\": \"q\\\"\\n\",\n  \"nan\": null,\n  \"v\": [1.5, 2]\n}\n");
 }
 
 TEST_F(MapIo, PlyElementsBeforeTheVerticesAreSkipped) {
@@ -419,8 +465,10 @@ TEST_F(MapIo, PlyElementsBeforeTheVerticesAreSkipped) {
   EXPECT_EQ(a.points[0], Vec3f(0.1f, 2.5e3f, -1e-3f).cast<double>());
   EXPECT_EQ(a.non_finite_dropped, 1u);  // 1e50 is beyond float: +inf, dropped and counted
   // A vertex list property (here empty) is read past in ASCII (MapIo.PlyAsciiVertexListsAndTextBom).
-  const RawCloud vl = readPointCloudFile(writeFile(dir, "vlist.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
-                                                   "property float y\nproperty float z\nproperty list uchar int n\nend_header\n1 2 3 0\n"));
+  const RawCloud vl = readPointCloudFile(
+      writeFile(dir, "vlist.ply",
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                "property float y\nproperty float z\nproperty list uchar int n\nend_header\n1 2 3 0\n"));
   ASSERT_EQ(vl.points.size(), 1u);
   EXPECT_EQ(vl.points[0], Vec3(1, 2, 3));
 }
@@ -451,7 +499,8 @@ TEST(Svg, LogBarChartSpansWholeDecadesAndMarksMissingBars) {
   SvgBarChartOptions o;
   o.title = "t <1>";
   o.unit = "ms";
-  const std::string svg = svgLogBarChart({{"a", 3.0, "#111111"}, {"b", 250.0, "#222222"}, {"c", std::nan(""), "#333333"}}, o);
+  const std::string svg =
+      svgLogBarChart({{"a", 3.0, "#111111"}, {"b", 250.0, "#222222"}, {"c", std::nan(""), "#333333"}}, o);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find(">1 ms<"), std::string::npos);     // the axis starts at the decade below 3
   EXPECT_NE(svg.find(">1000 ms<"), std::string::npos);  // and ends at the one above 250
@@ -464,17 +513,19 @@ TEST(Svg, LogBarChartSpansWholeDecadesAndMarksMissingBars) {
 TEST_F(MapIo, PlyDoubleCoordinatesKeepTheirPrecision) {
   // UTM-sized values that float would round to 0.5 m.
   const double x = 630251.123456789, y = 4834502.987654321, z = -12.0000001;
-  const RawCloud a = readPointCloudFile(writeFile(dir, "d.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                                               "property double x\nproperty float y\nproperty double z\n"
-                                                               "end_header\n630251.123456789 4834502.987654321 -12.0000001\n"));
+  const RawCloud a = readPointCloudFile(writeFile(dir, "d.ply",
+                                                  "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                                  "property double x\nproperty float y\nproperty double z\n"
+                                                  "end_header\n630251.123456789 4834502.987654321 -12.0000001\n"));
   ASSERT_EQ(a.points.size(), 1u);
   EXPECT_EQ(a.points[0].x(), x);
   EXPECT_EQ(a.points[0].y(), static_cast<double>(static_cast<float>(y)));  // declared float: read as float
   EXPECT_EQ(a.points[0].z(), z);
   for (const bool big : {false, true}) {
-    std::string h = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                    " 1.0\nelement vertex 1\nproperty uchar c\nproperty double x\nproperty double y\nproperty double z\n"
-                    "end_header\n";
+    std::string h =
+        std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+        " 1.0\nelement vertex 1\nproperty uchar c\nproperty double x\nproperty double y\nproperty double z\n"
+        "end_header\n";
     h.push_back(9);
     for (const double v : {x, y, z}) {
       char b[8];

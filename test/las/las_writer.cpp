@@ -29,27 +29,27 @@ std::string record(const LasTestFile& f, const LasTestPoint& p, std::size_t i) {
   append<std::int32_t>(r, p.z);
   append<std::uint16_t>(r, static_cast<std::uint16_t>(0xA000 + i));  // intensity
   if (f.format <= 5) {
-    append<std::uint8_t>(r, 0x49);                                              // return 1 of 1, flags
+    append<std::uint8_t>(r, 0x49);  // return 1 of 1, flags
     append<std::uint8_t>(r, static_cast<std::uint8_t>((p.flags & 0xE0) | (p.cls & 0x1F)));
-    append<std::int8_t>(r, -17);                                                // scan angle rank
-    append<std::uint8_t>(r, 0xEE);                                              // user data
-    append<std::uint16_t>(r, 0xBEEF);                                           // point source id
-    if (f.format == 1 || f.format >= 3) append<double>(r, 1.5e5 + i);           // GPS time
+    append<std::int8_t>(r, -17);                                       // scan angle rank
+    append<std::uint8_t>(r, 0xEE);                                     // user data
+    append<std::uint16_t>(r, 0xBEEF);                                  // point source id
+    if (f.format == 1 || f.format >= 3) append<double>(r, 1.5e5 + i);  // GPS time
     if (f.format == 2 || f.format == 3 || f.format == 5)
       for (int c = 0; c < 3; ++c) append<std::uint16_t>(r, static_cast<std::uint16_t>(0x1111 * (c + 1)));
   } else {
-    append<std::uint8_t>(r, 0x21);                                              // return 1 of 2
-    append<std::uint8_t>(r, p.flags);                                           // flags, channel, edge
+    append<std::uint8_t>(r, 0x21);     // return 1 of 2
+    append<std::uint8_t>(r, p.flags);  // flags, channel, edge
     append<std::uint8_t>(r, p.cls);
-    append<std::uint8_t>(r, 0xEE);                                              // user data
-    append<std::int16_t>(r, -3000);                                             // scan angle
+    append<std::uint8_t>(r, 0xEE);   // user data
+    append<std::int16_t>(r, -3000);  // scan angle
     append<std::uint16_t>(r, 0xBEEF);
     append<double>(r, 2.5e8 + i);
     if (f.format == 7 || f.format == 8 || f.format == 10)
       for (int c = 0; c < 3; ++c) append<std::uint16_t>(r, static_cast<std::uint16_t>(0x1111 * (c + 1)));
-    if (f.format == 8 || f.format == 10) append<std::uint16_t>(r, 0x4444);    // NIR
+    if (f.format == 8 || f.format == 10) append<std::uint16_t>(r, 0x4444);  // NIR
   }
-  if (f.format == 4 || f.format == 5 || f.format == 9 || f.format == 10) {     // wave packet
+  if (f.format == 4 || f.format == 5 || f.format == 9 || f.format == 10) {  // wave packet
     append<std::uint8_t>(r, 1);
     append<std::uint64_t>(r, 0x0102030405060708ull);
     append<std::uint32_t>(r, 256);
@@ -87,9 +87,9 @@ std::string lasBytes(const LasTestFile& f) {
   const bool legacy_ok = (f.format <= 5 || f.minor < 4) && n <= 0xFFFFFFFFull;
 
   std::string b = "LASF";
-  append<std::uint16_t>(b, 7);                     // file source id
+  append<std::uint16_t>(b, 7);  // file source id
   append<std::uint16_t>(b, f.global_encoding);
-  append<std::uint32_t>(b, 0x12345678);            // GUID
+  append<std::uint32_t>(b, 0x12345678);  // GUID
   append<std::uint16_t>(b, 0x9abc);
   append<std::uint16_t>(b, 0xdef0);
   appendFixed(b, "GUIDGUID", 8);
@@ -97,7 +97,7 @@ std::string lasBytes(const LasTestFile& f) {
   append<std::uint8_t>(b, static_cast<std::uint8_t>(f.minor));
   appendFixed(b, "torrt test", 32);
   appendFixed(b, "las_writer", 32);
-  append<std::uint16_t>(b, 349);                   // day of year
+  append<std::uint16_t>(b, 349);  // day of year
   append<std::uint16_t>(b, 2026);
   append<std::uint16_t>(b, static_cast<std::uint16_t>(header));
   append<std::uint32_t>(b, static_cast<std::uint32_t>(offset));
@@ -143,7 +143,8 @@ void putF64(std::string& b, std::size_t at, double v) { std::memcpy(&b.at(at + 7
 
 std::string geoKeyDirectory(const std::vector<std::array<std::uint16_t, 4>>& keys) {
   std::string b;
-  for (std::uint16_t v : {std::uint16_t{1}, std::uint16_t{1}, std::uint16_t{0}, static_cast<std::uint16_t>(keys.size())})
+  for (std::uint16_t v :
+       {std::uint16_t{1}, std::uint16_t{1}, std::uint16_t{0}, static_cast<std::uint16_t>(keys.size())})
     append<std::uint16_t>(b, v);
   for (const auto& k : keys)
     for (std::uint16_t v : k) append<std::uint16_t>(b, v);

@@ -24,15 +24,15 @@ struct LasTestRecord {
 };
 
 struct LasTestFile {
-  int minor = 2;                    ///< LAS 1.minor
-  int format = 0;                   ///< point data record format
-  std::uint16_t extra_bytes = 0;    ///< bytes after the format's fields in each record
+  int minor = 2;                  ///< LAS 1.minor
+  int format = 0;                 ///< point data record format
+  std::uint16_t extra_bytes = 0;  ///< bytes after the format's fields in each record
   std::uint16_t global_encoding = 0;
   Vec3 scale{0.01, 0.001, 0.25};
   Vec3 offset{1000.5, -2000.25, 10};
   std::vector<LasTestPoint> points;
   std::vector<LasTestRecord> vlrs;
-  std::vector<LasTestRecord> evlrs; ///< 1.4 only
+  std::vector<LasTestRecord> evlrs;  ///< 1.4 only
 };
 
 /// The bytes of the file.

@@ -40,9 +40,11 @@ TEST(ParallelLas, ALargeFileReadsAsOnePassWould) {
     if (p.cls == 7 || p.cls == 18) continue;
     const Vec3 want(p.x * 0.001 + 85'000.0, p.y * 0.001 + 446'000.0, p.z * 0.001);
     const Vec3 got = map->toFile(map->points()[k++].cast<double>());
-    if ((got - want).cwiseAbs().maxCoeff() > 1e-3 && ++wrong < 5) ADD_FAILURE() << "point " << k - 1 << ": " << got.transpose();
+    if ((got - want).cwiseAbs().maxCoeff() > 1e-3 && ++wrong < 5)
+      ADD_FAILURE() << "point " << k - 1 << ": " << got.transpose();
   }
   EXPECT_EQ(wrong, 0u);
   // The kept classes' counts, of both halves, are in the note.
-  EXPECT_NE(info.classes_note.find("dropped {7: " + std::to_string(n / 23 + 1)), std::string::npos) << info.classes_note;
+  EXPECT_NE(info.classes_note.find("dropped {7: " + std::to_string(n / 23 + 1)), std::string::npos)
+      << info.classes_note;
 }

@@ -72,8 +72,8 @@ TEST(LasCrs, UserDefinedUnitSizeFromTheDoubleParams) {
 }
 
 TEST(LasCrs, BadKeysAreRejected) {
-  EXPECT_THROW(crsOf({keys({{3076, 0, 1, 9999}})}), IoError);               // unknown unit
-  EXPECT_THROW(crsOf({keys({{3076, 34736, 1, 0}})}), IoError);              // unit not a SHORT
+  EXPECT_THROW(crsOf({keys({{3076, 0, 1, 9999}})}), IoError);                        // unknown unit
+  EXPECT_THROW(crsOf({keys({{3076, 34736, 1, 0}})}), IoError);                       // unit not a SHORT
   EXPECT_THROW(crsOf({keys({{3076, 0, 1, 32767}, {3077, 34736, 1, 4}})}), IoError);  // index past the doubles
   std::string short_dir = test::geoKeyDirectory({{3076, 0, 1, 9002}});
   short_dir.resize(12);  // claims 1 key, holds half of it
@@ -89,7 +89,8 @@ TEST(LasCrs, WktProjectedInUsFeet) {
   const std::string w =
       "PROJCS[\"NAD83 / Oregon GIC Lambert (ft)\",GEOGCS[\"NAD83\",DATUM[\"North_American_Datum_1983\","
       "SPHEROID[\"GRS 1980\",6378137,298.257222101]],PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]],"
-      "PROJECTION[\"Lambert_Conformal_Conic_2SP\"],UNIT[\"US survey foot\",0.3048006096012192,AUTHORITY[\"EPSG\",\"9003\"]],"
+      "PROJECTION[\"Lambert_Conformal_Conic_2SP\"],UNIT[\"US survey "
+      "foot\",0.3048006096012192,AUTHORITY[\"EPSG\",\"9003\"]],"
       "AXIS[\"X\",EAST],AXIS[\"Y\",NORTH],AUTHORITY[\"EPSG\",\"2992\"]]";
   const LasCrs c = crsOf({wkt(w)});
   EXPECT_EQ(c.wkt, w);
@@ -147,8 +148,9 @@ TEST(LasCrs, MalformedWktIsRejectedWithItsPosition) {
 }
 
 TEST(LasCrs, KeysWinUnlessTheWktBitIsSet) {
-  const auto both = std::vector<test::LasTestRecord>{keys({{3072, 0, 1, 2994}, {3076, 0, 1, 9002}}),
-                                                     wkt("PROJCS[\"m\",UNIT[\"metre\",1],AUTHORITY[\"EPSG\",\"32610\"]]")};
+  const auto both =
+      std::vector<test::LasTestRecord>{keys({{3072, 0, 1, 2994}, {3076, 0, 1, 9002}}),
+                                       wkt("PROJCS[\"m\",UNIT[\"metre\",1],AUTHORITY[\"EPSG\",\"32610\"]]")};
   const LasCrs by_keys = crsOf(both, 4, 0);
   EXPECT_EQ(by_keys.epsg, 2994);
   EXPECT_EQ(by_keys.horizontal_unit_to_m, 0.3048);

@@ -40,7 +40,8 @@ TEST_P(LasMatrix, EveryCoordinateAndClassComesBackExactly) {
   f.extra_bytes = mc.extra;
   f.points = test::lasTestPoints(1000, mc.format <= 5 ? 31 : 255, 17u + static_cast<std::uint32_t>(mc.format));
   f.vlrs.push_back({"torrt", 1, std::string(33, 'v')});
-  const std::string name = "m" + std::to_string(mc.minor) + "_" + std::to_string(mc.format) + "_" + std::to_string(mc.extra) + ".las";
+  const std::string name =
+      "m" + std::to_string(mc.minor) + "_" + std::to_string(mc.format) + "_" + std::to_string(mc.extra) + ".las";
   const std::string path = test::writeBytes(test::tempDir("las_matrix"), name, test::lasBytes(f));
 
   LasReadOptions all;
@@ -65,7 +66,8 @@ TEST_P(LasMatrix, EveryCoordinateAndClassComesBackExactly) {
   std::size_t wrong = 0;
   for (std::size_t i = 0; i < f.points.size(); ++i) {
     const auto& p = f.points[i];
-    const Vec3 want(p.x * f.scale.x() + f.offset.x(), p.y * f.scale.y() + f.offset.y(), p.z * f.scale.z() + f.offset.z());
+    const Vec3 want(p.x * f.scale.x() + f.offset.x(), p.y * f.scale.y() + f.offset.y(),
+                    p.z * f.scale.z() + f.offset.z());
     if (c.points[i] != want || c.classes[i] != p.cls) ++wrong;
   }
   EXPECT_EQ(wrong, 0u);

@@ -99,8 +99,10 @@ TEST(LasHostile, ZeroNanOrInfiniteScaleAndOffset) {
 
 TEST(LasHostile, PointDataOffsetOutsideTheFile) {
   const std::string good = validFile();
-  expectError(patched(good, [&](std::string& b) { test::putU32(b, kPointOffset, static_cast<std::uint32_t>(good.size() + 1)); }),
-              {"offset to point data " + std::to_string(good.size() + 1)});
+  expectError(
+      patched(good,
+              [&](std::string& b) { test::putU32(b, kPointOffset, static_cast<std::uint32_t>(good.size() + 1)); }),
+      {"offset to point data " + std::to_string(good.size() + 1)});
   expectError(patched(good, [](std::string& b) { test::putU32(b, kPointOffset, 100); }), {"offset to point data 100"});
 }
 
@@ -145,8 +147,8 @@ TEST(LasHostile, EvlrsOutsideTheFile) {
 
 TEST(LasHostile, LazIsRecognisedAndExplained) {
   for (std::uint8_t bits : {0x80, 0x40}) {
-    const std::string msg =
-        errorOf(patched(validFile(), [&](std::string& b) { test::putU8(b, kFormat, static_cast<std::uint8_t>(3 | bits)); }));
+    const std::string msg = errorOf(
+        patched(validFile(), [&](std::string& b) { test::putU8(b, kFormat, static_cast<std::uint8_t>(3 | bits)); }));
     EXPECT_NE(msg.find("LAZ-compressed"), std::string::npos) << msg;
     EXPECT_NE(msg.find("laszip -i"), std::string::npos) << msg;
     EXPECT_NE(msg.find("pdal translate"), std::string::npos) << msg;

@@ -35,8 +35,8 @@ TEST(LasLoader, AutzenAnalysesLikeItsPly) {
 TEST(LasLoader, TorrtPlanRecordsTheCrsAndUnits) {
   TORRT_REQUIRE_REAL_MAPS();
   const std::string dir = test::tempDir("las_cli") + "/an";
-  const auto r = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --map '" + test::dataFile("autzen_trim.las") +
-                                  "' --analyze-only --quiet --out '" + dir + "'");
+  const auto r = test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --map '" +
+                                  test::dataFile("autzen_trim.las") + "' --analyze-only --quiet --out '" + dir + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = test::slurp(dir + "/analysis.json");
   EXPECT_NE(json.find("\"format\": \"las-1.2-pdrf3\""), std::string::npos) << json.substr(0, 600);

@@ -87,13 +87,16 @@ void expectOracle(const std::vector<Vec3f>& pts, int k, double ratio) {
   std::size_t next = 0, undecided = 0, dropped = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const bool kept = next < map->size() && map->points()[next] == pts[i];
-    if (kept) ++next;
-    else ++dropped;
+    if (kept)
+      ++next;
+    else
+      ++dropped;
     if (std::abs(o.mean_d[i] - o.threshold) < 1e-5 * o.threshold) {
       ++undecided;
       continue;
     }
-    EXPECT_EQ(kept, o.mean_d[i] <= o.threshold) << "point " << i << " mean " << o.mean_d[i] << " threshold " << o.threshold;
+    EXPECT_EQ(kept, o.mean_d[i] <= o.threshold)
+        << "point " << i << " mean " << o.mean_d[i] << " threshold " << o.threshold;
   }
   EXPECT_EQ(next, map->size()) << "a kept point is not one of the input's, in order";
   EXPECT_EQ(map->cleaning().outliers_dropped, dropped);

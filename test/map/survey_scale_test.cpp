@@ -32,7 +32,8 @@ std::vector<Vec3f> terrain(std::size_t n, double w, std::uint64_t seed) {
   std::vector<Vec3f> pts(n);
   for (auto& p : pts) {
     const double x = rng.uniform(0.0, w), y = rng.uniform(0.0, w);
-    const double z = 5.0 * std::sin(x / 37.0) * std::cos(y / 23.0) + (rng.uniform() < 0.05 ? rng.uniform(0.0, 20.0) : 0.0);
+    const double z =
+        5.0 * std::sin(x / 37.0) * std::cos(y / 23.0) + (rng.uniform() < 0.05 ? rng.uniform(0.0, 20.0) : 0.0);
     p = Vec3f(float(x), float(y), float(z));
   }
   return pts;
@@ -66,7 +67,7 @@ TEST(SurveyScale, DuplicatesOfALargeMapDropAllButTheFirstInFileOrder) {
   std::vector<Vec3f> pts = terrain(1'300'000, 1000.0, 3);  // over 1 M kept: two threads
   Rng rng(4);
   for (std::size_t i = 1; i < pts.size(); i += 9) pts[i] = pts[rng.below(i)];  // a copy of an earlier point
-  for (std::size_t i = 2; i < pts.size(); i += 101) pts[i] = pts[i - 1];        // and of the one before
+  for (std::size_t i = 2; i < pts.size(); i += 101) pts[i] = pts[i - 1];       // and of the one before
   EXPECT_GT(expectFirstCopiesKept(pts), 100'000u);
 }
 
@@ -91,7 +92,8 @@ void expectAnalysisIsTheKdTreeDefinition(const std::vector<Vec3f>& pts) {
 
   // The definition: a seeded partial Fisher-Yates, then each sample's k-NN and radius count.
   const std::size_t n = map->size();
-  const std::size_t m = std::min(n, std::max<std::size_t>(std::size_t(std::ceil(opt.sample_fraction * double(n))), opt.min_samples));
+  const std::size_t m =
+      std::min(n, std::max<std::size_t>(std::size_t(std::ceil(opt.sample_fraction * double(n))), opt.min_samples));
   std::vector<std::size_t> idx(n);
   std::iota(idx.begin(), idx.end(), std::size_t{0});
   Rng rng(opt.seed);
@@ -113,8 +115,8 @@ void expectAnalysisIsTheKdTreeDefinition(const std::vector<Vec3f>& pts) {
     const std::size_t c = map->radiusCount(p, opt.density_radius_m);
     dens.push_back(double(c - 1) / area);
   }
-  ASSERT_GT(far, 50u);                                          // the reach passes ran
-  ASSERT_EQ(*std::min_element(nn.begin(), nn.end()), 0.0);      // and duplicates were met
+  ASSERT_GT(far, 50u);                                      // the reach passes ran
+  ASSERT_EQ(*std::min_element(nn.begin(), nn.end()), 0.0);  // and duplicates were met
   double mean = 0.0;
   for (double d : dens) mean += d;
   mean /= double(dens.size());
@@ -217,7 +219,8 @@ TEST(SurveyScale, LocalPointsAreExactWhetherTheFirstPointGivesTheOriginOrNot) {
   // origin any point gives (decoded once).
   std::vector<Vec3> utm, local;
   for (int i = 0; i < 5000; ++i) {
-    utm.emplace_back(432500.0 + rng.uniform(-2400.0, 400.0), 5412000.0 + rng.uniform(0.0, 900.0), rng.uniform(0.0, 40.0));
+    utm.emplace_back(432500.0 + rng.uniform(-2400.0, 400.0), 5412000.0 + rng.uniform(0.0, 900.0),
+                     rng.uniform(0.0, 40.0));
     local.emplace_back(rng.uniform(0.0, 900.0), rng.uniform(0.0, 900.0), rng.uniform(0.0, 40.0));
   }
   utm[0] = Vec3(432500.0, 5412100.0, 3.0);

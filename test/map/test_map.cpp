@@ -39,7 +39,8 @@ TEST(Map, RunBoxesAreTheTightBoxesOfEachRunAndMakeTheBounds) {
     Aabb all;
     for (std::size_t r = 0; r < runs.size(); ++r) {
       Aabb want;  // the box of the run's points, one by one
-      for (std::size_t k = r * PointCloudMap::kRunLength; k < std::min(m->size(), (r + 1) * PointCloudMap::kRunLength); ++k)
+      for (std::size_t k = r * PointCloudMap::kRunLength; k < std::min(m->size(), (r + 1) * PointCloudMap::kRunLength);
+           ++k)
         want.extend(m->points()[k].cast<double>());
       ASSERT_EQ(runs[r].min_m, want.min_m) << "run " << r << " of " << n << " points";
       ASSERT_EQ(runs[r].max_m, want.max_m) << "run " << r << " of " << n << " points";
@@ -73,7 +74,8 @@ TEST(Map, IsolatedPointsAreKeptByDefault) {
 
 TEST(Map, VoxelDownsamplingIsOptIn) {
   std::vector<Vec3f> pts;
-  for (int i = 0; i < 1000; ++i) pts.emplace_back(0.01f * float(i % 10), 0.01f * float(i / 10 % 10), 0.01f * float(i / 100));
+  for (int i = 0; i < 1000; ++i)
+    pts.emplace_back(0.01f * float(i % 10), 0.01f * float(i / 10 % 10), 0.01f * float(i / 100));
   CleaningOptions v;
   v.voxel_size_m = 1.0;
   auto m = PointCloudMap::fromPoints(pts, v, "t");
@@ -97,7 +99,8 @@ TEST(Map, UtmCoordinatesGetARoundOffset) {
 TEST(Map, KdTreeQueriesMatchBruteForce) {
   Rng rng(4);
   std::vector<Vec3f> pts;
-  for (int i = 0; i < 2000; ++i) pts.emplace_back(float(rng.uniform(0, 10)), float(rng.uniform(0, 10)), float(rng.uniform(0, 10)));
+  for (int i = 0; i < 2000; ++i)
+    pts.emplace_back(float(rng.uniform(0, 10)), float(rng.uniform(0, 10)), float(rng.uniform(0, 10)));
   auto m = PointCloudMap::fromPoints(pts, CleaningOptions{}, "r");
   std::vector<int> idx;
   std::vector<float> d2;
@@ -109,8 +112,10 @@ TEST(Map, KdTreeQueriesMatchBruteForce) {
     EXPECT_NEAR(m->nearestDistance(p), all[0], 1e-5);
     m->knn(p, 5, idx, d2);
     ASSERT_EQ(idx.size(), 5u);
-    for (int k = 0; k < 5; ++k) EXPECT_NEAR(std::sqrt(d2[static_cast<std::size_t>(k)]), all[static_cast<std::size_t>(k)], 1e-4);
-    const std::size_t within = static_cast<std::size_t>(std::count_if(all.begin(), all.end(), [](double d) { return d <= 1.5; }));
+    for (int k = 0; k < 5; ++k)
+      EXPECT_NEAR(std::sqrt(d2[static_cast<std::size_t>(k)]), all[static_cast<std::size_t>(k)], 1e-4);
+    const std::size_t within =
+        static_cast<std::size_t>(std::count_if(all.begin(), all.end(), [](double d) { return d <= 1.5; }));
     EXPECT_NEAR(double(m->radiusCount(p, 1.5)), double(within), 1.0);  // float rounding at the boundary
   }
 }

@@ -27,10 +27,10 @@ void expectSafe(const MapPtr& map, const CollisionChecker& cc, const PlanResult&
   for (const auto& p : r.path) EXPECT_TRUE(cc.cspace().contains(p));
   // A certified lower bound of the exact brute-force minimum (not a sampled minimum, which can
   // overstate it by half its spacing): it is >= S - 1e-6 iff the path keeps S to within 1e-6.
-  const test::ClearanceBracket brute = test::bruteClearanceBracket(map->points(), cc.mapKind(), r.path, cc.safeDistance(),
-                                                                   1e-6, cc.safeDistance() + 1.0);
-  EXPECT_GE(brute.lower, cc.safeDistance() - 1e-6) << "path comes too close to the map (brute force; closest sample "
-                                                   << brute.upper << ")";
+  const test::ClearanceBracket brute = test::bruteClearanceBracket(map->points(), cc.mapKind(), r.path,
+                                                                   cc.safeDistance(), 1e-6, cc.safeDistance() + 1.0);
+  EXPECT_GE(brute.lower, cc.safeDistance() - 1e-6)
+      << "path comes too close to the map (brute force; closest sample " << brute.upper << ")";
   EXPECT_NEAR(r.length_m, pathLength(r.path), 1e-9);
   // torrt_plan and torrt_bench re-certify every edge from scratch, in path order: a planner
   // edge (checked from the tree's side, with stored clearances) must pass that check too.
@@ -150,7 +150,7 @@ TEST(Planner, AutoBringsInTheGoalTreeAtAnIterationCountAndStaysDeterministic) {
   auto cc = campusChecker();
   const auto& q = campusPresets()[2];
   RrtOptions o;
-  o.max_time_s = 300;  // outcomes must not depend on machine load
+  o.max_time_s = 300;     // outcomes must not depend on machine load
   o.goal_tree_after = 3;  // small enough that the one tree has not reached the goal yet
   int joined = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
@@ -340,28 +340,29 @@ void realMapRegression(const char* file) {
   const MapAnalysis an = analyzeMap(*map, ao);
   ASSERT_TRUE(an.ok) << an.failure;
   for (const bool low : {false, true})
-  for (const bool bi : {false, true}) {
-    CheckerOptions co;
-    co.safe_distance_m = 3.0;
-    co.cspace = an.cspace;
-    if (low) co.cspace.max_m.z() = map->bounds().min_m.z() + 14.0;  // a low ceiling: weave between buildings
-    auto cc = makeKdTreeChecker(map, co);
-    const auto queries = feasibleQueries(*cc, 12, 100.0, 2.5, low ? 1001 : 1000);
-    ASSERT_EQ(queries.size(), 12u);
-    int i = 0;
-    for (const auto& q : queries) {
-      RrtOptions o;
-      o.step_size_m = 5.0;
-      o.seed = static_cast<std::uint64_t>(++i);
-      o.max_time_s = 300;  // bounded by iterations, not by the (loaded) machine's speed
-      o.max_iterations = 300000;
-      o.bidirectional = bi;
-      const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
-      SCOPED_TRACE(std::string(file) + (low ? " low" : " open") + (bi ? " bidirectional" : "") + " query " + std::to_string(i));
-      expectSafe(map, *cc, r, q.start, q.goal);
-      for (const auto& p : r.path) EXPECT_FALSE(cc->belowSurface(p));
+    for (const bool bi : {false, true}) {
+      CheckerOptions co;
+      co.safe_distance_m = 3.0;
+      co.cspace = an.cspace;
+      if (low) co.cspace.max_m.z() = map->bounds().min_m.z() + 14.0;  // a low ceiling: weave between buildings
+      auto cc = makeKdTreeChecker(map, co);
+      const auto queries = feasibleQueries(*cc, 12, 100.0, 2.5, low ? 1001 : 1000);
+      ASSERT_EQ(queries.size(), 12u);
+      int i = 0;
+      for (const auto& q : queries) {
+        RrtOptions o;
+        o.step_size_m = 5.0;
+        o.seed = static_cast<std::uint64_t>(++i);
+        o.max_time_s = 300;  // bounded by iterations, not by the (loaded) machine's speed
+        o.max_iterations = 300000;
+        o.bidirectional = bi;
+        const PlanResult r = TargetRrt(cc, o).solve(q.start, q.goal);
+        SCOPED_TRACE(std::string(file) + (low ? " low" : " open") + (bi ? " bidirectional" : "") + " query " +
+                     std::to_string(i));
+        expectSafe(map, *cc, r, q.start, q.goal);
+        for (const auto& p : r.path) EXPECT_FALSE(cc->belowSurface(p));
+      }
     }
-  }
 }
 }  // namespace
 

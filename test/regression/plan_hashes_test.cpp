@@ -47,13 +47,16 @@ std::vector<PlanRun> runs() {
   const std::string ahn3 = "--map '" + m + "/ahn3_delft_merged.ply' --step-size 5 --safe-dist 3 ";
   const std::string to = "--map '" + m + "/TO_core_last_zoom.ply' --step-size 5 --safe-dist 3 ";
   return {
-      {"ahn3_minsnap", "ahn3_delft_merged.ply", ahn3 + "--start 190.8,91.3,12.89 --goal 78.8,224.3,7.89 --ceiling 13.394 --seed 5"},
+      {"ahn3_minsnap", "ahn3_delft_merged.ply",
+       ahn3 + "--start 190.8,91.3,12.89 --goal 78.8,224.3,7.89 --ceiling 13.394 --seed 5"},
       {"ahn3_bi_bspline", "ahn3_delft_merged.ply",
        ahn3 + "--start 157.350,87.118,7.327 --goal 3.999,135.013,12.408 --ceiling 13.6 --bidirectional "
               "--smoother bspline --seed 2"},
-      {"ahn3_shortcut", "ahn3_delft_merged.ply", ahn3 + "--start 190.8,91.3,12.89 --goal 3.999,135.013,12.408 --smoother shortcut --seed 3"},
+      {"ahn3_shortcut", "ahn3_delft_merged.ply",
+       ahn3 + "--start 190.8,91.3,12.89 --goal 3.999,135.013,12.408 --smoother shortcut --seed 3"},
       {"toronto_minsnap", "TO_core_last_zoom.ply", to + "--start 20,20,70 --goal 230,230,60 --seed 1"},
-      {"toronto_bi", "TO_core_last_zoom.ply", to + "--start 15,120,75 --goal 240,130,65 --ceiling 90 --bidirectional --seed 4"},
+      {"toronto_bi", "TO_core_last_zoom.ply",
+       to + "--start 15,120,75 --goal 240,130,65 --ceiling 90 --bidirectional --seed 4"},
       {"preset1", "", "--preset 1 --seed 1"},
       {"preset3_bspline", "", "--preset 3 --seed 2 --smoother bspline"},
   };
@@ -144,8 +147,10 @@ TEST(PlanHashes, CampusPointsArePinned) {
 TEST(PlanHashes, TopSeedIsWrittenAsItIs) {
   // Seeds >= 2^63 once came out negative in plan.json.
   const std::string dir = torrt::test::tempDir("hashes") + "/seed";
-  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 1 --smoother none --quiet "
-                                           "--seed 18446744073709551615 --out '" + dir + "'");
+  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR
+                                           "/apps/torrt_plan' --max-time 600 --preset 1 --smoother none --quiet "
+                                           "--seed 18446744073709551615 --out '" +
+                                           dir + "'");
   ASSERT_EQ(res.code, 0) << res.err;
   const std::string json = torrt::test::slurp(dir + "/plan.json");
   EXPECT_NE(json.find("\"seed\": 18446744073709551615,"), std::string::npos);
@@ -177,8 +182,8 @@ TEST(PlanHashes, ReportedClearanceIsTheTruth) {
   // half the spacing (the distance is 1-Lipschitz along the path); path.csv rounds to 0.1 mm,
   // which moves a distance by at most sqrt(3) x 0.05 mm.
   const std::string dir = torrt::test::tempDir("hashes") + "/truth";
-  const auto res = torrt::test::runCommand("'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 2 --seed 4 --quiet --out '" +
-                                           dir + "'");
+  const auto res = torrt::test::runCommand(
+      "'" TORRT_BINARY_DIR "/apps/torrt_plan' --max-time 600 --preset 2 --seed 4 --quiet --out '" + dir + "'");
   ASSERT_EQ(res.code, 0) << res.err;
   const std::string json = torrt::test::slurp(dir + "/plan.json");
   const double reported = jsonNumber(json, "min_clearance_m");

@@ -98,10 +98,12 @@ TEST(Warframe, EveryMapSolvedByTheDefaultAndCheckedAgainstEveryVoxel) {
       const bool k = runs % 2 == 1;
       const auto& [s, g_end] = problems[(std::size_t(runs) * 7919 + 101) % problems.size()];
       char ends[256];
-      std::snprintf(ends, sizeof ends, "--start %g,%g,%g --goal %g,%g,%g", s[0], s[1], s[2], g_end[0], g_end[1], g_end[2]);
+      std::snprintf(ends, sizeof ends, "--start %g,%g,%g --goal %g,%g,%g", s[0], s[1], s[2], g_end[0], g_end[1],
+                    g_end[2]);
       const std::string dir = torrt::test::tempDir("warframe") + "/" + name;
-      const std::string cmd = "'" + exe + "' --quiet --map '" + map + "' --map-kind full3d --safe-dist 0.9 --max-time 600 " +
-                              ends + (k ? " --optimize-time 3600 --optimize-rounds 3" : "") + " --out '" + dir + "'";
+      const std::string cmd = "'" + exe + "' --quiet --map '" + map +
+                              "' --map-kind full3d --safe-dist 0.9 --max-time 600 " + ends +
+                              (k ? " --optimize-time 3600 --optimize-rounds 3" : "") + " --out '" + dir + "'";
       const auto res = torrt::test::runCommand(cmd);
       ASSERT_EQ(res.code, 0) << cmd << "\n" << res.err;
       const std::vector<P3> path = readPathCsv(torrt::test::slurp(dir + "/path.csv"));
@@ -148,7 +150,8 @@ TEST(Warframe, DivergedMinSnapFallsBackToThePolyline) {
   const auto res = torrt::test::runCommand(cmd);
   ASSERT_EQ(res.code, 0) << res.err;
   const std::string plan = torrt::test::slurp(dir + "/plan.json");
-  EXPECT_NE(plan.find("\"smoothing_status\": \"repair_failed\""), std::string::npos) << plan.substr(plan.find("\"smoothing\""), 600);
+  EXPECT_NE(plan.find("\"smoothing_status\": \"repair_failed\""), std::string::npos)
+      << plan.substr(plan.find("\"smoothing\""), 600);
   EXPECT_NE(plan.find("returned the polyline fallback"), std::string::npos);
   const std::vector<P3> path = readPathCsv(torrt::test::slurp(dir + "/path.csv"));
   const Grid g = readGrid(map);

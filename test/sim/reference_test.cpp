@@ -14,7 +14,6 @@
 namespace torrt {
 namespace {
 
-
 TEST(SampledTrajectory, HermiteIsExactForCubicsAndHoldsTheEnds) {
   // p(t) = (t^3, 2 t^2 - t, 5), sampled at uneven times with exact velocities.
   const auto p = [](double t) { return Vec3(t * t * t, 2 * t * t - t, 5.0); };
@@ -89,7 +88,8 @@ TEST(TrajectoryReader, ErrorsNameFileLineColumnAndValue) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message(h + "0,0,0,0,0,0,0,0,0,0,0,inf\n"), "f.csv: line 2, column yaw_rate_radps: 'inf' is not a finite number");
+  EXPECT_EQ(message(h + "0,0,0,0,0,0,0,0,0,0,0,inf\n"),
+            "f.csv: line 2, column yaw_rate_radps: 'inf' is not a finite number");
   EXPECT_EQ(message(h + "0,0,0,0,0,0,0,0,0,0,0,0\n-1,0,0,0,0,0,0,0,0,0,0,0\n"),
             "f.csv: line 3, column t_s: time -1 is not greater than the previous time 0");
   EXPECT_NE(message("t_s,x_m\n0,0\n").find("missing column 'y_m'"), std::string::npos);

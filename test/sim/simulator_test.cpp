@@ -13,7 +13,6 @@
 namespace torrt {
 namespace {
 
-
 FunctionTrajectory hoverAt(const Vec3& p, double duration_s, double yaw = 0.0) {
   return FunctionTrajectory(
       [p, yaw](double) {

@@ -78,8 +78,7 @@ Eigen::MatrixXd denseKktCoefficients(const Path& w, const std::vector<double>& t
   };
   for (int i = 0; i < n; ++i)
     for (int a = 4; a < 8; ++a)
-      for (int b = 4; b < 8; ++b)
-        q(8 * i + a, 8 * i + b) = fall(a, 4) * fall(b, 4) / (a + b - 7) / std::pow(t[i], 7);
+      for (int b = 4; b < 8; ++b) q(8 * i + a, 8 * i + b) = fall(a, 4) * fall(b, 4) / (a + b - 7) / std::pow(t[i], 7);
   std::vector<Eigen::VectorXd> rows;
   std::vector<double> rhs;
   auto derivRow = [&](int seg, double tau, int r) {
@@ -145,7 +144,8 @@ TEST_P(MinSnapOracle, MatchesDenseKktSolve) {
       for (int a = 4; a < 8; ++a)
         for (int b = 4; b < 8; ++b) {
           const double fa = a * (a - 1) * (a - 2) * (a - 3), fb = b * (b - 1) * (b - 2) * (b - 3);
-          oracle_cost += c(8 * i + a) * c(8 * i + b) * fa * fb * std::pow(t[static_cast<std::size_t>(i)], a + b - 7) / (a + b - 7);
+          oracle_cost +=
+              c(8 * i + a) * c(8 * i + b) * fa * fb * std::pow(t[static_cast<std::size_t>(i)], a + b - 7) / (a + b - 7);
         }
     }
   }

@@ -53,11 +53,12 @@ TEST(SmoothingRealMap, Ahn3TrajectoriesAreCollisionFreeByBruteForce) {
       ASSERT_TRUE(r.certified);
       for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i)
         EXPECT_TRUE(checker->checkSegment(r.waypoints[i], r.waypoints[i + 1]).free) << "edge " << i;
-      std::printf("[ahn3] %-8s rrt %zu wp %.1f m -> %zu wp %.1f m, %.1f s, vmax %.2f amax %.2f, repairs %d, "
-                  "iterations %d, min clearance %.2f m, %.2f ms\n",
-                  toString(kind).c_str(), plan.path.size(), r.length_before_m, r.waypoints.size(), r.length_after_m,
-                  r.duration_s, r.max_speed_mps, r.max_accel_mps2, r.repairs, r.solver_iterations, r.min_clearance_m,
-                  r.smoothing_time_s * 1e3);
+      std::printf(
+          "[ahn3] %-8s rrt %zu wp %.1f m -> %zu wp %.1f m, %.1f s, vmax %.2f amax %.2f, repairs %d, "
+          "iterations %d, min clearance %.2f m, %.2f ms\n",
+          toString(kind).c_str(), plan.path.size(), r.length_before_m, r.waypoints.size(), r.length_after_m,
+          r.duration_s, r.max_speed_mps, r.max_accel_mps2, r.repairs, r.solver_iterations, r.min_clearance_m,
+          r.smoothing_time_s * 1e3);
       EXPECT_LE(r.max_speed_mps, opt.limits.max_speed_mps * (1 + 1e-6));
       EXPECT_LE(r.max_accel_mps2, opt.limits.max_accel_mps2 * (1 + 1e-6));
       Path samples;

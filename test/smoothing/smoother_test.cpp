@@ -32,10 +32,13 @@ const Path kCornerPath{Vec3(0, 0, 10), Vec3(20, 0, 10), Vec3(40, 0, 10), Vec3(40
 std::vector<Ball> forestBalls() {
   std::vector<Ball> balls;
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) balls.push_back({Vec3(10.0 + 15.0 * i, 10.0 + 15.0 * j, 10.0 + 3.0 * ((i + j) % 3)), 4.0});
+    for (int j = 0; j < 6; ++j)
+      balls.push_back({Vec3(10.0 + 15.0 * i, 10.0 + 15.0 * j, 10.0 + 3.0 * ((i + j) % 3)), 4.0});
   return balls;
 }
-SphereWorldChecker forestWorld() { return SphereWorldChecker(forestBalls(), 1.5, Aabb(Vec3(0, 0, 0), Vec3(100, 100, 30))); }
+SphereWorldChecker forestWorld() {
+  return SphereWorldChecker(forestBalls(), 1.5, Aabb(Vec3(0, 0, 0), Vec3(100, 100, 30)));
+}
 
 // Oracle independent of the checker and of any sampling: the exact distance of segment a-b from
 // the nearest ball (closest point of the segment to each centre, less the radius).
@@ -53,9 +56,11 @@ Path forestPath() {
   // Along the free lanes y = 17.5 and x = 92.5 with jitter, as a goal-biased RRT would leave it.
   Path p;
   Rng rng(3);
-  for (int k = 0; k <= 18; ++k) p.push_back(Vec3(2.0 + 5.0 * k, 17.5 + rng.uniform(-1.5, 1.5), 12.0 + rng.uniform(-1, 1)));
+  for (int k = 0; k <= 18; ++k)
+    p.push_back(Vec3(2.0 + 5.0 * k, 17.5 + rng.uniform(-1.5, 1.5), 12.0 + rng.uniform(-1, 1)));
   p.push_back(Vec3(92.5, 20.0, 12.0));
-  for (int k = 1; k <= 14; ++k) p.push_back(Vec3(92.5 + rng.uniform(-1.5, 1.5), 20.0 + 5.0 * k, 12.0 + rng.uniform(-1, 1)));
+  for (int k = 1; k <= 14; ++k)
+    p.push_back(Vec3(92.5 + rng.uniform(-1.5, 1.5), 20.0 + 5.0 * k, 12.0 + rng.uniform(-1, 1)));
   return p;
 }
 
@@ -150,8 +155,9 @@ TEST_P(AllKinds, VerticalLimitsHold) {
   ASSERT_EQ(r.status, SmoothingStatus::Ok) << r.message;
   expectSafeAndWithinLimits(r, world, opt, input);
   // Time is stretched only as far as needed: some limit is tight.
-  const double tight = std::max({r.max_speed_mps / opt.limits.max_speed_mps, r.max_accel_mps2 / opt.limits.max_accel_mps2,
-                                 r.max_vertical_speed_mps / 1.0, r.max_vertical_accel_mps2 / 0.5});
+  const double tight =
+      std::max({r.max_speed_mps / opt.limits.max_speed_mps, r.max_accel_mps2 / opt.limits.max_accel_mps2,
+                r.max_vertical_speed_mps / 1.0, r.max_vertical_accel_mps2 / 0.5});
   EXPECT_NEAR(tight, 1.0, 1e-3);
 }
 
@@ -169,7 +175,9 @@ TEST_P(AllKinds, SameSeedSameBytes) {
 INSTANTIATE_TEST_SUITE_P(Kinds, AllKinds,
                          ::testing::Values(SmootherKind::None, SmootherKind::Shortcut, SmootherKind::BSpline,
                                            SmootherKind::MinSnap),
-                         [](const ::testing::TestParamInfo<SmootherKind>& param_info) { return toString(param_info.param); });
+                         [](const ::testing::TestParamInfo<SmootherKind>& param_info) {
+                           return toString(param_info.param);
+                         });
 
 TEST(Smoother, MinSnapCornerNeedsRepairsAndWithoutThemFallsBackSafely) {
   const SphereWorldChecker world = cornerWorld();
@@ -195,8 +203,7 @@ TEST(Smoother, MinSnapCornerNeedsRepairsAndWithoutThemFallsBackSafely) {
 // A block fills the inside of a right-angle turn, 3 m from both legs (S = 2.9): no shortcut across
 // the corner, and a coarse spline cuts it by ~0.24 h diagonally.
 SphereWorldChecker blockCornerWorld() {
-  return SphereWorldChecker({}, 2.9, Aabb(Vec3(-15, -15, 0), Vec3(50, 50, 30)),
-                            {{Vec3(-10, 3, 0), Vec3(27, 40, 30)}});
+  return SphereWorldChecker({}, 2.9, Aabb(Vec3(-15, -15, 0), Vec3(50, 50, 30)), {{Vec3(-10, 3, 0), Vec3(27, 40, 30)}});
 }
 const Path kBlockCornerPath{Vec3(0, 0, 10), Vec3(15, 0, 10), Vec3(30, 0, 10), Vec3(30, 15, 10), Vec3(30, 30, 10)};
 

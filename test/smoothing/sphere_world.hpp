@@ -22,7 +22,8 @@ struct Block {
 
 class SphereWorld final : public DistanceBackend {
  public:
-  SphereWorld(std::vector<Ball> balls, std::vector<Block> blocks) : balls_(std::move(balls)), blocks_(std::move(blocks)) {}
+  SphereWorld(std::vector<Ball> balls, std::vector<Block> blocks)
+      : balls_(std::move(balls)), blocks_(std::move(blocks)) {}
   double distanceBound(const Vec3& p, double) const override { return exactDistance(p); }
   std::size_t memoryBytes() const override { return 0; }
   std::string name() const override { return "sphere world"; }

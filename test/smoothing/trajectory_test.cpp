@@ -128,8 +128,8 @@ TEST(Bounds, LimitBoundsOfTheRestToRestPolynomial) {
 }
 
 TEST(BSpline, RestAtTheEndsAndC2) {
-  Path q{Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(6, 1, 0), Vec3(9, 4, 0),
-         Vec3(9, 4, 0), Vec3(9, 4, 0)};
+  Path q{Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(3, 0, 0),
+         Vec3(6, 1, 0), Vec3(9, 4, 0), Vec3(9, 4, 0), Vec3(9, 4, 0)};
   const Trajectory traj = uniformCubicBSpline(q, 0.7);
   EXPECT_EQ(traj.pieceCount(), q.size() - 3);
   EXPECT_LT(traj.evaluate(0.0).norm(), 1e-12);
@@ -204,8 +204,8 @@ namespace torrt {
 namespace {
 
 TEST(BSpline, NonUniformWithEqualKnotsIsTheUniformSpline) {
-  const Path q{Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(6, -1, 2), Vec3(9, 4, 0),
-               Vec3(9, 4, 0), Vec3(9, 4, 0)};
+  const Path q{Vec3(0, 0, 0),  Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(3, 1, 0),
+               Vec3(6, -1, 2), Vec3(9, 4, 0), Vec3(9, 4, 0), Vec3(9, 4, 0)};
   const Trajectory a = uniformCubicBSpline(q, 0.8);
   const Trajectory b = cubicBSpline(q, std::vector<double>(q.size() + 3, 0.8));
   ASSERT_EQ(a.pieceCount(), b.pieceCount());
@@ -214,8 +214,8 @@ TEST(BSpline, NonUniformWithEqualKnotsIsTheUniformSpline) {
 }
 
 TEST(BSpline, NonUniformIsC2AndStartsAtRest) {
-  const Path q{Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(3, 1, 0), Vec3(6, -1, 2), Vec3(9, 4, 0),
-               Vec3(12, 4, 1), Vec3(12, 4, 1), Vec3(12, 4, 1)};
+  const Path q{Vec3(0, 0, 0), Vec3(0, 0, 0),  Vec3(0, 0, 0),  Vec3(3, 1, 0), Vec3(6, -1, 2),
+               Vec3(9, 4, 0), Vec3(12, 4, 1), Vec3(12, 4, 1), Vec3(12, 4, 1)};
   std::vector<double> iv{0.5, 0.5, 0.5, 0.5, 1.7, 0.3, 2.0, 0.9, 1.1, 1.1, 1.1, 1.1};
   const Trajectory traj = cubicBSpline(q, iv);
   EXPECT_LT(traj.evaluate(0.0).norm(), 1e-12);
@@ -227,7 +227,8 @@ TEST(BSpline, NonUniformIsC2AndStartsAtRest) {
     for (int r = 0; r <= 2; ++r) {
       const auto& a = traj.pieces()[i];
       const auto& b = traj.pieces()[i + 1];
-      EXPECT_LT((a.evaluate(a.duration_s, r) - b.evaluate(0.0, r)).norm(), 1e-8 * std::max(1.0, b.evaluate(0.0, r).norm()))
+      EXPECT_LT((a.evaluate(a.duration_s, r) - b.evaluate(0.0, r)).norm(),
+                1e-8 * std::max(1.0, b.evaluate(0.0, r).norm()))
           << i << " " << r;
     }
   EXPECT_THROW(cubicBSpline(q, std::vector<double>(3, 1.0)), InvalidArgument);

@@ -25,16 +25,16 @@ std::string missingData(const std::string& name = "");
 
 /// Skips the current test (fails it under TORRT_REQUIRE_DATA=1) with a message naming the
 /// missing file or folder when `name` is not in the real-map folder ("" for the folder itself).
-#define TORRT_REQUIRE_DATA_FILE(name)                                                     \
-  do {                                                                                    \
-    const std::string torrt_missing_data_ = ::torrt::test::missingData(name);             \
-    if (!torrt_missing_data_.empty()) {                                                   \
-      if (::torrt::test::dataRequired()) {                                                \
+#define TORRT_REQUIRE_DATA_FILE(name)                                                       \
+  do {                                                                                      \
+    const std::string torrt_missing_data_ = ::torrt::test::missingData(name);               \
+    if (!torrt_missing_data_.empty()) {                                                     \
+      if (::torrt::test::dataRequired()) {                                                  \
         GTEST_FAIL() << torrt_missing_data_ << " (TORRT_REQUIRE_DATA is set: no skipping)"; \
-      } else {                                                                            \
-        GTEST_SKIP() << torrt_missing_data_;                                              \
-      }                                                                                   \
-    }                                                                                     \
+      } else {                                                                              \
+        GTEST_SKIP() << torrt_missing_data_;                                                \
+      }                                                                                     \
+    }                                                                                       \
   } while (0)
 
 /// Skips the current test with a clear message when the real maps are absent (fails it under

@@ -28,7 +28,8 @@ namespace {
 /// rule, so only the 3 x 3 cells around the query's cell are scanned.
 class NearPoints {
  public:
-  NearPoints(const std::vector<Vec3f>& all_points, MapKind kind, const Path& path, double cap_m) : kind_(kind), cap_(cap_m) {
+  NearPoints(const std::vector<Vec3f>& all_points, MapKind kind, const Path& path, double cap_m)
+      : kind_(kind), cap_(cap_m) {
     Aabb box;
     for (const auto& p : path) box.extend(p);
     std::vector<Vec3f> points;
@@ -59,7 +60,8 @@ class NearPoints {
     double best = std::numeric_limits<double>::infinity();
     for (long y = std::max(0L, iy - 1); y <= std::min(ny_ - 1, iy + 1); ++y)
       for (long x = std::max(0L, ix - 1); x <= std::min(nx_ - 1, ix + 1); ++x)
-        for (const auto& q : grid_[static_cast<std::size_t>(y * nx_ + x)]) best = std::min(best, columnDist2(q, kind_, p));
+        for (const auto& q : grid_[static_cast<std::size_t>(y * nx_ + x)])
+          best = std::min(best, columnDist2(q, kind_, p));
     return std::min(cap_, std::sqrt(best));
   }
 

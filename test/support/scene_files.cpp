@@ -86,7 +86,8 @@ std::string quinticTrajectoryCsv(double T, const ScenePoint& a, const ScenePoint
     const double Sd = (30 * u * u - 60 * std::pow(u, 3) + 30 * std::pow(u, 4)) / T;
     const double Sdd = (60 * u - 180 * u * u + 120 * std::pow(u, 3)) / (T * T);
     std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,0\n", t, a.x + d[0] * S,
-                  a.y + d[1] * S, a.z + d[2] * S, d[0] * Sd, d[1] * Sd, d[2] * Sd, d[0] * Sdd, d[1] * Sdd, d[2] * Sdd, yaw_rad);
+                  a.y + d[1] * S, a.z + d[2] * S, d[0] * Sd, d[1] * Sd, d[2] * Sd, d[0] * Sdd, d[1] * Sdd, d[2] * Sdd,
+                  yaw_rad);
     s += buf;
   }
   return s;

@@ -22,7 +22,8 @@ std::vector<ScenePoint> csvPoints(const std::string& file, int skip = 0);
 double bruteSegmentClearance(const std::vector<ScenePoint>& path, const std::vector<ScenePoint>& pts);
 /// A rest-to-rest quintic from a to b over T s, sampled at rate_hz, in trajectory.csv's format
 /// (constant yaw).
-std::string quinticTrajectoryCsv(double T, const ScenePoint& a, const ScenePoint& b, double rate_hz = 50.0, double yaw_rad = 0.0);
+std::string quinticTrajectoryCsv(double T, const ScenePoint& a, const ScenePoint& b, double rate_hz = 50.0,
+                                 double yaw_rad = 0.0);
 /// The last line of `err` that begins with "<app>:".
 std::string lastErrorLine(const std::string& err, const std::string& app);
 

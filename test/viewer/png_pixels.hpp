@@ -43,7 +43,8 @@ inline PngImage decodePng(const std::string& file) {
     if (type == "IHDR") {
       img.width = static_cast<int>(pngU32(file, p + 8));
       img.height = static_cast<int>(pngU32(file, p + 12));
-      const int depth = std::uint8_t(file[p + 16]), color = std::uint8_t(file[p + 17]), interlace = std::uint8_t(file[p + 20]);
+      const int depth = std::uint8_t(file[p + 16]), color = std::uint8_t(file[p + 17]),
+                interlace = std::uint8_t(file[p + 20]);
       channels = color == 2 ? 3 : color == 6 ? 4 : 0;
       if (depth != 8 || channels == 0 || interlace != 0) {
         img.error = "unsupported PNG: depth " + std::to_string(depth) + ", colour type " + std::to_string(color) +
@@ -64,7 +65,8 @@ inline PngImage decodePng(const std::string& file) {
   const std::size_t stride = static_cast<std::size_t>(img.width) * channels;
   std::vector<std::uint8_t> raw((stride + 1) * static_cast<std::size_t>(img.height));
   uLongf raw_len = static_cast<uLongf>(raw.size());
-  if (uncompress(raw.data(), &raw_len, reinterpret_cast<const Bytef*>(idat.data()), static_cast<uLong>(idat.size())) != Z_OK ||
+  if (uncompress(raw.data(), &raw_len, reinterpret_cast<const Bytef*>(idat.data()), static_cast<uLong>(idat.size())) !=
+          Z_OK ||
       raw_len != raw.size()) {
     img.error = "IDAT does not inflate to " + std::to_string(raw.size()) + " bytes";
     return img;
@@ -80,16 +82,26 @@ inline PngImage decodePng(const std::string& file) {
       const int c = i >= static_cast<std::size_t>(channels) ? prev[i - channels] : 0;
       int pred = 0;
       switch (filter) {
-        case 0: pred = 0; break;
-        case 1: pred = a; break;
-        case 2: pred = b; break;
-        case 3: pred = (a + b) / 2; break;
+        case 0:
+          pred = 0;
+          break;
+        case 1:
+          pred = a;
+          break;
+        case 2:
+          pred = b;
+          break;
+        case 3:
+          pred = (a + b) / 2;
+          break;
         case 4: {
           const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
           pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
           break;
         }
-        default: img.error = "bad filter " + std::to_string(filter); return img;
+        default:
+          img.error = "bad filter " + std::to_string(filter);
+          return img;
       }
       cur[i] = static_cast<std::uint8_t>(row[1 + i] + pred);
     }
@@ -128,7 +140,8 @@ inline std::vector<long> countPixels(const PngImage& img, const std::vector<Colo
     for (std::size_t c = 0; c < classes.size(); ++c) {
       bool hit = false;
       for (const Rgb& s : classes[c].samples)
-        if (std::abs(img.rgb[i] - s.r) <= classes[c].tolerance && std::abs(img.rgb[i + 1] - s.g) <= classes[c].tolerance &&
+        if (std::abs(img.rgb[i] - s.r) <= classes[c].tolerance &&
+            std::abs(img.rgb[i + 1] - s.g) <= classes[c].tolerance &&
             std::abs(img.rgb[i + 2] - s.b) <= classes[c].tolerance) {
           hit = true;
           break;

@@ -30,11 +30,11 @@ namespace fs = std::filesystem;
 
 const char* const kChromium = "/usr/bin/chromium";
 
-#define TORRT_REQUIRE_CHROMIUM()                                                                   \
-  do {                                                                                             \
-    if (!fs::exists(kChromium))                                                                    \
-      GTEST_SKIP() << kChromium << " not found: the browser test needs Chromium "                  \
-                   << "(apt-get install -y chromium, or scripts/install-deps.sh)";                \
+#define TORRT_REQUIRE_CHROMIUM()                                                   \
+  do {                                                                             \
+    if (!fs::exists(kChromium))                                                    \
+      GTEST_SKIP() << kChromium << " not found: the browser test needs Chromium "  \
+                   << "(apt-get install -y chromium, or scripts/install-deps.sh)"; \
   } while (0)
 
 std::string outputDir() {
@@ -56,9 +56,11 @@ std::string chromium(const std::string& mode_flags, const std::string& page, con
   return std::string("timeout 180 ") + kChromium +
          " --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader"
          " --disable-quic --no-first-run --disable-background-networking --disable-component-update"
-         " --disable-sync --user-data-dir='" + profile + "' --window-size=1000,700"
-         " --virtual-time-budget=10000 " + (net_log.empty() ? "" : "--log-net-log='" + net_log + "' ") + mode_flags +
-         " 'file://" + page + "'";
+         " --disable-sync --user-data-dir='" +
+         profile +
+         "' --window-size=1000,700"
+         " --virtual-time-budget=10000 " +
+         (net_log.empty() ? "" : "--log-net-log='" + net_log + "' ") + mode_flags + " 'file://" + page + "'";
 }
 
 /// The URLs of the network requests a file:// page made, from Chromium's network log (one event
@@ -129,7 +131,8 @@ ScreenCount countScreenshot(const std::string& png, const std::vector<int>& firs
 /// One headless render of `page`: its DOM (with #render-status), its network log and a
 /// screenshot at <build>/test/viewer/<shot>.png, whose pixels are counted with the colour of
 /// the page's first line (the red RRT path by default).
-RenderStatus renderPage(const std::string& page, const std::string& shot, const std::vector<int>& first_line_rgb = {255, 60, 60}) {
+RenderStatus renderPage(const std::string& page, const std::string& shot,
+                        const std::vector<int>& first_line_rgb = {255, 60, 60}) {
   const std::string net_log = test::tempDir("chromium_net") + "/net.json";
   const std::string png = outputDir() + "/" + shot + ".png";
   fs::remove(png);
@@ -252,7 +255,8 @@ TEST(SceneHtmlBrowser, PlanAndFlyPagesShowTheScene) {
   const std::string dir = test::tempDir("viewer_apps") + "/run";
   const std::string bin = std::string(TORRT_BINARY_DIR) + "/apps/";
   const test::CommandResult plan =
-      test::runCommand("'" + bin + "torrt_plan' --max-time 600 --preset 1 --quiet --out '" + dir + "' --export-map '" + dir + "/campus.ply'");
+      test::runCommand("'" + bin + "torrt_plan' --max-time 600 --preset 1 --quiet --out '" + dir + "' --export-map '" +
+                       dir + "/campus.ply'");
   ASSERT_EQ(plan.code, 0) << plan.err;
   const test::CommandResult fly =
       test::runCommand("'" + bin + "torrt_fly' --trajectory '" + dir + "' --map '" + dir + "/campus.ply' --quiet");

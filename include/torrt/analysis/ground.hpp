@@ -20,11 +20,11 @@ namespace torrt {
 
 struct GroundEstimate {
   bool found = false;
-  double z_m = 0.0;          ///< the ground height (the frame of the points given)
-  double radius_m = 0.0;     ///< the circle that held enough points
-  std::size_t points = 0;    ///< the points in that circle
-  std::string rule;          ///< "classified" or "estimated"
-  std::string description;   ///< one line: the rule, the radius and the count
+  double z_m = 0.0;         ///< the ground height (the frame of the points given)
+  double radius_m = 0.0;    ///< the circle that held enough points
+  std::size_t points = 0;   ///< the points in that circle
+  std::string rule;         ///< "classified" or "estimated"
+  std::string description;  ///< one line: the rule, the radius and the count
 };
 
 /// The classified rule over `ground` (points of the ground class only) around (x, y).

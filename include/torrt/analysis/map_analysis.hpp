@@ -17,26 +17,26 @@ std::string toString(DensityClass c);
 DensityClass classifyDensity(double density_ptsm2, double lower_bound_ptsm2);
 
 struct AnalysisOptions {
-  double sample_fraction = 0.01;     ///< the paper's 1 % subsample
-  std::size_t min_samples = 2000;    ///< at least this many (or all points, if fewer)
-  int k_neighbours = 8;              ///< FINDNN: k
-  double density_radius_m = 2.0;     ///< FINDNR: r; density = mean count / (pi r^2)
-  double min_density_ptsm2 = 0.25;   ///< FAIL below this (documented lower bound)
-  double safe_ratio = 0.6;           ///< S = ratio * StepSize (eq. 1 allows 0.5 .. 0.8)
-  std::optional<double> step_size_m; ///< override SA
+  double sample_fraction = 0.01;          ///< the paper's 1 % subsample
+  std::size_t min_samples = 2000;         ///< at least this many (or all points, if fewer)
+  int k_neighbours = 8;                   ///< FINDNN: k
+  double density_radius_m = 2.0;          ///< FINDNR: r; density = mean count / (pi r^2)
+  double min_density_ptsm2 = 0.25;        ///< FAIL below this (documented lower bound)
+  double safe_ratio = 0.6;                ///< S = ratio * StepSize (eq. 1 allows 0.5 .. 0.8)
+  std::optional<double> step_size_m;      ///< override SA
   std::optional<double> safe_distance_m;  ///< override S (metres)
-  std::optional<double> ceiling_m;   ///< override the C-space top (absolute altitude, file frame)
+  std::optional<double> ceiling_m;        ///< override the C-space top (absolute altitude, file frame)
   /// Override the C-space box (file frame); --ceiling, if given, still sets its top. Unless
   /// bounds_known_space, x and y must lie within the map's footprint (boundsProblem).
   std::optional<Aabb> bounds_m;
-  bool bounds_known_space = false;   ///< the box is known space (a .3dmap's declared grid)
+  bool bounds_known_space = false;  ///< the box is known space (a .3dmap's declared grid)
   MapKind map_kind = MapKind::Airborne;
-  std::uint64_t seed = 1;            ///< subsample seed
+  std::uint64_t seed = 1;  ///< subsample seed
   /// The file's coordinate resolution at its largest coordinate (RawCloud::coordinate_step_m; 0 =
   /// exact): above kPrecisionErrorFraction x S the map is unusable, above kPrecisionWarningFraction
   /// x S a warning is recorded.
   double coordinate_step_m = 0.0;
-  void validate() const;             ///< throws InvalidArgument naming the bad field
+  void validate() const;  ///< throws InvalidArgument naming the bad field
 };
 
 struct SpacingStats {  ///< nearest-neighbour distances of the samples [m]
@@ -54,21 +54,21 @@ inline constexpr double kPrecisionWarningFraction = 0.01;
 inline constexpr double kMinPlausibleExtentM = 1e-3;
 
 struct MapAnalysis {
-  bool ok = false;                  ///< false: density below the lower bound (FAIL)
-  std::string failure;              ///< why, when !ok
+  bool ok = false;                    ///< false: density below the lower bound (FAIL)
+  std::string failure;                ///< why, when !ok
   std::vector<std::string> warnings;  ///< what holds but is worth knowing (lost float precision)
   std::size_t points = 0;
   std::size_t samples = 0;
-  double density_ptsm2 = 0.0;       ///< mean surface density
+  double density_ptsm2 = 0.0;  ///< mean surface density
   double density_std_ptsm2 = 0.0;
   double bbox_density_ptsm2 = 0.0;  ///< points / footprint area, for comparison
   DensityClass density_class = DensityClass::TooSparse;
   SpacingStats spacing;
-  double step_size_m = 0.0;         ///< SA(spacing) or the override
-  double safe_distance_m = 0.0;     ///< S
-  double ground_z_m = 0.0;          ///< robust lowest surface (local frame)
-  double top_z_m = 0.0;             ///< robust highest structure (local frame)
-  Aabb cspace;                      ///< CSA(map), local frame
+  double step_size_m = 0.0;              ///< SA(spacing) or the override
+  double safe_distance_m = 0.0;          ///< S
+  double ground_z_m = 0.0;               ///< robust lowest surface (local frame)
+  double top_z_m = 0.0;                  ///< robust highest structure (local frame)
+  Aabb cspace;                           ///< CSA(map), local frame
   MapKind map_kind = MapKind::Airborne;  ///< the kind the analysis assumed (AnalysisOptions::map_kind)
   double analysis_time_s = 0.0;
   std::uint64_t seed = 0;

@@ -30,9 +30,9 @@ struct PathClearance {
 PathClearance pathClearance(const PointCloudMap& map, MapKind kind, const Path& path, double cap_m = 100.0);
 
 struct TrajectoryClearance {
-  double clearance_m = 0.0;  ///< a lower bound, at most 2 chord_bound_m below the exact clearance
-  double t_s = 0.0;          ///< when the minimum occurs (at a chord's closest point)
-  Vec3 at{Vec3::Zero()};     ///< where (the map's local frame)
+  double clearance_m = 0.0;    ///< a lower bound, at most 2 chord_bound_m below the exact clearance
+  double t_s = 0.0;            ///< when the minimum occurs (at a chord's closest point)
+  Vec3 at{Vec3::Zero()};       ///< where (the map's local frame)
   double chord_bound_m = 0.0;  ///< max |a| dt^2 / 8: how far a chord can stray from the curve
 };
 

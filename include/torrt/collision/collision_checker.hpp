@@ -57,22 +57,22 @@ struct QueryCounters {
 };
 
 struct CheckerOptions {
-  double safe_distance_m = 3.0;            ///< S (paper eq. 1)
+  double safe_distance_m = 3.0;  ///< S (paper eq. 1)
   MapKind map_kind = MapKind::Airborne;
-  Aabb cspace;                             ///< the C-space box, local frame; empty = the map bounds
-  double min_advance_ratio = 0.01;         ///< segment stepping gives up (Uncertified) when a step < ratio * S
-  double height_cell_m = 0.0;              ///< airborne surface grid cell; 0 = auto (S / 8, >= 0.05 m)
-  std::vector<PrismZone> zones;            ///< keep-out / keep-in prisms, local frame (zones.hpp); none by default
-  void validate() const;                   ///< throws InvalidArgument naming the bad field
+  Aabb cspace;                      ///< the C-space box, local frame; empty = the map bounds
+  double min_advance_ratio = 0.01;  ///< segment stepping gives up (Uncertified) when a step < ratio * S
+  double height_cell_m = 0.0;       ///< airborne surface grid cell; 0 = auto (S / 8, >= 0.05 m)
+  std::vector<PrismZone> zones;     ///< keep-out / keep-in prisms, local frame (zones.hpp); none by default
+  void validate() const;            ///< throws InvalidArgument naming the bad field
 };
 
 /// Where a march from a toward b stopped (certifiedPrefix).
 struct PrefixCheck {
-  bool free = false;                    ///< the whole of [a, b] is certified
+  bool free = false;                       ///< the whole of [a, b] is certified
   PointStatus reason = PointStatus::Free;  ///< why the march stopped (when !free)
-  double fraction = 0.0;                ///< [a, a + fraction (b - a)] is certified free (0 if a is not)
-  Vec3 last_valid{Vec3::Zero()};        ///< a + fraction (b - a)
-  std::uint64_t queries = 0;            ///< clearance queries this check made
+  double fraction = 0.0;                   ///< [a, a + fraction (b - a)] is certified free (0 if a is not)
+  Vec3 last_valid{Vec3::Zero()};           ///< a + fraction (b - a)
+  std::uint64_t queries = 0;               ///< clearance queries this check made
 };
 
 /// The certified collision checker over one obstacle model (a DistanceBackend). It owns the

@@ -32,12 +32,12 @@ struct CoverageReport {
   double cell_m = 0.0;
   double max_gap_m = 0.0;
   std::size_t cells_x = 0, cells_y = 0;
-  std::size_t empty_cells = 0;   ///< cells with no point
+  std::size_t empty_cells = 0;  ///< cells with no point
   /// The holes as disjoint x-y rectangles (local frame; z is every height), row runs of hole
   /// cells merged down the rows.
   std::vector<Aabb> holes;
   double hole_area_m2 = 0.0;
-  Aabb largest;                  ///< the largest rectangle (empty if none)
+  Aabb largest;  ///< the largest rectangle (empty if none)
 };
 
 /// The holes of `points` (local frame) inside their own x-y box.

@@ -14,16 +14,17 @@
 namespace torrt {
 
 struct DistanceGridOptions {
-  double cell_m = 0.0;                 ///< grid edge h [m]; 0 = auto (S / 6)
-  std::size_t max_cells = 200000000;   ///< refuse finer grids (memory: 4 bytes per cell)
-  void validate() const;               ///< throws InvalidArgument naming the bad field
+  double cell_m = 0.0;                ///< grid edge h [m]; 0 = auto (S / 6)
+  std::size_t max_cells = 200000000;  ///< refuse finer grids (memory: 4 bytes per cell)
+  void validate() const;              ///< throws InvalidArgument naming the bad field
 };
 
 /// A CollisionChecker over the distance grid, with the grid's statistics (memoryBytes() is the
 /// grid's storage).
 class DistanceGridChecker : public CollisionChecker {
  public:
-  DistanceGridChecker(CollisionChecker checker, double cell_m) : CollisionChecker(std::move(checker)), cell_m_(cell_m) {}
+  DistanceGridChecker(CollisionChecker checker, double cell_m)
+      : CollisionChecker(std::move(checker)), cell_m_(cell_m) {}
   double cellSize() const { return cell_m_; }
 
  private:

@@ -27,11 +27,11 @@
 namespace torrt {
 
 struct PrismZone {
-  bool inclusion = false;                ///< false: keep out of the prism; true: stay inside
-  std::vector<Eigen::Vector2d> ring_m;   ///< local frame x, y; not closed (first != last), >= 3 vertices
-  double min_z_m = 0.0;                  ///< local frame height; may be -inf
-  double max_z_m = 0.0;                  ///< local frame height; may be +inf
-  std::string name;                      ///< a label for messages
+  bool inclusion = false;               ///< false: keep out of the prism; true: stay inside
+  std::vector<Eigen::Vector2d> ring_m;  ///< local frame x, y; not closed (first != last), >= 3 vertices
+  double min_z_m = 0.0;                 ///< local frame height; may be -inf
+  double max_z_m = 0.0;                 ///< local frame height; may be +inf
+  std::string name;                     ///< a label for messages
   /// Throws InvalidArgument naming the zone: fewer than 3 vertices, a non-finite vertex, a NaN
   /// bound or min_z_m > max_z_m.
   void validate(std::size_t index) const;

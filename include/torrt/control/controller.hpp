@@ -22,16 +22,16 @@
 namespace torrt {
 
 struct ControllerGains {
-  Vec3 kp_pos_per_s2{8.0, 8.0, 10.0};    ///< K_p of eq. 8 (per world axis)
-  Vec3 kv_pos_per_s{5.0, 5.0, 6.0};      ///< K_v of eq. 8
+  Vec3 kp_pos_per_s2{8.0, 8.0, 10.0};      ///< K_p of eq. 8 (per world axis)
+  Vec3 kv_pos_per_s{5.0, 5.0, 6.0};        ///< K_v of eq. 8
   Vec3 kp_att_per_s2{300.0, 300.0, 60.0};  ///< K_pm of eq. 11 (roll, pitch, yaw)
   Vec3 kv_att_per_s{34.0, 34.0, 14.0};     ///< K_vm of eq. 11 (body p, q, r)
 };
 
 struct ControllerOptions {
   ControllerGains gains;
-  bool paper_exact = false;           ///< true: eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z))
-  double max_tilt_rad = 0.7;          ///< desired roll/pitch are scaled down to this tilt (~40 deg)
+  bool paper_exact = false;             ///< true: eqs. 8-11 verbatim (small-angle eq. 9, F = m (g + a_z))
+  double max_tilt_rad = 0.7;            ///< desired roll/pitch are scaled down to this tilt (~40 deg)
   double max_acceleration_mps2 = 15.0;  ///< |a| of eq. 8 is clipped to this
   /// Disturbance observer (ignored with paper_exact): a second-order velocity observer with both
   /// poles at -observer_bandwidth_radps estimates the acceleration the model does not explain.
@@ -40,16 +40,16 @@ struct ControllerOptions {
   /// Anti-windup: |estimate| is held at this bound [m/s^2] (a 1 kg vehicle in 15 m/s of wind
   /// needs ~1.5 m/s^2 with the default drag).
   double max_disturbance_mps2 = 5.0;
-  void validate() const;              ///< throws InvalidArgument naming the bad field
+  void validate() const;  ///< throws InvalidArgument naming the bad field
 };
 
 struct ControlOutput {
-  Vec3 a_cmd_w_mps2{Vec3::Zero()};   ///< eq. 8 (after clipping)
-  Vec3 euler_des_rad{Vec3::Zero()};  ///< eq. 9 (after tilt saturation)
-  Wrench wrench_cmd;                 ///< eqs. 10-11 (after thrust saturation)
+  Vec3 a_cmd_w_mps2{Vec3::Zero()};     ///< eq. 8 (after clipping)
+  Vec3 euler_des_rad{Vec3::Zero()};    ///< eq. 9 (after tilt saturation)
+  Wrench wrench_cmd;                   ///< eqs. 10-11 (after thrust saturation)
   Vec4 rotor_thrusts_N{Vec4::Zero()};  ///< mixed and saturated per-rotor commands
-  Wrench wrench_applied;             ///< the wrench the saturated rotor thrusts produce
-  bool saturated = false;            ///< any saturation (tilt, thrust, rotor) was active
+  Wrench wrench_applied;               ///< the wrench the saturated rotor thrusts produce
+  bool saturated = false;              ///< any saturation (tilt, thrust, rotor) was active
 };
 
 /// Rotor thrusts for a wrench, each clipped to [rotorThrustMinN, rotorThrustMaxN]. When the
@@ -63,8 +63,7 @@ class Controller {
 
   /// One control step: the state the controller sees, the desired state of eq. 5, and an estimate
   /// of the unmodelled acceleration to cancel (world frame; ignored with paper_exact).
-  ControlOutput compute(const QuadState& x, const FlatState& ref,
-                        const Vec3& disturbance_w_mps2 = Vec3::Zero()) const;
+  ControlOutput compute(const QuadState& x, const FlatState& ref, const Vec3& disturbance_w_mps2 = Vec3::Zero()) const;
 
   const QuadrotorParams& model() const { return model_; }
   const ControllerOptions& options() const { return options_; }

@@ -28,8 +28,16 @@ class Json {
   Json(const char* s) : type_(Type::String), s_(s) {}
   Json(std::string s) : type_(Type::String), s_(std::move(s)) {}
 
-  static Json array() { Json j; j.type_ = Type::Array; return j; }
-  static Json object() { Json j; j.type_ = Type::Object; return j; }
+  static Json array() {
+    Json j;
+    j.type_ = Type::Array;
+    return j;
+  }
+  static Json object() {
+    Json j;
+    j.type_ = Type::Object;
+    return j;
+  }
   static Json array(const std::vector<double>& values);
 
   /// Object: sets (or replaces) key, returns *this for chaining.

@@ -10,9 +10,9 @@ namespace torrt {
 
 inline constexpr double kPi = 3.14159265358979323846;  ///< the one pi of the library
 
-using Vec3 = Eigen::Vector3d;   ///< a position or direction in the world frame [m]
-using Vec3f = Eigen::Vector3f;  ///< storage type of map points (float, like PCL)
-using Path = std::vector<Vec3>; ///< a polyline of waypoints, start first
+using Vec3 = Eigen::Vector3d;    ///< a position or direction in the world frame [m]
+using Vec3f = Eigen::Vector3f;   ///< storage type of map points (float, like PCL)
+using Path = std::vector<Vec3>;  ///< a polyline of waypoints, start first
 
 /// Axis-aligned box [min, max]; an empty box has min > max.
 struct Aabb {

@@ -1,5 +1,6 @@
 #pragma once
-// Rigid-body quadrotor model (paper section 6, eqs. 5-7; the eq. 5 state is trajectory/FlatState) and its equations of motion.
+// Rigid-body quadrotor model (paper section 6, eqs. 5-7; the eq. 5 state is trajectory/FlatState) and its equations of
+// motion.
 //
 // Frames: world ENU (z up, gravity along -z), body FLU (x forward, y left, z up; the rotors
 // push along +z_b). Euler angles are Z-Y-X (yaw psi, pitch theta, roll phi):
@@ -65,7 +66,7 @@ struct QuadState {
   Vec3 p_w_m{Vec3::Zero()};
   Vec3 v_w_mps{Vec3::Zero()};
   Eigen::Quaterniond q_wb{Eigen::Quaterniond::Identity()};  ///< body-to-world rotation
-  Vec3 omega_b_radps{Vec3::Zero()};                          ///< body rates p, q, r
+  Vec3 omega_b_radps{Vec3::Zero()};                         ///< body rates p, q, r
 
   /// [p(3), v(3), qw, qx, qy, qz, omega(3)]
   Vector toVector() const;
@@ -115,8 +116,8 @@ double tiltAngle(const Eigen::Quaterniond& q_wb);
 ///   q'     = 1/2 q (x) [0, omega]
 ///   omega' = I^-1 (M - omega x I omega)
 /// The quaternion is not renormalised here; the integrator projects it back (see sim/).
-QuadState::Vector quadrotorDerivative(const QuadrotorParams& params, const QuadState::Vector& x,
-                                      const Wrench& wrench, const Vec3& wind_w_mps = Vec3::Zero());
+QuadState::Vector quadrotorDerivative(const QuadrotorParams& params, const QuadState::Vector& x, const Wrench& wrench,
+                                      const Vec3& wind_w_mps = Vec3::Zero());
 
 /// Wrench produced by four rotor thrusts [N] (allocation matrix).
 Wrench wrenchFromRotorThrusts(const QuadrotorParams& params, const Vec4& rotor_thrusts_N);

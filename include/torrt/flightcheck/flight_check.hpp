@@ -35,7 +35,7 @@ namespace torrt {
 struct FlightModel {
   QuadrotorParams vehicle;
   ControllerOptions controller;
-  SimOptions sim;                ///< disturbances here are ignored by flightCheck (the envelope sets them)
+  SimOptions sim;                 ///< disturbances here are ignored by flightCheck (the envelope sets them)
   double sample_rate_hz = 100.0;  ///< the reference is the trajectory sampled at this rate, as trajectory.csv
   PowerModel power;
   void validate() const;  ///< throws InvalidArgument naming the bad field
@@ -54,7 +54,7 @@ FlightEstimate estimateFlight(const Trajectory& trajectory, const FlightModel& m
 /// the direction the air moves to) times `seeds_per_direction` gust seeds.
 struct WindEnvelope {
   double wind_mps = 0.0;
-  double gust_intensity_mps = 0.0;   ///< per-axis gust std (DisturbanceOptions::gust_intensity_mps)
+  double gust_intensity_mps = 0.0;  ///< per-axis gust std (DisturbanceOptions::gust_intensity_mps)
   double gust_time_constant_s = 1.0;
   int directions = 8;
   double first_direction_rad = 0.0;
@@ -66,7 +66,7 @@ struct WindEnvelope {
 struct FlightCheckOptions {
   WindEnvelope envelope;
   FlightModel model;
-  int max_rounds = 4;       ///< rounds of smoothing + flights, the first on the given trajectory
+  int max_rounds = 4;  ///< rounds of smoothing + flights, the first on the given trajectory
   /// The largest margin tried [m]; < 0 = S (the trajectory never has to keep more than 2 S).
   double max_margin_m = -1.0;
   void validate() const;  ///< throws InvalidArgument naming the bad field
@@ -98,21 +98,21 @@ struct FlightCheckRound {
 };
 
 enum class FlightCheckStatus {
-  Passed,           ///< every flight of the last round kept S
-  MarginLimit,      ///< the margin needed is above max_margin_m, or max_rounds ran out
-  ReplanFailed,     ///< no path or trajectory certified at S + margin (e.g. an endpoint has less)
-  FlightFailed,     ///< a flight diverged, failed to integrate or left the scanned map
+  Passed,        ///< every flight of the last round kept S
+  MarginLimit,   ///< the margin needed is above max_margin_m, or max_rounds ran out
+  ReplanFailed,  ///< no path or trajectory certified at S + margin (e.g. an endpoint has less)
+  FlightFailed,  ///< a flight diverged, failed to integrate or left the scanned map
 };
 std::string toString(FlightCheckStatus s);
 
 struct FlightCheckResult {
   FlightCheckStatus status = FlightCheckStatus::Passed;
-  double margin_m = 0.0;              ///< margin of the returned trajectory
-  double worst_clearance_m = 0.0;     ///< of the returned trajectory's flights
+  double margin_m = 0.0;           ///< margin of the returned trajectory
+  double worst_clearance_m = 0.0;  ///< of the returned trajectory's flights
   std::vector<FlightCheckRound> rounds;
-  PlanResult plan;                    ///< the returned path (the input one when not re-planned)
-  SmoothingResult smoothing;          ///< the returned trajectory (the input one when not re-planned)
-  std::string message;                ///< one line
+  PlanResult plan;            ///< the returned path (the input one when not re-planned)
+  SmoothingResult smoothing;  ///< the returned trajectory (the input one when not re-planned)
+  std::string message;        ///< one line
   bool passed() const { return status == FlightCheckStatus::Passed; }
 };
 

@@ -13,9 +13,9 @@ namespace torrt {
 
 /// A flight's logged samples in the map's local frame.
 struct FlownPath {
-  Path flown;               ///< the plant's positions, one per logged sample
-  Path planned;             ///< the reference's positions at the same times
-  std::vector<double> t_s;  ///< the samples' times
+  Path flown;                             ///< the plant's positions, one per logged sample
+  Path planned;                           ///< the reference's positions at the same times
+  std::vector<double> t_s;                ///< the samples' times
   std::size_t samples_outside_map = 0;    ///< flown samples beyond the footprint in x or y: clearance unknown there
   std::size_t samples_above_ceiling = 0;  ///< flown samples above the ceiling
   double max_above_ceiling_m = 0.0;
@@ -24,7 +24,8 @@ struct FlownPath {
 
 /// The log's positions plus `to_local` (the log's frame to the map's local frame), counted against
 /// the horizontal `footprint` the map knows and the C-space top `ceiling_z_m` (both local).
-FlownPath flownPath(const std::vector<FlightSample>& log, const Vec3& to_local, const Aabb& footprint, double ceiling_z_m);
+FlownPath flownPath(const std::vector<FlightSample>& log, const Vec3& to_local, const Aabb& footprint,
+                    double ceiling_z_m);
 
 struct FlownClearance {
   PathClearance flown;  ///< exact clearance of the flown polyline

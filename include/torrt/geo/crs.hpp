@@ -35,20 +35,20 @@ struct LonLat {
 
 /// What the transform does, for plan.json. Accuracies < 0 mean "PROJ states none".
 struct GeoTransformReport {
-  std::string source_crs;             ///< the CRS as given ("EPSG:28992", WKT, ...)
-  std::string source_crs_name;        ///< PROJ's name for it ("Amersfoort / RD New")
+  std::string source_crs;       ///< the CRS as given ("EPSG:28992", WKT, ...)
+  std::string source_crs_name;  ///< PROJ's name for it ("Amersfoort / RD New")
   std::string target_crs = "EPSG:4326 (WGS 84), longitude/latitude";
   double crs_unit_m = 1.0;            ///< metres per horizontal CRS unit (0.3048006... for ftUS)
   std::string horizontal_operation;   ///< name of the PROJ operation used
   std::string horizontal_definition;  ///< its PROJ string
   double horizontal_accuracy_m = -1.0;
-  bool horizontal_ballpark = false;   ///< the operation ignores a datum shift (metres to 100s of metres off)
-  bool absolute_altitude = false;     ///< heights convert to ellipsoid and EGM96 heights
-  std::string vertical_operation;     ///< name of the operation to EGM96 heights (when absolute)
+  bool horizontal_ballpark = false;  ///< the operation ignores a datum shift (metres to 100s of metres off)
+  bool absolute_altitude = false;    ///< heights convert to ellipsoid and EGM96 heights
+  std::string vertical_operation;    ///< name of the operation to EGM96 heights (when absolute)
   double vertical_accuracy_m = -1.0;
-  std::string ellipsoid_operation;    ///< name of the operation to WGS84 ellipsoid heights (when absolute)
+  std::string ellipsoid_operation;  ///< name of the operation to WGS84 ellipsoid heights (when absolute)
   double ellipsoid_accuracy_m = -1.0;
-  std::string vertical_note;          ///< what was done with heights, and why
+  std::string vertical_note;  ///< what was done with heights, and why
 };
 
 /// A map CRS tied to WGS84. Move-only.

@@ -37,8 +37,8 @@ struct GeoZone {
 };
 
 struct Mission {
-  std::vector<Vec3> waypoints_m;     ///< map metres, start first (the certified path's vertices)
-  double home_height_m = 0.0;        ///< map height of home, the take-off point
+  std::vector<Vec3> waypoints_m;  ///< map metres, start first (the certified path's vertices)
+  double home_height_m = 0.0;     ///< map height of home, the take-off point
   /// Home's horizontal position (map metres); NaN: below waypoints_m.front().
   double home_x_m = std::numeric_limits<double>::quiet_NaN();
   double home_y_m = std::numeric_limits<double>::quiet_NaN();
@@ -50,7 +50,7 @@ struct Mission {
   double acceptance_radius_m = 1.0;  ///< MAV_CMD_NAV_WAYPOINT param 2
   MissionEnd end = MissionEnd::Land;
   std::vector<GeoZone> zones;
-  bool absolute_altitude = false;    ///< ask for MSL altitudes (used only where the datum converts)
+  bool absolute_altitude = false;  ///< ask for MSL altitudes (used only where the datum converts)
   Autopilot autopilot = Autopilot::Px4;
   std::string name = "torrt mission";
   /// Throws InvalidArgument: fewer than 2 waypoints, non-finite coordinates, speeds or radius <= 0,
@@ -62,7 +62,7 @@ enum class AltitudeFrame { RelativeToHome, Msl };
 
 struct GeoWaypoint {
   LonLat ll;
-  double alt_rel_home_m = 0.0;  ///< map height minus home_height_m
+  double alt_rel_home_m = 0.0;                                        ///< map height minus home_height_m
   double alt_msl_m = std::numeric_limits<double>::quiet_NaN();        ///< NaN unless absolute
   double alt_ellipsoid_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN unless absolute
   /// Height above the scanned ground below it (Mission::ground_heights_m); NaN if unknown.
@@ -71,7 +71,7 @@ struct GeoWaypoint {
 
 struct GeoMission {
   GeoWaypoint home;
-  std::vector<GeoWaypoint> waypoints;  ///< start first
+  std::vector<GeoWaypoint> waypoints;                            ///< start first
   AltitudeFrame altitude_frame = AltitudeFrame::RelativeToHome;  ///< of the mission files
   bool has_ellipsoid_heights = false;  ///< GeoJSON positions carry a third (ellipsoid) element
   double home_height_m = 0.0;          ///< map height of home, to express zone bands

@@ -36,7 +36,8 @@ std::vector<double> mapProfile(const PointCloudMap& map, const std::vector<Vec3>
 /// the top view draws the map's height raster (mapHeightRaster) under the paths, and the side
 /// view the map's profiles along the planned track (mapProfile within safe_distance_m, dark, and
 /// within 3 x safe_distance_m, light) and the band planned z +- safe_distance_m (the S tube).
-std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& result, const PointCloudMap* map = nullptr,
+std::vector<std::pair<std::string, std::string>> flightPlots(const SimResult& result,
+                                                             const PointCloudMap* map = nullptr,
                                                              double safe_distance_m = 0.0);
 
 }  // namespace torrt

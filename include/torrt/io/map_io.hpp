@@ -32,15 +32,15 @@
 namespace torrt {
 
 struct RawCloud {
-  std::vector<Vec3> points;          ///< finite points, file frame, in metres (file units x the unit factors)
+  std::vector<Vec3> points;  ///< finite points, file frame, in metres (file units x the unit factors)
   std::size_t non_finite_dropped = 0;
-  std::string format;                ///< "ply-binary_little_endian", "pcd-binary_compressed", "las-1.2-pdrf3", ...
-  std::string crs;                   ///< "EPSG:N", the file's WKT, or "" where the file states none
-  double unit_to_m = 1.0;            ///< metres per horizontal file unit, applied to x and y
-  double vertical_unit_to_m = 1.0;   ///< metres per vertical file unit, applied to z
-  std::string units_note;            ///< where the unit factors come from ("" for formats without metadata)
-  std::size_t class_dropped = 0;     ///< LAS, classified PLY: points dropped by their classification
-  std::string classes_note;          ///< LAS, classified PLY: which classes were dropped and kept ("" if no file has classes)
+  std::string format;               ///< "ply-binary_little_endian", "pcd-binary_compressed", "las-1.2-pdrf3", ...
+  std::string crs;                  ///< "EPSG:N", the file's WKT, or "" where the file states none
+  double unit_to_m = 1.0;           ///< metres per horizontal file unit, applied to x and y
+  double vertical_unit_to_m = 1.0;  ///< metres per vertical file unit, applied to z
+  std::string units_note;           ///< where the unit factors come from ("" for formats without metadata)
+  std::size_t class_dropped = 0;    ///< LAS, classified PLY: points dropped by their classification
+  std::string classes_note;  ///< LAS, classified PLY: which classes were dropped and kept ("" if no file has classes)
   bool classes_requested = false;    ///< --classes / --drop-classes changed the default class filter
   std::vector<std::string> files;    ///< the files read (several for tiles)
   std::size_t crop_dropped = 0;      ///< points outside MapReadOptions::crop
@@ -65,12 +65,12 @@ struct MapReadOptions {
   /// request (classes_requested) on them is an error naming the file and what it lacks.
   std::vector<std::uint8_t> keep_classes;
   std::vector<std::uint8_t> drop_classes = noiseClasses();
-  bool classes_requested = false;    ///< the user changed keep/drop (recorded in reports)
+  bool classes_requested = false;  ///< the user changed keep/drop (recorded in reports)
   /// Metres per horizontal / vertical file unit for files that state no unit (PLY, PCD, XYZ, .3dmap,
   /// LAS without a unit key). A LAS file that states its unit keeps it; a given factor that
   /// disagrees with it is an error naming the file and both factors. 0: not given (1).
   double unit_to_m = 0.0;
-  double vertical_unit_to_m = 0.0;   ///< 0: the horizontal factor
+  double vertical_unit_to_m = 0.0;  ///< 0: the horizontal factor
   /// Keep only points inside this box (file frame, metres, i.e. after the unit factors); empty:
   /// every point.
   Aabb crop;
@@ -135,7 +135,7 @@ void applyMapBounds(AnalysisOptions& options, const RawCloud& file_info, const P
 /// (the first point of each cell of a voxel grid that keeps at most that many), and then a
 /// header comment says how many of how many points on which grid.
 struct ColoredPath {
-  Path points;                       ///< local frame
+  Path points;  ///< local frame
   std::uint8_t r = 255, g = 0, b = 0;
 };
 std::string scenePly(const PointCloudMap& map, const std::vector<ColoredPath>& paths, double path_spacing_m = 0.1,

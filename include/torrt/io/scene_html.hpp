@@ -46,9 +46,9 @@ struct SceneHtmlZone {
 /// drawn coloured by that value and replayed by the page's time slider.
 struct SceneHtmlFlight {
   std::string name;
-  std::vector<double> t_s;   ///< non-decreasing
-  Path position_m;           ///< local frame, same length as t_s
-  std::vector<double> value; ///< same length as t_s
+  std::vector<double> t_s;    ///< non-decreasing
+  Path position_m;            ///< local frame, same length as t_s
+  std::vector<double> value;  ///< same length as t_s
   std::string value_label = "tracking error [m]";
 };
 
@@ -73,7 +73,7 @@ struct ScenePageMap {
 struct SceneCloud {
   std::vector<Vec3f> points_m;  ///< local frame
   double spacing_m = 1.0;
-  std::size_t total = 0;        ///< points of the map they were taken from
+  std::size_t total = 0;  ///< points of the map they were taken from
   /// The points as the page embeds them (encodeScenePage), when encoded ahead; sceneHtml encodes
   /// them itself otherwise.
   std::shared_ptr<const ScenePageMap> page;
@@ -86,7 +86,7 @@ void encodeScenePage(SceneCloud& cloud);
 /// Everything the page shows; plain data in the map's local frame.
 struct SceneHtml {
   std::string title = "torrt scene";
-  std::vector<Vec3f> map_points_m;   ///< local frame
+  std::vector<Vec3f> map_points_m;  ///< local frame
   /// When set, the map as already decimated (decimateScene) instead of map_points_m, so that a
   /// large map is neither copied nor decimated twice (scene.ply shares it); it must outlive
   /// sceneHtml().

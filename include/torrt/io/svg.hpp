@@ -11,7 +11,7 @@ namespace torrt {
 
 struct SvgSeries {
   std::string label;
-  std::vector<double> x, y;    ///< same length; non-finite points break the line
+  std::vector<double> x, y;  ///< same length; non-finite points break the line
   std::string color = "#1f77b4";
   double width_px = 1.5;
   bool dashed = false;
@@ -25,11 +25,11 @@ struct SvgSeries {
 /// ramp (32 levels from the 1st to the 99th percentile of the finite values; cells beyond take
 /// the end colours), with a colour bar at the right. Horizontal runs of cells of one level are drawn as one rectangle.
 struct SvgRaster {
-  double x0 = 0.0, y0 = 0.0;        ///< lower-left corner of cell (0, 0), data units
+  double x0 = 0.0, y0 = 0.0;          ///< lower-left corner of cell (0, 0), data units
   double cell_x = 1.0, cell_y = 1.0;  ///< cell size, data units, > 0
   int nx = 0, ny = 0;
-  std::vector<double> values;       ///< nx * ny values, index iy * nx + ix; non-finite: no data (not drawn)
-  std::string label;                ///< colour bar title, e.g. "map height [m]"
+  std::vector<double> values;  ///< nx * ny values, index iy * nx + ix; non-finite: no data (not drawn)
+  std::string label;           ///< colour bar title, e.g. "map height [m]"
 };
 
 struct SvgPlotOptions {
@@ -38,7 +38,7 @@ struct SvgPlotOptions {
   std::string y_label;
   int width_px = 800;
   int height_px = 600;
-  bool equal_aspect = false;  ///< same scale on both axes (maps: top and side views)
+  bool equal_aspect = false;        ///< same scale on both axes (maps: top and side views)
   std::optional<SvgRaster> raster;  ///< drawn under the series; its extent widens the axes
 };
 

@@ -32,18 +32,18 @@ MapKind parseMapKind(const std::string& text, const std::string& field = "map-ki
 /// that may be a real obstacle (isolated points above ground can be wires or poles) is dropped
 /// unless asked for.
 struct CleaningOptions {
-  bool drop_duplicates = true;         ///< remove exact (bitwise equal after float conversion) duplicates
-  bool remove_outliers = false;        ///< statistical outlier removal (opt-in)
-  int outlier_neighbours = 8;          ///< k for the outlier statistics
-  double outlier_std_ratio = 3.0;      ///< drop points whose mean k-NN distance > mean + ratio * std
-  double voxel_size_m = 0.0;           ///< > 0: voxel-grid downsampling (centroid per voxel), opt-in
-  void validate() const;               ///< throws InvalidArgument naming the bad field
+  bool drop_duplicates = true;     ///< remove exact (bitwise equal after float conversion) duplicates
+  bool remove_outliers = false;    ///< statistical outlier removal (opt-in)
+  int outlier_neighbours = 8;      ///< k for the outlier statistics
+  double outlier_std_ratio = 3.0;  ///< drop points whose mean k-NN distance > mean + ratio * std
+  double voxel_size_m = 0.0;       ///< > 0: voxel-grid downsampling (centroid per voxel), opt-in
+  void validate() const;           ///< throws InvalidArgument naming the bad field
 };
 
 /// What cleaning did, in counts.
 struct CleaningReport {
-  std::size_t points_read = 0;          ///< points handed to the map (after the loader dropped non-finite)
-  std::size_t non_finite_dropped = 0;   ///< NaN / Inf points (counted by the loader)
+  std::size_t points_read = 0;         ///< points handed to the map (after the loader dropped non-finite)
+  std::size_t non_finite_dropped = 0;  ///< NaN / Inf points (counted by the loader)
   std::size_t duplicates_dropped = 0;
   std::size_t outliers_dropped = 0;
   std::size_t voxel_merged = 0;
@@ -64,10 +64,8 @@ class PointCloudMap {
   /// Builds a map from points in file coordinates. `non_finite_dropped` is what the loader
   /// dropped already (reported, not re-done); non-finite points still in `points_file` are dropped
   /// and counted here. Throws MapError if no usable point remains.
-  static std::shared_ptr<const PointCloudMap> fromPoints(std::vector<Vec3> points_file,
-                                                         const CleaningOptions& options,
-                                                         std::string source_name,
-                                                         std::size_t non_finite_dropped = 0);
+  static std::shared_ptr<const PointCloudMap> fromPoints(std::vector<Vec3> points_file, const CleaningOptions& options,
+                                                         std::string source_name, std::size_t non_finite_dropped = 0);
   /// Builds a map from points already in its local frame: p_file = points_local[i] + offset, with
   /// `offset` from chooseMapOffset over the file points, each finite and within
   /// kMaxLocalCoordinateM of the origin. For loaders that convert while they read, so that no
@@ -77,8 +75,7 @@ class PointCloudMap {
                                                               std::size_t non_finite_dropped = 0);
   /// Same, from float points (convenience for generators and tests).
   static std::shared_ptr<const PointCloudMap> fromPoints(const std::vector<Vec3f>& points_file,
-                                                         const CleaningOptions& options,
-                                                         std::string source_name);
+                                                         const CleaningOptions& options, std::string source_name);
 
   ~PointCloudMap();
   PointCloudMap(const PointCloudMap&) = delete;
@@ -86,8 +83,8 @@ class PointCloudMap {
 
   std::size_t size() const;
   const std::vector<Vec3f>& points() const;  ///< cleaned points, local frame
-  const Aabb& bounds() const;                 ///< tight bounds of the cleaned points, local frame
-  const Vec3& offset() const;                 ///< file frame minus local frame
+  const Aabb& bounds() const;                ///< tight bounds of the cleaned points, local frame
+  const Vec3& offset() const;                ///< file frame minus local frame
   Vec3 toLocal(const Vec3& p_file) const { return p_file - offset(); }
   Vec3 toFile(const Vec3& p_local) const { return p_local + offset(); }
   const CleaningReport& cleaning() const;

@@ -32,8 +32,8 @@ namespace torrt::omplx {
 
 /// Check counters shared by a validity checker and its motion validator.
 struct CheckCounts {
-  std::atomic<std::uint64_t> state_checks{0};   ///< StateValidityChecker::isValid calls
-  std::atomic<std::uint64_t> motion_checks{0};  ///< MotionValidator::checkMotion calls
+  std::atomic<std::uint64_t> state_checks{0};      ///< StateValidityChecker::isValid calls
+  std::atomic<std::uint64_t> motion_checks{0};     ///< MotionValidator::checkMotion calls
   std::atomic<std::uint64_t> distance_queries{0};  ///< kd-tree / clearance evaluations made for them
   void reset() {
     state_checks = 0;

@@ -13,7 +13,7 @@ namespace torrt {
 
 struct GridSearchResult {
   bool found = false;
-  Path path;            ///< start, lattice nodes, goal (certified edges)
+  Path path;  ///< start, lattice nodes, goal (certified edges)
   double length_m = 0;
   std::size_t expanded = 0;
 };

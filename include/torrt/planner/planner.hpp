@@ -22,7 +22,7 @@ std::string toString(PlanStatus s);
 
 struct PlanResult {
   PlanStatus status = PlanStatus::Timeout;
-  Path path;                          ///< start first, goal last (empty unless Solved)
+  Path path;  ///< start first, goal last (empty unless Solved)
   double length_m = 0.0;
   std::size_t iterations = 0;
   std::size_t tree_size = 0;
@@ -31,7 +31,7 @@ struct PlanResult {
   std::uint64_t seed = 0;
   /// The iteration from which the goal tree grew too (1 with `bidirectional`), 0 if it never did.
   std::size_t goal_tree_from_iteration = 0;
-  std::string message;                ///< human-readable reason for a non-solved status
+  std::string message;  ///< human-readable reason for a non-solved status
   bool solved() const { return status == PlanStatus::Solved; }
 };
 

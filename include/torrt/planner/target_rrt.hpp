@@ -12,24 +12,25 @@ inline constexpr std::size_t kAutoGoalTreeAfter = 2000;
 
 /// The defaults are the automatic mode (RrtAlgorithm::Auto); withAlgorithm() sets the others.
 struct RrtOptions {
-  double step_size_m = 5.0;             ///< STEER distance (paper: StepSize)
-  double goal_bias = 0.1;               ///< p_g: probability that the sample is the target itself
-  bool direct_connect = true;           ///< when the target is sampled, try the whole way to it if free
-  int greedy_steps = 50;                ///< toward the target, up to this many StepSizes per iteration (1 = classic)
+  double step_size_m = 5.0;    ///< STEER distance (paper: StepSize)
+  double goal_bias = 0.1;      ///< p_g: probability that the sample is the target itself
+  bool direct_connect = true;  ///< when the target is sampled, try the whole way to it if free
+  int greedy_steps = 50;       ///< toward the target, up to this many StepSizes per iteration (1 = classic)
   /// Toward a random sample, up to this many StepSizes per iteration while each edge is free.
   /// 0 = auto: greedy_steps when bidirectional on an airborne map (RRT-Connect's CONNECT on both
   /// trees, which measures faster there: docs/benchmarks.md), else 1 (the paper's STEER; docs/planner.md).
   int random_steps = 0;
-  int free_space_tries = 10;            ///< redraw a random sample the checker surely calls closer than S, up to this many times (0 = uniform in the box)
-  bool bidirectional = false;           ///< also grow a tree from the target and connect the two (RRT-Connect style)
+  int free_space_tries = 10;   ///< redraw a random sample the checker surely calls closer than S, up to this many times
+                               ///< (0 = uniform in the box)
+  bool bidirectional = false;  ///< also grow a tree from the target and connect the two (RRT-Connect style)
   /// One tree only: after this many iterations without a path, also grow the goal tree (from the
   /// next iteration on, as with `bidirectional`; the start tree is kept). 0 = never (one tree to
   /// the end). Decided by the iteration count alone, so a seed gives the same path on any machine.
   std::size_t goal_tree_after = kAutoGoalTreeAfter;
-  std::size_t max_iterations = 1000000; ///< iteration budget
-  double max_time_s = 5.0;              ///< wall-time budget [s]
-  std::uint64_t seed = 1;               ///< RNG seed (the planner owns its RNG)
-  void validate() const;                ///< throws InvalidArgument naming the bad field
+  std::size_t max_iterations = 1000000;  ///< iteration budget
+  double max_time_s = 5.0;               ///< wall-time budget [s]
+  std::uint64_t seed = 1;                ///< RNG seed (the planner owns its RNG)
+  void validate() const;                 ///< throws InvalidArgument naming the bad field
   /// StepSizes toward a random sample with one tree (two_trees = false) or with two.
   int randomSteps(MapKind kind, bool two_trees) const {
     if (random_steps > 0) return random_steps;

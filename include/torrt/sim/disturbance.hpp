@@ -10,7 +10,7 @@
 namespace torrt {
 
 struct DisturbanceOptions {
-  Vec3 wind_w_mps{Vec3::Zero()};   ///< constant wind (acts through the linear drag of the plant)
+  Vec3 wind_w_mps{Vec3::Zero()};  ///< constant wind (acts through the linear drag of the plant)
   /// Gusts: per world axis a first-order Gauss-Markov process with this standard deviation
   /// (the first-order Dryden form, sigma sqrt(2 tau / pi) / (1 + tau s)), sampled every
   /// gust_sample_period_s and linear in between (the wind stays continuous). 0 = no gusts.

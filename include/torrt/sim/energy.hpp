@@ -20,12 +20,12 @@
 namespace torrt {
 
 struct PowerModel {
-  double rotor_radius_m = 0.127;       ///< 10" propellers
-  double figure_of_merit = 0.55;       ///< FM in (0, 1]
-  double drive_efficiency = 0.70;      ///< motor x ESC, in (0, 1]
-  double air_density_kgpm3 = 1.225;    ///< ISA sea level
-  double avionics_W = 5.0;             ///< flight controller, GNSS, radio
-  void validate() const;               ///< throws InvalidArgument naming the bad field and value
+  double rotor_radius_m = 0.127;     ///< 10" propellers
+  double figure_of_merit = 0.55;     ///< FM in (0, 1]
+  double drive_efficiency = 0.70;    ///< motor x ESC, in (0, 1]
+  double air_density_kgpm3 = 1.225;  ///< ISA sea level
+  double avionics_W = 5.0;           ///< flight controller, GNSS, radio
+  void validate() const;             ///< throws InvalidArgument naming the bad field and value
 
   /// Electrical power [W] for the four rotor thrusts [N] (negative thrusts count as zero).
   double electricalPowerW(const Eigen::Vector4d& rotor_thrusts_N) const;
@@ -33,7 +33,7 @@ struct PowerModel {
 
 struct EnergyUse {
   double energy_Wh = 0.0;
-  double mean_power_W = 0.0;   ///< energy / duration
+  double mean_power_W = 0.0;  ///< energy / duration
   double peak_power_W = 0.0;
   double duration_s = 0.0;
 };

@@ -20,15 +20,15 @@ IntegratorMethod parseIntegratorMethod(const std::string& text, const std::strin
 
 struct IntegratorOptions {
   IntegratorMethod method = IntegratorMethod::Adams;
-  double rel_tol = 1e-6;          ///< CVODE relative tolerance
+  double rel_tol = 1e-6;  ///< CVODE relative tolerance
   /// CVODE absolute tolerance (same for every component). 1e-6, not smaller: the body rates and
   /// quaternion components hover near zero, and 1e-8 there makes gusty flights take ~5 steps per
   /// tick instead of ~1 for no visible gain (7e-5 m from a 1e-10 reference over 60 s).
   double abs_tol = 1e-6;
-  long max_steps = 10000;         ///< internal steps allowed per advance() call
-  double initial_step_s = 0.0;    ///< first step after reset(); 0 = CVODE's own estimate
-  double max_step_s = 0.0;        ///< 0 = unlimited
-  void validate() const;          ///< throws InvalidArgument naming the bad field
+  long max_steps = 10000;       ///< internal steps allowed per advance() call
+  double initial_step_s = 0.0;  ///< first step after reset(); 0 = CVODE's own estimate
+  double max_step_s = 0.0;      ///< 0 = unlimited
+  void validate() const;        ///< throws InvalidArgument naming the bad field
 };
 
 class OdeIntegrator {
@@ -53,8 +53,8 @@ class OdeIntegrator {
 
   double time() const;
   const std::string& lastError() const;
-  long steps() const;            ///< internal steps since construction
-  long rhsEvaluations() const;   ///< right-hand-side calls since construction
+  long steps() const;           ///< internal steps since construction
+  long rhsEvaluations() const;  ///< right-hand-side calls since construction
   int dimension() const;
 
  private:

@@ -19,10 +19,9 @@ class TrajectoryReference {
   virtual double endTime() const = 0;
 };
 
-/// Interpolates samples (e.g. the rows of trajectory.csv): cubic Hermite on position (with the given velocities; the velocity is
-/// its derivative), linear in acceleration, cubic Hermite on yaw (with the yaw rates, yaw
-/// unwrapped between rows). Throws InvalidArgument if fewer than one sample, times are not
-/// strictly increasing, or a value is not finite.
+/// Interpolates samples (e.g. the rows of trajectory.csv): cubic Hermite on position (with the given velocities; the
+/// velocity is its derivative), linear in acceleration, cubic Hermite on yaw (with the yaw rates, yaw unwrapped between
+/// rows). Throws InvalidArgument if fewer than one sample, times are not strictly increasing, or a value is not finite.
 class SampledTrajectory : public TrajectoryReference {
  public:
   explicit SampledTrajectory(std::vector<FlatState> samples);

@@ -41,7 +41,7 @@ struct SimOptions {
   /// 5 m/s flight, closer to a tight-tolerance reference (3e-5 m vs 1e-3 m at rel_tol 1e-6),
   /// because restarts force many low-order steps.
   bool restart_each_tick = false;
-  DisturbanceOptions disturbances;     ///< all off by default
+  DisturbanceOptions disturbances;  ///< all off by default
   /// Log every n-th controller tick (the first and last ticks are always logged). Metrics are
   /// computed on every tick regardless.
   int log_every_n_ticks = 1;
@@ -51,10 +51,10 @@ struct SimOptions {
 /// One logged controller tick.
 struct FlightSample {
   double t_s = 0.0;
-  QuadState state;              ///< true plant state (trajectory frame)
-  FlatState desired;             ///< eq. 5 at t
+  QuadState state;    ///< true plant state (trajectory frame)
+  FlatState desired;  ///< eq. 5 at t
   Vec3 euler_des_rad{Vec3::Zero()};
-  Wrench wrench_cmd;            ///< F, M of eqs. 10-11 (after thrust saturation)
+  Wrench wrench_cmd;                  ///< F, M of eqs. 10-11 (after thrust saturation)
   Vec4 rotor_cmd_N{Vec4::Zero()};     ///< per-rotor commands after mixing and saturation
   Vec4 rotor_thrust_N{Vec4::Zero()};  ///< actual rotor thrusts (differ with motor dynamics)
   Vec3 wind_w_mps{Vec3::Zero()};
@@ -65,7 +65,7 @@ struct FlightMetrics {
   double rms_position_error_m = 0.0;
   double max_position_error_m = 0.0;
   double max_tilt_rad = 0.0;
-  double max_thrust_N = 0.0;          ///< largest collective thrust command
+  double max_thrust_N = 0.0;  ///< largest collective thrust command
   double max_rotor_thrust_N = 0.0;
   double final_position_error_m = 0.0;  ///< |p(end) - p_des(end)|, p_des(end) = the last trajectory point
   double max_speed_mps = 0.0;

@@ -16,12 +16,12 @@ struct AnytimeOptions {
 };
 
 struct AnytimeResult {
-  Path path;                    ///< the shortest certified path found (start first, goal last)
-  double first_length_m = 0.0;  ///< of the planner's first path
-  double final_length_m = 0.0;  ///< of `path`
-  double final_found_s = 0.0;   ///< when `path` was found, seconds after the optimisation began
-  std::size_t rounds = 0;       ///< restarts that ran (solved or not)
-  std::size_t improvements = 0; ///< times a shorter path replaced the best
+  Path path;                     ///< the shortest certified path found (start first, goal last)
+  double first_length_m = 0.0;   ///< of the planner's first path
+  double final_length_m = 0.0;   ///< of `path`
+  double final_found_s = 0.0;    ///< when `path` was found, seconds after the optimisation began
+  std::size_t rounds = 0;        ///< restarts that ran (solved or not)
+  std::size_t improvements = 0;  ///< times a shorter path replaced the best
 };
 
 /// Shortens `first` (a solved result of TargetRrt with `rrt` on `checker`): round 0 shortcuts it;

@@ -19,10 +19,10 @@ double polynomialMaxBound(const Eigen::VectorXd& coeffs_unit, double abs_tol);
 
 /// Certified upper bounds of the limit quantities over the whole trajectory.
 struct LimitBounds {
-  double max_speed_mps = 0.0;           ///< max |v|
-  double max_accel_mps2 = 0.0;          ///< max |a|
-  double max_vertical_speed_mps = 0.0;  ///< max |v_z|
-  double max_vertical_accel_mps2 = 0.0; ///< max |a_z|
+  double max_speed_mps = 0.0;            ///< max |v|
+  double max_accel_mps2 = 0.0;           ///< max |a|
+  double max_vertical_speed_mps = 0.0;   ///< max |v_z|
+  double max_vertical_accel_mps2 = 0.0;  ///< max |a_z|
 };
 /// Bounds are within `rel_tol` (relative) of the true maxima.
 LimitBounds trajectoryLimitBounds(const Trajectory& trajectory, double rel_tol = 1e-4);
@@ -45,8 +45,8 @@ struct CurveCertificate {
   double t_blocked_s = 0.0;                ///< time of the first query point that failed
   std::size_t piece = 0;                   ///< piece containing t_blocked_s
   Vec3 blocked_at{Vec3::Zero()};
-  double min_clearance_m = 0.0;            ///< smallest certified clearance among the query points
-  std::uint64_t queries = 0;               ///< clearance queries made
+  double min_clearance_m = 0.0;  ///< smallest certified clearance among the query points
+  std::uint64_t queries = 0;     ///< clearance queries made
 };
 
 /// Marches along each piece: at a free query point p(t0) with margin r = clearance(p(t0)) - S (and

@@ -38,8 +38,8 @@ struct TimeAllocation {
   int iterations = 0;      ///< L-BFGS iterations (Ceres GradientProblemSolver)
   bool converged = false;  ///< Ceres reported CONVERGENCE
   double initial_cost = 0.0;
-  double final_cost = 0.0; ///< snap + rho * sum T
-  std::string message;     ///< Ceres' termination message
+  double final_cost = 0.0;  ///< snap + rho * sum T
+  std::string message;      ///< Ceres' termination message
 };
 
 /// Segment times minimising J(T) = snap(T) + rho * sum_i T_i over log-times with Ceres (L-BFGS,

@@ -24,13 +24,13 @@ struct ShortcutOptions {
 };
 
 struct ShortcutResult {
-  Path path;                        ///< start first, goal last; every segment certified free
-  double length_before_m = 0.0;     ///< of the input path
+  Path path;                     ///< start first, goal last; every segment certified free
+  double length_before_m = 0.0;  ///< of the input path
   double length_after_m = 0.0;
-  std::size_t greedy_shortcuts = 0; ///< greedy farthest-visible jumps over >= 1 dense vertex
-  std::size_t random_shortcuts = 0; ///< accepted randomised shortcuts
+  std::size_t greedy_shortcuts = 0;  ///< greedy farthest-visible jumps over >= 1 dense vertex
+  std::size_t random_shortcuts = 0;  ///< accepted randomised shortcuts
   std::size_t segment_checks = 0;
-  int passes = 0;                   ///< passes run
+  int passes = 0;  ///< passes run
 };
 
 /// Shortcut passes. One pass: greedy farthest-visible shortcutting on the densified path, then

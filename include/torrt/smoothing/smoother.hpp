@@ -39,12 +39,12 @@ std::string toString(SmoothingStatus status);
 
 /// Min-snap smoother settings (the "minsnap" kind).
 struct MinSnapOptions {
-  bool optimise_times = true;      ///< Ceres time allocation (else trapezoid times)
-  int max_time_iterations = 50;    ///< L-BFGS iteration budget per solve
-  double max_segment_m = 0.0;      ///< longer waypoint segments are split (a single rest-free segment
-                                   ///< cannot cruise); 0 = auto, 2 vmax^2 / amax (at least S)
-  double corner_cut_m = -1.0;      ///< corners chamfered by up to this [m] when the chamfer is
-                                   ///< certified; < 0 = auto, 2 S; 0 = off
+  bool optimise_times = true;    ///< Ceres time allocation (else trapezoid times)
+  int max_time_iterations = 50;  ///< L-BFGS iteration budget per solve
+  double max_segment_m = 0.0;    ///< longer waypoint segments are split (a single rest-free segment
+                                 ///< cannot cruise); 0 = auto, 2 vmax^2 / amax (at least S)
+  double corner_cut_m = -1.0;    ///< corners chamfered by up to this [m] when the chamfer is
+                                 ///< certified; < 0 = auto, 2 S; 0 = off
 };
 
 /// B-spline smoother settings (the "bspline" kind).
@@ -59,7 +59,7 @@ struct RepairOptions {
 
 struct SmoothingOptions {
   SmootherKind kind = SmootherKind::MinSnap;
-  KinematicLimits limits;          ///< certified along the whole trajectory
+  KinematicLimits limits;  ///< certified along the whole trajectory
   /// The shortcut passes before any trajectory is built (kinds other than none); shortcut.seed is
   /// the seed of the run. shortcut.margin_m < 0 = auto: 0 for the shortcut (polyline) kind, which
   /// is flown as it is, and 0.25 S before a curve, which needs room near the shortcuts.
@@ -67,40 +67,40 @@ struct SmoothingOptions {
   MinSnapOptions minsnap;
   BSplineOptions bspline;
   RepairOptions repair;
-  int retime_iterations = 8;       ///< min-snap, B-spline: damped per-piece passes toward the limits
-  double sample_rate_hz = 100.0;   ///< trajectory.csv rate, (0, 10000] (used by the writer, echoed)
+  int retime_iterations = 8;      ///< min-snap, B-spline: damped per-piece passes toward the limits
+  double sample_rate_hz = 100.0;  ///< trajectory.csv rate, (0, 10000] (used by the writer, echoed)
   YawMode yaw_mode = YawMode::FaceVelocity;
-  double fixed_yaw_rad = 0.0;      ///< yaw for YawMode::Fixed (and purely vertical motion)
-  double max_duration_s = 36000.0; ///< above this the limits are called unreachable
-  void validate() const;           ///< throws InvalidArgument naming the bad field and value
+  double fixed_yaw_rad = 0.0;       ///< yaw for YawMode::Fixed (and purely vertical motion)
+  double max_duration_s = 36000.0;  ///< above this the limits are called unreachable
+  void validate() const;            ///< throws InvalidArgument naming the bad field and value
 };
 
 struct SmoothingResult {
   SmoothingStatus status = SmoothingStatus::InputUnsafe;
   SmootherKind kind = SmootherKind::MinSnap;  ///< requested smoother
-  Path waypoints;                    ///< the (shortcut) waypoint path; path.csv is written from this.
-                                     ///< Every edge passes one plain checkSegment call.
-  Trajectory trajectory;             ///< empty for LimitsUnreachable / InputUnsafe
-  bool fallback_used = false;        ///< trajectory is the polyline fallback (RepairFailed)
-  bool certified = false;            ///< clearance >= S certified along the whole trajectory
-  double length_before_m = 0.0;      ///< input (RRT) path
-  double length_after_m = 0.0;       ///< waypoint path after shortcutting / insertions
+  Path waypoints;                             ///< the (shortcut) waypoint path; path.csv is written from this.
+                                              ///< Every edge passes one plain checkSegment call.
+  Trajectory trajectory;                      ///< empty for LimitsUnreachable / InputUnsafe
+  bool fallback_used = false;                 ///< trajectory is the polyline fallback (RepairFailed)
+  bool certified = false;                     ///< clearance >= S certified along the whole trajectory
+  double length_before_m = 0.0;               ///< input (RRT) path
+  double length_after_m = 0.0;                ///< waypoint path after shortcutting / insertions
   double duration_s = 0.0;
   double trajectory_length_m = 0.0;  ///< arc length of the trajectory
   double max_speed_mps = 0.0;        ///< certified bound (within 1e-4 relative) of the largest |v|
   double max_accel_mps2 = 0.0;       ///< certified bound of the largest |a|
   double max_vertical_speed_mps = 0.0;
   double max_vertical_accel_mps2 = 0.0;
-  double min_clearance_m = 0.0;      ///< smallest certified clearance at the certification queries
-  int solver_iterations = 0;         ///< Ceres L-BFGS iterations (all solves)
-  bool solver_converged = true;      ///< every time allocation reported convergence
-  int repairs = 0;                   ///< waypoints inserted / control points tightened
+  double min_clearance_m = 0.0;  ///< smallest certified clearance at the certification queries
+  int solver_iterations = 0;     ///< Ceres L-BFGS iterations (all solves)
+  bool solver_converged = true;  ///< every time allocation reported convergence
+  int repairs = 0;               ///< waypoints inserted / control points tightened
   std::size_t greedy_shortcuts = 0;
   std::size_t random_shortcuts = 0;
   std::uint64_t clearance_queries = 0;
-  double smoothing_time_s = 0.0;     ///< wall time of smoothPath (the only non-deterministic field)
-  std::uint64_t seed = 0;            ///< options.shortcut.seed
-  std::string message;               ///< one line: what happened
+  double smoothing_time_s = 0.0;  ///< wall time of smoothPath (the only non-deterministic field)
+  std::uint64_t seed = 0;         ///< options.shortcut.seed
+  std::string message;            ///< one line: what happened
   bool ok() const { return status == SmoothingStatus::Ok; }
 };
 
