@@ -33,44 +33,38 @@ double quantile(std::vector<double>& z, double q) {
   return z[k];
 }
 
-std::string describe(const char* what, double r, std::size_t n) {
+// The estimate of `rule` from the heights `z` within radius r: their q-quantile.
+GroundEstimate estimate(std::vector<double>& z, double q, double r, const char* rule, const char* what) {
+  GroundEstimate g;
+  g.found = true;
+  g.points = z.size();
+  g.z_m = quantile(z, q);
+  g.radius_m = r;
+  g.rule = rule;
   char b[160];
-  std::snprintf(b, sizeof b, "%s of the %zu points within %g m", what, n, r);
-  return b;
+  std::snprintf(b, sizeof b, "%s of the %zu points within %g m", what, g.points, r);
+  g.description = b;
+  return g;
 }
 
 }  // namespace
 
 GroundEstimate classifiedGround(const std::vector<Vec3>& ground, double x, double y) {
-  GroundEstimate g;
   for (const double r : kClassifiedRadiiM) {
     std::vector<double> z = heightsWithin(ground, x, y, r);
-    if (z.size() < kClassifiedMinPoints) continue;
-    g.found = true;
-    g.z_m = quantile(z, 0.5);
-    g.radius_m = r;
-    g.points = z.size();
-    g.rule = "classified";
-    g.description = describe("the median height of the ground class (2)", r, z.size());
-    return g;
+    if (z.size() >= kClassifiedMinPoints)
+      return estimate(z, 0.5, r, "classified", "the median height of the ground class (2)");
   }
-  return g;
+  return GroundEstimate{};
 }
 
 GroundEstimate estimatedGround(const std::vector<Vec3f>& points, double x, double y) {
-  GroundEstimate g;
   for (const double r : kEstimatedRadiiM) {
     std::vector<double> z = heightsWithin(points, x, y, r);
-    if (z.size() < kEstimatedMinPoints) continue;
-    g.found = true;
-    g.z_m = quantile(z, kEstimatedQuantile);
-    g.radius_m = r;
-    g.points = z.size();
-    g.rule = "estimated";
-    g.description = describe("the 2nd-percentile height", r, z.size());
-    return g;
+    if (z.size() >= kEstimatedMinPoints)
+      return estimate(z, kEstimatedQuantile, r, "estimated", "the 2nd-percentile height");
   }
-  return g;
+  return GroundEstimate{};
 }
 
 std::vector<GroundEstimate> estimatedGround(const std::vector<Vec3f>& points, const std::vector<Vec3>& xy) {
@@ -100,13 +94,7 @@ std::vector<GroundEstimate> estimatedGround(const std::vector<Vec3f>& points, co
       out[k] = estimatedGround(points, xy[k].x(), xy[k].y());  // the larger radii, one by one
       continue;
     }
-    GroundEstimate& g = out[k];
-    g.found = true;
-    g.points = z[k].size();
-    g.z_m = quantile(z[k], kEstimatedQuantile);
-    g.radius_m = r;
-    g.rule = "estimated";
-    g.description = describe("the 2nd-percentile height", r, g.points);
+    out[k] = estimate(z[k], kEstimatedQuantile, r, "estimated", "the 2nd-percentile height");
   }
   return out;
 }

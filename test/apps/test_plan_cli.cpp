@@ -1,6 +1,7 @@
 // torrt_plan end to end: outputs, determinism, and every documented exit code.
 #include "support/data.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,13 +25,7 @@ std::string withoutTiming(const std::string& json) {
 }
 
 /// The last line of stderr that torrt wrote (PCL may print its own warnings first).
-std::string errorLine(const CliRun& r) {
-  std::istringstream in(r.err);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.rfind("torrt_plan:", 0) == 0) last = line;
-  return last;
-}
+std::string errorLine(const CliRun& r) { return torrt::test::lastErrorLine(r.err, "torrt_plan"); }
 
 }  // namespace
 

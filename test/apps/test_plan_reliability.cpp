@@ -4,6 +4,7 @@
 #include "support/data.hpp"
 #include "support/oracle.hpp"
 #include "support/process.hpp"
+#include "support/scene_files.hpp"
 
 #include "torrt/io/map_io.hpp"
 
@@ -393,11 +394,7 @@ TEST(PlanOptions, MicroscopicLengthsAreTypos) {
 namespace {
 /// The last line of stderr that torrt_plan wrote itself (PCL may print its own warnings first).
 std::string torrtErrorLine(const torrt::test::CommandResult& r) {
-  std::istringstream in(r.err);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.rfind("torrt_plan:", 0) == 0) last = line;
-  return last;
+  return torrt::test::lastErrorLine(r.err, "torrt_plan");
 }
 }  // namespace
 
