@@ -9,6 +9,7 @@
 
 #include "torrt/analysis/map_analysis.hpp"
 #include "torrt/collision/collision_checker.hpp"
+#include "torrt/collision/coverage.hpp"
 #include "torrt/core/error.hpp"
 #include "torrt/io/files.hpp"
 #include "torrt/io/flight_log.hpp"
@@ -283,7 +284,20 @@ int run(int argc, char** argv) {
       box.max_m.y() = std::min(box.max_m.y(), cspace.max_m.y());
     }
     const FlownPath fp = flownPath(res.log, -map->offset(), box, cspace.max_m.z());
-    const std::size_t outside_map = fp.samples_outside_map;
+    // Inside the footprint the scan's holes are unknown too (collision/coverage.hpp, the rule
+    // torrt_plan keeps out): a sample there has no measured clearance either.
+    const CoverageReport coverage = findCoverageHoles(map->points());
+    const auto inHole = [&](const Vec3& q) {
+      if (q.x() < box.min_m.x() || q.x() > box.max_m.x() || q.y() < box.min_m.y() || q.y() > box.max_m.y())
+        return false;
+      for (const Aabb& h : coverage.holes)
+        if (q.x() >= h.min_m.x() && q.x() <= h.max_m.x() && q.y() >= h.min_m.y() && q.y() <= h.max_m.y()) return true;
+      return false;
+    };
+    std::size_t in_holes = 0, planned_in_holes = 0;
+    for (const Vec3& q : fp.flown) in_holes += inHole(q) ? 1 : 0;
+    for (const Vec3& q : fp.planned) planned_in_holes += inHole(q) ? 1 : 0;
+    const std::size_t outside_map = fp.samples_outside_map + in_holes;
     Aabb region = cspace;
     region.extend(fp.flown_box);
     region.extend(fp.planned_box);
@@ -301,7 +315,7 @@ int run(int argc, char** argv) {
              b.max_m.y() <= box.max_m.y();
     };
     flown_known = outside_map == 0 && !c.capped;
-    const bool planned_known = inside(fp.planned_box) && !cp.capped;
+    const bool planned_known = inside(fp.planned_box) && planned_in_holes == 0 && !cp.capped;
     clearance = Json::object();
     clearance.set("map", map->source());
     clearance.set("map_kind", toString(kind));
@@ -319,12 +333,14 @@ int run(int argc, char** argv) {
     clearance.set("margin_violated", c.clearance_m < s_m ? Json(true) : flown_known ? Json(false) : Json());
     clearance.set("collided", c.clearance_m < body_radius_m ? Json(true) : flown_known ? Json(false) : Json());
     clearance.set("samples_outside_map", outside_map);
+    clearance.set("samples_in_holes", in_holes);
     clearance.set("samples_above_ceiling", fp.samples_above_ceiling);
     clearance.set("max_above_ceiling_m", fp.max_above_ceiling_m);
     clearance.set("method", "exact distance of the flown polyline (logged samples) under the map's rule");
     if (outside_map > 0)
       fail(kExitOutsideKnownMap, "outside_known_map",
            std::to_string(outside_map) + " flown samples are outside the scanned map's footprint" +
+               (in_holes > 0 ? " or in its holes (" + std::to_string(in_holes) + ")" : std::string()) +
                (read_options.crop.empty() ? "" : " or the crop's planning box") + ": their clearance is unknown");
     if (c.clearance_m < body_radius_m)
       fail(kExitCollided, "collided",

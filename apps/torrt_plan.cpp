@@ -370,13 +370,6 @@ int run(int argc, char** argv) {
       views.inflation_m + (mission ? mission->marginM() : 0.0) +
       (flight_check ? (fco.max_margin_m < 0.0 ? an.safe_distance_m + views.inflation_m : fco.max_margin_m) : 0.0);
   const std::optional<Json> crop_json = restrictToCrop(an, *map, read_options, corridorOf(), claimed_beyond_s);
-  // Home, the take-off point the mission's altitudes are relative to: said on stderr, whatever
-  // --quiet, because a crew must take off there.
-  if (mission && an.ok)
-    std::cerr << "torrt_plan: note: "
-              << mission->chooseHome(*map, embedded ? std::vector<std::string>{} : mapPaths(args), read_options,
-                                     map->toLocal(start_file))
-              << "\n";
   const double analysis_s = secondsSince(t0);
   const Vec3 off = map->offset();
 
@@ -395,6 +388,32 @@ int run(int argc, char** argv) {
                   holes_unknown ? "kept out as unknown space (--holes free if the area is open)"
                                 : "planned through as free space (--holes free)");
     std::cerr << buf;
+  }
+
+  // An endpoint in or within the required clearance of a hole: named before anything else.
+  const double required = an.safe_distance_m + views.inflation_m + (mission ? mission->marginM() : 0.0);
+  if (!analyze_only && an.ok && holes_unknown && !coverage.holes.empty())
+    for (const auto& [p, flag] :
+         {std::pair<Vec3, const char*>{map->toLocal(start_file), "--start"}, {map->toLocal(goal_file), "--goal"}}) {
+      const std::vector<PrismZone> holes = holeZones(coverage);
+      const ZoneProximity zp = zoneProximity(holes, p);
+      if (zp.zone < 0 || zp.clearance_m >= required) continue;
+      const Aabb& h = coverage.holes[static_cast<std::size_t>(zp.zone)];
+      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)),
+                 hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
+      char box[160];
+      std::snprintf(box, sizeof box, "%.3f,%.3f,%.3f,%.3f", lo.x(), lo.y(), hi.x(), hi.y());
+      throw UsageError(std::string(flag) + " " + formatVec(map->toFile(p)) + " is " +
+                       (zp.inside ? "inside" : formatNumber(zp.clearance_m) + " m from") +
+                       " an unscanned area of the map (hole " + box + ": no point in a square of " +
+                       formatNumber(coverage.max_gap_m) + " m or more; --holes free if the area is open)");
+    }
+  // Home, the take-off point the mission's altitudes are relative to: said on stderr, whatever
+  // --quiet, because a crew must take off there.
+  if (mission && an.ok) {
+    const std::string home = mission->chooseHome(*map, embedded ? std::vector<std::string>{} : mapPaths(args),
+                                                 read_options, map->toLocal(start_file));
+    std::cerr << "torrt_plan: note: " << home << "\n";
   }
 
   Json plan = Json::object();
@@ -486,21 +505,6 @@ int run(int argc, char** argv) {
   ropt.step_size_m = an.step_size_m;
   TargetRrt planner(checker, ropt);
   const Vec3 start = map->toLocal(start_file), goal = map->toLocal(goal_file);
-  if (holes_unknown && !coverage.holes.empty())
-    for (const auto& [p, flag] : {std::pair<Vec3, const char*>{start, "--start"}, {goal, "--goal"}}) {
-      const std::vector<PrismZone> holes = holeZones(coverage);
-      const ZoneProximity zp = zoneProximity(holes, p);
-      if (zp.zone < 0 || zp.clearance_m >= checker->safeDistance()) continue;
-      const Aabb& h = coverage.holes[static_cast<std::size_t>(zp.zone)];
-      const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)),
-                 hi = map->toFile(Vec3(h.max_m.x(), h.max_m.y(), 0));
-      char box[160];
-      std::snprintf(box, sizeof box, "%.3f,%.3f,%.3f,%.3f", lo.x(), lo.y(), hi.x(), hi.y());
-      throw UsageError(std::string(flag) + " " + formatVec(map->toFile(p)) + " is " +
-                       (zp.inside ? "inside" : formatNumber(zp.clearance_m) + " m from") +
-                       " an unscanned area of the map (hole " + box + ": no point in a square of " +
-                       formatNumber(coverage.max_gap_m) + " m or more; --holes free if the area is open)");
-    }
   PlanResult res =
       route ? route->solve(planner, *checker, *map, start, goal, sopt.shortcut) : planner.solve(start, goal);
   if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) {

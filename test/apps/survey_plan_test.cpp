@@ -288,6 +288,17 @@ TEST_F(SurveyPlan, AMissingTileIsUnknownSpaceNotFree) {
             std::string::npos)
       << in_hole.err;
   EXPECT_FALSE(fs::exists(dir + "/in_hole/plan.json"));
+  // A mission's start in the hole: the hole is named (before home, which has no ground there).
+  const auto mission = plan("--map '" + dir +
+                            "/tiles3' --map-offset 85000,447000,0 --crs EPSG:28992 --start "
+                            "85060,447060,8 --goal 85030,447075,8 --safe-dist 3 --step-size 5 --ceiling 30 --quiet "
+                            "--out '" +
+                            dir + "/mission'");
+  EXPECT_EQ(mission.code, 2) << mission.err;
+  EXPECT_NE(lastErrorLine(mission.err).find("--start 85060,447060,8 is inside an unscanned area of the map (hole"),
+            std::string::npos)
+      << mission.err;
+  EXPECT_EQ(mission.err.find("note:"), std::string::npos) << mission.err;
   // --holes free: the user says the area is open; plan.json records it.
   const auto free_run = plan("--map '" + dir +
                              "/tiles3' --start 30,75,8 --goal 60,60,8 --safe-dist 3 --step-size 5 "

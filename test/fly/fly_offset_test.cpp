@@ -69,4 +69,27 @@ TEST(FlyOffset, APlanMadeWithAMapOffsetIsFlownOverTheOffsetMap) {
   EXPECT_NE(no_map.err.find("--map-offset needs --map"), std::string::npos) << no_map.err;
 }
 
+// A flight over a hole of the map (a missing tile) is over unknown space: outside_known_map, the
+// samples in the hole counted, and no clearance figure.
+TEST(FlyOffset, AFlightOverAMissingTileIsOutsideTheKnownMap) {
+  const std::string dir = torrt::test::tempDir("fly_hole");
+  std::string three;  // an 80 m ground in 40 m quadrants, the north-east one missing
+  char b[96];
+  for (double x = 0; x <= 80; x += 0.5)
+    for (double y = 0; y <= 80; y += 0.5)
+      if (x < 40 || y < 40) {
+        std::snprintf(b, sizeof b, "%.1f %.1f 0\n", x, y);
+        three += b;
+      }
+  std::ofstream(dir + "/three.xyz") << three;
+  std::ofstream(dir + "/trajectory.csv") << torrt::test::quinticTrajectoryCsv(20.0, {10, 10, 8}, {70, 70, 8});
+  const auto f = fly("--trajectory '" + dir + "/trajectory.csv' --map '" + dir + "/three.xyz' --safe-dist 1 --quiet");
+  EXPECT_EQ(f.code, 9) << f.err;
+  const json j = json::parse(torrt::test::slurp(dir + "/flight.json"));
+  EXPECT_EQ(j.at("status"), "outside_known_map");
+  EXPECT_GT(j.at("clearance").at("samples_in_holes").get<int>(), 0);
+  EXPECT_TRUE(j.at("clearance").at("min_clearance_m").is_null());
+  EXPECT_NE(j.at("message").get<std::string>().find("or in its holes"), std::string::npos);
+}
+
 }  // namespace
