@@ -203,6 +203,9 @@ CheckerPtr makeChecker(const PyMap& m, const PyAnalysis& an) {
   py::gil_scoped_release release;
   CheckerOptions options = checkerOptions(an.a);
   options.safe_distance_m += m.views.inflation_m;
+  // The scan's holes are unknown space, kept out as torrt_plan keeps them by default
+  // (collision/coverage.hpp); a .3dmap's declared grid is known space.
+  if (!m.info.declared_bounds) options.zones = holeZones(findCoverageHoles(m.views.as_read->points()));
   return makeKdTreeChecker(m.views.certified, options);
 }
 

@@ -99,3 +99,26 @@ def test_voxel_cleaning_keeps_the_certificate_against_the_points_as_read():
         truth, tol = trajectory_clearance(points, rows, False, max_accel=3.0)
         assert tol <= 2e-4
         assert truth - tol >= 2.0 - 2e-4, f"trajectory within {truth - tol} m of the map"
+
+
+def test_a_missing_tile_is_kept_out_as_unknown_space():
+    # An 80 m ground in 40 m quadrants with a 20 m block 15 m tall in the north-east one, and that
+    # quadrant missing from the points given: the plan must keep S from the hole, so it keeps S
+    # from every point of the complete scan, the block included (brute force).
+    s = 0.5
+    g = np.arange(0, 80 + s, s)
+    x, y = [a.ravel() for a in np.meshgrid(g, g)]
+    block = (x >= 50) & (x <= 70) & (y >= 50) & (y <= 70)
+    full = np.column_stack([x, y, np.where(block, 15.0, 0.0)])
+    three = full[(x < 40) | (y < 40)]
+    m = torrt.Map.from_points(three)
+    r = torrt.plan(m, (30, 75, 8), (75, 30, 8), step_size=5.0, safe_distance=3.0, ceiling=30.0, seed=1,
+                   max_time=NO_CLOCK)
+    assert r.solved
+    clearance, tol = polyline_clearance(full, r.path, True)
+    assert clearance - tol >= 3.0 - 1e-6
+    # and every sample of the path keeps S from the missing quadrant x, y >= 40
+    for a, b in zip(r.path[:-1], r.path[1:]):
+        for t in np.linspace(0.0, 1.0, 201):
+            q = a + t * (b - a)
+            assert np.hypot(max(0.0, 40 - q[0]), max(0.0, 40 - q[1])) >= 3.0 - 1e-3
