@@ -390,13 +390,14 @@ int run(int argc, char** argv) {
     std::cerr << buf;
   }
 
+  // The holes as the checker's keep-out prisms (made once: the endpoint check and the checker).
+  const std::vector<PrismZone> hole_zones = holes_unknown ? holeZones(coverage) : std::vector<PrismZone>{};
   // An endpoint in or within the required clearance of a hole: named before anything else.
   const double required = an.safe_distance_m + views.inflation_m + (mission ? mission->marginM() : 0.0);
   if (!analyze_only && an.ok && holes_unknown && !coverage.holes.empty())
     for (const auto& [p, flag] :
          {std::pair<Vec3, const char*>{map->toLocal(start_file), "--start"}, {map->toLocal(goal_file), "--goal"}}) {
-      const std::vector<PrismZone> holes = holeZones(coverage);
-      const ZoneProximity zp = zoneProximity(holes, p);
+      const ZoneProximity zp = zoneProximity(hole_zones, p);
       if (zp.zone < 0 || zp.clearance_m >= required) continue;
       const Aabb& h = coverage.holes[static_cast<std::size_t>(zp.zone)];
       const Vec3 lo = map->toFile(Vec3(h.min_m.x(), h.min_m.y(), 0)),
@@ -497,7 +498,7 @@ int run(int argc, char** argv) {
   // margin and the --geofence zones as obstacles.
   CheckerOptions copt = checkerOptions(an);
   copt.safe_distance_m += views.inflation_m;
-  if (holes_unknown) copt.zones = holeZones(coverage);
+  copt.zones = hole_zones;
   t0 = std::chrono::steady_clock::now();
   auto checker = mission ? mission->plannerChecker(views.certified, copt, start_file, goal_file)
                          : makeKdTreeChecker(views.certified, copt);
